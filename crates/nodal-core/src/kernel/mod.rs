@@ -1,0 +1,1 @@
+//! Smoothing kernels `W(r, H)` with compact support radius `H`.

@@ -1,0 +1,12 @@
+//! `nodal-core`: the building blocks of meshless discretisation with nodal integration.
+//!
+//! The pipeline is one-directional: [`geometry`] (signed distance, CSG) → [`cloud`] (nodes that fill
+//! a domain at spacing `h`) → [`neighbours`] (stencils `N(i) = {j : |x_j − x_i| < H}`) →
+//! [`kernel`] (`W_ij`, `∇W_ij`). Every item is generic over the dimension `D` (2 or 3).
+
+pub mod geometry;
+pub mod kernel;
+pub mod neighbours;
+
+/// A point or vector of `R^D`.
+pub type Point<const D: usize> = nalgebra::SVector<f64, D>;

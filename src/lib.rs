@@ -1,0 +1,7 @@
+//! `nodal`: meshless discretisation with nodal integration.
+//!
+//! This facade re-exports the workspace crates so that a user depends on one crate:
+//! - [`core`] (`nodal-core`): geometry, point clouds, kernels, neighbour search;
+//! - [`cli`] (`nodal-cli`): the case-file driver behind the `nodal` binary, usable as a library.
+pub use nodal_cli as cli;
+pub use nodal_core as core;

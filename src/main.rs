@@ -1,0 +1,4 @@
+//! The `nodal` binary: a thin wrapper around [`nodal_cli::main`].
+fn main() -> std::process::ExitCode {
+    nodal_cli::main()
+}
