@@ -1,1 +1,104 @@
 //! Implicit geometry: domains given by a signed distance `φ` (`φ < 0` inside).
+//!
+//! A domain `Ω ⊂ R^D` is described by `φ : R^D → R` with `Ω = {φ < 0}`, `∂Ω = {φ = 0}` and the
+//! outward unit normal `n = ∇φ / |∇φ|` on `∂Ω`. Primitives ([`Cuboid`], [`Ball`], [`HalfSpace`],
+//! [`Cylinder`], [`Polygon`]) give the exact signed distance; CSG combinations ([`Union`],
+//! [`Intersection`], [`Difference`]) use `min`/`max`, which keeps the exact sign and gives a lower
+//! bound on the distance. Queries: [`inside`], [`normal`], [`crossing`] (where a segment leaves
+//! `Ω`) and [`estimate_measure`] (`|Ω|` by grid sampling).
+
+mod aabb;
+mod csg;
+mod cylinder;
+mod error;
+mod polygon;
+mod primitives;
+mod query;
+
+pub use aabb::Aabb;
+pub use csg::{Difference, Intersection, Union};
+pub use cylinder::Cylinder;
+pub use error::GeometryError;
+pub use polygon::Polygon;
+pub use primitives::{Ball, Cuboid, HalfSpace};
+pub use query::{crossing, estimate_measure};
+
+use crate::Point;
+
+/// A domain given by its signed distance function `φ`.
+pub trait Sdf<const D: usize>: Send + Sync + std::fmt::Debug {
+    /// Signed distance φ(x): < 0 inside, > 0 outside, 0 on ∂Ω. Exact for primitives;
+    /// for CSG it is the usual min/max combination (exact sign, a bound on the distance).
+    fn distance(&self, x: &Point<D>) -> f64;
+
+    /// ∇φ(x). Analytic in primitives; the default is [`fd_gradient`], central finite differences
+    /// with step `δ = ε^{1/3} max(1, |x|_∞)`.
+    fn gradient(&self, x: &Point<D>) -> Point<D> {
+        let step = f64::EPSILON.cbrt() * x.amax().max(1.0);
+        fd_gradient(self, x, step)
+    }
+
+    /// An axis-aligned box containing {φ < 0}; components may be ±∞ (half-space).
+    fn bounding_box(&self) -> Aabb<D>;
+
+    /// Sharp feature points of the boundary (box corners, polygon vertices), for cloud
+    /// generators that must put a node on corners. CSG keeps only features of its parts that
+    /// lie on its own boundary (|φ| ≤ 1e-12·scale). Default: none.
+    fn feature_points(&self) -> Vec<Point<D>> {
+        Vec::new()
+    }
+}
+
+/// A boxed shape, what CSG nodes hold.
+pub type Shape<const D: usize> = Box<dyn Sdf<D>>;
+
+/// x is inside Ω iff φ(x) < 0.
+pub fn inside<const D: usize>(sdf: &dyn Sdf<D>, x: &Point<D>) -> bool {
+    sdf.distance(x) < 0.0
+}
+
+/// Unit outward normal n = ∇φ/|∇φ| (None if |∇φ| is 0 or not finite).
+pub fn normal<const D: usize>(sdf: &dyn Sdf<D>, x: &Point<D>) -> Option<Point<D>> {
+    let g = sdf.gradient(x);
+    let len = g.norm();
+    (len > 0.0 && len.is_finite()).then(|| g / len)
+}
+
+/// Central finite-difference gradient `∂_k φ ≈ (φ(x + δ e_k) − φ(x − δ e_k)) / (2δ)`.
+pub fn fd_gradient<const D: usize, S: Sdf<D> + ?Sized>(
+    sdf: &S,
+    x: &Point<D>,
+    step: f64,
+) -> Point<D> {
+    Point::from_fn(|k, _| {
+        let mut xp = *x;
+        let mut xm = *x;
+        xp[k] += step;
+        xm[k] -= step;
+        (sdf.distance(&xp) - sdf.distance(&xm)) / (2.0 * step)
+    })
+}
+
+/// `Err(NonFinitePoint)` unless every coordinate of `p` is finite.
+pub(crate) fn check_finite<const D: usize>(p: &Point<D>) -> Result<(), GeometryError> {
+    if p.iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err(GeometryError::NonFinitePoint(p.iter().copied().collect()))
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod test_util {
+    use super::*;
+
+    /// Asserts that the analytic gradient matches central differences to `tol` at `x`.
+    pub fn assert_gradient_fd<const D: usize>(s: &dyn Sdf<D>, x: &Point<D>, tol: f64) {
+        let g = s.gradient(x);
+        let fd = fd_gradient(s, x, 1e-6);
+        assert!(
+            (g - fd).norm() <= tol,
+            "x = {x:?}: analytic {g:?} vs FD {fd:?}"
+        );
+    }
+}
