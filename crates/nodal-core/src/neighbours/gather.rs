@@ -8,8 +8,9 @@ use rayon::prelude::*;
 use super::Neighbours;
 
 /// Nodes per rayon task: large enough to amortise the per-chunk buffers, small enough to
-/// balance two to a few dozen threads.
-const CHUNK: usize = 2048;
+/// balance two to a few dozen threads. Tiny under `cfg(test)` so that small test clouds
+/// exercise the chunked path.
+const CHUNK: usize = if cfg!(test) { 7 } else { 2048 };
 
 /// Gathers rows `0..n` in node order into one CSR pair list.
 fn gather_range(
