@@ -1,0 +1,282 @@
+//! Point clouds that fill a domain Ω at spacing `h`.
+//!
+//! Two boundary modes (see [`BoundaryMode`]): `embedded` clouds have no node on ∂Ω (the lattice
+//! restricted to `φ < 0`; boundaries are later represented by boundary points on inside/outside
+//! pairs), `fitted` clouds also carry nodes sampled on ∂Ω. Three layouts (see [`Layout`]): lattice,
+//! jittered lattice and Poisson-disk sampling. Every generator is deterministic: the same domain,
+//! spec and seed give the same cloud, bit for bit, on every machine and thread count.
+
+mod boundary;
+mod hash;
+mod lattice;
+mod poisson;
+
+use crate::geometry::{estimate_measure, GeometryError, Sdf};
+use crate::Point;
+
+pub use boundary::sample_boundary;
+pub use lattice::{lattice_cloud, Lattice};
+pub use poisson::{poisson_disk_cloud, POISSON_RADIUS_FACTOR};
+
+/// What a node stands for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum NodeKind {
+    /// A node strictly inside Ω.
+    Interior,
+    /// A node on ∂Ω (fitted clouds only).
+    Boundary,
+}
+
+/// Where the boundary lives in the discretisation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum BoundaryMode {
+    /// No node on ∂Ω: the cloud is the layout restricted to `φ < 0`.
+    #[default]
+    Embedded,
+    /// Nodes on ∂Ω (corners first, then a sampling at spacing ≈ `h`), interior nodes at least
+    /// `h/2` inside (`φ < −h/2`).
+    Fitted,
+}
+
+/// How interior nodes are placed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Layout {
+    /// Cartesian lattice of step `h` (see [`Lattice`] for its origin).
+    Lattice,
+    /// Lattice nodes moved by independent uniform offsets in `[−jitter·h, jitter·h]^D`,
+    /// drawn from a ChaCha8 stream keyed by `(seed, lattice index)`.
+    Jittered {
+        /// Amplitude as a fraction of `h`, in `[0, 0.5)`.
+        jitter: f64,
+        /// Seed of the random stream.
+        seed: u64,
+    },
+    /// Maximal Poisson-disk sampling (Bridson 2007) with minimal distance
+    /// `POISSON_RADIUS_FACTOR[D] · h`, chosen so that the number density is close to `h^−D`.
+    PoissonDisk {
+        /// Seed of the random stream.
+        seed: u64,
+    },
+}
+
+/// Everything a generator needs besides the domain.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CloudSpec {
+    /// Nominal spacing `h` (length).
+    pub spacing: f64,
+    /// Placement of interior nodes.
+    pub layout: Layout,
+    /// Embedded or fitted boundary.
+    pub boundary: BoundaryMode,
+}
+
+/// A set of nodes `x_i` with their kinds and nominal spacing `h`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PointCloud<const D: usize> {
+    /// Node positions `x_i`.
+    pub points: Vec<Point<D>>,
+    /// Kind of each node, parallel to `points`.
+    pub kinds: Vec<NodeKind>,
+    /// Nominal spacing `h`.
+    pub spacing: f64,
+}
+
+/// Why a cloud could not be made.
+#[derive(Debug, thiserror::Error, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum CloudError {
+    /// `h` must be positive and finite.
+    #[error("spacing must be positive and finite, got {0}")]
+    InvalidSpacing(f64),
+    /// Jitter outside `[0, 0.5)`.
+    #[error("jitter must be in [0, 0.5) (a fraction of the spacing), got {0}")]
+    InvalidJitter(f64),
+    /// The domain's bounding box is unbounded.
+    #[error("the domain is unbounded (its bounding box is infinite); intersect it with a box")]
+    UnboundedDomain,
+    /// The spacing is not smaller than the domain.
+    #[error("spacing {spacing} is not smaller than the domain's smallest extent {extent}")]
+    SpacingTooLarge {
+        /// Requested `h`.
+        spacing: f64,
+        /// Smallest extent of the bounding box.
+        extent: f64,
+    },
+    /// No node fell inside the domain.
+    #[error("the domain is empty: no node of spacing {spacing} falls inside it")]
+    EmptyDomain {
+        /// Requested `h`.
+        spacing: f64,
+    },
+    /// A coordinate is NaN or infinite.
+    #[error("node {index} has a non-finite coordinate")]
+    NonFinitePoint {
+        /// Index of the offending node.
+        index: usize,
+    },
+    /// The lattice over the bounding box would be too large to index.
+    #[error(
+        "the lattice over the bounding box has too many sites ({sites:.3e}); increase the spacing"
+    )]
+    TooManySites {
+        /// Number of lattice sites.
+        sites: f64,
+    },
+    /// A geometry query failed.
+    #[error(transparent)]
+    Geometry(#[from] GeometryError),
+}
+
+impl CloudSpec {
+    /// Checks `h > 0` and `jitter ∈ [0, 0.5)`.
+    pub fn validate(&self) -> Result<(), CloudError> {
+        if !(self.spacing.is_finite() && self.spacing > 0.0) {
+            return Err(CloudError::InvalidSpacing(self.spacing));
+        }
+        if let Layout::Jittered { jitter, .. } = self.layout {
+            if !(jitter.is_finite() && (0.0..0.5).contains(&jitter)) {
+                return Err(CloudError::InvalidJitter(jitter));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Checks the spec against the domain (bounded, `h` smaller than the smallest extent).
+fn check_domain<const D: usize>(domain: &dyn Sdf<D>, spec: &CloudSpec) -> Result<(), CloudError> {
+    spec.validate()?;
+    let bbox = domain.bounding_box();
+    if !bbox.is_finite() {
+        return Err(CloudError::UnboundedDomain);
+    }
+    let extent = bbox.extent().min();
+    if bbox.is_empty() || extent <= 0.0 {
+        return Err(CloudError::EmptyDomain {
+            spacing: spec.spacing,
+        });
+    }
+    if spec.spacing >= extent {
+        return Err(CloudError::SpacingTooLarge {
+            spacing: spec.spacing,
+            extent,
+        });
+    }
+    Ok(())
+}
+
+/// An estimate of the node count, cheap and made before anything is allocated:
+/// `|Ω| / h^D` (measure by [`estimate_measure`] on a 64^D grid) plus, for fitted clouds, the node
+/// count of the boundary of a cube of the same measure, `2D (|Ω|^{1/D} / h)^{D−1}`.
+pub fn estimate_node_count<const D: usize>(
+    domain: &dyn Sdf<D>,
+    spec: &CloudSpec,
+) -> Result<f64, CloudError> {
+    check_domain(domain, spec)?;
+    let measure = estimate_measure(domain, 64)?;
+    let h = spec.spacing;
+    let interior = measure / h.powi(D as i32);
+    let boundary = match spec.boundary {
+        BoundaryMode::Embedded => 0.0,
+        BoundaryMode::Fitted => {
+            2.0 * D as f64 * (measure.powf(1.0 / D as f64) / h).powi(D as i32 - 1)
+        }
+    };
+    Ok(interior + boundary)
+}
+
+/// Fills `domain` with nodes according to `spec`.
+///
+/// # Errors
+/// Invalid spec, unbounded domain, spacing not smaller than the domain, or no node inside.
+pub fn generate<const D: usize>(
+    domain: &dyn Sdf<D>,
+    spec: &CloudSpec,
+) -> Result<PointCloud<D>, CloudError> {
+    check_domain(domain, spec)?;
+    let h = spec.spacing;
+    let boundary_nodes = match spec.boundary {
+        BoundaryMode::Embedded => Vec::new(),
+        BoundaryMode::Fitted => sample_boundary(domain, h)?,
+    };
+    // Interior nodes keep φ < −margin: 0 for embedded clouds, h/2 for fitted ones.
+    let margin = match spec.boundary {
+        BoundaryMode::Embedded => 0.0,
+        BoundaryMode::Fitted => 0.5 * h,
+    };
+    let interior = match spec.layout {
+        Layout::Lattice => lattice_cloud(domain, h, 0.0, 0, spec.boundary, margin)?,
+        Layout::Jittered { jitter, seed } => {
+            lattice_cloud(domain, h, jitter, seed, spec.boundary, margin)?
+        }
+        Layout::PoissonDisk { seed } => {
+            poisson_disk_cloud(domain, h, seed, margin, &boundary_nodes)?
+        }
+    };
+    let mut cloud = PointCloud::with_kinds(boundary_nodes, NodeKind::Boundary, h);
+    cloud
+        .kinds
+        .extend(std::iter::repeat_n(NodeKind::Interior, interior.len()));
+    cloud.points.extend(interior);
+    if cloud.points.is_empty() {
+        return Err(CloudError::EmptyDomain { spacing: h });
+    }
+    Ok(cloud)
+}
+
+impl<const D: usize> PointCloud<D> {
+    fn with_kinds(points: Vec<Point<D>>, kind: NodeKind, spacing: f64) -> Self {
+        let kinds = vec![kind; points.len()];
+        Self {
+            points,
+            kinds,
+            spacing,
+        }
+    }
+
+    /// A cloud of user-supplied points, all [`NodeKind::Interior`] unless `kinds` says otherwise.
+    ///
+    /// # Errors
+    /// Non-finite coordinates (naming the node), invalid spacing, no point.
+    pub fn from_points(
+        points: Vec<Point<D>>,
+        kinds: Option<Vec<NodeKind>>,
+        spacing: f64,
+    ) -> Result<Self, CloudError> {
+        if !(spacing.is_finite() && spacing > 0.0) {
+            return Err(CloudError::InvalidSpacing(spacing));
+        }
+        if let Some(index) = points.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
+            return Err(CloudError::NonFinitePoint { index });
+        }
+        if points.is_empty() {
+            return Err(CloudError::EmptyDomain { spacing });
+        }
+        let kinds = kinds.unwrap_or_else(|| vec![NodeKind::Interior; points.len()]);
+        Ok(Self {
+            points,
+            kinds,
+            spacing,
+        })
+    }
+
+    /// Number of nodes `N`.
+    pub fn len(&self) -> usize {
+        self.points.len()
+    }
+
+    /// `true` when the cloud has no node.
+    pub fn is_empty(&self) -> bool {
+        self.points.is_empty()
+    }
+
+    /// Number of [`NodeKind::Boundary`] nodes.
+    pub fn boundary_count(&self) -> usize {
+        self.kinds
+            .iter()
+            .filter(|k| **k == NodeKind::Boundary)
+            .count()
+    }
+}
+
+#[cfg(test)]
+mod tests;
