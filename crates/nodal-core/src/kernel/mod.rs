@@ -1,1 +1,17 @@
 //! Smoothing kernels `W(r, H)` with compact support radius `H`.
+//!
+//! Every kernel is written in the normalised distance `q = r/H ∈ [0, 1]` as
+//! `W(r) = (σ_D / H^D) f(q)` with a piecewise polynomial shape `f` (zero for `q ≥ 1`) and
+//! `σ_D` chosen so that `∫_{R^D} W dV = 1`, i.e. `σ_D = 1 / (|S^{D−1}| ∫_0^1 f(q) q^{D−1} dq)`.
+//! [`KernelKind`] names the shape; [`Kernel`] is the `Copy` evaluator for one support radius.
+
+mod error;
+mod kind;
+mod radial;
+
+pub use error::KernelError;
+pub use kind::KernelKind;
+pub use radial::Kernel;
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,10 @@
+//! Errors of kernel construction.
+
+/// What can go wrong when building a [`Kernel`](super::Kernel).
+#[derive(Debug, thiserror::Error, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub enum KernelError {
+    /// The support radius `H` is not a positive finite number.
+    #[error("kernel support radius H must be positive and finite, got {0}")]
+    InvalidSupport(f64),
+}
