@@ -89,6 +89,40 @@ pub(crate) fn check_finite<const D: usize>(p: &Point<D>) -> Result<(), GeometryE
 }
 
 #[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A disk that only implements `distance`, to exercise the trait defaults.
+    #[derive(Debug)]
+    struct BareDisk;
+
+    impl Sdf<2> for BareDisk {
+        fn distance(&self, x: &Point<2>) -> f64 {
+            x.norm() - 1.0
+        }
+        fn bounding_box(&self) -> Aabb<2> {
+            Aabb::new(Point::from([-1.0, -1.0]), Point::from([1.0, 1.0]))
+        }
+    }
+
+    #[test]
+    fn default_gradient_and_queries() {
+        let x = Point::from([0.6, 0.8]);
+        assert!((BareDisk.gradient(&x) - x).norm() < 1e-9);
+        assert!((normal(&BareDisk, &(x * 3.0)).unwrap() - x).norm() < 1e-9);
+        assert!(BareDisk.feature_points().is_empty());
+        assert!(inside(&BareDisk, &(x * 0.5)) && !inside(&BareDisk, &x));
+        assert_eq!(
+            normal(
+                &Ball::new(Point::zeros(), 1.0).unwrap(),
+                &Point::<2>::zeros()
+            ),
+            None
+        );
+    }
+}
+
+#[cfg(test)]
 pub(crate) mod test_util {
     use super::*;
 

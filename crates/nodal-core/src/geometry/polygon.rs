@@ -8,6 +8,11 @@ use crate::Point;
 ///
 /// `φ(x) = ± min_k dist((x_0, x_1), e_k)` over the edges `e_k = [v_k, v_{k+1}]`, negative where the
 /// crossing number of `(x_0, x_1)` is odd (inside): exact.
+///
+/// # Panics
+///
+/// The `Sdf<D>` methods index `x_0` and `x_1`, so they panic for `D < 2` (there is no stable way
+/// to bound `D ≥ 2` in the type system).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Polygon {
     /// Vertices in counter-clockwise order.

@@ -160,10 +160,14 @@ impl<const D: usize> Sdf<D> for HalfSpace<D> {
         self.normal
     }
 
-    /// Unbounded, except that for an axis normal `n = ±e_k` the `k`-th side is bounded by `p_k`.
+    /// Unbounded, except that for an axis normal `n = ±e_k` (all other components exactly zero)
+    /// the `k`-th side is bounded by `p_k`.
     fn bounding_box(&self) -> Aabb<D> {
         let mut b = Aabb::everything();
-        if let Some(k) = (0..D).find(|&k| self.normal[k].abs() == 1.0) {
+        let n = &self.normal;
+        if let Some(k) =
+            (0..D).find(|&k| n.iter().enumerate().all(|(i, v)| (i == k) == (*v != 0.0)))
+        {
             if self.normal[k] > 0.0 {
                 b.max[k] = self.point[k];
             } else {
