@@ -7,4 +7,7 @@ pub enum KernelError {
     /// The support radius `H` is not a positive finite number.
     #[error("kernel support radius H must be positive and finite, got {0}")]
     InvalidSupport(f64),
+    /// No normalisation constant is known for this dimension `D` (only 2 and 3 are supported).
+    #[error("kernels are normalised for D = 2 and D = 3 only, got D = {0}")]
+    UnsupportedDimension(usize),
 }

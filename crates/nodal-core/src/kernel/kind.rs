@@ -82,10 +82,9 @@ impl KernelKind {
         }
     }
 
-    /// Normalisation `σ_D` of the shape `f` (see the type's table). `D` other than 2 or 3 gets
-    /// `NaN`, which makes every value `NaN` instead of silently wrong.
-    pub(crate) fn sigma(self, d: usize) -> f64 {
-        match (self, d) {
+    /// Normalisation `σ_D` of the shape `f` (see the type's table); `None` unless `d` is 2 or 3.
+    pub(crate) fn sigma(self, d: usize) -> Option<f64> {
+        let s = match (self, d) {
             (KernelKind::CubicSpline, 2) => 40.0 / (7.0 * PI),
             (KernelKind::CubicSpline, 3) => 8.0 / PI,
             (KernelKind::QuinticSpline, 2) => 9.0 * 243.0 * 7.0 / (478.0 * PI),
@@ -94,8 +93,9 @@ impl KernelKind {
             (KernelKind::WendlandC2, 3) => 21.0 / (2.0 * PI),
             (KernelKind::WendlandC4, 2) => 9.0 / PI,
             (KernelKind::WendlandC4, 3) => 495.0 / (32.0 * PI),
-            _ => f64::NAN,
-        }
+            _ => return None,
+        };
+        Some(s)
     }
 
     /// `(f(q), f'(q))` for `q ≥ 0`; both are `0` for `q ≥ 1`.

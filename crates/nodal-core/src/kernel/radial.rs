@@ -7,7 +7,7 @@ use crate::Point;
 ///
 /// `W(r) = (σ_D / H^D) f(r/H)`, `dW/dr = (σ_D / H^{D+1}) f'(r/H)` with the shape `f` and
 /// constant `σ_D` of [`KernelKind`]. Small and `Copy`: build one per support radius and pass it
-/// by value. Only `D = 2` and `D = 3` have normalisation constants; other `D` give `NaN`.
+/// by value. Only `D = 2` and `D = 3` have normalisation constants.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Kernel<const D: usize> {
     kind: KernelKind,
@@ -21,13 +21,15 @@ pub struct Kernel<const D: usize> {
 
 impl<const D: usize> Kernel<D> {
     /// The kernel of `kind` with support radius `H = support`.
-    /// Err(KernelError::InvalidSupport(H)) for H ≤ 0 or non-finite.
+    /// Err(KernelError::InvalidSupport(H)) for H ≤ 0 or non-finite;
+    /// Err(KernelError::UnsupportedDimension(D)) unless D is 2 or 3.
     pub fn new(kind: KernelKind, support: f64) -> Result<Self, KernelError> {
         if !(support > 0.0 && support.is_finite()) {
             return Err(KernelError::InvalidSupport(support));
         }
+        let sigma = kind.sigma(D).ok_or(KernelError::UnsupportedDimension(D))?;
         let inv_support = 1.0 / support;
-        let norm = kind.sigma(D) * inv_support.powi(D as i32);
+        let norm = sigma * inv_support.powi(D as i32);
         Ok(Self {
             kind,
             support,
@@ -95,6 +97,10 @@ mod tests {
         let e = Kernel::<3>::new(KernelKind::CubicSpline, f64::NAN).unwrap_err();
         assert!(matches!(e, KernelError::InvalidSupport(v) if v.is_nan()));
         assert!(e.to_string().contains("NaN"));
+        assert_eq!(
+            Kernel::<4>::new(KernelKind::CubicSpline, 1.0),
+            Err(KernelError::UnsupportedDimension(4))
+        );
     }
 
     #[test]
