@@ -1,8 +1,71 @@
 //! `nodal-cli`: the `nodal` command as a library.
+//!
+//! The pipeline is case file ([`case`]) → geometry → cloud → neighbours → kernel sums
+//! ([`problems`]) → output ([`io`]), driven by [`run::execute`]. This crate is the only one that
+//! knows about TOML; `nodal-core` works on typed values.
+
+pub mod case;
+pub mod cli;
+pub mod error;
+pub mod io;
+pub mod problems;
+pub mod progress;
+pub mod run;
 
 use std::process::ExitCode;
 
-/// Entry point of the `nodal` binary.
+use clap::Parser;
+
+use crate::cli::{Cli, Command};
+use crate::progress::Verbosity;
+use crate::run::{execute, RunOptions};
+
+/// Entry point of the `nodal` binary: parses the arguments, runs, prints the error chain and
+/// returns the exit status (0 success, 2 bad input, 1 other failure).
 pub fn main() -> ExitCode {
-    ExitCode::SUCCESS
+    let cli = Cli::parse();
+    let verbosity = if cli.quiet {
+        Verbosity::Quiet
+    } else if cli.verbose {
+        Verbosity::Verbose
+    } else {
+        Verbosity::Normal
+    };
+    if let Some(n) = cli.threads {
+        if let Err(e) = rayon::ThreadPoolBuilder::new()
+            .num_threads(n as usize)
+            .build_global()
+        {
+            eprintln!("nodal: error: cannot start {n} threads: {e}");
+            return ExitCode::from(1);
+        }
+    }
+    let (args, write) = match cli.command {
+        Command::Run(args) => (args, true),
+        Command::Check(args) => (args, false),
+    };
+    let options = RunOptions {
+        case: args.case,
+        overrides: args.overrides,
+        out: args.out,
+        max_nodes: args.max_nodes,
+        write,
+        verbosity,
+    };
+    match execute(&options) {
+        Ok(outcome) => {
+            if !write && verbosity > Verbosity::Quiet {
+                eprintln!(
+                    "nodal: {}: ok ({} nodes)",
+                    options.case.display(),
+                    outcome.summary.nodes
+                );
+            }
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("nodal: error: {e:#}");
+            ExitCode::from(error::exit_status(&e))
+        }
+    }
 }

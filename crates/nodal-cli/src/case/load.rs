@@ -1,0 +1,160 @@
+//! Reading a case file and applying `--set` overrides.
+
+use std::path::Path;
+
+use super::schema::CaseFile;
+use crate::error::InputError;
+
+/// A `--set key=value` override: `key` is a dotted path, `value` is parsed as TOML, and taken as
+/// a plain string when it does not parse (so `--set operators.kernel=cubic_spline` needs no inner
+/// quotes).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Override {
+    /// Dotted key path, e.g. `cloud.spacing`.
+    pub key: String,
+    /// The new value.
+    pub value: toml::Value,
+}
+
+impl std::str::FromStr for Override {
+    type Err = InputError;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let (key, raw) = s.split_once('=').ok_or_else(|| {
+            InputError::new(format!(
+                "--set {s:?}: expected KEY=VALUE, e.g. cloud.spacing=0.01"
+            ))
+        })?;
+        let key = key.trim();
+        if key.is_empty() || key.split('.').any(|part| part.trim().is_empty()) {
+            return Err(InputError::new(format!(
+                "--set {s:?}: the key must be a dotted path such as cloud.spacing"
+            )));
+        }
+        let raw = raw.trim();
+        let value = toml::from_str::<toml::Table>(&format!("v = {raw}"))
+            .ok()
+            .and_then(|mut t| t.remove("v"))
+            .unwrap_or_else(|| toml::Value::String(raw.to_string()));
+        Ok(Self {
+            key: key.to_string(),
+            value,
+        })
+    }
+}
+
+/// Sets `table[key] = value` along a dotted path, creating missing tables.
+pub fn apply_override(table: &mut toml::Table, o: &Override) -> Result<(), InputError> {
+    let parts: Vec<&str> = o.key.split('.').map(str::trim).collect();
+    let (last, parents) = parts.split_last().expect("validated non-empty key");
+    let mut current = table;
+    for (depth, part) in parents.iter().enumerate() {
+        let entry = current
+            .entry(part.to_string())
+            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        current = match entry {
+            toml::Value::Table(t) => t,
+            other => {
+                return Err(InputError::key(
+                    &o.key,
+                    format!(
+                        "cannot set it: {} is a {}, not a table",
+                        parts[..=depth].join("."),
+                        other.type_str()
+                    ),
+                ))
+            }
+        };
+    }
+    current.insert(last.to_string(), o.value.clone());
+    Ok(())
+}
+
+/// Reads `path`, applies the overrides in order, and deserialises the result.
+///
+/// Without overrides, errors carry the file's line and column; with overrides they name the key
+/// path (the text no longer matches the file).
+pub fn load_case(path: &Path, overrides: &[Override]) -> Result<CaseFile, InputError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| InputError::file(path, format!("cannot read the case file: {e}")))?;
+    parse_case(&text, overrides).map_err(|message| InputError::file(path, message))
+}
+
+/// [`load_case`] on a string; the error is a message without the file name.
+pub fn parse_case(text: &str, overrides: &[Override]) -> Result<CaseFile, String> {
+    if overrides.is_empty() {
+        return toml::from_str::<CaseFile>(text).map_err(|e| e.to_string().trim_end().to_string());
+    }
+    let mut table: toml::Table = toml::from_str(text).map_err(|e| e.to_string())?;
+    for o in overrides {
+        apply_override(&mut table, o).map_err(|e| e.message)?;
+    }
+    let value = toml::Value::Table(table);
+    serde_path_to_error::deserialize::<_, CaseFile>(value).map_err(|e| {
+        let path = e.path().to_string();
+        format!("after --set overrides, key {path}: {}", e.into_inner())
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const MINIMAL: &str = r#"
+[case]
+name = "t"
+problem = "cloud"
+dimension = 2
+[domain]
+shape = "box"
+min = [0.0, 0.0]
+max = [1.0, 1.0]
+[cloud]
+spacing = 0.1
+"#;
+
+    #[test]
+    fn override_values_parse_as_toml_or_string() {
+        let o: Override = "cloud.spacing=0.01".parse().unwrap();
+        assert_eq!(o.value, toml::Value::Float(0.01));
+        let o: Override = "operators.kernel=cubic_spline".parse().unwrap();
+        assert_eq!(o.value, toml::Value::String("cubic_spline".into()));
+        let o: Override = r#"operators.kernel="cubic_spline""#.parse().unwrap();
+        assert_eq!(o.value, toml::Value::String("cubic_spline".into()));
+        let o: Override = "study.spacings=[0.1, 0.05]".parse().unwrap();
+        assert!(matches!(o.value, toml::Value::Array(ref a) if a.len() == 2));
+        assert!("nokey".parse::<Override>().is_err());
+        assert!("a..b=1".parse::<Override>().is_err());
+    }
+
+    #[test]
+    fn overrides_reach_the_case() {
+        let o = [
+            "cloud.spacing=0.05".parse().unwrap(),
+            "study.spacings=[0.1,0.05]".parse().unwrap(),
+        ];
+        let case = parse_case(MINIMAL, &o).unwrap();
+        assert_eq!(case.cloud.spacing, 0.05);
+        assert_eq!(case.study.unwrap().spacings, vec![0.1, 0.05]);
+    }
+
+    #[test]
+    fn unknown_keys_name_the_key_and_position() {
+        let bad = MINIMAL.replace("spacing = 0.1", "spacing = 0.1\nspasing = 2");
+        let e = parse_case(&bad, &[]).unwrap_err();
+        assert!(e.contains("spasing") && e.contains("line"), "{e}");
+        let e = parse_case(MINIMAL, &["cloud.spasing=1".parse().unwrap()]).unwrap_err();
+        assert!(e.contains("spasing") && e.contains("cloud"), "{e}");
+    }
+
+    #[test]
+    fn wrong_types_are_reported() {
+        let e = parse_case(MINIMAL, &["cloud.spacing=\"a\"".parse().unwrap()]).unwrap_err();
+        assert!(e.contains("cloud.spacing"), "{e}");
+        let e =
+            parse_case(&MINIMAL.replace("dimension = 2", "dimension = \"2\""), &[]).unwrap_err();
+        assert!(e.contains("dimension"), "{e}");
+        let e = parse_case(MINIMAL, &["case.name.x=1".parse().unwrap()]).unwrap_err();
+        assert!(e.contains("case.name"), "{e}");
+    }
+}

@@ -1,0 +1,11 @@
+//! Case files: the TOML schema ([`schema`]), reading with overrides ([`load`]), and the checks
+//! that turn a parsed file into validated settings ([`settings`]) and shapes ([`shapes`]).
+
+pub mod load;
+pub mod schema;
+pub mod settings;
+pub mod shapes;
+
+pub use load::{load_case, parse_case, Override};
+pub use schema::CaseFile;
+pub use settings::{CloudSource, Settings};

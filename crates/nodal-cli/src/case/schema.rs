@@ -1,0 +1,268 @@
+//! The case file, as typed data: every key of `docs/case-format.md` is a field here.
+//!
+//! Unknown keys are rejected (`deny_unknown_fields`), so a typo is an error naming the expected
+//! keys, never a silently ignored setting.
+
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+
+use serde::{Deserialize, Serialize};
+
+/// A whole case file.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct CaseFile {
+    /// `[case]`: what is solved.
+    pub case: CaseSection,
+    /// `[domain]`: the body Ω, a shape tree (optional with `cloud.layout = "file"`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub domain: Option<ShapeSpec>,
+    /// `[cloud]`: how Ω is filled with nodes.
+    pub cloud: CloudSection,
+    /// `[operators]`: kernel and support.
+    #[serde(default)]
+    pub operators: OperatorsSection,
+    /// `[neighbours]`: the search method.
+    #[serde(default)]
+    pub neighbours: NeighboursSection,
+    /// `[regions.<name>]`: named node sets, each a shape.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub regions: BTreeMap<String, ShapeSpec>,
+    /// `[study]`: run once per spacing and fit convergence rates.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub study: Option<StudySection>,
+    /// `[output]`: where results go.
+    #[serde(default)]
+    pub output: OutputSection,
+}
+
+/// `[case]`.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct CaseSection {
+    /// `case.name`: names the output files.
+    pub name: String,
+    /// `case.problem`.
+    pub problem: Problem,
+    /// `case.dimension`: 2 or 3.
+    pub dimension: i64,
+    /// `case.description`: free text copied to `summary.json`.
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub description: String,
+}
+
+/// `case.problem`.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum Problem {
+    /// Build the cloud and its neighbourhoods, report their statistics.
+    Cloud,
+    /// Meshless operators (planned).
+    Operators,
+    /// Static diffusion (planned).
+    Diffusion,
+    /// Static linear elasticity (planned).
+    Elasticity,
+    /// Explicit dynamics (planned).
+    Dynamics,
+}
+
+impl Problem {
+    /// The name used in case files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Problem::Cloud => "cloud",
+            Problem::Operators => "operators",
+            Problem::Diffusion => "diffusion",
+            Problem::Elasticity => "elasticity",
+            Problem::Dynamics => "dynamics",
+        }
+    }
+}
+
+/// A shape of the domain or of a region: a primitive or a CSG combination, tagged by `shape`.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(tag = "shape", rename_all = "snake_case", deny_unknown_fields)]
+pub enum ShapeSpec {
+    /// Axis-aligned box `[min, max]`.
+    Box {
+        /// Lower corner.
+        min: Vec<f64>,
+        /// Upper corner.
+        max: Vec<f64>,
+    },
+    /// Ball (a disk in 2D).
+    #[serde(alias = "disk", alias = "sphere")]
+    Ball {
+        /// Centre.
+        centre: Vec<f64>,
+        /// Radius.
+        radius: f64,
+    },
+    /// Half-space `(x − point)·normal < 0`.
+    HalfSpace {
+        /// A point of the bounding plane.
+        point: Vec<f64>,
+        /// Outward normal.
+        normal: Vec<f64>,
+    },
+    /// Capped cylinder around the segment `[start, end]` (a rectangle in 2D).
+    Cylinder {
+        /// First end of the axis.
+        start: Vec<f64>,
+        /// Second end of the axis.
+        end: Vec<f64>,
+        /// Radius (half-width in 2D).
+        radius: f64,
+    },
+    /// Simple polygon in the (x, y) plane (an infinite prism along z in 3D).
+    Polygon {
+        /// Vertices `[[x, y], …]`, either orientation.
+        vertices: Vec<[f64; 2]>,
+    },
+    /// Union of parts.
+    Union {
+        /// The parts.
+        parts: Vec<ShapeSpec>,
+    },
+    /// Intersection of parts.
+    Intersection {
+        /// The parts.
+        parts: Vec<ShapeSpec>,
+    },
+    /// `base` minus every shape of `minus`.
+    Difference {
+        /// The shape cut from.
+        base: std::boxed::Box<ShapeSpec>,
+        /// The shapes removed.
+        minus: Vec<ShapeSpec>,
+    },
+}
+
+/// `[cloud]`.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct CloudSection {
+    /// `cloud.spacing`: nominal node spacing `h` (length).
+    pub spacing: f64,
+    /// `cloud.layout`.
+    #[serde(default)]
+    pub layout: LayoutName,
+    /// `cloud.jitter`: jitter amplitude as a fraction of `h` (jittered layout).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub jitter: Option<f64>,
+    /// `cloud.seed`: random seed (jittered and Poisson-disk layouts).
+    #[serde(default)]
+    pub seed: u64,
+    /// `cloud.boundary`.
+    #[serde(default)]
+    pub boundary: BoundaryName,
+    /// `cloud.file`: a CSV or VTK point file (layout `"file"`), relative to the case file.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub file: Option<PathBuf>,
+}
+
+/// `cloud.layout`.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum LayoutName {
+    /// Cartesian lattice.
+    #[default]
+    Lattice,
+    /// Jittered lattice.
+    Jittered,
+    /// Poisson-disk sampling.
+    PoissonDisk,
+    /// Points read from `cloud.file`.
+    File,
+}
+
+/// `cloud.boundary`.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum BoundaryName {
+    /// No node on the boundary.
+    #[default]
+    Embedded,
+    /// Nodes on the boundary.
+    Fitted,
+}
+
+/// `[operators]`.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct OperatorsSection {
+    /// `operators.kernel`.
+    #[serde(default)]
+    pub kernel: KernelName,
+    /// `operators.support`: support radius `H` over spacing `h`.
+    #[serde(default = "default_support")]
+    pub support: f64,
+}
+
+fn default_support() -> f64 {
+    2.6
+}
+
+impl Default for OperatorsSection {
+    fn default() -> Self {
+        Self {
+            kernel: KernelName::default(),
+            support: default_support(),
+        }
+    }
+}
+
+/// `operators.kernel`.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum KernelName {
+    /// Cubic B-spline (M4).
+    CubicSpline,
+    /// Quintic B-spline (M6).
+    QuinticSpline,
+    /// Wendland C2.
+    #[default]
+    WendlandC2,
+    /// Wendland C4.
+    WendlandC4,
+}
+
+/// `[neighbours]`.
+#[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct NeighboursSection {
+    /// `neighbours.search`.
+    #[serde(default)]
+    pub search: SearchName,
+}
+
+/// `neighbours.search`.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum SearchName {
+    /// Uniform cell list.
+    #[default]
+    CellList,
+    /// kiddo's immutable k-d tree.
+    KdTree,
+    /// O(N²) reference.
+    BruteForce,
+}
+
+/// `[study]`.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct StudySection {
+    /// `study.spacings`: one run per spacing, overriding `cloud.spacing`.
+    pub spacings: Vec<f64>,
+}
+
+/// `[output]`.
+#[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSection {
+    /// `output.directory` (default `out/<case.name>`, relative to the working directory).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub directory: Option<PathBuf>,
+}

@@ -1,0 +1,242 @@
+//! Validated, dimension-independent settings of a case: every scalar key checked, with an error
+//! that names the key and the value.
+
+use std::path::{Path, PathBuf};
+
+use nodal_core::cloud::{BoundaryMode, CloudError, CloudSpec, Layout};
+use nodal_core::kernel::KernelKind;
+use nodal_core::neighbours::SearchMethod;
+
+use super::schema::{BoundaryName, CaseFile, KernelName, LayoutName, Problem, SearchName};
+use crate::error::InputError;
+
+/// Largest accepted support ratio `H/h`: beyond it stencils hold hundreds of nodes in 2D and
+/// thousands in 3D, which no method of this code needs.
+pub const MAX_SUPPORT_RATIO: f64 = 8.0;
+
+/// Where the nodes come from.
+#[derive(Clone, Debug, PartialEq)]
+pub enum CloudSource {
+    /// Generated in `[domain]`.
+    Generate {
+        /// Layout and boundary mode (the spacing is per run).
+        layout: Layout,
+        /// Boundary mode.
+        boundary: BoundaryMode,
+    },
+    /// Read from a CSV or VTK file (path resolved against the case file's folder).
+    File(PathBuf),
+}
+
+/// Everything about a case that does not depend on the dimension.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Settings {
+    /// `case.name`.
+    pub name: String,
+    /// `case.problem`.
+    pub problem: Problem,
+    /// `case.dimension`.
+    pub dimension: usize,
+    /// Node source.
+    pub source: CloudSource,
+    /// One spacing per run: `study.spacings`, or `[cloud.spacing]`.
+    pub spacings: Vec<f64>,
+    /// `true` when `[study]` is present.
+    pub is_study: bool,
+    /// `operators.kernel`.
+    pub kernel: KernelKind,
+    /// `operators.support`.
+    pub support_ratio: f64,
+    /// `neighbours.search`.
+    pub search: SearchMethod,
+    /// Output directory.
+    pub output: PathBuf,
+    /// Warnings about keys that have no effect.
+    pub warnings: Vec<String>,
+}
+
+impl Settings {
+    /// Validates the scalar keys of `case`, read from `case_path`.
+    pub fn from_case(case: &CaseFile, case_path: &Path) -> Result<Self, InputError> {
+        let name = case.case.name.trim().to_string();
+        if name.is_empty()
+            || !name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c))
+        {
+            return Err(InputError::key(
+                "case.name",
+                format!("{:?} must be non-empty and use only letters, digits, '-', '_' and '.' (it names files)", case.case.name),
+            ));
+        }
+        let dimension = match case.case.dimension {
+            2 => 2,
+            3 => 3,
+            d => {
+                return Err(InputError::key(
+                    "case.dimension",
+                    format!("must be 2 or 3, got {d}"),
+                ))
+            }
+        };
+        if case.case.problem != Problem::Cloud {
+            return Err(InputError::key(
+                "case.problem",
+                format!(
+                    "{:?} is planned but not available in this version; available: \"cloud\"",
+                    case.case.problem.name()
+                ),
+            ));
+        }
+        let mut warnings = Vec::new();
+        let cloud = &case.cloud;
+        let seed = cloud.seed;
+        let layout = match cloud.layout {
+            LayoutName::Lattice => Layout::Lattice,
+            LayoutName::Jittered => Layout::Jittered {
+                jitter: cloud.jitter.unwrap_or(0.25),
+                seed,
+            },
+            LayoutName::PoissonDisk => Layout::PoissonDisk { seed },
+            LayoutName::File => Layout::Lattice,
+        };
+        if cloud.jitter.is_some() && cloud.layout != LayoutName::Jittered {
+            warnings.push("cloud.jitter has no effect unless cloud.layout = \"jittered\"".into());
+        }
+        let boundary = match cloud.boundary {
+            BoundaryName::Embedded => BoundaryMode::Embedded,
+            BoundaryName::Fitted => BoundaryMode::Fitted,
+        };
+        let source = match (cloud.layout, &cloud.file) {
+            (LayoutName::File, Some(file)) => {
+                let base = case_path.parent().unwrap_or(Path::new("."));
+                CloudSource::File(base.join(file))
+            }
+            (LayoutName::File, None) => {
+                return Err(InputError::key(
+                    "cloud.file",
+                    "is required with cloud.layout = \"file\" (a .csv, .vtk, .vtu or .vtp file)",
+                ))
+            }
+            (_, file) => {
+                if file.is_some() {
+                    warnings.push("cloud.file has no effect unless cloud.layout = \"file\"".into());
+                }
+                if case.domain.is_none() {
+                    return Err(InputError::key(
+                        "domain",
+                        "is required to generate a cloud (or set cloud.layout = \"file\")",
+                    ));
+                }
+                CloudSource::Generate { layout, boundary }
+            }
+        };
+        let (spacings, is_study) = match &case.study {
+            Some(study) => {
+                if study.spacings.is_empty() {
+                    return Err(InputError::key(
+                        "study.spacings",
+                        "is empty; list at least one spacing",
+                    ));
+                }
+                (study.spacings.clone(), true)
+            }
+            None => (vec![cloud.spacing], false),
+        };
+        let spacing_key = if is_study {
+            "study.spacings"
+        } else {
+            "cloud.spacing"
+        };
+        for &h in &spacings {
+            if !(h.is_finite() && h > 0.0) {
+                return Err(InputError::key(
+                    spacing_key,
+                    format!("must be positive, got {h}"),
+                ));
+            }
+        }
+        if let CloudSource::Generate { .. } = source {
+            for &spacing in &spacings {
+                CloudSpec {
+                    spacing,
+                    layout,
+                    boundary,
+                }
+                .validate()
+                .map_err(cloud_error)?;
+            }
+        }
+        let kernel = kernel_kind(case.operators.kernel);
+        let support_ratio = case.operators.support;
+        let min_ratio = kernel.min_support_ratio();
+        if !(support_ratio.is_finite() && (min_ratio..=MAX_SUPPORT_RATIO).contains(&support_ratio))
+        {
+            return Err(InputError::key(
+                "operators.support",
+                format!(
+                    "{support_ratio} is outside [{min_ratio}, {MAX_SUPPORT_RATIO}] for kernel {:?} (support radius over spacing)",
+                    kernel.name()
+                ),
+            ));
+        }
+        let search = match case.neighbours.search {
+            SearchName::CellList => SearchMethod::CellList,
+            SearchName::KdTree => SearchMethod::KdTree,
+            SearchName::BruteForce => SearchMethod::BruteForce,
+        };
+        let output = case
+            .output
+            .directory
+            .clone()
+            .unwrap_or_else(|| PathBuf::from("out").join(&name));
+        Ok(Self {
+            name,
+            problem: case.case.problem,
+            dimension,
+            source,
+            spacings,
+            is_study,
+            kernel,
+            support_ratio,
+            search,
+            output,
+            warnings,
+        })
+    }
+
+    /// The cloud spec of run `spacing`, for generated clouds.
+    pub fn cloud_spec(&self, spacing: f64) -> Option<CloudSpec> {
+        match self.source {
+            CloudSource::Generate { layout, boundary } => Some(CloudSpec {
+                spacing,
+                layout,
+                boundary,
+            }),
+            CloudSource::File(_) => None,
+        }
+    }
+}
+
+fn kernel_kind(name: KernelName) -> KernelKind {
+    match name {
+        KernelName::CubicSpline => KernelKind::CubicSpline,
+        KernelName::QuinticSpline => KernelKind::QuinticSpline,
+        KernelName::WendlandC2 => KernelKind::WendlandC2,
+        KernelName::WendlandC4 => KernelKind::WendlandC4,
+    }
+}
+
+/// A cloud generation error as bad input, naming the key it comes from.
+pub fn cloud_error(e: CloudError) -> InputError {
+    let key = match &e {
+        CloudError::InvalidSpacing(_)
+        | CloudError::SpacingTooLarge { .. }
+        | CloudError::TooManySites { .. } => "cloud.spacing",
+        CloudError::InvalidJitter(_) => "cloud.jitter",
+        CloudError::UnboundedDomain | CloudError::EmptyDomain { .. } => "domain",
+        CloudError::NonFinitePoint { .. } => "cloud.file",
+        _ => "domain",
+    };
+    InputError::key(key, e)
+}

@@ -1,0 +1,90 @@
+//! Shape specifications of the case file → signed-distance shapes of `nodal-core`.
+
+use nodal_core::geometry::{
+    Ball, Cuboid, Cylinder, Difference, HalfSpace, Intersection, Polygon, Shape, Union,
+};
+use nodal_core::Point;
+
+use super::schema::ShapeSpec;
+use crate::error::InputError;
+
+/// Builds the shape `spec` found at the case key `key`; errors name the key path, e.g.
+/// `domain.minus[0].radius`.
+pub fn build_shape<const D: usize>(spec: &ShapeSpec, key: &str) -> Result<Shape<D>, InputError> {
+    let invalid = |e: nodal_core::geometry::GeometryError| InputError::key(key, e);
+    let shape: Shape<D> = match spec {
+        ShapeSpec::Box { min, max } => Box::new(
+            Cuboid::new(
+                point(min, &format!("{key}.min"))?,
+                point(max, &format!("{key}.max"))?,
+            )
+            .map_err(invalid)?,
+        ),
+        ShapeSpec::Ball { centre, radius } => {
+            Box::new(Ball::new(point(centre, &format!("{key}.centre"))?, *radius).map_err(invalid)?)
+        }
+        ShapeSpec::HalfSpace { point: p, normal } => Box::new(
+            HalfSpace::new(
+                point(p, &format!("{key}.point"))?,
+                point(normal, &format!("{key}.normal"))?,
+            )
+            .map_err(invalid)?,
+        ),
+        ShapeSpec::Cylinder { start, end, radius } => Box::new(
+            Cylinder::new(
+                point(start, &format!("{key}.start"))?,
+                point(end, &format!("{key}.end"))?,
+                *radius,
+            )
+            .map_err(invalid)?,
+        ),
+        ShapeSpec::Polygon { vertices } => {
+            Box::new(Polygon::new(vertices.clone()).map_err(invalid)?)
+        }
+        ShapeSpec::Union { parts } => {
+            Box::new(Union::new(build_list(parts, &format!("{key}.parts"))?).map_err(invalid)?)
+        }
+        ShapeSpec::Intersection { parts } => Box::new(
+            Intersection::new(build_list(parts, &format!("{key}.parts"))?).map_err(invalid)?,
+        ),
+        ShapeSpec::Difference { base, minus } => {
+            let base = build_shape(base, &format!("{key}.base"))?;
+            let minus = build_list(minus, &format!("{key}.minus"))?;
+            let minus: Shape<D> = match minus.len() {
+                0 => return Err(InputError::key(&format!("{key}.minus"), "lists no shape")),
+                1 => minus.into_iter().next().expect("one shape"),
+                _ => Box::new(Union::new(minus).map_err(invalid)?),
+            };
+            Box::new(Difference::new(base, minus).map_err(invalid)?)
+        }
+    };
+    Ok(shape)
+}
+
+fn build_list<const D: usize>(specs: &[ShapeSpec], key: &str) -> Result<Vec<Shape<D>>, InputError> {
+    if specs.is_empty() {
+        return Err(InputError::key(key, "lists no shape"));
+    }
+    specs
+        .iter()
+        .enumerate()
+        .map(|(i, s)| build_shape(s, &format!("{key}[{i}]")))
+        .collect()
+}
+
+/// A point of `R^D` from a list of numbers.
+pub fn point<const D: usize>(values: &[f64], key: &str) -> Result<Point<D>, InputError> {
+    if values.len() != D {
+        return Err(InputError::key(
+            key,
+            format!(
+                "expected {D} numbers for dimension {D}, got {} ({values:?})",
+                values.len()
+            ),
+        ));
+    }
+    if let Some(v) = values.iter().find(|v| !v.is_finite()) {
+        return Err(InputError::key(key, format!("{v} is not a finite number")));
+    }
+    Ok(Point::<D>::from_column_slice(values))
+}

@@ -1,0 +1,66 @@
+//! Command-line arguments (clap derive).
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand};
+
+use crate::case::Override;
+use crate::run::DEFAULT_MAX_NODES;
+
+const EXAMPLES: &str = "\
+Examples:
+  nodal run cases/cloud_square.toml
+  nodal run cases/cloud_square.toml --set cloud.spacing=0.01 --out out/fine
+  nodal run cases/cloud_disk_embedded.toml --set operators.kernel=cubic_spline --set 'study.spacings=[0.1, 0.05, 0.025]'
+  nodal check cases/cloud_box_3d.toml --set cloud.layout=poisson_disk
+  nodal run cases/cloud_box_3d.toml --threads 1 -q
+
+Results go to output.directory (default out/<case.name>): <name>.pvd (open it in ParaView),
+one .vtp frame per run, summary.json and case.resolved.toml. Exit status: 0 success,
+2 bad input (the message names the key or file), 1 any other failure.
+Every key is documented in docs/case-format.md.";
+
+/// Meshless discretisation with nodal integration: TOML cases in, VTK series and summary.json out.
+#[derive(Debug, Parser)]
+#[command(name = "nodal", version, about, after_help = EXAMPLES)]
+pub struct Cli {
+    /// The command.
+    #[command(subcommand)]
+    pub command: Command,
+    /// Say nothing but errors.
+    #[arg(short, long, global = true, conflicts_with = "verbose")]
+    pub quiet: bool,
+    /// Say more: one line per stage.
+    #[arg(short, long, global = true)]
+    pub verbose: bool,
+    /// Worker threads (default: one per core).
+    #[arg(long, global = true, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
+    pub threads: Option<u16>,
+}
+
+/// `nodal run` or `nodal check`.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Run a case and write its results.
+    Run(CaseArgs),
+    /// Validate a case (and build its clouds) without writing anything.
+    Check(CaseArgs),
+}
+
+/// Arguments shared by `run` and `check`.
+#[derive(Debug, Args)]
+pub struct CaseArgs {
+    /// The case file (TOML).
+    #[arg(value_name = "CASE.toml")]
+    pub case: PathBuf,
+    /// Override a key by its dotted path; the value is TOML, or a plain string
+    /// (e.g. --set cloud.spacing=0.01 --set operators.kernel=cubic_spline). Repeatable.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub overrides: Vec<Override>,
+    /// Output directory (replaces output.directory).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Refuse a run whose node count (estimated before anything is allocated) exceeds N.
+    #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_NODES)]
+    pub max_nodes: usize,
+}

@@ -1,0 +1,268 @@
+//! A user's point cloud from a CSV or VTK file.
+//!
+//! - CSV (`.csv`, `.txt`): one node per row. A first row that is not all numbers is a header; its
+//!   columns `x`, `y` (and `z` in 3D) are the coordinates, an optional `boundary` column (0/1)
+//!   marks boundary nodes. Without a header the first `D` columns are the coordinates. Lines
+//!   starting with `#` are comments.
+//! - VTK (`.vtk` legacy, `.vtu`, `.vtp`): the points of the first piece; a point-data array named
+//!   `boundary` marks boundary nodes. In 2D every `z` must be 0.
+
+use std::path::Path;
+
+use nodal_core::cloud::NodeKind;
+use nodal_core::Point;
+use vtkio::model::{Attribute, DataSet, IOBuffer};
+
+use crate::error::InputError;
+
+/// Points read from a file, with the node kinds when the file gives them.
+pub type Imported<const D: usize> = (Vec<Point<D>>, Option<Vec<NodeKind>>);
+
+/// Reads the points of `path` (format from its extension).
+pub fn read_points<const D: usize>(path: &Path) -> Result<Imported<D>, InputError> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .unwrap_or_default();
+    let imported = match ext.as_str() {
+        "csv" | "txt" => read_csv(path)?,
+        "vtk" | "vtu" | "vtp" => read_vtk(path)?,
+        _ => {
+            return Err(InputError::file(
+                path,
+                format!(
+                    "unknown point-file extension {ext:?}; expected .csv, .txt, .vtk, .vtu or .vtp"
+                ),
+            ))
+        }
+    };
+    if imported.0.is_empty() {
+        return Err(InputError::file(path, "holds no point"));
+    }
+    Ok(imported)
+}
+
+fn kind(flag: f64) -> NodeKind {
+    if flag != 0.0 {
+        NodeKind::Boundary
+    } else {
+        NodeKind::Interior
+    }
+}
+
+fn read_csv<const D: usize>(path: &Path) -> Result<Imported<D>, InputError> {
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .comment(Some(b'#'))
+        .trim(csv::Trim::All)
+        .flexible(true)
+        .from_path(path)
+        .map_err(|e| InputError::file(path, format!("cannot read: {e}")))?;
+    let mut columns: Vec<usize> = (0..D).collect();
+    let mut boundary_column = None;
+    let mut points = Vec::new();
+    let mut kinds = Vec::new();
+    for (row, record) in reader.records().enumerate() {
+        let record = record.map_err(|e| InputError::file(path, format!("malformed CSV: {e}")))?;
+        let line = record.position().map_or(row as u64 + 1, |p| p.line());
+        let is_header = row == 0 && record.iter().any(|f| f.parse::<f64>().is_err());
+        if is_header {
+            let find = |name: &str| record.iter().position(|f| f.eq_ignore_ascii_case(name));
+            columns = ["x", "y", "z"][..D]
+                .iter()
+                .map(|c| {
+                    find(c).ok_or_else(|| {
+                        InputError::file(
+                            path,
+                            format!(
+                                "line {line}: the header has no column {c:?} (found {:?})",
+                                record.iter().collect::<Vec<_>>()
+                            ),
+                        )
+                    })
+                })
+                .collect::<Result<_, _>>()?;
+            boundary_column = find("boundary");
+            continue;
+        }
+        let number = |c: usize, what: &str| -> Result<f64, InputError> {
+            let field = record.get(c).ok_or_else(|| {
+                InputError::file(
+                    path,
+                    format!("line {line}: missing column {} ({what})", c + 1),
+                )
+            })?;
+            field
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| {
+                    InputError::file(
+                        path,
+                        format!("line {line}: {field:?} ({what}) is not a finite number"),
+                    )
+                })
+        };
+        let mut p = Point::<D>::zeros();
+        for (a, &c) in columns.iter().enumerate() {
+            p[a] = number(c, ["x", "y", "z"][a])?;
+        }
+        points.push(p);
+        if let Some(c) = boundary_column {
+            kinds.push(kind(number(c, "boundary")?));
+        }
+    }
+    Ok((points, boundary_column.map(|_| kinds)))
+}
+
+fn read_vtk<const D: usize>(path: &Path) -> Result<Imported<D>, InputError> {
+    let vtk = vtkio::Vtk::import(path)
+        .map_err(|e| InputError::file(path, format!("cannot read VTK: {e}")))?;
+    let (xyz, attributes) = match vtk.data {
+        DataSet::PolyData { pieces, .. } => {
+            let piece = pieces
+                .into_iter()
+                .next()
+                .ok_or_else(|| InputError::file(path, "has no piece"))?;
+            let p = piece
+                .into_loaded_piece_data(Some(path))
+                .map_err(|e| InputError::file(path, e))?;
+            (p.points, p.data.point)
+        }
+        DataSet::UnstructuredGrid { pieces, .. } => {
+            let piece = pieces
+                .into_iter()
+                .next()
+                .ok_or_else(|| InputError::file(path, "has no piece"))?;
+            let p = piece
+                .into_loaded_piece_data(Some(path))
+                .map_err(|e| InputError::file(path, e))?;
+            (p.points, p.data.point)
+        }
+        _ => {
+            return Err(InputError::file(
+                path,
+                "is not a point set (expected PolyData or UnstructuredGrid)",
+            ))
+        }
+    };
+    let xyz =
+        to_f64(xyz).ok_or_else(|| InputError::file(path, "has non-numeric point coordinates"))?;
+    let mut points = Vec::with_capacity(xyz.len() / 3);
+    for (i, c) in xyz.chunks_exact(3).enumerate() {
+        if D == 2 && c[2] != 0.0 {
+            return Err(InputError::file(
+                path,
+                format!("point {i} has z = {} but the case is 2D", c[2]),
+            ));
+        }
+        if c.iter().any(|v| !v.is_finite()) {
+            return Err(InputError::file(
+                path,
+                format!("point {i} has a non-finite coordinate"),
+            ));
+        }
+        points.push(Point::<D>::from_fn(|a, _| c[a]));
+    }
+    let kinds = attributes.into_iter().find_map(|a| match a {
+        Attribute::DataArray(d) if d.name == "boundary" => to_f64(d.data),
+        _ => None,
+    });
+    let kinds = match kinds {
+        Some(flags) if flags.len() == points.len() => Some(flags.into_iter().map(kind).collect()),
+        Some(flags) => {
+            return Err(InputError::file(
+                path,
+                format!(
+                    "array \"boundary\" has {} values for {} points",
+                    flags.len(),
+                    points.len()
+                ),
+            ))
+        }
+        None => None,
+    };
+    Ok((points, kinds))
+}
+
+fn to_f64(buffer: IOBuffer) -> Option<Vec<f64>> {
+    buffer.cast_into::<f64>()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::io::vtk::{coordinates, encode_frame, Field};
+
+    fn write(dir: &Path, name: &str, text: &str) -> std::path::PathBuf {
+        let p = dir.join(name);
+        std::fs::write(&p, text).unwrap();
+        p
+    }
+
+    #[test]
+    fn csv_with_and_without_header() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = write(dir.path(), "a.csv", "# comment\n0,0\n1, 0.5\n");
+        let (pts, kinds) = read_points::<2>(&p).unwrap();
+        assert_eq!(pts.len(), 2);
+        assert_eq!(pts[1], Point::<2>::new(1.0, 0.5));
+        assert!(kinds.is_none());
+        let p = write(dir.path(), "b.csv", "id,y,x,boundary\n0,2,1,1\n1,4,3,0\n");
+        let (pts, kinds) = read_points::<2>(&p).unwrap();
+        assert_eq!(pts[0], Point::<2>::new(1.0, 2.0));
+        assert_eq!(kinds.unwrap(), vec![NodeKind::Boundary, NodeKind::Interior]);
+    }
+
+    #[test]
+    fn malformed_csv_names_the_line() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = write(dir.path(), "a.csv", "0,0\n1,abc\n");
+        let e = read_points::<2>(&p).unwrap_err().message;
+        assert!(e.contains("line 2") && e.contains("abc"), "{e}");
+        let p = write(dir.path(), "b.csv", "0,0,0\n1\n");
+        let e = read_points::<3>(&p).unwrap_err().message;
+        assert!(e.contains("line 2") && e.contains("missing"), "{e}");
+        let p = write(dir.path(), "c.csv", "a,b\n1,2\n");
+        assert!(read_points::<2>(&p).unwrap_err().message.contains("\"x\""));
+        let p = write(dir.path(), "d.csv", "");
+        assert!(read_points::<2>(&p)
+            .unwrap_err()
+            .message
+            .contains("no point"));
+        let e = read_points::<2>(&dir.path().join("missing.csv"))
+            .unwrap_err()
+            .message;
+        assert!(e.contains("missing.csv"), "{e}");
+        let p = write(dir.path(), "e.xyz", "");
+        assert!(read_points::<2>(&p)
+            .unwrap_err()
+            .message
+            .contains("extension"));
+    }
+
+    #[test]
+    fn vtp_round_trip() {
+        let dir = tempfile::tempdir().unwrap();
+        let pts = vec![
+            Point::<3>::new(0.0, 1.0, 2.0),
+            Point::<3>::new(3.0, 4.0, 5.0),
+        ];
+        let bytes = encode_frame(
+            "t",
+            coordinates(&pts),
+            vec![Field::flag("boundary", vec![0, 1])],
+        )
+        .unwrap();
+        let p = dir.path().join("a.vtp");
+        std::fs::write(&p, bytes).unwrap();
+        let (back, kinds) = read_points::<3>(&p).unwrap();
+        assert_eq!(back, pts);
+        assert_eq!(kinds.unwrap(), vec![NodeKind::Interior, NodeKind::Boundary]);
+        let e = read_points::<2>(&p).unwrap_err().message;
+        assert!(e.contains("z = 2"), "{e}");
+        let bad = write(dir.path(), "bad.vtp", "<VTKFile>garbage");
+        assert!(read_points::<3>(&bad).is_err());
+    }
+}

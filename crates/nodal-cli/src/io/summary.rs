@@ -1,0 +1,133 @@
+//! `summary.json`: the figures of a run, for people and for scripts.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use serde::Serialize;
+
+use super::atomic::write_atomic;
+
+/// Named numbers, sorted by name.
+pub type Metrics = BTreeMap<String, f64>;
+
+/// The results of a study: the spacings, one array per metric, and `rate_<metric>`, the
+/// least-squares slope of `ln metric` against `ln h`, for every metric positive on all runs.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct Study {
+    /// The spacings `h`, one per run.
+    pub spacings: Vec<f64>,
+    /// `<metric>: [value per run]` and `rate_<metric>: slope`.
+    #[serde(flatten)]
+    pub columns: BTreeMap<String, serde_json::Value>,
+}
+
+/// The content of `summary.json`.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct Summary {
+    /// Always `"nodal"`.
+    pub program: &'static str,
+    /// Version of the program.
+    pub version: &'static str,
+    /// `case.name`.
+    pub case: String,
+    /// `case.description`, if any.
+    #[serde(skip_serializing_if = "String::is_empty")]
+    pub description: String,
+    /// `case.problem`.
+    pub problem: String,
+    /// `case.dimension`.
+    pub dimension: usize,
+    /// Node count (of the finest run in a study).
+    pub nodes: usize,
+    /// Spacing `h` of the run (the finest in a study).
+    pub spacing: f64,
+    /// Threads used.
+    pub threads: usize,
+    /// Figures of the run (the finest in a study).
+    pub metrics: Metrics,
+    /// Present when a study ran.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub study: Option<Study>,
+    /// Wall-clock seconds per stage (summed over the runs of a study), and `total`.
+    pub timings: Metrics,
+}
+
+impl Summary {
+    /// Writes `summary.json` atomically.
+    pub fn write(&self, path: &Path) -> anyhow::Result<()> {
+        let text = serde_json::to_string_pretty(self)?;
+        write_atomic(path, text.as_bytes())
+            .map_err(|e| anyhow::anyhow!("{}: cannot write: {e}", path.display()))
+    }
+}
+
+/// Least-squares slope of `ln y` against `ln x` (`None` with fewer than two distinct `x` or any
+/// non-positive value).
+pub fn log_log_slope(x: &[f64], y: &[f64]) -> Option<f64> {
+    if x.len() != y.len() || x.len() < 2 || x.iter().chain(y).any(|v| !(v.is_finite() && *v > 0.0))
+    {
+        return None;
+    }
+    let lx: Vec<f64> = x.iter().map(|v| v.ln()).collect();
+    let ly: Vec<f64> = y.iter().map(|v| v.ln()).collect();
+    let n = lx.len() as f64;
+    let mx = lx.iter().sum::<f64>() / n;
+    let my = ly.iter().sum::<f64>() / n;
+    let sxx: f64 = lx.iter().map(|a| (a - mx).powi(2)).sum();
+    if sxx <= 1e-24 {
+        return None;
+    }
+    let sxy: f64 = lx.iter().zip(&ly).map(|(a, b)| (a - mx) * (b - my)).sum();
+    Some(sxy / sxx)
+}
+
+impl Study {
+    /// Assembles a study from the spacings and each run's metrics (same keys on every run).
+    pub fn from_runs(spacings: &[f64], runs: &[Metrics]) -> Self {
+        let mut columns = BTreeMap::new();
+        if let Some(first) = runs.first() {
+            for name in first.keys() {
+                let values: Vec<f64> = runs
+                    .iter()
+                    .map(|m| m.get(name).copied().unwrap_or(f64::NAN))
+                    .collect();
+                if let Some(rate) = log_log_slope(spacings, &values) {
+                    columns.insert(format!("rate_{name}"), serde_json::json!(rate));
+                }
+                columns.insert(name.clone(), serde_json::json!(values));
+            }
+        }
+        Self {
+            spacings: spacings.to_vec(),
+            columns,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn slope_of_a_power_law_is_its_exponent() {
+        let h = [0.1, 0.05, 0.025, 0.0125];
+        let y: Vec<f64> = h.iter().map(|h: &f64| 3.0 * h.powf(1.77)).collect();
+        assert!((log_log_slope(&h, &y).unwrap() - 1.77).abs() < 1e-12);
+        assert_eq!(log_log_slope(&h[..1], &y[..1]), None);
+        assert_eq!(log_log_slope(&[0.1, 0.1], &[1.0, 2.0]), None);
+        assert_eq!(log_log_slope(&[0.1, 0.05], &[0.0, 2.0]), None);
+    }
+
+    #[test]
+    fn study_has_columns_and_rates() {
+        let runs: Vec<Metrics> = [100.0, 400.0]
+            .iter()
+            .map(|n| Metrics::from([("nodes".to_string(), *n), ("zero".to_string(), 0.0)]))
+            .collect();
+        let s = Study::from_runs(&[0.1, 0.05], &runs);
+        let rate = s.columns["rate_nodes"].as_f64().unwrap();
+        assert!((rate + 2.0).abs() < 1e-12);
+        assert!(!s.columns.contains_key("rate_zero"));
+        assert_eq!(s.columns["nodes"], serde_json::json!([100.0, 400.0]));
+    }
+}

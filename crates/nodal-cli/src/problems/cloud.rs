@@ -1,0 +1,118 @@
+//! `problem = "cloud"`: the cloud, its stencils and kernel sums, and their statistics.
+
+use nodal_core::cloud::{NodeKind, PointCloud};
+use nodal_core::kernel::Kernel;
+use nodal_core::neighbours::Neighbours;
+use rayon::prelude::*;
+
+use crate::io::summary::Metrics;
+use crate::io::vtk::Field;
+
+/// Shepard sums `σ_i = Σ_{j ∈ N(i) ∪ {i}} V W_ij` with the lattice volume `V = h^D` (a
+/// placeholder until nodal volumes exist): about 1 inside a uniform cloud, about 1/2 on a flat
+/// boundary. One gather per node, so serial and parallel results are identical.
+pub fn shepard_sums<const D: usize>(
+    cloud: &PointCloud<D>,
+    neighbours: &Neighbours,
+    kernel: &Kernel<D>,
+) -> Vec<f64> {
+    let volume = cloud.spacing.powi(D as i32);
+    let w0 = kernel.value(0.0);
+    (0..cloud.len())
+        .into_par_iter()
+        .map(|i| {
+            let xi = cloud.points[i];
+            let sum: f64 = neighbours
+                .neighbours(i)
+                .iter()
+                .map(|&j| kernel.value((cloud.points[j as usize] - xi).norm()))
+                .sum();
+            volume * (w0 + sum)
+        })
+        .collect()
+}
+
+/// Smallest pair distance over `h` (∞ when no node has a neighbour).
+pub fn min_spacing_ratio<const D: usize>(cloud: &PointCloud<D>, neighbours: &Neighbours) -> f64 {
+    let min2 = (0..cloud.len())
+        .into_par_iter()
+        .map(|i| {
+            let xi = cloud.points[i];
+            neighbours
+                .neighbours(i)
+                .iter()
+                .map(|&j| (cloud.points[j as usize] - xi).norm_squared())
+                .fold(f64::INFINITY, f64::min)
+        })
+        .reduce(|| f64::INFINITY, f64::min);
+    min2.sqrt() / cloud.spacing
+}
+
+/// The figures of a cloud run.
+pub fn metrics<const D: usize>(
+    cloud: &PointCloud<D>,
+    neighbours: &Neighbours,
+    shepard: &[f64],
+) -> Metrics {
+    let n = cloud.len() as f64;
+    let counts = neighbours.counts();
+    let mut m = Metrics::new();
+    m.insert("nodes".into(), n);
+    m.insert("boundary_nodes".into(), cloud.boundary_count() as f64);
+    m.insert("pairs".into(), neighbours.pair_count() as f64);
+    m.insert("neighbours_mean".into(), neighbours.pair_count() as f64 / n);
+    m.insert(
+        "neighbours_min".into(),
+        counts.iter().copied().min().unwrap_or(0) as f64,
+    );
+    m.insert(
+        "neighbours_max".into(),
+        counts.iter().copied().max().unwrap_or(0) as f64,
+    );
+    let ratio = min_spacing_ratio(cloud, neighbours);
+    if ratio.is_finite() {
+        m.insert("min_spacing_ratio".into(), ratio);
+    }
+    m.insert(
+        "shepard_sum_min".into(),
+        shepard.iter().copied().fold(f64::INFINITY, f64::min),
+    );
+    m.insert(
+        "shepard_sum_max".into(),
+        shepard.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+    );
+    m.insert("shepard_sum_mean".into(), shepard.iter().sum::<f64>() / n);
+    m.insert("volume_sum".into(), n * cloud.spacing.powi(D as i32));
+    m
+}
+
+/// Point-data arrays of a cloud frame.
+pub fn fields<const D: usize>(
+    cloud: &PointCloud<D>,
+    neighbours: &Neighbours,
+    shepard: Vec<f64>,
+    regions: &[(String, Vec<u8>)],
+) -> Vec<Field> {
+    let volume = cloud.spacing.powi(D as i32);
+    let mut fields = vec![
+        Field::count("node_id", (0..cloud.len() as u32).collect()),
+        Field::scalar("volume", vec![volume; cloud.len()]),
+        Field::count(
+            "neighbour_count",
+            neighbours.counts().into_iter().map(|c| c as u32).collect(),
+        ),
+        Field::flag(
+            "boundary",
+            cloud
+                .kinds
+                .iter()
+                .map(|k| u8::from(*k == NodeKind::Boundary))
+                .collect(),
+        ),
+        Field::scalar("shepard_sum", shepard),
+    ];
+    for (name, flags) in regions {
+        fields.push(Field::flag(&format!("region_{name}"), flags.clone()));
+    }
+    fields
+}

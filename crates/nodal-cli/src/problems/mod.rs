@@ -1,0 +1,3 @@
+//! One module per `case.problem`.
+
+pub mod cloud;

@@ -1,0 +1,335 @@
+//! The `nodal` binary end to end: every case runs and checks, bad input gets exit status 2 with
+//! a message naming the key, and nothing is written on failure.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn nodal(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_nodal"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("the nodal binary runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn cases() -> Vec<PathBuf> {
+    let mut cases: Vec<PathBuf> =
+        std::fs::read_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("cases"))
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+            .collect();
+    cases.sort();
+    cases
+}
+
+fn read_json(path: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+/// Number of points declared in a `.vtp` frame.
+fn vtp_points(path: &Path) -> usize {
+    let text = std::fs::read_to_string(path).unwrap();
+    let at = text
+        .find("NumberOfPoints=\"")
+        .expect("a Piece with NumberOfPoints")
+        + 16;
+    text[at..].split('"').next().unwrap().parse().unwrap()
+}
+
+#[test]
+fn check_accepts_every_case_and_writes_nothing() {
+    let cases = cases();
+    assert!(cases.len() >= 3);
+    for case in cases {
+        let out = tempfile::tempdir().unwrap();
+        let target = out.path().join("never");
+        let o = nodal(&[
+            "check",
+            case.to_str().unwrap(),
+            "--out",
+            target.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}: {}", case.display(), stderr(&o));
+        assert!(!target.exists(), "check wrote {}", target.display());
+    }
+}
+
+#[test]
+fn every_case_runs_and_its_frames_match_the_summary() {
+    for case in cases() {
+        let out = tempfile::tempdir().unwrap();
+        let dir = out.path().join("o");
+        let o = nodal(&[
+            "run",
+            case.to_str().unwrap(),
+            "--out",
+            dir.to_str().unwrap(),
+            "-q",
+        ]);
+        assert!(o.status.success(), "{}: {}", case.display(), stderr(&o));
+        let summary = read_json(&dir.join("summary.json"));
+        let name = summary["case"].as_str().unwrap();
+        let nodes = summary["nodes"].as_u64().unwrap() as usize;
+        assert_eq!(
+            summary["metrics"]["nodes"].as_f64().unwrap() as usize,
+            nodes
+        );
+        let pvd = std::fs::read_to_string(dir.join(format!("{name}.pvd"))).unwrap();
+        let frame = pvd
+            .split("file=\"")
+            .nth(1)
+            .unwrap()
+            .split('"')
+            .next()
+            .unwrap();
+        assert_eq!(vtp_points(&dir.join(frame)), nodes, "{}", case.display());
+        assert!(dir.join("case.resolved.toml").exists());
+        for key in ["geometry", "cloud", "neighbours", "output", "total"] {
+            assert!(summary["timings"][key].as_f64().is_some(), "timings.{key}");
+        }
+    }
+}
+
+#[test]
+fn overrides_reach_the_run_and_the_resolved_case() {
+    let out = tempfile::tempdir().unwrap();
+    let dir = out.path().join("o");
+    let o = nodal(&[
+        "run",
+        "cases/cloud_square.toml",
+        "--out",
+        dir.to_str().unwrap(),
+        "-q",
+        "--set",
+        "cloud.spacing=0.05",
+        "--set",
+        "operators.kernel=cubic_spline",
+        "--set",
+        "cloud.layout=\"lattice\"",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let summary = read_json(&dir.join("summary.json"));
+    // Fitted vertex lattice of the unit square at h = 0.05: 21 × 21 nodes.
+    assert_eq!(summary["nodes"].as_u64(), Some(441));
+    assert_eq!(summary["spacing"].as_f64(), Some(0.05));
+    let resolved: toml::Table =
+        toml::from_str(&std::fs::read_to_string(dir.join("case.resolved.toml")).unwrap()).unwrap();
+    assert_eq!(resolved["cloud"]["spacing"].as_float(), Some(0.05));
+    assert_eq!(
+        resolved["operators"]["kernel"].as_str(),
+        Some("cubic_spline")
+    );
+    assert_eq!(resolved["cloud"]["layout"].as_str(), Some("lattice"));
+}
+
+#[test]
+fn a_study_reports_runs_and_rates() {
+    let out = tempfile::tempdir().unwrap();
+    let dir = out.path().join("o");
+    let o = nodal(&[
+        "run",
+        "cases/cloud_disk_embedded.toml",
+        "--out",
+        dir.to_str().unwrap(),
+        "-q",
+        "--set",
+        "study.spacings=[0.04, 0.02, 0.01]",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let summary = read_json(&dir.join("summary.json"));
+    let study = &summary["study"];
+    assert_eq!(study["spacings"].as_array().unwrap().len(), 3);
+    assert_eq!(study["nodes"].as_array().unwrap().len(), 3);
+    // Nodes of a 2D domain grow like h^-2.
+    let rate = study["rate_nodes"].as_f64().unwrap();
+    assert!((rate + 2.0).abs() < 0.05, "rate_nodes = {rate}");
+    for k in 0..3 {
+        let run = read_json(&dir.join(format!("run_{k}/summary.json")));
+        assert_eq!(
+            run["nodes"],
+            study["nodes"][k].as_f64().map(|v| v as u64).unwrap().into()
+        );
+    }
+    assert_eq!(summary["nodes"].as_f64(), study["nodes"][2].as_f64());
+}
+
+/// Runs `check` on `case_text` and returns (exit code, stderr).
+fn check_text(case_text: &str, extra: &[&str]) -> (i32, String) {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("case.toml");
+    std::fs::write(&path, case_text).unwrap();
+    let out = dir.path().join("out");
+    let mut args = vec![
+        "run",
+        path.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "-q",
+    ];
+    args.extend_from_slice(extra);
+    let o = nodal(&args);
+    assert!(!out.exists(), "a failed run wrote {}", out.display());
+    (o.status.code().unwrap_or(-1), stderr(&o))
+}
+
+const SQUARE: &str = r#"
+[case]
+name = "bad"
+problem = "cloud"
+dimension = 2
+[domain]
+shape = "box"
+min = [0.0, 0.0]
+max = [1.0, 1.0]
+[cloud]
+spacing = 0.1
+layout = "jittered"
+jitter = 0.2
+"#;
+
+#[test]
+fn bad_input_exits_2_naming_the_key() {
+    let cases: Vec<(String, Vec<&str>, Vec<&str>)> = vec![
+        (SQUARE.replace("spacing = 0.1", "spacing = 0.1\nspasing = 1"), vec![], vec!["spasing", "line", "expected"]),
+        (SQUARE.replace("dimension = 2", "dimension = \"two\""), vec![], vec!["dimension"]),
+        (SQUARE.replace("dimension = 2", "dimension = 4"), vec![], vec!["case.dimension", "4"]),
+        (SQUARE.replace("spacing = 0.1", "spacing = -0.1"), vec![], vec!["cloud.spacing", "-0.1"]),
+        (SQUARE.replace("spacing = 0.1", "spacing = 0"), vec![], vec!["cloud.spacing"]),
+        (SQUARE.replace("spacing = 0.1", "spacing = 2.0"), vec![], vec!["cloud.spacing", "2"]),
+        (SQUARE.replace("jitter = 0.2", "jitter = 0.5"), vec![], vec!["cloud.jitter", "0.5"]),
+        (SQUARE.to_string(), vec!["--set", "operators.support=1.0"], vec!["operators.support", "1"]),
+        (SQUARE.to_string(), vec!["--set", "operators.kernel=gauss"], vec!["kernel", "gauss", "wendland_c2"]),
+        (SQUARE.to_string(), vec!["--set", "cloud.layout=hexagonal"], vec!["layout", "hexagonal"]),
+        (SQUARE.to_string(), vec!["--set", "case.problem=\"dynamics\""], vec!["case.problem", "dynamics"]),
+        (SQUARE.to_string(), vec!["--set", "domain.min=[0.0, 0.0, 0.0]"], vec!["domain.min", "3"]),
+        (SQUARE.to_string(), vec!["--set", "domain.max=[-1.0, 1.0]"], vec!["domain"]),
+        (SQUARE.to_string(), vec!["--max-nodes", "50"], vec!["--max-nodes", "50"]),
+        (SQUARE.to_string(), vec!["--set", "study.spacings=[]"], vec!["study.spacings"]),
+        (SQUARE.to_string(), vec!["--set", "cloud.layout=file"], vec!["cloud.file"]),
+        (SQUARE.to_string(), vec!["--set", "cloud.layout=file", "--set", "cloud.file=nowhere.csv"], vec!["nowhere.csv"]),
+        (
+            SQUARE.replace("[domain]\nshape = \"box\"\nmin = [0.0, 0.0]\nmax = [1.0, 1.0]", "[domain]\nshape = \"disk\"\ncentre = [0.0, 0.0]\nradius = 0.01"),
+            vec![],
+            vec!["cloud.spacing"],
+        ),
+        (
+            format!("{SQUARE}\n[regions.far]\nshape = \"disk\"\ncentre = [5.0, 5.0]\nradius = 0.5\n"),
+            vec![],
+            vec!["regions.far", "selects no node"],
+        ),
+        (
+            SQUARE.replace("[domain]\nshape = \"box\"\nmin = [0.0, 0.0]\nmax = [1.0, 1.0]", "[domain]\nshape = \"half_space\"\npoint = [0.0, 0.0]\nnormal = [1.0, 0.0]"),
+            vec![],
+            vec!["domain", "unbounded"],
+        ),
+        (
+            SQUARE.replace("[domain]\nshape = \"box\"\nmin = [0.0, 0.0]\nmax = [1.0, 1.0]", "[domain]\nshape = \"difference\"\nbase = { shape = \"box\", min = [0.0, 0.0], max = [1.0, 1.0] }\nminus = [{ shape = \"box\", min = [-1.0, -1.0], max = [2.0, 2.0] }]"),
+            vec![],
+            vec!["domain", "empty"],
+        ),
+        (SQUARE.replace("[case]", "[case]\n[case]"), vec![], vec!["line"]),
+        (SQUARE.to_string(), vec!["--set", "nokey"], vec!["KEY=VALUE"]),
+    ];
+    for (text, extra, needles) in cases {
+        let (code, err) = check_text(&text, &extra);
+        assert_eq!(code, 2, "{extra:?}: {err}");
+        assert!(!err.contains("panicked"), "{err}");
+        for n in needles {
+            assert!(err.contains(n), "{extra:?}: {n:?} not in: {err}");
+        }
+    }
+}
+
+#[test]
+fn malformed_point_files_exit_2() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("pts.csv"), "x,y\n0.1,0.2\n0.3,oops\n").unwrap();
+    std::fs::write(
+        dir.path().join("pts.vtu"),
+        "<VTKFile type=\"UnstructuredGrid\">truncated",
+    )
+    .unwrap();
+    for (file, needle) in [("pts.csv", "line 3"), ("pts.vtu", "pts.vtu")] {
+        let text = SQUARE.replace(
+            "layout = \"jittered\"",
+            &format!("layout = \"file\"\nfile = \"{file}\""),
+        );
+        let path = dir.path().join("case.toml");
+        std::fs::write(&path, text).unwrap();
+        let o = nodal(&["check", path.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+        assert!(stderr(&o).contains(needle), "{}", stderr(&o));
+    }
+}
+
+#[test]
+fn a_user_point_file_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut csv = String::from("x,y\n");
+    for i in 0..10 {
+        for j in 0..10 {
+            csv.push_str(&format!(
+                "{},{}\n",
+                0.05 + 0.1 * i as f64,
+                0.05 + 0.1 * j as f64
+            ));
+        }
+    }
+    std::fs::write(dir.path().join("pts.csv"), csv).unwrap();
+    let text = SQUARE.replace(
+        "layout = \"jittered\"\njitter = 0.2",
+        "layout = \"file\"\nfile = \"pts.csv\"",
+    );
+    let path = dir.path().join("case.toml");
+    std::fs::write(&path, text).unwrap();
+    let out = dir.path().join("out");
+    let o = nodal(&[
+        "run",
+        path.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "-q",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        read_json(&out.join("summary.json"))["nodes"].as_u64(),
+        Some(100)
+    );
+}
+
+#[test]
+fn help_shows_examples() {
+    let o = nodal(&["--help"]);
+    assert!(o.status.success());
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        text.contains("Examples:") && text.contains("nodal run cases/"),
+        "{text}"
+    );
+}
+
+#[test]
+fn results_do_not_depend_on_the_thread_count() {
+    let out = tempfile::tempdir().unwrap();
+    let mut frames = Vec::new();
+    for threads in ["1", "2"] {
+        let dir = out.path().join(threads);
+        let o = nodal(&[
+            "run",
+            "cases/cloud_square.toml",
+            "--out",
+            dir.to_str().unwrap(),
+            "--threads",
+            threads,
+            "-q",
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        frames.push(std::fs::read(dir.join("cloud_square_0000.vtp")).unwrap());
+    }
+    assert_eq!(frames[0], frames[1]);
+}
