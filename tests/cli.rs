@@ -150,10 +150,7 @@ fn a_study_reports_runs_and_rates() {
     assert!((rate + 2.0).abs() < 0.05, "rate_nodes = {rate}");
     for k in 0..3 {
         let run = read_json(&dir.join(format!("run_{k}/summary.json")));
-        assert_eq!(
-            run["nodes"],
-            study["nodes"][k].as_f64().map(|v| v as u64).unwrap().into()
-        );
+        assert_eq!(run["nodes"].as_f64(), study["nodes"][k].as_f64());
     }
     assert_eq!(summary["nodes"].as_f64(), study["nodes"][2].as_f64());
 }
