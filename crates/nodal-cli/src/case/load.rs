@@ -92,7 +92,12 @@ pub fn parse_case(text: &str, overrides: &[Override]) -> Result<CaseFile, String
     let value = toml::Value::Table(table);
     serde_path_to_error::deserialize::<_, CaseFile>(value).map_err(|e| {
         let path = e.path().to_string();
-        format!("after --set overrides, key {path}: {}", e.into_inner())
+        let inner = e.into_inner().to_string();
+        let message: Vec<&str> = inner
+            .lines()
+            .filter(|l| !l.starts_with("in `") && !l.trim().is_empty())
+            .collect();
+        format!("after --set overrides, key {path}: {}", message.join(" "))
     })
 }
 
