@@ -4,6 +4,8 @@
 //! ([`problems`]) → output ([`io`]), driven by [`run::execute`]. This crate is the only one that
 //! knows about TOML; `nodal-core` works on typed values.
 
+#![warn(missing_docs)]
+
 pub mod case;
 pub mod cli;
 pub mod error;

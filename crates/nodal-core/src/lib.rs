@@ -4,6 +4,8 @@
 //! a domain at spacing `h`) → [`neighbours`] (stencils `N(i) = {j : |x_j − x_i| < H}`) →
 //! [`kernel`] (`W_ij`, `∇W_ij`). Every item is generic over the dimension `D` (2 or 3).
 
+#![warn(missing_docs)]
+
 pub mod cloud;
 pub mod geometry;
 pub mod kernel;
