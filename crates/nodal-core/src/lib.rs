@@ -10,6 +10,7 @@ pub mod cloud;
 pub mod geometry;
 pub mod kernel;
 pub mod neighbours;
+pub mod operator;
 
 /// A point or vector of `R^D`.
 pub type Point<const D: usize> = nalgebra::SVector<f64, D>;
