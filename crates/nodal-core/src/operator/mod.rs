@@ -5,8 +5,10 @@
 //! `METHOD.md`, `A_ij = a_ij` for `j ≠ i` and `A_ii = −Σ_j a_ij`, so every operator of this form
 //! is zero-order consistent by construction.
 
+mod correction;
 mod gradient;
 mod pair_kernels;
 
+pub use correction::{correct_exact, corrected_coefficients, Corrected, CorrectionError};
 pub use gradient::Gradient;
 pub use pair_kernels::PairKernels;

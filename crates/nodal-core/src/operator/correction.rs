@@ -1,0 +1,258 @@
+//! The exact compatibility correction (Pierrot & Fougeron 2015; `METHOD.md` §3).
+//!
+//! Every linearly consistent gradient on the same stencils reads
+//! `∇̃_i u = ∇_i u + Σ_{j∈N(i)} λ_ij r_ij(u)` with `r_ij(u) = u_j − u_i − ∇_i u·(x_j − x_i)`
+//! (`r_ij` vanishes on affine fields, so linear consistency and sparsity are kept). The
+//! correction picks the `λ_ij ∈ R^D` of least weighted norm `Σ_ij |λ_ij|² / W_ij` such that the
+//! corrected operator is compatible, `C̃_j = Σ_i V_i Ã_ij − Γ_j = 0` for every node `j`. With one
+//! multiplier field `μ^c` per component, `λ^c_ij = W_ij V_i r_ij(μ^c)`, and the multipliers solve
+//! `S μ^c = −C^c`, `S = Σ_i V_i² R_iᵀ diag_j(W_ij) R_i`, `(R_i u)_j = r_ij(u)`:
+//! D systems with one symmetric positive semi-definite matrix whose null space is the affine
+//! functions. They are solvable iff the geometric precondition `Σ_j Γ_j = 0`,
+//! `Σ_j Γ_j ⊗ x_j = (Σ_i V_i) I` holds. The null space is removed by pinning `D + 1` nodes in
+//! general position (`μ = 0` there), and the reduced matrix is factored once by faer's sparse
+//! Cholesky.
+//!
+//! In difference form the corrected coefficients are `ã_ik = (I − Λ_i) a_ik + λ_ik` with
+//! `Λ_i = Σ_j λ_ij ⊗ (x_j − x_i)`.
+
+use faer::linalg::solvers::Solve;
+use faer::sparse::{SparseColMat, Triplet};
+use faer::{Mat, Side};
+use nalgebra::{DMatrix, SMatrix};
+use rayon::prelude::*;
+
+use super::Gradient;
+use crate::neighbours::Neighbours;
+use crate::Point;
+
+/// Why the correction failed.
+#[derive(Debug, thiserror::Error, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum CorrectionError {
+    /// The base gradient must be linearly consistent (RSPH1, MLS).
+    #[error("the correction needs a linearly consistent gradient; node {node} has consistency error {error:.3e}")]
+    NotLinearlyConsistent {
+        /// First offending node.
+        node: usize,
+        /// `‖Σ_j a_ij ⊗ (x_j − x_i) − I‖`.
+        error: f64,
+    },
+    /// Fewer nodes than `D + 1`, or all nodes on a line / plane.
+    #[error("the cloud has no {0} nodes in general position")]
+    Degenerate(usize),
+    /// The sparse Cholesky factorisation failed (a disconnected cloud makes `S` singular).
+    #[error("the sparse Cholesky factorisation of S failed: {0} (is the cloud connected?)")]
+    Factorisation(String),
+}
+
+/// The result of a correction: the compatible operator and what it cost.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Corrected<const D: usize> {
+    /// The corrected gradient `∇̃`.
+    pub gradient: Gradient<D>,
+    /// Multipliers `μ^c`, one field per component (pinned nodes hold 0).
+    pub multipliers: Vec<Vec<f64>>,
+    /// Non-zeros of the factored (reduced, lower) matrix `S`.
+    pub matrix_nonzeros: usize,
+}
+
+/// Local node list `[i, N(i)…]` and the dense `|N(i)| × (|N(i)| + 1)` matrix `R_i` with
+/// `(R_i u)_p = u_{j_p} − u_i − ∇_i u·(x_{j_p} − x_i)` on local values.
+fn local_residual_matrix<const D: usize>(
+    i: usize,
+    points: &[Point<D>],
+    neighbours: &Neighbours,
+    gradient: &Gradient<D>,
+) -> DMatrix<f64> {
+    let row = neighbours.neighbours(i);
+    let start = neighbours.offsets()[i];
+    let a = &gradient.coefficients[start..start + row.len()];
+    let a_ii: Point<D> = -a.iter().sum::<Point<D>>();
+    let m = row.len();
+    let mut r = DMatrix::<f64>::zeros(m, m + 1);
+    for (p, &j) in row.iter().enumerate() {
+        let d = points[j as usize] - points[i];
+        r[(p, 0)] = -1.0 - a_ii.dot(&d);
+        for (q, aq) in a.iter().enumerate() {
+            r[(p, q + 1)] = -aq.dot(&d);
+        }
+        r[(p, p + 1)] += 1.0;
+    }
+    r
+}
+
+/// `D + 1` nodes in general position: the first node, the farthest from it, then repeatedly the
+/// node farthest from the affine hull of those chosen.
+fn pinned_nodes<const D: usize>(points: &[Point<D>]) -> Result<Vec<usize>, CorrectionError> {
+    let mut chosen = vec![0usize];
+    while chosen.len() < D + 1 {
+        let origin = points[chosen[0]];
+        let basis: Vec<Point<D>> = {
+            let mut b: Vec<Point<D>> = Vec::new();
+            for &c in &chosen[1..] {
+                let mut v = points[c] - origin;
+                for e in &b {
+                    v -= e * e.dot(&v);
+                }
+                b.push(v.normalize());
+            }
+            b
+        };
+        let distance = |p: &Point<D>| {
+            let mut v = p - origin;
+            for e in &basis {
+                v -= e * e.dot(&v);
+            }
+            v.norm()
+        };
+        let (best, far) = points
+            .iter()
+            .enumerate()
+            .map(|(k, p)| (k, distance(p)))
+            .fold((0, 0.0), |acc, x| if x.1 > acc.1 { x } else { acc });
+        let scale = points.iter().map(|p| (p - origin).norm()).fold(0.0, f64::max);
+        if !(far > 1e-8 * scale) {
+            return Err(CorrectionError::Degenerate(D + 1));
+        }
+        chosen.push(best);
+    }
+    Ok(chosen)
+}
+
+/// Corrects a linearly consistent `gradient` so that `C̃_j = Σ_i V_i Ã_ij − Γ_j = 0` (boundary
+/// terms `Γ_j` at nodes: fitted clouds). `c` holds the uncorrected compatibility vectors `C_j`
+/// and `w` the pair kernel values `W_ij`. The geometric precondition must hold for the result
+/// to be compatible (otherwise it is the least-squares compromise the pinning gives).
+///
+/// # Errors
+/// [`CorrectionError`] for a gradient that is not linearly consistent (tolerance 1e-8), a
+/// degenerate cloud, or a failed factorisation.
+pub fn correct_exact<const D: usize>(
+    points: &[Point<D>],
+    neighbours: &Neighbours,
+    w: &[f64],
+    volumes: &[f64],
+    gradient: &Gradient<D>,
+    c: &[Point<D>],
+) -> Result<Corrected<D>, CorrectionError> {
+    let n = points.len();
+    if let Some((node, error)) = gradient
+        .consistency_errors(neighbours, points)
+        .into_iter()
+        .enumerate()
+        .find(|(_, e)| !(*e <= 1e-8))
+    {
+        return Err(CorrectionError::NotLinearlyConsistent { node, error });
+    }
+    let pinned = pinned_nodes(points)?;
+    // Reduced numbering: pinned nodes removed.
+    let mut reduced = vec![usize::MAX; n];
+    let mut next = 0;
+    for (k, slot) in reduced.iter_mut().enumerate() {
+        if !pinned.contains(&k) {
+            *slot = next;
+            next += 1;
+        }
+    }
+    let size = next;
+    let triplets: Vec<Triplet<usize, usize, f64>> = (0..n)
+        .into_par_iter()
+        .flat_map_iter(|i| {
+            let r = local_residual_matrix(i, points, neighbours, gradient);
+            let row = neighbours.neighbours(i);
+            let start = neighbours.offsets()[i];
+            let weights = &w[start..start + row.len()];
+            let scale = volumes[i] * volumes[i];
+            // S_local = V_i² R_iᵀ diag(W) R_i.
+            let mut wr = r.clone();
+            for (p, wp) in weights.iter().enumerate() {
+                wr.row_mut(p).scale_mut(*wp * scale);
+            }
+            let local = r.transpose() * wr;
+            let global = |q: usize| if q == 0 { i } else { row[q - 1] as usize };
+            let m = row.len() + 1;
+            let mut out = Vec::with_capacity(m * (m + 1) / 2);
+            for q in 0..m {
+                let gq = reduced[global(q)];
+                if gq == usize::MAX {
+                    continue;
+                }
+                for s in 0..m {
+                    let gs = reduced[global(s)];
+                    if gs != usize::MAX && gs >= gq {
+                        out.push(Triplet::new(gs, gq, local[(s, q)]));
+                    }
+                }
+            }
+            out
+        })
+        .collect();
+    let s = SparseColMat::<usize, f64>::try_new_from_triplets(size, size, &triplets)
+        .map_err(|e| CorrectionError::Factorisation(format!("{e:?}")))?;
+    drop(triplets);
+    let matrix_nonzeros = s.compute_nnz();
+    let llt = s
+        .sp_cholesky(Side::Lower)
+        .map_err(|e| CorrectionError::Factorisation(format!("{e:?}")))?;
+    let mut rhs = Mat::<f64>::zeros(size, D);
+    for (k, cj) in c.iter().enumerate() {
+        if reduced[k] != usize::MAX {
+            for comp in 0..D {
+                rhs[(reduced[k], comp)] = -cj[comp];
+            }
+        }
+    }
+    let solution = llt.solve(&rhs);
+    let multipliers: Vec<Vec<f64>> = (0..D)
+        .map(|comp| {
+            (0..n)
+                .map(|k| if reduced[k] == usize::MAX { 0.0 } else { solution[(reduced[k], comp)] })
+                .collect()
+        })
+        .collect();
+    let gradient = corrected_coefficients(points, neighbours, w, volumes, gradient, &multipliers);
+    Ok(Corrected { gradient, multipliers, matrix_nonzeros })
+}
+
+/// `ã_ik = (I − Λ_i) a_ik + λ_ik`, `λ^c_ij = W_ij V_i r_ij(μ^c)`, `Λ_i = Σ_j λ_ij ⊗ (x_j − x_i)`.
+pub fn corrected_coefficients<const D: usize>(
+    points: &[Point<D>],
+    neighbours: &Neighbours,
+    w: &[f64],
+    volumes: &[f64],
+    gradient: &Gradient<D>,
+    multipliers: &[Vec<f64>],
+) -> Gradient<D> {
+    let rows: Vec<Vec<Point<D>>> = (0..points.len())
+        .into_par_iter()
+        .map(|i| {
+            let row = neighbours.neighbours(i);
+            let start = neighbours.offsets()[i];
+            let a = &gradient.coefficients[start..start + row.len()];
+            let grad_mu: Vec<Point<D>> = multipliers
+                .iter()
+                .map(|mu| gradient.apply_at(neighbours, mu, i))
+                .collect();
+            let lambda: Vec<Point<D>> = row
+                .iter()
+                .enumerate()
+                .map(|(p, &j)| {
+                    let j = j as usize;
+                    let d = points[j] - points[i];
+                    Point::<D>::from_fn(|comp, _| {
+                        let mu = &multipliers[comp];
+                        w[start + p] * volumes[i] * (mu[j] - mu[i] - grad_mu[comp].dot(&d))
+                    })
+                })
+                .collect();
+            let big_lambda = row
+                .iter()
+                .zip(&lambda)
+                .fold(SMatrix::<f64, D, D>::zeros(), |m, (&j, l)| m + l * (points[j as usize] - points[i]).transpose());
+            let keep = SMatrix::<f64, D, D>::identity() - big_lambda;
+            a.iter().zip(&lambda).map(|(ak, lk)| keep * ak + lk).collect()
+        })
+        .collect();
+    Gradient { coefficients: rows.into_iter().flatten().collect() }
+}
