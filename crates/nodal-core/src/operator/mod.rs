@@ -4,9 +4,36 @@
 //! `a_ij ∈ R^D` per directed pair of the CSR list (self excluded). In the notation of
 //! `METHOD.md`, `A_ij = a_ij` for `j ≠ i` and `A_ii = −Σ_j a_ij`, so every operator of this form
 //! is zero-order consistent by construction.
+//!
+//! - [`build_gradient`] builds the classical gradients of [`GradientKind`] (SPH, RSPH0, RSPH1,
+//!   MLS) from [`PairKernels`] and nodal volumes; the per-node rules are [`sph_row`],
+//!   [`rsph0_row`], [`rsph1_row`], [`mls_row`], each reading a [`Stencil`].
+//! - [`dual_gradient`], [`divergence`], [`compatibility_vectors`] and [`compatibility`] give the
+//!   discrete integration by parts and the compatibility defect `‖∇*1‖` (`METHOD.md` §1).
 
+mod build;
+mod dual;
+mod error;
 mod gradient;
+mod kind;
+mod mls;
 mod pair_kernels;
+mod rsph0;
+mod rsph1;
+mod sph;
 
+pub use build::{build_gradient, Stencil, MAX_MOMENT_CONDITION};
+pub use dual::{
+    compatibility, compatibility_vectors, divergence, dual_gradient, reverse_pairs, Compatibility,
+};
+pub use error::OperatorError;
 pub use gradient::Gradient;
+pub use kind::GradientKind;
+pub use mls::mls_row;
 pub use pair_kernels::PairKernels;
+pub use rsph0::rsph0_row;
+pub use rsph1::rsph1_row;
+pub use sph::sph_row;
+
+#[cfg(test)]
+mod tests;

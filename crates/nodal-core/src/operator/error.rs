@@ -1,0 +1,35 @@
+//! Errors of operator construction.
+
+/// What can go wrong when building an operator.
+#[derive(Debug, thiserror::Error, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub enum OperatorError {
+    /// An input array does not have one entry per node (or per pair).
+    #[error("{what} has {found} entries, expected {expected}")]
+    LengthMismatch {
+        /// Which input.
+        what: &'static str,
+        /// Entries required by the stencils.
+        expected: usize,
+        /// Entries given.
+        found: usize,
+    },
+    /// A nodal volume is not a positive finite number.
+    #[error("volume of node {node} must be positive and finite, got {volume}")]
+    InvalidVolume {
+        /// The offending node.
+        node: usize,
+        /// Its volume.
+        volume: f64,
+    },
+    /// The moment matrix of a node (RSPH1 `B_i⁻¹`, MLS `M_i`) is singular or its condition
+    /// number exceeds [`MAX_MOMENT_CONDITION`](super::MAX_MOMENT_CONDITION): the stencil has
+    /// too few weighted neighbours, or they are (nearly) collinear / coplanar.
+    #[error("moment matrix of node {node} is singular or ill-conditioned (condition {condition:e})")]
+    SingularMoment {
+        /// The node with the lowest index whose moment matrix failed.
+        node: usize,
+        /// Its Frobenius condition number `‖M‖_F ‖M⁻¹‖_F` (`inf` if not invertible).
+        condition: f64,
+    },
+}

@@ -1,0 +1,53 @@
+//! [`GradientKind`]: which classical gradient to build.
+
+/// The gradients of `METHOD.md` §2, all built in difference form by
+/// [`build_gradient`](super::build_gradient).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum GradientKind {
+    /// Plain SPH, `a_ij = V_j ∇W_ij` ([`sph_row`](super::sph_row)). Not linearly consistent.
+    Sph,
+    /// Shepard-renormalised SPH ([`rsph0_row`](super::rsph0_row)). Not linearly consistent.
+    Rsph0,
+    /// Randles–Libersky / Bonet–Lok corrected SPH ([`rsph1_row`](super::rsph1_row)). Linearly
+    /// consistent.
+    Rsph1,
+    /// Order-1 moving least squares, diffuse derivative ([`mls_row`](super::mls_row)). Linearly
+    /// consistent.
+    Mls,
+}
+
+impl GradientKind {
+    /// Every kind, in declaration order.
+    pub const ALL: [GradientKind; 4] = [
+        GradientKind::Sph,
+        GradientKind::Rsph0,
+        GradientKind::Rsph1,
+        GradientKind::Mls,
+    ];
+
+    /// Lower-case name: "sph", "rsph0", "rsph1", "mls".
+    pub fn name(self) -> &'static str {
+        match self {
+            GradientKind::Sph => "sph",
+            GradientKind::Rsph0 => "rsph0",
+            GradientKind::Rsph1 => "rsph1",
+            GradientKind::Mls => "mls",
+        }
+    }
+
+    /// The kind whose [`name`](Self::name) is `s` (exact match), if any.
+    pub fn from_name(s: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|k| k.name() == s)
+    }
+
+    /// `true` for the kinds that are exact on linear fields (RSPH1, MLS).
+    pub fn is_linearly_consistent(self) -> bool {
+        matches!(self, GradientKind::Rsph1 | GradientKind::Mls)
+    }
+}
+
+impl std::fmt::Display for GradientKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}

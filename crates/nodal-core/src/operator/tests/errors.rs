@@ -1,0 +1,80 @@
+//! Errors of [`build_gradient`].
+
+use super::*;
+
+#[test]
+fn collinear_stencils_are_singular_for_rsph1_and_mls_only() {
+    // Five nodes on a line in 2D: every moment matrix is rank one.
+    let points: Vec<Point<2>> = (0..5).map(|k| Point::<2>::new(0.1 * k as f64, 0.0)).collect();
+    let cloud = PointCloud::from_points(points, None, 0.1).unwrap();
+    let s = Setup::from_cloud(cloud, Volumes::Lattice);
+    for kind in GradientKind::ALL {
+        let result = build_gradient(
+            kind,
+            &s.cloud.points,
+            &s.neighbours,
+            &s.kernels,
+            &s.volumes,
+        );
+        if kind.is_linearly_consistent() {
+            match result {
+                Err(OperatorError::SingularMoment { node, condition }) => {
+                    assert_eq!(node, 0, "{kind}: the lowest failing node is reported");
+                    assert!(condition > MAX_MOMENT_CONDITION, "{kind}: {condition}");
+                }
+                other => panic!("{kind}: {other:?}"),
+            }
+        } else {
+            assert!(result.is_ok(), "{kind}");
+        }
+    }
+}
+
+#[test]
+fn nearly_collinear_stencil_is_rejected_by_the_condition_threshold() {
+    let points: Vec<Point<2>> = (0..5)
+        .map(|k| Point::<2>::new(0.1 * k as f64, 1e-7 * (k * k) as f64))
+        .collect();
+    let cloud = PointCloud::from_points(points, None, 0.1).unwrap();
+    let s = Setup::from_cloud(cloud, Volumes::Lattice);
+    let result = build_gradient(
+        GradientKind::Mls,
+        &s.cloud.points,
+        &s.neighbours,
+        &s.kernels,
+        &s.volumes,
+    );
+    assert!(
+        matches!(result, Err(OperatorError::SingularMoment { condition, .. }) if condition.is_finite()),
+        "{result:?}"
+    );
+}
+
+#[test]
+fn bad_inputs_are_reported() {
+    let s = Setup::<2>::unit_box(0.2, Layout::Lattice, BoundaryMode::Embedded, Volumes::Lattice);
+    let (points, nb, k) = (&s.cloud.points, &s.neighbours, &s.kernels);
+    let short = &s.volumes[1..];
+    assert_eq!(
+        build_gradient(GradientKind::Sph, points, nb, k, short),
+        Err(OperatorError::LengthMismatch {
+            what: "volumes",
+            expected: points.len(),
+            found: points.len() - 1,
+        })
+    );
+    let mut volumes = s.volumes.clone();
+    volumes[3] = -1.0;
+    assert_eq!(
+        build_gradient(GradientKind::Rsph0, points, nb, k, &volumes),
+        Err(OperatorError::InvalidVolume {
+            node: 3,
+            volume: -1.0
+        })
+    );
+    volumes[3] = f64::NAN;
+    assert!(matches!(
+        build_gradient(GradientKind::Mls, points, nb, k, &volumes),
+        Err(OperatorError::InvalidVolume { node: 3, .. })
+    ));
+}
