@@ -80,7 +80,10 @@ impl<'a, const D: usize> Stencil<'a, D> {
 
     /// `M⁻¹`, or [`OperatorError::SingularMoment`] at this node if `M` is not invertible or
     /// `κ_F(M) > MAX_MOMENT_CONDITION`.
-    pub fn checked_inverse(&self, m: SMatrix<f64, D, D>) -> Result<SMatrix<f64, D, D>, OperatorError> {
+    pub fn checked_inverse(
+        &self,
+        m: SMatrix<f64, D, D>,
+    ) -> Result<SMatrix<f64, D, D>, OperatorError> {
         let singular = |condition| OperatorError::SingularMoment {
             node: self.node,
             condition,

@@ -26,7 +26,9 @@ pub fn reverse_pairs(neighbours: &Neighbours) -> Vec<usize> {
                 let position = neighbours
                     .neighbours(j)
                     .binary_search(&(i as u32))
-                    .unwrap_or_else(|_| panic!("stencils are not symmetric: {j} ∈ N({i}), {i} ∉ N({j})"));
+                    .unwrap_or_else(|_| {
+                        panic!("stencils are not symmetric: {j} ∈ N({i}), {i} ∉ N({j})")
+                    });
                 offsets[j] + position
             })
         })

@@ -25,7 +25,9 @@ pub enum OperatorError {
     /// The moment matrix of a node (RSPH1 `B_i⁻¹`, MLS `M_i`) is singular or its condition
     /// number exceeds [`MAX_MOMENT_CONDITION`](super::MAX_MOMENT_CONDITION): the stencil has
     /// too few weighted neighbours, or they are (nearly) collinear / coplanar.
-    #[error("moment matrix of node {node} is singular or ill-conditioned (condition {condition:e})")]
+    #[error(
+        "moment matrix of node {node} is singular or ill-conditioned (condition {condition:e})"
+    )]
     SingularMoment {
         /// The node with the lowest index whose moment matrix failed.
         node: usize,

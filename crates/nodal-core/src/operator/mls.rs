@@ -1,8 +1,6 @@
 //! Order-1 moving least squares, diffuse derivative (Nayroles, Touzot & Villon 1992, Comput.
 //! Mech. 10; Lancaster & Salkauskas 1981, Math. Comp. 37).
 
-use nalgebra::SMatrix;
-
 use super::{OperatorError, Stencil};
 use crate::Point;
 

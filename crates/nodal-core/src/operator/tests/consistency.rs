@@ -16,8 +16,8 @@ fn check_consistency<const D: usize>(setup: &Setup<D>, label: &str) {
         assert!(constant.iter().all(|c| c.norm() == 0.0), "{label} {kind}");
         for i in 0..n {
             let range = setup.neighbours.offsets()[i]..setup.neighbours.offsets()[i + 1];
-            let row_sum = g.diagonal(&setup.neighbours, i)
-                + g.coefficients[range].iter().sum::<Point<D>>();
+            let row_sum =
+                g.diagonal(&setup.neighbours, i) + g.coefficients[range].iter().sum::<Point<D>>();
             assert!(row_sum.norm() <= 1e-12 * scale, "{label} {kind} node {i}");
         }
         // Linear consistency.
@@ -94,7 +94,8 @@ fn rsph1_and_mls_agree_with_their_definitions_on_one_node() {
     let mls = s.gradient(GradientKind::Mls);
     let start = s.neighbours.offsets()[i];
     let mut b = nalgebra::Matrix2::zeros();
-    let mut m = nalgebra::Matrix3::new(s.kernels.self_value, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+    let mut m =
+        nalgebra::Matrix3::new(s.kernels.self_value, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
     for (_, d, vj, w, dw) in st.pairs() {
         b += dw * vj * d.transpose();
         let p = nalgebra::Vector3::new(1.0, d[0], d[1]);
@@ -103,11 +104,16 @@ fn rsph1_and_mls_agree_with_their_definitions_on_one_node() {
     let (b, m) = (b.try_inverse().unwrap(), m.try_inverse().unwrap());
     for (l, (_, d, vj, w, dw)) in st.pairs().enumerate() {
         let expected = b * dw * vj;
-        assert!((rsph1.coefficients[start + l] - expected).norm() <= 1e-12 * expected.norm().max(1.0));
+        assert!(
+            (rsph1.coefficients[start + l] - expected).norm() <= 1e-12 * expected.norm().max(1.0)
+        );
         let full = m * nalgebra::Vector3::new(1.0, d[0], d[1]) * w;
         let expected = Point::<2>::new(full[1], full[2]);
         let got = mls.coefficients[start + l];
-        assert!((got - expected).norm() <= 1e-10 * expected.norm().max(1.0), "{got} {expected}");
+        assert!(
+            (got - expected).norm() <= 1e-10 * expected.norm().max(1.0),
+            "{got} {expected}"
+        );
     }
 }
 

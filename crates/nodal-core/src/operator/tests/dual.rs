@@ -87,9 +87,12 @@ fn compatibility_vectors_are_minus_volume_times_dual_of_one() {
                 assert!((c[j] - expected).norm() <= 1e-13 * scale, "{kind} node {j}");
             }
             let m = compatibility(&c, &s.volumes);
-            let (l2, max) = c.iter().zip(&s.volumes).fold((0.0, 0.0_f64), |(l2, max), (c, v)| {
-                (l2 + v * (c / *v).norm_squared(), max.max(dual_norm(c, *v)))
-            });
+            let (l2, max) = c
+                .iter()
+                .zip(&s.volumes)
+                .fold((0.0, 0.0_f64), |(l2, max), (c, v)| {
+                    (l2 + v * (c / *v).norm_squared(), max.max(dual_norm(c, *v)))
+                });
             assert!((m.l2 - l2.sqrt()).abs() <= 1e-12 * m.l2);
             assert_eq!(m.max, max);
         }
@@ -114,13 +117,20 @@ fn interior_compatibility_vanishes_on_an_exact_lattice() {
         let g = s.gradient(kind);
         let c = compatibility_vectors(&g, &s.neighbours, &reverse, &s.volumes, &zero);
         let margin = if kind == GradientKind::Sph { 1.0 } else { 2.0 } * support;
-        let scale = c.iter().zip(&s.volumes).map(|(c, v)| c.norm() / v).fold(0.0, f64::max);
+        let scale = c
+            .iter()
+            .zip(&s.volumes)
+            .map(|(c, v)| c.norm() / v)
+            .fold(0.0, f64::max);
         let mut interior = 0;
         for (j, x) in s.cloud.points.iter().enumerate() {
             if x.min() > margin && x.max() < 1.0 - margin {
                 interior += 1;
                 let defect = c[j].norm() / s.volumes[j];
-                assert!(defect <= 1e-10 * scale, "{kind} node {j}: {defect:e} vs {scale:e}");
+                assert!(
+                    defect <= 1e-10 * scale,
+                    "{kind} node {j}: {defect:e} vs {scale:e}"
+                );
             }
         }
         assert!(interior > 30, "{interior}");

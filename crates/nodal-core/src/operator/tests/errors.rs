@@ -5,17 +5,13 @@ use super::*;
 #[test]
 fn collinear_stencils_are_singular_for_rsph1_and_mls_only() {
     // Five nodes on a line in 2D: every moment matrix is rank one.
-    let points: Vec<Point<2>> = (0..5).map(|k| Point::<2>::new(0.1 * k as f64, 0.0)).collect();
+    let points: Vec<Point<2>> = (0..5)
+        .map(|k| Point::<2>::new(0.1 * k as f64, 0.0))
+        .collect();
     let cloud = PointCloud::from_points(points, None, 0.1).unwrap();
     let s = Setup::from_cloud(cloud, Volumes::Lattice);
     for kind in GradientKind::ALL {
-        let result = build_gradient(
-            kind,
-            &s.cloud.points,
-            &s.neighbours,
-            &s.kernels,
-            &s.volumes,
-        );
+        let result = build_gradient(kind, &s.cloud.points, &s.neighbours, &s.kernels, &s.volumes);
         if kind.is_linearly_consistent() {
             match result {
                 Err(OperatorError::SingularMoment { node, condition }) => {
@@ -52,7 +48,12 @@ fn nearly_collinear_stencil_is_rejected_by_the_condition_threshold() {
 
 #[test]
 fn bad_inputs_are_reported() {
-    let s = Setup::<2>::unit_box(0.2, Layout::Lattice, BoundaryMode::Embedded, Volumes::Lattice);
+    let s = Setup::<2>::unit_box(
+        0.2,
+        Layout::Lattice,
+        BoundaryMode::Embedded,
+        Volumes::Lattice,
+    );
     let (points, nb, k) = (&s.cloud.points, &s.neighbours, &s.kernels);
     let short = &s.volumes[1..];
     assert_eq!(

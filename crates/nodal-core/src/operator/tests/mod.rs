@@ -50,8 +50,13 @@ impl<const D: usize> Setup<D> {
     fn from_cloud(cloud: PointCloud<D>, volumes: Volumes) -> Self {
         let h = cloud.spacing;
         let kernel = Kernel::<D>::new(KernelKind::WendlandC2, SUPPORT_RATIO * h).unwrap();
-        let neighbours =
-            find_neighbours(&cloud.points, kernel.support(), SearchMethod::CellList, true).unwrap();
+        let neighbours = find_neighbours(
+            &cloud.points,
+            kernel.support(),
+            SearchMethod::CellList,
+            true,
+        )
+        .unwrap();
         let kernels = PairKernels::new(&cloud.points, &neighbours, &kernel);
         let volumes = match volumes {
             Volumes::Lattice => vec![h.powi(D as i32); cloud.len()],
@@ -112,10 +117,7 @@ impl<const D: usize> Setup<D> {
 
 /// `±25 %` jittered lattice with `seed`.
 fn jittered(seed: u64) -> Layout {
-    Layout::Jittered {
-        jitter: 0.25,
-        seed,
-    }
+    Layout::Jittered { jitter: 0.25, seed }
 }
 
 /// Uniform random numbers in `[−1, 1]`, one per node.
