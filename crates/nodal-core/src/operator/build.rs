@@ -16,8 +16,10 @@ use crate::Point;
 /// Inverting a matrix of condition `κ` loses about `log10 κ` digits, so `10¹⁰` still leaves about
 /// six correct digits in `a_ij` while rejecting matrices that are singular up to round-off
 /// (collinear stencils, isolated nodes). On healthy clouds (±25 % jitter, `H = 2.6 h`, fitted or
-/// embedded) the measured `κ_F` stays below `10²`; a value near the threshold means a degenerate
-/// stencil and a gradient that should not be trusted, so it is an error rather than a warning.
+/// embedded, 2D and 3D) the measured worst `κ_F` is about 6 (test
+/// `moment_matrices_of_healthy_clouds_are_far_from_the_threshold`); a value near the threshold
+/// means a degenerate stencil and a gradient that should not be trusted, so it is an error
+/// rather than a warning.
 pub const MAX_MOMENT_CONDITION: f64 = 1e10;
 
 /// Everything a row rule reads at node `i = node`: positions, volumes, the stencil `N(i)` and

@@ -8,13 +8,13 @@ use crate::Point;
 /// `σ_i = V_i W(0) + Σ_{k∈N(i)} V_k W_ik` (self term included) and
 /// `∇σ_i = Σ_{k∈N(i)} V_k ∇W_ik` (the self term has zero gradient).
 ///
-/// Choice made here (`METHOD.md` §2 leaves the slides' exact "order 0" variant open): the
-/// normalisation `σ_i` is frozen at the evaluation node `i` and differentiated with respect to
-/// `x_i` as `W_ij` is, i.e. `∇_{x_i}(W_ij/σ_i)` with `σ_i` a function of `x_i` only. The full
-/// (non-difference) form `Σ_j V_j u_j ∇(W_ij/σ_i)` is then already zero-order consistent,
-/// because `Σ_k V_k W_ik/σ_i = 1` identically; writing it in difference form only removes the
-/// round-off. Other variants (the Shepard-corrected gradient `∇_i u = Σ_j V_j (u_j − u_i) ∇W_ij / σ_i`
-/// of Bonet–Lok's "kernel correction", or a symmetric `σ_ij`) are not offered.
+/// Choice made here (`METHOD.md` §2 leaves the slides' exact "order 0" variant open): the exact
+/// gradient at `x = x_i` of the Shepard functions `ψ_j(x) = V_j W(|x − x_j|) / σ(x)`,
+/// `σ(x) = Σ_k V_k W(|x − x_k|)`, i.e. `∇σ` is kept. The full (non-difference) form
+/// `Σ_{j∈N(i)∪{i}} u_j ∇ψ_j(x_i)` is then already zero-order consistent, because `Σ_j ψ_j ≡ 1`;
+/// writing it in difference form only removes the round-off. Other readings of "order 0"
+/// (dividing the SPH gradient by `σ_i` without the `∇σ_i` term, or a pair-symmetric
+/// normalisation `σ_ij`) are not offered.
 /// Not linearly consistent. Never fails (`σ_i ≥ V_i W(0) > 0`).
 ///
 /// # Panics

@@ -79,3 +79,44 @@ fn bad_inputs_are_reported() {
         Err(OperatorError::InvalidVolume { node: 3, .. })
     ));
 }
+
+/// `κ_F` of the RSPH1 and MLS moment matrices of `s`, worst over the nodes.
+fn worst_conditions<const D: usize>(s: &Setup<D>) -> (f64, f64) {
+    let condition = |m: nalgebra::SMatrix<f64, D, D>| m.norm() * m.try_inverse().unwrap().norm();
+    (0..s.cloud.len()).fold((0.0_f64, 0.0_f64), |(rsph1, mls), i| {
+        let st = Stencil::new(i, &s.cloud.points, &s.neighbours, &s.kernels, &s.volumes);
+        let b = st
+            .pairs()
+            .fold(nalgebra::SMatrix::<f64, D, D>::zeros(), |m, p| {
+                m + (p.4 * p.2) * p.1.transpose()
+            });
+        let (m0, m1) = st
+            .pairs()
+            .fold((st.self_value, Point::<D>::zeros()), |(m0, m1), p| {
+                (m0 + p.3, m1 + p.1 * p.3)
+            });
+        let centroid = m1 / m0;
+        let schur = st
+            .pairs()
+            .fold(centroid * centroid.transpose() * st.self_value, |m, p| {
+                m + (p.1 - centroid) * (p.1 - centroid).transpose() * p.3
+            });
+        (rsph1.max(condition(b)), mls.max(condition(schur)))
+    })
+}
+
+#[test]
+fn moment_matrices_of_healthy_clouds_are_far_from_the_threshold() {
+    let mut worst = (0.0_f64, 0.0_f64);
+    for seed in [1, 2, 3] {
+        for boundary in [BoundaryMode::Embedded, BoundaryMode::Fitted] {
+            let s2 = Setup::<2>::unit_box(0.05, jittered(seed), boundary, Volumes::Shepard);
+            let s3 = Setup::<3>::unit_box(0.125, jittered(seed), boundary, Volumes::Shepard);
+            for (a, b) in [worst_conditions(&s2), worst_conditions(&s3)] {
+                worst = (worst.0.max(a), worst.1.max(b));
+            }
+        }
+    }
+    println!("worst κ_F: RSPH1 {:.1}, MLS {:.1}", worst.0, worst.1);
+    assert!(worst.0 < 1e2 && worst.1 < 1e2, "{worst:?}");
+}
