@@ -11,8 +11,8 @@ use crate::Point;
 /// Computed without the `(D+1)×(D+1)` matrix, by block elimination of the constant: with
 /// `d_j = x_j − x_i` (`d_i = 0`), `m_0 = Σ W_ij`, the weighted centroid `d̄ = Σ W_ij d_j / m_0`
 /// and the Schur complement `S_i = Σ W_ij (d_j − d̄)(d_j − d̄)ᵀ` (sums over `N(i) ∪ {i}`), the
-/// last `D` rows of `M_i⁻¹` are `[−S_i⁻¹ d̄, S_i⁻¹]`, hence `a_ij = W_ij S_i⁻¹ (d_j − d̄)`. `M_i` is
-/// invertible iff `S_i` is (`m_0 ≥ W(0) > 0`). Linear consistency:
+/// last `D` rows of `M_i⁻¹` are `[−S_i⁻¹ d̄, S_i⁻¹]`, hence `a_ij = W_ij S_i⁻¹ (d_j − d̄)`.
+/// `M_i` is invertible iff `S_i` is (`m_0 ≥ W(0) > 0`). Linear consistency:
 /// `Σ_j a_ij d_jᵀ = S_i⁻¹ Σ_j W_ij (d_j − d̄) d_jᵀ = S_i⁻¹ S_i = I`. The self coefficient
 /// `−W(0) S_i⁻¹ d̄` equals `−Σ_{j∈N(i)} a_ij`, so the difference form is the same operator.
 ///

@@ -129,3 +129,32 @@ fn names_round_trip() {
         ["sph", "rsph0", "rsph1", "mls"]
     );
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(24))]
+
+    /// Zero-order consistency of every kind and linear consistency of RSPH1 and MLS on any
+    /// jittered cloud of the unit square (up to ±30 %), fitted or embedded.
+    #[test]
+    fn consistency_holds_on_random_clouds(
+        seed in 0u64..10_000,
+        jitter in 0.0..0.3f64,
+        fitted in proptest::prelude::any::<bool>(),
+    ) {
+        let boundary = if fitted { BoundaryMode::Fitted } else { BoundaryMode::Embedded };
+        let s = Setup::<2>::unit_box(0.08, Layout::Jittered { jitter, seed }, boundary, Volumes::Shepard);
+        let n = s.cloud.len();
+        for kind in GradientKind::ALL {
+            let g = s.gradient(kind);
+            let constant = g.apply(&s.neighbours, &vec![1.0; n]);
+            proptest::prop_assert!(constant.iter().all(|c| c.norm() == 0.0), "{kind}");
+            if kind.is_linearly_consistent() {
+                let worst = g
+                    .consistency_errors(&s.neighbours, &s.cloud.points)
+                    .into_iter()
+                    .fold(0.0, f64::max);
+                proptest::prop_assert!(worst <= 1e-10, "{kind}: {worst:e}");
+            }
+        }
+    }
+}

@@ -164,8 +164,10 @@ proptest! {
     /// Random Γ anywhere (not only at boundary nodes) and random positive volumes.
     #[test]
     fn integration_by_parts_with_arbitrary_weights(seed in 0u64..10_000) {
-        let mut s = Setup::<2>::unit_box(0.1, jittered(seed), BoundaryMode::Fitted, Volumes::Lattice);
-        s.volumes = random_scalars(s.cloud.len(), seed).iter().map(|r| 0.01 * (1.5 + r)).collect();
+        let mut s =
+            Setup::<2>::unit_box(0.1, jittered(seed), BoundaryMode::Fitted, Volumes::Lattice);
+        let r = random_scalars(s.cloud.len(), seed);
+        s.volumes = r.iter().map(|r| 0.01 * (1.5 + r)).collect();
         let boundary = random_vectors::<2>(s.cloud.len(), seed + 11);
         for kind in GradientKind::ALL {
             let defect = integration_by_parts_defect(&s, &s.gradient(kind), &boundary, seed + 5);

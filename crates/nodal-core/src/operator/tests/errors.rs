@@ -40,9 +40,13 @@ fn nearly_collinear_stencil_is_rejected_by_the_condition_threshold() {
         &s.kernels,
         &s.volumes,
     );
+    let condition = match result {
+        Err(OperatorError::SingularMoment { condition, .. }) => condition,
+        other => panic!("{other:?}"),
+    };
     assert!(
-        matches!(result, Err(OperatorError::SingularMoment { condition, .. }) if condition.is_finite()),
-        "{result:?}"
+        condition.is_finite() && condition > MAX_MOMENT_CONDITION,
+        "{condition}"
     );
 }
 

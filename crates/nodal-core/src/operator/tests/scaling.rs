@@ -94,7 +94,8 @@ fn dual_of_one_on_an_exact_lattice_is_a_boundary_layer() {
         let (norms, deep) = dual_norms(kind, |_| Layout::Lattice, Volumes::Lattice, 2.0);
         let p = slope(&norms);
         println!(
-            "exact lattice, Lattice volumes, {:>5}: ‖∇*1‖_L2 = {} slope {p:.2}; deep-interior RMS {}",
+            "exact lattice, Lattice volumes, {:>5}: ‖∇*1‖_L2 = {} slope {p:.2}; \
+             deep-interior RMS {}",
             kind.name(),
             row(&norms),
             row(&deep),
