@@ -111,7 +111,10 @@ fn pinned_nodes<const D: usize>(points: &[Point<D>]) -> Result<Vec<usize>, Corre
             .enumerate()
             .map(|(k, p)| (k, distance(p)))
             .fold((0, 0.0), |acc, x| if x.1 > acc.1 { x } else { acc });
-        let scale = points.iter().map(|p| (p - origin).norm()).fold(0.0, f64::max);
+        let scale = points
+            .iter()
+            .map(|p| (p - origin).norm())
+            .fold(0.0, f64::max);
         if !(far > 1e-8 * scale) {
             return Err(CorrectionError::Degenerate(D + 1));
         }
@@ -207,12 +210,22 @@ pub fn correct_exact<const D: usize>(
     let multipliers: Vec<Vec<f64>> = (0..D)
         .map(|comp| {
             (0..n)
-                .map(|k| if reduced[k] == usize::MAX { 0.0 } else { solution[(reduced[k], comp)] })
+                .map(|k| {
+                    if reduced[k] == usize::MAX {
+                        0.0
+                    } else {
+                        solution[(reduced[k], comp)]
+                    }
+                })
                 .collect()
         })
         .collect();
     let gradient = corrected_coefficients(points, neighbours, w, volumes, gradient, &multipliers);
-    Ok(Corrected { gradient, multipliers, matrix_nonzeros })
+    Ok(Corrected {
+        gradient,
+        multipliers,
+        matrix_nonzeros,
+    })
 }
 
 /// `ã_ik = (I − Λ_i) a_ik + λ_ik`, `λ^c_ij = W_ij V_i r_ij(μ^c)`, `Λ_i = Σ_j λ_ij ⊗ (x_j − x_i)`.
@@ -249,10 +262,17 @@ pub fn corrected_coefficients<const D: usize>(
             let big_lambda = row
                 .iter()
                 .zip(&lambda)
-                .fold(SMatrix::<f64, D, D>::zeros(), |m, (&j, l)| m + l * (points[j as usize] - points[i]).transpose());
+                .fold(SMatrix::<f64, D, D>::zeros(), |m, (&j, l)| {
+                    m + l * (points[j as usize] - points[i]).transpose()
+                });
             let keep = SMatrix::<f64, D, D>::identity() - big_lambda;
-            a.iter().zip(&lambda).map(|(ak, lk)| keep * ak + lk).collect()
+            a.iter()
+                .zip(&lambda)
+                .map(|(ak, lk)| keep * ak + lk)
+                .collect()
         })
         .collect();
-    Gradient { coefficients: rows.into_iter().flatten().collect() }
+    Gradient {
+        coefficients: rows.into_iter().flatten().collect(),
+    }
 }

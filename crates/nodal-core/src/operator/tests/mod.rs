@@ -1,6 +1,7 @@
 //! Tests of the operators on generated clouds: consistency, integration by parts, compatibility.
 
 mod consistency;
+mod correction;
 mod dual;
 mod errors;
 mod scaling;
