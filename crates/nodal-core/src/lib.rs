@@ -11,6 +11,7 @@ pub mod geometry;
 pub mod kernel;
 pub mod neighbours;
 pub mod operator;
+pub mod volume;
 
 /// A point or vector of `R^D`.
 pub type Point<const D: usize> = nalgebra::SVector<f64, D>;

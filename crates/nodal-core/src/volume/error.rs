@@ -1,0 +1,75 @@
+//! [`VolumeError`]: why nodal volumes or boundary weights could not be computed.
+
+use crate::geometry::GeometryError;
+
+/// Why nodal volumes or boundary weights could not be computed.
+#[derive(Debug, thiserror::Error, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum VolumeError {
+    /// Two inputs that must describe the same nodes have different lengths.
+    #[error("{what} has {len} entries, expected {expected}")]
+    LengthMismatch {
+        /// Which input is too short or too long.
+        what: &'static str,
+        /// Its length.
+        len: usize,
+        /// The expected length.
+        expected: usize,
+    },
+    /// A node has a NaN or infinite coordinate.
+    #[error("node {node} has a non-finite coordinate")]
+    NonFinitePoint {
+        /// Index of the node.
+        node: usize,
+    },
+    /// The stencil does not certify the Voronoi cell of `node`: a vertex of the clipped cell lies
+    /// at `distance ≥ limit = ρ_i / 2` from `x_i` (`ρ_i` the largest stencil distance), so a node
+    /// outside the stencil might cut the cell. Use a larger support radius.
+    #[error(
+        "Voronoi cell of node {node} is not certified by its stencil: a vertex lies at \
+         {distance:.3e} from the node, limit {limit:.3e} (half the stencil radius)"
+    )]
+    UncertifiedCell {
+        /// Index of the node.
+        node: usize,
+        /// Distance of the farthest cell vertex from the node.
+        distance: f64,
+        /// Half the stencil radius `ρ_i / 2`.
+        limit: f64,
+    },
+    /// A geometric query failed while clipping the cell of `node`.
+    #[error("geometry query failed for the cell of node {node}: {source}")]
+    Geometry {
+        /// Index of the node.
+        node: usize,
+        /// The underlying error.
+        source: GeometryError,
+    },
+    /// The domain's bounding box is not finite.
+    #[error("the domain is unbounded; intersect it with a box")]
+    UnboundedDomain,
+    /// `samples_per_spacing` must be at least 1.
+    #[error("samples_per_spacing must be at least 1, got {0}")]
+    InvalidSamples(usize),
+    /// The background grid would have too many sub-cells.
+    #[error("the background grid would have {cells:.3e} sub-cells; reduce samples_per_spacing")]
+    TooManySubcells {
+        /// Number of sub-cells requested.
+        cells: f64,
+    },
+    /// No node has a neighbour, so no spacing can be inferred.
+    #[error("no node has a neighbour: cannot infer the spacing")]
+    NoNeighbours,
+    /// The geometric precondition cannot be met by changing the scalar weights alone: after the
+    /// least-norm solve, `‖A s' − c‖ / ‖c‖ = residual`.
+    #[error(
+        "the geometric precondition cannot be met by the boundary weights: relative residual \
+         {residual:.3e} after the least-norm fix (constraint rank {rank})"
+    )]
+    InconsistentPrecondition {
+        /// Relative residual of the constraints after the fix.
+        residual: f64,
+        /// Numerical rank of the constraint matrix.
+        rank: usize,
+    },
+}

@@ -1,0 +1,86 @@
+//! Nodal volumes `V_i` and boundary weights `Γ_b = s_b n_b` (`METHOD.md` §1, §4).
+//!
+//! * [`shepard_volumes`] — `V_i = 1 / Σ_j W_ij`, from cached pair kernels;
+//! * [`voronoi_cells_2d`] — Voronoi cells clipped by the domain, exact in 2D up to a
+//!   tolerance-driven refinement of curved arcs: `V_i = |cell_i ∩ Ω|`,
+//!   `Γ_i = ∫_{∂Ω ∩ cell_i} n dS`, `s_i = ∫_{∂Ω ∩ cell_i} dS`;
+//! * [`voronoi_cells_3d`] — the same quantities in 3D by a background sub-grid;
+//! * [`fix_boundary_weights`] — the minimal-norm change of the `s_b` that enforces the
+//!   geometric precondition `Σ_b s_b n_b = 0`, `Σ_b s_b n_b ⊗ x_b = (Σ_i V_i) I`;
+//!   [`precondition_gap`] measures it.
+//!
+//! Every driver runs per node (or per grid slab) on rayon and each task writes only its own
+//! output, so the results are identical to serial runs.
+
+mod cell2d;
+mod clip2d;
+mod error;
+mod fix;
+mod shepard;
+mod voronoi2d;
+mod voronoi3d;
+
+#[cfg(test)]
+mod tests2d;
+#[cfg(test)]
+mod tests_fix;
+
+pub use error::VolumeError;
+pub use fix::{fix_boundary_weights, precondition_gap, PreconditionGap};
+pub use shepard::shepard_volumes;
+pub use voronoi2d::voronoi_cells_2d;
+pub use voronoi3d::voronoi_cells_3d;
+
+use crate::neighbours::Neighbours;
+use crate::Point;
+
+/// Voronoi volumes and boundary weights of a cloud restricted to `Ω`.
+///
+/// Both `Γ_i` and `s_i` are kept, because they differ where `∂Ω ∩ cell_i` is not flat: at a
+/// corner node of the unit square `Γ = (−h/2, −h/2)` but `s = h`. `Γ_i` is what the discrete
+/// Stokes formula and the geometric precondition need (it telescopes: `Σ_i Γ_i = ∮ n dS = 0`
+/// exactly), while `s_i` is the right weight for boundary integrals of scalars
+/// (`Σ_b s_b g_b ≈ ∫ g dS`, Neumann loads, Nitsche terms). A unit normal per node is
+/// `n_i = Γ_i / |Γ_i|`; writing `Γ_i = s_i n_i` would then mis-measure corner lengths.
+#[derive(Clone, Debug, PartialEq)]
+pub struct VoronoiCells<const D: usize> {
+    /// `V_i`: measure of `cell_i ∩ Ω`.
+    pub volumes: Vec<f64>,
+    /// `Γ_i = ∫_{∂Ω ∩ cell_i} n dS` (outward), zero for cells not touching `∂Ω`. For a fitted
+    /// cloud these are the boundary weights `Γ_b` at the boundary nodes.
+    pub boundary: Vec<Point<D>>,
+    /// `s_i = ∫_{∂Ω ∩ cell_i} dS`, the scalar boundary measure.
+    pub boundary_measure: Vec<f64>,
+}
+
+impl<const D: usize> VoronoiCells<D> {
+    /// `Σ_i V_i`.
+    pub fn total_volume(&self) -> f64 {
+        self.volumes.iter().sum()
+    }
+
+    /// Indices of the nodes whose cell touches `∂Ω` (`s_i > 0`).
+    pub fn boundary_nodes(&self) -> Vec<usize> {
+        (0..self.boundary_measure.len())
+            .filter(|&i| self.boundary_measure[i] > 0.0)
+            .collect()
+    }
+}
+
+/// Same node count in `points` and `neighbours`, finite coordinates.
+fn check_inputs<const D: usize>(
+    points: &[Point<D>],
+    neighbours: &Neighbours,
+) -> Result<(), VolumeError> {
+    if neighbours.node_count() != points.len() {
+        return Err(VolumeError::LengthMismatch {
+            what: "neighbours",
+            len: neighbours.node_count(),
+            expected: points.len(),
+        });
+    }
+    match points.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
+        Some(node) => Err(VolumeError::NonFinitePoint { node }),
+        None => Ok(()),
+    }
+}

@@ -1,0 +1,86 @@
+//! Exact 2D Voronoi volumes clipped by the domain, and their boundary weights.
+
+use rayon::prelude::*;
+
+use super::cell2d::{bisector_cell, stencil_radius};
+use super::clip2d::{clip_cell, ClippedCell};
+use super::{check_inputs, VolumeError, VoronoiCells};
+use crate::geometry::Sdf;
+use crate::neighbours::Neighbours;
+use crate::Point;
+
+/// Voronoi cells of the nodes restricted to `Ω`, in 2D: `V_i = |cell_i ∩ Ω|`,
+/// `Γ_i = ∫_{∂Ω ∩ cell_i} n dS`, `s_i = ∫_{∂Ω ∩ cell_i} dS`.
+///
+/// **Cell.** `cell_i = {y : |y − x_i| ≤ |y − x_j| ∀ j ∈ N(i)}`, built by cutting the square of
+/// half-width `ρ_i = max_{j ∈ N(i)} |x_j − x_i|` (the stencil radius) centred on `x_i` with the
+/// bisectors of the stencil. The cell is **certified** when every vertex of `cell_i ∩ Ω` lies
+/// within `ρ_i / 2` of `x_i`: then every point of it is closer to `x_i` than to any node outside
+/// the stencil (those are at distance `≥ H > ρ_i` for a uniform search radius `H`), so it is the
+/// true Voronoi cell restricted to `Ω`. The square is larger than that disk, so a certified cell
+/// never touches the square, and the square's size does not matter beyond `ρ_i / 2`; taking it
+/// no larger than `ρ_i` keeps the outward part of boundary cells short (fewer sign changes of
+/// `φ` along an edge). Cells that reach the square fail certification.
+///
+/// **Clipping by Ω** (see the module notes): outside runs of the polygon are replaced by the
+/// boundary arc between the two crossings, through the domain's corner features, and curved arcs
+/// are refined until the projection of each chord midpoint moves by at most `1e-6 ρ_i`, with a
+/// parabolic correction of each chord's segment. Measured: `Σ V_i` within `3e-13` relative of the
+/// exact area for the disk and the plate with a hole (fitted and embedded clouds).
+/// `Γ_i` is exact up to the crossings' accuracy: `∫ n dS` over an arc from `a` to `b` is
+/// `R(b − a)`, `R(t) = (t_y, −t_x)`, so `Σ_i Γ_i = 0` to round-off.
+///
+/// For fitted clouds, `Γ_b` and `s_b` of the boundary nodes are the boundary weights of
+/// `METHOD.md` §1 (boundary nodes own the whole boundary, since interior nodes are at least `h/2`
+/// inside). Per-node work is independent (rayon), so the result equals the serial one.
+///
+/// # Errors
+/// [`VolumeError::LengthMismatch`] if `points` and `neighbours` disagree on the node count,
+/// [`VolumeError::NonFinitePoint`], [`VolumeError::UncertifiedCell`] naming the first node (in
+/// index order) whose cell is not certified, [`VolumeError::Geometry`] if a crossing fails.
+pub fn voronoi_cells_2d(
+    points: &[Point<2>],
+    neighbours: &Neighbours,
+    domain: &dyn Sdf<2>,
+) -> Result<VoronoiCells<2>, VolumeError> {
+    check_inputs(points, neighbours)?;
+    let features: Vec<Point<2>> = domain
+        .feature_points()
+        .into_iter()
+        .filter(|f| domain.distance(f).abs() <= 1e-12 * f.amax().max(1.0))
+        .collect();
+    let cells: Vec<ClippedCell> = (0..points.len())
+        .into_par_iter()
+        .map(|i| cell_of(points, neighbours, domain, &features, i))
+        .collect::<Result<_, _>>()?;
+    Ok(VoronoiCells {
+        volumes: cells.iter().map(|c| c.volume).collect(),
+        boundary: cells.iter().map(|c| c.boundary).collect(),
+        boundary_measure: cells.iter().map(|c| c.boundary_measure).collect(),
+    })
+}
+
+/// The clipped, certified cell of node `i`.
+fn cell_of(
+    points: &[Point<2>],
+    neighbours: &Neighbours,
+    domain: &dyn Sdf<2>,
+    features: &[Point<2>],
+    i: usize,
+) -> Result<ClippedCell, VolumeError> {
+    let rho = stencil_radius(points, neighbours, i);
+    let uncertified = |distance| VolumeError::UncertifiedCell {
+        node: i,
+        distance,
+        limit: 0.5 * rho,
+    };
+    if rho == 0.0 {
+        return Err(uncertified(f64::INFINITY));
+    }
+    let cell = bisector_cell(points, neighbours, i, rho);
+    let clipped = clip_cell(domain, features, &points[i], &cell, rho, i)?;
+    if clipped.reach >= 0.5 * rho {
+        return Err(uncertified(clipped.reach));
+    }
+    Ok(clipped)
+}
