@@ -13,14 +13,17 @@ use crate::Point;
 /// `Γ_i = ∫_{∂Ω ∩ cell_i} n dS`, `s_i = ∫_{∂Ω ∩ cell_i} dS`.
 ///
 /// **Cell.** `cell_i = {y : |y − x_i| ≤ |y − x_j| ∀ j ∈ N(i)}`, built by cutting the square of
-/// half-width `ρ_i = max_{j ∈ N(i)} |x_j − x_i|` (the stencil radius) centred on `x_i` with the
-/// bisectors of the stencil. The cell is **certified** when every vertex of `cell_i ∩ Ω` lies
-/// within `ρ_i / 2` of `x_i`: then every point of it is closer to `x_i` than to any node outside
-/// the stencil (those are at distance `≥ H > ρ_i` for a uniform search radius `H`), so it is the
-/// true Voronoi cell restricted to `Ω`. The square is larger than that disk, so a certified cell
-/// never touches the square, and the square's size does not matter beyond `ρ_i / 2`; taking it
-/// no larger than `ρ_i` keeps the outward part of boundary cells short (fewer sign changes of
-/// `φ` along an edge). Cells that reach the square fail certification.
+/// half-width `ρ = max_{i, j ∈ N(i)} |x_j − x_i|` (the stencil radius: the longest pair of the
+/// stencil set) centred on `x_i` with the bisectors of the stencil. The cell is **certified**
+/// when every vertex of `cell_i ∩ Ω` lies within `ρ / 2` of `x_i`: then every point of it is
+/// closer to `x_i` than to any node outside the stencil (for a uniform search radius `H`, as
+/// [`find_neighbours`](crate::neighbours::find_neighbours) makes, those are at distance
+/// `≥ H > ρ`), so it is the true Voronoi cell restricted to `Ω`. The square is larger than that
+/// disk, so a certified cell never touches it and its size does not matter beyond `ρ / 2`;
+/// taking it no larger than `ρ` keeps the outward part of boundary cells short (fewer sign
+/// changes of `φ` along an edge). Cells that reach the square fail certification. At
+/// `H = 2.6 h` lattice and fitted clouds certify; embedded clouds with jitter may not (a cell
+/// along the boundary reaches about `1.3 h` from its node), so use `H ≥ 3 h` there.
 ///
 /// **Clipping by Ω** (see the module notes): outside runs of the polygon are replaced by the
 /// boundary arc between the two crossings, through the domain's corner features, and curved arcs
@@ -49,9 +52,13 @@ pub fn voronoi_cells_2d(
         .into_iter()
         .filter(|f| domain.distance(f).abs() <= 1e-12 * f.amax().max(1.0))
         .collect();
+    let rho = (0..points.len())
+        .into_par_iter()
+        .map(|i| stencil_radius(points, neighbours, i))
+        .reduce(|| 0.0, f64::max);
     let cells: Vec<ClippedCell> = (0..points.len())
         .into_par_iter()
-        .map(|i| cell_of(points, neighbours, domain, &features, i))
+        .map(|i| cell_of(points, neighbours, domain, &features, rho, i))
         .collect::<Result<_, _>>()?;
     Ok(VoronoiCells {
         volumes: cells.iter().map(|c| c.volume).collect(),
@@ -66,15 +73,15 @@ fn cell_of(
     neighbours: &Neighbours,
     domain: &dyn Sdf<2>,
     features: &[Point<2>],
+    rho: f64,
     i: usize,
 ) -> Result<ClippedCell, VolumeError> {
-    let rho = stencil_radius(points, neighbours, i);
     let uncertified = |distance| VolumeError::UncertifiedCell {
         node: i,
         distance,
         limit: 0.5 * rho,
     };
-    if rho == 0.0 {
+    if neighbours.neighbours(i).is_empty() {
         return Err(uncertified(f64::INFINITY));
     }
     let cell = bisector_cell(points, neighbours, i, rho);
