@@ -23,6 +23,8 @@ mod voronoi3d;
 #[cfg(test)]
 mod tests2d;
 #[cfg(test)]
+mod tests3d;
+#[cfg(test)]
 mod tests_fix;
 
 pub use error::VolumeError;

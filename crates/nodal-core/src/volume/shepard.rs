@@ -69,9 +69,17 @@ mod tests {
             .iter()
             .position(|p| (p - Point::from([0.525, 0.525])).norm() < 1e-9)
             .unwrap();
-        assert!((v[centre] / (h * h) - 1.0).abs() < 2e-2, "{}", v[centre] / (h * h));
+        assert!(
+            (v[centre] / (h * h) - 1.0).abs() < 2e-2,
+            "{}",
+            v[centre] / (h * h)
+        );
         // Corner node (h/2 from both edges): the missing outside neighbours make V larger
         // (measured 1.60 h²), the known bias of Shepard volumes at free boundaries.
-        assert!(v[0] > 1.5 * h * h && v[0] < 2.0 * h * h, "{}", v[0] / (h * h));
+        assert!(
+            v[0] > 1.5 * h * h && v[0] < 2.0 * h * h,
+            "{}",
+            v[0] / (h * h)
+        );
     }
 }

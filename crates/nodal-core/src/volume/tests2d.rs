@@ -77,7 +77,10 @@ fn fitted_lattice_square_has_exact_cells() {
 }
 
 /// The precondition gap of `Γ_i` at `x_i`, with `s = |Γ_i|`, over the nodes with `Γ_i ≠ 0`.
-pub(super) fn gap_of<const D: usize>(points: &[Point<D>], cells: &VoronoiCells<D>) -> PreconditionGap {
+pub(super) fn gap_of<const D: usize>(
+    points: &[Point<D>],
+    cells: &VoronoiCells<D>,
+) -> PreconditionGap {
     let (x, s, n) = weights_of(points, cells);
     precondition_gap(&x, &s, &n, cells.total_volume()).unwrap()
 }
@@ -106,7 +109,10 @@ fn jittered_and_embedded_squares_sum_to_one() {
             let length: f64 = cells.boundary_measure.iter().sum();
             let gamma: Point<2> = cells.boundary.iter().sum();
             let gap = gap_of(&cloud.points, &cells);
-            eprintln!("square {mode:?} {layout:?}: |ΣV − 1| = {err:.2e}, |Σs − 4| = {:.2e}, {gap:?}", (length - 4.0).abs());
+            eprintln!(
+                "square {mode:?} {layout:?}: |ΣV − 1| = {err:.2e}, |Σs − 4| = {:.2e}, {gap:?}",
+                (length - 4.0).abs()
+            );
             assert!(err < 1e-12, "{mode:?} {layout:?}: {err:e}");
             assert!((length - 4.0).abs() < 1e-12);
             assert!(gamma.norm() < 1e-13);
@@ -187,7 +193,10 @@ fn too_small_a_stencil_is_reported() {
 
 #[test]
 fn parallel_equals_serial() {
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
     let (_, par) = cells_2d(&plate(), 0.05, JITTER, BoundaryMode::Embedded);
     let (_, ser) = pool.install(|| cells_2d(&plate(), 0.05, JITTER, BoundaryMode::Embedded));
     assert_eq!(par, ser);

@@ -14,30 +14,38 @@ const MAX_SUBCELLS: f64 = 4.0e9;
 /// Voronoi cells restricted to `Ω` in 3D, approximated on a background grid:
 /// `V_i ≈ |cell_i ∩ Ω|`, `Γ_i ≈ ∫_{∂Ω ∩ cell_i} n dS`, `s_i ≈ ∫_{∂Ω ∩ cell_i} dS`.
 ///
-/// **Grid.** Step `δ = h / samples_per_spacing`, `h` the median over nodes of the distance to
-/// the nearest stencil neighbour (exactly `h` on a lattice), over the domain's bounding box
-/// grown by `2δ` and aligned with its lower corner (box faces fall on sub-cell faces).
+/// **Grid.** Steps `δ_k = L_k / ⌈L_k / δ⌉ ≤ δ`, `δ = h / samples_per_spacing`, `h` the median
+/// over nodes of the distance to the nearest stencil neighbour (exactly `h` on a lattice), so
+/// that sub-cells tile the domain's bounding box `Π_k L_k` exactly, plus two layers outside.
 ///
-/// **Volumes.** Each sub-cell of centre `c` is assigned to the node nearest to `c` (kd-tree,
-/// then a walk on the stencils so that ties go to the lowest index) with the volume fraction
-/// `F = clamp(½ − φ(c)/w, 0, 1) δ³`, `w = δ |n|_1`, `n = ∇φ/|∇φ|`: the fraction of a cube cut by
-/// the plane `{φ = 0}` is a smooth ramp of width `w` in `φ`, of which `F` is the linear
-/// interpolant, exact at `0`, `½` and `1`. Faces, edges and corners of boxes aligned with the
-/// grid are therefore exact; on curved boundaries the error is `O(δ²)` per unit area with
-/// cancelling signs.
+/// **Volumes.** Each sub-cell `c` (centre `x_c`) near or inside `Ω` is owned by the node nearest
+/// to `x_c` (kd-tree, then a walk on the stencils so that ties go to the lowest index); `D_i` is
+/// the union of the sub-cells of node `i`. Its fraction inside `Ω` is
+/// `F_c = clamp(½ − φ(x_c)/w, 0, 1)`, `w = Σ_k δ_k |n_k|`, `n = ∇φ/|∇φ|`: a box cut by the plane
+/// `{φ = 0}` has an inside fraction that ramps from 1 to 0 over a width `w` of `φ`, and `F_c`
+/// is its linear interpolant (exact at `0`, `½`, `1`). `V_i = Σ_{c ∈ D_i} F_c |c|`. Faces, edges
+/// and corners of boxes aligned with the grid are exact; curved boundaries give an `O(δ²)` error.
 ///
-/// **Boundary.** A smeared surface delta: each sub-cell with `|φ(c)| < w` carries the surface
-/// measure `ds = (1 − |φ|/w)/w · δ³` (a hat of half-width `w` in `φ`, which sums to the area
-/// exactly for planes aligned with the grid) and `dΓ = n ds`, assigned to the node nearest to the
-/// projection `c − φ n` onto `∂Ω`.
+/// **Boundary vector.** `Γ_i = −Σ_{f ⊂ ∂D_i} F_f n_f A_f`, the sum over the grid faces `f`
+/// between a sub-cell of `i` and one of another node, with `n_f` the normal out of `D_i`, `A_f`
+/// the face area and `F_f` the mean fraction of the two sub-cells: the discrete form of
+/// `∫_{∂Ω ∩ cell_i} n dS = −∫_{∂cell_i ∩ Ω} n dS` (the divergence theorem on `cell_i ∩ Ω`).
+/// Interior faces cancel in pairs, so `Σ_i Γ_i = 0` to round-off, and on grid-aligned boxes
+/// `Γ_i` is exact.
 ///
-/// **Accuracy**, measured in this module's tests (fitted clouds, `h` the spacing, `m` =
-/// `samples_per_spacing`): lattice cube — volumes exact to round-off for even `m`,
-/// `Σ_i Γ_i = 0` and `Σ_i Γ_i ⊗ x_i = V I` to round-off; unit ball at `h = 0.2` —
-/// see the test `ball_volume_error_decreases` for `|Σ V − 4π/3|` against `m`.
+/// **Boundary measure.** A smeared surface delta: each sub-cell with `|φ| < w` carries
+/// `ds = (1 − |φ|/w)/w · |c|` (a hat of half-width `w`, exact in sum for planes aligned with the
+/// grid), owned by the node nearest to the projection `x_c − φ n` onto `∂Ω`.
+///
+/// **Accuracy**, measured in the tests (fitted clouds, `m = samples_per_spacing`):
+/// lattice cube `h = 1/8`, even `m`: every `V_i` exact to round-off, `Σ_i Γ_i = 0` and
+/// `Σ_i Γ_i ⊗ x_i = V I` to round-off, `Σ s_i − 6 = −0.085 (m = 2), −0.049 (m = 4)` (the hat
+/// misses part of the area along edges: `O(δ)`); ball `R = ½`, `h = 0.1`: relative error of
+/// `Σ V_i` `3.5e-3, 1.0e-3, 2.6e-4` and of `Σ s_i` `4.6e-3, 1.4e-3, 3.6e-4` for `m = 2, 4, 8`
+/// (second order), `|Σ Γ_i| / Σ s_i ≤ 3e-16`.
 ///
 /// Parallel over `z`-slabs of the grid; contributions are summed in grid order afterwards, so
-/// the result does not depend on the thread count.
+/// the result does not depend on the thread count. Memory: 12 bytes per sub-cell.
 ///
 /// # Errors
 /// [`VolumeError::InvalidSamples`] for `samples_per_spacing = 0`, [`VolumeError::NoNeighbours`]
@@ -54,57 +62,77 @@ pub fn voronoi_cells_3d(
         return Err(VolumeError::InvalidSamples(0));
     }
     let h = median_spacing(points, neighbours).ok_or(VolumeError::NoNeighbours)?;
-    let delta = h / samples_per_spacing as f64;
     let bbox = domain.bounding_box();
     if !bbox.is_finite() {
         return Err(VolumeError::UnboundedDomain);
     }
-    let origin = bbox.min.add_scalar(-2.0 * delta);
-    let counts: [usize; 3] =
-        std::array::from_fn(|k| ((bbox.max[k] - bbox.min[k]) / delta).ceil() as usize + 4);
-    let cells = counts.iter().map(|&n| n as f64).product::<f64>();
-    if cells > MAX_SUBCELLS {
-        return Err(VolumeError::TooManySubcells { cells });
-    }
+    let grid = Grid::new(&bbox, h / samples_per_spacing as f64)?;
     let coords: Vec<[f64; 3]> = points.iter().map(|p| (*p).into()).collect();
     let tree = ImmutableKdTree::<f64, 3>::new_from_slice(&coords)
         .map_err(|_| VolumeError::NoNeighbours)?;
-    let nearest = |x: &Point<3>| nearest_node(&tree, points, neighbours, x);
-    let sqrt3 = 3f64.sqrt();
-    let dv = delta.powi(3);
-    let slabs: Vec<Slab> = (0..counts[2])
+    let nearest = |x: &Point<3>| nearest_node(&tree, points, neighbours, x) as u32;
+    let d = grid.step;
+    let (dv, d_max) = (d.iter().product::<f64>(), d.max());
+    let layer = grid.counts[0] * grid.counts[1];
+    // Pass 1: fraction, owner and smeared surface measure of every sub-cell, slab by slab.
+    let slabs: Vec<Slab> = (0..grid.counts[2])
         .into_par_iter()
         .map(|iz| {
-            let mut slab = Slab::default();
-            for iy in 0..counts[1] {
-                for ix in 0..counts[0] {
-                    let idx = [ix, iy, iz];
-                    let c = Point::<3>::from_fn(|k, _| origin[k] + (idx[k] as f64 + 0.5) * delta);
-                    let phi = domain.distance(&c);
-                    if phi >= sqrt3 * delta {
-                        continue;
-                    }
-                    let n = (phi.abs() < sqrt3 * delta)
-                        .then(|| normal(domain, &c))
-                        .flatten();
-                    let fraction = match n {
-                        _ if phi <= -0.5 * sqrt3 * delta => 1.0,
-                        Some(n) => (0.5 - phi / (delta * n.lp_norm(1))).clamp(0.0, 1.0),
-                        None => f64::from(u8::from(phi < 0.0)),
-                    };
-                    if fraction > 0.0 {
-                        slab.volume.push((nearest(&c), fraction * dv));
-                    }
-                    if let Some(n) = n {
-                        let w = delta * n.lp_norm(1);
-                        if phi.abs() < w {
-                            let ds = (1.0 - phi.abs() / w) / w * dv;
-                            slab.surface.push((nearest(&(c - n * phi)), ds, n));
-                        }
-                    }
+            let mut slab = Slab {
+                fraction: vec![0.0; layer],
+                owner: vec![NONE; layer],
+                surface: Vec::new(),
+            };
+            for l in 0..layer {
+                let c = grid.centre([l % grid.counts[0], l / grid.counts[0], iz]);
+                let phi = domain.distance(&c);
+                if phi >= 2.0 * d_max {
+                    continue;
+                }
+                slab.owner[l] = nearest(&c);
+                let n = (phi.abs() < 2.0 * d_max)
+                    .then(|| normal(domain, &c))
+                    .flatten();
+                let w = n.map_or(d_max, |n| n.abs().dot(&d));
+                slab.fraction[l] = match n {
+                    _ if phi <= -0.5 * d.sum() => 1.0,
+                    Some(_) => (0.5 - phi / w).clamp(0.0, 1.0),
+                    None => f64::from(u8::from(phi < 0.0)),
+                };
+                if let Some(n) = n.filter(|_| phi.abs() < w) {
+                    let ds = (1.0 - phi.abs() / w) / w * dv;
+                    slab.surface.push((nearest(&(c - n * phi)) as usize, ds, n));
                 }
             }
             slab
+        })
+        .collect();
+    // Pass 2: Γ_i = −Σ_{faces f of ∂D_i} F_f n_f A_f over faces between sub-cells of two owners.
+    let (fraction, owner): (Vec<f64>, Vec<u32>) = slabs
+        .iter()
+        .flat_map(|s| s.fraction.iter().copied().zip(s.owner.iter().copied()))
+        .unzip();
+    let area = [d[1] * d[2], d[0] * d[2], d[0] * d[1]];
+    let fluxes: Vec<Vec<(u32, usize, f64)>> = (0..grid.counts[2])
+        .into_par_iter()
+        .map(|iz| {
+            let mut out = Vec::new();
+            for l in 0..layer {
+                let idx = [l % grid.counts[0], l / grid.counts[0], iz];
+                let a = iz * layer + l;
+                for k in 0..3 {
+                    if idx[k] + 1 >= grid.counts[k] {
+                        continue;
+                    }
+                    let b = a + [1, grid.counts[0], layer][k];
+                    let face = 0.5 * (fraction[a] + fraction[b]);
+                    if owner[a] != owner[b] && face > 0.0 {
+                        out.push((owner[a], k, -face * area[k]));
+                        out.push((owner[b], k, face * area[k]));
+                    }
+                }
+            }
+            out
         })
         .collect();
     let mut out = VoronoiCells {
@@ -112,22 +140,57 @@ pub fn voronoi_cells_3d(
         boundary: vec![Point::zeros(); points.len()],
         boundary_measure: vec![0.0; points.len()],
     };
-    for slab in &slabs {
-        for &(i, v) in &slab.volume {
-            out.volumes[i] += v;
+    for (&f, &o) in fraction.iter().zip(&owner) {
+        if f > 0.0 {
+            out.volumes[o as usize] += f * dv;
         }
-        for &(i, ds, n) in &slab.surface {
-            out.boundary_measure[i] += ds;
-            out.boundary[i] += n * ds;
-        }
+    }
+    for &(i, k, g) in fluxes.iter().flatten() {
+        out.boundary[i as usize][k] += g;
+    }
+    for &(i, ds, _) in slabs.iter().flat_map(|s| &s.surface) {
+        out.boundary_measure[i] += ds;
     }
     Ok(out)
 }
 
-/// Contributions of one `z`-slab of sub-cells, in grid order.
-#[derive(Default)]
+/// Owner of a sub-cell too far outside to matter.
+const NONE: u32 = u32::MAX;
+
+/// The background grid: `counts[k]` sub-cells of size `step[k]` from `origin`.
+struct Grid {
+    origin: Point<3>,
+    step: Point<3>,
+    counts: [usize; 3],
+}
+
+impl Grid {
+    /// Steps `δ_k = L_k / ⌈L_k / δ⌉ ≤ δ` that tile the box exactly, plus two layers outside.
+    fn new(bbox: &crate::geometry::Aabb<3>, delta: f64) -> Result<Self, VolumeError> {
+        let extent = bbox.extent();
+        let inner: [f64; 3] = std::array::from_fn(|k| (extent[k] / delta).ceil().max(1.0));
+        let cells = inner.iter().map(|n| n + 4.0).product::<f64>();
+        if !(cells <= MAX_SUBCELLS) {
+            return Err(VolumeError::TooManySubcells { cells });
+        }
+        let step = Point::<3>::from_fn(|k, _| extent[k] / inner[k]);
+        Ok(Self {
+            origin: bbox.min - step * 2.0,
+            step,
+            counts: std::array::from_fn(|k| inner[k] as usize + 4),
+        })
+    }
+
+    /// Centre of sub-cell `idx`.
+    fn centre(&self, idx: [usize; 3]) -> Point<3> {
+        Point::from_fn(|k, _| self.origin[k] + (idx[k] as f64 + 0.5) * self.step[k])
+    }
+}
+
+/// One `z`-slab of sub-cells: fractions and owners in grid order, surface contributions.
 struct Slab {
-    volume: Vec<(usize, f64)>,
+    fraction: Vec<f64>,
+    owner: Vec<u32>,
     surface: Vec<(usize, f64, Point<3>)>,
 }
 
@@ -159,7 +222,9 @@ fn nearest_node(
     x: &Point<3>,
 ) -> usize {
     let q: [f64; 3] = (*x).into();
-    let mut k = tree.query(&q).nearest_one::<SquaredEuclidean<f64>>()
+    let mut k = tree
+        .query(&q)
+        .nearest_one::<SquaredEuclidean<f64>>()
         .execute()
         .item as usize;
     loop {
