@@ -102,7 +102,7 @@ pub fn fix_boundary_weights<const D: usize>(
     let fixed = s + delta;
     let scale = c.norm().max(f64::MIN_POSITIVE);
     let after = (&a * &fixed - &c).norm() / scale;
-    if !(after <= RESIDUAL_TOLERANCE) {
+    if after.is_nan() || after > RESIDUAL_TOLERANCE {
         return Err(inconsistent(after));
     }
     Ok(fixed.iter().copied().collect())

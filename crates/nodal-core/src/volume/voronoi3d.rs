@@ -170,7 +170,7 @@ impl Grid {
         let extent = bbox.extent();
         let inner: [f64; 3] = std::array::from_fn(|k| (extent[k] / delta).ceil().max(1.0));
         let cells = inner.iter().map(|n| n + 4.0).product::<f64>();
-        if !(cells <= MAX_SUBCELLS) {
+        if cells.is_nan() || cells > MAX_SUBCELLS {
             return Err(VolumeError::TooManySubcells { cells });
         }
         let step = Point::<3>::from_fn(|k, _| extent[k] / inner[k]);
