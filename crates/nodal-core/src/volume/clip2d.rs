@@ -10,7 +10,7 @@ use crate::Point;
 const MAX_EDGE_DEPTH: u32 = 24;
 /// Largest subdivision depth of a boundary arc (chords down to `2^-40` of the arc's chord).
 const MAX_ARC_DEPTH: u32 = 40;
-/// A chord is accepted when its midpoint moves by at most this fraction of `ρ_i` when projected
+/// A chord is accepted when its midpoint moves by at most this fraction of the stencil radius `ρ` when projected
 /// onto `φ = 0`; the parabolic correction below makes the area error `O(θ⁵)` per chord.
 pub(super) const ARC_TOLERANCE: f64 = 1e-6;
 /// Newton steps of the projection onto `φ = 0`.
@@ -38,7 +38,7 @@ pub(super) struct ClippedCell {
 ///    vertices and crossings.
 /// 3. Each arc chord `[p, q]` is refined at its midpoint projected onto `φ = 0` (Newton steps
 ///    `x ← x − φ ∇φ/|∇φ|²`) until the projection moves the midpoint by at most
-///    `ARC_TOLERANCE · ρ_i`; each accepted chord adds the parabolic segment `⅔ |q − p| σ`
+///    `ARC_TOLERANCE · ρ`; each accepted chord adds the parabolic segment `⅔ |q − p| σ`
 ///    (`σ` the signed outward sagitta) to the area and `|q − p| + 8σ²/(3|q − p|)` to the length.
 ///
 /// `Γ_i = Σ_runs R(b − a)` with `R(t) = (t_y, −t_x)` is exact whatever the arc: `∫ n dS` over a

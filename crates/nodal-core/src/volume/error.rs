@@ -23,7 +23,7 @@ pub enum VolumeError {
         node: usize,
     },
     /// The stencil does not certify the Voronoi cell of `node`: a vertex of the clipped cell lies
-    /// at `distance ≥ limit = ρ_i / 2` from `x_i` (`ρ_i` the largest stencil distance), so a node
+    /// at `distance ≥ limit = ρ / 2` from `x_i` (`ρ` the longest stencil pair of the cloud), so a node
     /// outside the stencil might cut the cell. Use a larger support radius.
     #[error(
         "Voronoi cell of node {node} is not certified by its stencil: a vertex lies at \
@@ -34,7 +34,7 @@ pub enum VolumeError {
         node: usize,
         /// Distance of the farthest cell vertex from the node.
         distance: f64,
-        /// Half the stencil radius `ρ_i / 2`.
+        /// Half the stencil radius, `ρ / 2`.
         limit: f64,
     },
     /// A geometric query failed while clipping the cell of `node`.

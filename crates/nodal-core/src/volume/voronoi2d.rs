@@ -27,7 +27,7 @@ use crate::Point;
 ///
 /// **Clipping by Ω** (see the module notes): outside runs of the polygon are replaced by the
 /// boundary arc between the two crossings, through the domain's corner features, and curved arcs
-/// are refined until the projection of each chord midpoint moves by at most `1e-6 ρ_i`, with a
+/// are refined until the projection of each chord midpoint moves by at most `1e-6 ρ`, with a
 /// parabolic correction of each chord's segment. Measured: `Σ V_i` within `3e-13` relative of the
 /// exact area for the disk and the plate with a hole (fitted and embedded clouds).
 /// `Γ_i` is exact up to the crossings' accuracy: `∫ n dS` over an arc from `a` to `b` is
