@@ -123,12 +123,17 @@ impl<const D: usize> CellList<D> {
         build_rows(points.len(), parallel, |i, out| {
             let xi = &points[i];
             self.for_each_candidate_run(xi, |run| {
-                for k in run {
-                    let j = self.order[k];
-                    if j as usize != i && within(xi, &self.sorted[k], self.r2) {
-                        out.push(j);
-                    }
+                // Branch-free filter: write every candidate, advance only past the kept ones
+                // (a hit rate of 15–35 % makes a branch mispredict often).
+                let base = out.len();
+                out.resize(base + run.len(), 0);
+                let dst = &mut out[base..];
+                let mut kept = 0;
+                for (&j, xj) in self.order[run.clone()].iter().zip(&self.sorted[run]) {
+                    dst[kept] = j;
+                    kept += usize::from((j as usize != i) & within(xi, xj, self.r2));
                 }
+                out.truncate(base + kept);
             });
         })
     }
