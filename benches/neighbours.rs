@@ -50,7 +50,11 @@ fn bench_cloud<const D: usize>(c: &mut Criterion, n: usize) {
     let list = CellList::new(&points, radius).expect("valid cloud");
     let tree = KdTreeSearch::new(&points, radius).expect("valid cloud");
     let reference = list.neighbours(&points);
-    assert_eq!(reference, tree.par_neighbours(), "cell list and kd-tree disagree");
+    assert_eq!(
+        reference,
+        tree.par_neighbours(),
+        "cell list and kd-tree disagree"
+    );
     println!(
         "{name}: {n} points, {} directed pairs, mean neighbour count {:.2}, {} cells",
         reference.pair_count(),
@@ -79,9 +83,7 @@ fn bench_cloud<const D: usize>(c: &mut Criterion, n: usize) {
     group.bench_function("kdtree_build_parallel", |b| {
         b.iter(|| KdTreeSearch::par_new(black_box(&points), radius))
     });
-    group.bench_function("kdtree_search_serial", |b| {
-        b.iter(|| tree.neighbours())
-    });
+    group.bench_function("kdtree_search_serial", |b| b.iter(|| tree.neighbours()));
     group.bench_function("kdtree_search_parallel", |b| {
         b.iter(|| tree.par_neighbours())
     });
@@ -91,7 +93,10 @@ fn bench_cloud<const D: usize>(c: &mut Criterion, n: usize) {
         (SearchMethod::KdTree, false),
         (SearchMethod::KdTree, true),
     ] {
-        let id = format!("{method:?}_{}", if parallel { "parallel" } else { "serial" });
+        let id = format!(
+            "{method:?}_{}",
+            if parallel { "parallel" } else { "serial" }
+        );
         group.bench_function(BenchmarkId::new("find_neighbours", id), |b| {
             b.iter(|| find_neighbours(black_box(&points), radius, method, parallel))
         });

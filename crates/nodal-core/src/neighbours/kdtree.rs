@@ -28,6 +28,15 @@ pub struct KdTreeSearch<const D: usize> {
     r2: f64,
 }
 
+impl<const D: usize> std::fmt::Debug for KdTreeSearch<D> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("KdTreeSearch")
+            .field("points", &self.points.len())
+            .field("r2", &self.r2)
+            .finish_non_exhaustive()
+    }
+}
+
 impl<const D: usize> KdTreeSearch<D> {
     /// Builds the tree of `points` for support radius `radius` (serial construction).
     ///
@@ -70,6 +79,16 @@ impl<const D: usize> KdTreeSearch<D> {
             points: points.to_vec(),
             r2,
         })
+    }
+
+    /// Number of points in the tree.
+    pub fn len(&self) -> usize {
+        self.points.len()
+    }
+
+    /// Whether the tree holds no points.
+    pub fn is_empty(&self) -> bool {
+        self.points.is_empty()
     }
 
     /// Calls `f(j)` for every stored point with `|x_j − x|² < H²`, in tree order (not sorted).

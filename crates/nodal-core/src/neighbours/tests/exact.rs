@@ -93,6 +93,14 @@ fn huge_and_tiny_coordinates() {
     ];
     assert_all_agree(&points, 1.5);
     assert_all_agree(&points, 1e-310);
+    // kiddo documents `f64::MAX` as a coordinate it does not check for.
+    let at_max = [
+        Point::<2>::new(f64::MAX, 0.0),
+        Point::<2>::new(f64::MAX, 0.5),
+        Point::<2>::new(f64::MAX, 5.0),
+        Point::<2>::new(f64::MAX, f64::MAX),
+    ];
+    assert_all_agree(&at_max, 1.0);
 }
 
 #[test]
