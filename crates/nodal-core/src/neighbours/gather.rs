@@ -11,6 +11,8 @@ use super::Neighbours;
 /// balance two to a few dozen threads. Tiny under `cfg(test)` so that small test clouds
 /// exercise the chunked path.
 const CHUNK: usize = if cfg!(test) { 7 } else { 2048 };
+/// Chunks per rayon thread in one batch.
+const CHUNKS_PER_THREAD: usize = 8;
 
 /// Gathers rows `0..n` in node order into one CSR pair list.
 fn gather_range(
@@ -42,36 +44,31 @@ pub(crate) fn build_rows(
         gather_range(0..n, &mut offsets, &mut indices, &row);
         return Neighbours::from_parts_unchecked(offsets, indices);
     }
-    // Each chunk yields its row ends (relative to the chunk) and its indices.
-    let chunks: Vec<(Vec<usize>, Vec<u32>)> = (0..n.div_ceil(CHUNK))
-        .into_par_iter()
-        .map(|c| {
-            let range = c * CHUNK..((c + 1) * CHUNK).min(n);
-            let mut ends = Vec::with_capacity(range.len());
-            let mut indices = Vec::new();
-            gather_range(range, &mut ends, &mut indices, &row);
-            (ends, indices)
-        })
-        .collect();
+    // Batches of a few chunks per thread: each chunk yields its row ends (relative to the chunk)
+    // and its indices, appended in node order; dropping a batch before the next one lets the
+    // allocator reuse its memory (fewer page faults than keeping all chunks alive).
+    let batch = CHUNK * CHUNKS_PER_THREAD * rayon::current_num_threads();
     let mut offsets = Vec::with_capacity(n + 1);
     offsets.push(0);
-    for (ends, _) in &chunks {
-        let base = *offsets.last().unwrap_or(&0);
-        offsets.extend(ends.iter().map(|e| base + e));
+    let mut indices = Vec::new();
+    for first in (0..n).step_by(batch) {
+        let last = (first + batch).min(n);
+        let chunks: Vec<(Vec<usize>, Vec<u32>)> = (first..last)
+            .into_par_iter()
+            .step_by(CHUNK)
+            .map(|start| {
+                let range = start..(start + CHUNK).min(last);
+                let mut ends = Vec::with_capacity(range.len());
+                let mut chunk = Vec::new();
+                gather_range(range, &mut ends, &mut chunk, &row);
+                (ends, chunk)
+            })
+            .collect();
+        for (ends, chunk) in chunks {
+            let base = indices.len();
+            offsets.extend(ends.iter().map(|e| base + e));
+            indices.extend_from_slice(&chunk);
+        }
     }
-    let total = *offsets.last().unwrap_or(&0);
-    let mut indices = vec![0_u32; total];
-    // Copy every chunk into its own disjoint slice of the output, in parallel.
-    let mut slices = Vec::with_capacity(chunks.len());
-    let mut rest = indices.as_mut_slice();
-    for (_, chunk) in &chunks {
-        let (head, tail) = rest.split_at_mut(chunk.len());
-        slices.push(head);
-        rest = tail;
-    }
-    slices
-        .into_par_iter()
-        .zip(chunks.par_iter())
-        .for_each(|(dst, (_, src))| dst.copy_from_slice(src));
     Neighbours::from_parts_unchecked(offsets, indices)
 }
