@@ -123,10 +123,118 @@ fn pinned_nodes<const D: usize>(points: &[Point<D>]) -> Result<Vec<usize>, Corre
     Ok(chosen)
 }
 
+/// The reduced compatibility matrix: `S` with the rows and columns of `D + 1` pinned nodes
+/// removed (lower triangle, faer CSC), which is symmetric positive definite on a connected
+/// cloud.
+#[derive(Clone, Debug)]
+pub struct CompatibilityMatrix {
+    /// Lower triangle of the reduced `S`.
+    pub lower: SparseColMat<usize, f64>,
+    /// Reduced index of each node, `None` for a pinned node.
+    pub reduced: Vec<Option<usize>>,
+}
+
+impl CompatibilityMatrix {
+    /// Assembles `S = Σ_i V_i² R_iᵀ diag_j(W_ij) R_i` from the local matrices `R_i`, in parallel
+    /// (each node's local block is computed independently; faer sums the duplicates).
+    ///
+    /// # Errors
+    /// [`CorrectionError`] for a gradient that is not linearly consistent (tolerance 1e-8) or a
+    /// degenerate cloud.
+    pub fn assemble<const D: usize>(
+        points: &[Point<D>],
+        neighbours: &Neighbours,
+        w: &[f64],
+        volumes: &[f64],
+        gradient: &Gradient<D>,
+    ) -> Result<Self, CorrectionError> {
+        let n = points.len();
+        if let Some((node, error)) = gradient
+            .consistency_errors(neighbours, points)
+            .into_iter()
+            .enumerate()
+            .find(|(_, e)| !(*e <= 1e-8))
+        {
+            return Err(CorrectionError::NotLinearlyConsistent { node, error });
+        }
+        let pinned = pinned_nodes(points)?;
+        let mut reduced = vec![None; n];
+        let mut next = 0;
+        for (k, slot) in reduced.iter_mut().enumerate() {
+            if !pinned.contains(&k) {
+                *slot = Some(next);
+                next += 1;
+            }
+        }
+        let size = next;
+        let triplets: Vec<Triplet<usize, usize, f64>> = (0..n)
+            .into_par_iter()
+            .flat_map_iter(|i| {
+                let r = local_residual_matrix(i, points, neighbours, gradient);
+                let row = neighbours.neighbours(i);
+                let start = neighbours.offsets()[i];
+                let weights = &w[start..start + row.len()];
+                let scale = volumes[i] * volumes[i];
+                // S_local = V_i² R_iᵀ diag(W) R_i.
+                let mut wr = r.clone();
+                for (p, wp) in weights.iter().enumerate() {
+                    wr.row_mut(p).scale_mut(*wp * scale);
+                }
+                let local = r.transpose() * wr;
+                let global = |q: usize| if q == 0 { i } else { row[q - 1] as usize };
+                let m = row.len() + 1;
+                let mut out = Vec::with_capacity(m * (m + 1) / 2);
+                for q in 0..m {
+                    let Some(gq) = reduced[global(q)] else {
+                        continue;
+                    };
+                    for s in 0..m {
+                        if let Some(gs) = reduced[global(s)] {
+                            if gs >= gq {
+                                out.push(Triplet::new(gs, gq, local[(s, q)]));
+                            }
+                        }
+                    }
+                }
+                out
+            })
+            .collect();
+        let lower = SparseColMat::<usize, f64>::try_new_from_triplets(size, size, &triplets)
+            .map_err(|e| CorrectionError::Factorisation(format!("{e:?}")))?;
+        Ok(Self { lower, reduced })
+    }
+
+    /// The right-hand sides `−C^c` on the reduced numbering, one column per component.
+    pub fn right_hand_sides<const D: usize>(&self, c: &[Point<D>]) -> Mat<f64> {
+        let size = self.lower.nrows();
+        let mut rhs = Mat::<f64>::zeros(size, D);
+        for (cj, slot) in c.iter().zip(&self.reduced) {
+            if let Some(k) = slot {
+                for comp in 0..D {
+                    rhs[(*k, comp)] = -cj[comp];
+                }
+            }
+        }
+        rhs
+    }
+
+    /// Multiplier fields `μ^c` on all nodes from a reduced solution (pinned nodes hold 0).
+    pub fn expand(&self, solution: &Mat<f64>) -> Vec<Vec<f64>> {
+        (0..solution.ncols())
+            .map(|comp| {
+                self.reduced
+                    .iter()
+                    .map(|slot| slot.map_or(0.0, |k| solution[(k, comp)]))
+                    .collect()
+            })
+            .collect()
+    }
+}
+
 /// Corrects a linearly consistent `gradient` so that `C̃_j = Σ_i V_i Ã_ij − Γ_j = 0` (boundary
 /// terms `Γ_j` at nodes: fitted clouds). `c` holds the uncorrected compatibility vectors `C_j`
 /// and `w` the pair kernel values `W_ij`. The geometric precondition must hold for the result
-/// to be compatible (otherwise it is the least-squares compromise the pinning gives).
+/// to be compatible (otherwise the residual `C̃` is what remains orthogonal to the pinning).
 ///
 /// # Errors
 /// [`CorrectionError`] for a gradient that is not linearly consistent (tolerance 1e-8), a
@@ -139,87 +247,14 @@ pub fn correct_exact<const D: usize>(
     gradient: &Gradient<D>,
     c: &[Point<D>],
 ) -> Result<Corrected<D>, CorrectionError> {
-    let n = points.len();
-    if let Some((node, error)) = gradient
-        .consistency_errors(neighbours, points)
-        .into_iter()
-        .enumerate()
-        .find(|(_, e)| !(*e <= 1e-8))
-    {
-        return Err(CorrectionError::NotLinearlyConsistent { node, error });
-    }
-    let pinned = pinned_nodes(points)?;
-    // Reduced numbering: pinned nodes removed.
-    let mut reduced = vec![usize::MAX; n];
-    let mut next = 0;
-    for (k, slot) in reduced.iter_mut().enumerate() {
-        if !pinned.contains(&k) {
-            *slot = next;
-            next += 1;
-        }
-    }
-    let size = next;
-    let triplets: Vec<Triplet<usize, usize, f64>> = (0..n)
-        .into_par_iter()
-        .flat_map_iter(|i| {
-            let r = local_residual_matrix(i, points, neighbours, gradient);
-            let row = neighbours.neighbours(i);
-            let start = neighbours.offsets()[i];
-            let weights = &w[start..start + row.len()];
-            let scale = volumes[i] * volumes[i];
-            // S_local = V_i² R_iᵀ diag(W) R_i.
-            let mut wr = r.clone();
-            for (p, wp) in weights.iter().enumerate() {
-                wr.row_mut(p).scale_mut(*wp * scale);
-            }
-            let local = r.transpose() * wr;
-            let global = |q: usize| if q == 0 { i } else { row[q - 1] as usize };
-            let m = row.len() + 1;
-            let mut out = Vec::with_capacity(m * (m + 1) / 2);
-            for q in 0..m {
-                let gq = reduced[global(q)];
-                if gq == usize::MAX {
-                    continue;
-                }
-                for s in 0..m {
-                    let gs = reduced[global(s)];
-                    if gs != usize::MAX && gs >= gq {
-                        out.push(Triplet::new(gs, gq, local[(s, q)]));
-                    }
-                }
-            }
-            out
-        })
-        .collect();
-    let s = SparseColMat::<usize, f64>::try_new_from_triplets(size, size, &triplets)
-        .map_err(|e| CorrectionError::Factorisation(format!("{e:?}")))?;
-    drop(triplets);
-    let matrix_nonzeros = s.compute_nnz();
+    let s = CompatibilityMatrix::assemble(points, neighbours, w, volumes, gradient)?;
+    let matrix_nonzeros = s.lower.compute_nnz();
     let llt = s
+        .lower
         .sp_cholesky(Side::Lower)
         .map_err(|e| CorrectionError::Factorisation(format!("{e:?}")))?;
-    let mut rhs = Mat::<f64>::zeros(size, D);
-    for (k, cj) in c.iter().enumerate() {
-        if reduced[k] != usize::MAX {
-            for comp in 0..D {
-                rhs[(reduced[k], comp)] = -cj[comp];
-            }
-        }
-    }
-    let solution = llt.solve(&rhs);
-    let multipliers: Vec<Vec<f64>> = (0..D)
-        .map(|comp| {
-            (0..n)
-                .map(|k| {
-                    if reduced[k] == usize::MAX {
-                        0.0
-                    } else {
-                        solution[(reduced[k], comp)]
-                    }
-                })
-                .collect()
-        })
-        .collect();
+    let solution = llt.solve(&s.right_hand_sides(c));
+    let multipliers = s.expand(&solution);
     let gradient = corrected_coefficients(points, neighbours, w, volumes, gradient, &multipliers);
     Ok(Corrected {
         gradient,

@@ -25,7 +25,9 @@ mod rsph1;
 mod sph;
 
 pub use build::{build_gradient, Stencil, MAX_MOMENT_CONDITION};
-pub use correction::{correct_exact, corrected_coefficients, Corrected, CorrectionError};
+pub use correction::{
+    correct_exact, corrected_coefficients, CompatibilityMatrix, Corrected, CorrectionError,
+};
 pub use dual::{
     compatibility, compatibility_vectors, divergence, dual_gradient, reverse_pairs, Compatibility,
 };
