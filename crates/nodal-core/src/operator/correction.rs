@@ -115,7 +115,7 @@ fn pinned_nodes<const D: usize>(points: &[Point<D>]) -> Result<Vec<usize>, Corre
             .iter()
             .map(|p| (p - origin).norm())
             .fold(0.0, f64::max);
-        if !(far > 1e-8 * scale) {
+        if far.is_nan() || far <= 1e-8 * scale {
             return Err(CorrectionError::Degenerate(D + 1));
         }
         chosen.push(best);
@@ -153,7 +153,7 @@ impl CompatibilityMatrix {
             .consistency_errors(neighbours, points)
             .into_iter()
             .enumerate()
-            .find(|(_, e)| !(*e <= 1e-8))
+            .find(|(_, e)| e.is_nan() || **e > 1e-8)
         {
             return Err(CorrectionError::NotLinearlyConsistent { node, error });
         }
