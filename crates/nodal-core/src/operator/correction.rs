@@ -153,7 +153,7 @@ impl CompatibilityMatrix {
             .consistency_errors(neighbours, points)
             .into_iter()
             .enumerate()
-            .find(|(_, e)| e.is_nan() || **e > 1e-8)
+            .find(|(_, e)| e.is_nan() || *e > 1e-8)
         {
             return Err(CorrectionError::NotLinearlyConsistent { node, error });
         }
