@@ -82,7 +82,7 @@ fn every_case_runs_and_its_frames_match_the_summary() {
         let pvd = std::fs::read_to_string(dir.join(format!("{name}.pvd"))).unwrap();
         let frame = pvd
             .split("file=\"")
-            .nth(1)
+            .last()
             .unwrap()
             .split('"')
             .next()
@@ -329,4 +329,68 @@ fn results_do_not_depend_on_the_thread_count() {
         frames.push(std::fs::read(dir.join("cloud_square_0000.vtp")).unwrap());
     }
     assert_eq!(frames[0], frames[1]);
+}
+
+fn run_summary(case: &str, extra: &[&str]) -> serde_json::Value {
+    let out = tempfile::tempdir().unwrap();
+    let dir = out.path().join("o");
+    let mut args = vec!["run", case, "--out", dir.to_str().unwrap(), "-q"];
+    args.extend_from_slice(extra);
+    let o = nodal(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    read_json(&dir.join("summary.json"))
+}
+
+#[test]
+fn uncorrected_compatibility_defect_grows_like_one_over_h() {
+    // METHOD.md §1: ‖∇*1‖_L2 ∝ h^-1 for linearly consistent gradients on jittered clouds.
+    for gradient in ["rsph1", "mls"] {
+        let s = run_summary(
+            "cases/operators_square.toml",
+            &["--set", &format!("operators.gradient={gradient}")],
+        );
+        let rate = s["study"]["rate_compat_error_l2"].as_f64().unwrap();
+        assert!((-1.3..=-0.7).contains(&rate), "{gradient}: rate {rate}");
+        assert!(s["metrics"]["consistency_error_max"].as_f64().unwrap() <= 1e-10);
+    }
+}
+
+#[test]
+fn exact_correction_reaches_round_off_in_2d_and_3d() {
+    for (case, extra) in [
+        ("cases/operators_box_3d.toml", vec![]),
+        (
+            "cases/operators_square.toml",
+            vec![
+                "--set",
+                "operators.correction=exact",
+                "--set",
+                "study.spacings=[0.05, 0.025]",
+            ],
+        ),
+        (
+            "cases/operators_disk_embedded.toml",
+            vec![
+                "--set",
+                "operators.correction=exact",
+                "--set",
+                "study.spacings=[0.05, 0.025]",
+            ],
+        ),
+    ] {
+        let s = run_summary(case, &extra);
+        let m = &s["metrics"];
+        let before = m["compat_error_max_initial"].as_f64().unwrap();
+        let after = m["compat_error_max"].as_f64().unwrap();
+        assert!(before > 1.0, "{case}: uncorrected defect {before}");
+        assert!(
+            after <= 1e-10 * before,
+            "{case}: corrected {after:.3e} vs {before:.3e}"
+        );
+        assert!(
+            m["consistency_error_max"].as_f64().unwrap() <= 1e-10,
+            "{case}"
+        );
+        assert!(m["precondition_gap"].as_f64().unwrap() <= 1e-12, "{case}");
+    }
 }

@@ -10,8 +10,9 @@ use anyhow::Context;
 use nodal_core::cloud::{estimate_node_count, generate, PointCloud};
 use nodal_core::geometry::{estimate_measure, Shape};
 use nodal_core::kernel::Kernel;
-use nodal_core::neighbours::find_neighbours;
+use nodal_core::volume::{Dim, VoronoiCellsIn};
 
+use crate::case::schema::Problem;
 use crate::case::settings::cloud_error;
 use crate::case::shapes::build_shape;
 use crate::case::{load_case, CaseFile, CloudSource, Override, Settings};
@@ -20,8 +21,8 @@ use crate::io::atomic::write_atomic;
 use crate::io::import::read_points;
 use crate::io::series::Series;
 use crate::io::summary::{Metrics, Study, Summary};
-use crate::io::vtk::{coordinates, write_frame};
-use crate::problems::cloud;
+use crate::io::vtk::{coordinates, write_frame, Field};
+use crate::problems::{cloud, operators};
 use crate::progress::{Progress, Verbosity};
 
 /// Default of `--max-nodes`.
@@ -199,7 +200,10 @@ fn execute_in<const D: usize>(
     case: &CaseFile,
     settings: &Settings,
     options: &RunOptions,
-) -> anyhow::Result<Outcome> {
+) -> anyhow::Result<Outcome>
+where
+    Dim<D>: VoronoiCellsIn<D>,
+{
     let total_start = Instant::now();
     let runs = settings.spacings.len();
     let progress = Progress::new(
@@ -215,10 +219,6 @@ fn execute_in<const D: usize>(
     }
     let mut timings = Metrics::new();
     let mut clock = Instant::now();
-    let mut lap = |timings: &mut Metrics, stage: &str| {
-        *timings.entry(stage.to_string()).or_insert(0.0) += clock.elapsed().as_secs_f64();
-        clock = Instant::now();
-    };
     progress.stage("geometry");
     let geometry = build_geometry::<D>(case)?;
     let domain_measure = match &geometry.domain {
@@ -227,14 +227,14 @@ fn execute_in<const D: usize>(
         }
         _ => None,
     };
-    lap(&mut timings, "geometry");
+    lap(&mut timings, "geometry", &mut clock);
     progress.stage("cloud");
     let clouds = build_clouds(settings, &geometry, options.max_nodes)?;
     let regions: Vec<_> = clouds
         .iter()
         .map(|c| select_regions(&geometry, c))
         .collect::<Result<_, _>>()?;
-    lap(&mut timings, "cloud");
+    lap(&mut timings, "cloud", &mut clock);
     let kernels: Vec<Kernel<D>> = clouds
         .iter()
         .map(|c| Kernel::new(settings.kernel, settings.support_ratio * c.spacing))
@@ -281,14 +281,24 @@ fn execute_in<const D: usize>(
     let mut run_metrics = Vec::with_capacity(runs);
     for (k, ((cloud, regions), kernel)) in clouds.iter().zip(&regions).zip(&kernels).enumerate() {
         let run_start = Instant::now();
-        progress.stage(&format!("run {}/{runs}: neighbours", k + 1));
-        let neighbours = find_neighbours(&cloud.points, kernel.support(), settings.search, true)
-            .context("neighbour search failed")?;
-        progress.advance();
-        lap(&mut timings, "neighbours");
-        progress.stage(&format!("run {}/{runs}: kernel sums", k + 1));
-        let shepard = cloud::shepard_sums(cloud, &neighbours, kernel);
-        let mut metrics = cloud::metrics(cloud, &neighbours, &shepard);
+        progress.stage(&format!(
+            "run {}/{runs}: {}",
+            k + 1,
+            settings.problem.name()
+        ));
+        let evaluation = match settings.problem {
+            Problem::Cloud => cloud::evaluate(cloud, kernel, settings.search)?,
+            Problem::Operators => {
+                let domain = geometry.domain.as_deref().expect("checked by Settings");
+                operators::evaluate(cloud, kernel, domain, &settings.operators, settings.search)?
+            }
+            other => unreachable!("problem {other:?} is rejected by Settings"),
+        };
+        for (stage, seconds) in &evaluation.timings {
+            *timings.entry(stage.clone()).or_insert(0.0) += seconds;
+        }
+        let mut metrics = evaluation.metrics;
+        let mut fields = evaluation.fields;
         metrics.insert("spacing".into(), cloud.spacing);
         if let Some(m) = domain_measure {
             metrics.insert("domain_measure".into(), m);
@@ -298,9 +308,11 @@ fn execute_in<const D: usize>(
                 format!("region_{name}_nodes"),
                 flags.iter().filter(|f| **f > 0).count() as f64,
             );
+            fields.push(Field::flag(&format!("region_{name}"), flags.clone()));
         }
         progress.advance();
-        lap(&mut timings, "kernel_sums");
+        progress.advance();
+        clock = Instant::now();
         progress.stage(&format!("run {}/{runs}: output", k + 1));
         let run_dir = if settings.is_study {
             directory.join(format!("run_{k}"))
@@ -310,7 +322,6 @@ fn execute_in<const D: usize>(
         std::fs::create_dir_all(&run_dir)
             .with_context(|| format!("cannot create {}", run_dir.display()))?;
         let frame = format!("{}_0000.vtp", settings.name);
-        let fields = cloud::fields(cloud, &neighbours, shepard, regions);
         write_frame(
             &run_dir.join(&frame),
             &settings.name,
@@ -338,7 +349,7 @@ fn execute_in<const D: usize>(
         }
         .with_context(|| format!("cannot write {}", top_series.path().display()))?;
         progress.advance();
-        lap(&mut timings, "output");
+        lap(&mut timings, "output", &mut clock);
         progress.advance();
         progress.info(&format!(
             "run {}/{runs}: h = {}: {} nodes, {:.1} neighbours per node ({:.2} s)",
@@ -387,6 +398,12 @@ fn execute_in<const D: usize>(
         summary,
         directory: Some(directory),
     })
+}
+
+/// Adds the time since `clock` to `timings[stage]` and restarts the clock.
+fn lap(timings: &mut Metrics, stage: &str, clock: &mut Instant) {
+    *timings.entry(stage.to_string()).or_insert(0.0) += clock.elapsed().as_secs_f64();
+    *clock = Instant::now();
 }
 
 fn summary(

@@ -57,7 +57,7 @@ pub struct CaseSection {
 pub enum Problem {
     /// Build the cloud and its neighbourhoods, report their statistics.
     Cloud,
-    /// Meshless operators (planned).
+    /// Meshless operators: volumes, gradient, compatibility, correction.
     Operators,
     /// Static diffusion (planned).
     Diffusion,
@@ -198,6 +198,68 @@ pub struct OperatorsSection {
     /// `operators.support`: support radius `H` over spacing `h`.
     #[serde(default = "default_support")]
     pub support: f64,
+    /// `operators.gradient` (problem `"operators"`).
+    #[serde(default)]
+    pub gradient: GradientName,
+    /// `operators.volumes` (problem `"operators"`).
+    #[serde(default)]
+    pub volumes: VolumesName,
+    /// `operators.correction` (problem `"operators"`).
+    #[serde(default)]
+    pub correction: CorrectionName,
+    /// `operators.correction_tolerance`: target `‖∇̃*1‖_L2` of the approximate correction.
+    #[serde(default = "default_tolerance")]
+    pub correction_tolerance: f64,
+    /// `operators.voronoi_samples`: sub-cells per spacing of the 3D Voronoi approximation.
+    #[serde(default = "default_voronoi_samples")]
+    pub voronoi_samples: i64,
+}
+
+fn default_tolerance() -> f64 {
+    1.0
+}
+
+fn default_voronoi_samples() -> i64 {
+    4
+}
+
+/// `operators.gradient`.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum GradientName {
+    /// SPH.
+    Sph,
+    /// Shepard-renormalised SPH.
+    Rsph0,
+    /// Linearly corrected SPH (Randles–Libersky, Bonet–Lok).
+    #[default]
+    Rsph1,
+    /// Moving least squares, order 1, diffuse derivative.
+    Mls,
+}
+
+/// `operators.volumes`.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum VolumesName {
+    /// `V_i = 1 / Σ_j W_ij`.
+    Shepard,
+    /// Voronoi cells clipped by the domain.
+    #[default]
+    Voronoi,
+}
+
+/// `operators.correction`.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum CorrectionName {
+    /// The classical operator as it is.
+    #[default]
+    None,
+    /// The exact compatibility correction.
+    Exact,
+    /// A cheaper correction to `operators.correction_tolerance`.
+    Approximate,
 }
 
 fn default_support() -> f64 {
@@ -209,6 +271,11 @@ impl Default for OperatorsSection {
         Self {
             kernel: KernelName::default(),
             support: default_support(),
+            gradient: GradientName::default(),
+            volumes: VolumesName::default(),
+            correction: CorrectionName::default(),
+            correction_tolerance: default_tolerance(),
+            voronoi_samples: default_voronoi_samples(),
         }
     }
 }

@@ -6,8 +6,12 @@ use std::path::{Path, PathBuf};
 use nodal_core::cloud::{BoundaryMode, CloudError, CloudSpec, Layout};
 use nodal_core::kernel::KernelKind;
 use nodal_core::neighbours::SearchMethod;
+use nodal_core::operator::GradientKind;
 
-use super::schema::{BoundaryName, CaseFile, KernelName, LayoutName, Problem, SearchName};
+use super::schema::{
+    BoundaryName, CaseFile, CorrectionName, GradientName, KernelName, LayoutName, Problem,
+    SearchName, VolumesName,
+};
 use crate::error::InputError;
 
 /// Largest accepted support ratio `H/h`: beyond it stencils hold hundreds of nodes in 2D and
@@ -26,6 +30,21 @@ pub enum CloudSource {
     },
     /// Read from a CSV or VTK file (path resolved against the case file's folder).
     File(PathBuf),
+}
+
+/// Validated `[operators]` keys of problem `"operators"`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OperatorSettings {
+    /// `operators.gradient`.
+    pub gradient: GradientKind,
+    /// `operators.volumes`.
+    pub volumes: VolumesName,
+    /// `operators.correction`.
+    pub correction: CorrectionName,
+    /// `operators.correction_tolerance`.
+    pub tolerance: f64,
+    /// `operators.voronoi_samples`.
+    pub voronoi_samples: usize,
 }
 
 /// Everything about a case that does not depend on the dimension.
@@ -49,6 +68,8 @@ pub struct Settings {
     pub support_ratio: f64,
     /// `neighbours.search`.
     pub search: SearchMethod,
+    /// `[operators]` keys of problem `"operators"`.
+    pub operators: OperatorSettings,
     /// Output directory.
     pub output: PathBuf,
     /// Warnings about keys that have no effect.
@@ -79,11 +100,11 @@ impl Settings {
                 ))
             }
         };
-        if case.case.problem != Problem::Cloud {
+        if !matches!(case.case.problem, Problem::Cloud | Problem::Operators) {
             return Err(InputError::key(
                 "case.problem",
                 format!(
-                    "{:?} is planned but not available in this version; available: \"cloud\"",
+                    "{:?} is planned but not available in this version; available: \"cloud\", \"operators\"",
                     case.case.problem.name()
                 ),
             ));
@@ -131,6 +152,12 @@ impl Settings {
                 CloudSource::Generate { layout, boundary }
             }
         };
+        if case.case.problem == Problem::Operators && case.domain.is_none() {
+            return Err(InputError::key(
+                "domain",
+                "is required by problem \"operators\" (cells and boundary terms are clipped by it)",
+            ));
+        }
         let (spacings, is_study) = match &case.study {
             Some(study) => {
                 if study.spacings.is_empty() {
@@ -185,6 +212,7 @@ impl Settings {
             SearchName::KdTree => SearchMethod::KdTree,
             SearchName::BruteForce => SearchMethod::BruteForce,
         };
+        let operators = operator_settings(case)?;
         let output = case
             .output
             .directory
@@ -200,6 +228,7 @@ impl Settings {
             kernel,
             support_ratio,
             search,
+            operators,
             output,
             warnings,
         })
@@ -216,6 +245,53 @@ impl Settings {
             CloudSource::File(_) => None,
         }
     }
+}
+
+fn operator_settings(case: &CaseFile) -> Result<OperatorSettings, InputError> {
+    let o = &case.operators;
+    let gradient = match o.gradient {
+        GradientName::Sph => GradientKind::Sph,
+        GradientName::Rsph0 => GradientKind::Rsph0,
+        GradientName::Rsph1 => GradientKind::Rsph1,
+        GradientName::Mls => GradientKind::Mls,
+    };
+    if o.correction != CorrectionName::None && !gradient.is_linearly_consistent() {
+        return Err(InputError::key(
+            "operators.correction",
+            format!(
+                "the correction makes a linearly consistent gradient compatible; operators.gradient = {:?} is not linearly consistent (use \"rsph1\" or \"mls\")",
+                gradient.name()
+            ),
+        ));
+    }
+    if o.correction == CorrectionName::Approximate {
+        return Err(InputError::key(
+            "operators.correction",
+            "\"approximate\" is not available in this version; use \"exact\" or \"none\"",
+        ));
+    }
+    if !(o.correction_tolerance.is_finite() && o.correction_tolerance > 0.0) {
+        return Err(InputError::key(
+            "operators.correction_tolerance",
+            format!("must be positive, got {}", o.correction_tolerance),
+        ));
+    }
+    let voronoi_samples = match o.voronoi_samples {
+        s @ 1..=32 => s as usize,
+        s => {
+            return Err(InputError::key(
+                "operators.voronoi_samples",
+                format!("must be between 1 and 32, got {s}"),
+            ))
+        }
+    };
+    Ok(OperatorSettings {
+        gradient,
+        volumes: o.volumes,
+        correction: o.correction,
+        tolerance: o.correction_tolerance,
+        voronoi_samples,
+    })
 }
 
 fn kernel_kind(name: KernelName) -> KernelKind {

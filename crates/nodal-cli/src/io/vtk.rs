@@ -51,6 +51,15 @@ impl Field {
         }
     }
 
+    /// A vector field, padded to 3 components (`z = 0` in 2D).
+    pub fn vector<const D: usize>(name: &str, values: &[nodal_core::Point<D>]) -> Self {
+        Self {
+            name: name.into(),
+            components: 3,
+            values: Values::F64(coordinates(values)),
+        }
+    }
+
     /// A 0/1 flag field.
     pub fn flag(name: &str, values: Vec<u8>) -> Self {
         Self {

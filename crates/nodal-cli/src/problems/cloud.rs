@@ -1,12 +1,40 @@
 //! `problem = "cloud"`: the cloud, its stencils and kernel sums, and their statistics.
 
+use std::time::Instant;
+
+use anyhow::Context;
 use nodal_core::cloud::{NodeKind, PointCloud};
 use nodal_core::kernel::Kernel;
-use nodal_core::neighbours::Neighbours;
+use nodal_core::neighbours::{find_neighbours, Neighbours, SearchMethod};
 use rayon::prelude::*;
 
+use super::Evaluation;
 use crate::io::summary::Metrics;
 use crate::io::vtk::Field;
+
+/// Stencils, Shepard sums and their statistics for one run.
+pub fn evaluate<const D: usize>(
+    cloud: &PointCloud<D>,
+    kernel: &Kernel<D>,
+    search: SearchMethod,
+) -> anyhow::Result<Evaluation> {
+    let start = Instant::now();
+    let neighbours = find_neighbours(&cloud.points, kernel.support(), search, true)
+        .context("neighbour search")?;
+    let search_seconds = start.elapsed().as_secs_f64();
+    let start = Instant::now();
+    let shepard = shepard_sums(cloud, &neighbours, kernel);
+    let metrics = metrics(cloud, &neighbours, &shepard);
+    let fields = fields(cloud, &neighbours, shepard);
+    Ok(Evaluation {
+        metrics,
+        fields,
+        timings: vec![
+            ("neighbours".into(), search_seconds),
+            ("kernel_sums".into(), start.elapsed().as_secs_f64()),
+        ],
+    })
+}
 
 /// Shepard sums `σ_i = Σ_{j ∈ N(i) ∪ {i}} V W_ij` with the lattice volume `V = h^D` (a
 /// placeholder until nodal volumes exist): about 1 inside a uniform cloud, about 1/2 on a flat
@@ -91,10 +119,9 @@ pub fn fields<const D: usize>(
     cloud: &PointCloud<D>,
     neighbours: &Neighbours,
     shepard: Vec<f64>,
-    regions: &[(String, Vec<u8>)],
 ) -> Vec<Field> {
     let volume = cloud.spacing.powi(D as i32);
-    let mut fields = vec![
+    vec![
         Field::count("node_id", (0..cloud.len() as u32).collect()),
         Field::scalar("volume", vec![volume; cloud.len()]),
         Field::count(
@@ -110,9 +137,5 @@ pub fn fields<const D: usize>(
                 .collect(),
         ),
         Field::scalar("shepard_sum", shepard),
-    ];
-    for (name, flags) in regions {
-        fields.push(Field::flag(&format!("region_{name}"), flags.clone()));
-    }
-    fields
+    ]
 }

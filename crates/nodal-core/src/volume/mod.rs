@@ -7,15 +7,19 @@
 //! * [`voronoi_cells_3d`] — the same quantities in 3D by a background sub-grid;
 //! * [`fix_boundary_weights`] — the minimal-norm change of the `s_b` that enforces the
 //!   geometric precondition `Σ_b s_b n_b = 0`, `Σ_b s_b n_b ⊗ x_b = (Σ_i V_i) I`;
-//!   [`precondition_gap`] measures it.
+//!   [`precondition_gap`] measures it, and [`node_boundary_terms`] applies it to the boundary
+//!   terms carried by nodes;
+//! * [`VoronoiCellsIn`] picks the 2D or 3D construction for generic code.
 //!
 //! Every driver runs per node (or per grid slab) on rayon and each task writes only its own
 //! output, so the results are identical to serial runs.
 
 mod cell2d;
 mod clip2d;
+mod dimension;
 mod error;
 mod fix;
+mod node_boundary;
 mod shepard;
 mod voronoi2d;
 mod voronoi3d;
@@ -27,8 +31,10 @@ mod tests3d;
 #[cfg(test)]
 mod tests_fix;
 
+pub use dimension::{Dim, VoronoiCellsIn};
 pub use error::VolumeError;
 pub use fix::{fix_boundary_weights, precondition_gap, PreconditionGap};
+pub use node_boundary::{node_boundary_terms, NodeBoundary};
 pub use shepard::shepard_volumes;
 pub use voronoi2d::voronoi_cells_2d;
 pub use voronoi3d::voronoi_cells_3d;

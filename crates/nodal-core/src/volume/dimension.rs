@@ -1,0 +1,44 @@
+//! Dimension dispatch for the Voronoi cells: exact clipping in 2D, a sub-grid in 3D.
+
+use super::{voronoi_cells_2d, voronoi_cells_3d, VolumeError, VoronoiCells};
+use crate::geometry::Sdf;
+use crate::neighbours::Neighbours;
+use crate::Point;
+
+/// The dimension `D` as a type, for the few algorithms whose method differs with `D`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Dim<const D: usize>;
+
+/// Voronoi cells clipped by `Ω` in dimension `D`: [`voronoi_cells_2d`] (exact; the sample count
+/// is ignored) or [`voronoi_cells_3d`] (sub-grid of `samples_per_spacing` cells per spacing).
+pub trait VoronoiCellsIn<const D: usize> {
+    /// See the trait documentation.
+    fn voronoi_cells(
+        points: &[Point<D>],
+        neighbours: &Neighbours,
+        domain: &dyn Sdf<D>,
+        samples_per_spacing: usize,
+    ) -> Result<VoronoiCells<D>, VolumeError>;
+}
+
+impl VoronoiCellsIn<2> for Dim<2> {
+    fn voronoi_cells(
+        points: &[Point<2>],
+        neighbours: &Neighbours,
+        domain: &dyn Sdf<2>,
+        _samples_per_spacing: usize,
+    ) -> Result<VoronoiCells<2>, VolumeError> {
+        voronoi_cells_2d(points, neighbours, domain)
+    }
+}
+
+impl VoronoiCellsIn<3> for Dim<3> {
+    fn voronoi_cells(
+        points: &[Point<3>],
+        neighbours: &Neighbours,
+        domain: &dyn Sdf<3>,
+        samples_per_spacing: usize,
+    ) -> Result<VoronoiCells<3>, VolumeError> {
+        voronoi_cells_3d(points, neighbours, domain, samples_per_spacing)
+    }
+}
