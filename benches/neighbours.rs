@@ -1,7 +1,7 @@
 //! Neighbour search benchmarks: cell list vs kiddo kd-tree on jittered lattices.
 //!
-//! Clouds: `n` points of the lattice `h·ℤ^D` (first `n` of a `⌈n^{1/D}⌉^D` block), each
-//! coordinate jittered by up to ±25 % of `h`, support radius `H = 2.6 h`. Every search produces
+//! Clouds: about `n` nodes of the unit box, a lattice of step `h = n^{−1/D}` jittered by up to
+//! ±25 % of `h` per coordinate (`cloud::generate`), support radius `H = 2.6 h`. Every search produces
 //! the full CSR stencil set of all nodes. Run with
 //! `cargo bench --bench neighbours`.
 
@@ -9,43 +9,34 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use nodal_core::cloud::{generate, BoundaryMode, CloudSpec, Layout};
+use nodal_core::geometry::Cuboid;
 use nodal_core::neighbours::{find_neighbours, CellList, KdTreeSearch, SearchMethod};
 use nodal_core::Point;
 
-/// Lattice spacing.
-const H_SPACING: f64 = 1.0;
 /// Support radius in units of the spacing.
 const SUPPORT: f64 = 2.6;
 
-/// SplitMix64, uniform in `[0, 1)`: a simple deterministic generator.
-fn splitmix(state: &mut u64) -> f64 {
-    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    let mut z = *state;
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^= z >> 31;
-    (z >> 11) as f64 / (1_u64 << 53) as f64
-}
-
-/// `n` points of a jittered lattice (±25 % of `h`) in lattice order.
-fn jittered_lattice<const D: usize>(n: usize) -> Vec<Point<D>> {
-    let side = (n as f64).powf(1.0 / D as f64).ceil() as usize;
-    let mut state = 0x5EED;
-    (0..n)
-        .map(|mut flat| {
-            Point::<D>::from_fn(|_, _| {
-                let i = flat % side;
-                flat /= side;
-                (i as f64 + 0.25 * (2.0 * splitmix(&mut state) - 1.0)) * H_SPACING
-            })
-        })
-        .collect()
+/// About `n` nodes of a ±25 % jittered lattice filling the unit box (nodal's own generator).
+fn jittered_lattice<const D: usize>(n: usize) -> (Vec<Point<D>>, f64) {
+    let h = (n as f64).powf(-1.0 / D as f64);
+    let domain = Cuboid::new(Point::<D>::zeros(), Point::<D>::repeat(1.0)).expect("unit box");
+    let spec = CloudSpec {
+        spacing: h,
+        layout: Layout::Jittered {
+            jitter: 0.25,
+            seed: 1,
+        },
+        boundary: BoundaryMode::Embedded,
+    };
+    (generate(&domain, &spec).expect("valid spec").points, h)
 }
 
 /// All benches of one cloud.
 fn bench_cloud<const D: usize>(c: &mut Criterion, n: usize) {
-    let points = jittered_lattice::<D>(n);
-    let radius = SUPPORT * H_SPACING;
+    let (points, h) = jittered_lattice::<D>(n);
+    let n = points.len();
+    let radius = SUPPORT * h;
     let name = format!("neighbours_{D}d_{n}");
     let list = CellList::new(&points, radius).expect("valid cloud");
     let tree = KdTreeSearch::new(&points, radius).expect("valid cloud");

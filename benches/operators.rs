@@ -1,0 +1,124 @@
+//! Operator construction and the exact compatibility correction on fitted, ±25 % jittered unit
+//! squares / cubes (Wendland C2, H = 2.6 h, Voronoi volumes, RSPH1), at about 1e4 and 1e5 nodes
+//! in 2D and 1e4 in 3D. Run with `cargo bench --bench operators`.
+
+use std::time::Duration;
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use nodal::core::cloud::{generate, BoundaryMode, CloudSpec, Layout, PointCloud};
+use nodal::core::geometry::{Cuboid, Sdf};
+use nodal::core::kernel::{Kernel, KernelKind};
+use nodal::core::neighbours::{find_neighbours, Neighbours, SearchMethod};
+use nodal::core::operator::{
+    build_gradient, compatibility_vectors, correct_exact, reverse_pairs, Gradient, GradientKind,
+    PairKernels,
+};
+use nodal::core::volume::{node_boundary_terms, Dim, VoronoiCellsIn};
+use nodal::core::Point;
+
+/// Everything the correction reads.
+struct Operators<const D: usize> {
+    cloud: PointCloud<D>,
+    neighbours: Neighbours,
+    kernels: PairKernels<D>,
+    volumes: Vec<f64>,
+    gradient: Gradient<D>,
+    c: Vec<Point<D>>,
+}
+
+/// Neighbours, kernels, Voronoi volumes, boundary terms, RSPH1 and its compatibility vectors.
+fn build<const D: usize>(cloud: PointCloud<D>, domain: &dyn Sdf<D>) -> Operators<D>
+where
+    Dim<D>: VoronoiCellsIn<D>,
+{
+    let h = cloud.spacing;
+    let kernel = Kernel::<D>::new(KernelKind::WendlandC2, 2.6 * h).unwrap();
+    let neighbours = find_neighbours(
+        &cloud.points,
+        kernel.support(),
+        SearchMethod::CellList,
+        true,
+    )
+    .unwrap();
+    let kernels = PairKernels::new(&cloud.points, &neighbours, &kernel);
+    let wide = find_neighbours(&cloud.points, 3.2 * h, SearchMethod::CellList, true).unwrap();
+    let cells = Dim::<D>::voronoi_cells(&cloud.points, &wide, domain, 4).unwrap();
+    let boundary =
+        node_boundary_terms(&cloud.points, &cells.boundary, cells.volumes.iter().sum()).unwrap();
+    let volumes = cells.volumes;
+    let gradient = build_gradient(
+        GradientKind::Rsph1,
+        &cloud.points,
+        &neighbours,
+        &kernels,
+        &volumes,
+    )
+    .unwrap();
+    let reverse = reverse_pairs(&neighbours);
+    let c = compatibility_vectors(&gradient, &neighbours, &reverse, &volumes, &boundary.terms);
+    Operators {
+        cloud,
+        neighbours,
+        kernels,
+        volumes,
+        gradient,
+        c,
+    }
+}
+
+fn bench_dimension<const D: usize>(c: &mut Criterion, nodes: &[f64])
+where
+    Dim<D>: VoronoiCellsIn<D>,
+{
+    let domain = Cuboid::new(Point::<D>::zeros(), Point::<D>::repeat(1.0)).unwrap();
+    let mut group = c.benchmark_group(format!("operators_{D}d"));
+    group
+        .sample_size(10)
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(5));
+    for &n in nodes {
+        let spec = CloudSpec {
+            spacing: n.powf(-1.0 / D as f64),
+            layout: Layout::Jittered {
+                jitter: 0.25,
+                seed: 1,
+            },
+            boundary: BoundaryMode::Fitted,
+        };
+        let cloud = generate(&domain as &dyn Sdf<D>, &spec).unwrap();
+        group.throughput(Throughput::Elements(cloud.len() as u64));
+        let label = format!("{n:.0e}");
+        group.bench_with_input(
+            BenchmarkId::new("build_rsph1_voronoi", &label),
+            &cloud,
+            |b, cloud| b.iter(|| build(cloud.clone(), &domain)),
+        );
+        let ops = build(cloud, &domain);
+        group.bench_with_input(
+            BenchmarkId::new("exact_correction", &label),
+            &ops,
+            |b, o| {
+                b.iter(|| {
+                    correct_exact(
+                        &o.cloud.points,
+                        &o.neighbours,
+                        &o.kernels.value,
+                        &o.volumes,
+                        &o.gradient,
+                        &o.c,
+                    )
+                    .unwrap()
+                })
+            },
+        );
+    }
+    group.finish();
+}
+
+fn operators(c: &mut Criterion) {
+    bench_dimension::<2>(c, &[1e4, 1e5]);
+    bench_dimension::<3>(c, &[1e4]);
+}
+
+criterion_group!(benches, operators);
+criterion_main!(benches);
