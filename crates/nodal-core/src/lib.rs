@@ -7,6 +7,7 @@
 #![warn(missing_docs)]
 
 pub mod cloud;
+pub mod embedded;
 pub mod geometry;
 pub mod kernel;
 pub mod neighbours;

@@ -59,7 +59,7 @@ pub struct Corrected<const D: usize> {
 
 /// Local node list `[i, N(i)…]` and the dense `|N(i)| × (|N(i)| + 1)` matrix `R_i` with
 /// `(R_i u)_p = u_{j_p} − u_i − ∇_i u·(x_{j_p} − x_i)` on local values.
-fn local_residual_matrix<const D: usize>(
+pub(crate) fn local_residual_matrix<const D: usize>(
     i: usize,
     points: &[Point<D>],
     neighbours: &Neighbours,
@@ -84,7 +84,7 @@ fn local_residual_matrix<const D: usize>(
 
 /// `D + 1` nodes in general position: the first node, the farthest from it, then repeatedly the
 /// node farthest from the affine hull of those chosen.
-fn pinned_nodes<const D: usize>(points: &[Point<D>]) -> Result<Vec<usize>, CorrectionError> {
+pub(crate) fn pinned_nodes<const D: usize>(points: &[Point<D>]) -> Result<Vec<usize>, CorrectionError> {
     let mut chosen = vec![0usize];
     while chosen.len() < D + 1 {
         let origin = points[chosen[0]];

@@ -1,0 +1,303 @@
+//! The exact compatibility correction with extension (`METHOD.md` §4; Fougeron & Aubry, CMAME
+//! 343, 2019), derived as the fitted one of [`operator::correct_exact`](crate::operator::correct_exact).
+//!
+//! **Unknowns.** Every linearly consistent gradient on the same stencils is
+//! `∇̃_i u = ∇_i u + Σ_{j∈N(i)} λ_ij r_ij(u)`, `r_ij(u) = u_j − u_i − ∇_i u·(x_j − x_i)`,
+//! `λ_ij ∈ R^D`. The embedded defect (see [`embedded_compatibility_vectors`](super::embedded_compatibility_vectors))
+//! of `∇̃`, as a linear map of `u`, is `C̃·u = C·u + Σ_i M_i Σ_j λ_ij r_ij(u)`, `C·u = Σ_j C_j u_j`.
+//!
+//! **Optimality.** Minimise `½ Σ_ij |λ_ij|²/W_ij` subject to `C̃·u = 0` for all `u`, that is
+//! `e_c·C̃·δ_j = 0` for every component `c` and node `j`, with multipliers `μ_j ∈ R^D`
+//! (`μ^c` the field of component `c`). The Lagrangian's stationarity in `λ_ij` gives
+//! `λ_ij = W_ij M_iᵀ r_ij(μ)`, `r_ij(μ) = (r_ij(μ^c))_c ∈ R^D` (sign of `μ` chosen so).
+//!
+//! **System.** Substituting, the constraints read, for every vector field `ν` (`ν^c = u` in
+//! component `c`, summed over `c`),
+//! `s(ν, μ) := Σ_i Σ_j W_ij r_ij(ν)ᵀ (M_i M_iᵀ) r_ij(μ) = −Σ_j C_j·ν_j`,
+//! a `DN × DN` system `S μ = −C` with `S = Σ_i (R_iᵀ diag_j(W_ij) R_i) ⊗ (M_i M_iᵀ)`
+//! (Kronecker product; dof `(j, c)` numbered `D j + c`), `(R_i u)_j = r_ij(u)`. It couples the
+//! components through `M_i M_iᵀ`; for `M_i = V_i I` it splits into the `D` fitted systems
+//! `S_fit = Σ_i V_i² R_iᵀ diag(W) R_i`. `S` is symmetric positive semi-definite; when every
+//! `M_i` is invertible its null space is the fields affine in each component (`D(D + 1)`
+//! dimensions), and `−C` is orthogonal to it iff the geometric precondition holds
+//! (`Σ_j C_j = −Σ_b Γ_b`, `Σ_j C_j ⊗ x_j = V I − Σ_b Γ_b ⊗ x_b`). The null space is removed by
+//! pinning all components of `D + 1` nodes in general position (`μ = 0` there); the reduced
+//! matrix is symmetric positive definite and factored by faer's sparse Cholesky.
+//!
+//! **Difference form.** `∇̃_i u = (I − Λ_i) ∇_i u + Σ_j λ_ij (u_j − u_i)`,
+//! `Λ_i = Σ_j λ_ij ⊗ (x_j − x_i)`, so `ã_ik = (I − Λ_i) a_ik + λ_ik`. Linear consistency is kept:
+//! `Σ_k ã_ik ⊗ (x_k − x_i) = (I − Λ_i) I + Λ_i = I`, and zero order by the difference form.
+
+use faer::linalg::solvers::Solve;
+use faer::sparse::{SparseColMat, Triplet};
+use faer::{Mat, Side};
+use nalgebra::SMatrix;
+use rayon::prelude::*;
+
+use super::EmbeddedError;
+use crate::neighbours::Neighbours;
+use crate::operator::{local_residual_matrix, pinned_nodes, CorrectionError, Gradient};
+use crate::Point;
+
+/// Largest accepted Frobenius condition number of a matrix volume `M_i`.
+pub const MAX_MATRIX_VOLUME_CONDITION: f64 = 1e10;
+
+/// The result of the embedded correction: the compatible operator and what it cost.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EmbeddedCorrected<const D: usize> {
+    /// The corrected gradient `∇̃`.
+    pub gradient: Gradient<D>,
+    /// Multipliers `μ_j ∈ R^D` (pinned nodes hold 0).
+    pub multipliers: Vec<Point<D>>,
+    /// Non-zeros of the factored (reduced, lower) matrix `S`.
+    pub matrix_nonzeros: usize,
+}
+
+/// The reduced coupled matrix `S` of the embedded correction (module notes), lower triangle,
+/// with all `D` components of `D + 1` pinned nodes removed.
+#[derive(Clone, Debug)]
+pub struct EmbeddedCompatibilityMatrix {
+    /// Lower triangle of the reduced `S` (dof `(j, c)` at `D · reduced[j] + c`).
+    pub lower: SparseColMat<usize, f64>,
+    /// Reduced index of each node, `None` for a pinned node.
+    pub reduced: Vec<Option<usize>>,
+}
+
+impl EmbeddedCompatibilityMatrix {
+    /// Assembles `S = Σ_i (R_iᵀ diag_j(W_ij) R_i) ⊗ (M_i M_iᵀ)` node by node in parallel (faer
+    /// sums the duplicates). `w` holds `W_ij` per pair, `matrix_volumes` the `M_i`.
+    ///
+    /// # Errors
+    /// [`CorrectionError::NotLinearlyConsistent`] (tolerance 1e-8), [`CorrectionError::Degenerate`],
+    /// [`EmbeddedError::SingularMatrixVolume`] if some `M_i` is singular or
+    /// `κ_F(M_i) > MAX_MATRIX_VOLUME_CONDITION`, [`EmbeddedError::LengthMismatch`].
+    pub fn assemble<const D: usize>(
+        points: &[Point<D>],
+        neighbours: &Neighbours,
+        w: &[f64],
+        matrix_volumes: &[SMatrix<f64, D, D>],
+        gradient: &Gradient<D>,
+    ) -> Result<Self, EmbeddedError> {
+        let n = points.len();
+        for (what, len, expected) in [
+            ("matrix volumes", matrix_volumes.len(), n),
+            ("neighbours", neighbours.node_count(), n),
+            ("kernel values", w.len(), neighbours.pair_count()),
+            ("gradient", gradient.coefficients.len(), neighbours.pair_count()),
+        ] {
+            if len != expected {
+                return Err(EmbeddedError::LengthMismatch {
+                    what,
+                    len,
+                    expected,
+                });
+            }
+        }
+        if let Some((node, error)) = gradient
+            .consistency_errors(neighbours, points)
+            .into_iter()
+            .enumerate()
+            .find(|(_, e)| e.is_nan() || *e > 1e-8)
+        {
+            return Err(CorrectionError::NotLinearlyConsistent { node, error }.into());
+        }
+        check_matrix_volumes(matrix_volumes)?;
+        let pinned = pinned_nodes(points)?;
+        let mut reduced = vec![None; n];
+        let mut next = 0;
+        for (k, slot) in reduced.iter_mut().enumerate() {
+            if !pinned.contains(&k) {
+                *slot = Some(next);
+                next += 1;
+            }
+        }
+        let size = next * D;
+        let triplets: Vec<Triplet<usize, usize, f64>> = (0..n)
+            .into_par_iter()
+            .flat_map_iter(|i| local_triplets(i, points, neighbours, w, matrix_volumes, gradient, &reduced))
+            .collect();
+        let lower = SparseColMat::<usize, f64>::try_new_from_triplets(size, size, &triplets)
+            .map_err(|e| CorrectionError::Factorisation(format!("{e:?}")))?;
+        Ok(Self { lower, reduced })
+    }
+
+    /// The right-hand side `−C` on the reduced numbering (one column).
+    pub fn right_hand_side<const D: usize>(&self, c: &[Point<D>]) -> Mat<f64> {
+        let mut rhs = Mat::<f64>::zeros(self.lower.nrows(), 1);
+        for (cj, slot) in c.iter().zip(&self.reduced) {
+            if let Some(k) = slot {
+                for comp in 0..D {
+                    rhs[(D * k + comp, 0)] = -cj[comp];
+                }
+            }
+        }
+        rhs
+    }
+
+    /// Multipliers `μ_j` on all nodes from a reduced solution (pinned nodes hold 0).
+    pub fn expand<const D: usize>(&self, solution: &Mat<f64>) -> Vec<Point<D>> {
+        self.reduced
+            .iter()
+            .map(|slot| {
+                slot.map_or(Point::<D>::zeros(), |k| {
+                    Point::<D>::from_fn(|comp, _| solution[(D * k + comp, 0)])
+                })
+            })
+            .collect()
+    }
+}
+
+/// Every `M_i` invertible with `κ_F(M_i) ≤ MAX_MATRIX_VOLUME_CONDITION` (lowest failing node).
+fn check_matrix_volumes<const D: usize>(
+    matrix_volumes: &[SMatrix<f64, D, D>],
+) -> Result<(), EmbeddedError> {
+    for (node, m) in matrix_volumes.iter().enumerate() {
+        let condition = m
+            .try_inverse()
+            .map_or(f64::INFINITY, |inv| m.norm() * inv.norm());
+        if !(condition.is_finite() && condition <= MAX_MATRIX_VOLUME_CONDITION) {
+            return Err(EmbeddedError::SingularMatrixVolume { node, condition });
+        }
+    }
+    Ok(())
+}
+
+/// Lower-triangle triplets of node `i`'s block `(R_iᵀ diag(W) R_i) ⊗ (M_i M_iᵀ)`.
+fn local_triplets<const D: usize>(
+    i: usize,
+    points: &[Point<D>],
+    neighbours: &Neighbours,
+    w: &[f64],
+    matrix_volumes: &[SMatrix<f64, D, D>],
+    gradient: &Gradient<D>,
+    reduced: &[Option<usize>],
+) -> Vec<Triplet<usize, usize, f64>> {
+    let r = local_residual_matrix(i, points, neighbours, gradient);
+    let row = neighbours.neighbours(i);
+    let start = neighbours.offsets()[i];
+    let mut wr = r.clone();
+    for (p, wp) in w[start..start + row.len()].iter().enumerate() {
+        wr.row_mut(p).scale_mut(*wp);
+    }
+    let k = r.transpose() * wr;
+    let p = matrix_volumes[i] * matrix_volumes[i].transpose();
+    let global = |q: usize| if q == 0 { i } else { row[q - 1] as usize };
+    let m = row.len() + 1;
+    let mut out = Vec::with_capacity(m * m * D * D / 2 + m * D);
+    for q in 0..m {
+        let Some(gq) = reduced[global(q)] else {
+            continue;
+        };
+        for s in 0..m {
+            let Some(gs) = reduced[global(s)] else {
+                continue;
+            };
+            for c1 in 0..D {
+                let col = D * gq + c1;
+                for c2 in 0..D {
+                    let row_index = D * gs + c2;
+                    if row_index >= col {
+                        out.push(Triplet::new(row_index, col, k[(s, q)] * p[(c2, c1)]));
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Corrects a linearly consistent `gradient` so that the embedded defects vanish,
+/// `C̃_j = Σ_i M_i Ã_ij − G_j = 0`: `c` holds the uncorrected `C_j` of
+/// [`embedded_compatibility_vectors`](super::embedded_compatibility_vectors), `w` the `W_ij`,
+/// `matrix_volumes` the `M_i`. The geometric precondition must hold at the boundary points
+/// (see [`BoundaryPoints::fixed`](super::BoundaryPoints::fixed)).
+///
+/// # Errors
+/// As [`EmbeddedCompatibilityMatrix::assemble`], and [`CorrectionError::Factorisation`].
+pub fn correct_exact_embedded<const D: usize>(
+    points: &[Point<D>],
+    neighbours: &Neighbours,
+    w: &[f64],
+    matrix_volumes: &[SMatrix<f64, D, D>],
+    gradient: &Gradient<D>,
+    c: &[Point<D>],
+) -> Result<EmbeddedCorrected<D>, EmbeddedError> {
+    if c.len() != points.len() {
+        return Err(EmbeddedError::LengthMismatch {
+            what: "compatibility vectors",
+            len: c.len(),
+            expected: points.len(),
+        });
+    }
+    let s = EmbeddedCompatibilityMatrix::assemble(points, neighbours, w, matrix_volumes, gradient)?;
+    let matrix_nonzeros = s.lower.compute_nnz();
+    let llt = s
+        .lower
+        .sp_cholesky(Side::Lower)
+        .map_err(|e| CorrectionError::Factorisation(format!("{e:?}")))?;
+    let solution = llt.solve(&s.right_hand_side(c));
+    let multipliers = s.expand::<D>(&solution);
+    let gradient =
+        embedded_corrected_coefficients(points, neighbours, w, matrix_volumes, gradient, &multipliers);
+    Ok(EmbeddedCorrected {
+        gradient,
+        multipliers,
+        matrix_nonzeros,
+    })
+}
+
+/// `ã_ik = (I − Λ_i) a_ik + λ_ik`, `λ_ij = W_ij M_iᵀ r_ij(μ)`, `Λ_i = Σ_j λ_ij ⊗ (x_j − x_i)`,
+/// `r_ij(μ) = μ_j − μ_i − (∇_i μ)(x_j − x_i)` with `(∇_i μ)_{c·} = ∇_i μ^c` (row per component).
+/// Rows in parallel, each node writing its own: parallel equals serial.
+///
+/// # Panics
+/// If the lengths do not match `neighbours`.
+pub fn embedded_corrected_coefficients<const D: usize>(
+    points: &[Point<D>],
+    neighbours: &Neighbours,
+    w: &[f64],
+    matrix_volumes: &[SMatrix<f64, D, D>],
+    gradient: &Gradient<D>,
+    multipliers: &[Point<D>],
+) -> Gradient<D> {
+    let rows: Vec<Vec<Point<D>>> = (0..points.len())
+        .into_par_iter()
+        .map(|i| {
+            let row = neighbours.neighbours(i);
+            let start = neighbours.offsets()[i];
+            let a = &gradient.coefficients[start..start + row.len()];
+            // (∇_i μ) = Σ_j (μ_j − μ_i) ⊗ a_ij: row c is ∇_i μ^c.
+            let grad_mu = row
+                .iter()
+                .zip(a)
+                .fold(SMatrix::<f64, D, D>::zeros(), |g, (&j, aj)| {
+                    g + (multipliers[j as usize] - multipliers[i]) * aj.transpose()
+                });
+            let mt = matrix_volumes[i].transpose();
+            let lambda: Vec<Point<D>> = row
+                .iter()
+                .enumerate()
+                .map(|(p, &j)| {
+                    let j = j as usize;
+                    let d = points[j] - points[i];
+                    let r = multipliers[j] - multipliers[i] - grad_mu * d;
+                    mt * r * w[start + p]
+                })
+                .collect();
+            let big_lambda = row
+                .iter()
+                .zip(&lambda)
+                .fold(SMatrix::<f64, D, D>::zeros(), |m, (&j, l)| {
+                    m + l * (points[j as usize] - points[i]).transpose()
+                });
+            let keep = SMatrix::<f64, D, D>::identity() - big_lambda;
+            a.iter()
+                .zip(&lambda)
+                .map(|(ak, lk)| keep * ak + lk)
+                .collect()
+        })
+        .collect();
+    Gradient {
+        coefficients: rows.into_iter().flatten().collect(),
+    }
+}

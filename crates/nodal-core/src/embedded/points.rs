@@ -1,0 +1,238 @@
+//! [`BoundaryPoints`]: inside/outside pairs cut by `∂Ω`, their normals and weights.
+
+use nalgebra::SMatrix;
+use rayon::prelude::*;
+
+use super::weights::node_shares;
+use super::EmbeddedError;
+use crate::geometry::{crossing, normal, Sdf};
+use crate::neighbours::CellList;
+use crate::volume::{fix_boundary_weights, precondition_gap, PreconditionGap};
+use crate::Point;
+
+/// Boundary points `b = (i, o)` of an embedded cloud (`METHOD.md` §4; Fougeron & Aubry,
+/// CMAME 343, 2019): `x_b` is where the segment `[x_i, x_o]` from an inside node `i` to an
+/// outside site `o` crosses `∂Ω`, `n_b = ∇φ(x_b)/|∇φ(x_b)|` the outward unit normal, `s_b` the
+/// scalar measure, so that `Σ_b s_b f(x_b) ≈ ∫_∂Ω f dS` and `Γ_b = s_b n_b`.
+///
+/// Points are stored by ascending inside node `i(b)` (then ascending outside site), so the
+/// points of node `i`, `B(i)`, are contiguous ([`offsets`](Self::offsets)).
+#[derive(Clone, Debug, PartialEq)]
+pub struct BoundaryPoints<const D: usize> {
+    /// `i(b)`, the inside node of each point, ascending.
+    pub inside: Vec<u32>,
+    /// `x_b ∈ ∂Ω`.
+    pub position: Vec<Point<D>>,
+    /// `n_b`, unit outward normal at `x_b`.
+    pub normal: Vec<Point<D>>,
+    /// `s_b`, the scalar measure.
+    pub measure: Vec<f64>,
+}
+
+impl<const D: usize> BoundaryPoints<D> {
+    /// Pairs every node `i` whose cell touches the boundary (`node_measures[i] = s_i > 0`) with
+    /// the outside sites `o` within `pair_radius` (`|x_o − x_i| < pair_radius`), or, if there is
+    /// none, with the single nearest outside site; `x_b = crossing(φ, x_i, x_o)`, `n_b` from
+    /// `∇φ(x_b)`, and `s_b` from [`node_shares`]: node `i`'s measure `s_i` split over `B(i)`
+    /// in proportion to `|n_b·e_b|`, `e_b = (x_o − x_i)/|x_o − x_i|`.
+    ///
+    /// `nodes` must be inside (`φ < 0`) and `outside` outside (`φ ≥ 0`), e.g. from
+    /// [`lattice_outside_sites`](super::lattice_outside_sites). A pair radius about `1.5 h`
+    /// (first lattice shell, axis pairs certainly, diagonals mostly) keeps `x_b` near the part of
+    /// `∂Ω` owned by node `i`; longer pairs only add grazing points of small share. The node
+    /// measures `s_i = |∂Ω ∩ cell_i|` come from
+    /// [`voronoi_cells_2d`](crate::volume::voronoi_cells_2d) or
+    /// [`voronoi_cells_3d`](crate::volume::voronoi_cells_3d) (`boundary_measure`), so that
+    /// `Σ_b s_b = Σ_i s_i` exactly. Per-node work runs on rayon, each node writing its own
+    /// points: parallel equals serial.
+    ///
+    /// # Errors
+    /// [`EmbeddedError::LengthMismatch`] (`node_measures` vs `nodes`),
+    /// [`EmbeddedError::InvalidRadius`], [`EmbeddedError::NoOutsideSite`] if `outside` is empty
+    /// while some `s_i > 0`, [`EmbeddedError::Geometry`] if a pair does not bracket `∂Ω`,
+    /// [`EmbeddedError::NoNormal`], and the cell-list errors.
+    pub fn pair(
+        domain: &dyn Sdf<D>,
+        nodes: &[Point<D>],
+        node_measures: &[f64],
+        outside: &[Point<D>],
+        pair_radius: f64,
+    ) -> Result<Self, EmbeddedError> {
+        if node_measures.len() != nodes.len() {
+            return Err(EmbeddedError::LengthMismatch {
+                what: "node measures",
+                len: node_measures.len(),
+                expected: nodes.len(),
+            });
+        }
+        if !(pair_radius.is_finite() && pair_radius > 0.0) {
+            return Err(EmbeddedError::InvalidRadius(pair_radius));
+        }
+        if outside.is_empty() {
+            return match node_measures.iter().position(|&s| s > 0.0) {
+                Some(node) => Err(EmbeddedError::NoOutsideSite { node }),
+                None => Ok(Self::empty()),
+            };
+        }
+        let sites = CellList::new(outside, pair_radius)?;
+        let rows: Vec<Vec<(u32, Point<D>, Point<D>, f64)>> = (0..nodes.len())
+            .into_par_iter()
+            .map(|i| {
+                if node_measures[i] > 0.0 {
+                    node_points(domain, nodes, node_measures[i], outside, &sites, i)
+                } else {
+                    Ok(Vec::new())
+                }
+            })
+            .collect::<Result<_, _>>()?;
+        let mut points = Self::empty();
+        for row in rows {
+            for (i, x, n, s) in row {
+                points.inside.push(i);
+                points.position.push(x);
+                points.normal.push(n);
+                points.measure.push(s);
+            }
+        }
+        Ok(points)
+    }
+
+    fn empty() -> Self {
+        Self {
+            inside: Vec::new(),
+            position: Vec::new(),
+            normal: Vec::new(),
+            measure: Vec::new(),
+        }
+    }
+
+    /// Number of boundary points.
+    pub fn len(&self) -> usize {
+        self.inside.len()
+    }
+
+    /// `true` without boundary points.
+    pub fn is_empty(&self) -> bool {
+        self.inside.is_empty()
+    }
+
+    /// `B(i) = offsets[i]..offsets[i + 1]` for every node `i < node_count` (`node_count + 1`
+    /// entries).
+    ///
+    /// # Panics
+    /// If some `i(b) ≥ node_count`.
+    pub fn offsets(&self, node_count: usize) -> Vec<usize> {
+        let mut offsets = vec![0usize; node_count + 1];
+        for &i in &self.inside {
+            offsets[i as usize + 1] += 1;
+        }
+        for k in 1..offsets.len() {
+            offsets[k] += offsets[k - 1];
+        }
+        offsets
+    }
+
+    /// `Σ_b s_b`, the discrete `|∂Ω|`.
+    pub fn total_measure(&self) -> f64 {
+        self.measure.iter().sum()
+    }
+
+    /// `Γ_b = s_b n_b` per point.
+    pub fn boundary_vectors(&self) -> Vec<Point<D>> {
+        self.normal
+            .iter()
+            .zip(&self.measure)
+            .map(|(n, s)| n * *s)
+            .collect()
+    }
+
+    /// `G_j = Σ_{b ∈ B(j)} Γ_b` per node: the right-hand side of the embedded Stokes identity
+    /// `Σ_i M_i ∇_i u = Σ_b Γ_b u_{i(b)} = Σ_j G_j u_j`.
+    ///
+    /// # Panics
+    /// If some `i(b) ≥ node_count`.
+    pub fn node_boundary_vectors(&self, node_count: usize) -> Vec<Point<D>> {
+        let mut g = vec![Point::<D>::zeros(); node_count];
+        for (&i, gb) in self.inside.iter().zip(self.boundary_vectors()) {
+            g[i as usize] += gb;
+        }
+        g
+    }
+
+    /// `Σ_{b ∈ B(i)} Γ_b ⊗ (x_b − x_i)` per node (`a ⊗ b = a bᵀ`), the boundary part of the
+    /// matrix volumes of [`matrix_volumes`](super::matrix_volumes).
+    ///
+    /// # Panics
+    /// If some `i(b) ≥ nodes.len()`.
+    pub fn node_boundary_moments(&self, nodes: &[Point<D>]) -> Vec<SMatrix<f64, D, D>> {
+        let mut m = vec![SMatrix::<f64, D, D>::zeros(); nodes.len()];
+        for (b, &i) in self.inside.iter().enumerate() {
+            let i = i as usize;
+            m[i] += self.normal[b] * (self.position[b] - nodes[i]).transpose() * self.measure[b];
+        }
+        m
+    }
+
+    /// The gap to the geometric precondition `Σ_b Γ_b = 0`, `Σ_b Γ_b ⊗ x_b = V I`
+    /// ([`precondition_gap`]), `V = total_volume = Σ_i V_i`.
+    pub fn precondition_gap(&self, total_volume: f64) -> PreconditionGap {
+        // The three slices have one length by construction.
+        precondition_gap(&self.position, &self.measure, &self.normal, total_volume)
+            .unwrap_or(PreconditionGap {
+                zero_order: f64::NAN,
+                first_order: f64::NAN,
+            })
+    }
+
+    /// The same points with the minimal-norm change of the `s_b` that makes the geometric
+    /// precondition exact ([`fix_boundary_weights`], `METHOD.md` §1).
+    ///
+    /// # Errors
+    /// [`EmbeddedError::Volume`] if the constraints cannot be met.
+    pub fn fixed(&self, total_volume: f64) -> Result<Self, EmbeddedError> {
+        let measure =
+            fix_boundary_weights(&self.position, &self.measure, &self.normal, total_volume)?;
+        Ok(Self {
+            measure,
+            ..self.clone()
+        })
+    }
+}
+
+/// The boundary points of node `i`: `(i, x_b, n_b, s_b)`, outside sites in ascending order.
+fn node_points<const D: usize>(
+    domain: &dyn Sdf<D>,
+    nodes: &[Point<D>],
+    measure: f64,
+    outside: &[Point<D>],
+    sites: &CellList<D>,
+    i: usize,
+) -> Result<Vec<(u32, Point<D>, Point<D>, f64)>, EmbeddedError> {
+    let xi = nodes[i];
+    let mut near: Vec<u32> = Vec::new();
+    sites.for_each_within(&xi, |o| near.push(o));
+    near.sort_unstable();
+    if near.is_empty() {
+        // Rare fallback (a boundary cell with no site in the first shell): the nearest site.
+        let nearest = outside
+            .iter()
+            .enumerate()
+            .map(|(o, x)| (o, (x - xi).norm_squared()))
+            .fold((0, f64::INFINITY), |a, b| if b.1 < a.1 { b } else { a });
+        near.push(nearest.0 as u32);
+    }
+    let mut out = Vec::with_capacity(near.len());
+    let mut directions = Vec::with_capacity(near.len());
+    for &o in &near {
+        let xo = outside[o as usize];
+        let xb = crossing(domain, &xi, &xo)?;
+        let n = normal(domain, &xb).ok_or(EmbeddedError::NoNormal { node: i })?;
+        directions.push((xo - xi).normalize());
+        out.push((i as u32, xb, n, 0.0));
+    }
+    let normals: Vec<Point<D>> = out.iter().map(|p| p.2).collect();
+    for (p, s) in out.iter_mut().zip(node_shares(measure, &normals, &directions)) {
+        p.3 = s;
+    }
+    Ok(out)
+}

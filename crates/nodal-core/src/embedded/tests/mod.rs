@@ -1,0 +1,124 @@
+//! Tests of the embedded boundary: sites, boundary measures, the precondition, the correction.
+
+mod boundary;
+mod correction;
+
+use nalgebra::SMatrix;
+
+use super::*;
+use crate::cloud::{generate, BoundaryMode, CloudSpec, Layout, PointCloud};
+use crate::geometry::{Ball, Cuboid, Difference, Sdf, Shape};
+use crate::kernel::{Kernel, KernelKind};
+use crate::neighbours::{find_neighbours, Neighbours, SearchMethod};
+use crate::operator::{build_gradient, Gradient, GradientKind, PairKernels};
+use crate::volume::{voronoi_cells_2d, voronoi_cells_3d, VoronoiCells};
+use crate::Point;
+
+/// `±20 %` jittered lattice (`METHOD.md` §4 prototype).
+fn jittered(seed: u64) -> Layout {
+    Layout::Jittered { jitter: 0.2, seed }
+}
+
+/// The disk of radius 0.38 centred at `(0.5, 0.5)`.
+fn disk() -> Ball<2> {
+    Ball::new(Point::from([0.5, 0.5]), 0.38).unwrap()
+}
+
+/// `[0, 2] × [0, 1]` minus the disk of radius 0.25 at `(1, 0.5)`: area `2 − π/16`,
+/// perimeter `6 + π/2`.
+fn plate() -> Difference<2> {
+    Difference::new(
+        Box::new(Cuboid::new(Point::from([0.0, 0.0]), Point::from([2.0, 1.0])).unwrap())
+            as Shape<2>,
+        Box::new(Ball::new(Point::from([1.0, 0.5]), 0.25).unwrap()),
+    )
+    .unwrap()
+}
+
+/// The ball of radius 0.5 centred at `(0.5, 0.5, 0.5)`.
+fn ball() -> Ball<3> {
+    Ball::new(Point::<3>::repeat(0.5), 0.5).unwrap()
+}
+
+/// Support ratio: `H = 3h`, what the 2D Voronoi cells of jittered embedded clouds need.
+const SUPPORT_RATIO: f64 = 3.0;
+/// Pair radius `1.5 h`.
+const PAIR_RATIO: f64 = 1.5;
+
+/// An embedded cloud with stencils, kernels, Voronoi cells and fixed boundary points.
+struct Setup<const D: usize> {
+    cloud: PointCloud<D>,
+    neighbours: Neighbours,
+    kernels: PairKernels<D>,
+    cells: VoronoiCells<D>,
+    /// Boundary points before the fix of the precondition.
+    raw: BoundaryPoints<D>,
+    /// After the fix.
+    boundary: BoundaryPoints<D>,
+    matrix_volumes: Vec<SMatrix<f64, D, D>>,
+}
+
+impl<const D: usize> Setup<D> {
+    fn new(
+        domain: &dyn Sdf<D>,
+        h: f64,
+        layout: Layout,
+        cells: impl Fn(&[Point<D>], &Neighbours) -> VoronoiCells<D>,
+    ) -> Self {
+        let spec = CloudSpec {
+            spacing: h,
+            layout,
+            boundary: BoundaryMode::Embedded,
+        };
+        let cloud = generate(domain, &spec).unwrap();
+        let kernel = Kernel::<D>::new(KernelKind::WendlandC2, SUPPORT_RATIO * h).unwrap();
+        let neighbours =
+            find_neighbours(&cloud.points, kernel.support(), SearchMethod::CellList, true)
+                .unwrap();
+        let kernels = PairKernels::new(&cloud.points, &neighbours, &kernel);
+        let cells = cells(&cloud.points, &neighbours);
+        let outside = lattice_outside_sites(domain, &spec, PAIR_RATIO * h).unwrap();
+        let raw = BoundaryPoints::pair(
+            domain,
+            &cloud.points,
+            &cells.boundary_measure,
+            &outside,
+            PAIR_RATIO * h,
+        )
+        .unwrap();
+        let boundary = raw.fixed(cells.total_volume()).unwrap();
+        let matrix_volumes = matrix_volumes(&cloud.points, &cells.volumes, &boundary).unwrap();
+        Self {
+            cloud,
+            neighbours,
+            kernels,
+            cells,
+            raw,
+            boundary,
+            matrix_volumes,
+        }
+    }
+
+    fn gradient(&self, kind: GradientKind) -> Gradient<D> {
+        build_gradient(
+            kind,
+            &self.cloud.points,
+            &self.neighbours,
+            &self.kernels,
+            &self.cells.volumes,
+        )
+        .unwrap()
+    }
+}
+
+fn setup_2d(domain: &dyn Sdf<2>, h: f64, seed: u64) -> Setup<2> {
+    Setup::new(domain, h, jittered(seed), |p, nb| {
+        voronoi_cells_2d(p, nb, domain).unwrap()
+    })
+}
+
+fn setup_3d(domain: &dyn Sdf<3>, h: f64, seed: u64, samples: usize) -> Setup<3> {
+    Setup::new(domain, h, jittered(seed), |p, nb| {
+        voronoi_cells_3d(p, nb, domain, samples).unwrap()
+    })
+}
