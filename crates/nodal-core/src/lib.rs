@@ -2,7 +2,9 @@
 //!
 //! The pipeline is one-directional: [`geometry`] (signed distance, CSG) → [`cloud`] (nodes that fill
 //! a domain at spacing `h`) → [`neighbours`] (stencils `N(i) = {j : |x_j − x_i| < H}`) →
-//! [`kernel`] (`W_ij`, `∇W_ij`). Every item is generic over the dimension `D` (2 or 3).
+//! [`kernel`] (`W_ij`, `∇W_ij`) → [`volume`] and [`operator`] (gradients, compatibility and its
+//! correction) → [`embedded`] (boundary points and the correction with extension for clouds
+//! without boundary nodes). Every item is generic over the dimension `D` (2 or 3).
 
 #![warn(missing_docs)]
 

@@ -83,7 +83,11 @@ impl EmbeddedCompatibilityMatrix {
             ("matrix volumes", matrix_volumes.len(), n),
             ("neighbours", neighbours.node_count(), n),
             ("kernel values", w.len(), neighbours.pair_count()),
-            ("gradient", gradient.coefficients.len(), neighbours.pair_count()),
+            (
+                "gradient",
+                gradient.coefficients.len(),
+                neighbours.pair_count(),
+            ),
         ] {
             if len != expected {
                 return Err(EmbeddedError::LengthMismatch {
@@ -114,7 +118,9 @@ impl EmbeddedCompatibilityMatrix {
         let size = next * D;
         let triplets: Vec<Triplet<usize, usize, f64>> = (0..n)
             .into_par_iter()
-            .flat_map_iter(|i| local_triplets(i, points, neighbours, w, matrix_volumes, gradient, &reduced))
+            .flat_map_iter(|i| {
+                local_triplets(i, points, neighbours, w, matrix_volumes, gradient, &reduced)
+            })
             .collect();
         let lower = SparseColMat::<usize, f64>::try_new_from_triplets(size, size, &triplets)
             .map_err(|e| CorrectionError::Factorisation(format!("{e:?}")))?;
@@ -237,8 +243,14 @@ pub fn correct_exact_embedded<const D: usize>(
         .map_err(|e| CorrectionError::Factorisation(format!("{e:?}")))?;
     let solution = llt.solve(&s.right_hand_side(c));
     let multipliers = s.expand::<D>(&solution);
-    let gradient =
-        embedded_corrected_coefficients(points, neighbours, w, matrix_volumes, gradient, &multipliers);
+    let gradient = embedded_corrected_coefficients(
+        points,
+        neighbours,
+        w,
+        matrix_volumes,
+        gradient,
+        &multipliers,
+    );
     Ok(EmbeddedCorrected {
         gradient,
         multipliers,

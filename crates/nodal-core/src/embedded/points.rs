@@ -177,11 +177,12 @@ impl<const D: usize> BoundaryPoints<D> {
     /// ([`precondition_gap`]), `V = total_volume = Σ_i V_i`.
     pub fn precondition_gap(&self, total_volume: f64) -> PreconditionGap {
         // The three slices have one length by construction.
-        precondition_gap(&self.position, &self.measure, &self.normal, total_volume)
-            .unwrap_or(PreconditionGap {
+        precondition_gap(&self.position, &self.measure, &self.normal, total_volume).unwrap_or(
+            PreconditionGap {
                 zero_order: f64::NAN,
                 first_order: f64::NAN,
-            })
+            },
+        )
     }
 
     /// The same points with the minimal-norm change of the `s_b` that makes the geometric
@@ -231,7 +232,10 @@ fn node_points<const D: usize>(
         out.push((i as u32, xb, n, 0.0));
     }
     let normals: Vec<Point<D>> = out.iter().map(|p| p.2).collect();
-    for (p, s) in out.iter_mut().zip(node_shares(measure, &normals, &directions)) {
+    for (p, s) in out
+        .iter_mut()
+        .zip(node_shares(measure, &normals, &directions))
+    {
         p.3 = s;
     }
     Ok(out)

@@ -47,6 +47,9 @@ mod tests {
         assert!((s[0] + s[1] - 3.0).abs() < 1e-15);
         assert!((s[0] / s[1] - std::f64::consts::SQRT_2).abs() < 1e-14);
         let tangent = Point::<2>::from([0.0, 1.0]);
-        assert_eq!(node_shares(2.0, &[n, n], &[tangent, tangent]), vec![1.0, 1.0]);
+        assert_eq!(
+            node_shares(2.0, &[n, n], &[tangent, tangent]),
+            vec![1.0, 1.0]
+        );
     }
 }

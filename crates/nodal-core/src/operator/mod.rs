@@ -25,10 +25,10 @@ mod rsph1;
 mod sph;
 
 pub use build::{build_gradient, Stencil, MAX_MOMENT_CONDITION};
-pub(crate) use correction::{local_residual_matrix, pinned_nodes};
 pub use correction::{
     correct_exact, corrected_coefficients, CompatibilityMatrix, Corrected, CorrectionError,
 };
+pub(crate) use correction::{local_residual_matrix, pinned_nodes};
 pub use dual::{
     compatibility, compatibility_vectors, divergence, dual_gradient, reverse_pairs, Compatibility,
 };

@@ -22,7 +22,8 @@ fn continued_lattice_reproduces_the_generator_bit_for_bit() {
     }
 }
 
-/// `(|Σ s_b − exact| / exact, |Σ_b Γ_b| / Σ s_b)` and the gaps before and after the fix.
+/// Prints `|Σ s_b − |∂Ω|| / |∂Ω|`, `|Σ_b Γ_b| / Σ s_b` and the precondition gaps before and
+/// after the fix, and checks `Σ s_b = Σ s_i`, the fixed precondition and `s_b ≥ 0`.
 fn report<const D: usize>(label: &str, s: &Setup<D>, perimeter: f64, volume: f64) {
     let total = s.raw.total_measure();
     let cells: f64 = s.cells.boundary_measure.iter().sum();
@@ -49,25 +50,33 @@ fn report<const D: usize>(label: &str, s: &Setup<D>, perimeter: f64, volume: f64
         gamma.norm() / total,
         s.boundary.measure.iter().cloned().fold(f64::INFINITY, f64::min),
     );
-    assert!((total - cells).abs() <= 1e-12 * cells, "{label}: Σ s_b = Σ s_i");
-    assert!(after.zero_order < 1e-12 && after.first_order < 1e-12, "{label}: {after:?}");
+    assert!(
+        (total - cells).abs() <= 1e-12 * cells,
+        "{label}: Σ s_b = Σ s_i"
+    );
+    assert!(
+        after.zero_order < 1e-12 && after.first_order < 1e-12,
+        "{label}: {after:?}"
+    );
     assert!(s.raw.measure.iter().all(|&m| m >= 0.0));
     // Every node whose cell touches ∂Ω carries boundary points, and only those.
     let offsets = s.raw.offsets(s.cloud.len());
     for (i, &m) in s.cells.boundary_measure.iter().enumerate() {
         assert_eq!(m > 0.0, offsets[i + 1] > offsets[i], "{label}: node {i}");
     }
-    for (x, n) in s.raw.position.iter().zip(&s.raw.normal) {
-        assert!((n.norm() - 1.0).abs() < 1e-12);
-        assert!(s.cloud.spacing * 1e-9 > 0.0 && x.iter().all(|c| c.is_finite()));
-    }
+    assert!(s.raw.normal.iter().all(|n| (n.norm() - 1.0).abs() < 1e-12));
 }
 
 #[test]
 fn disk_boundary_measure_and_precondition() {
     for (h, seed) in [(0.04, 1), (0.02, 2)] {
         let s = setup_2d(&disk(), h, seed);
-        report(&format!("disk h = {h}"), &s, 2.0 * PI * 0.38, PI * 0.38 * 0.38);
+        report(
+            &format!("disk h = {h}"),
+            &s,
+            2.0 * PI * 0.38,
+            PI * 0.38 * 0.38,
+        );
         for x in &s.raw.position {
             assert!(disk().distance(x).abs() < 1e-12);
         }

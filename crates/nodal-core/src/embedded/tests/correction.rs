@@ -38,15 +38,8 @@ fn check<const D: usize>(label: &str, s: &Setup<D>, kind: GradientKind) {
     let scale = max_norm(&c) * (n as f64).sqrt();
     assert!((direct - from_c).norm() <= 1e-12 * scale, "{label} {kind}");
 
-    let corrected = correct_exact_embedded(
-        points,
-        nb,
-        &s.kernels.value,
-        &s.matrix_volumes,
-        &base,
-        &c,
-    )
-    .unwrap();
+    let corrected =
+        correct_exact_embedded(points, nb, &s.kernels.value, &s.matrix_volumes, &base, &c).unwrap();
     let g = &corrected.gradient;
     let c_after = embedded_compatibility_vectors(g, nb, &reverse, &s.matrix_volumes, &g_nodes);
     let after = compatibility(&c_after, &s.cells.volumes);
@@ -76,13 +69,7 @@ fn check<const D: usize>(label: &str, s: &Setup<D>, kind: GradientKind) {
     eprintln!(
         "{label} {kind}: ‖∇*1‖ {:.3e} → {:.3e}, max {:.3e} → {:.3e} (rel {relative:.1e}), \
          consistency {consistency:.1e}, patch {:.1e} → {:.1e}, nnz(S) {}",
-        before.l2,
-        after.l2,
-        before.max,
-        after.max,
-        patch_before,
-        patch,
-        corrected.matrix_nonzeros
+        before.l2, after.l2, before.max, after.max, patch_before, patch, corrected.matrix_nonzeros
     );
     assert!(before.l2 > 1.0, "{label} {kind}: defect before {before:?}");
     assert!(relative <= 1e-10, "{label} {kind}: {relative:e}");
@@ -91,7 +78,10 @@ fn check<const D: usize>(label: &str, s: &Setup<D>, kind: GradientKind) {
     assert!(patch <= 1e-12, "{label} {kind}: {patch:e}");
     // For affine u the identity holds before any correction: it is the geometric precondition.
     let identity = stokes_residual(&base, nb, &s.matrix_volumes, &s.boundary, &affine).norm();
-    assert!(identity <= 1e-12 * patch_scale_of(&s.boundary, &affine), "{label}: {identity:e}");
+    assert!(
+        identity <= 1e-12 * patch_scale_of(&s.boundary, &affine),
+        "{label}: {identity:e}"
+    );
     assert_eq!(g.coefficients.len(), base.coefficients.len());
     let ones = vec![1.0; n];
     assert!(g.apply(nb, &ones).iter().all(|v| v.norm() == 0.0));
@@ -140,20 +130,22 @@ fn matrix_volumes_are_healthy() {
 
 #[test]
 fn fitted_limit_matches_the_decoupled_correction() {
-    // With no boundary point, M_i = V_i I and the coupled solve is the fitted one with Γ = 0.
+    // With M_i = V_i I the coupled system is D copies of the fitted one: same corrected
+    // operator as `correct_exact` for the same defect (here the fitted defect with the nodes'
+    // Voronoi Γ_i, whose precondition holds exactly in 2D).
     let s = setup_2d(&disk(), 0.05, 5);
     let base = s.gradient(GradientKind::Mls);
     let nb = &s.neighbours;
     let reverse = reverse_pairs(nb);
     let v = &s.cells.volumes;
-    // Periodic-like synthetic target: use the fitted defect with the nodes' Voronoi Γ_i.
     let gamma = &s.cells.boundary;
     let c = crate::operator::compatibility_vectors(&base, nb, &reverse, v, gamma);
     let m: Vec<SMatrix<f64, 2, 2>> = v.iter().map(|v| SMatrix::identity() * *v).collect();
     let coupled =
         correct_exact_embedded(&s.cloud.points, nb, &s.kernels.value, &m, &base, &c).unwrap();
-    let fitted = crate::operator::correct_exact(&s.cloud.points, nb, &s.kernels.value, v, &base, &c)
-        .unwrap();
+    let fitted =
+        crate::operator::correct_exact(&s.cloud.points, nb, &s.kernels.value, v, &base, &c)
+            .unwrap();
     let scale = max_norm(&fitted.gradient.coefficients);
     let diff = coupled
         .gradient
@@ -163,4 +155,51 @@ fn fitted_limit_matches_the_decoupled_correction() {
         .map(|(a, b)| (a - b).norm())
         .fold(0.0, f64::max);
     assert!(diff <= 1e-8 * scale, "{diff:e} vs {scale:e}");
+}
+
+/// Timings on about 10⁴ nodes (disk, `h = 0.0067`); run with
+/// `cargo test --release -p nodal-core embedded_timings -- --ignored --nocapture`.
+#[test]
+#[ignore = "heavy: about 10^4 nodes, run in release"]
+fn embedded_timings() {
+    use std::time::Instant;
+    let domain = disk();
+    let t = Instant::now();
+    let s = setup_2d(&domain, 0.0067, 8);
+    let setup = t.elapsed();
+    let t = Instant::now();
+    let base = s.gradient(GradientKind::Mls);
+    let reverse = reverse_pairs(&s.neighbours);
+    let g_nodes = s.boundary.node_boundary_vectors(s.cloud.len());
+    let c =
+        embedded_compatibility_vectors(&base, &s.neighbours, &reverse, &s.matrix_volumes, &g_nodes);
+    let defect = t.elapsed();
+    let t = Instant::now();
+    let corrected = correct_exact_embedded(
+        &s.cloud.points,
+        &s.neighbours,
+        &s.kernels.value,
+        &s.matrix_volumes,
+        &base,
+        &c,
+    )
+    .unwrap();
+    let correction = t.elapsed();
+    let c_after = embedded_compatibility_vectors(
+        &corrected.gradient,
+        &s.neighbours,
+        &reverse,
+        &s.matrix_volumes,
+        &g_nodes,
+    );
+    eprintln!(
+        "N = {}, B = {}, cloud+stencils+Voronoi+boundary points {setup:.2?}, gradient+defect \
+         {defect:.2?}, correction {correction:.2?} (nnz S {}), rel defect after {:.1e}, gap before {:?}",
+        s.cloud.len(),
+        s.boundary.len(),
+        corrected.matrix_nonzeros,
+        max_norm(&c_after) / max_norm(&c),
+        s.raw.precondition_gap(s.cells.total_volume()),
+    );
+    assert!(max_norm(&c_after) <= 1e-10 * max_norm(&c));
 }

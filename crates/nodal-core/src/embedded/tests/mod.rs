@@ -72,9 +72,13 @@ impl<const D: usize> Setup<D> {
         };
         let cloud = generate(domain, &spec).unwrap();
         let kernel = Kernel::<D>::new(KernelKind::WendlandC2, SUPPORT_RATIO * h).unwrap();
-        let neighbours =
-            find_neighbours(&cloud.points, kernel.support(), SearchMethod::CellList, true)
-                .unwrap();
+        let neighbours = find_neighbours(
+            &cloud.points,
+            kernel.support(),
+            SearchMethod::CellList,
+            true,
+        )
+        .unwrap();
         let kernels = PairKernels::new(&cloud.points, &neighbours, &kernel);
         let cells = cells(&cloud.points, &neighbours);
         let outside = lattice_outside_sites(domain, &spec, PAIR_RATIO * h).unwrap();
