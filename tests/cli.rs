@@ -344,13 +344,18 @@ fn run_summary(case: &str, extra: &[&str]) -> serde_json::Value {
 #[test]
 fn uncorrected_compatibility_defect_grows_like_one_over_h() {
     // METHOD.md §1: ‖∇*1‖_L2 ∝ h^-1 for linearly consistent gradients on jittered clouds.
-    for gradient in ["rsph1", "mls"] {
-        let s = run_summary(
-            "cases/operators_square.toml",
-            &["--set", &format!("operators.gradient={gradient}")],
-        );
+    for (case, gradient) in [
+        ("cases/operators_square.toml", "rsph1"),
+        ("cases/operators_square.toml", "mls"),
+        ("cases/operators_disk_embedded.toml", "rsph1"),
+        ("cases/operators_disk_embedded.toml", "mls"),
+    ] {
+        let s = run_summary(case, &["--set", &format!("operators.gradient={gradient}")]);
         let rate = s["study"]["rate_compat_error_l2"].as_f64().unwrap();
-        assert!((-1.3..=-0.7).contains(&rate), "{gradient}: rate {rate}");
+        assert!(
+            (-1.3..=-0.7).contains(&rate),
+            "{case} {gradient}: rate {rate}"
+        );
         assert!(s["metrics"]["consistency_error_max"].as_f64().unwrap() <= 1e-10);
     }
 }

@@ -290,7 +290,15 @@ where
             Problem::Cloud => cloud::evaluate(cloud, kernel, settings.search)?,
             Problem::Operators => {
                 let domain = geometry.domain.as_deref().expect("checked by Settings");
-                operators::evaluate(cloud, kernel, domain, &settings.operators, settings.search)?
+                let spec = settings.cloud_spec(cloud.spacing);
+                operators::evaluate(
+                    cloud,
+                    spec.as_ref(),
+                    kernel,
+                    domain,
+                    &settings.operators,
+                    settings.search,
+                )?
             }
             other => unreachable!("problem {other:?} is rejected by Settings"),
         };

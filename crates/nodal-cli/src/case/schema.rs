@@ -210,6 +210,9 @@ pub struct OperatorsSection {
     /// `operators.correction_tolerance`: target `‖∇̃*1‖_L2` of the approximate correction.
     #[serde(default = "default_tolerance")]
     pub correction_tolerance: f64,
+    /// `operators.embedded_boundary`: boundary model of embedded clouds.
+    #[serde(default)]
+    pub embedded_boundary: EmbeddedBoundaryName,
     /// `operators.voronoi_samples`: sub-cells per spacing of the 3D Voronoi approximation.
     #[serde(default = "default_voronoi_samples")]
     pub voronoi_samples: i64,
@@ -249,6 +252,17 @@ pub enum VolumesName {
     Voronoi,
 }
 
+/// `operators.embedded_boundary`.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum EmbeddedBoundaryName {
+    /// Boundary points on inside/outside pairs, extrapolated values, matrix volumes.
+    #[default]
+    Points,
+    /// Boundary terms carried by the nodes whose Voronoi cell reaches the boundary.
+    Nodes,
+}
+
 /// `operators.correction`.
 #[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
@@ -275,6 +289,7 @@ impl Default for OperatorsSection {
             volumes: VolumesName::default(),
             correction: CorrectionName::default(),
             correction_tolerance: default_tolerance(),
+            embedded_boundary: EmbeddedBoundaryName::default(),
             voronoi_samples: default_voronoi_samples(),
         }
     }

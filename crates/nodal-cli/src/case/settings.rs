@@ -9,8 +9,8 @@ use nodal_core::neighbours::SearchMethod;
 use nodal_core::operator::GradientKind;
 
 use super::schema::{
-    BoundaryName, CaseFile, CorrectionName, GradientName, KernelName, LayoutName, Problem,
-    SearchName, VolumesName,
+    BoundaryName, CaseFile, CorrectionName, EmbeddedBoundaryName, GradientName, KernelName,
+    LayoutName, Problem, SearchName, VolumesName,
 };
 use crate::error::InputError;
 
@@ -45,6 +45,8 @@ pub struct OperatorSettings {
     pub tolerance: f64,
     /// `operators.voronoi_samples`.
     pub voronoi_samples: usize,
+    /// `operators.embedded_boundary`.
+    pub embedded_boundary: EmbeddedBoundaryName,
 }
 
 /// Everything about a case that does not depend on the dimension.
@@ -152,6 +154,16 @@ impl Settings {
                 CloudSource::Generate { layout, boundary }
             }
         };
+        if case.case.problem == Problem::Operators
+            && cloud.boundary == BoundaryName::Embedded
+            && cloud.layout == LayoutName::PoissonDisk
+            && case.operators.embedded_boundary == EmbeddedBoundaryName::Points
+        {
+            return Err(InputError::key(
+                "operators.embedded_boundary",
+                "\"points\" pairs inside nodes with removed lattice sites, which a Poisson-disk cloud has not; use \"nodes\" or a lattice layout",
+            ));
+        }
         if case.case.problem == Problem::Operators && case.domain.is_none() {
             return Err(InputError::key(
                 "domain",
@@ -291,6 +303,7 @@ fn operator_settings(case: &CaseFile) -> Result<OperatorSettings, InputError> {
         correction: o.correction,
         tolerance: o.correction_tolerance,
         voronoi_samples,
+        embedded_boundary: o.embedded_boundary,
     })
 }
 

@@ -1,16 +1,25 @@
 //! `problem = "operators"`: nodal volumes, a gradient, its compatibility defect `‖∇*1‖`, and
 //! the compatibility correction (`METHOD.md` §1–3).
 //!
-//! Boundary terms are carried by nodes: `Γ_j = ∫_{∂Ω ∩ cell_j} n dS` from the Voronoi cells
-//! clipped by Ω (on fitted clouds these are the boundary nodes; on embedded clouds the inside
-//! nodes whose cell reaches ∂Ω), then changed by the least amount that makes the geometric
-//! precondition `Σ_j Γ_j = 0`, `Σ_j Γ_j ⊗ x_j = (Σ_i V_i) I` exact, without which no consistent
-//! gradient can be compatible.
+//! Two boundary models, each changed by the least amount that makes its geometric precondition
+//! exact (without it no consistent gradient can be compatible):
+//! - **terms at nodes** (fitted clouds, and embedded ones with
+//!   `operators.embedded_boundary = "nodes"`): `Γ_j = ∫_{∂Ω ∩ cell_j} n dS` from the Voronoi
+//!   cells clipped by Ω; `C_j = Σ_i V_i A_ij − Γ_j`; precondition `Σ_j Γ_j = 0`,
+//!   `Σ_j Γ_j ⊗ x_j = (Σ_i V_i) I`;
+//! - **boundary points** (embedded clouds, the default): `b = (i, o)` where the segment from an
+//!   inside node to a removed lattice site crosses ∂Ω, boundary values extrapolated
+//!   `u_b = u_i + ∇_i u·(x_b − x_i)`, matrix volumes `M_i = V_i I − Σ_{b∈B(i)} Γ_b ⊗ (x_b − x_i)`,
+//!   `C_j = Σ_i M_i A_ij − Σ_{b∈B(j)} Γ_b` (`METHOD.md` §4, Fougeron & Aubry, CMAME 2019).
 
 use std::time::Instant;
 
 use anyhow::Context;
-use nodal_core::cloud::{NodeKind, PointCloud};
+use nodal_core::cloud::{CloudSpec, NodeKind, PointCloud};
+use nodal_core::embedded::{
+    correct_exact_embedded, embedded_compatibility_vectors, lattice_outside_sites, matrix_volumes,
+    BoundaryPoints,
+};
 use nodal_core::geometry::Sdf;
 use nodal_core::kernel::Kernel;
 use nodal_core::neighbours::{find_neighbours, Neighbours, SearchMethod};
@@ -19,12 +28,13 @@ use nodal_core::operator::{
     PairKernels,
 };
 use nodal_core::volume::{
-    node_boundary_terms, shepard_volumes, Dim, VolumeError, VoronoiCells, VoronoiCellsIn,
+    node_boundary_terms, shepard_volumes, Dim, NodeBoundary, VolumeError, VoronoiCells,
+    VoronoiCellsIn,
 };
 use nodal_core::Point;
 
 use super::Evaluation;
-use crate::case::schema::{CorrectionName, VolumesName};
+use crate::case::schema::{CorrectionName, EmbeddedBoundaryName, VolumesName};
 use crate::case::settings::OperatorSettings;
 use crate::io::summary::Metrics;
 use crate::io::vtk::Field;
@@ -65,6 +75,143 @@ where
     anyhow::bail!("Voronoi cells are not certified even with stencils of radius {radius} (the cloud is very irregular)")
 }
 
+/// Pair radius of the boundary points over `h`: the inside node and the removed lattice site of a
+/// boundary point are at most this far apart.
+const PAIR_RADIUS_RATIO: f64 = 1.5;
+
+/// The boundary discretisation of a run, after the fix of its precondition.
+enum BoundaryModel<const D: usize> {
+    /// Terms `Γ_j` carried by nodes.
+    Nodes(NodeBoundary<D>),
+    /// Boundary points with extrapolated values, and the matrix volumes they induce.
+    Points {
+        points: BoundaryPoints<D>,
+        matrix_volumes: Vec<nalgebra::SMatrix<f64, D, D>>,
+        node_vectors: Vec<Point<D>>,
+        gap_before: f64,
+        gap_after: f64,
+    },
+}
+
+impl<const D: usize> BoundaryModel<D> {
+    fn new(
+        cloud: &PointCloud<D>,
+        spec: Option<&CloudSpec>,
+        domain: &dyn Sdf<D>,
+        cells: &VoronoiCells<D>,
+        volumes: &[f64],
+        model: EmbeddedBoundaryName,
+    ) -> anyhow::Result<Self> {
+        let total: f64 = volumes.iter().sum();
+        match (spec, model) {
+            (Some(spec), EmbeddedBoundaryName::Points) if cloud.boundary_count() == 0 => {
+                let radius = PAIR_RADIUS_RATIO * cloud.spacing;
+                let outside =
+                    lattice_outside_sites(domain, spec, radius).context("outside lattice sites")?;
+                let raw = BoundaryPoints::pair(
+                    domain,
+                    &cloud.points,
+                    &cells.boundary_measure,
+                    &outside,
+                    radius,
+                )
+                .context("boundary points")?;
+                let points = raw.fixed(total).context("boundary weights")?;
+                let gap = |p: &BoundaryPoints<D>| {
+                    let g = p.precondition_gap(total);
+                    g.zero_order.max(g.first_order)
+                };
+                let matrix_volumes =
+                    matrix_volumes(&cloud.points, volumes, &points).context("matrix volumes")?;
+                Ok(Self::Points {
+                    node_vectors: points.node_boundary_vectors(cloud.len()),
+                    gap_before: gap(&raw),
+                    gap_after: gap(&points),
+                    points,
+                    matrix_volumes,
+                })
+            }
+            _ => Ok(Self::Nodes(
+                node_boundary_terms(&cloud.points, &cells.boundary, total)
+                    .context("boundary terms")?,
+            )),
+        }
+    }
+
+    /// The compatibility vectors `C_j` of `gradient`.
+    fn compatibility_vectors(
+        &self,
+        gradient: &Gradient<D>,
+        neighbours: &Neighbours,
+        reverse: &[usize],
+        volumes: &[f64],
+    ) -> Vec<Point<D>> {
+        match self {
+            Self::Nodes(b) => {
+                compatibility_vectors(gradient, neighbours, reverse, volumes, &b.terms)
+            }
+            Self::Points {
+                matrix_volumes,
+                node_vectors,
+                ..
+            } => embedded_compatibility_vectors(
+                gradient,
+                neighbours,
+                reverse,
+                matrix_volumes,
+                node_vectors,
+            ),
+        }
+    }
+
+    /// The exact correction of `gradient` for this boundary model, and the factor's non-zeros.
+    fn correct(
+        &self,
+        points: &[Point<D>],
+        neighbours: &Neighbours,
+        w: &[f64],
+        volumes: &[f64],
+        gradient: &Gradient<D>,
+        c: &[Point<D>],
+    ) -> anyhow::Result<(Gradient<D>, usize)> {
+        match self {
+            Self::Nodes(_) => {
+                let r = correct_exact(points, neighbours, w, volumes, gradient, c)
+                    .context("exact correction")?;
+                Ok((r.gradient, r.matrix_nonzeros))
+            }
+            Self::Points { matrix_volumes, .. } => {
+                let r = correct_exact_embedded(points, neighbours, w, matrix_volumes, gradient, c)
+                    .context("exact correction with matrix volumes")?;
+                Ok((r.gradient, r.matrix_nonzeros))
+            }
+        }
+    }
+
+    /// Relative precondition gap before and after the fix.
+    fn gaps(&self) -> (f64, f64) {
+        match self {
+            Self::Nodes(b) => (
+                b.gap_before.zero_order.max(b.gap_before.first_order),
+                b.gap_after.zero_order.max(b.gap_after.first_order),
+            ),
+            Self::Points {
+                gap_before,
+                gap_after,
+                ..
+            } => (*gap_before, *gap_after),
+        }
+    }
+
+    /// Number of boundary points (0 for terms at nodes).
+    fn point_count(&self) -> usize {
+        match self {
+            Self::Nodes(_) => 0,
+            Self::Points { points, .. } => points.len(),
+        }
+    }
+}
+
 /// Max over nodes of `|A_ii + Σ_j a_ij| / Σ_j |a_ij|`: zero-order consistency of the stored
 /// coefficients (round-off for the difference form).
 fn zero_order_error_max<const D: usize>(gradient: &Gradient<D>, neighbours: &Neighbours) -> f64 {
@@ -86,6 +233,7 @@ fn zero_order_error_max<const D: usize>(gradient: &Gradient<D>, neighbours: &Nei
 /// Builds the operators of one run and measures them.
 pub fn evaluate<const D: usize>(
     cloud: &PointCloud<D>,
+    spec: Option<&CloudSpec>,
     kernel: &Kernel<D>,
     domain: &dyn Sdf<D>,
     settings: &OperatorSettings,
@@ -118,13 +266,19 @@ where
         VolumesName::Voronoi => cells.volumes.clone(),
     };
     let volume_sum: f64 = volumes.iter().sum();
-    let boundary =
-        node_boundary_terms(points, &cells.boundary, volume_sum).context("boundary terms")?;
+    let boundary = BoundaryModel::new(
+        cloud,
+        spec,
+        domain,
+        &cells,
+        &volumes,
+        settings.embedded_boundary,
+    )?;
     lap(&mut timings, "volumes");
     let gradient = build_gradient(settings.gradient, points, &neighbours, &kernels, &volumes)
         .context("gradient (a larger operators.support may help)")?;
     let reverse = reverse_pairs(&neighbours);
-    let c = compatibility_vectors(&gradient, &neighbours, &reverse, &volumes, &boundary.terms);
+    let c = boundary.compatibility_vectors(&gradient, &neighbours, &reverse, &volumes);
     let initial = compatibility(&c, &volumes);
     lap(&mut timings, "gradient");
     let mut metrics = Metrics::new();
@@ -132,22 +286,12 @@ where
         CorrectionName::None => (gradient, c),
         CorrectionName::Exact | CorrectionName::Approximate => {
             let start = Instant::now();
-            let corrected =
-                correct_exact(points, &neighbours, &kernels.value, &volumes, &gradient, &c)
-                    .context("exact correction")?;
+            let (corrected, nonzeros) =
+                boundary.correct(points, &neighbours, &kernels.value, &volumes, &gradient, &c)?;
             metrics.insert("correction_seconds".into(), start.elapsed().as_secs_f64());
-            metrics.insert(
-                "correction_matrix_nonzeros".into(),
-                corrected.matrix_nonzeros as f64,
-            );
-            let c = compatibility_vectors(
-                &corrected.gradient,
-                &neighbours,
-                &reverse,
-                &volumes,
-                &boundary.terms,
-            );
-            (corrected.gradient, c)
+            metrics.insert("correction_matrix_nonzeros".into(), nonzeros as f64);
+            let c = boundary.compatibility_vectors(&corrected, &neighbours, &reverse, &volumes);
+            (corrected, c)
         }
     };
     metrics.entry("correction_seconds".into()).or_insert(0.0);
@@ -178,17 +322,10 @@ where
         "boundary_measure".into(),
         cells.boundary_measure.iter().sum(),
     );
-    metrics.insert(
-        "precondition_gap_initial".into(),
-        boundary.gap_before.first_order,
-    );
-    metrics.insert(
-        "precondition_gap".into(),
-        boundary
-            .gap_after
-            .first_order
-            .max(boundary.gap_after.zero_order),
-    );
+    let (gap_before, gap_after) = boundary.gaps();
+    metrics.insert("precondition_gap_initial".into(), gap_before);
+    metrics.insert("precondition_gap".into(), gap_after);
+    metrics.insert("boundary_points".into(), boundary.point_count() as f64);
     let dual_one: Vec<Point<D>> = c.iter().zip(&volumes).map(|(cj, v)| -cj / *v).collect();
     let fields = vec![
         Field::count("node_id", (0..cloud.len() as u32).collect()),
