@@ -84,7 +84,9 @@ fn local_residual_matrix<const D: usize>(
 
 /// `D + 1` nodes in general position: the first node, the farthest from it, then repeatedly the
 /// node farthest from the affine hull of those chosen.
-fn pinned_nodes<const D: usize>(points: &[Point<D>]) -> Result<Vec<usize>, CorrectionError> {
+pub(super) fn pinned_nodes<const D: usize>(
+    points: &[Point<D>],
+) -> Result<Vec<usize>, CorrectionError> {
     let mut chosen = vec![0usize];
     while chosen.len() < D + 1 {
         let origin = points[chosen[0]];

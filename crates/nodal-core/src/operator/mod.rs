@@ -10,8 +10,10 @@
 //!   [`rsph0_row`], [`rsph1_row`], [`mls_row`], each reading a [`Stencil`].
 //! - [`dual_gradient`], [`divergence`], [`compatibility_vectors`] and [`compatibility`] give the
 //!   discrete integration by parts and the compatibility defect `‖∇*1‖` (`METHOD.md` §1).
-//! - [`correct_exact`] makes a linearly consistent gradient compatible (`METHOD.md` §3).
+//! - [`correct_exact`] makes a linearly consistent gradient compatible (`METHOD.md` §3);
+//!   [`correct_approximate`] makes it compatible up to a target `‖∇̃*1‖_L2`, iteratively.
 
+mod approximate;
 mod build;
 mod correction;
 mod dual;
@@ -24,6 +26,9 @@ mod rsph0;
 mod rsph1;
 mod sph;
 
+pub use approximate::{
+    correct_approximate, correct_approximate_with, ApproximateCorrection, Preconditioner,
+};
 pub use build::{build_gradient, Stencil, MAX_MOMENT_CONDITION};
 pub use correction::{
     correct_exact, corrected_coefficients, CompatibilityMatrix, Corrected, CorrectionError,

@@ -5,7 +5,7 @@ use super::*;
 /// Volumes of the fitted lattice box: `h^D / 2^m` for a node on `m` faces (the clipped Voronoi
 /// cells of the vertex lattice; jitter of interior nodes changes the true cells but not the sum,
 /// which is all the geometric precondition needs).
-fn box_volumes<const D: usize>(setup: &Setup<D>) -> Vec<f64> {
+pub(super) fn box_volumes<const D: usize>(setup: &Setup<D>) -> Vec<f64> {
     let h = setup.cloud.spacing;
     setup
         .box_boundary_weights()

@@ -1,5 +1,6 @@
 //! Tests of the operators on generated clouds: consistency, integration by parts, compatibility.
 
+mod approximate;
 mod consistency;
 mod correction;
 mod dual;

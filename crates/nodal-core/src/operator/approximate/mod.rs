@@ -1,0 +1,159 @@
+//! Approximate compatibility: the correction of [`correct_exact`](super::correct_exact) solved
+//! only until the defect `‖∇̃*1‖_L2` reaches a target (`METHOD.md` §3, "approximate
+//! compatibility").
+//!
+//! The corrected gradient is `∇̃_i u = ∇_i u + Σ_j λ_ij r_ij(u)` with `λ^c_ij = W_ij V_i r_ij(μ^c)`
+//! for *any* multipliers `μ`, so linear consistency and the sparsity pattern hold whatever `μ`
+//! is. The corrected defect is affine in `μ`:
+//!
+//! `C̃_j = Σ_i V_i Ã_ij − Γ_j = C_j + (S μ)_j`, `S = Σ_i V_i² R_iᵀ diag_j(W_ij) R_i`,
+//!
+//! so the residual of `S μ = −C` *is* `−C̃` and `‖∇̃*1‖_L2² = Σ_j |C̃_j|² / V_j` is read off the
+//! iteration. [`correct_approximate`] runs preconditioned conjugate gradients on `S` (applied
+//! matrix-free, `D + 1` nodes pinned to remove the affine null space, `D` right-hand sides at
+//! once) and stops as soon as that norm is below the tolerance; then it forms `∇̃` once.
+//!
+//! The slides' target is `‖∇̃*1‖ = O(1)` instead of the `O(h^-1)` of the classical gradients.
+//! Cost per iteration: two gathers over the pairs, about the cost of two gradient evaluations.
+//!
+//! Measured comparison: see [`Preconditioner`] and the table filled in by the ignored test
+//! `approximate_versus_exact_table` (run in release).
+
+mod cg;
+pub(crate) mod operator;
+
+use super::correction::pinned_nodes;
+use super::{corrected_coefficients, reverse_pairs, CorrectionError, Gradient};
+use crate::neighbours::Neighbours;
+use crate::Point;
+use operator::CompatibilityOperator;
+
+/// The preconditioner `P ≈ S⁻¹` of the conjugate gradients.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Preconditioner {
+    /// `P = I`: plain CG.
+    Identity,
+    /// `P = diag(S)⁻¹`, with `S_jj` computed in closed form from the pairs.
+    #[default]
+    Jacobi,
+}
+
+/// An approximately compatible gradient and what it cost.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ApproximateCorrection<const D: usize> {
+    /// The corrected gradient `∇̃` (linearly consistent, same sparsity as the input).
+    pub gradient: Gradient<D>,
+    /// Multipliers `μ^c`, one field per component (pinned nodes hold 0).
+    pub multipliers: Vec<Vec<f64>>,
+    /// Conjugate-gradient iterations (products by `S`, not counting the final check).
+    pub iterations: usize,
+    /// `‖∇̃*1‖_L2 = sqrt(Σ_j |C̃_j|² / V_j)` of the result, from the true residual `C + S μ`.
+    pub compat_error_l2: f64,
+    /// Whether `compat_error_l2 ≤ tolerance` (false: `max_iterations` was reached first).
+    pub converged: bool,
+}
+
+/// [`correct_approximate_with`] and the default preconditioner ([`Preconditioner::Jacobi`]).
+///
+/// # Errors
+/// As [`correct_approximate_with`].
+///
+/// # Panics
+/// As [`correct_approximate_with`].
+#[allow(clippy::too_many_arguments)]
+pub fn correct_approximate<const D: usize>(
+    points: &[Point<D>],
+    neighbours: &Neighbours,
+    w: &[f64],
+    volumes: &[f64],
+    gradient: &Gradient<D>,
+    c: &[Point<D>],
+    tolerance: f64,
+    max_iterations: usize,
+) -> Result<ApproximateCorrection<D>, CorrectionError> {
+    correct_approximate_with(
+        points,
+        neighbours,
+        w,
+        volumes,
+        gradient,
+        c,
+        tolerance,
+        max_iterations,
+        Preconditioner::default(),
+    )
+}
+
+/// Corrects a linearly consistent `gradient` until `‖∇̃*1‖_L2 ≤ tolerance` (or
+/// `max_iterations` conjugate-gradient steps): `c` holds the uncorrected compatibility vectors
+/// `C_j = Σ_i V_i A_ij − Γ_j` of [`compatibility_vectors`](super::compatibility_vectors) (the
+/// boundary weights `Γ_j` enter only through them) and `w` the pair kernel values `W_ij`.
+/// Non-convergence is not an error: the result says `converged: false` and carries the defect
+/// reached. The tolerance is reachable for every value only if the geometric precondition holds.
+///
+/// # Errors
+/// [`CorrectionError`] for a gradient that is not linearly consistent (tolerance 1e-8) or a
+/// degenerate cloud.
+///
+/// # Panics
+/// If the stencils are not symmetric, or `w`, `volumes`, `c` do not match the cloud.
+#[allow(clippy::too_many_arguments)]
+pub fn correct_approximate_with<const D: usize>(
+    points: &[Point<D>],
+    neighbours: &Neighbours,
+    w: &[f64],
+    volumes: &[f64],
+    gradient: &Gradient<D>,
+    c: &[Point<D>],
+    tolerance: f64,
+    max_iterations: usize,
+    preconditioner: Preconditioner,
+) -> Result<ApproximateCorrection<D>, CorrectionError> {
+    let n = points.len();
+    assert_eq!(w.len(), neighbours.pair_count(), "pair kernel values");
+    assert_eq!(volumes.len(), n, "volumes");
+    assert_eq!(c.len(), n, "compatibility vectors");
+    if let Some((node, error)) = gradient
+        .consistency_errors(neighbours, points)
+        .into_iter()
+        .enumerate()
+        .find(|(_, e)| e.is_nan() || *e > 1e-8)
+    {
+        return Err(CorrectionError::NotLinearlyConsistent { node, error });
+    }
+    let mut pinned = vec![false; n];
+    for k in pinned_nodes(points)? {
+        pinned[k] = true;
+    }
+    let s = CompatibilityOperator {
+        points,
+        neighbours,
+        w,
+        volumes,
+        gradient,
+        reverse: reverse_pairs(neighbours),
+    };
+    let inverse_diagonal: Vec<f64> = match preconditioner {
+        Preconditioner::Identity => vec![1.0; n],
+        Preconditioner::Jacobi => s.diagonal().iter().map(|d| 1.0 / d).collect(),
+    };
+    let precondition = |r: &[Point<D>]| -> Vec<Point<D>> {
+        r.iter()
+            .zip(&inverse_diagonal)
+            .map(|(r, d)| r * *d)
+            .collect()
+    };
+    let solution = cg::solve(&s, c, &pinned, precondition, tolerance, max_iterations);
+    let multipliers: Vec<Vec<f64>> = (0..D)
+        .map(|comp| solution.mu.iter().map(|m| m[comp]).collect())
+        .collect();
+    let gradient = corrected_coefficients(points, neighbours, w, volumes, gradient, &multipliers);
+    Ok(ApproximateCorrection {
+        gradient,
+        multipliers,
+        iterations: solution.iterations,
+        compat_error_l2: solution.defect,
+        converged: solution.defect <= tolerance,
+    })
+}

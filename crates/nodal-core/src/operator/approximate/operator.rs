@@ -1,0 +1,158 @@
+//! The compatibility matrix `S` applied without assembling it.
+//!
+//! With `d_ij = x_j − x_i`, `G_i = ∇_i μ` (one column per component) and the weighted residuals
+//! `ρ_ij = W_ij V_i² r_ij(μ) = W_ij V_i² (μ_j − μ_i − G_iᵀ d_ij)`, the product
+//! `S μ = Σ_i V_i² R_iᵀ diag_j(W_ij) R_i μ` reads, since the coefficient of `u_j` in `r_ik(u)` is
+//! `δ_kj − δ_ij − A_ij·d_ik`,
+//!
+//! `(S μ)_j = Σ_{i∈N(j)} ρ_ij − σ_j − Σ_i Λ_iᵀ A_ij`, `σ_i = Σ_k ρ_ik`, `Λ_i = Σ_k d_ik ⊗ ρ_ik`.
+//!
+//! Two gathers over the pairs (`O(|pairs| D²)` per product, against `O(|2-ring| D)` for an
+//! assembled `S`, and no assembly): each node writes only its own output, so the product is
+//! bitwise independent of the thread count.
+
+use nalgebra::SMatrix;
+use rayon::prelude::*;
+
+use crate::neighbours::Neighbours;
+use crate::operator::Gradient;
+use crate::Point;
+
+/// The `D` compatibility systems' matrix `S` (one per component, all equal), matrix-free.
+pub(crate) struct CompatibilityOperator<'a, const D: usize> {
+    pub(crate) points: &'a [Point<D>],
+    pub(crate) neighbours: &'a Neighbours,
+    pub(crate) w: &'a [f64],
+    pub(crate) volumes: &'a [f64],
+    pub(crate) gradient: &'a Gradient<D>,
+    /// For pair `(i, j)`, the index of pair `(j, i)`.
+    pub(crate) reverse: Vec<usize>,
+}
+
+/// Per-node quantities of one product: `G_i = ∇_i μ`, `σ_i`, `Λ_i`.
+type NodeTerms<const D: usize> = (SMatrix<f64, D, D>, Point<D>, SMatrix<f64, D, D>);
+
+impl<const D: usize> CompatibilityOperator<'_, D> {
+    /// The pair range of node `i`.
+    fn range(&self, i: usize) -> std::ops::Range<usize> {
+        self.neighbours.offsets()[i]..self.neighbours.offsets()[i + 1]
+    }
+
+    /// `G_i = Σ_k a_ik ⊗ (μ_k − μ_i)` (column `c` is `∇_i μ^c`).
+    fn gradient_at(&self, mu: &[Point<D>], i: usize) -> SMatrix<f64, D, D> {
+        let range = self.range(i);
+        self.neighbours
+            .neighbours(i)
+            .iter()
+            .zip(&self.gradient.coefficients[range])
+            .fold(SMatrix::zeros(), |g, (&k, a)| {
+                g + a * (mu[k as usize] - mu[i]).transpose()
+            })
+    }
+
+    /// `ρ_ij = W_ij V_i² (μ_j − μ_i − G_iᵀ d_ij)` for the pair stored at `pair`.
+    fn rho(
+        &self,
+        mu: &[Point<D>],
+        g_i: &SMatrix<f64, D, D>,
+        i: usize,
+        j: usize,
+        pair: usize,
+    ) -> Point<D> {
+        let d = self.points[j] - self.points[i];
+        (mu[j] - mu[i] - g_i.transpose() * d) * (self.w[pair] * self.volumes[i] * self.volumes[i])
+    }
+
+    fn node_terms(&self, mu: &[Point<D>], i: usize) -> NodeTerms<D> {
+        let g = self.gradient_at(mu, i);
+        let start = self.neighbours.offsets()[i];
+        let (sigma, lambda) = self.neighbours.neighbours(i).iter().enumerate().fold(
+            (Point::<D>::zeros(), SMatrix::<f64, D, D>::zeros()),
+            |(s, l), (p, &k)| {
+                let k = k as usize;
+                let rho = self.rho(mu, &g, i, k, start + p);
+                (
+                    s + rho,
+                    l + (self.points[k] - self.points[i]) * rho.transpose(),
+                )
+            },
+        );
+        (g, sigma, lambda)
+    }
+
+    /// `S μ` on every node (pinned nodes included: their rows complete the defect `C + S μ`).
+    pub(crate) fn apply(&self, mu: &[Point<D>]) -> Vec<Point<D>> {
+        let n = self.neighbours.node_count();
+        let terms: Vec<NodeTerms<D>> = (0..n)
+            .into_par_iter()
+            .map(|i| self.node_terms(mu, i))
+            .collect();
+        (0..n)
+            .into_par_iter()
+            .map(|j| {
+                let range = self.range(j);
+                let (_, sigma_j, lambda_j) = &terms[j];
+                let a_jj = self.gradient.diagonal(self.neighbours, j);
+                let own = -sigma_j - lambda_j.transpose() * a_jj;
+                self.neighbours
+                    .neighbours(j)
+                    .iter()
+                    .zip(&self.reverse[range])
+                    .fold(own, |acc, (&i, &k)| {
+                        let i = i as usize;
+                        let (g_i, _, lambda_i) = &terms[i];
+                        acc + self.rho(mu, g_i, i, j, k)
+                            - lambda_i.transpose() * self.gradient.coefficients[k]
+                    })
+            })
+            .collect()
+    }
+
+    /// The diagonal `S_jj = Σ_i V_i² Σ_k W_ik (R_i)_kj²`: with `M_i = Σ_k W_ik d_ik ⊗ d_ik`,
+    /// `m_i = Σ_k W_ik d_ik`, `ω_i = Σ_k W_ik`, the own term is
+    /// `V_j² (ω_j + 2 A_jj·m_j + A_jjᵀ M_j A_jj)` and node `i ∈ N(j)` adds
+    /// `V_i² (a_ijᵀ M_i a_ij − 2 W_ij a_ij·d_ij + W_ij)`.
+    pub(crate) fn diagonal(&self) -> Vec<f64> {
+        let n = self.neighbours.node_count();
+        let moments: Vec<(f64, Point<D>, SMatrix<f64, D, D>)> = (0..n)
+            .into_par_iter()
+            .map(|i| {
+                let range = self.range(i);
+                self.neighbours
+                    .neighbours(i)
+                    .iter()
+                    .zip(&self.w[range])
+                    .fold(
+                        (0.0, Point::<D>::zeros(), SMatrix::<f64, D, D>::zeros()),
+                        |(o, m, big), (&k, &wk)| {
+                            let d = self.points[k as usize] - self.points[i];
+                            (o + wk, m + d * wk, big + d * d.transpose() * wk)
+                        },
+                    )
+            })
+            .collect();
+        (0..n)
+            .into_par_iter()
+            .map(|j| {
+                let (omega, m, big) = &moments[j];
+                let a_jj = self.gradient.diagonal(self.neighbours, j);
+                let own = self.volumes[j].powi(2)
+                    * (omega + 2.0 * a_jj.dot(m) + (a_jj.transpose() * big * a_jj)[0]);
+                let range = self.range(j);
+                self.neighbours
+                    .neighbours(j)
+                    .iter()
+                    .zip(&self.reverse[range])
+                    .fold(own, |acc, (&i, &k)| {
+                        let i = i as usize;
+                        let a = self.gradient.coefficients[k];
+                        let d = self.points[j] - self.points[i];
+                        let wk = self.w[k];
+                        let big_i = &moments[i].2;
+                        acc + self.volumes[i].powi(2)
+                            * ((a.transpose() * big_i * a)[0] - 2.0 * wk * a.dot(&d) + wk)
+                    })
+            })
+            .collect()
+    }
+}

@@ -1,0 +1,282 @@
+//! The approximate correction: the defect is affine in `μ` with the matrix `S`, the target is
+//! reached, the reported defect is the true one, and linear consistency is kept.
+
+use super::correction::box_volumes;
+use super::*;
+use crate::operator::approximate::operator::CompatibilityOperator;
+
+/// A fitted jittered unit box with the exact boundary weights and volumes of the geometric
+/// precondition, a base gradient and its compatibility vectors.
+struct Case<const D: usize> {
+    setup: Setup<D>,
+    gamma: Vec<Point<D>>,
+    base: Gradient<D>,
+    reverse: Vec<usize>,
+    c: Vec<Point<D>>,
+}
+
+impl<const D: usize> Case<D> {
+    fn new(h: f64, seed: u64, kind: GradientKind) -> Self {
+        let mut setup =
+            Setup::<D>::unit_box(h, jittered(seed), BoundaryMode::Fitted, Volumes::Lattice);
+        setup.volumes = box_volumes(&setup);
+        let gamma = setup.box_boundary_weights();
+        let base = setup.gradient(kind);
+        let reverse = reverse_pairs(&setup.neighbours);
+        let c = compatibility_vectors(&base, &setup.neighbours, &reverse, &setup.volumes, &gamma);
+        Self {
+            setup,
+            gamma,
+            base,
+            reverse,
+            c,
+        }
+    }
+
+    fn operator(&self) -> CompatibilityOperator<'_, D> {
+        CompatibilityOperator {
+            points: &self.setup.cloud.points,
+            neighbours: &self.setup.neighbours,
+            w: &self.setup.kernels.value,
+            volumes: &self.setup.volumes,
+            gradient: &self.base,
+            reverse: self.reverse.clone(),
+        }
+    }
+
+    fn correct(
+        &self,
+        tolerance: f64,
+        max_iterations: usize,
+        preconditioner: Preconditioner,
+    ) -> ApproximateCorrection<D> {
+        correct_approximate_with(
+            &self.setup.cloud.points,
+            &self.setup.neighbours,
+            &self.setup.kernels.value,
+            &self.setup.volumes,
+            &self.base,
+            &self.c,
+            tolerance,
+            max_iterations,
+            preconditioner,
+        )
+        .unwrap()
+    }
+
+    /// `C̃` of a gradient, recomputed from scratch.
+    fn defect(&self, g: &Gradient<D>) -> Vec<Point<D>> {
+        let s = &self.setup;
+        compatibility_vectors(g, &s.neighbours, &self.reverse, &s.volumes, &self.gamma)
+    }
+}
+
+/// `μ` as `D` fields.
+fn fields<const D: usize>(mu: &[Point<D>]) -> Vec<Vec<f64>> {
+    (0..D).map(|c| mu.iter().map(|m| m[c]).collect()).collect()
+}
+
+fn check_affine_defect<const D: usize>(h: f64, kind: GradientKind) {
+    let case = Case::<D>::new(h, 7, kind);
+    let s = &case.setup;
+    let mu = random_vectors::<D>(s.cloud.len(), 11);
+    let corrected = corrected_coefficients(
+        &s.cloud.points,
+        &s.neighbours,
+        &s.kernels.value,
+        &s.volumes,
+        &case.base,
+        &fields(&mu),
+    );
+    let s_mu = case.operator().apply(&mu);
+    let c_tilde = case.defect(&corrected);
+    let scale = s_mu.iter().map(|v| v.norm()).fold(0.0, f64::max);
+    for j in 0..s.cloud.len() {
+        let predicted = case.c[j] + s_mu[j];
+        assert!(
+            (c_tilde[j] - predicted).norm() <= 1e-12 * scale,
+            "{kind} node {j}: C̃ {:?}, C + Sμ {predicted:?}",
+            c_tilde[j]
+        );
+    }
+}
+
+#[test]
+fn corrected_defect_is_c_plus_s_mu() {
+    check_affine_defect::<2>(0.1, GradientKind::Rsph1);
+    check_affine_defect::<2>(0.1, GradientKind::Mls);
+    check_affine_defect::<3>(0.25, GradientKind::Mls);
+}
+
+#[test]
+fn matrix_free_product_and_diagonal_equal_the_assembled_matrix() {
+    let case = Case::<2>::new(0.1, 3, GradientKind::Mls);
+    let s = &case.setup;
+    let assembled = CompatibilityMatrix::assemble(
+        &s.cloud.points,
+        &s.neighbours,
+        &s.kernels.value,
+        &s.volumes,
+        &case.base,
+    )
+    .unwrap();
+    let n = s.cloud.len();
+    let x = random_scalars(n, 5);
+    // μ = 0 on the pinned nodes, whose rows and columns the assembled matrix lacks.
+    let mu: Vec<Point<2>> = (0..n)
+        .map(|j| match assembled.reduced[j] {
+            Some(_) => Point::<2>::new(x[j], -x[j]),
+            None => Point::<2>::zeros(),
+        })
+        .collect();
+    let operator = case.operator();
+    let product = operator.apply(&mu);
+    let diagonal = operator.diagonal();
+    let size = assembled.lower.nrows();
+    let mut expected = vec![0.0; size];
+    let mut expected_diagonal = vec![0.0; size];
+    let reduced_x: Vec<f64> = {
+        let mut v = vec![0.0; size];
+        for (j, slot) in assembled.reduced.iter().enumerate() {
+            if let Some(k) = slot {
+                v[*k] = x[j];
+            }
+        }
+        v
+    };
+    let lower = assembled.lower.as_ref();
+    for col in 0..size {
+        for (row, value) in lower.row_idx_of_col(col).zip(lower.val_of_col(col)) {
+            expected[row] += value * reduced_x[col];
+            if row != col {
+                expected[col] += value * reduced_x[row];
+            } else {
+                expected_diagonal[row] = *value;
+            }
+        }
+    }
+    let scale = expected.iter().map(|v| v.abs()).fold(0.0, f64::max);
+    for (j, slot) in assembled.reduced.iter().enumerate() {
+        if let Some(k) = slot {
+            assert!(
+                (product[j][0] - expected[*k]).abs() <= 1e-12 * scale,
+                "node {j}"
+            );
+            assert!(
+                (product[j][1] + expected[*k]).abs() <= 1e-12 * scale,
+                "node {j}"
+            );
+            let d = expected_diagonal[*k];
+            assert!((diagonal[j] - d).abs() <= 1e-12 * d, "diagonal at {j}");
+        }
+    }
+}
+
+fn check_target<const D: usize>(
+    h: f64,
+    seed: u64,
+    kind: GradientKind,
+    tolerance: f64,
+    max_iterations: usize,
+) {
+    let case = Case::<D>::new(h, seed, kind);
+    let s = &case.setup;
+    let before = compatibility(&case.c, &s.volumes).l2;
+    for preconditioner in [Preconditioner::Identity, Preconditioner::Jacobi] {
+        let result = case.correct(tolerance, max_iterations, preconditioner);
+        assert!(
+            result.converged && result.compat_error_l2 <= tolerance,
+            "{kind} {preconditioner:?}: ‖∇̃*1‖ {:.3e} > {tolerance:.1e} after {} iterations",
+            result.compat_error_l2,
+            result.iterations
+        );
+        assert!(result.iterations > 0 || before <= tolerance);
+        let recomputed = compatibility(&case.defect(&result.gradient), &s.volumes).l2;
+        assert!(
+            (recomputed - result.compat_error_l2).abs() <= 1e-9 * before,
+            "{kind}: reported {:.6e}, recomputed {recomputed:.6e}",
+            result.compat_error_l2
+        );
+        let consistency = result
+            .gradient
+            .consistency_errors(&s.neighbours, &s.cloud.points)
+            .into_iter()
+            .fold(0.0, f64::max);
+        assert!(
+            consistency <= 1e-10,
+            "{kind}: consistency {consistency:.3e}"
+        );
+        assert_eq!(
+            result.gradient.coefficients.len(),
+            case.base.coefficients.len()
+        );
+    }
+}
+
+#[test]
+fn approximate_correction_reaches_the_target_in_2d() {
+    for kind in [GradientKind::Rsph1, GradientKind::Mls] {
+        check_target::<2>(0.05, 1, kind, 1.0, 200);
+        check_target::<2>(0.05, 2, kind, 0.1, 400);
+    }
+}
+
+#[test]
+fn approximate_correction_reaches_the_target_in_3d() {
+    check_target::<3>(0.2, 3, GradientKind::Rsph1, 0.1, 200);
+    check_target::<3>(0.2, 4, GradientKind::Mls, 0.1, 200);
+}
+
+#[test]
+fn approximate_correction_reaches_round_off_relative_targets() {
+    let case = Case::<2>::new(0.1, 5, GradientKind::Mls);
+    let before = compatibility(&case.c, &case.setup.volumes).l2;
+    let result = case.correct(1e-8 * before, 2000, Preconditioner::Jacobi);
+    assert!(result.converged, "{:.3e}", result.compat_error_l2 / before);
+}
+
+#[test]
+fn iteration_stops_at_the_limit_and_says_so() {
+    let case = Case::<2>::new(0.05, 1, GradientKind::Rsph1);
+    let result = case.correct(1e-12, 5, Preconditioner::Jacobi);
+    assert!(!result.converged);
+    assert_eq!(result.iterations, 5);
+    let before = compatibility(&case.c, &case.setup.volumes).l2;
+    assert!(result.compat_error_l2 < before);
+}
+
+#[test]
+fn approximate_correction_is_independent_of_the_thread_count() {
+    let case = Case::<2>::new(0.05, 2, GradientKind::Mls);
+    let serial = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap()
+        .install(|| case.correct(0.1, 400, Preconditioner::Jacobi));
+    let parallel = rayon::ThreadPoolBuilder::new()
+        .num_threads(3)
+        .build()
+        .unwrap()
+        .install(|| case.correct(0.1, 400, Preconditioner::Jacobi));
+    assert_eq!(serial, parallel);
+}
+
+#[test]
+fn approximate_correction_rejects_a_gradient_that_is_not_linearly_consistent() {
+    let case = Case::<2>::new(0.1, 1, GradientKind::Sph);
+    let s = &case.setup;
+    let e = correct_approximate(
+        &s.cloud.points,
+        &s.neighbours,
+        &s.kernels.value,
+        &s.volumes,
+        &case.base,
+        &case.c,
+        1.0,
+        10,
+    );
+    assert!(
+        matches!(e, Err(CorrectionError::NotLinearlyConsistent { .. })),
+        "{e:?}"
+    );
+}
