@@ -27,7 +27,8 @@ mod rsph1;
 mod sph;
 
 pub use approximate::{
-    correct_approximate, correct_approximate_with, ApproximateCorrection, Preconditioner,
+    correct_approximate, correct_approximate_with, ApproximateCorrection, Krylov, Preconditioner,
+    Solver,
 };
 pub use build::{build_gradient, Stencil, MAX_MOMENT_CONDITION};
 pub use correction::{

@@ -1,4 +1,4 @@
-//! Preconditioned conjugate gradients on the pinned `S`, `D` right-hand sides at once, stopped
+//! Preconditioned conjugate gradients or conjugate residuals on the pinned `S`, `D` right-hand sides at once, stopped
 //! on the compatibility defect itself.
 //!
 //! The iterate `μ` is zero at the pinned nodes and so are the search directions; the residual
@@ -56,9 +56,110 @@ pub(super) struct Solution<const D: usize> {
     pub(super) defect: f64,
 }
 
-/// PCG for `S μ = −C` with `μ = 0` on `pinned`, preconditioner `z = P(r)` (which must vanish
-/// on the pinned nodes), until `‖∇̃*1‖_L2 ≤ tolerance` or `max_iterations` products.
+/// The Krylov method of [`solve`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Krylov {
+    /// Preconditioned conjugate gradients: minimise the `S`-norm of the error over the
+    /// Krylov space (`α = (r, z) / (p, S p)`, `β = (r', z') / (r, z)`).
+    #[default]
+    ConjugateGradient,
+    /// Preconditioned conjugate residuals: minimise `rᵀ P r` over the same space
+    /// (`α = (z, S z) / (S p, P S p)`, `β = (z', S z') / (z, S z)`), monotone in that norm; with
+    /// `P = diag(S)⁻¹` close to the stopping norm `Σ_j |r_j|² / V_j`.
+    ConjugateResidual,
+}
+
+/// The masked preconditioner: `z = P(r)` with `r` zeroed on the pinned nodes.
+struct Masked<'a, const D: usize, F> {
+    pinned: &'a [bool],
+    precondition: F,
+}
+
+impl<const D: usize, F: Fn(&[Point<D>]) -> Vec<Point<D>>> Masked<'_, D, F> {
+    fn apply(&self, r: &[Point<D>]) -> Vec<Point<D>> {
+        let free: Vec<Point<D>> = r
+            .iter()
+            .zip(self.pinned)
+            .map(|(r, &p)| if p { Point::<D>::zeros() } else { *r })
+            .collect();
+        (self.precondition)(&free)
+    }
+}
+
+/// `x += α y` componentwise.
+fn axpy<const D: usize>(x: &mut [Point<D>], alpha: &Point<D>, y: &[Point<D>]) {
+    x.par_iter_mut()
+        .zip(y)
+        .for_each(|(x, y)| *x += y.component_mul(alpha));
+}
+
+/// `p = z + β p` componentwise.
+fn xpay<const D: usize>(p: &mut [Point<D>], beta: &Point<D>, z: &[Point<D>]) {
+    p.par_iter_mut()
+        .zip(z)
+        .for_each(|(p, z)| *p = z + p.component_mul(beta));
+}
+
+/// Iterations of `method` from `(μ, r)` until the recurrence residual meets `tolerance` or the
+/// iteration count reaches `max_iterations`.
+#[allow(clippy::too_many_arguments)]
+fn sweep<const D: usize, F: Fn(&[Point<D>]) -> Vec<Point<D>>>(
+    method: Krylov,
+    s: &CompatibilityOperator<'_, D>,
+    p_inv: &Masked<'_, D, F>,
+    mu: &mut [Point<D>],
+    r: &mut [Point<D>],
+    iterations: &mut usize,
+    tolerance: f64,
+    max_iterations: usize,
+) {
+    let mut z = p_inv.apply(r);
+    let mut p = z.clone();
+    let done =
+        |r: &[Point<D>], k: usize| defect_norm(r, s.volumes) <= tolerance || k >= max_iterations;
+    match method {
+        Krylov::ConjugateGradient => {
+            let mut rz = dot(r, &z);
+            while !done(r, *iterations) {
+                let q = s.apply(&p);
+                let alpha = ratio(&rz, &dot(&p, &q));
+                axpy(mu, &alpha, &p);
+                axpy(r, &-alpha, &q);
+                *iterations += 1;
+                z = p_inv.apply(r);
+                let rz_new = dot(r, &z);
+                xpay(&mut p, &ratio(&rz_new, &rz), &z);
+                rz = rz_new;
+            }
+        }
+        Krylov::ConjugateResidual => {
+            let mut sz = s.apply(&z);
+            let mut sp = sz.clone();
+            let mut zsz = dot(&z, &sz);
+            while !done(r, *iterations) {
+                let psp = p_inv.apply(&sp);
+                let alpha = ratio(&zsz, &dot(&sp, &psp));
+                axpy(mu, &alpha, &p);
+                axpy(r, &-alpha, &sp);
+                axpy(&mut z, &-alpha, &psp);
+                *iterations += 1;
+                sz = s.apply(&z);
+                let zsz_new = dot(&z, &sz);
+                let beta = ratio(&zsz_new, &zsz);
+                xpay(&mut p, &beta, &z);
+                xpay(&mut sp, &beta, &sz);
+                zsz = zsz_new;
+            }
+        }
+    }
+}
+
+/// `method` for `S μ = −C` with `μ = 0` on `pinned`, preconditioner `z = P(r)` (applied to `r`
+/// zeroed on the pinned nodes; it must keep them zero), until `‖∇̃*1‖_L2 ≤ tolerance` or
+/// `max_iterations` iterations.
 pub(super) fn solve<const D: usize>(
+    method: Krylov,
     s: &CompatibilityOperator<'_, D>,
     c: &[Point<D>],
     pinned: &[bool],
@@ -66,42 +167,27 @@ pub(super) fn solve<const D: usize>(
     tolerance: f64,
     max_iterations: usize,
 ) -> Solution<D> {
-    let n = c.len();
-    let mut mu = vec![Point::<D>::zeros(); n];
+    let p_inv = Masked {
+        pinned,
+        precondition,
+    };
+    let mut mu = vec![Point::<D>::zeros(); c.len()];
     let mut r: Vec<Point<D>> = c.iter().map(|c| -c).collect();
     let mut iterations = 0;
     loop {
-        // (Re)start from the residual `r`.
-        let free = |r: &[Point<D>]| -> Vec<Point<D>> {
-            r.iter()
-                .zip(pinned)
-                .map(|(r, &p)| if p { Point::<D>::zeros() } else { *r })
-                .collect()
-        };
-        let mut z = precondition(&free(&r));
-        let mut p = z.clone();
-        let mut rz = dot(&r, &z);
-        while defect_norm(&r, s.volumes) > tolerance && iterations < max_iterations {
-            let q = s.apply(&p);
-            let alpha = ratio(&rz, &dot(&p, &q));
-            mu.par_iter_mut()
-                .zip(&p)
-                .for_each(|(m, p)| *m += p.component_mul(&alpha));
-            r.par_iter_mut()
-                .zip(&q)
-                .for_each(|(r, q)| *r -= q.component_mul(&alpha));
-            iterations += 1;
-            z = precondition(&free(&r));
-            let rz_new = dot(&r, &z);
-            let beta = ratio(&rz_new, &rz);
-            rz = rz_new;
-            p.par_iter_mut()
-                .zip(&z)
-                .for_each(|(p, z)| *p = z + p.component_mul(&beta));
-        }
+        sweep(
+            method,
+            s,
+            &p_inv,
+            &mut mu,
+            &mut r,
+            &mut iterations,
+            tolerance,
+            max_iterations,
+        );
         let s_mu = s.apply(&mu);
-        let c_tilde: Vec<Point<D>> = c.iter().zip(&s_mu).map(|(c, s)| c + s).collect();
-        let defect = defect_norm(&c_tilde, s.volumes);
+        r = c.iter().zip(&s_mu).map(|(c, s)| -(c + s)).collect();
+        let defect = defect_norm(&r, s.volumes);
         if defect <= tolerance || iterations >= max_iterations {
             return Solution {
                 mu,
@@ -109,6 +195,5 @@ pub(super) fn solve<const D: usize>(
                 defect,
             };
         }
-        r = c_tilde.iter().map(|c| -c).collect();
     }
 }

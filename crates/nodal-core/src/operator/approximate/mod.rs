@@ -26,9 +26,19 @@ use super::correction::pinned_nodes;
 use super::{corrected_coefficients, reverse_pairs, CorrectionError, Gradient};
 use crate::neighbours::Neighbours;
 use crate::Point;
+pub use cg::Krylov;
 use operator::CompatibilityOperator;
 
-/// The preconditioner `P ≈ S⁻¹` of the conjugate gradients.
+/// How [`correct_approximate_with`] solves `S μ = −C`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Solver {
+    /// The Krylov method.
+    pub method: Krylov,
+    /// Its preconditioner.
+    pub preconditioner: Preconditioner,
+}
+
+/// The preconditioner `P ≈ S⁻¹` of the Krylov method.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[non_exhaustive]
 pub enum Preconditioner {
@@ -46,7 +56,7 @@ pub struct ApproximateCorrection<const D: usize> {
     pub gradient: Gradient<D>,
     /// Multipliers `μ^c`, one field per component (pinned nodes hold 0).
     pub multipliers: Vec<Vec<f64>>,
-    /// Conjugate-gradient iterations (products by `S`, not counting the final check).
+    /// Krylov iterations (one product by `S` each, not counting set-up and the final check).
     pub iterations: usize,
     /// `‖∇̃*1‖_L2 = sqrt(Σ_j |C̃_j|² / V_j)` of the result, from the true residual `C + S μ`.
     pub compat_error_l2: f64,
@@ -54,7 +64,7 @@ pub struct ApproximateCorrection<const D: usize> {
     pub converged: bool,
 }
 
-/// [`correct_approximate_with`] and the default preconditioner ([`Preconditioner::Jacobi`]).
+/// [`correct_approximate_with`] and the default [`Solver`] (conjugate gradients, Jacobi).
 ///
 /// # Errors
 /// As [`correct_approximate_with`].
@@ -81,12 +91,12 @@ pub fn correct_approximate<const D: usize>(
         c,
         tolerance,
         max_iterations,
-        Preconditioner::default(),
+        Solver::default(),
     )
 }
 
 /// Corrects a linearly consistent `gradient` until `‖∇̃*1‖_L2 ≤ tolerance` (or
-/// `max_iterations` conjugate-gradient steps): `c` holds the uncorrected compatibility vectors
+/// `max_iterations` Krylov steps): `c` holds the uncorrected compatibility vectors
 /// `C_j = Σ_i V_i A_ij − Γ_j` of [`compatibility_vectors`](super::compatibility_vectors) (the
 /// boundary weights `Γ_j` enter only through them) and `w` the pair kernel values `W_ij`.
 /// Non-convergence is not an error: the result says `converged: false` and carries the defect
@@ -108,7 +118,7 @@ pub fn correct_approximate_with<const D: usize>(
     c: &[Point<D>],
     tolerance: f64,
     max_iterations: usize,
-    preconditioner: Preconditioner,
+    solver: Solver,
 ) -> Result<ApproximateCorrection<D>, CorrectionError> {
     let n = points.len();
     assert_eq!(w.len(), neighbours.pair_count(), "pair kernel values");
@@ -134,7 +144,7 @@ pub fn correct_approximate_with<const D: usize>(
         gradient,
         reverse: reverse_pairs(neighbours),
     };
-    let inverse_diagonal: Vec<f64> = match preconditioner {
+    let inverse_diagonal: Vec<f64> = match solver.preconditioner {
         Preconditioner::Identity => vec![1.0; n],
         Preconditioner::Jacobi => s.diagonal().iter().map(|d| 1.0 / d).collect(),
     };
@@ -144,7 +154,15 @@ pub fn correct_approximate_with<const D: usize>(
             .map(|(r, d)| r * *d)
             .collect()
     };
-    let solution = cg::solve(&s, c, &pinned, precondition, tolerance, max_iterations);
+    let solution = cg::solve(
+        solver.method,
+        &s,
+        c,
+        &pinned,
+        precondition,
+        tolerance,
+        max_iterations,
+    );
     let multipliers: Vec<Vec<f64>> = (0..D)
         .map(|comp| solution.mu.iter().map(|m| m[comp]).collect())
         .collect();

@@ -7,16 +7,16 @@ use crate::operator::approximate::operator::CompatibilityOperator;
 
 /// A fitted jittered unit box with the exact boundary weights and volumes of the geometric
 /// precondition, a base gradient and its compatibility vectors.
-struct Case<const D: usize> {
-    setup: Setup<D>,
+pub(super) struct Case<const D: usize> {
+    pub(super) setup: Setup<D>,
     gamma: Vec<Point<D>>,
-    base: Gradient<D>,
+    pub(super) base: Gradient<D>,
     reverse: Vec<usize>,
-    c: Vec<Point<D>>,
+    pub(super) c: Vec<Point<D>>,
 }
 
 impl<const D: usize> Case<D> {
-    fn new(h: f64, seed: u64, kind: GradientKind) -> Self {
+    pub(super) fn new(h: f64, seed: u64, kind: GradientKind) -> Self {
         let mut setup =
             Setup::<D>::unit_box(h, jittered(seed), BoundaryMode::Fitted, Volumes::Lattice);
         setup.volumes = box_volumes(&setup);
@@ -44,11 +44,11 @@ impl<const D: usize> Case<D> {
         }
     }
 
-    fn correct(
+    pub(super) fn correct(
         &self,
         tolerance: f64,
         max_iterations: usize,
-        preconditioner: Preconditioner,
+        solver: Solver,
     ) -> ApproximateCorrection<D> {
         correct_approximate_with(
             &self.setup.cloud.points,
@@ -59,7 +59,7 @@ impl<const D: usize> Case<D> {
             &self.c,
             tolerance,
             max_iterations,
-            preconditioner,
+            solver,
         )
         .unwrap()
     }
@@ -172,6 +172,21 @@ fn matrix_free_product_and_diagonal_equal_the_assembled_matrix() {
     }
 }
 
+/// Every method with every preconditioner.
+pub(super) fn solvers() -> Vec<Solver> {
+    [Krylov::ConjugateGradient, Krylov::ConjugateResidual]
+        .into_iter()
+        .flat_map(|method| {
+            [Preconditioner::Identity, Preconditioner::Jacobi]
+                .into_iter()
+                .map(move |preconditioner| Solver {
+                    method,
+                    preconditioner,
+                })
+        })
+        .collect()
+}
+
 fn check_target<const D: usize>(
     h: f64,
     seed: u64,
@@ -182,11 +197,11 @@ fn check_target<const D: usize>(
     let case = Case::<D>::new(h, seed, kind);
     let s = &case.setup;
     let before = compatibility(&case.c, &s.volumes).l2;
-    for preconditioner in [Preconditioner::Identity, Preconditioner::Jacobi] {
-        let result = case.correct(tolerance, max_iterations, preconditioner);
+    for solver in solvers() {
+        let result = case.correct(tolerance, max_iterations, solver);
         assert!(
             result.converged && result.compat_error_l2 <= tolerance,
-            "{kind} {preconditioner:?}: ‖∇̃*1‖ {:.3e} > {tolerance:.1e} after {} iterations",
+            "{kind} {solver:?}: ‖∇̃*1‖ {:.3e} > {tolerance:.1e} after {} iterations",
             result.compat_error_l2,
             result.iterations
         );
@@ -231,14 +246,20 @@ fn approximate_correction_reaches_the_target_in_3d() {
 fn approximate_correction_reaches_round_off_relative_targets() {
     let case = Case::<2>::new(0.1, 5, GradientKind::Mls);
     let before = compatibility(&case.c, &case.setup.volumes).l2;
-    let result = case.correct(1e-8 * before, 2000, Preconditioner::Jacobi);
-    assert!(result.converged, "{:.3e}", result.compat_error_l2 / before);
+    for solver in solvers() {
+        let result = case.correct(1e-8 * before, 2000, solver);
+        assert!(
+            result.converged,
+            "{solver:?}: {:.3e}",
+            result.compat_error_l2 / before
+        );
+    }
 }
 
 #[test]
 fn iteration_stops_at_the_limit_and_says_so() {
     let case = Case::<2>::new(0.05, 1, GradientKind::Rsph1);
-    let result = case.correct(1e-12, 5, Preconditioner::Jacobi);
+    let result = case.correct(1e-12, 5, Solver::default());
     assert!(!result.converged);
     assert_eq!(result.iterations, 5);
     let before = compatibility(&case.c, &case.setup.volumes).l2;
@@ -248,17 +269,16 @@ fn iteration_stops_at_the_limit_and_says_so() {
 #[test]
 fn approximate_correction_is_independent_of_the_thread_count() {
     let case = Case::<2>::new(0.05, 2, GradientKind::Mls);
-    let serial = rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build()
-        .unwrap()
-        .install(|| case.correct(0.1, 400, Preconditioner::Jacobi));
-    let parallel = rayon::ThreadPoolBuilder::new()
-        .num_threads(3)
-        .build()
-        .unwrap()
-        .install(|| case.correct(0.1, 400, Preconditioner::Jacobi));
-    assert_eq!(serial, parallel);
+    let run = |threads: usize, solver: Solver| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| case.correct(0.1, 400, solver))
+    };
+    for solver in solvers() {
+        assert_eq!(run(1, solver), run(3, solver), "{solver:?}");
+    }
 }
 
 #[test]

@@ -1,6 +1,7 @@
 //! Tests of the operators on generated clouds: consistency, integration by parts, compatibility.
 
 mod approximate;
+mod approximate_table;
 mod consistency;
 mod correction;
 mod dual;
