@@ -56,17 +56,17 @@ pub(super) struct Solution<const D: usize> {
     pub(super) defect: f64,
 }
 
-/// The Krylov method of [`solve`].
+/// The Krylov method of the approximate correction.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[non_exhaustive]
 pub enum Krylov {
     /// Preconditioned conjugate gradients: minimise the `S`-norm of the error over the
     /// Krylov space (`α = (r, z) / (p, S p)`, `β = (r', z') / (r, z)`).
-    #[default]
     ConjugateGradient,
     /// Preconditioned conjugate residuals: minimise `rᵀ P r` over the same space
     /// (`α = (z, S z) / (S p, P S p)`, `β = (z', S z') / (z, S z)`), monotone in that norm; with
     /// `P = diag(S)⁻¹` close to the stopping norm `Σ_j |r_j|² / V_j`.
+    #[default]
     ConjugateResidual,
 }
 
