@@ -1,0 +1,206 @@
+//! Approximate compatibility: the correction of [`correct_exact`](super::correct_exact) solved
+//! only until the defect `‖∇̃*1‖_L2` reaches a target (`METHOD.md` §3, "approximate
+//! compatibility").
+//!
+//! The corrected gradient is `∇̃_i u = ∇_i u + Σ_j λ_ij r_ij(u)` with `λ^c_ij = W_ij V_i r_ij(μ^c)`
+//! for *any* multipliers `μ`, so linear consistency and the sparsity pattern hold whatever `μ`
+//! is. The corrected defect is affine in `μ`:
+//!
+//! `C̃_j = Σ_i V_i Ã_ij − Γ_j = C_j + (S μ)_j`, `S = Σ_i V_i² R_iᵀ diag_j(W_ij) R_i`,
+//!
+//! so the residual of `S μ = −C` *is* `−C̃` and `‖∇̃*1‖_L2² = Σ_j |C̃_j|² / V_j` is read off the
+//! iteration. [`correct_approximate`] runs a preconditioned Krylov method on `S` (applied
+//! matrix-free, `D + 1` nodes pinned to remove the affine null space, `D` right-hand sides at
+//! once) and stops as soon as that norm is below the tolerance; then it forms `∇̃` once.
+//!
+//! The slides' target is `‖∇̃*1‖ = O(1)` instead of the `O(h^-1)` of the classical gradients.
+//! Cost per iteration: two gathers over the pairs, about the cost of two gradient evaluations.
+//!
+//! # Measured cost (ignored test `approximate_versus_exact_table`, release, 2 cores)
+//!
+//! Fitted ±25 % jittered unit box, seed 1, exact boundary weights and volumes; "exact" is
+//! [`correct_exact`](super::correct_exact) (assembly + sparse Cholesky + solve + `∇̃`), the
+//! other columns the whole [`correct_approximate_with`] call, seconds (iterations). CG = conjugate
+//! gradients, CR = conjugate residuals. Timings on a shared machine vary by about ±30 %.
+//!
+//! | cloud | h | N | ‖∇*1‖ | exact s | CG Jacobi ≤ 1 | CG Jacobi ≤ 0.1 | CR Jacobi ≤ 1 | CR Jacobi ≤ 0.1 |
+//! |---|---|---|---|---|---|---|---|---|
+//! | 2D RSPH1 | 0.05 | 441 | 8.2 | 0.011 | 0.001 (5) | 0.014 (87) | 0.001 (4) | 0.025 (117) |
+//! | 2D RSPH1 | 0.025 | 1681 | 15.8 | 0.038 | 0.005 (10) | 0.107 (285) | 0.005 (7) | 0.175 (313) |
+//! | 2D RSPH1 | 0.0125 | 6561 | 31.3 | 0.189 | 0.045 (16) | 0.683 (303) | 0.029 (10) | 0.780 (350) |
+//! | 2D RSPH1 | 0.00625 | 25921 | 61.1 | 1.171 | 0.282 (26) | 3.454 (380) | 0.167 (14) | 3.020 (344) |
+//! | 2D MLS | 0.05 | 441 | 5.3 | 0.014 | 0.001 (3) | 0.021 (87) | 0.002 (3) | 0.027 (96) |
+//! | 2D MLS | 0.025 | 1681 | 11.2 | 0.047 | 0.004 (8) | 0.041 (89) | 0.005 (5) | 0.024 (38) |
+//! | 2D MLS | 0.0125 | 6561 | 23.0 | 0.215 | 0.028 (13) | 0.363 (176) | 0.023 (8) | 0.127 (70) |
+//! | 2D MLS | 0.00625 | 25921 | 45.8 | 0.921 | 0.433 (24) | 3.899 (285) | 0.168 (13) | 0.860 (87) |
+//! | 3D RSPH1 | 0.1 | 1331 | 5.0 | 0.271 | 0.013 (3) | 0.254 (105) | 0.016 (3) | 0.309 (121) |
+//!
+//! 3D RSPH1 at h = 0.05 (N = 9261, ≈ 590 non-zeros per row of `S`): the exact correction had
+//! not finished after 8 minutes (part of it alongside a compilation), so that row is missing.
+//!
+//! Without preconditioner the iteration counts are 10–50 % higher. To `1e-6 ×` the initial
+//! defect (h = 0.05, 0.025) every variant needs ≈ 290–380 and ≈ 1000–1200 iterations: the
+//! `h^-2` growth of `sqrt(cond S)`, 6–15 times the exact correction's time. Hence the default:
+//! conjugate residuals (the method that minimises the residual in a norm close to the stopping
+//! norm, so it reaches a loose target first) with Jacobi (free, and it fixes the weaker rows of
+//! the boundary nodes). Reaching `‖∇̃*1‖ ≤ 1` costs 3–16 % of the exact correction in 2D and
+//! grows slowly with `1/h` (14 iterations at h = 0.00625); `≤ 0.1` is cheaper than the exact
+//! correction only for MLS. Open: a preconditioner that fixes the `h^-4` conditioning
+//! (multigrid, additive Schwarz on stencil patches), and embedded clouds (`METHOD.md` §4).
+
+mod cg;
+pub(crate) mod operator;
+
+use super::correction::pinned_nodes;
+use super::{corrected_coefficients, reverse_pairs, CorrectionError, Gradient};
+use crate::neighbours::Neighbours;
+use crate::Point;
+pub use cg::Krylov;
+use operator::CompatibilityOperator;
+
+/// How [`correct_approximate_with`] solves `S μ = −C`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Solver {
+    /// The Krylov method.
+    pub method: Krylov,
+    /// Its preconditioner.
+    pub preconditioner: Preconditioner,
+}
+
+/// The preconditioner `P ≈ S⁻¹` of the Krylov method.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Preconditioner {
+    /// `P = I`: plain CG.
+    Identity,
+    /// `P = diag(S)⁻¹`, with `S_jj` computed in closed form from the pairs.
+    #[default]
+    Jacobi,
+}
+
+/// An approximately compatible gradient and what it cost.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ApproximateCorrection<const D: usize> {
+    /// The corrected gradient `∇̃` (linearly consistent, same sparsity as the input).
+    pub gradient: Gradient<D>,
+    /// Multipliers `μ^c`, one field per component (pinned nodes hold 0).
+    pub multipliers: Vec<Vec<f64>>,
+    /// Krylov iterations (one product by `S` each, not counting set-up and the final check).
+    pub iterations: usize,
+    /// `‖∇̃*1‖_L2 = sqrt(Σ_j |C̃_j|² / V_j)` of the result, from the true residual `C + S μ`.
+    pub compat_error_l2: f64,
+    /// Whether `compat_error_l2 ≤ tolerance` (false: `max_iterations` was reached first).
+    pub converged: bool,
+}
+
+/// [`correct_approximate_with`] and the default [`Solver`] (conjugate residuals, Jacobi).
+///
+/// # Errors
+/// As [`correct_approximate_with`].
+///
+/// # Panics
+/// As [`correct_approximate_with`].
+#[allow(clippy::too_many_arguments)]
+pub fn correct_approximate<const D: usize>(
+    points: &[Point<D>],
+    neighbours: &Neighbours,
+    w: &[f64],
+    volumes: &[f64],
+    gradient: &Gradient<D>,
+    c: &[Point<D>],
+    tolerance: f64,
+    max_iterations: usize,
+) -> Result<ApproximateCorrection<D>, CorrectionError> {
+    correct_approximate_with(
+        points,
+        neighbours,
+        w,
+        volumes,
+        gradient,
+        c,
+        tolerance,
+        max_iterations,
+        Solver::default(),
+    )
+}
+
+/// Corrects a linearly consistent `gradient` until `‖∇̃*1‖_L2 ≤ tolerance` (or
+/// `max_iterations` Krylov steps): `c` holds the uncorrected compatibility vectors
+/// `C_j = Σ_i V_i A_ij − Γ_j` of [`compatibility_vectors`](super::compatibility_vectors) (the
+/// boundary weights `Γ_j` enter only through them) and `w` the pair kernel values `W_ij`.
+/// Non-convergence is not an error: the result says `converged: false` and carries the defect
+/// reached. The tolerance is reachable for every value only if the geometric precondition holds.
+///
+/// # Errors
+/// [`CorrectionError`] for a gradient that is not linearly consistent (tolerance 1e-8) or a
+/// degenerate cloud.
+///
+/// # Panics
+/// If the stencils are not symmetric, or `w`, `volumes`, `c` do not match the cloud.
+#[allow(clippy::too_many_arguments)]
+pub fn correct_approximate_with<const D: usize>(
+    points: &[Point<D>],
+    neighbours: &Neighbours,
+    w: &[f64],
+    volumes: &[f64],
+    gradient: &Gradient<D>,
+    c: &[Point<D>],
+    tolerance: f64,
+    max_iterations: usize,
+    solver: Solver,
+) -> Result<ApproximateCorrection<D>, CorrectionError> {
+    let n = points.len();
+    assert_eq!(w.len(), neighbours.pair_count(), "pair kernel values");
+    assert_eq!(volumes.len(), n, "volumes");
+    assert_eq!(c.len(), n, "compatibility vectors");
+    if let Some((node, error)) = gradient
+        .consistency_errors(neighbours, points)
+        .into_iter()
+        .enumerate()
+        .find(|(_, e)| e.is_nan() || *e > 1e-8)
+    {
+        return Err(CorrectionError::NotLinearlyConsistent { node, error });
+    }
+    let mut pinned = vec![false; n];
+    for k in pinned_nodes(points)? {
+        pinned[k] = true;
+    }
+    let s = CompatibilityOperator {
+        points,
+        neighbours,
+        w,
+        volumes,
+        gradient,
+        reverse: reverse_pairs(neighbours),
+    };
+    let inverse_diagonal: Vec<f64> = match solver.preconditioner {
+        Preconditioner::Identity => vec![1.0; n],
+        Preconditioner::Jacobi => s.diagonal().iter().map(|d| 1.0 / d).collect(),
+    };
+    let precondition = |r: &[Point<D>]| -> Vec<Point<D>> {
+        r.iter()
+            .zip(&inverse_diagonal)
+            .map(|(r, d)| r * *d)
+            .collect()
+    };
+    let solution = cg::solve(
+        solver.method,
+        &s,
+        c,
+        &pinned,
+        precondition,
+        tolerance,
+        max_iterations,
+    );
+    let multipliers: Vec<Vec<f64>> = (0..D)
+        .map(|comp| solution.mu.iter().map(|m| m[comp]).collect())
+        .collect();
+    let gradient = corrected_coefficients(points, neighbours, w, volumes, gradient, &multipliers);
+    Ok(ApproximateCorrection {
+        gradient,
+        multipliers,
+        iterations: solution.iterations,
+        compat_error_l2: solution.defect,
+        converged: solution.defect <= tolerance,
+    })
+}
