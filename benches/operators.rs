@@ -10,8 +10,8 @@ use nodal::core::geometry::{Cuboid, Sdf};
 use nodal::core::kernel::{Kernel, KernelKind};
 use nodal::core::neighbours::{find_neighbours, Neighbours, SearchMethod};
 use nodal::core::operator::{
-    build_gradient, compatibility_vectors, correct_exact, reverse_pairs, Gradient, GradientKind,
-    PairKernels,
+    build_gradient, compatibility_vectors, correct_approximate, correct_exact, reverse_pairs,
+    Gradient, GradientKind, PairKernels,
 };
 use nodal::core::volume::{node_boundary_terms, Dim, VoronoiCellsIn};
 use nodal::core::Point;
@@ -66,7 +66,9 @@ where
     }
 }
 
-fn bench_dimension<const D: usize>(c: &mut Criterion, nodes: &[f64])
+/// Benches the build at every size, the exact correction up to `exact_up_to` nodes, and the
+/// approximate correction (target `‖∇̃*1‖_L2 ≤ 1`) at every size.
+fn bench_dimension<const D: usize>(c: &mut Criterion, nodes: &[f64], exact_up_to: f64)
 where
     Dim<D>: VoronoiCellsIn<D>,
 {
@@ -94,20 +96,26 @@ where
             |b, cloud| b.iter(|| build(cloud.clone(), &domain)),
         );
         let ops = build(cloud, &domain);
+        if n <= exact_up_to {
+            group.bench_with_input(
+                BenchmarkId::new("exact_correction", &label),
+                &ops,
+                |b, o| {
+                    b.iter(|| {
+                        let (p, nb, w) = (&o.cloud.points, &o.neighbours, &o.kernels.value);
+                        correct_exact(p, nb, w, &o.volumes, &o.gradient, &o.c).unwrap()
+                    })
+                },
+            );
+        }
         group.bench_with_input(
-            BenchmarkId::new("exact_correction", &label),
+            BenchmarkId::new("approximate_correction_1", &label),
             &ops,
             |b, o| {
                 b.iter(|| {
-                    correct_exact(
-                        &o.cloud.points,
-                        &o.neighbours,
-                        &o.kernels.value,
-                        &o.volumes,
-                        &o.gradient,
-                        &o.c,
-                    )
-                    .unwrap()
+                    let (p, nb, w) = (&o.cloud.points, &o.neighbours, &o.kernels.value);
+                    correct_approximate(p, nb, w, &o.volumes, &o.gradient, &o.c, 1.0, 20_000)
+                        .unwrap()
                 })
             },
         );
@@ -116,8 +124,10 @@ where
 }
 
 fn operators(c: &mut Criterion) {
-    bench_dimension::<2>(c, &[1e4, 1e5]);
-    bench_dimension::<3>(c, &[1e4]);
+    bench_dimension::<2>(c, &[1e4, 1e5], 1e5);
+    // The 3D exact correction at 1e4 nodes takes minutes (the Cholesky factor of S, whose
+    // stencil is the second ring of ~600 nodes, is nearly dense): benched at 2e3 only.
+    bench_dimension::<3>(c, &[2e3, 1e4], 2e3);
 }
 
 criterion_group!(benches, operators);

@@ -399,3 +399,31 @@ fn exact_correction_reaches_round_off_in_2d_and_3d() {
         assert!(m["precondition_gap"].as_f64().unwrap() <= 1e-12, "{case}");
     }
 }
+
+#[test]
+fn approximate_correction_keeps_the_defect_bounded() {
+    // METHOD.md §3: ‖∇̃*1‖ = O(1) instead of O(1/h); here the target is 1.
+    let s = run_summary(
+        "cases/operators_square.toml",
+        &[
+            "--set",
+            "operators.correction=approximate",
+            "--set",
+            "operators.correction_tolerance=1.0",
+        ],
+    );
+    let study = &s["study"];
+    for (after, before) in study["compat_error_l2"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(study["compat_error_l2_initial"].as_array().unwrap())
+    {
+        let (after, before) = (after.as_f64().unwrap(), before.as_f64().unwrap());
+        assert!(
+            after <= 1.0 && before > 3.0,
+            "{after} (uncorrected {before})"
+        );
+    }
+    assert!(s["metrics"]["consistency_error_max"].as_f64().unwrap() <= 1e-10);
+}

@@ -24,8 +24,8 @@ use nodal_core::geometry::Sdf;
 use nodal_core::kernel::Kernel;
 use nodal_core::neighbours::{find_neighbours, Neighbours, SearchMethod};
 use nodal_core::operator::{
-    build_gradient, compatibility, compatibility_vectors, correct_exact, reverse_pairs, Gradient,
-    PairKernels,
+    build_gradient, compatibility, compatibility_vectors, correct_approximate, correct_exact,
+    reverse_pairs, Gradient, PairKernels,
 };
 use nodal_core::volume::{
     node_boundary_terms, shepard_volumes, Dim, NodeBoundary, VolumeError, VoronoiCells,
@@ -78,6 +78,19 @@ where
 /// Pair radius of the boundary points over `h`: the inside node and the removed lattice site of a
 /// boundary point are at most this far apart.
 const PAIR_RADIUS_RATIO: f64 = 1.5;
+
+/// Iteration limit of the approximate correction.
+const APPROXIMATE_MAX_ITERATIONS: usize = 20_000;
+
+/// What a correction produced, besides the operator.
+struct CorrectionReport {
+    /// Non-zeros of the factored matrix (exact) or of the operator's pairs (approximate).
+    nonzeros: Option<usize>,
+    /// Krylov iterations (approximate).
+    iterations: Option<usize>,
+    /// Whether the target was reached (approximate).
+    converged: Option<bool>,
+}
 
 /// The boundary discretisation of a run, after the fix of its precondition.
 enum BoundaryModel<const D: usize> {
@@ -164,7 +177,9 @@ impl<const D: usize> BoundaryModel<D> {
         }
     }
 
-    /// The exact correction of `gradient` for this boundary model, and the factor's non-zeros.
+    /// The correction of `gradient` for this boundary model: exact, or approximate to the
+    /// target `‖∇̃*1‖_L2 ≤ tolerance` (`Some(tolerance)`).
+    #[allow(clippy::too_many_arguments)]
     fn correct(
         &self,
         points: &[Point<D>],
@@ -173,17 +188,50 @@ impl<const D: usize> BoundaryModel<D> {
         volumes: &[f64],
         gradient: &Gradient<D>,
         c: &[Point<D>],
-    ) -> anyhow::Result<(Gradient<D>, usize)> {
-        match self {
-            Self::Nodes(_) => {
+        tolerance: Option<f64>,
+    ) -> anyhow::Result<(Gradient<D>, CorrectionReport)> {
+        match (self, tolerance) {
+            (Self::Nodes(_), None) => {
                 let r = correct_exact(points, neighbours, w, volumes, gradient, c)
                     .context("exact correction")?;
-                Ok((r.gradient, r.matrix_nonzeros))
+                let report = CorrectionReport {
+                    nonzeros: Some(r.matrix_nonzeros),
+                    iterations: None,
+                    converged: None,
+                };
+                Ok((r.gradient, report))
             }
-            Self::Points { matrix_volumes, .. } => {
+            (Self::Nodes(_), Some(tolerance)) => {
+                let r = correct_approximate(
+                    points,
+                    neighbours,
+                    w,
+                    volumes,
+                    gradient,
+                    c,
+                    tolerance,
+                    APPROXIMATE_MAX_ITERATIONS,
+                )
+                .context("approximate correction")?;
+                let report = CorrectionReport {
+                    nonzeros: None,
+                    iterations: Some(r.iterations),
+                    converged: Some(r.converged),
+                };
+                Ok((r.gradient, report))
+            }
+            (Self::Points { matrix_volumes, .. }, None) => {
                 let r = correct_exact_embedded(points, neighbours, w, matrix_volumes, gradient, c)
                     .context("exact correction with matrix volumes")?;
-                Ok((r.gradient, r.matrix_nonzeros))
+                let report = CorrectionReport {
+                    nonzeros: Some(r.matrix_nonzeros),
+                    iterations: None,
+                    converged: None,
+                };
+                Ok((r.gradient, report))
+            }
+            (Self::Points { .. }, Some(_)) => {
+                anyhow::bail!("the approximate correction is not available with boundary points (rejected by Settings)")
             }
         }
     }
@@ -286,10 +334,30 @@ where
         CorrectionName::None => (gradient, c),
         CorrectionName::Exact | CorrectionName::Approximate => {
             let start = Instant::now();
-            let (corrected, nonzeros) =
-                boundary.correct(points, &neighbours, &kernels.value, &volumes, &gradient, &c)?;
+            let tolerance =
+                (settings.correction == CorrectionName::Approximate).then_some(settings.tolerance);
+            let (corrected, report) = boundary.correct(
+                points,
+                &neighbours,
+                &kernels.value,
+                &volumes,
+                &gradient,
+                &c,
+                tolerance,
+            )?;
             metrics.insert("correction_seconds".into(), start.elapsed().as_secs_f64());
-            metrics.insert("correction_matrix_nonzeros".into(), nonzeros as f64);
+            if let Some(nonzeros) = report.nonzeros {
+                metrics.insert("correction_matrix_nonzeros".into(), nonzeros as f64);
+            }
+            if let Some(iterations) = report.iterations {
+                metrics.insert("correction_iterations".into(), iterations as f64);
+            }
+            if let Some(converged) = report.converged {
+                metrics.insert(
+                    "correction_converged".into(),
+                    f64::from(u8::from(converged)),
+                );
+            }
             let c = boundary.compatibility_vectors(&corrected, &neighbours, &reverse, &volumes);
             (corrected, c)
         }
