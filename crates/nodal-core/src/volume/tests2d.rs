@@ -201,35 +201,3 @@ fn parallel_equals_serial() {
     let (_, ser) = pool.install(|| cells_2d(&plate(), 0.05, JITTER, BoundaryMode::Embedded));
     assert_eq!(par, ser);
 }
-
-/// Wall-clock timings for the report (not asserted): `cargo test --release -- --ignored`.
-#[test]
-#[ignore = "timing, run in release"]
-fn timing_2d() {
-    for h in [0.01, 0.00316] {
-        let spec = CloudSpec {
-            spacing: h,
-            layout: JITTER,
-            boundary: BoundaryMode::Fitted,
-        };
-        let domain = square();
-        let cloud = generate(&domain, &spec).unwrap();
-        let nb = find_neighbours(&cloud.points, 2.6 * h, SearchMethod::CellList, true).unwrap();
-        let t = std::time::Instant::now();
-        let cells = voronoi_cells_2d(&cloud.points, &nb, &domain).unwrap();
-        let square_time = t.elapsed();
-        let disk = plate();
-        let pc = generate(&disk, &spec).unwrap();
-        let pnb = find_neighbours(&pc.points, 2.6 * h, SearchMethod::CellList, true).unwrap();
-        let t = std::time::Instant::now();
-        let pcells = voronoi_cells_2d(&pc.points, &pnb, &disk).unwrap();
-        eprintln!(
-            "N = {} square: {square_time:?} (|ΣV − 1| = {:.1e}); N = {} plate: {:?} (rel {:.1e})",
-            cloud.len(),
-            (cells.total_volume() - 1.0).abs(),
-            pc.len(),
-            t.elapsed(),
-            (pcells.total_volume() / (2.0 - PI / 16.0) - 1.0).abs()
-        );
-    }
-}

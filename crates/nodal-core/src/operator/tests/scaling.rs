@@ -108,37 +108,3 @@ fn dual_of_one_on_an_exact_lattice_is_a_boundary_layer() {
         assert!(p > -0.9 && p < 0.0, "{kind}: slope {p}");
     }
 }
-
-/// Wall-clock time of building each gradient on `~10⁵` nodes in 2D (printed, not asserted).
-#[test]
-#[ignore = "timing: run with --ignored --nocapture"]
-fn build_time_for_a_hundred_thousand_nodes() {
-    let h = 1.0 / 316.0;
-    let s = Setup::<2>::unit_box(h, jittered(1), BoundaryMode::Fitted, Volumes::Shepard);
-    println!(
-        "{} nodes, {} pairs, {} threads",
-        s.cloud.len(),
-        s.neighbours.pair_count(),
-        rayon::current_num_threads()
-    );
-    std::hint::black_box(s.gradient(GradientKind::Sph));
-    for kind in GradientKind::ALL {
-        let start = std::time::Instant::now();
-        let repeats = 5;
-        for _ in 0..repeats {
-            std::hint::black_box(s.gradient(kind));
-        }
-        let each = start.elapsed().as_secs_f64() / repeats as f64;
-        println!("{:>5}: {:.1} ms", kind.name(), 1e3 * each);
-    }
-    let g = s.gradient(GradientKind::Mls);
-    let start = std::time::Instant::now();
-    let reverse = reverse_pairs(&s.neighbours);
-    let boundary = s.box_boundary_weights();
-    let c = compatibility_vectors(&g, &s.neighbours, &reverse, &s.volumes, &boundary);
-    println!(
-        "reverse pairs + compatibility vectors: {:.1} ms (‖∇*1‖_L2 = {:.1})",
-        1e3 * start.elapsed().as_secs_f64(),
-        compatibility(&c, &s.volumes).l2
-    );
-}
