@@ -3,12 +3,12 @@
 use std::time::Instant;
 
 use anyhow::Context;
-use nodal_core::cloud::{NodeKind, PointCloud};
+use nodal_core::cloud::PointCloud;
 use nodal_core::kernel::Kernel;
 use nodal_core::neighbours::{find_neighbours, Neighbours, SearchMethod};
 use rayon::prelude::*;
 
-use super::Evaluation;
+use super::{node_fields, Evaluation};
 use crate::io::summary::Metrics;
 use crate::io::vtk::Field;
 
@@ -121,21 +121,7 @@ pub fn fields<const D: usize>(
     shepard: Vec<f64>,
 ) -> Vec<Field> {
     let volume = cloud.spacing.powi(D as i32);
-    vec![
-        Field::count("node_id", (0..cloud.len() as u32).collect()),
-        Field::scalar("volume", vec![volume; cloud.len()]),
-        Field::count(
-            "neighbour_count",
-            neighbours.counts().into_iter().map(|c| c as u32).collect(),
-        ),
-        Field::flag(
-            "boundary",
-            cloud
-                .kinds
-                .iter()
-                .map(|k| u8::from(*k == NodeKind::Boundary))
-                .collect(),
-        ),
-        Field::scalar("shepard_sum", shepard),
-    ]
+    let mut fields = node_fields(cloud, neighbours, vec![volume; cloud.len()]);
+    fields.push(Field::scalar("shepard_sum", shepard));
+    fields
 }

@@ -15,7 +15,7 @@
 use std::time::Instant;
 
 use anyhow::Context;
-use nodal_core::cloud::{CloudSpec, NodeKind, PointCloud};
+use nodal_core::cloud::{CloudSpec, PointCloud};
 use nodal_core::embedded::{
     correct_exact_embedded, embedded_compatibility_vectors, lattice_outside_sites, matrix_volumes,
     BoundaryPoints,
@@ -33,7 +33,7 @@ use nodal_core::volume::{
 };
 use nodal_core::Point;
 
-use super::Evaluation;
+use super::{node_fields, Evaluation};
 use crate::case::schema::{CorrectionName, EmbeddedBoundaryName, VolumesName};
 use crate::case::settings::OperatorSettings;
 use crate::io::summary::Metrics;
@@ -395,24 +395,9 @@ where
     metrics.insert("precondition_gap".into(), gap_after);
     metrics.insert("boundary_points".into(), boundary.point_count() as f64);
     let dual_one: Vec<Point<D>> = c.iter().zip(&volumes).map(|(cj, v)| -cj / *v).collect();
-    let fields = vec![
-        Field::count("node_id", (0..cloud.len() as u32).collect()),
-        Field::scalar("volume", volumes),
-        Field::vector("dual_one", &dual_one),
-        Field::scalar("consistency_error", consistency),
-        Field::count(
-            "neighbour_count",
-            neighbours.counts().into_iter().map(|c| c as u32).collect(),
-        ),
-        Field::flag(
-            "boundary",
-            cloud
-                .kinds
-                .iter()
-                .map(|k| u8::from(*k == NodeKind::Boundary))
-                .collect(),
-        ),
-    ];
+    let mut fields = node_fields(cloud, &neighbours, volumes);
+    fields.push(Field::vector("dual_one", &dual_one));
+    fields.push(Field::scalar("consistency_error", consistency));
     Ok(Evaluation {
         metrics,
         fields,
