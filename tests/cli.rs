@@ -207,6 +207,7 @@ fn bad_input_exits_2_naming_the_key() {
         (SQUARE.to_string(), vec!["--set", "domain.max=[-1.0, 1.0]"], vec!["domain"]),
         (SQUARE.to_string(), vec!["--max-nodes", "50"], vec!["--max-nodes", "50"]),
         (SQUARE.to_string(), vec!["--set", "study.spacings=[]"], vec!["study.spacings"]),
+        (SQUARE.to_string(), vec!["--set", "study.spacings=[0.1]", "--set", "cloud.spacing=nan"], vec!["cloud.spacing", "NaN"]),
         (SQUARE.to_string(), vec!["--set", "cloud.layout=file"], vec!["cloud.file"]),
         (SQUARE.to_string(), vec!["--set", "cloud.layout=file", "--set", "cloud.file=nowhere.csv"], vec!["nowhere.csv"]),
         (

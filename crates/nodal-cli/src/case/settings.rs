@@ -170,6 +170,12 @@ impl Settings {
                 "is required by problem \"operators\" (cells and boundary terms are clipped by it)",
             ));
         }
+        if !(cloud.spacing.is_finite() && cloud.spacing > 0.0) {
+            return Err(InputError::key(
+                "cloud.spacing",
+                format!("must be positive and finite, got {}", cloud.spacing),
+            ));
+        }
         let (spacings, is_study) = match &case.study {
             Some(study) => {
                 if study.spacings.is_empty() {
