@@ -36,7 +36,7 @@ use rayon::prelude::*;
 
 use super::EmbeddedError;
 use crate::neighbours::Neighbours;
-use crate::operator::{local_residual_matrix, pinned_nodes, CorrectionError, Gradient};
+use crate::operator::{local_residual_matrix, reduced_numbering, CorrectionError, Gradient};
 use crate::Point;
 
 /// Largest accepted Frobenius condition number of a matrix volume `M_i`.
@@ -97,25 +97,9 @@ impl EmbeddedCompatibilityMatrix {
                 });
             }
         }
-        if let Some((node, error)) = gradient
-            .consistency_errors(neighbours, points)
-            .into_iter()
-            .enumerate()
-            .find(|(_, e)| e.is_nan() || *e > 1e-8)
-        {
-            return Err(CorrectionError::NotLinearlyConsistent { node, error }.into());
-        }
+        let reduced = reduced_numbering(points, neighbours, gradient)?;
         check_matrix_volumes(matrix_volumes)?;
-        let pinned = pinned_nodes(points)?;
-        let mut reduced = vec![None; n];
-        let mut next = 0;
-        for (k, slot) in reduced.iter_mut().enumerate() {
-            if !pinned.contains(&k) {
-                *slot = Some(next);
-                next += 1;
-            }
-        }
-        let size = next * D;
+        let size = reduced.iter().flatten().count() * D;
         let triplets: Vec<Triplet<usize, usize, f64>> = (0..n)
             .into_par_iter()
             .flat_map_iter(|i| {

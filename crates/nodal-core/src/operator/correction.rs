@@ -125,6 +125,34 @@ pub(crate) fn pinned_nodes<const D: usize>(
     Ok(chosen)
 }
 
+/// Checks that `gradient` is linearly consistent (`consistency_errors ≤ 1e-8`), then numbers the
+/// nodes with the `D + 1` pinned nodes of [`pinned_nodes`] removed (`None` for a pinned node):
+/// the common first step of every solve of `S μ = −C`.
+pub(crate) fn reduced_numbering<const D: usize>(
+    points: &[Point<D>],
+    neighbours: &Neighbours,
+    gradient: &Gradient<D>,
+) -> Result<Vec<Option<usize>>, CorrectionError> {
+    if let Some((node, error)) = gradient
+        .consistency_errors(neighbours, points)
+        .into_iter()
+        .enumerate()
+        .find(|(_, e)| e.is_nan() || *e > 1e-8)
+    {
+        return Err(CorrectionError::NotLinearlyConsistent { node, error });
+    }
+    let pinned = pinned_nodes(points)?;
+    let mut next = 0;
+    Ok((0..points.len())
+        .map(|k| {
+            (!pinned.contains(&k)).then(|| {
+                next += 1;
+                next - 1
+            })
+        })
+        .collect())
+}
+
 /// The reduced compatibility matrix: `S` with the rows and columns of `D + 1` pinned nodes
 /// removed (lower triangle, faer CSC), which is symmetric positive definite on a connected
 /// cloud.
@@ -151,24 +179,8 @@ impl CompatibilityMatrix {
         gradient: &Gradient<D>,
     ) -> Result<Self, CorrectionError> {
         let n = points.len();
-        if let Some((node, error)) = gradient
-            .consistency_errors(neighbours, points)
-            .into_iter()
-            .enumerate()
-            .find(|(_, e)| e.is_nan() || *e > 1e-8)
-        {
-            return Err(CorrectionError::NotLinearlyConsistent { node, error });
-        }
-        let pinned = pinned_nodes(points)?;
-        let mut reduced = vec![None; n];
-        let mut next = 0;
-        for (k, slot) in reduced.iter_mut().enumerate() {
-            if !pinned.contains(&k) {
-                *slot = Some(next);
-                next += 1;
-            }
-        }
-        let size = next;
+        let reduced = reduced_numbering(points, neighbours, gradient)?;
+        let size = reduced.iter().flatten().count();
         let triplets: Vec<Triplet<usize, usize, f64>> = (0..n)
             .into_par_iter()
             .flat_map_iter(|i| {

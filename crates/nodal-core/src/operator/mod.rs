@@ -34,7 +34,7 @@ pub use build::{build_gradient, Stencil, MAX_MOMENT_CONDITION};
 pub use correction::{
     correct_exact, corrected_coefficients, CompatibilityMatrix, Corrected, CorrectionError,
 };
-pub(crate) use correction::{local_residual_matrix, pinned_nodes};
+pub(crate) use correction::{local_residual_matrix, reduced_numbering};
 pub use dual::{
     compatibility, compatibility_vectors, divergence, dual_gradient, reverse_pairs, Compatibility,
 };

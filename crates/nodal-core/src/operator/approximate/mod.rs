@@ -51,7 +51,7 @@
 mod cg;
 pub(crate) mod operator;
 
-use super::correction::pinned_nodes;
+use super::correction::reduced_numbering;
 use super::{corrected_coefficients, reverse_pairs, CorrectionError, Gradient};
 use crate::neighbours::Neighbours;
 use crate::Point;
@@ -153,18 +153,10 @@ pub fn correct_approximate_with<const D: usize>(
     assert_eq!(w.len(), neighbours.pair_count(), "pair kernel values");
     assert_eq!(volumes.len(), n, "volumes");
     assert_eq!(c.len(), n, "compatibility vectors");
-    if let Some((node, error)) = gradient
-        .consistency_errors(neighbours, points)
-        .into_iter()
-        .enumerate()
-        .find(|(_, e)| e.is_nan() || *e > 1e-8)
-    {
-        return Err(CorrectionError::NotLinearlyConsistent { node, error });
-    }
-    let mut pinned = vec![false; n];
-    for k in pinned_nodes(points)? {
-        pinned[k] = true;
-    }
+    let pinned: Vec<bool> = reduced_numbering(points, neighbours, gradient)?
+        .iter()
+        .map(Option::is_none)
+        .collect();
     let s = CompatibilityOperator {
         points,
         neighbours,
