@@ -11,7 +11,7 @@ use std::path::Path;
 
 use nodal_core::cloud::NodeKind;
 use nodal_core::Point;
-use vtkio::model::{Attribute, DataSet, IOBuffer};
+use vtkio::model::{Attribute, DataSet, IOBuffer, Piece, PieceData};
 
 use crate::error::InputError;
 
@@ -121,23 +121,11 @@ fn read_vtk<const D: usize>(path: &Path) -> Result<Imported<D>, InputError> {
         .map_err(|e| InputError::file(path, format!("cannot read VTK: {e}")))?;
     let (xyz, attributes) = match vtk.data {
         DataSet::PolyData { pieces, .. } => {
-            let piece = pieces
-                .into_iter()
-                .next()
-                .ok_or_else(|| InputError::file(path, "has no piece"))?;
-            let p = piece
-                .into_loaded_piece_data(Some(path))
-                .map_err(|e| InputError::file(path, e))?;
+            let p = first_piece(pieces, path)?;
             (p.points, p.data.point)
         }
         DataSet::UnstructuredGrid { pieces, .. } => {
-            let piece = pieces
-                .into_iter()
-                .next()
-                .ok_or_else(|| InputError::file(path, "has no piece"))?;
-            let p = piece
-                .into_loaded_piece_data(Some(path))
-                .map_err(|e| InputError::file(path, e))?;
+            let p = first_piece(pieces, path)?;
             (p.points, p.data.point)
         }
         _ => {
@@ -184,6 +172,16 @@ fn read_vtk<const D: usize>(path: &Path) -> Result<Imported<D>, InputError> {
         None => None,
     };
     Ok((points, kinds))
+}
+
+/// The first piece of a data set, loaded (pieces may live in other files).
+fn first_piece<P: PieceData>(pieces: Vec<Piece<P>>, path: &Path) -> Result<P, InputError> {
+    pieces
+        .into_iter()
+        .next()
+        .ok_or_else(|| InputError::file(path, "has no piece"))?
+        .into_loaded_piece_data(Some(path))
+        .map_err(|e| InputError::file(path, e))
 }
 
 fn to_f64(buffer: IOBuffer) -> Option<Vec<f64>> {
