@@ -4,11 +4,12 @@
 //! a domain at spacing `h`) → [`neighbours`] (stencils `N(i) = {j : |x_j − x_i| < H}`) →
 //! [`kernel`] (`W_ij`, `∇W_ij`) → [`volume`] and [`operator`] (gradients, compatibility and its
 //! correction) → [`embedded`] (boundary points and the correction with extension for clouds
-//! without boundary nodes). Every item is generic over the dimension `D` (2 or 3).
+//! without boundary nodes); [`discretise`] runs these steps for one cloud. Every item is generic over the dimension `D` (2 or 3).
 
 #![warn(missing_docs)]
 
 pub mod cloud;
+pub mod discretise;
 pub mod embedded;
 pub mod geometry;
 pub mod kernel;

@@ -1,0 +1,36 @@
+//! [`DiscretiseError`]: why the discrete operators of a cloud could not be built.
+
+use crate::embedded::EmbeddedError;
+use crate::neighbours::NeighbourError;
+use crate::operator::{CorrectionError, OperatorError};
+use crate::volume::VolumeError;
+
+/// Why [`discretise`](super::discretise) failed; each variant names its stage.
+#[derive(Debug, thiserror::Error, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum DiscretiseError {
+    /// The neighbour search.
+    #[error("neighbour search: {0}")]
+    Neighbours(#[from] NeighbourError),
+    /// Voronoi cells, boundary terms at nodes or their fix.
+    #[error("nodal volumes: {0}")]
+    Volumes(#[from] VolumeError),
+    /// Voronoi cells that no stencil radius certified.
+    #[error("Voronoi cells are not certified even with stencils of radius {radius} (the cloud is very irregular)")]
+    UncertifiedCells {
+        /// The largest radius tried.
+        radius: f64,
+    },
+    /// Boundary points, their weights, matrix volumes or the embedded correction.
+    #[error("embedded boundary: {0}")]
+    Embedded(#[from] EmbeddedError),
+    /// The gradient (a singular moment matrix: a larger support may help).
+    #[error("gradient (a larger support may help): {0}")]
+    Gradient(#[from] OperatorError),
+    /// The compatibility correction.
+    #[error("correction: {0}")]
+    Correction(#[from] CorrectionError),
+    /// A combination this version does not offer.
+    #[error("{0}")]
+    Unsupported(&'static str),
+}

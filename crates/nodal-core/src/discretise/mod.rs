@@ -1,0 +1,260 @@
+//! [`discretise`]: the three choices of the nodal framework (`METHOD.md` §1) made for one cloud —
+//! nodal volumes `V_i`, boundary weights `Γ_b`, a gradient `A_ij` — and the compatibility
+//! correction of that gradient (§3–4), in the order of the pipeline:
+//! neighbours → pair kernels → Voronoi cells → volumes → boundary model → gradient → correction.
+//!
+//! Problems (the operator study, the static solver, the dynamics) start from a
+//! [`Discretisation`] rather than repeating these steps.
+
+mod boundary;
+mod error;
+
+use std::time::Instant;
+
+pub use boundary::{BoundaryChoice, BoundaryModel};
+pub use error::DiscretiseError;
+
+use crate::cloud::{CloudSpec, PointCloud};
+use crate::embedded::correct_exact_embedded;
+use crate::geometry::Sdf;
+use crate::kernel::Kernel;
+use crate::neighbours::{find_neighbours, Neighbours, SearchMethod};
+use crate::operator::{
+    build_gradient, compatibility, correct_approximate, correct_exact, reverse_pairs,
+    Compatibility, Gradient, GradientKind, PairKernels,
+};
+use crate::volume::{shepard_volumes, Dim, VolumeError, VoronoiCells, VoronoiCellsIn};
+use crate::Point;
+
+/// Nodal volumes `V_i`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum VolumeChoice {
+    /// `V_i = 1 / Σ_j W_ij`.
+    Shepard,
+    /// Voronoi cells clipped by the domain.
+    #[default]
+    Voronoi,
+}
+
+/// The compatibility correction of the gradient.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum CorrectionChoice {
+    /// The classical operator as it is.
+    #[default]
+    None,
+    /// The exact correction, `∇̃*1 = 0` to round-off.
+    Exact,
+    /// A cheaper correction to the target `‖∇̃*1‖_L2 ≤ tolerance`.
+    Approximate {
+        /// The target of `‖∇̃*1‖_L2`.
+        tolerance: f64,
+    },
+}
+
+/// Everything [`discretise`] needs besides the cloud, the kernel and the domain.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DiscretisationSpec {
+    /// The classical gradient.
+    pub gradient: GradientKind,
+    /// The nodal volumes.
+    pub volumes: VolumeChoice,
+    /// The correction.
+    pub correction: CorrectionChoice,
+    /// The boundary model of embedded clouds.
+    pub boundary: BoundaryChoice,
+    /// Sub-cells per spacing of the 3D Voronoi approximation.
+    pub voronoi_samples: usize,
+    /// The neighbour search.
+    pub search: SearchMethod,
+}
+
+/// What a correction cost.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CorrectionReport {
+    /// Wall-clock seconds.
+    pub seconds: f64,
+    /// Non-zeros of the factored matrix (exact).
+    pub nonzeros: Option<usize>,
+    /// Krylov iterations (approximate).
+    pub iterations: Option<usize>,
+    /// Whether the target was reached (approximate).
+    pub converged: Option<bool>,
+}
+
+/// The discrete operators of one cloud.
+#[derive(Clone, Debug)]
+pub struct Discretisation<const D: usize> {
+    /// Stencils `N(i)` at the kernel support.
+    pub neighbours: Neighbours,
+    /// `W_ij`, `∇W_ij` per pair.
+    pub kernels: PairKernels<D>,
+    /// The Voronoi cells clipped by Ω (boundary terms and measures come from them).
+    pub cells: VoronoiCells<D>,
+    /// The chosen `V_i`.
+    pub volumes: Vec<f64>,
+    /// `Γ` at nodes or at boundary points.
+    pub boundary: BoundaryModel<D>,
+    /// The gradient, corrected when asked.
+    pub gradient: Gradient<D>,
+    /// For each pair `(i, j)`, the index of `(j, i)`.
+    pub reverse: Vec<usize>,
+    /// `C_j` of [`gradient`](Self::gradient).
+    pub compatibility_vectors: Vec<Point<D>>,
+    /// `‖∇*1‖` of the classical gradient, before any correction.
+    pub initial_compatibility: Compatibility,
+    /// `‖∇*1‖` of [`gradient`](Self::gradient).
+    pub compatibility: Compatibility,
+    /// The correction's cost, if one ran.
+    pub correction: Option<CorrectionReport>,
+    /// Wall-clock seconds per stage, in order.
+    pub timings: Vec<(&'static str, f64)>,
+}
+
+impl<const D: usize> Discretisation<D> {
+    /// `∇*1_j = −C_j / V_j` per node.
+    pub fn dual_one(&self) -> Vec<Point<D>> {
+        self.compatibility_vectors
+            .iter()
+            .zip(&self.volumes)
+            .map(|(c, v)| -c / *v)
+            .collect()
+    }
+}
+
+/// Smallest stencil radius over `h` for the Voronoi construction: the clipped cells of jittered
+/// embedded clouds reach about `1.3 h` from their node, and a cell is certified by neighbours
+/// within twice that distance.
+const VORONOI_RADIUS_RATIO: f64 = 3.2;
+
+/// Iteration limit of the approximate correction.
+const APPROXIMATE_MAX_ITERATIONS: usize = 20_000;
+
+/// Voronoi cells, searching a wider stencil when the operator's support cannot certify them.
+fn voronoi_cells<const D: usize>(
+    cloud: &PointCloud<D>,
+    neighbours: &Neighbours,
+    support: f64,
+    domain: &dyn Sdf<D>,
+    spec: &DiscretisationSpec,
+) -> Result<VoronoiCells<D>, DiscretiseError>
+where
+    Dim<D>: VoronoiCellsIn<D>,
+{
+    let mut radius = support;
+    let mut own = None;
+    if radius < VORONOI_RADIUS_RATIO * cloud.spacing {
+        radius = VORONOI_RADIUS_RATIO * cloud.spacing;
+        own = Some(find_neighbours(&cloud.points, radius, spec.search, true)?);
+    }
+    for _ in 0..3 {
+        let stencils = own.as_ref().unwrap_or(neighbours);
+        match Dim::<D>::voronoi_cells(&cloud.points, stencils, domain, spec.voronoi_samples) {
+            Err(VolumeError::UncertifiedCell { .. }) => {
+                radius *= 1.5;
+                own = Some(find_neighbours(&cloud.points, radius, spec.search, true)?);
+            }
+            other => return Ok(other?),
+        }
+    }
+    Err(DiscretiseError::UncertifiedCells { radius })
+}
+
+/// Builds the operators of `cloud` (`spec` of its lattice, needed for the boundary points of an
+/// embedded cloud) and corrects the gradient as `spec` asks.
+///
+/// # Errors
+/// [`DiscretiseError`], naming the stage that failed.
+pub fn discretise<const D: usize>(
+    cloud: &PointCloud<D>,
+    lattice: Option<&CloudSpec>,
+    kernel: &Kernel<D>,
+    domain: &dyn Sdf<D>,
+    spec: &DiscretisationSpec,
+) -> Result<Discretisation<D>, DiscretiseError>
+where
+    Dim<D>: VoronoiCellsIn<D>,
+{
+    let mut timings = Vec::new();
+    let mut clock = Instant::now();
+    let mut lap = |timings: &mut Vec<(&'static str, f64)>, stage: &'static str| {
+        timings.push((stage, clock.elapsed().as_secs_f64()));
+        clock = Instant::now();
+    };
+    let points = &cloud.points;
+    let neighbours = find_neighbours(points, kernel.support(), spec.search, true)?;
+    let kernels = PairKernels::new(points, &neighbours, kernel);
+    lap(&mut timings, "neighbours");
+    let cells = voronoi_cells(cloud, &neighbours, kernel.support(), domain, spec)?;
+    let volumes = match spec.volumes {
+        VolumeChoice::Shepard => shepard_volumes(&neighbours, &kernels),
+        VolumeChoice::Voronoi => cells.volumes.clone(),
+    };
+    let boundary = BoundaryModel::new(cloud, lattice, domain, &cells, &volumes, spec.boundary)?;
+    lap(&mut timings, "volumes");
+    let gradient = build_gradient(spec.gradient, points, &neighbours, &kernels, &volumes)?;
+    let reverse = reverse_pairs(&neighbours);
+    let c = boundary.compatibility_vectors(&gradient, &neighbours, &reverse, &volumes);
+    let initial_compatibility = compatibility(&c, &volumes);
+    lap(&mut timings, "gradient");
+    let start = Instant::now();
+    let w = &kernels.value;
+    let cost = |nonzeros, iterations, converged| CorrectionReport {
+        seconds: start.elapsed().as_secs_f64(),
+        nonzeros,
+        iterations,
+        converged,
+    };
+    let (gradient, correction) = match (spec.correction, &boundary) {
+        (CorrectionChoice::None, _) => (gradient, None),
+        (CorrectionChoice::Exact, BoundaryModel::Nodes(_)) => {
+            let r = correct_exact(points, &neighbours, w, &volumes, &gradient, &c)?;
+            let report = cost(Some(r.matrix_nonzeros), None, None);
+            (r.gradient, Some(report))
+        }
+        (CorrectionChoice::Exact, BoundaryModel::Points { matrix_volumes, .. }) => {
+            let r = correct_exact_embedded(points, &neighbours, w, matrix_volumes, &gradient, &c)?;
+            let report = cost(Some(r.matrix_nonzeros), None, None);
+            (r.gradient, Some(report))
+        }
+        (CorrectionChoice::Approximate { tolerance }, BoundaryModel::Nodes(_)) => {
+            let r = correct_approximate(
+                points,
+                &neighbours,
+                w,
+                &volumes,
+                &gradient,
+                &c,
+                tolerance,
+                APPROXIMATE_MAX_ITERATIONS,
+            )?;
+            let report = cost(None, Some(r.iterations), Some(r.converged));
+            (r.gradient, Some(report))
+        }
+        (CorrectionChoice::Approximate { .. }, BoundaryModel::Points { .. }) => {
+            return Err(DiscretiseError::Unsupported(
+                "the approximate correction is not available with boundary points",
+            ))
+        }
+    };
+    let compatibility_vectors = if correction.is_some() {
+        boundary.compatibility_vectors(&gradient, &neighbours, &reverse, &volumes)
+    } else {
+        c
+    };
+    let measure = compatibility(&compatibility_vectors, &volumes);
+    lap(&mut timings, "correction");
+    Ok(Discretisation {
+        neighbours,
+        kernels,
+        cells,
+        volumes,
+        boundary,
+        gradient,
+        reverse,
+        compatibility_vectors,
+        initial_compatibility,
+        compatibility: measure,
+        correction,
+        timings,
+    })
+}
