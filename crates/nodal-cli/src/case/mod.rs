@@ -3,6 +3,7 @@
 
 pub mod load;
 pub mod schema;
+mod schema_solve;
 pub mod settings;
 pub mod shapes;
 

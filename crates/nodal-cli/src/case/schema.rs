@@ -8,6 +8,11 @@ use std::path::PathBuf;
 
 use serde::{Deserialize, Serialize};
 
+pub use super::schema_solve::{
+    ConditionKind, ConditionSpec, DiffusionSection, DirichletName, ElasticityModel,
+    ElasticitySection, SolverName, SolverSection, ValueSpec, ValuesSpec,
+};
+
 /// A whole case file.
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -28,6 +33,18 @@ pub struct CaseFile {
     /// `[regions.<name>]`: named node sets, each a shape.
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub regions: BTreeMap<String, ShapeSpec>,
+    /// `[diffusion]` (problem `"diffusion"`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub diffusion: Option<DiffusionSection>,
+    /// `[elasticity]` (problem `"elasticity"`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub elasticity: Option<ElasticitySection>,
+    /// `[[boundary_conditions]]` of the static problems, in priority order.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub boundary_conditions: Vec<ConditionSpec>,
+    /// `[solver]` of the static problems.
+    #[serde(default)]
+    pub solver: SolverSection,
     /// `[study]`: run once per spacing and fit convergence rates.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub study: Option<StudySection>,
@@ -59,9 +76,9 @@ pub enum Problem {
     Cloud,
     /// Meshless operators: volumes, gradient, compatibility, correction.
     Operators,
-    /// Static diffusion (planned).
+    /// Static diffusion `−∇·(k∇u) = s`.
     Diffusion,
-    /// Static linear elasticity (planned).
+    /// Static small-strain linear elasticity.
     Elasticity,
     /// Explicit dynamics (planned).
     Dynamics,
@@ -204,9 +221,10 @@ pub struct OperatorsSection {
     /// `operators.volumes` (problem `"operators"`).
     #[serde(default)]
     pub volumes: VolumesName,
-    /// `operators.correction` (problem `"operators"`).
-    #[serde(default)]
-    pub correction: CorrectionName,
+    /// `operators.correction` (default `"none"` for problem `"operators"`, `"exact"` for the
+    /// static problems).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub correction: Option<CorrectionName>,
     /// `operators.correction_tolerance`: target `‖∇̃*1‖_L2` of the approximate correction.
     #[serde(default = "default_tolerance")]
     pub correction_tolerance: f64,
@@ -287,7 +305,7 @@ impl Default for OperatorsSection {
             support: default_support(),
             gradient: GradientName::default(),
             volumes: VolumesName::default(),
-            correction: CorrectionName::default(),
+            correction: None,
             correction_tolerance: default_tolerance(),
             embedded_boundary: EmbeddedBoundaryName::default(),
             voronoi_samples: default_voronoi_samples(),

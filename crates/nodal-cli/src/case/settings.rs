@@ -267,13 +267,17 @@ impl Settings {
 
 fn operator_settings(case: &CaseFile) -> Result<OperatorSettings, InputError> {
     let o = &case.operators;
+    let correction = o.correction.unwrap_or(match case.case.problem {
+        Problem::Cloud | Problem::Operators => CorrectionName::None,
+        _ => CorrectionName::Exact,
+    });
     let gradient = match o.gradient {
         GradientName::Sph => GradientKind::Sph,
         GradientName::Rsph0 => GradientKind::Rsph0,
         GradientName::Rsph1 => GradientKind::Rsph1,
         GradientName::Mls => GradientKind::Mls,
     };
-    if o.correction != CorrectionName::None && !gradient.is_linearly_consistent() {
+    if correction != CorrectionName::None && !gradient.is_linearly_consistent() {
         return Err(InputError::key(
             "operators.correction",
             format!(
@@ -282,7 +286,7 @@ fn operator_settings(case: &CaseFile) -> Result<OperatorSettings, InputError> {
             ),
         ));
     }
-    if o.correction == CorrectionName::Approximate
+    if correction == CorrectionName::Approximate
         && case.cloud.boundary == BoundaryName::Embedded
         && o.embedded_boundary == EmbeddedBoundaryName::Points
     {
@@ -309,7 +313,7 @@ fn operator_settings(case: &CaseFile) -> Result<OperatorSettings, InputError> {
     Ok(OperatorSettings {
         gradient,
         volumes: o.volumes,
-        correction: o.correction,
+        correction,
         tolerance: o.correction_tolerance,
         voronoi_samples,
         embedded_boundary: o.embedded_boundary,
