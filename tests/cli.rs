@@ -361,6 +361,38 @@ fn uncorrected_compatibility_defect_grows_like_one_over_h() {
     }
 }
 
+/// SPH and RSPH0 have a second, boundary-layer part of the defect (`∝ h^-1/2`, `METHOD.md` §1)
+/// that dominates at coarse spacings: over the cases' own spacings (0.1 → 0.0125) their fitted
+/// rate is −0.60 … −0.68 (the METHOD.md prototype's own SPH figures, 6.5 → 23.9, give −0.63).
+/// Two more halvings reach the interior `h^-1` regime: the local rate between the two finest
+/// spacings is what this test checks. Heavy (1e5 nodes): run with
+/// `cargo test --release --test cli -- --ignored`.
+#[test]
+#[ignore = "heavy: 1e5 nodes, run in release"]
+fn sph_and_rsph0_defect_reaches_one_over_h_asymptotically() {
+    for case in [
+        "cases/operators_square.toml",
+        "cases/operators_disk_embedded.toml",
+    ] {
+        for gradient in ["sph", "rsph0"] {
+            let s = run_summary(
+                case,
+                &[
+                    "--set",
+                    &format!("operators.gradient={gradient}"),
+                    "--set",
+                    "study.spacings=[0.00625, 0.003125]",
+                ],
+            );
+            let rate = s["study"]["rate_compat_error_l2"].as_f64().unwrap();
+            assert!(
+                (-1.3..=-0.7).contains(&rate),
+                "{case} {gradient}: local rate {rate} between h = 0.00625 and 0.003125"
+            );
+        }
+    }
+}
+
 #[test]
 fn exact_correction_reaches_round_off_in_2d_and_3d() {
     for (case, extra) in [

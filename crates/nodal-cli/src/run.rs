@@ -22,7 +22,7 @@ use crate::io::import::read_points;
 use crate::io::series::Series;
 use crate::io::summary::{Metrics, Study, Summary};
 use crate::io::vtk::{coordinates, write_frame, Field};
-use crate::problems::{cloud, operators};
+use crate::problems::{cloud, diffusion, operators};
 use crate::progress::{Progress, Verbosity};
 
 /// Default of `--max-nodes`.
@@ -298,6 +298,18 @@ where
                     domain,
                     &settings.operators,
                     settings.search,
+                )?
+            }
+            Problem::Diffusion => {
+                let domain = geometry.domain.as_deref().expect("checked by Settings");
+                let spec = settings.cloud_spec(cloud.spacing);
+                diffusion::evaluate(
+                    cloud,
+                    spec.as_ref(),
+                    kernel,
+                    domain,
+                    &geometry.regions,
+                    settings,
                 )?
             }
             other => unreachable!("problem {other:?} is rejected by Settings"),

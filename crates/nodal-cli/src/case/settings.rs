@@ -12,6 +12,7 @@ use super::schema::{
     BoundaryName, CaseFile, CorrectionName, EmbeddedBoundaryName, GradientName, KernelName,
     LayoutName, Problem, SearchName, VolumesName,
 };
+use super::settings_solve::StaticSettings;
 use crate::error::InputError;
 
 /// Largest accepted support ratio `H/h`: beyond it stencils hold hundreds of nodes in 2D and
@@ -72,6 +73,8 @@ pub struct Settings {
     pub search: SearchMethod,
     /// `[operators]` keys of problem `"operators"`.
     pub operators: OperatorSettings,
+    /// Keys of the static problems (`"diffusion"`, `"elasticity"`).
+    pub statics: Option<StaticSettings>,
     /// Output directory.
     pub output: PathBuf,
     /// Warnings about keys that have no effect.
@@ -102,13 +105,10 @@ impl Settings {
                 ))
             }
         };
-        if !matches!(case.case.problem, Problem::Cloud | Problem::Operators) {
+        if case.case.problem == Problem::Dynamics {
             return Err(InputError::key(
                 "case.problem",
-                format!(
-                    "{:?} is planned but not available in this version; available: \"cloud\", \"operators\"",
-                    case.case.problem.name()
-                ),
+                "\"dynamics\" is planned but not available in this version; available: \"cloud\", \"operators\", \"diffusion\", \"elasticity\"",
             ));
         }
         let mut warnings = Vec::new();
@@ -154,7 +154,7 @@ impl Settings {
                 CloudSource::Generate { layout, boundary }
             }
         };
-        if case.case.problem == Problem::Operators
+        if case.case.problem != Problem::Cloud
             && cloud.boundary == BoundaryName::Embedded
             && cloud.layout == LayoutName::PoissonDisk
             && case.operators.embedded_boundary == EmbeddedBoundaryName::Points
@@ -164,10 +164,13 @@ impl Settings {
                 "\"points\" pairs inside nodes with removed lattice sites, which a Poisson-disk cloud has not; use \"nodes\" or a lattice layout",
             ));
         }
-        if case.case.problem == Problem::Operators && case.domain.is_none() {
+        if case.case.problem != Problem::Cloud && case.domain.is_none() {
             return Err(InputError::key(
                 "domain",
-                "is required by problem \"operators\" (cells and boundary terms are clipped by it)",
+                format!(
+                    "is required by problem {:?} (cells and boundary terms are clipped by it)",
+                    case.case.problem.name()
+                ),
             ));
         }
         if !(cloud.spacing.is_finite() && cloud.spacing > 0.0) {
@@ -231,6 +234,7 @@ impl Settings {
             SearchName::BruteForce => SearchMethod::BruteForce,
         };
         let operators = operator_settings(case)?;
+        let statics = StaticSettings::from_case(case, dimension)?;
         let output = case
             .output
             .directory
@@ -247,6 +251,7 @@ impl Settings {
             support_ratio,
             search,
             operators,
+            statics,
             output,
             warnings,
         })

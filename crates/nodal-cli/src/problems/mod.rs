@@ -1,7 +1,9 @@
 //! One module per `case.problem`; each turns one run's cloud into an [`Evaluation`].
 
 pub mod cloud;
+pub mod diffusion;
 pub mod operators;
+pub mod statics;
 
 use nodal_core::cloud::{NodeKind, PointCloud};
 use nodal_core::neighbours::Neighbours;

@@ -1,0 +1,121 @@
+//! `problem = "diffusion"`: `−∇·(k∇u) = s` solved with nodal integration on the operators of
+//! the case (`METHOD.md` §1, §4), errors against `diffusion.exact` when it is given.
+
+use anyhow::Context;
+use nodal_core::cloud::{CloudSpec, PointCloud};
+use nodal_core::discretise::discretise;
+use nodal_core::geometry::{Sdf, Shape};
+use nodal_core::kernel::Kernel;
+use nodal_core::volume::{Dim, VoronoiCellsIn};
+use nodal_core::Point;
+use nodal_elliptic::norms::{relative_h1_seminorm, relative_l2};
+use nodal_elliptic::{Diffusion, ScalarCondition};
+
+use super::operators::{discretisation_fields, discretisation_metrics};
+use super::statics::{
+    assign_conditions, dirichlet_method, evaluate_at, gradient_at, linear_solver, samples,
+    solve_metrics,
+};
+use super::Evaluation;
+use crate::case::schema::ConditionKind;
+use crate::case::settings_solve::{StaticSettings, Value};
+use crate::case::Settings;
+use crate::io::vtk::Field;
+
+/// Solves one run.
+pub fn evaluate<const D: usize>(
+    cloud: &PointCloud<D>,
+    spec: Option<&CloudSpec>,
+    kernel: &Kernel<D>,
+    domain: &dyn Sdf<D>,
+    regions: &[(String, Shape<D>)],
+    settings: &Settings,
+) -> anyhow::Result<Evaluation>
+where
+    Dim<D>: VoronoiCellsIn<D>,
+{
+    let statics: &StaticSettings = settings.statics.as_ref().expect("checked by Settings");
+    let problem = statics.diffusion.as_ref().expect("checked by Settings");
+    let k = problem.conductivity;
+    let d = discretise(cloud, spec, kernel, domain, &settings.operators.spec(settings.search))?;
+    let samples = samples(cloud, &d);
+    let assigned = assign_conditions(&samples, &statics.conditions, regions, cloud.spacing)?;
+    let exact = problem.exact.as_ref();
+    let conditions: Vec<ScalarCondition> = assigned
+        .iter()
+        .enumerate()
+        .map(|(b, c)| {
+            let Some(c) = c.map(|c| &statics.conditions[c]) else {
+                return ScalarCondition::Natural;
+            };
+            let x = &samples.position[b];
+            let value = match (&c.values[0], c.kind) {
+                (Value::Expr(e), _) => evaluate_at(e, std::slice::from_ref(x))[0],
+                (Value::Exact, ConditionKind::Dirichlet) => {
+                    let e = exact.expect("checked by Settings");
+                    evaluate_at(e, std::slice::from_ref(x))[0]
+                }
+                (Value::Exact, _) => {
+                    let e = exact.expect("checked by Settings");
+                    k * gradient_at(e, x).dot(&samples.normal[b])
+                }
+                (Value::Free, _) => unreachable!("rejected by Settings"),
+            };
+            match c.kind {
+                ConditionKind::Dirichlet => ScalarCondition::Dirichlet(value),
+                _ => ScalarCondition::Neumann(value),
+            }
+        })
+        .collect();
+    let source = evaluate_at(&problem.source, &cloud.points);
+    let disc = nodal_elliptic::Discretisation {
+        points: &cloud.points,
+        neighbours: &d.neighbours,
+        volumes: &d.volumes,
+        gradient: &d.gradient,
+        boundary: &samples,
+        spacing: cloud.spacing,
+    };
+    let diffusion = Diffusion {
+        conductivity: k,
+        source: &source,
+        conditions: &conditions,
+        dirichlet: dirichlet_method(&statics.solver, &d),
+    };
+    let solution = diffusion
+        .solve(&disc, linear_solver(&statics.solver))
+        .context("diffusion solve")?;
+    let mut metrics = discretisation_metrics(cloud, &d);
+    solve_metrics(&mut metrics, &solution.report);
+    metrics.insert("energy".into(), solution.energy);
+    metrics.insert("boundary_samples".into(), samples.len() as f64);
+    let mut fields = discretisation_fields(cloud, &d);
+    if let Some(e) = exact {
+        let u_exact = evaluate_at(e, &cloud.points);
+        let grad_exact: Vec<Point<D>> = cloud.points.iter().map(|x| gradient_at(e, x)).collect();
+        metrics.insert(
+            "error_l2_rel".into(),
+            relative_l2(&d.volumes, &solution.u, &u_exact),
+        );
+        metrics.insert(
+            "error_h1_rel".into(),
+            relative_h1_seminorm(&d.volumes, &solution.gradient, &grad_exact),
+        );
+        let error: Vec<f64> = solution.u.iter().zip(&u_exact).map(|(a, b)| a - b).collect();
+        let scale = u_exact.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        let largest = error.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        metrics.insert("error_max_rel".into(), largest / scale);
+        fields.push(Field::scalar("u_exact", u_exact));
+        fields.push(Field::scalar("error", error));
+    }
+    fields.push(Field::scalar("u", solution.u));
+    fields.push(Field::vector("grad_u", &solution.gradient));
+    let mut timings: Vec<(String, f64)> =
+        d.timings.iter().map(|(s, t)| (s.to_string(), *t)).collect();
+    timings.push(("solve".into(), solution.report.seconds));
+    Ok(Evaluation {
+        metrics,
+        fields,
+        timings,
+    })
+}

@@ -1,0 +1,133 @@
+//! What the static problems share: boundary samples from the boundary model, the condition of
+//! each sample from the regions, expression evaluation at points, the solver options.
+
+use nodal_core::cloud::PointCloud;
+use nodal_core::discretise::{BoundaryModel, Discretisation};
+use nodal_core::expression::Expression;
+use nodal_core::geometry::Shape;
+use nodal_core::Point;
+use nodal_elliptic::{BoundarySamples, DirichletMethod, LinearSolver};
+
+use crate::case::schema::{DirichletName, SolverName};
+use crate::case::settings_solve::{Condition, SolverSettings};
+use crate::error::InputError;
+use crate::io::summary::Metrics;
+
+/// Distance over `h` within which a boundary sample belongs to a region (`φ_region(x_b) ≤ tol`):
+/// embedded samples lie on `∂Ω` to the root-finding tolerance, not exactly.
+const REGION_TOLERANCE: f64 = 1e-6;
+
+/// The boundary samples of a discretisation: its boundary nodes (fitted clouds, or terms at
+/// nodes) or its boundary points (embedded clouds).
+pub fn samples<const D: usize>(
+    cloud: &PointCloud<D>,
+    discretisation: &Discretisation<D>,
+) -> BoundarySamples<D> {
+    match &discretisation.boundary {
+        BoundaryModel::Nodes(b) => BoundarySamples::at_nodes(&cloud.points, &b.terms),
+        BoundaryModel::Points { points, .. } => BoundarySamples::from_points(points),
+    }
+}
+
+/// For each sample, the index of the first condition whose region holds it (`None`: natural).
+/// A condition that takes no sample is an error naming it: its region misses the boundary.
+pub fn assign_conditions<const D: usize>(
+    samples: &BoundarySamples<D>,
+    conditions: &[Condition],
+    regions: &[(String, Shape<D>)],
+    spacing: f64,
+) -> Result<Vec<Option<usize>>, InputError> {
+    let tolerance = REGION_TOLERANCE * spacing;
+    let shapes: Vec<Option<&Shape<D>>> = conditions
+        .iter()
+        .map(|c| {
+            c.region.as_ref().map(|name| {
+                &regions
+                    .iter()
+                    .find(|(n, _)| n == name)
+                    .expect("region names are checked by Settings")
+                    .1
+            })
+        })
+        .collect();
+    let assigned: Vec<Option<usize>> = samples
+        .position
+        .iter()
+        .map(|x| {
+            shapes
+                .iter()
+                .position(|s| s.is_none_or(|shape| shape.distance(x) <= tolerance))
+        })
+        .collect();
+    for (k, c) in conditions.iter().enumerate() {
+        if !assigned.contains(&Some(k)) {
+            return Err(InputError::key(
+                &format!("boundary_conditions[{k}].region"),
+                format!(
+                    "{:?} holds no boundary sample at spacing {spacing} (does the region reach the boundary of the domain?)",
+                    c.region.as_deref().unwrap_or("all")
+                ),
+            ));
+        }
+    }
+    Ok(assigned)
+}
+
+/// `(x, y, z, t)` of a point of `R^D` at `t = 0`.
+pub fn coordinates<const D: usize>(x: &Point<D>) -> [f64; 4] {
+    let mut c = [0.0; 4];
+    c[..D].copy_from_slice(x.as_slice());
+    c
+}
+
+/// `e(x_i)` at every point.
+pub fn evaluate_at<const D: usize>(e: &Expression, points: &[Point<D>]) -> Vec<f64> {
+    points.iter().map(|x| e.eval(coordinates(x))).collect()
+}
+
+/// `∇e(x)` in `R^D`.
+pub fn gradient_at<const D: usize>(e: &Expression, x: &Point<D>) -> Point<D> {
+    let g = e.eval_jet(coordinates(x)).gradient;
+    Point::<D>::from_fn(|k, _| g[k])
+}
+
+/// The solver of `settings`.
+pub fn linear_solver(settings: &SolverSettings) -> LinearSolver {
+    match settings.method {
+        SolverName::Auto => LinearSolver::Auto,
+        SolverName::Cholesky => LinearSolver::Cholesky,
+        SolverName::Lu => LinearSolver::Lu,
+        SolverName::Cg => LinearSolver::ConjugateGradient {
+            tolerance: settings.tolerance,
+            max_iterations: settings.max_iterations,
+        },
+    }
+}
+
+/// The Dirichlet method of `settings`: as asked, or strong on fitted clouds (samples at nodes)
+/// and Nitsche on embedded ones.
+pub fn dirichlet_method<const D: usize>(
+    settings: &SolverSettings,
+    discretisation: &Discretisation<D>,
+) -> DirichletMethod {
+    let nitsche = DirichletMethod::Nitsche {
+        penalty: settings.penalty,
+    };
+    match (settings.dirichlet, &discretisation.boundary) {
+        (Some(DirichletName::Strong), _) => DirichletMethod::Strong,
+        (Some(DirichletName::Nitsche), _) | (None, BoundaryModel::Points { .. }) => nitsche,
+        (None, BoundaryModel::Nodes(_)) => DirichletMethod::Strong,
+    }
+}
+
+/// The solve's figures: `residual_rel`, `solve_seconds`, `unknowns`, `matrix_nonzeros`,
+/// `solver_iterations` (CG).
+pub fn solve_metrics(metrics: &mut Metrics, report: &nodal_elliptic::SolveReport) {
+    metrics.insert("residual_rel".into(), report.residual_rel);
+    metrics.insert("solve_seconds".into(), report.seconds);
+    metrics.insert("unknowns".into(), report.unknowns as f64);
+    metrics.insert("matrix_nonzeros".into(), report.nonzeros as f64);
+    if let Some(n) = report.iterations {
+        metrics.insert("solver_iterations".into(), n as f64);
+    }
+}
