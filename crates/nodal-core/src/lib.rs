@@ -4,12 +4,15 @@
 //! a domain at spacing `h`) → [`neighbours`] (stencils `N(i) = {j : |x_j − x_i| < H}`) →
 //! [`kernel`] (`W_ij`, `∇W_ij`) → [`volume`] and [`operator`] (gradients, compatibility and its
 //! correction) → [`embedded`] (boundary points and the correction with extension for clouds
-//! without boundary nodes). Every item is generic over the dimension `D` (2 or 3).
+//! without boundary nodes). Every item is generic over the dimension `D` (2 or 3). Alongside,
+//! [`expression`] parses user expressions `f(x, y, z, t)` (sources, boundary data, exact
+//! solutions) and evaluates them with exact gradients and Hessians.
 
 #![warn(missing_docs)]
 
 pub mod cloud;
 pub mod embedded;
+pub mod expression;
 pub mod geometry;
 pub mod kernel;
 pub mod neighbours;
