@@ -1,7 +1,9 @@
-//! Files: atomic writes, VTK frames and `.pvd` series, `summary.json`, point-cloud import.
+//! Files: atomic writes, VTK frames and `.pvd` series, `summary.json`, the convergence
+//! plot, point-cloud import.
 
 pub mod atomic;
 pub mod import;
+pub mod plot;
 pub mod series;
 pub mod summary;
 pub mod vtk;
