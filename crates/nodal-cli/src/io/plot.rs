@@ -352,9 +352,15 @@ fn render_convergence_png(
             let label = legend_label(s);
             // Legend key: a short line through the marker; plotters anchors it at the key
             // area's left edge, so it is drawn from there.
+            // A series drawn as a lone marker gets no line in its key either.
+            let key_line = if points.len() >= 2 {
+                line
+            } else {
+                TRANSPARENT.stroke_width(0)
+            };
             let key = move |(x, y): (i32, i32)| {
                 EmptyElement::at((x + KEY_HALF, y))
-                    + PathElement::new(vec![(-KEY_HALF, 0), (KEY_HALF, 0)], line)
+                    + PathElement::new(vec![(-KEY_HALF, 0), (KEY_HALF, 0)], key_line)
             };
             // A distinct marker per series, so curves stay apart in grey print too.
             match (i / PALETTE.len() + i) % 4 {
@@ -468,7 +474,7 @@ mod tests {
     fn decode(bytes: &[u8]) -> (u32, u32, Vec<u8>) {
         let decoder = png::Decoder::new(std::io::Cursor::new(bytes));
         let mut reader = decoder.read_info().unwrap();
-        let mut buf = vec![0; reader.output_buffer_size()];
+        let mut buf = vec![0; reader.output_buffer_size().unwrap()];
         let info = reader.next_frame(&mut buf).unwrap();
         assert_eq!(info.color_type, png::ColorType::Rgb);
         buf.truncate(info.buffer_size());
