@@ -1,0 +1,33 @@
+//! `nodal-elliptic`: static weak forms with nodal integration on the operators of `nodal-core`,
+//! assembled symmetrically and solved with faer (`METHOD.md` §1, §4).
+//!
+//! A [`Discretisation`] gathers nodes, stencils, volumes `V_i`, a gradient in difference form and
+//! [`BoundarySamples`]. Problems ([`Diffusion`], [`LinearElasticity`]) build one local form per
+//! integration node `i` (its gradient or strain rows over `[i, N(i)…]` and, for Nitsche, the rows
+//! of its boundary samples) and assemble `K = Σ_i L_iᵀ C_i L_i` gather-style on the symbolic
+//! 2-ring [`Pattern`] (no triplet list; one rayon task per row, so parallel equals serial bit for
+//! bit). [`solve_system`] eliminates strong Dirichlet values and runs sparse Cholesky, LU or
+//! preconditioned CG; [`norms`] measures errors against exact fields.
+
+#![warn(missing_docs)]
+
+mod assembly;
+mod boundary;
+mod diffusion;
+mod dirichlet;
+mod discretisation;
+mod error;
+mod matrix;
+mod pattern;
+mod solve;
+
+pub mod norms;
+
+pub use boundary::BoundarySamples;
+pub use diffusion::{Diffusion, DiffusionSolution, ScalarCondition};
+pub use dirichlet::{DirichletMethod, ON_NODE_TOLERANCE};
+pub use discretisation::Discretisation;
+pub use error::EllipticError;
+pub use matrix::SymmetricMatrix;
+pub use pattern::Pattern;
+pub use solve::{solve_system, LinearSolver, LinearSystem, SolveReport, SolverUsed};

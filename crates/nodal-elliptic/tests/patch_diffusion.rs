@@ -1,0 +1,127 @@
+//! Patch tests of diffusion: an affine `u` is reproduced to round-off iff the gradient is
+//! compatible (`METHOD.md` §1).
+
+mod common;
+
+use common::{embedded_disk, fitted_box, max_relative, Fixture};
+use nodal_core::operator::GradientKind;
+use nodal_core::Point;
+use nodal_elliptic::{Diffusion, DirichletMethod, LinearSolver, ScalarCondition};
+
+const K: f64 = 1.7;
+
+/// `u = 1 + 2x − 3y (+ 0.5z)`.
+fn slope<const D: usize>() -> Point<D> {
+    Point::<D>::from_fn(|d, _| [2.0, -3.0, 0.5][d])
+}
+
+fn exact<const D: usize>(x: &Point<D>) -> f64 {
+    1.0 + slope::<D>().dot(x)
+}
+
+/// Dirichlet where `dirichlet(x_b)`, Neumann `g = k ∇u·n_b` elsewhere; max relative error.
+fn patch<const D: usize>(
+    f: &Fixture<D>,
+    method: DirichletMethod,
+    solver: LinearSolver,
+    dirichlet: impl Fn(&Point<D>) -> bool,
+) -> f64 {
+    let b = &f.boundary;
+    let conditions: Vec<ScalarCondition> = (0..b.len())
+        .map(|s| {
+            if dirichlet(&b.position[s]) {
+                ScalarCondition::Dirichlet(exact(&b.position[s]))
+            } else {
+                ScalarCondition::Neumann(K * slope::<D>().dot(&b.normal[s]))
+            }
+        })
+        .collect();
+    let source = vec![0.0; f.points.len()];
+    let problem = Diffusion {
+        conductivity: K,
+        source: &source,
+        conditions: &conditions,
+        dirichlet: method,
+    };
+    let solution = problem.solve(&f.disc(), solver).unwrap();
+    assert!(
+        solution.report.residual_rel < 1e-10,
+        "{:?}",
+        solution.report
+    );
+    let u_exact: Vec<f64> = f.points.iter().map(exact).collect();
+    max_relative(&solution.u, &u_exact)
+}
+
+fn on_left<const D: usize>(x: &Point<D>) -> bool {
+    x[0] < 1e-9
+}
+
+#[test]
+fn fitted_square_patch_test_strong() {
+    for kind in [GradientKind::Rsph1, GradientKind::Mls] {
+        let corrected = fitted_box::<2>(0.1, 1, kind, true);
+        let e = patch(
+            &corrected,
+            DirichletMethod::Strong,
+            LinearSolver::Cholesky,
+            on_left,
+        );
+        println!("{kind:?} corrected: {e:.3e}");
+        assert!(e <= 1e-9, "{kind:?} corrected: {e:.3e}");
+        let raw = fitted_box::<2>(0.1, 1, kind, false);
+        let e = patch(
+            &raw,
+            DirichletMethod::Strong,
+            LinearSolver::Cholesky,
+            on_left,
+        );
+        println!("{kind:?} uncorrected: {e:.3e}");
+        assert!(e >= 1e-4, "{kind:?} uncorrected: {e:.3e}");
+    }
+}
+
+#[test]
+fn fitted_square_patch_test_nitsche_lu_and_cg() {
+    let f = fitted_box::<2>(0.1, 2, GradientKind::Mls, true);
+    let nitsche = DirichletMethod::Nitsche { penalty: 20.0 };
+    let e = patch(&f, nitsche, LinearSolver::Lu, on_left);
+    assert!(e <= 1e-9, "Nitsche/LU: {e:.3e}");
+    let cg = LinearSolver::ConjugateGradient {
+        tolerance: 1e-13,
+        max_iterations: 5000,
+    };
+    let e = patch(&f, DirichletMethod::Strong, cg, on_left);
+    assert!(e <= 1e-9, "strong/CG: {e:.3e}");
+}
+
+#[test]
+fn fitted_cube_patch_test() {
+    let corrected = fitted_box::<3>(0.25, 3, GradientKind::Rsph1, true);
+    let e = patch(
+        &corrected,
+        DirichletMethod::Strong,
+        LinearSolver::Auto,
+        on_left,
+    );
+    println!("3D corrected: {e:.3e}");
+    assert!(e <= 1e-9, "3D corrected: {e:.3e}");
+    let raw = fitted_box::<3>(0.25, 3, GradientKind::Rsph1, false);
+    let e = patch(&raw, DirichletMethod::Strong, LinearSolver::Auto, on_left);
+    println!("3D uncorrected: {e:.3e}");
+    assert!(e >= 1e-4, "3D uncorrected: {e:.3e}");
+}
+
+#[test]
+fn embedded_disk_patch_test_nitsche() {
+    let nitsche = DirichletMethod::Nitsche { penalty: 20.0 };
+    let right = |x: &Point<2>| x[0] >= 0.5;
+    let corrected = embedded_disk(0.05, 4, GradientKind::Mls, true);
+    let e = patch(&corrected, nitsche, LinearSolver::Auto, right);
+    println!("embedded corrected: {e:.3e}");
+    assert!(e <= 1e-9, "embedded corrected: {e:.3e}");
+    let raw = embedded_disk(0.05, 4, GradientKind::Mls, false);
+    let e = patch(&raw, nitsche, LinearSolver::Auto, right);
+    println!("embedded uncorrected: {e:.3e}");
+    assert!(e >= 1e-4, "embedded uncorrected: {e:.3e}");
+}
