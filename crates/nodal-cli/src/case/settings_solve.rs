@@ -254,8 +254,8 @@ fn elasticity_settings(
     case: &CaseFile,
 ) -> Result<ElasticitySettings, InputError> {
     let model = match (dimension, s.model) {
-        (2, None) => ElasticityModel::PlaneStrain,
         (3, None | Some(ElasticityModel::ThreeD)) => ElasticityModel::ThreeD,
+        (_, None) => ElasticityModel::PlaneStrain,
         (2, Some(m @ (ElasticityModel::PlaneStrain | ElasticityModel::PlaneStress))) => m,
         (d, Some(m)) => {
             return Err(InputError::key(
