@@ -22,7 +22,7 @@ use crate::io::import::read_points;
 use crate::io::series::Series;
 use crate::io::summary::{Metrics, Study, Summary};
 use crate::io::vtk::{coordinates, write_frame, Field};
-use crate::problems::{cloud, diffusion, operators};
+use crate::problems::{cloud, diffusion, elasticity, operators};
 use crate::progress::{Progress, Verbosity};
 
 /// Default of `--max-nodes`.
@@ -309,6 +309,19 @@ where
                     kernel,
                     domain,
                     &geometry.regions,
+                    settings,
+                )?
+            }
+            Problem::Elasticity => {
+                let domain = geometry.domain.as_deref().expect("checked by Settings");
+                let spec = settings.cloud_spec(cloud.spacing);
+                elasticity::evaluate(
+                    cloud,
+                    spec.as_ref(),
+                    kernel,
+                    domain,
+                    &geometry.regions,
+                    regions,
                     settings,
                 )?
             }

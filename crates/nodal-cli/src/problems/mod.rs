@@ -2,6 +2,7 @@
 
 pub mod cloud;
 pub mod diffusion;
+pub mod elasticity;
 pub mod operators;
 pub mod statics;
 

@@ -1,0 +1,210 @@
+//! `problem = "elasticity"`: small-strain linear elasticity with nodal integration
+//! (`METHOD.md` §1, §4): displacement, stress, von Mises, strain energy, reactions, the stress
+//! concentration on a region, and errors against `elasticity.exact` when it is given.
+
+use anyhow::Context;
+use nalgebra::{DMatrix, SMatrix};
+use nodal_core::cloud::{CloudSpec, PointCloud};
+use nodal_core::discretise::discretise;
+use nodal_core::expression::Expression;
+use nodal_core::geometry::{Sdf, Shape};
+use nodal_core::kernel::Kernel;
+use nodal_core::volume::{Dim, VoronoiCellsIn};
+use nodal_core::Point;
+use nodal_elliptic::norms::{relative_h1_seminorm_vector, relative_l2_vector};
+use nodal_elliptic::{Elasticity, LinearElasticity, Material, VectorCondition};
+
+use super::operators::{discretisation_fields, discretisation_metrics};
+use super::statics::{
+    assign_conditions, coordinates, dirichlet_method, linear_solver, samples, solve_metrics,
+};
+use super::Evaluation;
+use crate::case::schema::{ConditionKind, ElasticityModel};
+use crate::case::settings_solve::{ElasticitySettings, StaticSettings, Value};
+use crate::case::Settings;
+use crate::io::vtk::Field;
+
+const AXES: [&str; 3] = ["x", "y", "z"];
+
+/// The exact displacement `u*(x)` and its gradient `(∇u*)_cd = ∂u*_c/∂x_d`.
+fn exact_at<const D: usize>(exact: &[Expression], x: &Point<D>) -> (Point<D>, SMatrix<f64, D, D>) {
+    let jets: Vec<_> = exact.iter().map(|e| e.eval_jet(coordinates(x))).collect();
+    (
+        Point::<D>::from_fn(|c, _| jets[c].value),
+        SMatrix::<f64, D, D>::from_fn(|c, d| jets[c].gradient[d]),
+    )
+}
+
+/// `σ = C : sym(∇u)`.
+fn stress_of<const D: usize>(material: &Material, gradient: &SMatrix<f64, D, D>) -> SMatrix<f64, D, D> {
+    material.stress(&((gradient + gradient.transpose()) * 0.5))
+}
+
+/// The largest principal stress `σ₁` (largest eigenvalue of the in-plane or 3D tensor).
+fn principal<const D: usize>(stress: &SMatrix<f64, D, D>) -> f64 {
+    DMatrix::from_fn(D, D, |r, c| stress[(r, c)])
+        .symmetric_eigenvalues()
+        .max()
+}
+
+fn material(settings: &ElasticitySettings) -> Material {
+    Material {
+        young: settings.young,
+        poisson: settings.poisson,
+        model: match settings.model {
+            ElasticityModel::PlaneStrain => Elasticity::PlaneStrain,
+            ElasticityModel::PlaneStress => Elasticity::PlaneStress,
+            ElasticityModel::ThreeD => Elasticity::ThreeD,
+        },
+    }
+}
+
+/// Solves one run; `region_nodes` are the node flags of each region.
+#[allow(clippy::too_many_arguments)]
+pub fn evaluate<const D: usize>(
+    cloud: &PointCloud<D>,
+    spec: Option<&CloudSpec>,
+    kernel: &Kernel<D>,
+    domain: &dyn Sdf<D>,
+    regions: &[(String, Shape<D>)],
+    region_nodes: &[(String, Vec<u8>)],
+    settings: &Settings,
+) -> anyhow::Result<Evaluation>
+where
+    Dim<D>: VoronoiCellsIn<D>,
+{
+    let statics: &StaticSettings = settings.statics.as_ref().expect("checked by Settings");
+    let problem = statics.elasticity.as_ref().expect("checked by Settings");
+    let material = material(problem);
+    let d = discretise(cloud, spec, kernel, domain, &settings.operators.spec(settings.search))?;
+    let samples = samples(cloud, &d);
+    let assigned = assign_conditions(&samples, &statics.conditions, regions, cloud.spacing)?;
+    let exact = problem.exact.as_deref();
+    let conditions: Vec<VectorCondition<D>> = assigned
+        .iter()
+        .enumerate()
+        .map(|(b, c)| {
+            let Some(c) = c.map(|c| &statics.conditions[c]) else {
+                return VectorCondition::free();
+            };
+            let x = &samples.position[b];
+            let (u_exact, traction_exact) = match exact {
+                Some(e) => {
+                    let (u, g) = exact_at(e, x);
+                    (u, stress_of(&material, &g) * samples.normal[b])
+                }
+                None => (Point::<D>::zeros(), Point::<D>::zeros()),
+            };
+            let value = |k: usize, exact: &Point<D>| match &c.values[k] {
+                Value::Expr(e) => Some(e.eval(coordinates(x))),
+                Value::Exact => Some(exact[k]),
+                Value::Free => None,
+            };
+            match c.kind {
+                ConditionKind::Displacement => VectorCondition {
+                    fixed: std::array::from_fn(|k| value(k, &u_exact)),
+                    traction: Point::<D>::zeros(),
+                },
+                _ => VectorCondition::traction(Point::<D>::from_fn(|k, _| {
+                    value(k, &traction_exact).unwrap_or(0.0)
+                })),
+            }
+        })
+        .collect();
+    let body_force: Vec<Point<D>> = cloud
+        .points
+        .iter()
+        .map(|x| Point::<D>::from_fn(|k, _| problem.body_force[k].eval(coordinates(x))))
+        .collect();
+    let disc = nodal_elliptic::Discretisation {
+        points: &cloud.points,
+        neighbours: &d.neighbours,
+        volumes: &d.volumes,
+        gradient: &d.gradient,
+        boundary: &samples,
+        spacing: cloud.spacing,
+    };
+    let elasticity = LinearElasticity {
+        material,
+        body_force: &body_force,
+        conditions: &conditions,
+        dirichlet: dirichlet_method(&statics.solver, &d),
+    };
+    let solution = elasticity
+        .solve(&disc, linear_solver(&statics.solver))
+        .context("elasticity solve")?;
+    let mut metrics = discretisation_metrics(cloud, &d);
+    solve_metrics(&mut metrics, &solution.report);
+    metrics.insert("strain_energy".into(), solution.energy);
+    metrics.insert("boundary_samples".into(), samples.len() as f64);
+    metrics.insert(
+        "von_mises_max".into(),
+        solution.von_mises.iter().copied().fold(0.0, f64::max),
+    );
+    for (k, c) in statics.conditions.iter().enumerate() {
+        if c.kind != ConditionKind::Displacement {
+            continue;
+        }
+        let mut nodes: Vec<usize> = (0..samples.len())
+            .filter(|&b| assigned[b] == Some(k))
+            .map(|b| samples.node[b] as usize)
+            .collect();
+        nodes.sort_unstable();
+        nodes.dedup();
+        let force = solution.reaction(&nodes);
+        let name = c.region.as_deref().unwrap_or("all");
+        for a in 0..D {
+            metrics.insert(format!("reaction_{name}_{}", AXES[a]), force[a]);
+        }
+    }
+    if let Some((region, nominal)) = &problem.concentration {
+        let flags = &region_nodes
+            .iter()
+            .find(|(n, _)| n == region)
+            .expect("region names are checked by Settings")
+            .1;
+        let largest = (0..cloud.len())
+            .filter(|&i| flags[i] > 0)
+            .map(|i| principal(&solution.stress[i]))
+            .fold(f64::NEG_INFINITY, f64::max);
+        metrics.insert("stress_concentration".into(), largest / nominal);
+    }
+    let mut fields = discretisation_fields(cloud, &d);
+    if let Some(e) = exact {
+        let (u_exact, g_exact): (Vec<Point<D>>, Vec<SMatrix<f64, D, D>>) =
+            cloud.points.iter().map(|x| exact_at(e, x)).unzip();
+        metrics.insert(
+            "error_l2_rel".into(),
+            relative_l2_vector(&d.volumes, &solution.u, &u_exact),
+        );
+        metrics.insert(
+            "error_h1_rel".into(),
+            relative_h1_seminorm_vector(&d.volumes, &solution.displacement_gradient, &g_exact),
+        );
+        let error: Vec<Point<D>> = solution.u.iter().zip(&u_exact).map(|(a, b)| a - b).collect();
+        let scale = u_exact.iter().fold(0.0_f64, |m, v| m.max(v.norm()));
+        let largest = error.iter().fold(0.0_f64, |m, v| m.max(v.norm()));
+        metrics.insert("error_max_rel".into(), largest / scale);
+        fields.push(Field::vector("displacement_exact", &u_exact));
+        fields.push(Field::vector("error", &error));
+    }
+    fields.push(Field::vector("displacement", &solution.u));
+    for r in 0..D {
+        for c in r..D {
+            let name = format!("stress_{}{}", AXES[r], AXES[c]);
+            fields.push(Field::scalar(
+                &name,
+                solution.stress.iter().map(|s| s[(r, c)]).collect(),
+            ));
+        }
+    }
+    fields.push(Field::scalar("von_mises", solution.von_mises));
+    let mut timings: Vec<(String, f64)> =
+        d.timings.iter().map(|(s, t)| (s.to_string(), *t)).collect();
+    timings.push(("solve".into(), solution.report.seconds));
+    Ok(Evaluation {
+        metrics,
+        fields,
+        timings,
+    })
+}
