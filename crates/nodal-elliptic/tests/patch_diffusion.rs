@@ -125,3 +125,44 @@ fn embedded_disk_patch_test_nitsche() {
     println!("embedded uncorrected: {e:.3e}");
     assert!(e >= 1e-4, "embedded uncorrected: {e:.3e}");
 }
+
+/// Strong Dirichlet on `x = 0`: the reaction `Σ (K u − f)` on the constrained nodes balances the
+/// Neumann loads, `= Σ_{b ∈ Dirichlet} k ∇u·Γ_b` (since `K 1 = 0` and `Σ_b Γ_b = 0`).
+#[test]
+fn reaction_balances_the_neumann_loads() {
+    let f = fitted_box::<2>(0.1, 9, GradientKind::Mls, true);
+    let b = &f.boundary;
+    let left: Vec<usize> = (0..b.len()).filter(|&s| on_left(&b.position[s])).collect();
+    let conditions: Vec<ScalarCondition> = (0..b.len())
+        .map(|s| {
+            if left.contains(&s) {
+                ScalarCondition::Dirichlet(exact(&b.position[s]))
+            } else {
+                ScalarCondition::Neumann(K * slope::<2>().dot(&b.normal[s]))
+            }
+        })
+        .collect();
+    let source = vec![0.0; f.points.len()];
+    let problem = Diffusion {
+        conductivity: K,
+        source: &source,
+        conditions: &conditions,
+        dirichlet: DirichletMethod::Strong,
+    };
+    let solution = problem.solve(&f.disc(), LinearSolver::Auto).unwrap();
+    let nodes: Vec<usize> = left.iter().map(|&s| b.node[s] as usize).collect();
+    let expected: f64 = left
+        .iter()
+        .map(|&s| K * b.measure[s] * slope::<2>().dot(&b.normal[s]))
+        .sum();
+    let reaction = solution.reaction(&nodes);
+    assert!(
+        (reaction - expected).abs() <= 1e-9 * expected.abs(),
+        "reaction {reaction} vs {expected}"
+    );
+    assert!(
+        (expected + 2.0 * K).abs() < 0.05 * K,
+        "flux through x = 0: {expected}"
+    );
+    assert!(solution.energy > 0.0);
+}
