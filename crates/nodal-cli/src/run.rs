@@ -170,10 +170,13 @@ fn build_clouds<const D: usize>(
 }
 
 /// Flags of the nodes each region selects (`φ_region(x) ≤ 1e-9 h`); a region that selects no
-/// node is an error.
+/// node is an error, unless it is read on the boundary (by boundary conditions or the stress
+/// concentration): an embedded cloud has no node there, and such regions hold boundary samples
+/// instead, which the problem checks.
 fn select_regions<const D: usize>(
     geometry: &Geometry<D>,
     cloud: &PointCloud<D>,
+    case: &CaseFile,
 ) -> Result<Vec<(String, Vec<u8>)>, InputError> {
     let tolerance = 1e-9 * cloud.spacing;
     geometry
@@ -185,7 +188,13 @@ fn select_regions<const D: usize>(
                 .iter()
                 .map(|p| u8::from(shape.distance(p) <= tolerance))
                 .collect();
-            if flags.iter().all(|f| *f == 0) {
+            let on_boundary = case.boundary_conditions.iter().any(|c| &c.region == name)
+                || case
+                    .elasticity
+                    .as_ref()
+                    .and_then(|e| e.concentration_region.as_ref())
+                    == Some(name);
+            if !on_boundary && flags.iter().all(|f| *f == 0) {
                 return Err(InputError::key(
                     &format!("regions.{name}"),
                     format!("selects no node (spacing {})", cloud.spacing),
@@ -232,7 +241,7 @@ where
     let clouds = build_clouds(settings, &geometry, options.max_nodes)?;
     let regions: Vec<_> = clouds
         .iter()
-        .map(|c| select_regions(&geometry, c))
+        .map(|c| select_regions(&geometry, c, case))
         .collect::<Result<_, _>>()?;
     lap(&mut timings, "cloud", &mut clock);
     let kernels: Vec<Kernel<D>> = clouds

@@ -12,7 +12,7 @@ use nodal_core::kernel::Kernel;
 use nodal_core::volume::{Dim, VoronoiCellsIn};
 use nodal_core::Point;
 use nodal_elliptic::norms::{relative_h1_seminorm_vector, relative_l2_vector};
-use nodal_elliptic::{Elasticity, LinearElasticity, Material, VectorCondition};
+use nodal_elliptic::{DirichletMethod, Elasticity, LinearElasticity, Material, VectorCondition};
 
 use super::operators::{discretisation_fields, discretisation_metrics};
 use super::statics::{
@@ -20,7 +20,7 @@ use super::statics::{
 };
 use super::Evaluation;
 use crate::case::schema::{ConditionKind, ElasticityModel};
-use crate::case::settings_solve::{ElasticitySettings, StaticSettings, Value};
+use crate::case::settings_solve::{Condition, ElasticitySettings, StaticSettings, Value};
 use crate::case::Settings;
 use crate::io::vtk::Field;
 
@@ -36,7 +36,10 @@ fn exact_at<const D: usize>(exact: &[Expression], x: &Point<D>) -> (Point<D>, SM
 }
 
 /// `σ = C : sym(∇u)`.
-fn stress_of<const D: usize>(material: &Material, gradient: &SMatrix<f64, D, D>) -> SMatrix<f64, D, D> {
+fn stress_of<const D: usize>(
+    material: &Material,
+    gradient: &SMatrix<f64, D, D>,
+) -> SMatrix<f64, D, D> {
     material.stress(&((gradient + gradient.transpose()) * 0.5))
 }
 
@@ -45,6 +48,44 @@ fn principal<const D: usize>(stress: &SMatrix<f64, D, D>) -> f64 {
     DMatrix::from_fn(D, D, |r, c| stress[(r, c)])
         .symmetric_eigenvalues()
         .max()
+}
+
+/// The stress at the boundary samples inside `region`, recovered by linear extrapolation from
+/// their node, `σ_b = σ_i + ∇_i σ·(x_b − x_i)` (`∇_i σ` by the same gradient, applied to each
+/// component). On a fitted cloud the samples sit on their nodes and `σ_b = σ_i`; on an embedded
+/// cloud this reads the stress on `∂Ω`, where a concentration peaks, rather than `h/2` inside.
+fn boundary_stresses<const D: usize>(
+    d: &nodal_core::discretise::Discretisation<D>,
+    points: &[Point<D>],
+    samples: &nodal_elliptic::BoundarySamples<D>,
+    stress: &[SMatrix<f64, D, D>],
+    region: &Shape<D>,
+    spacing: f64,
+) -> Vec<SMatrix<f64, D, D>> {
+    let inside: Vec<usize> = (0..samples.len())
+        .filter(|&b| {
+            region.distance(&samples.position[b]) <= super::statics::REGION_TOLERANCE * spacing
+        })
+        .collect();
+    if inside.is_empty() {
+        return Vec::new();
+    }
+    let gradients: Vec<Vec<Point<D>>> = (0..D * D)
+        .map(|k| {
+            let component: Vec<f64> = stress.iter().map(|s| s[(k / D, k % D)]).collect();
+            d.gradient.apply(&d.neighbours, &component)
+        })
+        .collect();
+    inside
+        .iter()
+        .map(|&b| {
+            let i = samples.node[b] as usize;
+            let offset = samples.offset(b, points);
+            SMatrix::<f64, D, D>::from_fn(|r, c| {
+                stress[i][(r, c)] + gradients[r * D + c][i].dot(&offset)
+            })
+        })
+        .collect()
 }
 
 fn material(settings: &ElasticitySettings) -> Material {
@@ -76,17 +117,20 @@ where
     let statics: &StaticSettings = settings.statics.as_ref().expect("checked by Settings");
     let problem = statics.elasticity.as_ref().expect("checked by Settings");
     let material = material(problem);
-    let d = discretise(cloud, spec, kernel, domain, &settings.operators.spec(settings.search))?;
+    let d = discretise(
+        cloud,
+        spec,
+        kernel,
+        domain,
+        &settings.operators.spec(settings.search),
+    )?;
     let samples = samples(cloud, &d);
     let assigned = assign_conditions(&samples, &statics.conditions, regions, cloud.spacing)?;
     let exact = problem.exact.as_deref();
     let conditions: Vec<VectorCondition<D>> = assigned
         .iter()
         .enumerate()
-        .map(|(b, c)| {
-            let Some(c) = c.map(|c| &statics.conditions[c]) else {
-                return VectorCondition::free();
-            };
+        .map(|(b, held)| {
             let x = &samples.position[b];
             let (u_exact, traction_exact) = match exact {
                 Some(e) => {
@@ -95,20 +139,28 @@ where
                 }
                 None => (Point::<D>::zeros(), Point::<D>::zeros()),
             };
-            let value = |k: usize, exact: &Point<D>| match &c.values[k] {
+            let value = |c: &Condition, k: usize, exact: &Point<D>| match &c.values[k] {
                 Value::Expr(e) => Some(e.eval(coordinates(x))),
                 Value::Exact => Some(exact[k]),
                 Value::Free => None,
             };
-            match c.kind {
-                ConditionKind::Displacement => VectorCondition {
-                    fixed: std::array::from_fn(|k| value(k, &u_exact)),
-                    traction: Point::<D>::zeros(),
-                },
-                _ => VectorCondition::traction(Point::<D>::from_fn(|k, _| {
-                    value(k, &traction_exact).unwrap_or(0.0)
-                })),
+            let mut condition = VectorCondition::free();
+            let mut traction_set = [false; D];
+            for c in held.iter().map(|&k| &statics.conditions[k]) {
+                for k in 0..D {
+                    match c.kind {
+                        ConditionKind::Displacement if condition.fixed[k].is_none() => {
+                            condition.fixed[k] = value(c, k, &u_exact);
+                        }
+                        ConditionKind::Traction if !traction_set[k] => {
+                            condition.traction[k] = value(c, k, &traction_exact).unwrap_or(0.0);
+                            traction_set[k] = true;
+                        }
+                        _ => {}
+                    }
+                }
             }
+            condition
         })
         .collect();
     let body_force: Vec<Point<D>> = cloud
@@ -124,11 +176,12 @@ where
         boundary: &samples,
         spacing: cloud.spacing,
     };
+    let dirichlet = dirichlet_method(&statics.solver, &d);
     let elasticity = LinearElasticity {
         material,
         body_force: &body_force,
         conditions: &conditions,
-        dirichlet: dirichlet_method(&statics.solver, &d),
+        dirichlet,
     };
     let solution = elasticity
         .solve(&disc, linear_solver(&statics.solver))
@@ -141,12 +194,13 @@ where
         "von_mises_max".into(),
         solution.von_mises.iter().copied().fold(0.0, f64::max),
     );
+    // Reactions are the residual on eliminated values: strong Dirichlet only.
     for (k, c) in statics.conditions.iter().enumerate() {
-        if c.kind != ConditionKind::Displacement {
+        if c.kind != ConditionKind::Displacement || dirichlet != DirichletMethod::Strong {
             continue;
         }
         let mut nodes: Vec<usize> = (0..samples.len())
-            .filter(|&b| assigned[b] == Some(k))
+            .filter(|&b| assigned[b].contains(&k))
             .map(|b| samples.node[b] as usize)
             .collect();
         nodes.sort_unstable();
@@ -158,15 +212,37 @@ where
         }
     }
     if let Some((region, nominal)) = &problem.concentration {
+        let shape = &regions
+            .iter()
+            .find(|(n, _)| n == region)
+            .expect("region names are checked by Settings")
+            .1;
         let flags = &region_nodes
             .iter()
             .find(|(n, _)| n == region)
             .expect("region names are checked by Settings")
             .1;
-        let largest = (0..cloud.len())
+        let recovered = boundary_stresses(
+            &d,
+            &cloud.points,
+            &samples,
+            &solution.stress,
+            shape,
+            cloud.spacing,
+        );
+        let nodal = (0..cloud.len())
             .filter(|&i| flags[i] > 0)
-            .map(|i| principal(&solution.stress[i]))
-            .fold(f64::NEG_INFINITY, f64::max);
+            .map(|i| solution.stress[i]);
+        let largest = if recovered.is_empty() {
+            nodal
+                .map(|s| principal(&s))
+                .fold(f64::NEG_INFINITY, f64::max)
+        } else {
+            recovered
+                .iter()
+                .map(principal)
+                .fold(f64::NEG_INFINITY, f64::max)
+        };
         metrics.insert("stress_concentration".into(), largest / nominal);
     }
     let mut fields = discretisation_fields(cloud, &d);
@@ -181,7 +257,12 @@ where
             "error_h1_rel".into(),
             relative_h1_seminorm_vector(&d.volumes, &solution.displacement_gradient, &g_exact),
         );
-        let error: Vec<Point<D>> = solution.u.iter().zip(&u_exact).map(|(a, b)| a - b).collect();
+        let error: Vec<Point<D>> = solution
+            .u
+            .iter()
+            .zip(&u_exact)
+            .map(|(a, b)| a - b)
+            .collect();
         let scale = u_exact.iter().fold(0.0_f64, |m, v| m.max(v.norm()));
         let largest = error.iter().fold(0.0_f64, |m, v| m.max(v.norm()));
         metrics.insert("error_max_rel".into(), largest / scale);

@@ -15,7 +15,7 @@ use crate::io::summary::Metrics;
 
 /// Distance over `h` within which a boundary sample belongs to a region (`φ_region(x_b) ≤ tol`):
 /// embedded samples lie on `∂Ω` to the root-finding tolerance, not exactly.
-const REGION_TOLERANCE: f64 = 1e-6;
+pub const REGION_TOLERANCE: f64 = 1e-6;
 
 /// The boundary samples of a discretisation: its boundary nodes (fitted clouds, or terms at
 /// nodes) or its boundary points (embedded clouds).
@@ -29,14 +29,15 @@ pub fn samples<const D: usize>(
     }
 }
 
-/// For each sample, the index of the first condition whose region holds it (`None`: natural).
-/// A condition that takes no sample is an error naming it: its region misses the boundary.
+/// For each sample, the indices of the conditions whose region holds it, in the order of the
+/// case (empty: natural). A condition that holds no sample is an error naming it: its region
+/// misses the boundary.
 pub fn assign_conditions<const D: usize>(
     samples: &BoundarySamples<D>,
     conditions: &[Condition],
     regions: &[(String, Shape<D>)],
     spacing: f64,
-) -> Result<Vec<Option<usize>>, InputError> {
+) -> Result<Vec<Vec<usize>>, InputError> {
     let tolerance = REGION_TOLERANCE * spacing;
     let shapes: Vec<Option<&Shape<D>>> = conditions
         .iter()
@@ -50,17 +51,17 @@ pub fn assign_conditions<const D: usize>(
             })
         })
         .collect();
-    let assigned: Vec<Option<usize>> = samples
+    let assigned: Vec<Vec<usize>> = samples
         .position
         .iter()
         .map(|x| {
-            shapes
-                .iter()
-                .position(|s| s.is_none_or(|shape| shape.distance(x) <= tolerance))
+            (0..shapes.len())
+                .filter(|&k| shapes[k].is_none_or(|shape| shape.distance(x) <= tolerance))
+                .collect()
         })
         .collect();
     for (k, c) in conditions.iter().enumerate() {
-        if !assigned.contains(&Some(k)) {
+        if !assigned.iter().any(|a| a.contains(&k)) {
             return Err(InputError::key(
                 &format!("boundary_conditions[{k}].region"),
                 format!(
