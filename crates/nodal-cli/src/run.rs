@@ -19,6 +19,7 @@ use crate::case::{load_case, CaseFile, CloudSource, Override, Settings};
 use crate::error::InputError;
 use crate::io::atomic::write_atomic;
 use crate::io::import::read_points;
+use crate::io::plot::write_convergence_png;
 use crate::io::series::Series;
 use crate::io::summary::{Metrics, Study, Summary};
 use crate::io::vtk::{coordinates, write_frame, Field};
@@ -406,6 +407,21 @@ where
     let study = settings
         .is_study
         .then(|| Study::from_runs(&settings.spacings, &run_metrics));
+    if let Some(series) = study.as_ref().map(Study::convergence_series) {
+        if !series.is_empty() {
+            let y_label = if series.iter().any(|s| s.label.contains("error")) {
+                "relative error"
+            } else {
+                "compatibility defect"
+            };
+            write_convergence_png(
+                &directory.join("convergence.png"),
+                &settings.name,
+                y_label,
+                &series,
+            )?;
+        }
+    }
     let last = clouds.last().expect("at least one run");
     let mut resolved = case.clone();
     resolved.output.directory = Some(directory.clone());

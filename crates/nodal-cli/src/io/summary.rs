@@ -104,6 +104,34 @@ impl Study {
     }
 }
 
+/// The error measures a convergence plot shows, with their legend label, in order.
+const PLOTTED: [(&str, &str); 3] = [
+    ("error_l2_rel", "L2 error"),
+    ("error_h1_rel", "H1 error"),
+    ("compat_error_l2", "‖∇*1‖ L2"),
+];
+
+impl Study {
+    /// The curves of `convergence.png`: the errors of [`PLOTTED`] present in the study, or
+    /// else the compatibility defect, with their fitted slopes; empty when the study has none.
+    pub fn convergence_series(&self) -> Vec<crate::io::plot::ConvergenceSeries> {
+        let has_errors = self.columns.contains_key("error_l2_rel");
+        PLOTTED
+            .iter()
+            .filter(|(name, _)| !has_errors || name.starts_with("error"))
+            .filter_map(|(name, label)| {
+                let values = self.columns.get(*name)?.as_array()?;
+                Some(crate::io::plot::ConvergenceSeries {
+                    label: label.to_string(),
+                    spacing: self.spacings.clone(),
+                    error: values.iter().map(|v| v.as_f64().unwrap_or(f64::NAN)).collect(),
+                    slope: self.columns.get(&format!("rate_{name}"))?.as_f64(),
+                })
+            })
+            .collect()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
