@@ -1,20 +1,11 @@
 //! The `nodal` binary end to end: every case runs and checks, bad input gets exit status 2 with
 //! a message naming the key, and nothing is written on failure.
 
+mod common;
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
-fn nodal(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_nodal"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("the nodal binary runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+use common::{nodal, read_json, run_summary, stderr};
 
 fn cases() -> Vec<PathBuf> {
     let mut cases: Vec<PathBuf> =
@@ -25,10 +16,6 @@ fn cases() -> Vec<PathBuf> {
             .collect();
     cases.sort();
     cases
-}
-
-fn read_json(path: &Path) -> serde_json::Value {
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
 
 /// Number of points declared in a `.vtp` frame.
@@ -59,18 +46,36 @@ fn check_accepts_every_case_and_writes_nothing() {
     }
 }
 
+/// A study reduced to its coarsest spacing: the full studies run in release in `.ci/run` and in
+/// the validation tests; here every case only has to run.
+fn coarsest(case: &Path) -> Option<String> {
+    let text = std::fs::read_to_string(case).unwrap();
+    let table: toml::Table = toml::from_str(&text).unwrap();
+    let spacings = table.get("study")?.get("spacings")?.as_array()?;
+    let coarsest = spacings
+        .iter()
+        .filter_map(|v| v.as_float())
+        .fold(0.0, f64::max);
+    Some(format!("study.spacings=[{coarsest}]"))
+}
+
 #[test]
 fn every_case_runs_and_its_frames_match_the_summary() {
     for case in cases() {
         let out = tempfile::tempdir().unwrap();
         let dir = out.path().join("o");
-        let o = nodal(&[
-            "run",
-            case.to_str().unwrap(),
-            "--out",
-            dir.to_str().unwrap(),
-            "-q",
-        ]);
+        let mut args = vec![
+            "run".to_string(),
+            case.to_str().unwrap().to_string(),
+            "--out".to_string(),
+            dir.to_str().unwrap().to_string(),
+            "-q".to_string(),
+        ];
+        if let Some(set) = coarsest(&case) {
+            args.extend(["--set".to_string(), set]);
+        }
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let o = nodal(&args);
         assert!(o.status.success(), "{}: {}", case.display(), stderr(&o));
         let summary = read_json(&dir.join("summary.json"));
         let name = summary["case"].as_str().unwrap();
@@ -330,16 +335,6 @@ fn results_do_not_depend_on_the_thread_count() {
         frames.push(std::fs::read(dir.join("cloud_square_0000.vtp")).unwrap());
     }
     assert_eq!(frames[0], frames[1]);
-}
-
-fn run_summary(case: &str, extra: &[&str]) -> serde_json::Value {
-    let out = tempfile::tempdir().unwrap();
-    let dir = out.path().join("o");
-    let mut args = vec!["run", case, "--out", dir.to_str().unwrap(), "-q"];
-    args.extend_from_slice(extra);
-    let o = nodal(&args);
-    assert!(o.status.success(), "{}", stderr(&o));
-    read_json(&dir.join("summary.json"))
 }
 
 #[test]

@@ -284,9 +284,9 @@ where
         });
     }
 
+    // The output directory is created with the first run's output, so a case that fails in its
+    // first evaluation (an ill-posed problem, say) leaves nothing behind.
     let directory = settings.output.clone();
-    std::fs::create_dir_all(&directory)
-        .with_context(|| format!("cannot create the output directory {}", directory.display()))?;
     let mut top_series = Series::new(&directory, &settings.name);
     let mut run_metrics = Vec::with_capacity(runs);
     for (k, ((cloud, regions), kernel)) in clouds.iter().zip(&regions).zip(&kernels).enumerate() {

@@ -124,7 +124,10 @@ impl Study {
                 Some(crate::io::plot::ConvergenceSeries {
                     label: label.to_string(),
                     spacing: self.spacings.clone(),
-                    error: values.iter().map(|v| v.as_f64().unwrap_or(f64::NAN)).collect(),
+                    error: values
+                        .iter()
+                        .map(|v| v.as_f64().unwrap_or(f64::NAN))
+                        .collect(),
                     slope: self.columns.get(&format!("rate_{name}"))?.as_f64(),
                 })
             })

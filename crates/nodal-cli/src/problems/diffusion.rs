@@ -1,7 +1,6 @@
 //! `problem = "diffusion"`: `−∇·(k∇u) = s` solved with nodal integration on the operators of
 //! the case (`METHOD.md` §1, §4), errors against `diffusion.exact` when it is given.
 
-use anyhow::Context;
 use nodal_core::cloud::{CloudSpec, PointCloud};
 use nodal_core::discretise::discretise;
 use nodal_core::geometry::{Sdf, Shape};
@@ -14,7 +13,7 @@ use nodal_elliptic::{Diffusion, ScalarCondition};
 use super::operators::{discretisation_fields, discretisation_metrics};
 use super::statics::{
     assign_conditions, dirichlet_method, evaluate_at, gradient_at, linear_solver, samples,
-    solve_metrics,
+    solve_error, solve_metrics,
 };
 use super::Evaluation;
 use crate::case::schema::ConditionKind;
@@ -90,7 +89,7 @@ where
     };
     let solution = diffusion
         .solve(&disc, linear_solver(&statics.solver))
-        .context("diffusion solve")?;
+        .map_err(solve_error)?;
     let mut metrics = discretisation_metrics(cloud, &d);
     solve_metrics(&mut metrics, &solution.report);
     metrics.insert("energy".into(), solution.energy);

@@ -2,7 +2,6 @@
 //! (`METHOD.md` §1, §4): displacement, stress, von Mises, strain energy, reactions, the stress
 //! concentration on a region, and errors against `elasticity.exact` when it is given.
 
-use anyhow::Context;
 use nalgebra::{DMatrix, SMatrix};
 use nodal_core::cloud::{CloudSpec, PointCloud};
 use nodal_core::discretise::discretise;
@@ -16,7 +15,8 @@ use nodal_elliptic::{DirichletMethod, Elasticity, LinearElasticity, Material, Ve
 
 use super::operators::{discretisation_fields, discretisation_metrics};
 use super::statics::{
-    assign_conditions, coordinates, dirichlet_method, linear_solver, samples, solve_metrics,
+    assign_conditions, coordinates, dirichlet_method, linear_solver, samples, solve_error,
+    solve_metrics,
 };
 use super::Evaluation;
 use crate::case::schema::{ConditionKind, ElasticityModel};
@@ -146,15 +146,16 @@ where
             };
             let mut condition = VectorCondition::free();
             let mut traction_set = [false; D];
+            // Per component, the first displacement that fixes it, else the first traction.
             for c in held.iter().map(|&k| &statics.conditions[k]) {
-                for k in 0..D {
+                for (k, set) in traction_set.iter_mut().enumerate() {
                     match c.kind {
                         ConditionKind::Displacement if condition.fixed[k].is_none() => {
                             condition.fixed[k] = value(c, k, &u_exact);
                         }
-                        ConditionKind::Traction if !traction_set[k] => {
+                        ConditionKind::Traction if !*set => {
                             condition.traction[k] = value(c, k, &traction_exact).unwrap_or(0.0);
-                            traction_set[k] = true;
+                            *set = true;
                         }
                         _ => {}
                     }
@@ -185,7 +186,7 @@ where
     };
     let solution = elasticity
         .solve(&disc, linear_solver(&statics.solver))
-        .context("elasticity solve")?;
+        .map_err(solve_error)?;
     let mut metrics = discretisation_metrics(cloud, &d);
     solve_metrics(&mut metrics, &solution.report);
     metrics.insert("strain_energy".into(), solution.energy);

@@ -132,3 +132,21 @@ pub fn solve_metrics(metrics: &mut Metrics, report: &nodal_elliptic::SolveReport
         metrics.insert("solver_iterations".into(), n as f64);
     }
 }
+
+/// A solver error as the user sees it: ill-posed conditions and strong Dirichlet values on an
+/// embedded cloud are faults of the case (`boundary_conditions`, `solver.dirichlet`: exit
+/// status 2); anything else is a failure of the run.
+pub fn solve_error(e: nodal_elliptic::EllipticError) -> anyhow::Error {
+    use nodal_elliptic::EllipticError as E;
+    match e {
+        E::NoDirichlet | E::RigidModesFree { .. } | E::ConflictingDirichlet { .. } => {
+            InputError::key("boundary_conditions", e).into()
+        }
+        E::StrongDirichletOffNode { .. } => InputError::key(
+            "solver.dirichlet",
+            format!("{e}; use \"nitsche\" on clouds without boundary nodes"),
+        )
+        .into(),
+        other => anyhow::Error::new(other).context("solve"),
+    }
+}

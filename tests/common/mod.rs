@@ -1,0 +1,36 @@
+//! Helpers shared by the end-to-end tests: run the `nodal` binary, read its summary.
+
+#![allow(dead_code)]
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+/// Runs `nodal ARGS` from the repository root.
+pub fn nodal(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_nodal"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("the nodal binary runs")
+}
+
+/// The standard error of a run, as text.
+pub fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// A JSON file.
+pub fn read_json(path: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+/// Runs `case` quietly into a temporary folder with `extra` options; its `summary.json`.
+pub fn run_summary(case: &str, extra: &[&str]) -> serde_json::Value {
+    let out = tempfile::tempdir().unwrap();
+    let dir = out.path().join("o");
+    let mut args = vec!["run", case, "--out", dir.to_str().unwrap(), "-q"];
+    args.extend_from_slice(extra);
+    let o = nodal(&args);
+    assert!(o.status.success(), "{case}: {}", stderr(&o));
+    read_json(&dir.join("summary.json"))
+}

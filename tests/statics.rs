@@ -1,0 +1,143 @@
+//! The static solver end to end against outside references (`VALIDATION.md`): patch tests
+//! (exact with a compatible gradient, visibly wrong without), manufactured Poisson convergence
+//! rates, the plate with a hole against Peterson's handbook value, ill-posed cases refused.
+
+mod common;
+
+use common::{nodal, run_summary, stderr};
+
+const PATCH_CASES: [&str; 6] = [
+    "cases/patch_diffusion_2d.toml",
+    "cases/patch_diffusion_2d_embedded.toml",
+    "cases/patch_elasticity_2d.toml",
+    "cases/patch_elasticity_2d_embedded.toml",
+    "cases/patch_elasticity_3d.toml",
+    "cases/patch_elasticity_3d_embedded.toml",
+];
+
+fn metric(s: &serde_json::Value, name: &str) -> f64 {
+    s["metrics"][name]
+        .as_f64()
+        .unwrap_or_else(|| panic!("metric {name}"))
+}
+
+fn study(s: &serde_json::Value, name: &str) -> Vec<f64> {
+    s["study"][name]
+        .as_array()
+        .unwrap_or_else(|| panic!("study column {name}"))
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect()
+}
+
+#[test]
+fn patch_tests_are_exact_when_corrected_and_wrong_when_not() {
+    for case in PATCH_CASES {
+        let corrected = run_summary(case, &[]);
+        let error = metric(&corrected, "error_max_rel");
+        assert!(error <= 1e-9, "{case}: corrected max error {error:.3e}");
+        assert!(metric(&corrected, "residual_rel") <= 1e-10, "{case}");
+        let plain = run_summary(case, &["--set", "operators.correction=none"]);
+        let error = metric(&plain, "error_max_rel");
+        assert!(error >= 1e-2, "{case}: uncorrected max error {error:.3e}");
+    }
+}
+
+/// `VALIDATION.md`: corrected L2 rate ≥ 1.7 and H1 rate ≥ 0.85; uncorrected error > 30 % at the
+/// finest spacing or L2 rate < 0.8.
+#[test]
+fn poisson_converges_optimally_only_when_corrected() {
+    for case in [
+        "cases/poisson_square.toml",
+        "cases/poisson_disk_embedded.toml",
+    ] {
+        let corrected = run_summary(case, &[]);
+        let l2 = corrected["study"]["rate_error_l2_rel"].as_f64().unwrap();
+        let h1 = corrected["study"]["rate_error_h1_rel"].as_f64().unwrap();
+        assert!(l2 >= 1.7, "{case}: corrected L2 rate {l2}");
+        assert!(h1 >= 0.85, "{case}: corrected H1 rate {h1}");
+        let plain = run_summary(case, &["--set", "operators.correction=none"]);
+        let rate = plain["study"]["rate_error_l2_rel"].as_f64().unwrap();
+        let finest = *study(&plain, "error_l2_rel").last().unwrap();
+        assert!(
+            finest > 0.3 || rate < 0.8,
+            "{case}: uncorrected finest error {finest}, rate {rate}"
+        );
+    }
+}
+
+/// Peterson's fit for a finite plate with `d/W = 0.2`: `K_tn = 3 − 3.13t + 3.66t² − 1.53t³`,
+/// `K_tg = K_tn / (1 − t)`.
+fn peterson_gross(t: f64) -> f64 {
+    (3.0 - 3.13 * t + 3.66 * t * t - 1.53 * t * t * t) / (1.0 - t)
+}
+
+/// The plate with a hole converges to the handbook value: the error against Peterson's 3.135
+/// falls at every refinement and the finest run (76k nodes on the quarter plate) is within 1 %
+/// (converged FE for this geometry: 3.1525). At the issue's 1300-node budget the uniform cloud
+/// is far from it (1.96): a graded cloud would be needed. Heavy: run with
+/// `cargo test --release --test statics -- --ignored`.
+#[test]
+#[ignore = "heavy: 76k nodes, run in release"]
+fn plate_with_hole_converges_to_the_handbook_value() {
+    let reference = peterson_gross(0.2);
+    assert!((reference - 3.135).abs() < 1e-3);
+    let s = run_summary("cases/plate_with_hole_study.toml", &[]);
+    let k = study(&s, "stress_concentration");
+    let errors: Vec<f64> = k.iter().map(|k| (k / reference - 1.0).abs()).collect();
+    assert!(
+        errors.windows(2).all(|w| w[1] < w[0]),
+        "errors do not fall: {errors:?} (K = {k:?})"
+    );
+    assert!(*errors.last().unwrap() <= 0.01, "K = {k:?}");
+}
+
+#[test]
+fn ill_posed_conditions_are_refused_with_exit_2() {
+    for (case, set) in [
+        (
+            "cases/patch_diffusion_2d.toml",
+            r#"boundary_conditions=[{region="all", type="neumann", value="exact"}]"#,
+        ),
+        (
+            "cases/patch_elasticity_2d.toml",
+            r#"boundary_conditions=[{region="left", type="displacement", value=["exact", "free"]}, {region="all", type="traction", value="exact"}]"#,
+        ),
+    ] {
+        let out = tempfile::tempdir().unwrap();
+        let dir = out.path().join("o");
+        let o = nodal(&[
+            "run",
+            case,
+            "--out",
+            dir.to_str().unwrap(),
+            "-q",
+            "--set",
+            set,
+        ]);
+        assert_eq!(o.status.code(), Some(2), "{case}: {}", stderr(&o));
+        assert!(stderr(&o).contains("boundary_conditions"), "{}", stderr(&o));
+        assert!(!dir.exists(), "{case}: output written");
+    }
+}
+
+#[test]
+fn bad_static_keys_name_the_key() {
+    for (set, key) in [
+        ("diffusion.source=\"sin(q)\"", "diffusion.source"),
+        ("diffusion.conductivity=-1", "diffusion.conductivity"),
+        (
+            r#"boundary_conditions=[{region="nowhere", type="dirichlet", value=0}]"#,
+            "boundary_conditions[0].region",
+        ),
+        (
+            r#"boundary_conditions=[{region="all", type="traction", value=0}]"#,
+            "boundary_conditions[0].type",
+        ),
+        ("solver.nitsche_penalty=0", "solver.nitsche_penalty"),
+    ] {
+        let o = nodal(&["check", "cases/patch_diffusion_2d.toml", "--set", set]);
+        assert_eq!(o.status.code(), Some(2), "{set}: {}", stderr(&o));
+        assert!(stderr(&o).contains(key), "{set}: {}", stderr(&o));
+    }
+}
