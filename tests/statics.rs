@@ -72,11 +72,11 @@ fn peterson_gross(t: f64) -> f64 {
     (3.0 - 3.13 * t + 3.66 * t * t - 1.53 * t * t * t) / (1.0 - t)
 }
 
-/// The plate with a hole converges to the handbook value: the error against Peterson's 3.135
-/// falls at every refinement and the finest run (76k nodes on the quarter plate) is within 1 %
-/// (converged FE for this geometry: 3.1525). At the 1300-node budget the uniform cloud
-/// is far from it (1.96): a graded cloud would be needed. Heavy: run with
-/// `cargo test --release --test statics -- --ignored`.
+/// The plate with a hole converges: the error against the converged FE value for this geometry
+/// (3.1525, curved P2 on 2.6e5 nodes, `VALIDATION.md`) falls at every refinement, and the finest
+/// run (76k nodes on the quarter plate) is within 1 % of Peterson's handbook fit (3.135). At the
+/// issue's 1300-node budget the uniform cloud is far from it (1.96): a graded cloud would be
+/// needed. Heavy: run with `cargo test --release --test statics -- --ignored`.
 #[test]
 #[ignore = "heavy: 76k nodes, run in release"]
 fn plate_with_hole_converges_to_the_handbook_value() {
@@ -84,12 +84,14 @@ fn plate_with_hole_converges_to_the_handbook_value() {
     assert!((reference - 3.135).abs() < 1e-3);
     let s = run_summary("cases/plate_with_hole_study.toml", &[]);
     let k = study(&s, "stress_concentration");
-    let errors: Vec<f64> = k.iter().map(|k| (k / reference - 1.0).abs()).collect();
+    let converged_fe = 3.1525;
+    let errors: Vec<f64> = k.iter().map(|k| (k / converged_fe - 1.0).abs()).collect();
     assert!(
         errors.windows(2).all(|w| w[1] < w[0]),
         "errors do not fall: {errors:?} (K = {k:?})"
     );
-    assert!(*errors.last().unwrap() <= 0.01, "K = {k:?}");
+    let finest = *k.last().unwrap();
+    assert!((finest / reference - 1.0).abs() <= 0.01, "K = {k:?}");
 }
 
 #[test]
