@@ -37,7 +37,13 @@ where
     let statics: &StaticSettings = settings.statics.as_ref().expect("checked by Settings");
     let problem = statics.diffusion.as_ref().expect("checked by Settings");
     let k = problem.conductivity;
-    let d = discretise(cloud, spec, kernel, domain, &settings.operators.spec(settings.search))?;
+    let d = discretise(
+        cloud,
+        spec,
+        kernel,
+        domain,
+        &settings.operators.spec(settings.search),
+    )?;
     let samples = samples(cloud, &d);
     let assigned = assign_conditions(&samples, &statics.conditions, regions, cloud.spacing)?;
     let exact = problem.exact.as_ref();
@@ -101,7 +107,12 @@ where
             "error_h1_rel".into(),
             relative_h1_seminorm(&d.volumes, &solution.gradient, &grad_exact),
         );
-        let error: Vec<f64> = solution.u.iter().zip(&u_exact).map(|(a, b)| a - b).collect();
+        let error: Vec<f64> = solution
+            .u
+            .iter()
+            .zip(&u_exact)
+            .map(|(a, b)| a - b)
+            .collect();
         let scale = u_exact.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
         let largest = error.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
         metrics.insert("error_max_rel".into(), largest / scale);

@@ -8,6 +8,7 @@
 //! `Ω`) and [`estimate_measure`] (`|Ω|` by grid sampling).
 
 mod aabb;
+mod crack;
 mod csg;
 mod cylinder;
 mod error;
@@ -16,6 +17,7 @@ mod primitives;
 mod query;
 
 pub use aabb::Aabb;
+pub use crack::Crack;
 pub use csg::{Difference, Intersection, Union};
 pub use cylinder::Cylinder;
 pub use error::GeometryError;

@@ -5,6 +5,7 @@
 //! * [`find_neighbours_variable`] — variable support, pair `(i, j)` iff
 //!   `|x_j − x_i| < (H_i + H_j)/2`;
 //! * [`brute_force`], [`brute_force_variable`] — the `O(N²)` references;
+//! * [`remove_hidden_pairs`] — the visibility criterion: no pair across a crack;
 //! * [`CellList`], [`KdTreeSearch`] — reusable search structures (build once, query any point).
 //!
 //! Every method evaluates the same floating-point predicate `(x_j − x_i).norm_squared() < H²`
@@ -22,6 +23,7 @@ mod predicate;
 mod search;
 #[cfg(test)]
 mod tests;
+mod visibility;
 
 pub use brute::{brute_force, brute_force_variable};
 pub use cell_list::CellList;
@@ -29,3 +31,4 @@ pub use csr::Neighbours;
 pub use error::NeighbourError;
 pub use kdtree::KdTreeSearch;
 pub use search::{find_neighbours, find_neighbours_variable, SearchMethod};
+pub use visibility::remove_hidden_pairs;
