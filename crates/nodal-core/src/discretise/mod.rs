@@ -16,9 +16,9 @@ pub use error::DiscretiseError;
 
 use crate::cloud::{CloudSpec, PointCloud};
 use crate::embedded::correct_exact_embedded;
-use crate::geometry::Sdf;
+use crate::geometry::{Crack, Sdf};
 use crate::kernel::Kernel;
-use crate::neighbours::{find_neighbours, Neighbours, SearchMethod};
+use crate::neighbours::{find_neighbours, remove_hidden_pairs, Neighbours, SearchMethod};
 use crate::operator::{
     build_gradient, compatibility, correct_approximate, correct_exact, reverse_pairs,
     Compatibility, Gradient, GradientKind, PairKernels,
@@ -52,7 +52,7 @@ pub enum CorrectionChoice {
 }
 
 /// Everything [`discretise`] needs besides the cloud, the kernel and the domain.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct DiscretisationSpec {
     /// The classical gradient.
     pub gradient: GradientKind,
@@ -66,6 +66,8 @@ pub struct DiscretisationSpec {
     pub voronoi_samples: usize,
     /// The neighbour search.
     pub search: SearchMethod,
+    /// Cracks (2D only): slits that no stencil reaches across and whose faces are boundary.
+    pub cracks: Vec<Crack>,
 }
 
 /// What a correction cost.
@@ -148,7 +150,8 @@ where
     }
     for _ in 0..3 {
         let stencils = own.as_ref().unwrap_or(neighbours);
-        match Dim::<D>::voronoi_cells(&cloud.points, stencils, domain, spec.voronoi_samples) {
+        let samples = spec.voronoi_samples;
+        match Dim::<D>::voronoi_cells(&cloud.points, stencils, domain, samples, &spec.cracks) {
             Err(VolumeError::UncertifiedCell { .. }) => {
                 radius *= 1.5;
                 own = Some(find_neighbours(&cloud.points, radius, spec.search, true)?);
@@ -159,8 +162,33 @@ where
     Err(DiscretiseError::UncertifiedCells { radius })
 }
 
+/// The stencils without the pairs that a crack separates ([`remove_hidden_pairs`]).
+fn visible<const D: usize>(
+    points: &[Point<D>],
+    neighbours: &Neighbours,
+    cracks: &[Crack],
+) -> Result<Neighbours, DiscretiseError> {
+    if cracks.is_empty() {
+        return Ok(neighbours.clone());
+    }
+    if D != 2 {
+        return Err(DiscretiseError::Unsupported(
+            "cracks are supported in 2D only",
+        ));
+    }
+    let planar: Vec<Point<2>> = points.iter().map(|p| Point::from([p[0], p[1]])).collect();
+    Ok(remove_hidden_pairs(&planar, neighbours, cracks))
+}
+
 /// Builds the operators of `cloud` (`spec` of its lattice, needed for the boundary points of an
 /// embedded cloud) and corrects the gradient as `spec` asks.
+///
+/// With `spec.cracks`, the stencils follow the visibility criterion (no pair across a crack)
+/// and the Voronoi cells are cut by the cracks, whose faces join the boundary terms at nodes
+/// ([`voronoi_cells_2d_cracked`](crate::volume::voronoi_cells_2d_cracked)); the crack faces are
+/// then traction-free unless a condition is put on them. Only terms at nodes see the crack
+/// faces, so an embedded cloud with cracks needs [`BoundaryChoice::Nodes`]. No node may lie on
+/// a crack.
 ///
 /// # Errors
 /// [`DiscretiseError`], naming the stage that failed.
@@ -181,10 +209,17 @@ where
         clock = Instant::now();
     };
     let points = &cloud.points;
-    let neighbours = find_neighbours(points, kernel.support(), spec.search, true)?;
+    let embedded_points = lattice.is_some() && cloud.boundary_count() == 0;
+    if !spec.cracks.is_empty() && embedded_points && spec.boundary == BoundaryChoice::Points {
+        return Err(DiscretiseError::Unsupported(
+            "cracks need boundary terms at nodes: embedded boundary points do not see crack faces",
+        ));
+    }
+    let geometric = find_neighbours(points, kernel.support(), spec.search, true)?;
+    let neighbours = visible(points, &geometric, &spec.cracks)?;
     let kernels = PairKernels::new(points, &neighbours, kernel);
     lap(&mut timings, "neighbours");
-    let cells = voronoi_cells(cloud, &neighbours, kernel.support(), domain, spec)?;
+    let cells = voronoi_cells(cloud, &geometric, kernel.support(), domain, spec)?;
     let volumes = match spec.volumes {
         VolumeChoice::Shepard => shepard_volumes(&neighbours, &kernels),
         VolumeChoice::Voronoi => cells.volumes.clone(),

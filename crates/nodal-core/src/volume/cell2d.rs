@@ -65,7 +65,7 @@ pub(super) fn bisector_cell(
 }
 
 /// One Sutherland–Hodgman pass: keeps `{y : y·e ≤ c}` of the convex polygon `poly`.
-fn clip_half_plane(poly: &[Point<2>], e: &Point<2>, c: f64, out: &mut Vec<Point<2>>) {
+pub(super) fn clip_half_plane(poly: &[Point<2>], e: &Point<2>, c: f64, out: &mut Vec<Point<2>>) {
     out.clear();
     let m = poly.len();
     for k in 0..m {

@@ -1,7 +1,7 @@
 //! Dimension dispatch for the Voronoi cells: exact clipping in 2D, a sub-grid in 3D.
 
-use super::{voronoi_cells_2d, voronoi_cells_3d, VolumeError, VoronoiCells};
-use crate::geometry::Sdf;
+use super::{voronoi_cells_2d_cracked, voronoi_cells_3d, VolumeError, VoronoiCells};
+use crate::geometry::{Crack, Sdf};
 use crate::neighbours::Neighbours;
 use crate::Point;
 
@@ -9,8 +9,9 @@ use crate::Point;
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Dim<const D: usize>;
 
-/// Voronoi cells clipped by `Ω` in dimension `D`: [`voronoi_cells_2d`] (exact; the sample count
-/// is ignored) or [`voronoi_cells_3d`] (sub-grid of `samples_per_spacing` cells per spacing).
+/// Voronoi cells clipped by `Ω` in dimension `D`: [`voronoi_cells_2d_cracked`] (exact; the
+/// sample count is ignored) or [`voronoi_cells_3d`] (sub-grid of `samples_per_spacing` cells per
+/// spacing; cracks are 2D only and give [`VolumeError::CracksIn3d`]).
 pub trait VoronoiCellsIn<const D: usize> {
     /// See the trait documentation.
     fn voronoi_cells(
@@ -18,6 +19,7 @@ pub trait VoronoiCellsIn<const D: usize> {
         neighbours: &Neighbours,
         domain: &dyn Sdf<D>,
         samples_per_spacing: usize,
+        cracks: &[Crack],
     ) -> Result<VoronoiCells<D>, VolumeError>;
 }
 
@@ -27,8 +29,9 @@ impl VoronoiCellsIn<2> for Dim<2> {
         neighbours: &Neighbours,
         domain: &dyn Sdf<2>,
         _samples_per_spacing: usize,
+        cracks: &[Crack],
     ) -> Result<VoronoiCells<2>, VolumeError> {
-        voronoi_cells_2d(points, neighbours, domain)
+        voronoi_cells_2d_cracked(points, neighbours, domain, cracks)
     }
 }
 
@@ -38,7 +41,11 @@ impl VoronoiCellsIn<3> for Dim<3> {
         neighbours: &Neighbours,
         domain: &dyn Sdf<3>,
         samples_per_spacing: usize,
+        cracks: &[Crack],
     ) -> Result<VoronoiCells<3>, VolumeError> {
+        if !cracks.is_empty() {
+            return Err(VolumeError::CracksIn3d);
+        }
         voronoi_cells_3d(points, neighbours, domain, samples_per_spacing)
     }
 }

@@ -72,4 +72,24 @@ pub enum VolumeError {
         /// Numerical rank of the constraint matrix.
         rank: usize,
     },
+    /// A node lies on a crack line within the crack: it has no side.
+    #[error("node {node} lies on crack {crack}: move the cloud or the crack off each other")]
+    NodeOnCrack {
+        /// Index of the node.
+        node: usize,
+        /// Index of the crack.
+        crack: usize,
+    },
+    /// The piece of the cell of `node` beyond a crack has no visible node on its side of the
+    /// crack to take it.
+    #[error("the piece of the cell of node {node} beyond crack {crack} has no node on its side to take it")]
+    OrphanPiece {
+        /// Index of the node.
+        node: usize,
+        /// Index of the crack.
+        crack: usize,
+    },
+    /// Cracks are straight segments of 2D domains.
+    #[error("cracks are supported in 2D only")]
+    CracksIn3d,
 }

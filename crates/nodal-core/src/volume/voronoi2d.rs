@@ -4,8 +4,9 @@ use rayon::prelude::*;
 
 use super::cell2d::{bisector_cell, stencil_radius};
 use super::clip2d::{clip_cell, ClippedCell};
+use super::crack2d::{centroid, cut_by_cracks, owner_of_piece};
 use super::{check_inputs, VolumeError, VoronoiCells};
-use crate::geometry::Sdf;
+use crate::geometry::{Crack, Sdf};
 use crate::neighbours::Neighbours;
 use crate::Point;
 
@@ -46,6 +47,29 @@ pub fn voronoi_cells_2d(
     neighbours: &Neighbours,
     domain: &dyn Sdf<2>,
 ) -> Result<VoronoiCells<2>, VolumeError> {
+    voronoi_cells_2d_cracked(points, neighbours, domain, &[])
+}
+
+/// [`voronoi_cells_2d`] of a domain with straight `cracks` (slits): the cells of the uncracked
+/// domain tile `Ω`; each cell that a crack crosses entirely is split along it, the node keeps
+/// its side and the piece beyond goes to the nearest node of `N(i)` on the other side that sees
+/// the piece's centroid. The pieces still tile `Ω`, so `Σ_i V_i = |Ω|`; the crack faces add
+/// `∫_{crack ∩ cell_j} n dS` (normal away from node `j`'s side) to `Γ_j` and their length to
+/// `s_j`, and since both faces of every chord are counted once each, `Σ_i Γ_i = 0` still
+/// telescopes. Cells holding a crack tip are not cut (both faces of their part of the slit are
+/// inside and cancel). See `crack2d.rs` for the cut.
+///
+/// `neighbours` are the geometric stencils (before the visibility criterion): they certify
+/// the uncracked cells.
+///
+/// # Errors
+/// Those of [`voronoi_cells_2d`], [`VolumeError::NodeOnCrack`], [`VolumeError::OrphanPiece`].
+pub fn voronoi_cells_2d_cracked(
+    points: &[Point<2>],
+    neighbours: &Neighbours,
+    domain: &dyn Sdf<2>,
+    cracks: &[Crack],
+) -> Result<VoronoiCells<2>, VolumeError> {
     check_inputs(points, neighbours)?;
     let features: Vec<Point<2>> = domain
         .feature_points()
@@ -56,10 +80,20 @@ pub fn voronoi_cells_2d(
         .into_par_iter()
         .map(|i| stencil_radius(points, neighbours, i))
         .reduce(|| 0.0, f64::max);
-    let cells: Vec<ClippedCell> = (0..points.len())
+    let pieces: Vec<(ClippedCell, Vec<Beyond>)> = (0..points.len())
         .into_par_iter()
-        .map(|i| cell_of(points, neighbours, domain, &features, rho, i))
+        .map(|i| cell_of(points, neighbours, domain, &features, cracks, rho, i))
         .collect::<Result<_, _>>()?;
+    let mut cells: Vec<ClippedCell> = pieces.iter().map(|p| p.0).collect();
+    for (i, (_, beyond)) in pieces.iter().enumerate() {
+        for b in beyond {
+            let candidates = neighbours.neighbours(i);
+            let j = owner_of_piece(points, candidates, cracks, i, b.crack, &b.centroid)?;
+            cells[j].volume += b.cell.volume;
+            cells[j].boundary += b.cell.boundary;
+            cells[j].boundary_measure += b.cell.boundary_measure;
+        }
+    }
     Ok(VoronoiCells {
         volumes: cells.iter().map(|c| c.volume).collect(),
         boundary: cells.iter().map(|c| c.boundary).collect(),
@@ -67,15 +101,23 @@ pub fn voronoi_cells_2d(
     })
 }
 
-/// The clipped, certified cell of node `i`.
+/// A clipped piece of a cell beyond a crack, to be handed to another node.
+struct Beyond {
+    crack: usize,
+    centroid: Point<2>,
+    cell: ClippedCell,
+}
+
+/// The clipped, certified cell of node `i` cut by the cracks, and the clipped pieces beyond.
 fn cell_of(
     points: &[Point<2>],
     neighbours: &Neighbours,
     domain: &dyn Sdf<2>,
     features: &[Point<2>],
+    cracks: &[Crack],
     rho: f64,
     i: usize,
-) -> Result<ClippedCell, VolumeError> {
+) -> Result<(ClippedCell, Vec<Beyond>), VolumeError> {
     let uncertified = |distance| VolumeError::UncertifiedCell {
         node: i,
         distance,
@@ -85,9 +127,28 @@ fn cell_of(
         return Err(uncertified(f64::INFINITY));
     }
     let cell = bisector_cell(points, neighbours, i, rho);
-    let clipped = clip_cell(domain, features, &points[i], &cell, rho, i)?;
+    let cut = cut_by_cracks(domain, &points[i], cell, cracks, i)?;
+    let clip = |piece: &super::crack2d::Piece| {
+        clip_cell(domain, features, &points[i], &piece.polygon, rho, i).map(|mut c| {
+            c.boundary += piece.face;
+            c.boundary_measure += piece.face_length;
+            c
+        })
+    };
+    let clipped = clip(&cut.kept)?;
     if clipped.reach >= 0.5 * rho {
         return Err(uncertified(clipped.reach));
     }
-    Ok(clipped)
+    let mut beyond = Vec::with_capacity(cut.beyond.len());
+    for (crack, piece) in &cut.beyond {
+        let cell = clip(piece)?;
+        if cell.volume > 0.0 {
+            beyond.push(Beyond {
+                crack: *crack,
+                centroid: points[i] + centroid(&piece.polygon),
+                cell,
+            });
+        }
+    }
+    Ok((clipped, beyond))
 }

@@ -50,7 +50,7 @@ where
     let mut radius = 3.2 * h;
     loop {
         let nb = find_neighbours(points, radius, SearchMethod::CellList, true).unwrap();
-        match Dim::<D>::voronoi_cells(points, &nb, domain, 8) {
+        match Dim::<D>::voronoi_cells(points, &nb, domain, 8, &[]) {
             Err(VolumeError::UncertifiedCell { .. }) => radius *= 1.5,
             other => return other.unwrap(),
         }

@@ -1,0 +1,112 @@
+//! Tests of the Voronoi cells cut by a crack: exact tiling, telescoping terms, face normals.
+
+use super::*;
+use crate::cloud::{generate, BoundaryMode, CloudSpec, Layout, PointCloud};
+use crate::geometry::{Crack, Cuboid};
+use crate::neighbours::{find_neighbours, SearchMethod};
+
+/// `[−0.5, 0.5] × [−1, 1]`, area 2.
+fn plate() -> Cuboid<2> {
+    Cuboid::new(Point::from([-0.5, -1.0]), Point::from([0.5, 1.0])).unwrap()
+}
+
+/// Cells of the embedded (cell-centred) cloud of `plate()` cut by the crack `y = y0`,
+/// `|x| < 0.1`, at `H = 3h`.
+fn cracked(h: f64, layout: Layout, y0: f64) -> (PointCloud<2>, VoronoiCells<2>) {
+    let spec = CloudSpec {
+        spacing: h,
+        layout,
+        boundary: BoundaryMode::Embedded,
+    };
+    let cloud = generate(&plate(), &spec).unwrap();
+    let nb = find_neighbours(&cloud.points, 3.0 * h, SearchMethod::CellList, true).unwrap();
+    let crack = Crack::new(Point::from([-0.1, y0]), Point::from([0.1, y0]));
+    let cells = voronoi_cells_2d_cracked(&cloud.points, &nb, &plate(), &[crack]).unwrap();
+    (cloud, cells)
+}
+
+fn node_at(cloud: &PointCloud<2>, x: f64, y: f64) -> usize {
+    let target = Point::from([x, y]);
+    (0..cloud.len())
+        .min_by(|&a, &b| {
+            (cloud.points[a] - target)
+                .norm()
+                .total_cmp(&(cloud.points[b] - target).norm())
+        })
+        .unwrap()
+}
+
+fn assert_tiles_and_telescopes(cells: &VoronoiCells<2>) {
+    assert!(
+        (cells.total_volume() - 2.0).abs() < 1e-12,
+        "{}",
+        cells.total_volume()
+    );
+    let sum: Point<2> = cells.boundary.iter().sum();
+    assert!(sum.norm() < 1e-13, "Σ Γ = {sum:?}");
+}
+
+#[test]
+fn crack_between_lattice_rows_is_a_face_of_both_rows() {
+    let h = 0.05;
+    let (cloud, cells) = cracked(h, Layout::Lattice, 0.0);
+    assert_tiles_and_telescopes(&cells);
+    for (x, expected) in [(0.025, h), (0.075, h), (-0.075, h), (0.125, 0.0)] {
+        let above = node_at(&cloud, x, 0.025);
+        let below = node_at(&cloud, x, -0.025);
+        assert!((cells.boundary[above] - Point::from([0.0, -expected])).norm() < 1e-14);
+        assert!((cells.boundary[below] - Point::from([0.0, expected])).norm() < 1e-14);
+        assert!((cells.volumes[above] - h * h).abs() < 1e-15);
+    }
+}
+
+#[test]
+fn crack_through_a_row_of_cells_splits_them() {
+    let h = 0.05;
+    let (cloud, cells) = cracked(h, Layout::Lattice, 0.01);
+    assert_tiles_and_telescopes(&cells);
+    let (above, below) = (
+        node_at(&cloud, 0.025, 0.025),
+        node_at(&cloud, 0.025, -0.025),
+    );
+    // The node above keeps [0.01, 0.05]; the sliver [0, 0.01] goes to the node below.
+    assert!((cells.volumes[above] - h * 0.04).abs() < 1e-15);
+    assert!((cells.volumes[below] - h * 0.06).abs() < 1e-15);
+    assert!((cells.boundary[above] - Point::from([0.0, -h])).norm() < 1e-14);
+    assert!((cells.boundary[below] - Point::from([0.0, h])).norm() < 1e-14);
+}
+
+#[test]
+fn jittered_cracked_cells_tile_and_meet_the_precondition_after_the_fix() {
+    let h = 0.05;
+    let layout = Layout::Jittered {
+        jitter: 0.25,
+        seed: 3,
+    };
+    let (cloud, cells) = cracked(h, layout, 0.003);
+    assert_tiles_and_telescopes(&cells);
+    // Nodes within the crack's extent just above it see it as a face of about their width.
+    let near: Vec<usize> = (0..cloud.len())
+        .filter(|&i| {
+            let p = cloud.points[i];
+            p[0].abs() < 0.07 && p[1] > 0.003 && p[1] < 0.003 + 0.5 * h
+        })
+        .collect();
+    assert!(!near.is_empty());
+    let faces: f64 = near.iter().map(|&i| -cells.boundary[i][1]).sum();
+    assert!(near.iter().all(|&i| cells.boundary[i][1] < -0.3 * h));
+    assert!(faces > 0.1, "{faces}");
+    let fixed = node_boundary_terms(&cloud.points, &cells.boundary, cells.total_volume()).unwrap();
+    assert!(fixed.gap_after.zero_order < 1e-12 && fixed.gap_after.first_order < 1e-12);
+    let sum: Point<2> = fixed.terms.iter().sum();
+    assert!(sum.norm() < 1e-12);
+    let moment = fixed
+        .terms
+        .iter()
+        .zip(&cloud.points)
+        .fold(nalgebra::Matrix2::zeros(), |m, (g, x)| {
+            m + g * x.transpose()
+        });
+    let identity = nalgebra::Matrix2::identity() * cells.total_volume();
+    assert!((moment - identity).norm() < 1e-12, "{moment}");
+}
