@@ -7,7 +7,8 @@
 //! of its boundary samples) and assemble `K = Σ_i L_iᵀ C_i L_i` gather-style on the symbolic
 //! 2-ring [`Pattern`] (no triplet list; one rayon task per row, so parallel equals serial bit for
 //! bit). [`solve_system`] eliminates strong Dirichlet values and runs sparse Cholesky, LU or
-//! preconditioned CG; [`norms`] measures errors against exact fields.
+//! preconditioned CG; [`norms`] measures errors against exact fields; [`energy_release_rate`]
+//! and [`stress_intensity`] give `G` and `K_I` of a crack tip by the θ method.
 
 #![warn(missing_docs)]
 
@@ -18,6 +19,7 @@ mod dirichlet;
 mod discretisation;
 mod elasticity;
 mod error;
+mod fracture;
 mod material;
 mod matrix;
 mod pattern;
@@ -32,6 +34,7 @@ pub use dirichlet::{DirichletMethod, ON_NODE_TOLERANCE};
 pub use discretisation::Discretisation;
 pub use elasticity::{ElasticitySolution, LinearElasticity, VectorCondition};
 pub use error::EllipticError;
+pub use fracture::{effective_modulus, energy_release_rate, stress_intensity, ThetaField};
 pub use material::{voigt_pairs, Elasticity, Material};
 pub use matrix::SymmetricMatrix;
 pub use pattern::Pattern;
