@@ -5,6 +5,7 @@ pub mod load;
 pub mod schema;
 mod schema_solve;
 pub mod settings;
+pub mod settings_crack;
 pub mod settings_solve;
 pub mod shapes;
 

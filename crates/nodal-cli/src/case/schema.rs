@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 
 pub use super::schema_solve::{
     ConditionKind, ConditionSpec, DiffusionSection, DirichletName, ElasticityModel,
-    ElasticitySection, SolverName, SolverSection, ValueSpec, ValuesSpec,
+    ElasticitySection, SifSection, SolverName, SolverSection, ValueSpec, ValuesSpec,
 };
 
 /// A whole case file.
@@ -33,6 +33,9 @@ pub struct CaseFile {
     /// `[regions.<name>]`: named node sets, each a shape.
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub regions: BTreeMap<String, ShapeSpec>,
+    /// `[[cracks]]`: straight slits of a 2D domain.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub cracks: Vec<CrackSpec>,
     /// `[diffusion]` (problem `"diffusion"`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub diffusion: Option<DiffusionSection>,
@@ -51,6 +54,16 @@ pub struct CaseFile {
     /// `[output]`: where results go.
     #[serde(default)]
     pub output: OutputSection,
+}
+
+/// One `[[cracks]]` entry: the segment from `start` to `end` (2D), traction-free on both faces.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct CrackSpec {
+    /// `cracks[k].start = [x, y]`.
+    pub start: Vec<f64>,
+    /// `cracks[k].end = [x, y]`.
+    pub end: Vec<f64>,
 }
 
 /// `[case]`.

@@ -95,6 +95,24 @@ pub struct ElasticitySection {
     /// `elasticity.nominal_stress`: the reference stress of `stress_concentration`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub nominal_stress: Option<f64>,
+    /// `[elasticity.sif]`: the mode-I stress-intensity factor of one crack tip (2D).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sif: Option<SifSection>,
+}
+
+/// `[elasticity.sif]`: `K_I` of a crack tip by the θ method (`METHOD.md` §7).
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SifSection {
+    /// `elasticity.sif.tip = [x, y]`: the crack tip.
+    pub tip: Vec<f64>,
+    /// `elasticity.sif.direction = [dx, dy]`: the crack direction at the tip, pointing ahead.
+    pub direction: Vec<f64>,
+    /// `elasticity.sif.radii = [r_in, r_out]`: `θ = e` inside `r_in`, zero beyond `r_out`.
+    pub radii: Vec<f64>,
+    /// `elasticity.sif.reference`: the normaliser of `sif_normalized`, e.g. `σ √(π a)`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reference: Option<f64>,
 }
 
 /// `boundary_conditions[k].type`.

@@ -4,6 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use nodal_core::cloud::{BoundaryMode, CloudError, CloudSpec, Layout};
+use nodal_core::geometry::Crack;
 use nodal_core::kernel::KernelKind;
 use nodal_core::neighbours::SearchMethod;
 use nodal_core::operator::GradientKind;
@@ -34,7 +35,7 @@ pub enum CloudSource {
 }
 
 /// Validated `[operators]` keys of problem `"operators"`.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct OperatorSettings {
     /// `operators.gradient`.
     pub gradient: GradientKind,
@@ -48,6 +49,8 @@ pub struct OperatorSettings {
     pub voronoi_samples: usize,
     /// `operators.embedded_boundary`.
     pub embedded_boundary: EmbeddedBoundaryName,
+    /// `[[cracks]]`.
+    pub cracks: Vec<Crack>,
 }
 
 /// Everything about a case that does not depend on the dimension.
@@ -322,6 +325,7 @@ fn operator_settings(case: &CaseFile) -> Result<OperatorSettings, InputError> {
         tolerance: o.correction_tolerance,
         voronoi_samples,
         embedded_boundary: o.embedded_boundary,
+        cracks: super::settings_crack::cracks(case)?,
     })
 }
 

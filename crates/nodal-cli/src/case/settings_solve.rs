@@ -7,6 +7,7 @@ use super::schema::{
     CaseFile, ConditionKind, DirichletName, ElasticityModel, Problem, SolverName, ValueSpec,
     ValuesSpec,
 };
+use super::settings_crack::{sif_settings, SifSettings};
 use crate::error::InputError;
 
 /// A prescribed value after validation.
@@ -67,6 +68,8 @@ pub struct ElasticitySettings {
     pub exact: Option<Vec<Expression>>,
     /// Region and nominal stress of `stress_concentration`.
     pub concentration: Option<(String, f64)>,
+    /// `[elasticity.sif]`.
+    pub sif: Option<SifSettings>,
 }
 
 /// Validated `[solver]`.
@@ -329,5 +332,10 @@ fn elasticity_settings(
         body_force,
         exact,
         concentration,
+        sif: s
+            .sif
+            .as_ref()
+            .map(|sif| sif_settings(sif, dimension))
+            .transpose()?,
     })
 }

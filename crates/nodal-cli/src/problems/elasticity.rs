@@ -1,6 +1,7 @@
 //! `problem = "elasticity"`: small-strain linear elasticity with nodal integration
 //! (`METHOD.md` §1, §4): displacement, stress, von Mises, strain energy, reactions, the stress
-//! concentration on a region, and errors against `elasticity.exact` when it is given.
+//! concentration on a region, the stress-intensity factor of a crack tip, and errors against
+//! `elasticity.exact` when it is given.
 
 use anyhow::Context;
 use nalgebra::{DMatrix, SMatrix};
@@ -177,6 +178,17 @@ where
             .map(|i| principal(&solution.stress[i]))
             .fold(f64::NEG_INFINITY, f64::max);
         metrics.insert("stress_concentration".into(), largest / nominal);
+    }
+    if let Some(sif) = &problem.sif {
+        super::fracture::insert_sif_metrics(
+            &mut metrics,
+            sif,
+            &material,
+            &cloud.points,
+            &d.volumes,
+            &solution.displacement_gradient,
+            &solution.stress,
+        )?;
     }
     let mut fields = discretisation_fields(cloud, &d);
     if let Some(e) = exact {

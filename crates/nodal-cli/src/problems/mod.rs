@@ -3,6 +3,7 @@
 pub mod cloud;
 pub mod diffusion;
 pub mod elasticity;
+pub mod fracture;
 pub mod operators;
 pub mod statics;
 

@@ -40,7 +40,7 @@ impl OperatorSettings {
             },
             voronoi_samples: self.voronoi_samples,
             search,
-            cracks: Vec::new(),
+            cracks: self.cracks.clone(),
         }
     }
 }

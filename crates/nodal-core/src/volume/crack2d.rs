@@ -69,14 +69,19 @@ pub(super) fn cut_by_cracks(
         let sigma = g0.signum();
         let n = crack.left_normal();
         let (a, b) = match meet {
-            Meeting::Split(a, b) | Meeting::Face(a, b) => (a, b),
+            Meeting::Split(a, b) => (a, b),
+            Meeting::Faces(faces) => {
+                for (a, b) in faces {
+                    let length = length_inside(domain, &(centre + a), &(centre + b), node)?;
+                    kept.face -= sigma * n * length;
+                    kept.face_length += length;
+                }
+                continue;
+            }
         };
         let length = length_inside(domain, &(centre + a), &(centre + b), node)?;
         kept.face -= sigma * n * length;
         kept.face_length += length;
-        if let Meeting::Face(..) = meet {
-            continue;
-        }
         let mut own = Vec::with_capacity(kept.polygon.len() + 1);
         let mut other = Vec::with_capacity(kept.polygon.len() + 1);
         clip_half_plane(&kept.polygon, &(-sigma * n), g0.abs(), &mut own);
@@ -96,8 +101,9 @@ pub(super) fn cut_by_cracks(
 enum Meeting {
     /// The crack line crosses the cell along the chord `[a, b]`, inside the crack segment.
     Split(Point<2>, Point<2>),
-    /// An edge of the cell lies on the crack line; `[a, b]` is its part within the segment.
-    Face(Point<2>, Point<2>),
+    /// Edges of the cell lie on the crack line; each `[a, b]` is the part of one within the
+    /// segment.
+    Faces(Vec<(Point<2>, Point<2>)>),
 }
 
 /// How `crack` meets the convex polygon: vertices within `tol` of the line count as on it.
@@ -138,11 +144,18 @@ fn meeting(polygon: &[Point<2>], crack: &Crack, centre: &Point<2>, tol: f64) -> 
             _ => None,
         };
     }
-    let k = (0..m).find(|&k| g[k] == 0.0 && g[(k + 1) % m] == 0.0)?;
-    let (p, q) = (polygon[k], polygon[(k + 1) % m]);
-    let (sp, sq) = (along(&p).clamp(0.0, 1.0), along(&q).clamp(0.0, 1.0));
+    // Edges on the line (several when clipping left collinear duplicates), clipped to the crack.
     let at = |s: f64| crack.start + t * s - centre;
-    (sp != sq).then(|| Meeting::Face(at(sp), at(sq)))
+    let faces: Vec<(Point<2>, Point<2>)> = (0..m)
+        .filter(|&k| g[k] == 0.0 && g[(k + 1) % m] == 0.0)
+        .map(|k| {
+            let (p, q) = (polygon[k], polygon[(k + 1) % m]);
+            (along(&p).clamp(0.0, 1.0), along(&q).clamp(0.0, 1.0))
+        })
+        .filter(|(sp, sq)| sp != sq)
+        .map(|(sp, sq)| (at(sp), at(sq)))
+        .collect();
+    (!faces.is_empty()).then_some(Meeting::Faces(faces))
 }
 
 /// Length of `[a, b] ∩ Ω` (absolute coordinates), assuming the segment leaves `Ω` at most once.
