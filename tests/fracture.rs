@@ -1,0 +1,49 @@
+//! Validation of cracks and the θ method against Tada's centre-crack factor (VALIDATION.md,
+//! "centre crack"), by running `cases/centre_crack.toml` through the binary.
+
+use std::path::Path;
+use std::process::Command;
+
+/// Tada's finite-width factor `F(α) = (1 − 0.025α² + 0.06α⁴) √sec(πα/2)`, `α = 2a/W`.
+fn tada(alpha: f64) -> f64 {
+    (1.0 - 0.025 * alpha.powi(2) + 0.06 * alpha.powi(4))
+        * (1.0 / (std::f64::consts::FRAC_PI_2 * alpha).cos()).sqrt()
+}
+
+#[test]
+fn centre_crack_sif_converges_to_tada() {
+    let out = std::env::temp_dir().join(format!("nodal-centre-crack-{}", std::process::id()));
+    let status = Command::new(env!("CARGO_BIN_EXE_nodal"))
+        .args(["run", "cases/centre_crack.toml", "-q", "--out"])
+        .arg(&out)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .status()
+        .expect("the nodal binary runs");
+    assert!(status.success());
+    let text = std::fs::read_to_string(Path::new(&out).join("summary.json")).unwrap();
+    let summary: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let study = &summary["study"];
+    let values: Vec<f64> = study["sif_normalized"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    let reference = tada(0.2);
+    assert!((reference - 1.0245).abs() < 5e-5, "{reference}");
+    let errors: Vec<f64> = values.iter().map(|k| (k / reference - 1.0).abs()).collect();
+    assert_eq!(errors.len(), 3, "{values:?}");
+    // Acceptance: within 3 % at the finest spacing, the error falling under refinement.
+    assert!(errors[2] <= 0.03, "finest: {values:?} against {reference}");
+    assert!(
+        errors[0] > errors[1] && errors[1] > errors[2],
+        "not decreasing: {errors:?}"
+    );
+    // The support is statically determinate and the loads balance: no reaction.
+    for key in ["reaction_anchor_left_y", "reaction_anchor_right_y"] {
+        for r in study[key].as_array().unwrap() {
+            assert!(r.as_f64().unwrap().abs() < 1e-10, "{key}: {r}");
+        }
+    }
+    std::fs::remove_dir_all(&out).ok();
+}
