@@ -127,6 +127,9 @@ pub enum ConditionKind {
     Displacement,
     /// Elasticity: prescribed traction `t = σ n`.
     Traction,
+    /// Elasticity: the traction `t = σ n` of a prescribed stress tensor, in Voigt order (2D
+    /// `[xx, yy, xy]`, 3D `[xx, yy, zz, yz, xz, xy]`): a remote stress, exact at corners.
+    Stress,
 }
 
 /// One `[[boundary_conditions]]` entry: the boundary samples inside `region` take this

@@ -178,7 +178,11 @@ impl StaticSettings {
             };
             let allowed: &[ConditionKind] = match problem {
                 Problem::Diffusion => &[ConditionKind::Dirichlet, ConditionKind::Neumann],
-                _ => &[ConditionKind::Displacement, ConditionKind::Traction],
+                _ => &[
+                    ConditionKind::Displacement,
+                    ConditionKind::Traction,
+                    ConditionKind::Stress,
+                ],
             };
             if !allowed.contains(&c.kind) {
                 return Err(InputError::key(
@@ -190,10 +194,10 @@ impl StaticSettings {
                     ),
                 ));
             }
-            let components = if problem == Problem::Diffusion {
-                1
-            } else {
-                dimension
+            let components = match (problem, c.kind) {
+                (Problem::Diffusion, _) => 1,
+                (_, ConditionKind::Stress) => dimension * (dimension + 1) / 2,
+                _ => dimension,
             };
             let value_key = format!("{key}.value");
             let specs: Vec<ValueSpec> = match &c.value {
@@ -211,6 +215,12 @@ impl StaticSettings {
                 .iter()
                 .map(|v| value(&value_key, v, allow_free))
                 .collect::<Result<Vec<_>, _>>()?;
+            if c.kind == ConditionKind::Stress && values.contains(&Value::Exact) {
+                return Err(InputError::key(
+                    &value_key,
+                    "a \"stress\" condition takes the stress components; for the exact solution's traction use type = \"traction\", value = \"exact\"",
+                ));
+            }
             let has_exact = diffusion.as_ref().is_some_and(|d| d.exact.is_some())
                 || elasticity.as_ref().is_some_and(|e| e.exact.is_some());
             if values.contains(&Value::Exact) && !has_exact {

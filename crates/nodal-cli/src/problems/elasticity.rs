@@ -12,7 +12,9 @@ use nodal_core::kernel::Kernel;
 use nodal_core::volume::{Dim, VoronoiCellsIn};
 use nodal_core::Point;
 use nodal_elliptic::norms::{relative_h1_seminorm_vector, relative_l2_vector};
-use nodal_elliptic::{DirichletMethod, Elasticity, LinearElasticity, Material, VectorCondition};
+use nodal_elliptic::{
+    voigt_pairs, DirichletMethod, Elasticity, LinearElasticity, Material, VectorCondition,
+};
 
 use super::operators::{discretisation_fields, discretisation_metrics};
 use super::statics::{
@@ -89,6 +91,21 @@ fn boundary_stresses<const D: usize>(
         .collect()
 }
 
+/// The stress tensor of a `"stress"` condition at `x`, from its Voigt components
+/// ([`voigt_pairs`] order).
+fn voigt_tensor<const D: usize>(c: &Condition, x: &Point<D>) -> SMatrix<f64, D, D> {
+    let mut stress = SMatrix::<f64, D, D>::zeros();
+    for (k, &(r, col)) in voigt_pairs(D).iter().enumerate() {
+        let v = c.values[k]
+            .expression()
+            .expect("stress components are expressions (checked by Settings)")
+            .eval(coordinates(x));
+        stress[(r, col)] = v;
+        stress[(col, r)] = v;
+    }
+    stress
+}
+
 fn material(settings: &ElasticitySettings) -> Material {
     Material {
         young: settings.young,
@@ -156,6 +173,11 @@ where
                         }
                         ConditionKind::Traction if !*set => {
                             condition.traction[k] = value(c, k, &traction_exact).unwrap_or(0.0);
+                            *set = true;
+                        }
+                        ConditionKind::Stress if !*set => {
+                            let stress = voigt_tensor::<D>(c, x);
+                            condition.traction[k] = (stress * samples.normal[b])[k];
                             *set = true;
                         }
                         _ => {}
