@@ -1,8 +1,9 @@
 //! Validation of cracks and the θ method against Tada's centre-crack factor (VALIDATION.md,
 //! "centre crack"), by running `cases/centre_crack.toml` through the binary.
 
-use std::path::Path;
-use std::process::Command;
+mod common;
+
+use common::run_summary;
 
 /// Tada's finite-width factor `F(α) = (1 − 0.025α² + 0.06α⁴) √sec(πα/2)`, `α = 2a/W`.
 fn tada(alpha: f64) -> f64 {
@@ -12,16 +13,7 @@ fn tada(alpha: f64) -> f64 {
 
 #[test]
 fn centre_crack_sif_converges_to_tada() {
-    let out = std::env::temp_dir().join(format!("nodal-centre-crack-{}", std::process::id()));
-    let status = Command::new(env!("CARGO_BIN_EXE_nodal"))
-        .args(["run", "cases/centre_crack.toml", "-q", "--out"])
-        .arg(&out)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .status()
-        .expect("the nodal binary runs");
-    assert!(status.success());
-    let text = std::fs::read_to_string(Path::new(&out).join("summary.json")).unwrap();
-    let summary: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let summary = run_summary("cases/centre_crack.toml", &[]);
     let study = &summary["study"];
     let values: Vec<f64> = study["sif_normalized"]
         .as_array()
@@ -45,5 +37,4 @@ fn centre_crack_sif_converges_to_tada() {
             assert!(r.as_f64().unwrap().abs() < 1e-10, "{key}: {r}");
         }
     }
-    std::fs::remove_dir_all(&out).ok();
 }
