@@ -42,7 +42,7 @@ where
     .unwrap();
     let kernels = PairKernels::new(&cloud.points, &neighbours, &kernel);
     let wide = find_neighbours(&cloud.points, 3.2 * h, SearchMethod::CellList, true).unwrap();
-    let cells = Dim::<D>::voronoi_cells(&cloud.points, &wide, domain, 4).unwrap();
+    let cells = Dim::<D>::voronoi_cells(&cloud.points, &wide, domain, 4, &[]).unwrap();
     let boundary =
         node_boundary_terms(&cloud.points, &cells.boundary, cells.volumes.iter().sum()).unwrap();
     let volumes = cells.volumes;
