@@ -125,9 +125,7 @@ where
 
 fn operators(c: &mut Criterion) {
     bench_dimension::<2>(c, &[1e4, 1e5], 1e5);
-    // The 3D exact correction at 1e4 nodes takes minutes (the Cholesky factor of S, whose
-    // stencil is the second ring of ~600 nodes, is nearly dense): benched at 2e3 only.
-    bench_dimension::<3>(c, &[2e3, 1e4], 2e3);
+    bench_dimension::<3>(c, &[2e3, 1e4], 1e4);
 }
 
 criterion_group!(benches, operators);
