@@ -112,7 +112,7 @@ const PLOTTED: [(&str, &str); 3] = [
 ];
 
 impl Study {
-    /// The curves of `convergence.png`: the errors of [`PLOTTED`] present in the study, or
+    /// The curves of `convergence.png`: the errors (`error_l2_rel`, `error_h1_rel`) present in the study, or
     /// else the compatibility defect, with their fitted slopes; empty when the study has none.
     pub fn convergence_series(&self) -> Vec<crate::io::plot::ConvergenceSeries> {
         let has_errors = self.columns.contains_key("error_l2_rel");
