@@ -91,12 +91,37 @@ pub(crate) fn assemble<const D: usize>(
     // One task per node: its m rows of K and m entries of f.
     let mut rows = matrix.rows_mut().into_iter();
     let node_rows: Vec<Vec<&mut [f64]>> = (0..n).map(|_| rows.by_ref().take(m).collect()).collect();
+    // Per-thread scratch: `slot_of[l]` is the position of node `l` in the row being assembled
+    // (valid for the columns of that row only), and the buffers of one task.
     let rhs: Vec<Vec<f64>> = node_rows
         .into_par_iter()
         .enumerate()
-        .map(|(k, mut out)| assemble_node(disc, pattern, m, forms, k, &mut out))
+        .map_init(
+            || Scratch::new(n),
+            |scratch, (k, mut out)| assemble_node(disc, pattern, m, forms, k, &mut out, scratch),
+        )
         .collect();
     (matrix, rhs.concat())
+}
+
+/// The reusable buffers of one assembly task.
+struct Scratch {
+    /// Position of each node in the current row's columns.
+    slot_of: Vec<u32>,
+    /// Slots of the current stencil in the row.
+    slots: Vec<usize>,
+    /// `C_i L_i[:, a]`.
+    weighted: DVector<f64>,
+}
+
+impl Scratch {
+    fn new(nodes: usize) -> Self {
+        Self {
+            slot_of: vec![0; nodes],
+            slots: Vec::new(),
+            weighted: DVector::zeros(0),
+        }
+    }
 }
 
 /// Rows `(k, 0..m)` of `K` into `out`, and returns `f_(k, 0..m)`.
@@ -107,8 +132,12 @@ fn assemble_node<const D: usize>(
     forms: &[LocalForm],
     k: usize,
     out: &mut [&mut [f64]],
+    scratch: &mut Scratch,
 ) -> Vec<f64> {
     let columns = pattern.row(k);
+    for (t, &l) in columns.iter().enumerate() {
+        scratch.slot_of[l as usize] = t as u32;
+    }
     let mut rhs = vec![0.0; m];
     let integration_nodes =
         std::iter::once(k).chain(disc.neighbours.neighbours(k).iter().map(|&i| i as usize));
@@ -122,19 +151,27 @@ fn assemble_node<const D: usize>(
                 Err(_) => unreachable!("stencils are symmetric"),
             }
         };
-        let slots: Vec<usize> = disc
-            .stencil(i)
-            .map(|l| match columns.binary_search(&(l as u32)) {
-                Ok(t) => t,
-                Err(_) => unreachable!("the 2-ring pattern holds every stencil pair"),
-            })
-            .collect();
+        // Every l of the stencil of i is in the 2-ring row of k (i is k or one of its
+        // neighbours), so slot_of[l] was set above for this row.
+        scratch.slots.clear();
+        scratch.slots.extend(disc.stencil(i).map(|l| {
+            let t = scratch.slot_of[l] as usize;
+            match columns.get(t) {
+                Some(&c) if c as usize == l => t,
+                _ => unreachable!("the 2-ring pattern holds every stencil pair"),
+            }
+        }));
+        if scratch.weighted.len() != form.weight.nrows() {
+            scratch.weighted = DVector::zeros(form.weight.nrows());
+        }
         for c in 0..m {
             let a = p * m + c;
             rhs[c] += form.load[a];
-            let w: DVector<f64> = &form.weight * form.rows.column(a);
+            form.weight
+                .mul_to(&form.rows.column(a), &mut scratch.weighted);
+            let w = &scratch.weighted;
             let row = &mut *out[c];
-            for (q, &t) in slots.iter().enumerate() {
+            for (q, &t) in scratch.slots.iter().enumerate() {
                 for d in 0..m {
                     row[t * m + d] += w.dot(&form.rows.column(q * m + d));
                 }

@@ -19,18 +19,32 @@ impl Pattern {
     /// The 2-ring pattern of `neighbours`.
     pub fn two_ring(neighbours: &Neighbours) -> Self {
         let n = neighbours.node_count();
+        // Each task marks the nodes it has taken in a per-thread array (`seen[l] == k + 1`), so
+        // only the distinct columns are sorted, not the `(1 + |N|)²` candidates.
         let rows: Vec<Vec<u32>> = (0..n)
             .into_par_iter()
-            .map(|k| {
-                let mut row = Vec::new();
-                for i in std::iter::once(k as u32).chain(neighbours.neighbours(k).iter().copied()) {
-                    row.push(i);
-                    row.extend_from_slice(neighbours.neighbours(i as usize));
-                }
-                row.sort_unstable();
-                row.dedup();
-                row
-            })
+            .map_init(
+                || vec![0_u32; n],
+                |seen, k| {
+                    let stamp = k as u32 + 1;
+                    let mut row = Vec::new();
+                    let ring =
+                        std::iter::once(k as u32).chain(neighbours.neighbours(k).iter().copied());
+                    for i in ring {
+                        let stencil = std::iter::once(i)
+                            .chain(neighbours.neighbours(i as usize).iter().copied());
+                        for l in stencil {
+                            let mark = &mut seen[l as usize];
+                            if *mark != stamp {
+                                *mark = stamp;
+                                row.push(l);
+                            }
+                        }
+                    }
+                    row.sort_unstable();
+                    row
+                },
+            )
             .collect();
         let mut offsets = Vec::with_capacity(n + 1);
         offsets.push(0);

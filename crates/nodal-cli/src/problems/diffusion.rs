@@ -1,6 +1,8 @@
 //! `problem = "diffusion"`: `−∇·(k∇u) = s` solved with nodal integration on the operators of
 //! the case (`METHOD.md` §1, §4), errors against `diffusion.exact` when it is given.
 
+use std::time::Instant;
+
 use anyhow::Context;
 use nodal_core::cloud::{CloudSpec, PointCloud};
 use nodal_core::discretise::discretise;
@@ -9,7 +11,7 @@ use nodal_core::kernel::Kernel;
 use nodal_core::volume::{Dim, VoronoiCellsIn};
 use nodal_core::Point;
 use nodal_elliptic::norms::{relative_h1_seminorm, relative_l2};
-use nodal_elliptic::{Diffusion, ScalarCondition};
+use nodal_elliptic::{solve_system, Diffusion, DiffusionSolution, Pattern, ScalarCondition};
 
 use super::operators::{discretisation_fields, discretisation_metrics};
 use super::statics::{
@@ -37,7 +39,13 @@ where
     let statics: &StaticSettings = settings.statics.as_ref().expect("checked by Settings");
     let problem = statics.diffusion.as_ref().expect("checked by Settings");
     let k = problem.conductivity;
-    let d = discretise(cloud, spec, kernel, domain, &settings.operators.spec(settings.search))?;
+    let d = discretise(
+        cloud,
+        spec,
+        kernel,
+        domain,
+        &settings.operators.spec(settings.search),
+    )?;
     let samples = samples(cloud, &d);
     let assigned = assign_conditions(&samples, &statics.conditions, regions, cloud.spacing)?;
     let exact = problem.exact.as_ref();
@@ -82,9 +90,17 @@ where
         conditions: &conditions,
         dirichlet: dirichlet_method(&statics.solver, &d),
     };
-    let solution = diffusion
-        .solve(&disc, linear_solver(&statics.solver))
-        .context("diffusion solve")?;
+    // Diffusion::solve, split so that the assembly (2-ring pattern and K, f) gets its own timing.
+    let assembly_start = Instant::now();
+    let pattern = Pattern::two_ring(&d.neighbours);
+    let system = diffusion
+        .assemble(&disc, &pattern)
+        .context("diffusion assembly")?;
+    let assembly_seconds = assembly_start.elapsed().as_secs_f64();
+    let (u, report) =
+        solve_system(&system, linear_solver(&statics.solver)).context("diffusion solve")?;
+    let solution = DiffusionSolution::new(&disc, &system, u, report);
+    drop(system);
     let mut metrics = discretisation_metrics(cloud, &d);
     solve_metrics(&mut metrics, &solution.report);
     metrics.insert("energy".into(), solution.energy);
@@ -101,7 +117,12 @@ where
             "error_h1_rel".into(),
             relative_h1_seminorm(&d.volumes, &solution.gradient, &grad_exact),
         );
-        let error: Vec<f64> = solution.u.iter().zip(&u_exact).map(|(a, b)| a - b).collect();
+        let error: Vec<f64> = solution
+            .u
+            .iter()
+            .zip(&u_exact)
+            .map(|(a, b)| a - b)
+            .collect();
         let scale = u_exact.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
         let largest = error.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
         metrics.insert("error_max_rel".into(), largest / scale);
@@ -112,6 +133,7 @@ where
     fields.push(Field::vector("grad_u", &solution.gradient));
     let mut timings: Vec<(String, f64)> =
         d.timings.iter().map(|(s, t)| (s.to_string(), *t)).collect();
+    timings.push(("assembly".into(), assembly_seconds));
     timings.push(("solve".into(), solution.report.seconds));
     Ok(Evaluation {
         metrics,
