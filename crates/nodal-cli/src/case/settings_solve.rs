@@ -273,7 +273,9 @@ fn elasticity_settings(
     }
     let body_force = match &s.body_force {
         None => vec![Expression::parse("0").expect("constant"); dimension],
-        Some(ValuesSpec::One(v)) => vec![expression("elasticity.body_force", &v.text())?; dimension],
+        Some(ValuesSpec::One(v)) => {
+            vec![expression("elasticity.body_force", &v.text())?; dimension]
+        }
         Some(ValuesSpec::PerComponent(v)) if v.len() == dimension => v
             .iter()
             .map(|v| expression("elasticity.body_force", &v.text()))

@@ -36,7 +36,10 @@ fn exact_at<const D: usize>(exact: &[Expression], x: &Point<D>) -> (Point<D>, SM
 }
 
 /// `σ = C : sym(∇u)`.
-fn stress_of<const D: usize>(material: &Material, gradient: &SMatrix<f64, D, D>) -> SMatrix<f64, D, D> {
+fn stress_of<const D: usize>(
+    material: &Material,
+    gradient: &SMatrix<f64, D, D>,
+) -> SMatrix<f64, D, D> {
     material.stress(&((gradient + gradient.transpose()) * 0.5))
 }
 
@@ -76,7 +79,13 @@ where
     let statics: &StaticSettings = settings.statics.as_ref().expect("checked by Settings");
     let problem = statics.elasticity.as_ref().expect("checked by Settings");
     let material = material(problem);
-    let d = discretise(cloud, spec, kernel, domain, &settings.operators.spec(settings.search))?;
+    let d = discretise(
+        cloud,
+        spec,
+        kernel,
+        domain,
+        &settings.operators.spec(settings.search),
+    )?;
     let samples = samples(cloud, &d);
     let assigned = assign_conditions(&samples, &statics.conditions, regions, cloud.spacing)?;
     let exact = problem.exact.as_deref();
@@ -181,7 +190,12 @@ where
             "error_h1_rel".into(),
             relative_h1_seminorm_vector(&d.volumes, &solution.displacement_gradient, &g_exact),
         );
-        let error: Vec<Point<D>> = solution.u.iter().zip(&u_exact).map(|(a, b)| a - b).collect();
+        let error: Vec<Point<D>> = solution
+            .u
+            .iter()
+            .zip(&u_exact)
+            .map(|(a, b)| a - b)
+            .collect();
         let scale = u_exact.iter().fold(0.0_f64, |m, v| m.max(v.norm()));
         let largest = error.iter().fold(0.0_f64, |m, v| m.max(v.norm()));
         metrics.insert("error_max_rel".into(), largest / scale);
