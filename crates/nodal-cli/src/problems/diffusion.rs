@@ -1,6 +1,8 @@
 //! `problem = "diffusion"`: `−∇·(k∇u) = s` solved with nodal integration on the operators of
 //! the case (`METHOD.md` §1, §4), errors against `diffusion.exact` when it is given.
 
+use std::time::Instant;
+
 use nodal_core::cloud::{CloudSpec, PointCloud};
 use nodal_core::discretise::discretise;
 use nodal_core::geometry::{Sdf, Shape};
@@ -8,7 +10,7 @@ use nodal_core::kernel::Kernel;
 use nodal_core::volume::{Dim, VoronoiCellsIn};
 use nodal_core::Point;
 use nodal_elliptic::norms::{relative_h1_seminorm, relative_l2};
-use nodal_elliptic::{Diffusion, ScalarCondition};
+use nodal_elliptic::{solve_system, Diffusion, DiffusionSolution, Pattern, ScalarCondition};
 
 use super::operators::{discretisation_fields, discretisation_metrics};
 use super::statics::{
@@ -87,9 +89,14 @@ where
         conditions: &conditions,
         dirichlet: dirichlet_method(&statics.solver, &d),
     };
-    let solution = diffusion
-        .solve(&disc, linear_solver(&statics.solver))
-        .map_err(solve_error)?;
+    // Diffusion::solve, split so that the assembly (2-ring pattern and K, f) gets its own timing.
+    let assembly_start = Instant::now();
+    let pattern = Pattern::two_ring(&d.neighbours);
+    let system = diffusion.assemble(&disc, &pattern).map_err(solve_error)?;
+    let assembly_seconds = assembly_start.elapsed().as_secs_f64();
+    let (u, report) = solve_system(&system, linear_solver(&statics.solver)).map_err(solve_error)?;
+    let solution = DiffusionSolution::new(&disc, &system, u, report);
+    drop(system);
     let mut metrics = discretisation_metrics(cloud, &d);
     solve_metrics(&mut metrics, &solution.report);
     metrics.insert("energy".into(), solution.energy);
@@ -122,6 +129,7 @@ where
     fields.push(Field::vector("grad_u", &solution.gradient));
     let mut timings: Vec<(String, f64)> =
         d.timings.iter().map(|(s, t)| (s.to_string(), *t)).collect();
+    timings.push(("assembly".into(), assembly_seconds));
     timings.push(("solve".into(), solution.report.seconds));
     Ok(Evaluation {
         metrics,
