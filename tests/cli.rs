@@ -318,23 +318,31 @@ fn help_shows_examples() {
 
 #[test]
 fn results_do_not_depend_on_the_thread_count() {
-    let out = tempfile::tempdir().unwrap();
-    let mut frames = Vec::new();
-    for threads in ["1", "2"] {
-        let dir = out.path().join(threads);
-        let o = nodal(&[
-            "run",
-            "cases/cloud_square.toml",
-            "--out",
-            dir.to_str().unwrap(),
-            "--threads",
-            threads,
-            "-q",
-        ]);
-        assert!(o.status.success(), "{}", stderr(&o));
-        frames.push(std::fs::read(dir.join("cloud_square_0000.vtp")).unwrap());
+    // A cloud, a correction with a sparse Cholesky, and a static solve on an embedded cloud.
+    for name in [
+        "cloud_square",
+        "patch_diffusion_2d_embedded",
+        "patch_elasticity_2d",
+    ] {
+        let out = tempfile::tempdir().unwrap();
+        let mut frames = Vec::new();
+        for threads in ["1", "2"] {
+            let dir = out.path().join(threads);
+            let case = format!("cases/{name}.toml");
+            let o = nodal(&[
+                "run",
+                &case,
+                "--out",
+                dir.to_str().unwrap(),
+                "--threads",
+                threads,
+                "-q",
+            ]);
+            assert!(o.status.success(), "{}", stderr(&o));
+            frames.push(std::fs::read(dir.join(format!("{name}_0000.vtp"))).unwrap());
+        }
+        assert!(frames[0] == frames[1], "{name}: frames differ");
     }
-    assert_eq!(frames[0], frames[1]);
 }
 
 #[test]

@@ -42,6 +42,9 @@ pub fn main() -> ExitCode {
             return ExitCode::from(1);
         }
     }
+    // faer's parallel factorisations sum in an order that depends on the thread count; serial
+    // factorisations keep results identical for every --threads.
+    faer::set_global_parallelism(faer::Par::Seq);
     let (args, write) = match cli.command {
         Command::Run(args) => (args, true),
         Command::Check(args) => (args, false),

@@ -24,7 +24,11 @@ pub struct LinearSystem {
     pub constraints: Vec<(usize, f64)>,
 }
 
-/// Which solver to use.
+/// Which solver to use. The factorisations run with faer's global parallelism
+/// (`faer::set_global_parallelism`); a parallel factorisation sums in an order that depends on
+/// the thread count, so the `nodal` binary sets it to `Par::Seq` and its results are identical
+/// for every `--threads` (the factorisation gained little from 2 threads: 2.4 s against 2.6 s
+/// serial at 1e5 nodes in 2D).
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub enum LinearSolver {
     /// Sparse Cholesky, falling back to sparse LU if Cholesky fails (an indefinite `K`, e.g.
