@@ -1,8 +1,6 @@
 //! `problem = "diffusion"`: `−∇·(k∇u) = s` solved with nodal integration on the operators of
 //! the case (`METHOD.md` §1, §4), errors against `diffusion.exact` when it is given.
 
-use std::time::Instant;
-
 use nodal_core::cloud::{CloudSpec, PointCloud};
 use nodal_core::discretise::discretise;
 use nodal_core::geometry::{Sdf, Shape};
@@ -10,12 +8,12 @@ use nodal_core::kernel::Kernel;
 use nodal_core::volume::{Dim, VoronoiCellsIn};
 use nodal_core::Point;
 use nodal_elliptic::norms::{relative_h1_seminorm, relative_l2};
-use nodal_elliptic::{solve_system, Diffusion, DiffusionSolution, Pattern, ScalarCondition};
+use nodal_elliptic::{Diffusion, DiffusionSolution, ScalarCondition};
 
 use super::operators::{discretisation_fields, discretisation_metrics};
 use super::statics::{
-    assign_conditions, dirichlet_method, evaluate_at, gradient_at, linear_solver, samples,
-    solve_error, solve_metrics,
+    assemble_and_solve, assign_conditions, dirichlet_method, evaluate_at, gradient_at,
+    linear_solver, samples, solve_metrics,
 };
 use super::Evaluation;
 use crate::case::schema::ConditionKind;
@@ -89,14 +87,12 @@ where
         conditions: &conditions,
         dirichlet: dirichlet_method(&statics.solver, &d),
     };
-    // Diffusion::solve, split so that the assembly (2-ring pattern and K, f) gets its own timing.
-    let assembly_start = Instant::now();
-    let pattern = Pattern::two_ring(&d.neighbours);
-    let system = diffusion.assemble(&disc, &pattern).map_err(solve_error)?;
-    let assembly_seconds = assembly_start.elapsed().as_secs_f64();
-    let (u, report) = solve_system(&system, linear_solver(&statics.solver)).map_err(solve_error)?;
-    let solution = DiffusionSolution::new(&disc, &system, u, report);
-    drop(system);
+    let (solution, assembly_seconds) = assemble_and_solve(
+        &d.neighbours,
+        |pattern| diffusion.assemble(&disc, pattern),
+        linear_solver(&statics.solver),
+        |system, u, report| DiffusionSolution::new(&disc, system, u, report),
+    )?;
     let mut metrics = discretisation_metrics(cloud, &d);
     solve_metrics(&mut metrics, &solution.report);
     metrics.insert("energy".into(), solution.energy);

@@ -13,12 +13,13 @@ use nodal_core::volume::{Dim, VoronoiCellsIn};
 use nodal_core::Point;
 use nodal_elliptic::norms::{relative_h1_seminorm_vector, relative_l2_vector};
 use nodal_elliptic::{
-    voigt_pairs, DirichletMethod, Elasticity, LinearElasticity, Material, VectorCondition,
+    voigt_pairs, DirichletMethod, Elasticity, ElasticitySolution, LinearElasticity, Material,
+    VectorCondition,
 };
 
 use super::operators::{discretisation_fields, discretisation_metrics};
 use super::statics::{
-    assign_conditions, coordinates, dirichlet_method, linear_solver, samples, solve_error,
+    assemble_and_solve, assign_conditions, coordinates, dirichlet_method, linear_solver, samples,
     solve_metrics,
 };
 use super::Evaluation;
@@ -207,9 +208,12 @@ where
         conditions: &conditions,
         dirichlet,
     };
-    let solution = elasticity
-        .solve(&disc, linear_solver(&statics.solver))
-        .map_err(solve_error)?;
+    let (solution, assembly_seconds) = assemble_and_solve(
+        &d.neighbours,
+        |pattern| elasticity.assemble(&disc, pattern),
+        linear_solver(&statics.solver),
+        |system, u, report| ElasticitySolution::new(&disc, &material, system, u, report),
+    )?;
     let mut metrics = discretisation_metrics(cloud, &d);
     solve_metrics(&mut metrics, &solution.report);
     metrics.insert("strain_energy".into(), solution.energy);
@@ -317,6 +321,7 @@ where
     fields.push(Field::scalar("von_mises", solution.von_mises));
     let mut timings: Vec<(String, f64)> =
         d.timings.iter().map(|(s, t)| (s.to_string(), *t)).collect();
+    timings.push(("assembly".into(), assembly_seconds));
     timings.push(("solve".into(), solution.report.seconds));
     Ok(Evaluation {
         metrics,

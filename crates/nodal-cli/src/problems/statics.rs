@@ -6,7 +6,9 @@ use nodal_core::discretise::{BoundaryModel, Discretisation};
 use nodal_core::expression::Expression;
 use nodal_core::geometry::Shape;
 use nodal_core::Point;
-use nodal_elliptic::{BoundarySamples, DirichletMethod, LinearSolver};
+use nodal_elliptic::{
+    solve_system, BoundarySamples, DirichletMethod, LinearSolver, LinearSystem, Pattern,
+};
 
 use crate::case::schema::{DirichletName, SolverName};
 use crate::case::settings_solve::{Condition, SolverSettings};
@@ -149,4 +151,21 @@ pub fn solve_error(e: nodal_elliptic::EllipticError) -> anyhow::Error {
         .into(),
         other => anyhow::Error::new(other).context("solve"),
     }
+}
+
+/// Builds the 2-ring pattern of `neighbours`, assembles with `assemble`, solves with `solver`
+/// and hands the system and its solution to `finish`; also returns the seconds of the assembly
+/// (pattern and `K`, `f`), which `summary.json` reports apart from the solve.
+pub fn assemble_and_solve<S>(
+    neighbours: &nodal_core::neighbours::Neighbours,
+    assemble: impl FnOnce(&Pattern) -> Result<LinearSystem, nodal_elliptic::EllipticError>,
+    solver: LinearSolver,
+    finish: impl FnOnce(&LinearSystem, Vec<f64>, nodal_elliptic::SolveReport) -> S,
+) -> anyhow::Result<(S, f64)> {
+    let start = std::time::Instant::now();
+    let pattern = Pattern::two_ring(neighbours);
+    let system = assemble(&pattern).map_err(solve_error)?;
+    let assembly_seconds = start.elapsed().as_secs_f64();
+    let (u, report) = solve_system(&system, solver).map_err(solve_error)?;
+    Ok((finish(&system, u, report), assembly_seconds))
 }
