@@ -1,19 +1,20 @@
 //! Assembly and solve of the 2D Poisson problem on fitted, ±25 % jittered unit squares
 //! (Wendland C2, H = 2.6 h, Voronoi volumes, MLS; uncorrected, which has the same sparsity as
-//! the corrected operator), at about 1e4 and 1e5 nodes. Run with `cargo bench --bench elliptic`.
-//! Measured once in release (2 shared cores) at 1e5 nodes: pattern 0.56 s, assembly 0.56 s,
-//! Cholesky 2.9 s, Jacobi-CG (1e-10) 5.3 s.
+//! the corrected operator), at about 1e4 and 1e5 nodes. Run with `cargo bench --bench elliptic`;
+//! the whole pipeline is `benches/pipeline.rs`, its figures are in the README.
 
 use std::f64::consts::PI;
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use nodal::core::cloud::{generate, BoundaryMode, CloudSpec, Layout};
+use nodal::core::discretise::{
+    discretise, BoundaryChoice, BoundaryModel, CorrectionChoice, DiscretisationSpec, VolumeChoice,
+};
 use nodal::core::geometry::Cuboid;
 use nodal::core::kernel::{Kernel, KernelKind};
-use nodal::core::neighbours::{find_neighbours, Neighbours, SearchMethod};
-use nodal::core::operator::{build_gradient, Gradient, GradientKind, PairKernels};
-use nodal::core::volume::{node_boundary_terms, voronoi_cells_2d};
+use nodal::core::neighbours::{Neighbours, SearchMethod};
+use nodal::core::operator::{Gradient, GradientKind};
 use nodal::core::Point;
 use nodal::elliptic::{
     solve_system, BoundarySamples, Diffusion, DirichletMethod, Discretisation, LinearSolver,
@@ -44,26 +45,23 @@ impl Setup {
             },
             boundary: BoundaryMode::Fitted,
         };
-        let points = generate(&domain, &spec).unwrap().points;
+        let cloud = generate(&domain, &spec).unwrap();
         let kernel = Kernel::<2>::new(KernelKind::WendlandC2, 2.6 * h).unwrap();
-        let neighbours =
-            find_neighbours(&points, kernel.support(), SearchMethod::CellList, true).unwrap();
-        let wide = find_neighbours(&points, 3.2 * h, SearchMethod::CellList, true).unwrap();
-        let cells = voronoi_cells_2d(&points, &wide, &domain).unwrap();
-        let total: f64 = cells.volumes.iter().sum();
-        let terms = node_boundary_terms(&points, &cells.boundary, total)
-            .unwrap()
-            .terms;
-        let kernels = PairKernels::new(&points, &neighbours, &kernel);
-        let gradient = build_gradient(
-            GradientKind::Mls,
-            &points,
-            &neighbours,
-            &kernels,
-            &cells.volumes,
-        )
-        .unwrap();
-        let boundary = BoundarySamples::at_nodes(&points, &terms);
+        let operators = DiscretisationSpec {
+            gradient: GradientKind::Mls,
+            volumes: VolumeChoice::Voronoi,
+            correction: CorrectionChoice::None,
+            boundary: BoundaryChoice::Nodes,
+            voronoi_samples: 4,
+            search: SearchMethod::CellList,
+            cracks: Vec::new(),
+        };
+        let d = discretise(&cloud, Some(&spec), &kernel, &domain, &operators).unwrap();
+        let BoundaryModel::Nodes(terms) = &d.boundary else {
+            unreachable!("a fitted cloud carries its boundary terms at nodes")
+        };
+        let boundary = BoundarySamples::at_nodes(&cloud.points, &terms.terms);
+        let points = cloud.points;
         let conditions = boundary
             .position
             .iter()
@@ -78,9 +76,9 @@ impl Setup {
         let source = points.iter().map(|x| (PI * x[0]).sin()).collect();
         Self {
             points,
-            neighbours,
-            volumes: cells.volumes,
-            gradient,
+            neighbours: d.neighbours,
+            volumes: d.volumes,
+            gradient: d.gradient,
             boundary,
             spacing: h,
             conditions,
