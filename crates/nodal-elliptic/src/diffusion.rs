@@ -68,15 +68,13 @@ impl<const D: usize> DiffusionSolution<D> {
         u: Vec<f64>,
         report: SolveReport,
     ) -> Self {
-        let ku = system.matrix.mul(&u);
-        let energy = 0.5 * ku.iter().zip(&u).map(|(a, b)| a * b).sum::<f64>();
-        let residual = ku.iter().zip(&system.rhs).map(|(a, b)| a - b).collect();
+        let (energy, residual, constrained) = system.post_process(&u);
         Self {
             gradient: disc.gradient.apply(disc.neighbours, &u),
             u,
             energy,
             residual,
-            constrained: system.constraints.iter().map(|&(dof, _)| dof).collect(),
+            constrained,
             report,
         }
     }

@@ -103,14 +103,12 @@ impl<const D: usize> ElasticitySolution<D> {
         dofs: Vec<f64>,
         report: SolveReport,
     ) -> Self {
-        let ku = system.matrix.mul(&dofs);
-        let energy = 0.5 * ku.iter().zip(&dofs).map(|(a, b)| a * b).sum::<f64>();
+        let (energy, r, constrained) = system.post_process(&dofs);
         let to_points = |v: &[f64]| -> Vec<Point<D>> {
             v.chunks_exact(D)
                 .map(Point::<D>::from_column_slice)
                 .collect()
         };
-        let r: Vec<f64> = ku.iter().zip(&system.rhs).map(|(a, b)| a - b).collect();
         let components: Vec<Vec<Point<D>>> = (0..D)
             .map(|c| {
                 let uc: Vec<f64> = dofs.iter().skip(c).step_by(D).copied().collect();
@@ -133,7 +131,7 @@ impl<const D: usize> ElasticitySolution<D> {
             stress,
             energy,
             residual: to_points(&r),
-            constrained: system.constraints.iter().map(|&(dof, _)| dof).collect(),
+            constrained,
             report,
         }
     }

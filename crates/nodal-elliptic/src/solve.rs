@@ -24,6 +24,18 @@ pub struct LinearSystem {
     pub constraints: Vec<(usize, f64)>,
 }
 
+impl LinearSystem {
+    /// The energy `½ uᵀ K u`, the residual `K u − f` per dof (non-zero on the strongly
+    /// constrained dofs: their reactions) and those dofs, ascending.
+    pub fn post_process(&self, u: &[f64]) -> (f64, Vec<f64>, Vec<usize>) {
+        let ku = self.matrix.mul(u);
+        let energy = 0.5 * ku.iter().zip(u).map(|(a, b)| a * b).sum::<f64>();
+        let residual = ku.iter().zip(&self.rhs).map(|(a, b)| a - b).collect();
+        let constrained = self.constraints.iter().map(|&(dof, _)| dof).collect();
+        (energy, residual, constrained)
+    }
+}
+
 /// Which solver to use. The factorisations run with faer's global parallelism
 /// (`faer::set_global_parallelism`); a parallel factorisation sums in an order that depends on
 /// the thread count, so the `nodal` binary sets it to `Par::Seq` and its results are identical
