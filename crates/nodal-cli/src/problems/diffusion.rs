@@ -2,7 +2,6 @@
 //! the case (`METHOD.md` §1, §4), errors against `diffusion.exact` when it is given.
 
 use nodal_core::cloud::{CloudSpec, PointCloud};
-use nodal_core::discretise::discretise;
 use nodal_core::geometry::{Sdf, Shape};
 use nodal_core::kernel::Kernel;
 use nodal_core::volume::{Dim, VoronoiCellsIn};
@@ -12,8 +11,8 @@ use nodal_elliptic::{Diffusion, DiffusionSolution, ScalarCondition};
 
 use super::operators::{discretisation_fields, discretisation_metrics};
 use super::statics::{
-    assemble_and_solve, assign_conditions, dirichlet_method, evaluate_at, gradient_at,
-    linear_solver, samples, solve_metrics,
+    assemble_and_solve, dirichlet_method, evaluate_at, forms, gradient_at, linear_solver, prepare,
+    solve_metrics, stage_timings,
 };
 use super::Evaluation;
 use crate::case::schema::ConditionKind;
@@ -36,15 +35,7 @@ where
     let statics: &StaticSettings = settings.statics.as_ref().expect("checked by Settings");
     let problem = statics.diffusion.as_ref().expect("checked by Settings");
     let k = problem.conductivity;
-    let d = discretise(
-        cloud,
-        spec,
-        kernel,
-        domain,
-        &settings.operators.spec(settings.search),
-    )?;
-    let samples = samples(cloud, &d);
-    let assigned = assign_conditions(&samples, &statics.conditions, regions, cloud.spacing)?;
+    let (d, samples, assigned) = prepare(cloud, spec, kernel, domain, regions, settings)?;
     let exact = problem.exact.as_ref();
     let conditions: Vec<ScalarCondition> = assigned
         .iter()
@@ -73,14 +64,7 @@ where
         })
         .collect();
     let source = evaluate_at(&problem.source, &cloud.points);
-    let disc = nodal_elliptic::Discretisation {
-        points: &cloud.points,
-        neighbours: &d.neighbours,
-        volumes: &d.volumes,
-        gradient: &d.gradient,
-        boundary: &samples,
-        spacing: cloud.spacing,
-    };
+    let disc = forms(cloud, &d, &samples);
     let diffusion = Diffusion {
         conductivity: k,
         source: &source,
@@ -123,10 +107,7 @@ where
     }
     fields.push(Field::scalar("u", solution.u));
     fields.push(Field::vector("grad_u", &solution.gradient));
-    let mut timings: Vec<(String, f64)> =
-        d.timings.iter().map(|(s, t)| (s.to_string(), *t)).collect();
-    timings.push(("assembly".into(), assembly_seconds));
-    timings.push(("solve".into(), solution.report.seconds));
+    let timings = stage_timings(&d, assembly_seconds, &solution.report);
     Ok(Evaluation {
         metrics,
         fields,

@@ -5,7 +5,6 @@
 
 use nalgebra::{DMatrix, SMatrix};
 use nodal_core::cloud::{CloudSpec, PointCloud};
-use nodal_core::discretise::discretise;
 use nodal_core::expression::Expression;
 use nodal_core::geometry::{Sdf, Shape};
 use nodal_core::kernel::Kernel;
@@ -19,8 +18,8 @@ use nodal_elliptic::{
 
 use super::operators::{discretisation_fields, discretisation_metrics};
 use super::statics::{
-    assemble_and_solve, assign_conditions, coordinates, dirichlet_method, linear_solver, samples,
-    solve_metrics,
+    assemble_and_solve, coordinates, dirichlet_method, forms, linear_solver, prepare,
+    solve_metrics, stage_timings,
 };
 use super::Evaluation;
 use crate::case::schema::{ConditionKind, ElasticityModel};
@@ -136,15 +135,7 @@ where
     let statics: &StaticSettings = settings.statics.as_ref().expect("checked by Settings");
     let problem = statics.elasticity.as_ref().expect("checked by Settings");
     let material = material(problem);
-    let d = discretise(
-        cloud,
-        spec,
-        kernel,
-        domain,
-        &settings.operators.spec(settings.search),
-    )?;
-    let samples = samples(cloud, &d);
-    let assigned = assign_conditions(&samples, &statics.conditions, regions, cloud.spacing)?;
+    let (d, samples, assigned) = prepare(cloud, spec, kernel, domain, regions, settings)?;
     let exact = problem.exact.as_deref();
     let conditions: Vec<VectorCondition<D>> = assigned
         .iter()
@@ -193,14 +184,7 @@ where
         .iter()
         .map(|x| Point::<D>::from_fn(|k, _| problem.body_force[k].eval(coordinates(x))))
         .collect();
-    let disc = nodal_elliptic::Discretisation {
-        points: &cloud.points,
-        neighbours: &d.neighbours,
-        volumes: &d.volumes,
-        gradient: &d.gradient,
-        boundary: &samples,
-        spacing: cloud.spacing,
-    };
+    let disc = forms(cloud, &d, &samples);
     let dirichlet = dirichlet_method(&statics.solver, &d);
     let elasticity = LinearElasticity {
         material,
@@ -319,10 +303,7 @@ where
         }
     }
     fields.push(Field::scalar("von_mises", solution.von_mises));
-    let mut timings: Vec<(String, f64)> =
-        d.timings.iter().map(|(s, t)| (s.to_string(), *t)).collect();
-    timings.push(("assembly".into(), assembly_seconds));
-    timings.push(("solve".into(), solution.report.seconds));
+    let timings = stage_timings(&d, assembly_seconds, &solution.report);
     Ok(Evaluation {
         metrics,
         fields,

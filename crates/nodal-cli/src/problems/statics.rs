@@ -169,3 +169,56 @@ pub fn assemble_and_solve<S>(
     let (u, report) = solve_system(&system, solver).map_err(solve_error)?;
     Ok((finish(&system, u, report), assembly_seconds))
 }
+
+/// The start of every static run: the operators of the case on `cloud`, its boundary samples,
+/// and for each sample the conditions that hold it ([`assign_conditions`]).
+pub fn prepare<const D: usize>(
+    cloud: &PointCloud<D>,
+    spec: Option<&nodal_core::cloud::CloudSpec>,
+    kernel: &nodal_core::kernel::Kernel<D>,
+    domain: &dyn nodal_core::geometry::Sdf<D>,
+    regions: &[(String, Shape<D>)],
+    settings: &crate::case::Settings,
+) -> anyhow::Result<(Discretisation<D>, BoundarySamples<D>, Vec<Vec<usize>>)>
+where
+    nodal_core::volume::Dim<D>: nodal_core::volume::VoronoiCellsIn<D>,
+{
+    let statics = settings.statics.as_ref().expect("checked by Settings");
+    let operators = settings.operators.spec(settings.search);
+    let d = nodal_core::discretise::discretise(cloud, spec, kernel, domain, &operators)?;
+    let samples = samples(cloud, &d);
+    let assigned = assign_conditions(&samples, &statics.conditions, regions, cloud.spacing)?;
+    Ok((d, samples, assigned))
+}
+
+/// The borrowed view `nodal-elliptic` assembles from.
+pub fn forms<'a, const D: usize>(
+    cloud: &'a PointCloud<D>,
+    d: &'a Discretisation<D>,
+    samples: &'a BoundarySamples<D>,
+) -> nodal_elliptic::Discretisation<'a, D> {
+    nodal_elliptic::Discretisation {
+        points: &cloud.points,
+        neighbours: &d.neighbours,
+        volumes: &d.volumes,
+        gradient: &d.gradient,
+        boundary: samples,
+        spacing: cloud.spacing,
+    }
+}
+
+/// The stages of the discretisation, then `assembly` and `solve`.
+pub fn stage_timings<const D: usize>(
+    d: &Discretisation<D>,
+    assembly_seconds: f64,
+    report: &nodal_elliptic::SolveReport,
+) -> Vec<(String, f64)> {
+    d.timings
+        .iter()
+        .map(|(stage, t)| (stage.to_string(), *t))
+        .chain([
+            ("assembly".to_string(), assembly_seconds),
+            ("solve".to_string(), report.seconds),
+        ])
+        .collect()
+}
