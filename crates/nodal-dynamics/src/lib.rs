@@ -1,0 +1,28 @@
+//! `nodal-dynamics`: explicit dynamics of elastic solids in large deformation with nodal
+//! integration (`METHOD.md` §6).
+//!
+//! The pipeline continues the one of `nodal-core`: a cloud's operators in the reference
+//! configuration make a [`Body`]; [`Forces`] evaluates `F_i = I + ∇_i u`, the stresses of a
+//! [`Material`] and the internal forces as the exact negative gradient of the discrete energy;
+//! [`Simulation`] advances positions and velocities with velocity Verlet under [`Loads`], watches
+//! for blow-ups and keeps the energy balance; [`Probe`] records point histories.
+
+#![warn(missing_docs)]
+
+pub mod body;
+pub mod forces;
+pub mod material;
+pub mod tensor;
+
+pub use body::{Body, Pair};
+pub use forces::Forces;
+pub use material::{cauchy_stress, Material, MaterialModel, Tensor};
+pub mod error;
+pub mod loads;
+pub mod probe;
+pub mod simulation;
+
+pub use error::DynamicsError;
+pub use loads::{Loads, PrescribedVelocity};
+pub use probe::{period, Probe, Sample};
+pub use simulation::{Energies, Settings, Simulation, State};

@@ -1,0 +1,347 @@
+//! [`Simulation`]: velocity-Verlet time integration of a [`Body`] under [`Loads`], with the
+//! energy balance and the checks that stop a run which goes wrong.
+
+use rayon::prelude::*;
+
+use nodal_core::Point;
+
+use crate::body::Body;
+use crate::error::{coordinates, DynamicsError};
+use crate::forces::Forces;
+use crate::loads::{external_forces, prescribed_table, Loads};
+use crate::material::Material;
+use crate::tensor::determinant;
+
+/// Numerical settings of a run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Settings<const D: usize> {
+    /// Nominal particle spacing `h` (length), the length of the CFL condition.
+    pub spacing: f64,
+    /// CFL number: `Δt = cfl · h / (c + max_i |v_i|)`, `c = √((λ + 2μ)/ρ₀)`.
+    pub cfl: f64,
+    /// A fixed time step instead of the CFL condition.
+    pub time_step: Option<f64>,
+    /// Hourglass coefficient `c_hg`: the modulus of the hourglass energy is `G = c_hg μ`.
+    pub hourglass: f64,
+    /// Mass-proportional damping `ζ` (1/time): `m dv/dt = f − ζ m v`.
+    pub damping: f64,
+    /// The run stops when kinetic + stored energy exceeds this factor times
+    /// `|E(0)| + |W_ext| + 10⁻⁶ μ V_tot`.
+    pub energy_limit: f64,
+    /// A box no particle may leave.
+    pub bounds: Option<(Point<D>, Point<D>)>,
+}
+
+/// Positions, velocities and time.
+#[derive(Clone, Debug, PartialEq)]
+pub struct State<const D: usize> {
+    /// `x_i`.
+    pub positions: Vec<Point<D>>,
+    /// `v_i`.
+    pub velocities: Vec<Point<D>>,
+    /// `t`.
+    pub time: f64,
+    /// Steps taken.
+    pub step: u64,
+}
+
+/// The energy balance `E = K + U + D − W = E(0)` (conserved up to the integration error).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Energies {
+    /// Kinetic energy `K = ½ Σ m_i |v_i|²`.
+    pub kinetic: f64,
+    /// Stored energy `U` (strain plus hourglass).
+    pub stored: f64,
+    /// Work `W` of the external forces and of the prescribed velocities (reactions).
+    pub external_work: f64,
+    /// Energy `D` taken by the damping.
+    pub dissipated: f64,
+}
+
+impl Energies {
+    /// `K + U + D − W`.
+    pub fn total(&self) -> f64 {
+        self.kinetic + self.stored + self.dissipated - self.external_work
+    }
+}
+
+/// A body in motion.
+#[derive(Clone, Debug)]
+pub struct Simulation<const D: usize> {
+    /// The reference configuration.
+    pub body: Body<D>,
+    /// The material.
+    pub material: Material,
+    /// Numerical settings.
+    pub settings: Settings<D>,
+    /// The current state.
+    pub state: State<D>,
+    /// Forces at the current state.
+    pub forces: Forces<D>,
+    /// The current energies.
+    pub energies: Energies,
+    /// `E(0)`.
+    pub initial_energy: f64,
+    prescribed: Vec<[Option<f64>; D]>,
+    external: Vec<Point<D>>,
+    acceleration: Vec<Point<D>>,
+    previous: Vec<Point<D>>,
+    power: f64,
+}
+
+impl<const D: usize> Simulation<D> {
+    /// Starts at rest in the reference configuration with `velocities` (prescribed components
+    /// are overwritten).
+    ///
+    /// # Panics
+    /// If `velocities` does not have one entry per node.
+    pub fn new(
+        body: Body<D>,
+        material: Material,
+        loads: &Loads<D>,
+        settings: Settings<D>,
+        mut velocities: Vec<Point<D>>,
+    ) -> Self {
+        assert_eq!(velocities.len(), body.len(), "initial velocities");
+        let prescribed = prescribed_table(loads, body.len());
+        let external = external_forces(loads, &body.masses);
+        apply_prescribed(&mut velocities, &prescribed);
+        let state = State {
+            positions: body.reference.clone(),
+            velocities,
+            time: 0.0,
+            step: 0,
+        };
+        let forces = Forces::new(&body);
+        let n = body.len();
+        let mut simulation = Self {
+            body,
+            material,
+            settings,
+            state,
+            forces,
+            energies: Energies::default(),
+            initial_energy: 0.0,
+            prescribed,
+            external,
+            acceleration: vec![Point::<D>::zeros(); n],
+            previous: vec![Point::<D>::zeros(); n],
+            power: 0.0,
+        };
+        simulation.evaluate();
+        simulation.energies.kinetic = simulation.kinetic_energy();
+        simulation.energies.stored = simulation.forces.total_energy();
+        simulation.initial_energy = simulation.energies.total();
+        simulation
+    }
+
+    /// The dilatational wave speed `c`.
+    pub fn wave_speed(&self) -> f64 {
+        self.material.wave_speed()
+    }
+
+    /// The next time step: fixed, or `cfl · h / (c + max_i |v_i|)`.
+    pub fn time_step(&self) -> f64 {
+        self.settings.time_step.unwrap_or_else(|| {
+            let speed = self
+                .state
+                .velocities
+                .iter()
+                .map(|v| v.norm())
+                .fold(0.0, f64::max);
+            self.settings.cfl * self.settings.spacing / (self.wave_speed() + speed)
+        })
+    }
+
+    /// Advances one step of `Δt` = [`time_step`](Self::time_step): half kick, drift, forces,
+    /// half kick. Damping is integrated semi-implicitly.
+    ///
+    /// # Errors
+    /// [`DynamicsError`] when the new state is not finite, inverted, out of bounds or its energy
+    /// exploded; the state is then the failed one (callers keep their last good output).
+    pub fn step(&mut self) -> Result<(), DynamicsError> {
+        let dt = self.time_step();
+        let damping = self.settings.damping;
+        let kinetic_before = 2.0 * self.state_kinetic();
+        self.previous.copy_from_slice(&self.state.positions);
+        let (positions, velocities) = (&mut self.state.positions, &mut self.state.velocities);
+        let (acceleration, prescribed) = (&self.acceleration, &self.prescribed);
+        positions
+            .par_iter_mut()
+            .zip(velocities.par_iter_mut())
+            .enumerate()
+            .for_each(|(i, (x, v))| {
+                *v = *v * (1.0 - 0.5 * damping * dt) + acceleration[i] * (0.5 * dt);
+                apply_prescribed_one(v, &prescribed[i]);
+                *x += *v * dt;
+            });
+        self.evaluate();
+        let (velocities, acceleration) = (&mut self.state.velocities, &self.acceleration);
+        let prescribed = &self.prescribed;
+        velocities.par_iter_mut().enumerate().for_each(|(i, v)| {
+            *v = (*v + acceleration[i] * (0.5 * dt)) / (1.0 + 0.5 * damping * dt);
+            apply_prescribed_one(v, &prescribed[i]);
+        });
+        self.state.time += dt;
+        self.state.step += 1;
+        let power_before = self.power;
+        self.power = self.external_power();
+        self.energies.external_work += 0.5 * dt * (power_before + self.power);
+        self.energies.dissipated +=
+            0.5 * dt * damping * (kinetic_before + 2.0 * self.state_kinetic());
+        self.energies.kinetic = self.kinetic_energy();
+        self.energies.stored = self.forces.total_energy();
+        self.check()
+    }
+
+    /// `K = ½ Σ m_i |v_i|²` (node order).
+    pub fn kinetic_energy(&self) -> f64 {
+        self.state_kinetic()
+    }
+
+    fn state_kinetic(&self) -> f64 {
+        self.state
+            .velocities
+            .iter()
+            .zip(&self.body.masses)
+            .map(|(v, m)| 0.5 * m * v.norm_squared())
+            .sum()
+    }
+
+    /// Displacements `u_i = x_i − X_i`.
+    pub fn displacements(&self) -> Vec<Point<D>> {
+        self.state
+            .positions
+            .iter()
+            .zip(&self.body.reference)
+            .map(|(x, r)| x - r)
+            .collect()
+    }
+
+    /// The force that the prescribed velocities exert on the body, per node (zero elsewhere):
+    /// on a prescribed component, minus the internal and external forces there.
+    pub fn reactions(&self) -> Vec<Point<D>> {
+        (0..self.body.len()).map(|i| self.reaction(i)).collect()
+    }
+
+    fn reaction(&self, i: usize) -> Point<D> {
+        let mut r = Point::<D>::zeros();
+        for (c, value) in self.prescribed[i].iter().enumerate() {
+            if value.is_some() {
+                r[c] = -(self.forces.force[i][c] + self.external[i][c]);
+            }
+        }
+        r
+    }
+
+    /// Internal forces at the current positions, then `a_i = (f_i + f_i^ext)/m_i` (zero on
+    /// prescribed components).
+    fn evaluate(&mut self) {
+        self.forces.evaluate(
+            &self.body,
+            &self.material,
+            self.settings.hourglass * self.material.mu,
+            &self.state.positions,
+        );
+        let (forces, external, masses) = (&self.forces.force, &self.external, &self.body.masses);
+        let prescribed = &self.prescribed;
+        self.acceleration
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(i, a)| {
+                *a = (forces[i] + external[i]) / masses[i];
+                for (c, value) in prescribed[i].iter().enumerate() {
+                    if value.is_some() {
+                        a[c] = 0.0;
+                    }
+                }
+            });
+    }
+
+    /// `Σ_i (f_i^ext + r_i)·v_i`, with the reactions `r_i` of the prescribed velocities.
+    fn external_power(&self) -> f64 {
+        (0..self.body.len())
+            .map(|i| (self.external[i] + self.reaction(i)).dot(&self.state.velocities[i]))
+            .sum()
+    }
+
+    fn check(&self) -> Result<(), DynamicsError> {
+        let (state, previous) = (&self.state, &self.previous);
+        let (step, time) = (state.step, state.time);
+        for (i, (x, v)) in state.positions.iter().zip(&state.velocities).enumerate() {
+            let what = if !x.iter().all(|c| c.is_finite()) {
+                Some("position")
+            } else if !v.iter().all(|c| c.is_finite()) {
+                Some("velocity")
+            } else {
+                None
+            };
+            if let Some(what) = what {
+                return Err(DynamicsError::NonFinite {
+                    particle: i,
+                    what,
+                    position: coordinates(&previous[i]),
+                    step,
+                    time,
+                });
+            }
+        }
+        if let Some(i) = self.forces.energy.iter().position(|e| !e.is_finite()) {
+            return Err(DynamicsError::Inverted {
+                particle: i,
+                determinant: determinant(&self.forces.deformation[i]),
+                position: coordinates(&state.positions[i]),
+                step,
+                time,
+            });
+        }
+        if let Some((low, high)) = &self.settings.bounds {
+            let outside = |x: &Point<D>| (0..D).any(|c| x[c] < low[c] || x[c] > high[c]);
+            if let Some(i) = state.positions.iter().position(outside) {
+                return Err(DynamicsError::Escaped {
+                    particle: i,
+                    position: coordinates(&state.positions[i]),
+                    step,
+                    time,
+                });
+            }
+        }
+        let volume: f64 = self.body.volumes.iter().sum();
+        let scale = self.initial_energy.abs()
+            + self.energies.external_work.abs()
+            + 1e-6 * self.material.mu * volume;
+        let limit = self.settings.energy_limit * scale;
+        let energy = self.energies.kinetic + self.energies.stored;
+        if energy > limit {
+            let (particle, _) = state
+                .velocities
+                .iter()
+                .enumerate()
+                .map(|(i, v)| (i, v.norm()))
+                .fold((0, -1.0), |best, c| if c.1 > best.1 { c } else { best });
+            return Err(DynamicsError::EnergyBlowUp {
+                energy,
+                limit,
+                particle,
+                position: coordinates(&state.positions[particle]),
+                step,
+                time,
+            });
+        }
+        Ok(())
+    }
+}
+
+fn apply_prescribed<const D: usize>(velocities: &mut [Point<D>], table: &[[Option<f64>; D]]) {
+    for (v, p) in velocities.iter_mut().zip(table) {
+        apply_prescribed_one(v, p);
+    }
+}
+
+fn apply_prescribed_one<const D: usize>(v: &mut Point<D>, prescribed: &[Option<f64>; D]) {
+    for (c, value) in prescribed.iter().enumerate() {
+        if let Some(value) = value {
+            v[c] = *value;
+        }
+    }
+}

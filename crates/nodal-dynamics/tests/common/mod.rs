@@ -1,0 +1,59 @@
+//! Bodies for the tests, built through `nodal_core::discretise` as the CLI builds them.
+
+#![allow(dead_code)]
+
+use nodal_core::cloud::{generate, BoundaryMode, CloudSpec, Layout};
+use nodal_core::discretise::{
+    discretise, BoundaryChoice, CorrectionChoice, Discretisation, DiscretisationSpec, VolumeChoice,
+};
+use nodal_core::geometry::Cuboid;
+use nodal_core::kernel::{Kernel, KernelKind};
+use nodal_core::neighbours::SearchMethod;
+use nodal_core::operator::GradientKind;
+use nodal_core::volume::{Dim, VoronoiCellsIn};
+use nodal_core::Point;
+use nodal_dynamics::Body;
+
+/// A box `[0, size]` filled at spacing `h` (fitted, jittered ±`jitter`), RSPH1 at `H = 2.6 h`,
+/// Voronoi volumes, boundary terms at nodes, corrected exactly or not.
+pub fn box_body<const D: usize>(
+    size: Point<D>,
+    h: f64,
+    jitter: f64,
+    corrected: bool,
+    density: f64,
+) -> (Body<D>, Discretisation<D>)
+where
+    Dim<D>: VoronoiCellsIn<D>,
+{
+    let domain = Cuboid::new(Point::<D>::zeros(), size).unwrap();
+    let spec = CloudSpec {
+        spacing: h,
+        layout: if jitter > 0.0 {
+            Layout::Jittered { jitter, seed: 7 }
+        } else {
+            Layout::Lattice
+        },
+        boundary: BoundaryMode::Fitted,
+    };
+    let cloud = generate(&domain, &spec).unwrap();
+    let kernel = Kernel::<D>::new(KernelKind::WendlandC2, 2.6 * h).unwrap();
+    let operators = DiscretisationSpec {
+        gradient: GradientKind::Rsph1,
+        volumes: VolumeChoice::Voronoi,
+        correction: if corrected {
+            CorrectionChoice::Exact
+        } else {
+            CorrectionChoice::None
+        },
+        boundary: BoundaryChoice::Nodes,
+        voronoi_samples: 8,
+        search: SearchMethod::CellList,
+        cracks: Vec::new(),
+    };
+    let disc = discretise(&cloud, Some(&spec), &kernel, &domain, &operators).unwrap();
+    (
+        Body::from_discretisation(cloud.points, &disc, density),
+        disc,
+    )
+}
