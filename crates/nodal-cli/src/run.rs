@@ -23,7 +23,7 @@ use crate::io::plot::write_convergence_png;
 use crate::io::series::Series;
 use crate::io::summary::{Metrics, Study, Summary};
 use crate::io::vtk::{coordinates, write_frame, Field};
-use crate::problems::{cloud, diffusion, elasticity, operators};
+use crate::problems::{cloud, diffusion, dynamics, elasticity, operators};
 use crate::progress::{Progress, Verbosity};
 
 /// Default of `--max-nodes`.
@@ -287,6 +287,48 @@ where
     // The output directory is created with the first run's output, so a case that fails in its
     // first evaluation (an ill-posed problem, say) leaves nothing behind.
     let directory = settings.output.clone();
+    if settings.problem == Problem::Dynamics {
+        let domain = geometry.domain.as_deref().expect("checked by Settings");
+        let cloud = &clouds[0];
+        progress.finish();
+        let progress = Progress::new(dynamics::PROGRESS_TICKS, options.verbosity);
+        let spec = settings.cloud_spec(cloud.spacing);
+        let input = dynamics::Input {
+            cloud,
+            spec: spec.as_ref(),
+            kernel: &kernels[0],
+            domain,
+            flags: &regions[0],
+        };
+        let evaluation = dynamics::run(&input, settings, &directory, &progress)?;
+        progress.finish();
+        for (stage, seconds) in &evaluation.timings {
+            *timings.entry(stage.clone()).or_insert(0.0) += seconds;
+        }
+        let mut metrics = evaluation.metrics;
+        metrics.insert("spacing".into(), cloud.spacing);
+        write_resolved_case(case, &directory)?;
+        timings.insert("total".into(), total_start.elapsed().as_secs_f64());
+        let summary = summary(
+            case,
+            settings,
+            cloud.len(),
+            cloud.spacing,
+            metrics,
+            None,
+            timings,
+        );
+        summary.write(&directory.join("summary.json"))?;
+        progress.info(&format!(
+            "wrote {} (open {} in ParaView)",
+            directory.display(),
+            directory.join(format!("{}.pvd", settings.name)).display()
+        ));
+        return Ok(Outcome {
+            summary,
+            directory: Some(directory),
+        });
+    }
     let mut top_series = Series::new(&directory, &settings.name);
     let mut run_metrics = Vec::with_capacity(runs);
     for (k, ((cloud, regions), kernel)) in clouds.iter().zip(&regions).zip(&kernels).enumerate() {
@@ -423,18 +465,7 @@ where
         }
     }
     let last = clouds.last().expect("at least one run");
-    let mut resolved = case.clone();
-    resolved.output.directory = Some(directory.clone());
-    let resolved =
-        toml::to_string_pretty(&resolved).context("cannot serialise the resolved case")?;
-    write_atomic(&directory.join("case.resolved.toml"), resolved.as_bytes()).with_context(
-        || {
-            format!(
-                "cannot write {}",
-                directory.join("case.resolved.toml").display()
-            )
-        },
-    )?;
+    write_resolved_case(case, &directory)?;
     timings.insert("total".into(), total_start.elapsed().as_secs_f64());
     let summary = summary(
         case,
@@ -456,6 +487,17 @@ where
         summary,
         directory: Some(directory),
     })
+}
+
+/// Writes `case.resolved.toml`: the case with overrides applied and the output directory.
+fn write_resolved_case(case: &CaseFile, directory: &Path) -> anyhow::Result<()> {
+    let mut resolved = case.clone();
+    resolved.output.directory = Some(directory.to_path_buf());
+    let resolved =
+        toml::to_string_pretty(&resolved).context("cannot serialise the resolved case")?;
+    let path = directory.join("case.resolved.toml");
+    write_atomic(&path, resolved.as_bytes())
+        .with_context(|| format!("cannot write {}", path.display()))
 }
 
 /// Adds the time since `clock` to `timings[stage]` and restarts the clock.

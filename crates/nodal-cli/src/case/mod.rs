@@ -3,9 +3,11 @@
 
 pub mod load;
 pub mod schema;
+mod schema_dynamics;
 mod schema_solve;
 pub mod settings;
 pub mod settings_crack;
+pub mod settings_dynamics;
 pub mod settings_solve;
 pub mod shapes;
 

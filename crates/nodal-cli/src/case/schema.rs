@@ -8,6 +8,10 @@ use std::path::PathBuf;
 
 use serde::{Deserialize, Serialize};
 
+pub use super::schema_dynamics::{
+    BoundsSpec, DynamicsSection, FormulationName, InitialVelocitySpec, MaterialName, ModeName,
+    ProbeQuantity, ProbeSpec,
+};
 pub use super::schema_solve::{
     ConditionKind, ConditionSpec, DiffusionSection, DirichletName, ElasticityModel,
     ElasticitySection, SifSection, SolverName, SolverSection, ValueSpec, ValuesSpec,
@@ -48,6 +52,12 @@ pub struct CaseFile {
     /// `[solver]` of the static problems.
     #[serde(default)]
     pub solver: SolverSection,
+    /// `[dynamics]` (problem `"dynamics"`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dynamics: Option<DynamicsSection>,
+    /// `[[probes]]` (problem `"dynamics"`).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub probes: Vec<ProbeSpec>,
     /// `[study]`: run once per spacing and fit convergence rates.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub study: Option<StudySection>,

@@ -130,6 +130,8 @@ pub enum ConditionKind {
     /// Elasticity: the traction `t = σ n` of a prescribed stress tensor, in Voigt order (2D
     /// `[xx, yy, xy]`, 3D `[xx, yy, zz, yz, xz, xy]`): a remote stress, exact at corners.
     Stress,
+    /// A prescribed velocity per component (problem `"dynamics"`; a clamp is zero).
+    Velocity,
 }
 
 /// One `[[boundary_conditions]]` entry: the boundary samples inside `region` take this

@@ -13,6 +13,7 @@ use super::schema::{
     BoundaryName, CaseFile, CorrectionName, EmbeddedBoundaryName, GradientName, KernelName,
     LayoutName, Problem, SearchName, VolumesName,
 };
+use super::settings_dynamics::DynamicsSettings;
 use super::settings_solve::StaticSettings;
 use crate::error::InputError;
 
@@ -78,6 +79,8 @@ pub struct Settings {
     pub operators: OperatorSettings,
     /// Keys of the static problems (`"diffusion"`, `"elasticity"`).
     pub statics: Option<StaticSettings>,
+    /// Keys of problem `"dynamics"`.
+    pub dynamics: Option<DynamicsSettings>,
     /// Output directory.
     pub output: PathBuf,
     /// Warnings about keys that have no effect.
@@ -108,12 +111,6 @@ impl Settings {
                 ))
             }
         };
-        if case.case.problem == Problem::Dynamics {
-            return Err(InputError::key(
-                "case.problem",
-                "\"dynamics\" is planned but not available in this version; available: \"cloud\", \"operators\", \"diffusion\", \"elasticity\"",
-            ));
-        }
         let mut warnings = Vec::new();
         let cloud = &case.cloud;
         let seed = cloud.seed;
@@ -238,6 +235,13 @@ impl Settings {
         };
         let operators = operator_settings(case)?;
         let statics = StaticSettings::from_case(case, dimension)?;
+        let dynamics = DynamicsSettings::from_case(case, dimension)?;
+        if dynamics.is_some() && is_study {
+            return Err(InputError::key(
+                "study",
+                "is not available for problem \"dynamics\" (one run per case)",
+            ));
+        }
         let output = case
             .output
             .directory
@@ -255,6 +259,7 @@ impl Settings {
             search,
             operators,
             statics,
+            dynamics,
             output,
             warnings,
         })

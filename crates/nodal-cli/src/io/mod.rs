@@ -6,4 +6,5 @@ pub mod import;
 pub mod plot;
 pub mod series;
 pub mod summary;
+pub mod table;
 pub mod vtk;

@@ -2,6 +2,7 @@
 
 pub mod cloud;
 pub mod diffusion;
+pub mod dynamics;
 pub mod elasticity;
 pub mod fracture;
 pub mod operators;

@@ -1,0 +1,164 @@
+//! The sections of problem `"dynamics"`: `[dynamics]` (material, time integration, output
+//! rate), `[dynamics.initial_velocity]` and `[[probes]]`. Conditions are
+//! `[[boundary_conditions]]` of type `velocity` (a clamp is a zero velocity) or `traction`.
+
+use serde::{Deserialize, Serialize};
+
+use super::schema_solve::ValueSpec;
+
+/// `[dynamics]`.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct DynamicsSection {
+    /// `"total_lagrangian"` (default) or `"updated_lagrangian"`.
+    #[serde(default)]
+    pub formulation: FormulationName,
+    /// The constitutive law.
+    #[serde(default)]
+    pub material: MaterialName,
+    /// Young's modulus `E`.
+    pub young: f64,
+    /// Poisson's ratio `ν`.
+    pub poisson: f64,
+    /// Reference density `ρ₀`.
+    pub density: f64,
+    /// Simulated time.
+    pub end_time: f64,
+    /// CFL number of `Δt = cfl · h / (c + max |v|)`.
+    #[serde(default = "default_cfl")]
+    pub cfl: f64,
+    /// A fixed time step instead of the CFL condition.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub time_step: Option<f64>,
+    /// Hourglass coefficient `c_hg` (modulus `c_hg μ`).
+    #[serde(default = "default_hourglass")]
+    pub hourglass: f64,
+    /// Mass-proportional damping `ζ` (1/time).
+    #[serde(default)]
+    pub damping: f64,
+    /// Stop when kinetic + stored energy exceeds this factor times the energy scale.
+    #[serde(default = "default_energy_limit")]
+    pub energy_limit: f64,
+    /// Body acceleration (gravity), one number per axis.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gravity: Option<Vec<f64>>,
+    /// A box no particle may leave.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bounds: Option<BoundsSpec>,
+    /// Frames written over the run, besides the initial one.
+    #[serde(default = "default_frames")]
+    pub frames: i64,
+    /// Initial velocity.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub initial_velocity: Option<InitialVelocitySpec>,
+}
+
+fn default_cfl() -> f64 {
+    0.4
+}
+
+fn default_hourglass() -> f64 {
+    0.05
+}
+
+fn default_energy_limit() -> f64 {
+    100.0
+}
+
+fn default_frames() -> i64 {
+    50
+}
+
+/// `dynamics.formulation`.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum FormulationName {
+    /// Operators of the reference configuration, built once.
+    #[default]
+    TotalLagrangian,
+    /// Operators of the current configuration.
+    UpdatedLagrangian,
+}
+
+/// `dynamics.material`.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum MaterialName {
+    /// Small-strain linear elasticity.
+    LinearElastic,
+    /// Saint Venant–Kirchhoff.
+    SaintVenantKirchhoff,
+    /// Compressible neo-Hookean.
+    #[default]
+    NeoHookean,
+}
+
+/// `dynamics.bounds`.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct BoundsSpec {
+    /// Lower corner.
+    pub min: Vec<f64>,
+    /// Upper corner.
+    pub max: Vec<f64>,
+}
+
+/// `[dynamics.initial_velocity]`: either `value` (one expression of `x, y, z` per axis) or a
+/// named `mode` with its parameters.
+#[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct InitialVelocitySpec {
+    /// One number or expression per axis.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub value: Option<Vec<ValueSpec>>,
+    /// `"cantilever_bending"`: the first bending mode of a beam along x clamped at `root`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mode: Option<ModeName>,
+    /// x of the clamped end.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub root: Option<f64>,
+    /// Free length of the beam.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub length: Option<f64>,
+    /// Transverse velocity of the tip.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tip_velocity: Option<f64>,
+    /// Transverse tip velocity over `c₀ = √(K/ρ₀)` (Gray et al. 2001's `V_f`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wave_fraction: Option<f64>,
+}
+
+/// Named initial velocity fields.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum ModeName {
+    /// `v_y = A f(x − root)/f(L)`, `f(s) = cos ks − cosh ks − Q (sin ks − sinh ks)`,
+    /// `kL = 1.875`, `Q = (cos kL + cosh kL)/(sin kL + sinh kL)`.
+    CantileverBending,
+}
+
+/// `[[probes]]`.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ProbeSpec {
+    /// Name (metrics `probe_<name>_*`).
+    pub name: String,
+    /// Reference position; the nearest particle is followed.
+    pub position: Vec<f64>,
+    /// `"displacement"` (default) or `"velocity"`.
+    #[serde(default)]
+    pub quantity: ProbeQuantity,
+    /// `"x"`, `"y"` or `"z"`: the component of the metrics.
+    pub component: String,
+}
+
+/// What a probe's metrics read.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum ProbeQuantity {
+    /// `u = x − X`.
+    #[default]
+    Displacement,
+    /// `v`.
+    Velocity,
+}

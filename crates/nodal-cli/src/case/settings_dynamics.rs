@@ -1,0 +1,385 @@
+//! Validated keys of problem `"dynamics"`: material, time integration, initial velocity,
+//! conditions and probes. Every error names its key.
+
+use nodal_core::expression::Expression;
+use nodal_dynamics::{Material, MaterialModel};
+
+use super::schema::{
+    CaseFile, ConditionKind, DynamicsSection, FormulationName, MaterialName, ModeName,
+    ProbeQuantity, Problem, ValueSpec, ValuesSpec,
+};
+use crate::error::InputError;
+
+/// The initial velocity field.
+#[derive(Clone, Debug, PartialEq)]
+pub enum InitialVelocity {
+    /// At rest.
+    Rest,
+    /// One expression of `x, y, z` per axis.
+    Field(Vec<Expression>),
+    /// The first bending mode of a cantilever along x, deflecting along y.
+    CantileverBending {
+        /// x of the clamped end.
+        root: f64,
+        /// Free length `L`.
+        length: f64,
+        /// Transverse velocity of the tip.
+        tip_velocity: f64,
+    },
+}
+
+/// One `[[boundary_conditions]]` entry of a dynamics case.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DynamicCondition {
+    /// The region, `None` for `"all"`.
+    pub region: Option<String>,
+    /// `velocity` or `traction`.
+    pub kind: ConditionKind,
+    /// Per component; `None` is `"free"` (velocity only).
+    pub values: Vec<Option<f64>>,
+}
+
+/// One validated `[[probes]]` entry.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ProbeSettings {
+    /// `name`.
+    pub name: String,
+    /// `position`.
+    pub position: Vec<f64>,
+    /// `quantity`.
+    pub quantity: ProbeQuantity,
+    /// `component` as an axis index.
+    pub component: usize,
+}
+
+/// Validated keys of problem `"dynamics"`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DynamicsSettings {
+    /// The material.
+    pub material: Material,
+    /// `dynamics.end_time`.
+    pub end_time: f64,
+    /// `dynamics.cfl`.
+    pub cfl: f64,
+    /// `dynamics.time_step`.
+    pub time_step: Option<f64>,
+    /// `dynamics.hourglass`.
+    pub hourglass: f64,
+    /// `dynamics.damping`.
+    pub damping: f64,
+    /// `dynamics.energy_limit`.
+    pub energy_limit: f64,
+    /// `dynamics.gravity`, one entry per axis.
+    pub gravity: Vec<f64>,
+    /// `dynamics.bounds`.
+    pub bounds: Option<(Vec<f64>, Vec<f64>)>,
+    /// `dynamics.frames`.
+    pub frames: usize,
+    /// `[dynamics.initial_velocity]`.
+    pub initial_velocity: InitialVelocity,
+    /// `[[boundary_conditions]]`, in priority order.
+    pub conditions: Vec<DynamicCondition>,
+    /// `[[probes]]`.
+    pub probes: Vec<ProbeSettings>,
+}
+
+fn positive(key: &str, v: f64) -> Result<f64, InputError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(InputError::key(
+            key,
+            format!("must be positive and finite, got {v}"),
+        ))
+    }
+}
+
+fn vector(key: &str, v: &[f64], dimension: usize) -> Result<Vec<f64>, InputError> {
+    if v.len() != dimension || !v.iter().all(|x| x.is_finite()) {
+        return Err(InputError::key(
+            key,
+            format!("needs {dimension} finite numbers, got {v:?}"),
+        ));
+    }
+    Ok(v.to_vec())
+}
+
+impl DynamicsSettings {
+    /// Validates the dynamics keys of `case`; `None` for other problems.
+    pub fn from_case(case: &CaseFile, dimension: usize) -> Result<Option<Self>, InputError> {
+        if case.case.problem != Problem::Dynamics {
+            if !case.probes.is_empty() {
+                return Err(InputError::key(
+                    "probes",
+                    "only problem \"dynamics\" has probes",
+                ));
+            }
+            return Ok(None);
+        }
+        let s: &DynamicsSection = case
+            .dynamics
+            .as_ref()
+            .ok_or_else(|| InputError::key("dynamics", "is required by problem \"dynamics\""))?;
+        if s.formulation == FormulationName::UpdatedLagrangian {
+            return Err(InputError::key(
+                "dynamics.formulation",
+                "\"updated_lagrangian\" is not available in this version; use \"total_lagrangian\"",
+            ));
+        }
+        let young = positive("dynamics.young", s.young)?;
+        if !(s.poisson.is_finite() && s.poisson > -1.0 && s.poisson < 0.5) {
+            return Err(InputError::key(
+                "dynamics.poisson",
+                format!("must be in (-1, 0.5), got {}", s.poisson),
+            ));
+        }
+        let density = positive("dynamics.density", s.density)?;
+        let model = match s.material {
+            MaterialName::LinearElastic => MaterialModel::LinearElastic,
+            MaterialName::SaintVenantKirchhoff => MaterialModel::SaintVenantKirchhoff,
+            MaterialName::NeoHookean => MaterialModel::NeoHookean,
+        };
+        let material = Material::from_young_poisson(model, young, s.poisson, density);
+        let cfl = positive("dynamics.cfl", s.cfl)?;
+        if cfl > 1.0 {
+            return Err(InputError::key(
+                "dynamics.cfl",
+                format!("must be at most 1 (explicit stability), got {cfl}"),
+            ));
+        }
+        let non_negative = |key: &str, v: f64| {
+            if v.is_finite() && v >= 0.0 {
+                Ok(v)
+            } else {
+                Err(InputError::key(
+                    key,
+                    format!("must be zero or positive, got {v}"),
+                ))
+            }
+        };
+        let frames = match s.frames {
+            n @ 1..=100_000 => n as usize,
+            n => {
+                return Err(InputError::key(
+                    "dynamics.frames",
+                    format!("must be between 1 and 100000, got {n}"),
+                ))
+            }
+        };
+        let bounds = s
+            .bounds
+            .as_ref()
+            .map(|b| {
+                let min = vector("dynamics.bounds.min", &b.min, dimension)?;
+                let max = vector("dynamics.bounds.max", &b.max, dimension)?;
+                if min.iter().zip(&max).any(|(a, b)| a >= b) {
+                    return Err(InputError::key(
+                        "dynamics.bounds",
+                        format!("min {min:?} must be below max {max:?} on every axis"),
+                    ));
+                }
+                Ok((min, max))
+            })
+            .transpose()?;
+        Ok(Some(Self {
+            material,
+            end_time: positive("dynamics.end_time", s.end_time)?,
+            cfl,
+            time_step: s
+                .time_step
+                .map(|dt| positive("dynamics.time_step", dt))
+                .transpose()?,
+            hourglass: non_negative("dynamics.hourglass", s.hourglass)?,
+            damping: non_negative("dynamics.damping", s.damping)?,
+            energy_limit: positive("dynamics.energy_limit", s.energy_limit)?,
+            gravity: match &s.gravity {
+                Some(g) => vector("dynamics.gravity", g, dimension)?,
+                None => vec![0.0; dimension],
+            },
+            bounds,
+            frames,
+            initial_velocity: initial_velocity(s, &material, dimension)?,
+            conditions: conditions(case, dimension)?,
+            probes: probes(case, dimension)?,
+        }))
+    }
+}
+
+fn initial_velocity(
+    s: &DynamicsSection,
+    material: &Material,
+    dimension: usize,
+) -> Result<InitialVelocity, InputError> {
+    let Some(v) = &s.initial_velocity else {
+        return Ok(InitialVelocity::Rest);
+    };
+    let key = "dynamics.initial_velocity";
+    match (&v.value, v.mode) {
+        (Some(_), Some(_)) => Err(InputError::key(
+            key,
+            "takes either value (expressions) or mode, not both",
+        )),
+        (None, None) => Err(InputError::key(
+            key,
+            "needs value (one expression of x, y, z per axis) or mode = \"cantilever_bending\"",
+        )),
+        (Some(values), None) => {
+            if values.len() != dimension {
+                return Err(InputError::key(
+                    &format!("{key}.value"),
+                    format!("has {} entries, expected {dimension}", values.len()),
+                ));
+            }
+            let parsed = values
+                .iter()
+                .map(|e| {
+                    let text = e.text();
+                    Expression::parse(&text).map_err(|err| {
+                        InputError::key(&format!("{key}.value"), format!("{text:?}: {err}"))
+                    })
+                })
+                .collect::<Result<_, _>>()?;
+            Ok(InitialVelocity::Field(parsed))
+        }
+        (None, Some(ModeName::CantileverBending)) => {
+            let required = |name: &str, value: Option<f64>| {
+                value.ok_or_else(|| {
+                    InputError::key(
+                        &format!("{key}.{name}"),
+                        "is required by mode = \"cantilever_bending\"",
+                    )
+                })
+            };
+            let root = required("root", v.root)?;
+            if !root.is_finite() {
+                return Err(InputError::key(&format!("{key}.root"), "must be finite"));
+            }
+            let length = positive(&format!("{key}.length"), required("length", v.length)?)?;
+            let c0 = (material.bulk_modulus() / material.density).sqrt();
+            let tip_velocity = match (v.tip_velocity, v.wave_fraction) {
+                (Some(t), None) if t.is_finite() => t,
+                (None, Some(f)) if f.is_finite() => f * c0,
+                (Some(_), Some(_)) => {
+                    return Err(InputError::key(
+                        key,
+                        "takes tip_velocity or wave_fraction, not both",
+                    ))
+                }
+                _ => return Err(InputError::key(
+                    key,
+                    "needs a finite tip_velocity, or wave_fraction (V_f, in units of c₀ = √(K/ρ₀))",
+                )),
+            };
+            Ok(InitialVelocity::CantileverBending {
+                root,
+                length,
+                tip_velocity,
+            })
+        }
+    }
+}
+
+fn conditions(case: &CaseFile, dimension: usize) -> Result<Vec<DynamicCondition>, InputError> {
+    let mut out = Vec::with_capacity(case.boundary_conditions.len());
+    for (k, c) in case.boundary_conditions.iter().enumerate() {
+        let key = format!("boundary_conditions[{k}]");
+        let region = match c.region.as_str() {
+            "all" => None,
+            name if case.regions.contains_key(name) => Some(name.to_string()),
+            name => {
+                let known: Vec<&str> = case.regions.keys().map(String::as_str).collect();
+                return Err(InputError::key(
+                    &format!("{key}.region"),
+                    format!("{name:?} is not a region; use \"all\" or one of {known:?}"),
+                ));
+            }
+        };
+        if !matches!(c.kind, ConditionKind::Velocity | ConditionKind::Traction) {
+            return Err(InputError::key(
+                &format!("{key}.type"),
+                format!(
+                    "{:?} does not apply to problem \"dynamics\"; use \"velocity\" (a clamp is value = 0) or \"traction\"",
+                    c.kind
+                ),
+            ));
+        }
+        let value_key = format!("{key}.value");
+        let specs: Vec<ValueSpec> = match &c.value {
+            ValuesSpec::One(v) => vec![v.clone(); dimension],
+            ValuesSpec::PerComponent(v) if v.len() == dimension => v.clone(),
+            ValuesSpec::PerComponent(v) => {
+                return Err(InputError::key(
+                    &value_key,
+                    format!("has {} entries, expected {dimension}", v.len()),
+                ))
+            }
+        };
+        let values = specs
+            .iter()
+            .map(|v| match v {
+                ValueSpec::Number(x) if x.is_finite() => Ok(Some(*x)),
+                ValueSpec::Text(t) if t.trim() == "free" && c.kind == ConditionKind::Velocity => {
+                    Ok(None)
+                }
+                other => Err(InputError::key(
+                    &value_key,
+                    format!(
+                        "{:?}: a dynamics condition takes numbers{}",
+                        other.text(),
+                        if c.kind == ConditionKind::Velocity {
+                            " or \"free\""
+                        } else {
+                            ""
+                        }
+                    ),
+                )),
+            })
+            .collect::<Result<_, _>>()?;
+        out.push(DynamicCondition {
+            region,
+            kind: c.kind,
+            values,
+        });
+    }
+    Ok(out)
+}
+
+fn probes(case: &CaseFile, dimension: usize) -> Result<Vec<ProbeSettings>, InputError> {
+    let mut out: Vec<ProbeSettings> = Vec::with_capacity(case.probes.len());
+    for (k, p) in case.probes.iter().enumerate() {
+        let key = format!("probes[{k}]");
+        let name = p.name.trim();
+        if name.is_empty() || !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
+            return Err(InputError::key(
+                &format!("{key}.name"),
+                format!(
+                    "{:?} must use only letters, digits and '_' (it names metrics)",
+                    p.name
+                ),
+            ));
+        }
+        if out.iter().any(|q| q.name == name) {
+            return Err(InputError::key(
+                &format!("{key}.name"),
+                format!("{name:?} is used by another probe"),
+            ));
+        }
+        let axes = &["x", "y", "z"][..dimension];
+        let component = axes
+            .iter()
+            .position(|a| *a == p.component.trim())
+            .ok_or_else(|| {
+                InputError::key(
+                    &format!("{key}.component"),
+                    format!("{:?} is not one of {axes:?}", p.component),
+                )
+            })?;
+        out.push(ProbeSettings {
+            name: name.to_string(),
+            position: vector(&format!("{key}.position"), &p.position, dimension)?,
+            quantity: p.quantity,
+            component,
+        });
+    }
+    Ok(out)
+}
