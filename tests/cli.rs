@@ -46,17 +46,32 @@ fn check_accepts_every_case_and_writes_nothing() {
     }
 }
 
-/// A study reduced to its coarsest spacing: the full studies run in release in `.ci/run` and in
-/// the validation tests; here every case only has to run.
-fn coarsest(case: &Path) -> Option<String> {
+/// Overrides that make a case quick: a study reduced to its coarsest spacing, a dynamics run to
+/// its first few hundred steps. The full cases run in release in `.ci/run` and in the
+/// validation tests; here every case only has to run.
+fn reduced(case: &Path) -> Vec<String> {
     let text = std::fs::read_to_string(case).unwrap();
     let table: toml::Table = toml::from_str(&text).unwrap();
-    let spacings = table.get("study")?.get("spacings")?.as_array()?;
-    let coarsest = spacings
-        .iter()
-        .filter_map(|v| v.as_float())
-        .fold(0.0, f64::max);
-    Some(format!("study.spacings=[{coarsest}]"))
+    let mut sets = Vec::new();
+    if let Some(spacings) = table
+        .get("study")
+        .and_then(|s| s.get("spacings"))
+        .and_then(|s| s.as_array())
+    {
+        let coarsest = spacings
+            .iter()
+            .filter_map(|v| v.as_float())
+            .fold(0.0, f64::max);
+        sets.push(format!("study.spacings=[{coarsest}]"));
+    }
+    if let Some(end) = table
+        .get("dynamics")
+        .and_then(|d| d.get("end_time"))
+        .and_then(|t| t.as_float())
+    {
+        sets.push(format!("dynamics.end_time={}", end / 500.0));
+    }
+    sets
 }
 
 #[test]
@@ -71,7 +86,7 @@ fn every_case_runs_and_its_frames_match_the_summary() {
             dir.to_str().unwrap().to_string(),
             "-q".to_string(),
         ];
-        if let Some(set) = coarsest(&case) {
+        for set in reduced(&case) {
             args.extend(["--set".to_string(), set]);
         }
         let args: Vec<&str> = args.iter().map(String::as_str).collect();

@@ -268,29 +268,30 @@ impl<const D: usize> Simulation<D> {
     fn check(&self) -> Result<(), DynamicsError> {
         let (state, previous) = (&self.state, &self.previous);
         let (step, time) = (state.step, state.time);
-        for (i, (x, v)) in state.positions.iter().zip(&state.velocities).enumerate() {
-            let what = if !x.iter().all(|c| c.is_finite()) {
-                Some("position")
-            } else if !v.iter().all(|c| c.is_finite()) {
-                Some("velocity")
-            } else {
-                None
-            };
-            if let Some(what) = what {
-                return Err(DynamicsError::NonFinite {
-                    particle: i,
-                    what,
-                    position: coordinates(&previous[i]),
-                    step,
-                    time,
-                });
-            }
+        let non_finite = |p: &Point<D>| !p.iter().all(|c| c.is_finite());
+        if let Some(i) = state.positions.iter().position(non_finite) {
+            return Err(DynamicsError::NonFinite {
+                particle: i,
+                what: "position",
+                position: coordinates(&previous[i]),
+                step,
+                time,
+            });
         }
         if let Some(i) = self.forces.energy.iter().position(|e| !e.is_finite()) {
             return Err(DynamicsError::Inverted {
                 particle: i,
                 determinant: determinant(&self.forces.deformation[i]),
                 position: coordinates(&state.positions[i]),
+                step,
+                time,
+            });
+        }
+        if let Some(i) = state.velocities.iter().position(non_finite) {
+            return Err(DynamicsError::NonFinite {
+                particle: i,
+                what: "velocity",
+                position: coordinates(&previous[i]),
                 step,
                 time,
             });

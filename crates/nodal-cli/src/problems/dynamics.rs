@@ -166,6 +166,11 @@ where
         min_pair_distance(&simulation) / cloud.spacing,
     );
     metrics.insert("compat_error_l2".into(), disc.compatibility.l2);
+    metrics.insert("nodes".into(), cloud.len() as f64);
+    metrics.insert(
+        "neighbours_mean".into(),
+        disc.neighbours.pair_count() as f64 / cloud.len() as f64,
+    );
     for (name, nodes) in reaction_regions(flags, &loads) {
         let reactions = simulation.reactions();
         let total: Point<D> = nodes.iter().map(|&i| reactions[i]).sum();

@@ -1,0 +1,213 @@
+//! End-to-end tests of problem `"dynamics"`: the oscillating plate against thin-plate theory and
+//! SPHinXsys (release, ignored by default: `cargo test --release --test dynamics -- --ignored`),
+//! thread-count determinism, runs that go wrong, and bad input.
+
+mod common;
+
+use common::{nodal, read_json, run_summary, stderr};
+
+/// `T = 2π/ω`, `ω² = E H² k⁴ / (12 ρ (1 − ν²))`, `kL = 1.875` (linear thin-plate theory), with
+/// E, ν, ρ, the thickness H (the domain's y extent) and L read from the case file.
+fn thin_plate_period(case: &str) -> f64 {
+    let table: toml::Table = toml::from_str(&std::fs::read_to_string(case).unwrap()).unwrap();
+    let number = |v: &toml::Value| v.as_float().unwrap();
+    let d = &table["dynamics"];
+    let (e, nu, rho) = (
+        number(&d["young"]),
+        number(&d["poisson"]),
+        number(&d["density"]),
+    );
+    let length = number(&d["initial_velocity"]["length"]);
+    let min = table["domain"]["min"].as_array().unwrap();
+    let max = table["domain"]["max"].as_array().unwrap();
+    let thickness = number(&max[1]) - number(&min[1]);
+    let k = 1.875_104_068_711_961 / length;
+    let omega = (e * thickness.powi(2) * k.powi(4) / (12.0 * rho * (1.0 - nu * nu))).sqrt();
+    2.0 * std::f64::consts::PI / omega
+}
+
+#[test]
+#[ignore = "validation: 30 s in release"]
+fn small_amplitude_plate_has_the_thin_plate_period() {
+    let case = "cases/oscillating_plate_linear.toml";
+    let reference = thin_plate_period(case);
+    assert!((reference - 0.254).abs() < 1e-3, "{reference}");
+    let s = run_summary(case, &[]);
+    let m = &s["metrics"];
+    let period = m["probe_tip_period"].as_f64().unwrap();
+    let error = (period / reference - 1.0).abs();
+    assert!(
+        error <= 0.05,
+        "period {period} against {reference}: {error}"
+    );
+    let drift = m["energy_drift_rel"].as_f64().unwrap();
+    assert!(drift <= 0.02, "energy drift {drift}");
+}
+
+#[test]
+#[ignore = "validation: 30 s in release"]
+fn large_amplitude_plate_matches_sphinxsys() {
+    // SPHinXsys (VALIDATION.md): T ≈ 0.2745 s, tip peak ≈ 0.113 at V_f = 0.05.
+    let s = run_summary("cases/oscillating_plate.toml", &[]);
+    let m = &s["metrics"];
+    let period = m["probe_tip_period"].as_f64().unwrap();
+    assert!((period / 0.2745 - 1.0).abs() <= 0.05, "period {period}");
+    let peak = m["probe_tip_max"].as_f64().unwrap();
+    assert!((peak / 0.113 - 1.0).abs() <= 0.1, "tip peak {peak}");
+    let drift = m["energy_drift_rel"].as_f64().unwrap();
+    assert!(drift <= 0.02, "energy drift {drift}");
+    // 10× PySPH 1.0b2 single-threaded (1.8e5 particle-steps/s on this machine) is the goal;
+    // asserted in the benchmark, reported here.
+    assert!(m["particle_steps_per_second"].as_f64().unwrap() > 0.0);
+}
+
+#[test]
+fn dynamics_does_not_depend_on_the_thread_count() {
+    let out = tempfile::tempdir().unwrap();
+    let mut outputs = Vec::new();
+    for threads in ["1", "2"] {
+        let dir = out.path().join(threads);
+        let o = nodal(&[
+            "run",
+            "cases/oscillating_plate.toml",
+            "--out",
+            dir.to_str().unwrap(),
+            "--threads",
+            threads,
+            "-q",
+            "--set",
+            "dynamics.end_time=0.004",
+            "--set",
+            "dynamics.frames=2",
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        outputs.push((
+            std::fs::read(dir.join("oscillating_plate_0002.vtp")).unwrap(),
+            std::fs::read(dir.join("energy.csv")).unwrap(),
+            std::fs::read(dir.join("probes.csv")).unwrap(),
+        ));
+    }
+    assert!(
+        outputs[0] == outputs[1],
+        "outputs differ between 1 and 2 threads"
+    );
+}
+
+#[test]
+fn an_unstable_run_stops_with_a_diagnosis_and_keeps_its_output() {
+    let out = tempfile::tempdir().unwrap();
+    let dir = out.path().join("o");
+    let o = nodal(&[
+        "run",
+        "cases/oscillating_plate.toml",
+        "--out",
+        dir.to_str().unwrap(),
+        "-q",
+        "--set",
+        "dynamics.time_step=2e-4",
+        "--set",
+        "dynamics.end_time=0.2",
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let message = stderr(&o);
+    assert!(message.contains("particle"), "{message}");
+    assert!(message.contains("last good frame"), "{message}");
+    assert!(dir.join("oscillating_plate_0000.vtp").exists());
+    assert!(dir.join("oscillating_plate.pvd").exists());
+    assert!(dir.join("energy.csv").exists());
+    assert!(!dir.join("summary.json").exists());
+}
+
+#[test]
+fn reduced_plate_run_reports_the_metrics_of_the_issue() {
+    let s = run_summary(
+        "cases/oscillating_plate.toml",
+        &["--set", "dynamics.end_time=0.01"],
+    );
+    let m = &s["metrics"];
+    for key in [
+        "steps",
+        "end_time",
+        "energy_drift_rel",
+        "min_spacing_ratio",
+        "particle_steps_per_second",
+        "wall_seconds",
+        "probe_tip_max",
+        "probe_tip_min",
+    ] {
+        assert!(m[key].as_f64().is_some(), "metrics.{key}");
+    }
+    assert!(m["end_time"].as_f64().unwrap() >= 0.01);
+    // A clamp holds: its particles never move.
+    assert!(m["min_spacing_ratio"].as_f64().unwrap() > 0.9);
+}
+
+#[test]
+fn bad_dynamics_input_is_named() {
+    for (set, key) in [
+        ("dynamics.cfl=1.5", "dynamics.cfl"),
+        (
+            "dynamics.formulation=\"updated_lagrangian\"",
+            "dynamics.formulation",
+        ),
+        ("dynamics.end_time=-1.0", "dynamics.end_time"),
+        (
+            "probes=[{name=\"tip\", position=[0.2, 0.0], component=\"w\"}]",
+            "probes[0].component",
+        ),
+        (
+            "boundary_conditions=[{region=\"clamp\", type=\"displacement\", value=0.0}]",
+            "boundary_conditions[0].type",
+        ),
+        (
+            "boundary_conditions=[{region=\"clamp\", type=\"velocity\", value=\"2*x\"}]",
+            "boundary_conditions[0].value",
+        ),
+        (
+            "dynamics.initial_velocity.length=0.0",
+            "dynamics.initial_velocity.length",
+        ),
+        ("dynamics.poisson=0.5", "dynamics.poisson"),
+        ("study.spacings=[0.004, 0.002]", "study"),
+    ] {
+        let out = tempfile::tempdir().unwrap();
+        let dir = out.path().join("o");
+        let o = nodal(&[
+            "run",
+            "cases/oscillating_plate.toml",
+            "--out",
+            dir.to_str().unwrap(),
+            "-q",
+            "--set",
+            set,
+        ]);
+        assert_eq!(o.status.code(), Some(2), "{set}: {}", stderr(&o));
+        assert!(stderr(&o).contains(key), "{set}: {}", stderr(&o));
+        assert!(!dir.exists(), "{set}: wrote output");
+    }
+}
+
+#[test]
+fn the_summary_of_a_dynamics_run_is_complete() {
+    let out = tempfile::tempdir().unwrap();
+    let dir = out.path().join("o");
+    let o = nodal(&[
+        "run",
+        "cases/oscillating_plate_linear.toml",
+        "--out",
+        dir.to_str().unwrap(),
+        "-q",
+        "--set",
+        "dynamics.end_time=0.002",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = read_json(&dir.join("summary.json"));
+    assert_eq!(s["problem"].as_str(), Some("dynamics"));
+    let header = std::fs::read_to_string(dir.join("probes.csv")).unwrap();
+    assert!(
+        header.starts_with("time,tip_ux,tip_uy,tip_vx,tip_vy\n"),
+        "{header}"
+    );
+    let energy = std::fs::read_to_string(dir.join("energy.csv")).unwrap();
+    assert!(energy.starts_with("step,time,kinetic,stored,external_work,dissipated,total\n"));
+}
