@@ -21,7 +21,7 @@ fn thin_plate_period(case: &str) -> f64 {
     let min = table["domain"]["min"].as_array().unwrap();
     let max = table["domain"]["max"].as_array().unwrap();
     let thickness = number(&max[1]) - number(&min[1]);
-    let k = 1.875_104_068_711_961 / length;
+    let k = nodal::dynamics::modes::CANTILEVER_FIRST_MODE_KL / length;
     let omega = (e * thickness.powi(2) * k.powi(4) / (12.0 * rho * (1.0 - nu * nu))).sqrt();
     2.0 * std::f64::consts::PI / omega
 }

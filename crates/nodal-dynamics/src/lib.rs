@@ -19,10 +19,12 @@ pub use forces::Forces;
 pub use material::{cauchy_stress, Material, MaterialModel, Tensor};
 pub mod error;
 pub mod loads;
+pub mod modes;
 pub mod probe;
 pub mod simulation;
 
 pub use error::DynamicsError;
 pub use loads::{Loads, PrescribedVelocity};
+pub use modes::cantilever_bending;
 pub use probe::{period, Probe, Sample};
 pub use simulation::{Energies, Settings, Simulation, State};

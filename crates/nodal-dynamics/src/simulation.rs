@@ -86,7 +86,7 @@ pub struct Simulation<const D: usize> {
     external: Vec<Point<D>>,
     acceleration: Vec<Point<D>>,
     previous: Vec<Point<D>>,
-    power: f64,
+    sums: NodeSums,
 }
 
 impl<const D: usize> Simulation<D> {
@@ -126,11 +126,12 @@ impl<const D: usize> Simulation<D> {
             external,
             acceleration: vec![Point::<D>::zeros(); n],
             previous: vec![Point::<D>::zeros(); n],
-            power: 0.0,
+            sums: NodeSums::default(),
         };
         simulation.evaluate();
-        simulation.energies.kinetic = simulation.kinetic_energy();
-        simulation.energies.stored = simulation.forces.total_energy();
+        simulation.sums = simulation.node_sums();
+        simulation.energies.kinetic = simulation.sums.kinetic;
+        simulation.energies.stored = simulation.sums.stored;
         simulation.initial_energy = simulation.energies.total();
         simulation
     }
@@ -143,13 +144,7 @@ impl<const D: usize> Simulation<D> {
     /// The next time step: fixed, or `cfl · h / (c + max_i |v_i|)`.
     pub fn time_step(&self) -> f64 {
         self.settings.time_step.unwrap_or_else(|| {
-            let speed = self
-                .state
-                .velocities
-                .iter()
-                .map(|v| v.norm())
-                .fold(0.0, f64::max);
-            self.settings.cfl * self.settings.spacing / (self.wave_speed() + speed)
+            self.settings.cfl * self.settings.spacing / (self.wave_speed() + self.sums.speed)
         })
     }
 
@@ -162,15 +157,16 @@ impl<const D: usize> Simulation<D> {
     pub fn step(&mut self) -> Result<(), DynamicsError> {
         let dt = self.time_step();
         let damping = self.settings.damping;
-        let kinetic_before = 2.0 * self.state_kinetic();
-        self.previous.copy_from_slice(&self.state.positions);
+        let kinetic_before = self.sums.kinetic;
         let (positions, velocities) = (&mut self.state.positions, &mut self.state.velocities);
         let (acceleration, prescribed) = (&self.acceleration, &self.prescribed);
         positions
             .par_iter_mut()
             .zip(velocities.par_iter_mut())
+            .zip(self.previous.par_iter_mut())
             .enumerate()
-            .for_each(|(i, (x, v))| {
+            .for_each(|(i, ((x, v), previous))| {
+                *previous = *x;
                 *v = *v * (1.0 - 0.5 * damping * dt) + acceleration[i] * (0.5 * dt);
                 apply_prescribed_one(v, &prescribed[i]);
                 *x += *v * dt;
@@ -184,28 +180,18 @@ impl<const D: usize> Simulation<D> {
         });
         self.state.time += dt;
         self.state.step += 1;
-        let power_before = self.power;
-        self.power = self.external_power();
-        self.energies.external_work += 0.5 * dt * (power_before + self.power);
-        self.energies.dissipated +=
-            0.5 * dt * damping * (kinetic_before + 2.0 * self.state_kinetic());
-        self.energies.kinetic = self.kinetic_energy();
-        self.energies.stored = self.forces.total_energy();
+        let power_before = self.sums.power;
+        self.sums = self.node_sums();
+        self.energies.external_work += 0.5 * dt * (power_before + self.sums.power);
+        self.energies.dissipated += dt * damping * (kinetic_before + self.sums.kinetic);
+        self.energies.kinetic = self.sums.kinetic;
+        self.energies.stored = self.sums.stored;
         self.check()
     }
 
-    /// `K = ½ Σ m_i |v_i|²` (node order).
+    /// `K = ½ Σ m_i |v_i|²`.
     pub fn kinetic_energy(&self) -> f64 {
-        self.state_kinetic()
-    }
-
-    fn state_kinetic(&self) -> f64 {
-        self.state
-            .velocities
-            .iter()
-            .zip(&self.body.masses)
-            .map(|(v, m)| 0.5 * m * v.norm_squared())
-            .sum()
+        self.sums.kinetic
     }
 
     /// Displacements `u_i = x_i − X_i`.
@@ -258,18 +244,53 @@ impl<const D: usize> Simulation<D> {
             });
     }
 
-    /// `Σ_i (f_i^ext + r_i)·v_i`, with the reactions `r_i` of the prescribed velocities.
-    fn external_power(&self) -> f64 {
-        (0..self.body.len())
-            .map(|i| (self.external[i] + self.reaction(i)).dot(&self.state.velocities[i]))
-            .sum()
+    /// The sums and checks of the current state, over fixed chunks of nodes in parallel and
+    /// then over the chunks in order: the same bits for every thread count.
+    fn node_sums(&self) -> NodeSums {
+        let state = &self.state;
+        let bounds = self.settings.bounds.as_ref();
+        let chunk = |range: std::ops::Range<usize>| {
+            let mut sums = NodeSums::default();
+            for i in range {
+                let (x, v) = (&state.positions[i], &state.velocities[i]);
+                let speed_squared = v.norm_squared();
+                sums.kinetic += 0.5 * self.body.masses[i] * speed_squared;
+                sums.stored += self.forces.energy[i];
+                sums.power += (self.external[i] + self.reaction(i)).dot(v);
+                sums.speed = sums.speed.max(speed_squared);
+                let first = |slot: &mut Option<usize>, bad: bool| {
+                    if bad && slot.is_none() {
+                        *slot = Some(i);
+                    }
+                };
+                first(&mut sums.bad_position, !is_finite(x));
+                first(&mut sums.bad_energy, !self.forces.energy[i].is_finite());
+                first(&mut sums.bad_velocity, !is_finite(v));
+                if let Some((low, high)) = bounds {
+                    first(
+                        &mut sums.outside,
+                        (0..D).any(|c| x[c] < low[c] || x[c] > high[c]),
+                    );
+                }
+            }
+            sums
+        };
+        let n = self.body.len();
+        let chunks: Vec<NodeSums> = (0..n.div_ceil(CHUNK))
+            .into_par_iter()
+            .map(|k| chunk(k * CHUNK..((k + 1) * CHUNK).min(n)))
+            .collect();
+        let mut total = chunks
+            .into_iter()
+            .fold(NodeSums::default(), NodeSums::combine);
+        total.speed = total.speed.sqrt();
+        total
     }
 
     fn check(&self) -> Result<(), DynamicsError> {
-        let (state, previous) = (&self.state, &self.previous);
+        let (state, previous, sums) = (&self.state, &self.previous, &self.sums);
         let (step, time) = (state.step, state.time);
-        let non_finite = |p: &Point<D>| !p.iter().all(|c| c.is_finite());
-        if let Some(i) = state.positions.iter().position(non_finite) {
+        if let Some(i) = sums.bad_position {
             return Err(DynamicsError::NonFinite {
                 particle: i,
                 what: "position",
@@ -278,7 +299,7 @@ impl<const D: usize> Simulation<D> {
                 time,
             });
         }
-        if let Some(i) = self.forces.energy.iter().position(|e| !e.is_finite()) {
+        if let Some(i) = sums.bad_energy {
             return Err(DynamicsError::Inverted {
                 particle: i,
                 determinant: determinant(&self.forces.deformation[i]),
@@ -287,7 +308,7 @@ impl<const D: usize> Simulation<D> {
                 time,
             });
         }
-        if let Some(i) = state.velocities.iter().position(non_finite) {
+        if let Some(i) = sums.bad_velocity {
             return Err(DynamicsError::NonFinite {
                 particle: i,
                 what: "velocity",
@@ -296,16 +317,13 @@ impl<const D: usize> Simulation<D> {
                 time,
             });
         }
-        if let Some((low, high)) = &self.settings.bounds {
-            let outside = |x: &Point<D>| (0..D).any(|c| x[c] < low[c] || x[c] > high[c]);
-            if let Some(i) = state.positions.iter().position(outside) {
-                return Err(DynamicsError::Escaped {
-                    particle: i,
-                    position: coordinates(&state.positions[i]),
-                    step,
-                    time,
-                });
-            }
+        if let Some(i) = sums.outside {
+            return Err(DynamicsError::Escaped {
+                particle: i,
+                position: coordinates(&state.positions[i]),
+                step,
+                time,
+            });
         }
         let volume: f64 = self.body.volumes.iter().sum();
         let scale = self.initial_energy.abs()
@@ -331,6 +349,43 @@ impl<const D: usize> Simulation<D> {
         }
         Ok(())
     }
+}
+
+/// Nodes per chunk of the parallel sums (fixed, so that sums do not depend on the thread count).
+const CHUNK: usize = 4096;
+
+/// Sums over the nodes, and the first node failing each check.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct NodeSums {
+    kinetic: f64,
+    stored: f64,
+    power: f64,
+    /// `max_i |v_i|` (squared until the final combination).
+    speed: f64,
+    bad_position: Option<usize>,
+    bad_energy: Option<usize>,
+    bad_velocity: Option<usize>,
+    outside: Option<usize>,
+}
+
+impl NodeSums {
+    /// `self` then `later` (a chunk of higher indices).
+    fn combine(self, later: Self) -> Self {
+        Self {
+            kinetic: self.kinetic + later.kinetic,
+            stored: self.stored + later.stored,
+            power: self.power + later.power,
+            speed: self.speed.max(later.speed),
+            bad_position: self.bad_position.or(later.bad_position),
+            bad_energy: self.bad_energy.or(later.bad_energy),
+            bad_velocity: self.bad_velocity.or(later.bad_velocity),
+            outside: self.outside.or(later.outside),
+        }
+    }
+}
+
+fn is_finite<const D: usize>(p: &Point<D>) -> bool {
+    p.iter().all(|c| c.is_finite())
 }
 
 fn apply_prescribed<const D: usize>(velocities: &mut [Point<D>], table: &[[Option<f64>; D]]) {

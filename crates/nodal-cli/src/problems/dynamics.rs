@@ -14,8 +14,8 @@ use nodal_core::kernel::Kernel;
 use nodal_core::volume::{Dim, VoronoiCellsIn};
 use nodal_core::Point;
 use nodal_dynamics::{
-    cauchy_stress, period, Body, Loads, PrescribedVelocity, Probe, Settings as Numerics,
-    Simulation, Tensor,
+    cantilever_bending, cauchy_stress, period, Body, Loads, PrescribedVelocity, Probe,
+    Settings as Numerics, Simulation, Tensor,
 };
 
 use super::Evaluation;
@@ -304,7 +304,7 @@ fn initial_velocities<const D: usize>(
             length,
             tip_velocity,
         } => {
-            let shape = cantilever_mode(*length);
+            let shape = cantilever_bending(*length);
             reference
                 .iter()
                 .map(|x| {
@@ -318,16 +318,6 @@ fn initial_velocities<const D: usize>(
                 .collect()
         }
     }
-}
-
-/// The first bending mode of a clamped–free beam of length `L`:
-/// `f(s) = cos ks − cosh ks − Q (sin ks − sinh ks)`, `kL = 1.875104`,
-/// `Q = (cos kL + cosh kL)/(sin kL + sinh kL)`.
-pub fn cantilever_mode(length: f64) -> impl Fn(f64) -> f64 {
-    let kl: f64 = 1.875_104_068_711_961;
-    let k = kl / length;
-    let q = (kl.cos() + kl.cosh()) / (kl.sin() + kl.sinh());
-    move |s: f64| (k * s).cos() - (k * s).cosh() - q * ((k * s).sin() - (k * s).sinh())
 }
 
 /// The smallest distance between two stencil neighbours.
