@@ -211,3 +211,20 @@ fn the_summary_of_a_dynamics_run_is_complete() {
     let energy = std::fs::read_to_string(dir.join("energy.csv")).unwrap();
     assert!(energy.starts_with("step,time,kinetic,stored,external_work,dissipated,total\n"));
 }
+
+#[test]
+#[ignore = "validation: 35 s in release"]
+fn twisting_column_runs_stably_to_half_a_second() {
+    // VALIDATION.md: runs stably to 0.5 s without hourglass or tension instability, energy
+    // conserved. Measured: drift 2.6e-5, smallest neighbour distance 0.85 h (0.79 h without the
+    // hourglass control).
+    let s = run_summary("cases/twisting_column_3d.toml", &[]);
+    let m = &s["metrics"];
+    assert!(m["end_time"].as_f64().unwrap() >= 0.5);
+    let drift = m["energy_drift_rel"].as_f64().unwrap();
+    assert!(drift <= 0.02, "energy drift {drift}");
+    let spacing = m["min_spacing_ratio"].as_f64().unwrap();
+    assert!(spacing >= 0.5, "smallest neighbour distance {spacing} h");
+    // The top really twists: its corner moves by more than its half-width.
+    assert!(m["probe_top_min"].as_f64().unwrap() < -0.5);
+}
