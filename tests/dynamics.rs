@@ -228,3 +228,86 @@ fn twisting_column_runs_stably_to_half_a_second() {
     // The top really twists: its corner moves by more than its half-width.
     assert!(m["probe_top_min"].as_f64().unwrap() < -0.5);
 }
+
+/// Ctrl-C finishes the step, writes a frame and a checkpoint and exits with status 130;
+/// `nodal run --restart DIR` then ends exactly where the uninterrupted run ends, bit for bit.
+#[cfg(unix)]
+#[test]
+fn an_interrupted_run_restarts_bit_for_bit() {
+    let sets = [
+        "--set",
+        "dynamics.end_time=0.05",
+        "--set",
+        "dynamics.frames=5",
+    ];
+    let out = tempfile::tempdir().unwrap();
+    let whole = out.path().join("whole");
+    let cut = out.path().join("cut");
+    let mut args = vec![
+        "run",
+        "cases/oscillating_plate.toml",
+        "--out",
+        whole.to_str().unwrap(),
+        "-q",
+    ];
+    args.extend(sets);
+    let o = nodal(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+
+    let child = std::process::Command::new(env!("CARGO_BIN_EXE_nodal"))
+        .args([
+            "run",
+            "cases/oscillating_plate.toml",
+            "--out",
+            cut.to_str().unwrap(),
+            "-q",
+        ])
+        .args(sets)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let first_frame = cut.join("oscillating_plate_0001.vtp");
+    while !first_frame.exists() {
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    let status = std::process::Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--restart"), "{}", stderr(&o));
+    assert!(!cut.join("summary.json").exists());
+    assert!(cut.join("checkpoint.json").exists());
+
+    let o = nodal(&["run", "--restart", cut.to_str().unwrap(), "-q"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for file in ["oscillating_plate_0005.vtp", "energy.csv", "probes.csv"] {
+        let a = std::fs::read(whole.join(file)).unwrap();
+        let b = std::fs::read(cut.join(file)).unwrap();
+        assert!(a == b, "{file} differs after the restart");
+    }
+    let (a, b) = (
+        read_json(&whole.join("summary.json")),
+        read_json(&cut.join("summary.json")),
+    );
+    for key in [
+        "steps",
+        "end_time",
+        "energy_drift_rel",
+        "probe_tip_max",
+        "min_spacing_ratio",
+    ] {
+        assert_eq!(a["metrics"][key], b["metrics"][key], "metrics.{key}");
+    }
+}
+
+#[test]
+fn restart_needs_a_checkpoint() {
+    let out = tempfile::tempdir().unwrap();
+    let o = nodal(&["run", "--restart", out.path().to_str().unwrap(), "-q"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("case.resolved.toml"), "{}", stderr(&o));
+}

@@ -14,10 +14,13 @@ Examples:
   nodal run cases/cloud_disk_embedded.toml --set operators.kernel=cubic_spline --set 'study.spacings=[0.1, 0.05, 0.025]'
   nodal check cases/cloud_box_3d.toml --set cloud.layout=poisson_disk
   nodal run cases/cloud_box_3d.toml --threads 1 -q
+  nodal run --restart out/oscillating_plate --set dynamics.end_time=2.0
 
 Results go to output.directory (default out/<case.name>): <name>.pvd (open it in ParaView),
-one .vtp frame per run, summary.json and case.resolved.toml. Exit status: 0 success,
-2 bad input (the message names the key or file), 1 any other failure.
+one .vtp frame per run (dynamics: per output time, with energy.csv, probes.csv and
+checkpoint.json), summary.json and case.resolved.toml. Exit status: 0 success,
+2 bad input (the message names the key or file), 130 interrupted by Ctrl-C (a dynamics run
+saves a frame and a checkpoint first), 1 any other failure.
 Every key is documented in docs/case-format.md.";
 
 /// Meshless discretisation with nodal integration: TOML cases in, VTK series and summary.json out.
@@ -50,9 +53,14 @@ pub enum Command {
 /// Arguments shared by `run` and `check`.
 #[derive(Debug, Args)]
 pub struct CaseArgs {
-    /// The case file (TOML).
-    #[arg(value_name = "CASE.toml")]
-    pub case: PathBuf,
+    /// The case file (TOML); with --restart, DIR/case.resolved.toml.
+    #[arg(value_name = "CASE.toml", required_unless_present = "restart")]
+    pub case: Option<PathBuf>,
+    /// Continue the dynamics run saved in DIR (its checkpoint.json, written with every frame
+    /// and on Ctrl-C); the output goes on in DIR. Overrides still apply (e.g. a later
+    /// dynamics.end_time).
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["case", "out"])]
+    pub restart: Option<PathBuf>,
     /// Override a key by its dotted path; the value is TOML, or a plain string
     /// (e.g. --set cloud.spacing=0.01 --set operators.kernel=cubic_spline). Repeatable.
     #[arg(long = "set", value_name = "KEY=VALUE")]

@@ -34,8 +34,23 @@ impl InputError {
     }
 }
 
-/// Exit status for an error: 2 for [`InputError`] anywhere in the chain, 1 otherwise.
+/// A run stopped by Ctrl-C after saving a checkpoint. Exit status 130.
+#[derive(Debug, thiserror::Error, Clone, PartialEq)]
+#[error("{message}")]
+pub struct Interrupted {
+    /// What was saved and how to continue.
+    pub message: String,
+}
+
+/// Exit status for an error: 2 for [`InputError`] anywhere in the chain, 130 for
+/// [`Interrupted`], 1 otherwise.
 pub fn exit_status(error: &anyhow::Error) -> u8 {
+    if error
+        .chain()
+        .any(|e| e.downcast_ref::<Interrupted>().is_some())
+    {
+        return 130;
+    }
     if error
         .chain()
         .any(|e| e.downcast_ref::<InputError>().is_some())

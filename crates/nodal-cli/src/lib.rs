@@ -49,8 +49,14 @@ pub fn main() -> ExitCode {
         Command::Run(args) => (args, true),
         Command::Check(args) => (args, false),
     };
+    let case = match (&args.case, &args.restart) {
+        (Some(case), _) => case.clone(),
+        (None, Some(directory)) => directory.join("case.resolved.toml"),
+        (None, None) => unreachable!("clap requires CASE.toml or --restart"),
+    };
     let options = RunOptions {
-        case: args.case,
+        case,
+        restart: args.restart,
         overrides: args.overrides,
         out: args.out,
         max_nodes: args.max_nodes,

@@ -42,6 +42,9 @@ pub struct RunOptions {
     pub max_nodes: usize,
     /// `false` for `nodal check`: validate, build the clouds, write nothing.
     pub write: bool,
+    /// `--restart DIR`: continue the dynamics run saved in `DIR` (the case is
+    /// `DIR/case.resolved.toml`, the output goes on in `DIR`).
+    pub restart: Option<PathBuf>,
     /// How much to say.
     pub verbosity: Verbosity,
 }
@@ -67,6 +70,16 @@ pub fn execute(options: &RunOptions) -> anyhow::Result<Outcome> {
     let mut settings = Settings::from_case(&case, &options.case)?;
     if let Some(out) = &options.out {
         settings.output = out.clone();
+    }
+    if let Some(directory) = &options.restart {
+        if settings.problem != Problem::Dynamics {
+            return Err(InputError::file(
+                &options.case,
+                "--restart continues a \"dynamics\" run; this case is not one",
+            )
+            .into());
+        }
+        settings.output = directory.clone();
     }
     match settings.dimension {
         2 => execute_in::<2>(&case, &settings, options),
@@ -299,6 +312,8 @@ where
             kernel: &kernels[0],
             domain,
             flags: &regions[0],
+            case,
+            restart: options.restart.is_some(),
         };
         let evaluation = dynamics::run(&input, settings, &directory, &progress)?;
         progress.finish();
@@ -490,7 +505,7 @@ where
 }
 
 /// Writes `case.resolved.toml`: the case with overrides applied and the output directory.
-fn write_resolved_case(case: &CaseFile, directory: &Path) -> anyhow::Result<()> {
+pub(crate) fn write_resolved_case(case: &CaseFile, directory: &Path) -> anyhow::Result<()> {
     let mut resolved = case.clone();
     resolved.output.directory = Some(directory.to_path_buf());
     let resolved =

@@ -26,5 +26,5 @@ pub mod simulation;
 pub use error::DynamicsError;
 pub use loads::{Loads, PrescribedVelocity};
 pub use modes::cantilever_bending;
-pub use probe::{period, Probe, Sample};
+pub use probe::{Probe, Quantity, ZeroCrossings};
 pub use simulation::{Energies, Settings, Simulation, State};

@@ -1,35 +1,92 @@
-//! [`Probe`]: the history of one particle, and the period of a signal from its zero crossings.
+//! [`Probe`]: one particle followed through a run, with the extremes and zero crossings of a
+//! chosen component, kept online (constant memory however long the run).
 
 use nodal_core::Point;
 
-/// One sample of a probe.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Sample<const D: usize> {
-    /// `t`.
-    pub time: f64,
+use crate::simulation::Simulation;
+
+/// What a probe's scalar signal reads.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Quantity {
     /// `u = x − X`.
-    pub displacement: Point<D>,
+    #[default]
+    Displacement,
     /// `v`.
-    pub velocity: Point<D>,
+    Velocity,
 }
 
-/// The particle nearest to a named reference position, and its samples.
+/// Zero crossings of a sampled signal, linearly interpolated, kept as they come.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ZeroCrossings {
+    /// The last sample `(t, s)`.
+    pub last: Option<(f64, f64)>,
+    /// Times where `s` went from negative to non-negative.
+    pub upward: Vec<f64>,
+    /// Times where `s` went from positive to non-positive.
+    pub downward: Vec<f64>,
+}
+
+impl ZeroCrossings {
+    /// Adds the sample `s(t)` (times increasing).
+    pub fn push(&mut self, t: f64, s: f64) {
+        if let Some((t0, s0)) = self.last {
+            let crossing = || t0 + (t - t0) * s0 / (s0 - s);
+            if s0 < 0.0 && s >= 0.0 {
+                self.upward.push(crossing());
+            } else if s0 > 0.0 && s <= 0.0 {
+                self.downward.push(crossing());
+            }
+        }
+        self.last = Some((t, s));
+    }
+
+    /// The period: the mean spacing of successive upward crossings and that of successive
+    /// downward ones, averaged when both exist. A constant offset of the signal biases the two
+    /// in opposite directions and cancels in the average. `None` with fewer than two crossings
+    /// of each direction.
+    pub fn period(&self) -> Option<f64> {
+        let mean_spacing =
+            |c: &[f64]| (c.len() >= 2).then(|| (c[c.len() - 1] - c[0]) / (c.len() - 1) as f64);
+        match (mean_spacing(&self.upward), mean_spacing(&self.downward)) {
+            (Some(u), Some(d)) => Some(0.5 * (u + d)),
+            (u, d) => u.or(d),
+        }
+    }
+}
+
+/// The particle nearest to a named reference position, and the extremes and zero crossings of
+/// one component of its displacement or velocity.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Probe<const D: usize> {
+pub struct Probe {
     /// Its name.
     pub name: String,
     /// The particle (nearest in the reference configuration; the lowest index on ties).
     pub particle: usize,
-    /// Samples in time order.
-    pub samples: Vec<Sample<D>>,
+    /// What the signal reads.
+    pub quantity: Quantity,
+    /// Which component.
+    pub component: usize,
+    /// The largest value seen.
+    pub max: f64,
+    /// The smallest value seen.
+    pub min: f64,
+    /// Its zero crossings.
+    pub crossings: ZeroCrossings,
 }
 
-impl<const D: usize> Probe<D> {
+impl Probe {
     /// The probe on the reference particle nearest to `position`.
     ///
     /// # Panics
-    /// If `reference` is empty.
-    pub fn nearest(name: &str, position: &Point<D>, reference: &[Point<D>]) -> Self {
+    /// If `reference` is empty or `component ≥ D`.
+    pub fn nearest<const D: usize>(
+        name: &str,
+        position: &Point<D>,
+        reference: &[Point<D>],
+        quantity: Quantity,
+        component: usize,
+    ) -> Self {
+        assert!(component < D, "component {component} in {D}D");
         let particle = reference
             .iter()
             .enumerate()
@@ -46,41 +103,32 @@ impl<const D: usize> Probe<D> {
         Self {
             name: name.to_string(),
             particle,
-            samples: Vec::new(),
+            quantity,
+            component,
+            max: f64::NEG_INFINITY,
+            min: f64::INFINITY,
+            crossings: ZeroCrossings::default(),
         }
     }
 
-    /// Appends a sample.
-    pub fn record(&mut self, time: f64, displacement: Point<D>, velocity: Point<D>) {
-        self.samples.push(Sample {
-            time,
-            displacement,
-            velocity,
-        });
+    /// The displacement and velocity of the particle now.
+    pub fn read<const D: usize>(&self, simulation: &Simulation<D>) -> (Point<D>, Point<D>) {
+        let i = self.particle;
+        let u = simulation.state.positions[i] - simulation.body.reference[i];
+        (u, simulation.state.velocities[i])
     }
-}
 
-/// The period of `values(times)` from its zero crossings (linearly interpolated): the mean
-/// spacing of successive upward crossings and that of successive downward ones, averaged when
-/// both exist. A constant offset of the signal biases the two in opposite directions and
-/// cancels in the average. `None` with fewer than two crossings of one direction.
-pub fn period(times: &[f64], values: &[f64]) -> Option<f64> {
-    let mut upward = Vec::new();
-    let mut downward = Vec::new();
-    for k in 1..times.len().min(values.len()) {
-        let (a, b) = (values[k - 1], values[k]);
-        let crossing = || times[k - 1] + (times[k] - times[k - 1]) * a / (a - b);
-        if a < 0.0 && b >= 0.0 {
-            upward.push(crossing());
-        } else if a > 0.0 && b <= 0.0 {
-            downward.push(crossing());
-        }
-    }
-    let mean_spacing =
-        |c: &[f64]| (c.len() >= 2).then(|| (c[c.len() - 1] - c[0]) / (c.len() - 1) as f64);
-    match (mean_spacing(&upward), mean_spacing(&downward)) {
-        (Some(u), Some(d)) => Some(0.5 * (u + d)),
-        (u, d) => u.or(d),
+    /// Records the current state; returns the displacement and velocity read.
+    pub fn record<const D: usize>(&mut self, simulation: &Simulation<D>) -> (Point<D>, Point<D>) {
+        let (u, v) = self.read(simulation);
+        let s = match self.quantity {
+            Quantity::Displacement => u[self.component],
+            Quantity::Velocity => v[self.component],
+        };
+        self.max = self.max.max(s);
+        self.min = self.min.min(s);
+        self.crossings.push(simulation.state.time, s);
+        (u, v)
     }
 }
 
@@ -90,22 +138,28 @@ mod tests {
 
     #[test]
     fn period_of_an_offset_sine() {
-        let times: Vec<f64> = (0..20_000).map(|k| k as f64 * 1e-4).collect();
-        let values: Vec<f64> = times
-            .iter()
-            .map(|t| (2.0 * std::f64::consts::PI * t / 0.254).sin() + 0.1)
-            .collect();
-        let p = period(&times, &values).unwrap();
+        let mut crossings = ZeroCrossings::default();
+        for k in 0..20_000 {
+            let t = k as f64 * 1e-4;
+            crossings.push(t, (2.0 * std::f64::consts::PI * t / 0.254).sin() + 0.1);
+            if k == 99 {
+                assert_eq!(crossings.period(), None);
+            }
+        }
+        let p = crossings.period().unwrap();
         assert!((p - 0.254).abs() < 1e-6, "{p}");
-        assert_eq!(period(&times[..100], &values[..100]), None);
     }
 
     #[test]
     fn nearest_particle() {
         let points = [Point::<2>::new(0.0, 0.0), Point::<2>::new(1.0, 0.0)];
-        assert_eq!(
-            Probe::nearest("p", &Point::<2>::new(0.7, 0.1), &points).particle,
-            1
+        let probe = Probe::nearest(
+            "p",
+            &Point::<2>::new(0.7, 0.1),
+            &points,
+            Quantity::Velocity,
+            1,
         );
+        assert_eq!(probe.particle, 1);
     }
 }

@@ -136,6 +136,35 @@ impl<const D: usize> Simulation<D> {
         simulation
     }
 
+    /// Continues from a saved `state` with its energy accounts (`energies.external_work`,
+    /// `energies.dissipated`) and `initial_energy`: the forces, sums and accelerations are
+    /// recomputed from the state, so the run goes on bit for bit as if it had not stopped.
+    ///
+    /// # Panics
+    /// If `state` does not have one position and one velocity per node.
+    pub fn resume(
+        body: Body<D>,
+        material: Material,
+        loads: &Loads<D>,
+        settings: Settings<D>,
+        state: State<D>,
+        energies: Energies,
+        initial_energy: f64,
+    ) -> Self {
+        assert_eq!(state.positions.len(), body.len(), "positions");
+        let mut simulation = Self::new(body, material, loads, settings, state.velocities.clone());
+        simulation.state = state;
+        simulation.evaluate();
+        simulation.sums = simulation.node_sums();
+        simulation.energies = Energies {
+            kinetic: simulation.sums.kinetic,
+            stored: simulation.sums.stored,
+            ..energies
+        };
+        simulation.initial_energy = initial_energy;
+        simulation
+    }
+
     /// The dilatational wave speed `c`.
     pub fn wave_speed(&self) -> f64 {
         self.material.wave_speed()

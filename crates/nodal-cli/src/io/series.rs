@@ -22,6 +22,19 @@ impl Series {
         }
     }
 
+    /// A series that continues `frames` (time, file), already on disk.
+    pub fn resume(directory: &Path, name: &str, frames: Vec<(f64, String)>) -> Self {
+        Self {
+            pvd: directory.join(format!("{name}.pvd")),
+            frames,
+        }
+    }
+
+    /// The frames so far, `(time, file)`.
+    pub fn frames(&self) -> &[(f64, String)] {
+        &self.frames
+    }
+
     /// Path of the `.pvd` file.
     pub fn path(&self) -> &Path {
         &self.pvd

@@ -3,6 +3,8 @@
 //! `energy.csv`, `probes.csv` and the metrics of `summary.json`.
 
 use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Once;
 use std::time::Instant;
 
 use anyhow::Context;
@@ -14,19 +16,22 @@ use nodal_core::kernel::Kernel;
 use nodal_core::volume::{Dim, VoronoiCellsIn};
 use nodal_core::Point;
 use nodal_dynamics::{
-    cantilever_bending, cauchy_stress, period, Body, Loads, PrescribedVelocity, Probe,
+    cantilever_bending, cauchy_stress, Body, Loads, PrescribedVelocity, Probe, Quantity,
     Settings as Numerics, Simulation, Tensor,
 };
 
+use super::checkpoint::{Checkpoint, History, CHECKPOINT};
 use super::Evaluation;
 use crate::case::schema::{ConditionKind, ProbeQuantity};
 use crate::case::settings_dynamics::{DynamicsSettings, InitialVelocity};
-use crate::case::Settings;
+use crate::case::{CaseFile, Settings};
+use crate::error::Interrupted;
 use crate::io::series::Series;
 use crate::io::summary::Metrics;
 use crate::io::table::write_table;
 use crate::io::vtk::{coordinates, write_frame, Field};
 use crate::progress::Progress;
+use crate::run::write_resolved_case;
 
 /// Ticks of the progress bar over the simulated time.
 pub const PROGRESS_TICKS: u64 = 200;
@@ -46,9 +51,26 @@ pub struct Input<'a, const D: usize> {
     pub domain: &'a dyn Sdf<D>,
     /// Region flags per node.
     pub flags: &'a [(String, Vec<u8>)],
+    /// The case (written to `case.resolved.toml` when the output directory is created).
+    pub case: &'a CaseFile,
+    /// Continue from `checkpoint.json` in the output directory.
+    pub restart: bool,
 }
 
-/// Runs the case from `input`, writing into `directory` (created here).
+/// Set by Ctrl-C: the run finishes its step, writes a frame and a checkpoint, and stops.
+static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+
+fn install_interrupt_handler(progress: &Progress) {
+    static INSTALL: Once = Once::new();
+    INSTALL.call_once(|| {
+        if let Err(e) = ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::SeqCst)) {
+            progress.warn(&format!("Ctrl-C will not save a checkpoint: {e}"));
+        }
+    });
+}
+
+/// Runs the case from `input`, writing into `directory` (created here), or continues it from
+/// the checkpoint in `directory`.
 pub fn run<const D: usize>(
     input: &Input<'_, D>,
     settings: &Settings,
@@ -64,6 +86,8 @@ where
         kernel,
         domain,
         flags,
+        case,
+        restart,
     } = *input;
     let start = Instant::now();
     let dynamics = settings.dynamics.as_ref().expect("checked by Settings");
@@ -77,7 +101,6 @@ where
         .collect();
     let body = Body::from_discretisation(cloud.points.clone(), &disc, dynamics.material.density);
     let loads = loads(&body, &disc, dynamics, flags, cloud.spacing)?;
-    let velocities = initial_velocities(&body.reference, &dynamics.initial_velocity);
     let numerics = Numerics {
         spacing: cloud.spacing,
         cfl: dynamics.cfl,
@@ -87,41 +110,103 @@ where
         energy_limit: dynamics.energy_limit,
         bounds: dynamics.bounds.as_ref().map(|(a, b)| (point(a), point(b))),
     };
-    let mut simulation = Simulation::new(body, dynamics.material, &loads, numerics, velocities);
-    let mut probes: Vec<Probe<D>> = dynamics
+    let mut probes: Vec<Probe> = dynamics
         .probes
         .iter()
-        .map(|p| Probe::nearest(&p.name, &point(&p.position), &simulation.body.reference))
+        .map(|p| {
+            let quantity = match p.quantity {
+                ProbeQuantity::Displacement => Quantity::Displacement,
+                ProbeQuantity::Velocity => Quantity::Velocity,
+            };
+            Probe::nearest(
+                &p.name,
+                &point(&p.position),
+                &body.reference,
+                quantity,
+                p.component,
+            )
+        })
         .collect();
-    timings.push(("setup".into(), start.elapsed().as_secs_f64()));
-
-    std::fs::create_dir_all(directory)
-        .with_context(|| format!("cannot create {}", directory.display()))?;
-    let mut series = Series::new(directory, &settings.name);
     let end_time = dynamics.end_time;
-    let stride = ((end_time / simulation.time_step()) / TABLE_ROWS)
-        .ceil()
-        .max(1.0) as u64;
-    let mut history = History::new();
-    let mut frame = 0usize;
     let mut output_seconds = 0.0;
-    let mut write = |simulation: &Simulation<D>, frame: usize, series: &mut Series| {
+    let mut write_scheduled = |simulation: &Simulation<D>, file: &str, series: &mut Series| {
         let clock = Instant::now();
-        let file = format!("{}_{frame:04}.vtp", settings.name);
         write_frame(
-            &directory.join(&file),
+            &directory.join(file),
             &settings.name,
             coordinates(&simulation.state.positions),
             frame_fields(simulation, &disc, flags),
         )?;
         series
-            .push(simulation.state.time, &file)
+            .push(simulation.state.time, file)
             .with_context(|| format!("cannot write {}", series.path().display()))?;
         output_seconds += clock.elapsed().as_secs_f64();
         anyhow::Ok(())
     };
-    write(&simulation, frame, &mut series)?;
-    history.record(&simulation, &mut probes, true);
+    let frame_file = |k: usize| format!("{}_{k:04}.vtp", settings.name);
+    let (mut simulation, mut series, mut history, mut frame) = if restart {
+        let saved = Checkpoint::read(directory)?;
+        if saved.dimension != D || saved.positions.len() != D * body.len() {
+            return Err(crate::error::InputError::file(
+                &directory.join(CHECKPOINT),
+                format!(
+                    "holds {} particles in {}D; the case has {} in {D}D",
+                    saved.positions.len() / saved.dimension.max(1),
+                    saved.dimension,
+                    body.len()
+                ),
+            )
+            .into());
+        }
+        if saved.probes.len() != probes.len()
+            || saved
+                .probes
+                .iter()
+                .zip(&probes)
+                .any(|(r, p)| r.particle != p.particle)
+        {
+            return Err(crate::error::InputError::file(
+                &directory.join(CHECKPOINT),
+                "its probes do not match the case's [[probes]]",
+            )
+            .into());
+        }
+        for (record, probe) in saved.probes.iter().zip(&mut probes) {
+            record.restore(probe);
+        }
+        let simulation = Simulation::resume(
+            body,
+            dynamics.material,
+            &loads,
+            numerics,
+            saved.state(),
+            saved.energies(),
+            saved.initial_energy,
+        );
+        let series = Series::resume(directory, &settings.name, saved.series.clone());
+        (simulation, series, saved.history, saved.frame)
+    } else {
+        let velocities = initial_velocities(&body.reference, &dynamics.initial_velocity);
+        let simulation = Simulation::new(body, dynamics.material, &loads, numerics, velocities);
+        std::fs::create_dir_all(directory)
+            .with_context(|| format!("cannot create {}", directory.display()))?;
+        write_resolved_case(case, directory)?;
+        let mut series = Series::new(directory, &settings.name);
+        let stride = ((end_time / simulation.time_step()) / TABLE_ROWS)
+            .ceil()
+            .max(1.0) as u64;
+        let mut history = History {
+            stride,
+            ..History::default()
+        };
+        record(&mut history, &simulation, &mut probes, true);
+        write_scheduled(&simulation, &frame_file(0), &mut series)?;
+        checkpoint(&simulation, 0, &series, &history, &probes, directory)?;
+        (simulation, series, history, 0)
+    };
+    timings.push(("setup".into(), start.elapsed().as_secs_f64()));
+    install_interrupt_handler(progress);
+    let first_step = simulation.state.step;
     let stepping = Instant::now();
     let mut ticks = 0;
     let mut failure = None;
@@ -130,12 +215,28 @@ where
             failure = Some(e);
             break;
         }
+        let row = simulation.state.step % history.stride == 0;
+        record(&mut history, &simulation, &mut probes, row);
         let due = (simulation.state.time / end_time * dynamics.frames as f64 + 1e-9).floor();
-        let row = simulation.state.step % stride == 0;
-        history.record(&simulation, &mut probes, row);
         if due as usize > frame {
             frame = due as usize;
-            write(&simulation, frame, &mut series)?;
+            write_scheduled(&simulation, &frame_file(frame), &mut series)?;
+            checkpoint(&simulation, frame, &series, &history, &probes, directory)?;
+        }
+        if INTERRUPTED.load(Ordering::SeqCst) {
+            let file = format!("{}_step{}.vtp", settings.name, simulation.state.step);
+            write_scheduled(&simulation, &file, &mut series)?;
+            checkpoint(&simulation, frame, &series, &history, &probes, directory)?;
+            write_tables(&history, directory, &probes)?;
+            return Err(Interrupted {
+                message: format!(
+                    "interrupted at step {}, t = {:e}: wrote {file} and {CHECKPOINT}; continue with: nodal run --restart {}",
+                    simulation.state.step,
+                    simulation.state.time,
+                    directory.display()
+                ),
+            }
+            .into());
         }
         let tick = ((simulation.state.time / end_time) * PROGRESS_TICKS as f64) as u64;
         while ticks < tick.min(PROGRESS_TICKS) {
@@ -144,14 +245,14 @@ where
         }
     }
     let stepping_seconds = stepping.elapsed().as_secs_f64() - output_seconds;
-    history.write(directory, &probes)?;
+    write_tables(&history, directory, &probes)?;
     if let Some(e) = failure {
         return Err(anyhow::anyhow!(
             "the run stopped: {e}. The last good frame is frame {frame} in {}; energy.csv and probes.csv hold the history up to the failure",
             series.path().display()
         ));
     }
-    let mut metrics = history.metrics(&simulation, &probes, dynamics);
+    let mut metrics = metrics(&history, &simulation, &probes);
     let steps = simulation.state.step as f64;
     metrics.insert("steps".into(), steps);
     metrics.insert("end_time".into(), simulation.state.time);
@@ -159,7 +260,8 @@ where
     metrics.insert("wave_speed".into(), simulation.wave_speed());
     metrics.insert(
         "particle_steps_per_second".into(),
-        simulation.body.len() as f64 * steps / stepping_seconds,
+        simulation.body.len() as f64 * (simulation.state.step - first_step) as f64
+            / stepping_seconds,
     );
     metrics.insert(
         "min_spacing_ratio".into(),
@@ -400,138 +502,125 @@ fn frame_fields<const D: usize>(
     fields
 }
 
-/// Energy rows, the drift of the balance, and the probes' scalar signals.
-struct History {
-    energy_rows: Vec<Vec<f64>>,
-    probe_rows: Vec<Vec<f64>>,
-    drift: f64,
-    scale: f64,
-    times: Vec<f64>,
+/// Writes `checkpoint.json` for the current state.
+fn checkpoint<const D: usize>(
+    simulation: &Simulation<D>,
+    frame: usize,
+    series: &Series,
+    history: &History,
+    probes: &[Probe],
+    directory: &Path,
+) -> anyhow::Result<()> {
+    Checkpoint::new(
+        &simulation.state,
+        &simulation.energies,
+        simulation.initial_energy,
+        frame,
+        series.frames(),
+        history,
+        probes,
+    )
+    .write(directory)
 }
 
-impl History {
-    fn new() -> Self {
-        Self {
-            energy_rows: Vec::new(),
-            probe_rows: Vec::new(),
-            drift: 0.0,
-            scale: 0.0,
-            times: Vec::new(),
-        }
+/// Adds the current step to the balances and probes, and to the tables when `row`.
+fn record<const D: usize>(
+    history: &mut History,
+    simulation: &Simulation<D>,
+    probes: &mut [Probe],
+    row: bool,
+) {
+    let e = &simulation.energies;
+    let t = simulation.state.time;
+    history.drift = history
+        .drift
+        .max((e.total() - simulation.initial_energy).abs());
+    history.scale = history
+        .scale
+        .max(simulation.initial_energy.abs())
+        .max(e.kinetic + e.stored + e.dissipated);
+    let mut probe_row = vec![t];
+    for probe in probes.iter_mut() {
+        let (u, v) = probe.record(simulation);
+        probe_row.extend(u.iter().chain(v.iter()));
     }
-
-    fn record<const D: usize>(
-        &mut self,
-        simulation: &Simulation<D>,
-        probes: &mut [Probe<D>],
-        row: bool,
-    ) {
-        let e = &simulation.energies;
-        let t = simulation.state.time;
-        self.drift = self
-            .drift
-            .max((e.total() - simulation.initial_energy).abs());
-        self.scale = self
-            .scale
-            .max(simulation.initial_energy.abs())
-            .max(e.kinetic + e.stored + e.dissipated);
-        self.times.push(t);
-        let mut probe_row = vec![t];
-        for probe in probes.iter_mut() {
-            let i = probe.particle;
-            let u = simulation.state.positions[i] - simulation.body.reference[i];
-            let v = simulation.state.velocities[i];
-            probe.record(t, u, v);
-            probe_row.extend(u.iter().chain(v.iter()));
-        }
-        if row {
-            self.energy_rows.push(vec![
-                simulation.state.step as f64,
-                t,
-                e.kinetic,
-                e.stored,
-                e.external_work,
-                e.dissipated,
-                e.total(),
-            ]);
-            self.probe_rows.push(probe_row);
-        }
+    if row {
+        history.energy_rows.push(vec![
+            simulation.state.step as f64,
+            t,
+            e.kinetic,
+            e.stored,
+            e.external_work,
+            e.dissipated,
+            e.total(),
+        ]);
+        history.probe_rows.push(probe_row);
     }
+}
 
-    fn write<const D: usize>(&self, directory: &Path, probes: &[Probe<D>]) -> anyhow::Result<()> {
-        let header: Vec<String> = [
-            "step",
-            "time",
-            "kinetic",
-            "stored",
-            "external_work",
-            "dissipated",
-            "total",
-        ]
-        .map(String::from)
-        .to_vec();
-        write_table(&directory.join("energy.csv"), &header, &self.energy_rows)?;
-        if !probes.is_empty() {
-            let axes = ["x", "y", "z"];
-            let mut header = vec!["time".to_string()];
-            for p in probes {
-                for q in ["u", "v"] {
-                    for axis in axes.iter().take(D) {
-                        header.push(format!("{}_{q}{axis}", p.name));
-                    }
+/// `energy.csv` and `probes.csv`.
+fn write_tables(history: &History, directory: &Path, probes: &[Probe]) -> anyhow::Result<()> {
+    let header: Vec<String> = [
+        "step",
+        "time",
+        "kinetic",
+        "stored",
+        "external_work",
+        "dissipated",
+        "total",
+    ]
+    .map(String::from)
+    .to_vec();
+    write_table(&directory.join("energy.csv"), &header, &history.energy_rows)?;
+    if !probes.is_empty() {
+        let dimension = (history.probe_rows[0].len() - 1) / (2 * probes.len());
+        let mut header = vec!["time".to_string()];
+        for p in probes {
+            for q in ["u", "v"] {
+                for axis in ["x", "y", "z"].iter().take(dimension) {
+                    header.push(format!("{}_{q}{axis}", p.name));
                 }
             }
-            write_table(&directory.join("probes.csv"), &header, &self.probe_rows)?;
         }
-        Ok(())
+        write_table(&directory.join("probes.csv"), &header, &history.probe_rows)?;
     }
+    Ok(())
+}
 
-    fn metrics<const D: usize>(
-        &self,
-        simulation: &Simulation<D>,
-        probes: &[Probe<D>],
-        dynamics: &DynamicsSettings,
-    ) -> Metrics {
-        let mut metrics = Metrics::new();
-        let e = &simulation.energies;
-        metrics.insert("energy_initial".into(), simulation.initial_energy);
-        metrics.insert("energy_kinetic".into(), e.kinetic);
-        metrics.insert("energy_stored".into(), e.stored);
-        metrics.insert("external_work".into(), e.external_work);
-        metrics.insert("energy_dissipated".into(), e.dissipated);
-        metrics.insert(
-            "energy_drift_rel".into(),
-            if self.scale > 0.0 {
-                self.drift / self.scale
-            } else {
-                0.0
-            },
-        );
-        for (probe, settings) in probes.iter().zip(&dynamics.probes) {
-            let signal: Vec<f64> = probe
-                .samples
-                .iter()
-                .map(|s| match settings.quantity {
-                    ProbeQuantity::Displacement => s.displacement[settings.component],
-                    ProbeQuantity::Velocity => s.velocity[settings.component],
-                })
-                .collect();
-            let name = &probe.name;
-            if let Some(p) = period(&self.times, &signal) {
-                metrics.insert(format!("probe_{name}_period"), p);
-            }
-            let max = signal.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-            let min = signal.iter().copied().fold(f64::INFINITY, f64::min);
-            metrics.insert(format!("probe_{name}_max"), max);
-            metrics.insert(format!("probe_{name}_min"), min);
-            for (c, axis) in ["x", "y", "z"].iter().take(D).enumerate() {
-                let p = probe.particle;
-                metrics.insert(
-                    format!("probe_{name}_position_{axis}"),
-                    simulation.body.reference[p][c],
-                );
-            }
+/// The energy and probe metrics.
+fn metrics<const D: usize>(
+    history: &History,
+    simulation: &Simulation<D>,
+    probes: &[Probe],
+) -> Metrics {
+    let mut metrics = Metrics::new();
+    let e = &simulation.energies;
+    metrics.insert("energy_initial".into(), simulation.initial_energy);
+    metrics.insert("energy_kinetic".into(), e.kinetic);
+    metrics.insert("energy_stored".into(), e.stored);
+    metrics.insert("external_work".into(), e.external_work);
+    metrics.insert("energy_dissipated".into(), e.dissipated);
+    metrics.insert(
+        "energy_drift_rel".into(),
+        if history.scale > 0.0 {
+            history.drift / history.scale
+        } else {
+            0.0
+        },
+    );
+    for probe in probes {
+        let name = &probe.name;
+        if let Some(p) = probe.crossings.period() {
+            metrics.insert(format!("probe_{name}_period"), p);
         }
-        metrics
+        metrics.insert(format!("probe_{name}_max"), probe.max);
+        metrics.insert(format!("probe_{name}_min"), probe.min);
+        for (c, axis) in ["x", "y", "z"].iter().take(D).enumerate() {
+            metrics.insert(
+                format!("probe_{name}_position_{axis}"),
+                simulation.body.reference[probe.particle][c],
+            );
+        }
     }
+    metrics
 }
