@@ -29,8 +29,9 @@ pub enum ScalarCondition {
 /// on `j`), with `v_b = v_i + ∇_i v·(x_b − x_i)`.
 ///
 /// Dirichlet samples are imposed by [`DirichletMethod`]: strongly, or by symmetric Nitsche,
-/// adding `−Σ_b s_b [(k n_b·∇_i u) v_b + (k n_b·∇_i v) u_b] + Σ_b s_b (β k/h) u_b v_b` to `K` and
-/// `−Σ_b s_b (k n_b·∇_i v) g_b + Σ_b s_b (β k/h) g_b v_b` to `f` (`i = i(b)`).
+/// adding `−Σ_b s_b [(k n_b·∇_i u) v_b + (k n_b·∇_i v) u_b] + Σ_b s_b (β k/h_i) u_b v_b` to `K`
+/// and `−Σ_b s_b (k n_b·∇_i v) g_b + Σ_b s_b (β k/h_i) g_b v_b` to `f` (`i = i(b)`, `h_i` its
+/// spacing, [`Discretisation::spacing_at`](crate::Discretisation::spacing_at)).
 #[derive(Clone, Copy, Debug)]
 pub struct Diffusion<'a> {
     /// `k > 0`.
@@ -179,7 +180,7 @@ impl Diffusion<'_> {
                 (ScalarCondition::Dirichlet(value), DirichletMethod::Nitsche { penalty }) => {
                     let n = disc.boundary.normal[b];
                     let flux: Vec<f64> = g.iter().map(|a| k * n.dot(a)).collect();
-                    let gamma = penalty * k / disc.spacing;
+                    let gamma = penalty * k / disc.spacing_at(i);
                     form.add_load(s * gamma * value, &e);
                     form.add_load(-s * value, &flux);
                     form.push(

@@ -8,7 +8,8 @@ use crate::{BoundarySamples, EllipticError};
 
 /// The discrete operators a problem is assembled from (`METHOD.md` §1): nodes `x_i`, stencils
 /// `N(i)`, volumes `V_i`, a gradient `∇_i u = Σ_j a_ij (u_j − u_i)` and the boundary samples.
-/// `spacing` is the nominal `h` (Nitsche penalty `β/h`, strong-Dirichlet tolerance).
+/// `spacing` is the nominal `h` (strong-Dirichlet tolerance); the Nitsche penalty `β/h_i` takes
+/// the local spacing `h_i` of the sample's node ([`spacing_at`](Self::spacing_at)).
 #[derive(Clone, Copy, Debug)]
 pub struct Discretisation<'a, const D: usize> {
     /// Node positions `x_i`.
@@ -23,9 +24,16 @@ pub struct Discretisation<'a, const D: usize> {
     pub boundary: &'a BoundarySamples<D>,
     /// Nominal spacing `h`.
     pub spacing: f64,
+    /// Local spacing `h_i` per node of a graded cloud; `None`: `h` everywhere.
+    pub node_spacing: Option<&'a [f64]>,
 }
 
 impl<const D: usize> Discretisation<'_, D> {
+    /// `h_i`, the local spacing at node `i` (`h` without [`node_spacing`](Self::node_spacing)).
+    pub fn spacing_at(&self, i: usize) -> f64 {
+        self.node_spacing.map_or(self.spacing, |s| s[i])
+    }
+
     /// Number of nodes.
     pub fn node_count(&self) -> usize {
         self.points.len()
@@ -76,6 +84,15 @@ impl<const D: usize> Discretisation<'_, D> {
                 len: i as usize + 1,
                 expected: n,
             });
+        }
+        if let Some(h) = self.node_spacing {
+            if h.len() != n {
+                return Err(EllipticError::LengthMismatch {
+                    what: "node spacings",
+                    len: h.len(),
+                    expected: n,
+                });
+            }
         }
         if !(self.spacing.is_finite() && self.spacing > 0.0) {
             return Err(EllipticError::InvalidParameter {

@@ -55,7 +55,8 @@ impl<const D: usize> VectorCondition<D> {
 /// `w_b = w_i + ∇_i w (x_b − x_i)`.
 ///
 /// Fixed components are imposed by [`DirichletMethod`]: strongly, or by symmetric Nitsche per
-/// fixed component `c` of sample `b`, with `t_c(u) = (σ_i(u) n_b)_c` and `γ = β E / h`:
+/// fixed component `c` of sample `b`, with `t_c(u) = (σ_i(u) n_b)_c` and `γ = β E / h_i`
+/// (`h_i` the spacing of the sample's node `i`, [`Discretisation::spacing_at`]):
 /// `K += s_b [−t_c(u) w_{b,c} − t_c(w) u_{b,c} + γ u_{b,c} w_{b,c}]`,
 /// `f += s_b [−t_c(w) ū_c + γ ū_c w_{b,c}]`.
 #[derive(Clone, Copy, Debug)]
@@ -287,7 +288,7 @@ impl<const D: usize> LinearElasticity<'_, D> {
                                     .sum()
                             })
                             .collect();
-                        let gamma = penalty * self.material.young / disc.spacing;
+                        let gamma = penalty * self.material.young / disc.spacing_at(i);
                         form.add_load(s * gamma * value, &e_c);
                         form.add_load(-s * value, &traction);
                         form.push(

@@ -190,6 +190,10 @@ pub struct CloudSection {
     /// `cloud.file`: a CSV or VTK point file (layout `"file"`), relative to the case file.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub file: Option<PathBuf>,
+    /// `cloud.grading`: relative local spacing `g(x, y, z)`, local spacing `h(x) = h · g(x)`
+    /// (embedded lattice only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub grading: Option<String>,
 }
 
 /// `cloud.layout`.

@@ -4,13 +4,14 @@
 use std::path::{Path, PathBuf};
 
 use nodal_core::cloud::{BoundaryMode, CloudError, CloudSpec, Layout};
+use nodal_core::expression::Expression;
 use nodal_core::geometry::Crack;
 use nodal_core::kernel::KernelKind;
 use nodal_core::neighbours::SearchMethod;
 use nodal_core::operator::GradientKind;
 
 use super::schema::{
-    BoundaryName, CaseFile, CorrectionName, EmbeddedBoundaryName, GradientName, KernelName,
+    BoundaryName, CaseFile, CloudSection, CorrectionName, EmbeddedBoundaryName, GradientName, KernelName,
     LayoutName, Problem, SearchName, VolumesName,
 };
 use super::settings_solve::StaticSettings;
@@ -29,6 +30,8 @@ pub enum CloudSource {
         layout: Layout,
         /// Boundary mode.
         boundary: BoundaryMode,
+        /// `cloud.grading`.
+        grading: Option<Expression>,
     },
     /// Read from a CSV or VTK file (path resolved against the case file's folder).
     File(PathBuf),
@@ -154,7 +157,11 @@ impl Settings {
                         "is required to generate a cloud (or set cloud.layout = \"file\")",
                     ));
                 }
-                CloudSource::Generate { layout, boundary }
+                CloudSource::Generate {
+                    layout,
+                    boundary,
+                    grading: grading(cloud)?,
+                }
             }
         };
         if case.case.problem != Problem::Cloud
@@ -207,12 +214,13 @@ impl Settings {
                 ));
             }
         }
-        if let CloudSource::Generate { .. } = source {
+        if let CloudSource::Generate { grading, .. } = &source {
             for &spacing in &spacings {
                 CloudSpec {
                     spacing,
                     layout,
                     boundary,
+                    grading: grading.clone(),
                 }
                 .validate()
                 .map_err(cloud_error)?;
@@ -262,15 +270,36 @@ impl Settings {
 
     /// The cloud spec of run `spacing`, for generated clouds.
     pub fn cloud_spec(&self, spacing: f64) -> Option<CloudSpec> {
-        match self.source {
-            CloudSource::Generate { layout, boundary } => Some(CloudSpec {
-                spacing,
+        match &self.source {
+            CloudSource::Generate {
                 layout,
                 boundary,
+                grading,
+            } => Some(CloudSpec {
+                spacing,
+                layout: *layout,
+                boundary: *boundary,
+                grading: grading.clone(),
             }),
             CloudSource::File(_) => None,
         }
     }
+}
+
+/// `cloud.grading`, parsed: an expression of `x, y, z` (not `t`: a cloud does not move).
+fn grading(cloud: &CloudSection) -> Result<Option<Expression>, InputError> {
+    let Some(text) = &cloud.grading else {
+        return Ok(None);
+    };
+    let key = "cloud.grading";
+    let g = Expression::parse(text).map_err(|e| InputError::key(key, format!("{text:?}: {e}")))?;
+    if g.uses("t") {
+        return Err(InputError::key(
+            key,
+            format!("{text:?} uses t; the relative spacing is a function of x, y, z only"),
+        ));
+    }
+    Ok(Some(g))
 }
 
 fn operator_settings(case: &CaseFile) -> Result<OperatorSettings, InputError> {
@@ -345,6 +374,9 @@ pub fn cloud_error(e: CloudError) -> InputError {
         | CloudError::SpacingTooLarge { .. }
         | CloudError::TooManySites { .. } => "cloud.spacing",
         CloudError::InvalidJitter(_) => "cloud.jitter",
+        CloudError::InvalidGrading { .. }
+        | CloudError::GradingTooFine { .. }
+        | CloudError::GradingUnsupported(_) => "cloud.grading",
         CloudError::UnboundedDomain | CloudError::EmptyDomain { .. } => "domain",
         CloudError::NonFinitePoint { .. } => "cloud.file",
         _ => "domain",

@@ -204,6 +204,7 @@ pub fn forms<'a, const D: usize>(
         gradient: &d.gradient,
         boundary: samples,
         spacing: cloud.spacing,
+        node_spacing: cloud.node_spacing.as_deref(),
     }
 }
 

@@ -3,18 +3,23 @@
 //! Two boundary modes (see [`BoundaryMode`]): `embedded` clouds have no node on ∂Ω (the lattice
 //! restricted to `φ < 0`; boundaries are later represented by boundary points on inside/outside
 //! pairs), `fitted` clouds also carry nodes sampled on ∂Ω. Three layouts (see [`Layout`]): lattice,
-//! jittered lattice and Poisson-disk sampling. Every generator is deterministic: the same domain,
-//! spec and seed give the same cloud, bit for bit, on every machine and thread count.
+//! jittered lattice and Poisson-disk sampling. A lattice may be *graded* ([`CloudSpec::grading`]):
+//! its cells are halved where a relative spacing `g(x)` asks for finer nodes (see [`graded`]).
+//! Every generator is deterministic: the same domain, spec and seed give the same cloud, bit for
+//! bit, on every machine and thread count.
 
 mod boundary;
+pub mod graded;
 mod hash;
 mod lattice;
 mod poisson;
 
+use crate::expression::Expression;
 use crate::geometry::{estimate_measure, GeometryError, Sdf};
 use crate::Point;
 
 pub use boundary::sample_boundary;
+pub use graded::{graded_lattice_cloud, SpacingField};
 pub use lattice::{lattice_cloud, Lattice};
 pub use poisson::{poisson_disk_cloud, POISSON_RADIUS_FACTOR};
 
@@ -60,25 +65,33 @@ pub enum Layout {
 }
 
 /// Everything a generator needs besides the domain.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct CloudSpec {
-    /// Nominal spacing `h` (length).
+    /// Nominal spacing `h` (length): the step of the lattice, the coarsest spacing of a graded
+    /// one.
     pub spacing: f64,
     /// Placement of interior nodes.
     pub layout: Layout,
     /// Embedded or fitted boundary.
     pub boundary: BoundaryMode,
+    /// Relative local spacing `g(x)` of a graded cloud, local spacing `h(x) = h · g(x)`
+    /// ([`SpacingField`]); `None` for a uniform cloud. Embedded [`Layout::Lattice`] only.
+    pub grading: Option<Expression>,
 }
 
-/// A set of nodes `x_i` with their kinds and nominal spacing `h`.
+/// A set of nodes `x_i` with their kinds and spacing: nominal `h`, and per node `h_i` for a
+/// graded cloud.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PointCloud<const D: usize> {
     /// Node positions `x_i`.
     pub points: Vec<Point<D>>,
     /// Kind of each node, parallel to `points`.
     pub kinds: Vec<NodeKind>,
-    /// Nominal spacing `h`.
+    /// Nominal spacing `h` (the largest `h_i` of a graded cloud).
     pub spacing: f64,
+    /// Local spacing `h_i` per node (graded clouds: the edge of the node's leaf cell); `None`
+    /// when every node has spacing `h`.
+    pub node_spacing: Option<Vec<f64>>,
 }
 
 /// Why a cloud could not be made.
@@ -122,13 +135,42 @@ pub enum CloudError {
         /// Number of lattice sites.
         sites: f64,
     },
+    /// The relative spacing `g(x)` is not positive and finite somewhere.
+    #[error("the grading must be positive and finite, got {value} at {point:?}")]
+    InvalidGrading {
+        /// Where `g` was evaluated.
+        point: Vec<f64>,
+        /// `g` there.
+        value: f64,
+    },
+    /// The grading asks for cells smaller than `h / 2^levels`.
+    #[error("the grading asks for a spacing below h/2^{levels} near {point:?}")]
+    GradingTooFine {
+        /// A cell centre where refinement went too deep.
+        point: Vec<f64>,
+        /// [`graded::MAX_LEVELS`].
+        levels: u32,
+    },
+    /// A combination of layout, boundary and grading that is not available.
+    #[error("{0}")]
+    GradingUnsupported(&'static str),
     /// A geometry query failed.
     #[error(transparent)]
     Geometry(#[from] GeometryError),
 }
 
 impl CloudSpec {
-    /// Checks `h > 0` and `jitter ∈ [0, 0.5)`.
+    /// A uniform cloud (no grading).
+    pub fn uniform(spacing: f64, layout: Layout, boundary: BoundaryMode) -> Self {
+        Self {
+            spacing,
+            layout,
+            boundary,
+            grading: None,
+        }
+    }
+
+    /// Checks `h > 0`, `jitter ∈ [0, 0.5)`, and that a grading comes with an embedded lattice.
     pub fn validate(&self) -> Result<(), CloudError> {
         if !(self.spacing.is_finite() && self.spacing > 0.0) {
             return Err(CloudError::InvalidSpacing(self.spacing));
@@ -138,7 +180,27 @@ impl CloudSpec {
                 return Err(CloudError::InvalidJitter(jitter));
             }
         }
+        if self.grading.is_some() {
+            if self.layout != Layout::Lattice {
+                return Err(CloudError::GradingUnsupported(
+                    "a graded cloud needs the lattice layout",
+                ));
+            }
+            if self.boundary != BoundaryMode::Embedded {
+                return Err(CloudError::GradingUnsupported(
+                    "a graded cloud needs an embedded boundary",
+                ));
+            }
+        }
         Ok(())
+    }
+
+    /// The spacing field `h(x) = h · g(x)` of a graded spec.
+    pub fn spacing_field(&self) -> Option<SpacingField<'_>> {
+        self.grading.as_ref().map(|grading| SpacingField {
+            spacing: self.spacing,
+            grading,
+        })
     }
 }
 
@@ -166,12 +228,16 @@ fn check_domain<const D: usize>(domain: &dyn Sdf<D>, spec: &CloudSpec) -> Result
 
 /// An estimate of the node count, cheap and made before anything is allocated:
 /// `|Ω| / h^D` (measure by [`estimate_measure`] on a 64^D grid) plus, for fitted clouds, the node
-/// count of the boundary of a cube of the same measure, `2D (|Ω|^{1/D} / h)^{D−1}`.
+/// count of the boundary of a cube of the same measure, `2D (|Ω|^{1/D} / h)^{D−1}`. A graded
+/// cloud: [`SpacingField::estimate_leaves`].
 pub fn estimate_node_count<const D: usize>(
     domain: &dyn Sdf<D>,
     spec: &CloudSpec,
 ) -> Result<f64, CloudError> {
     check_domain(domain, spec)?;
+    if let Some(field) = spec.spacing_field() {
+        return field.estimate_leaves(domain);
+    }
     let measure = estimate_measure(domain, 64)?;
     let h = spec.spacing;
     let interior = measure / h.powi(D as i32);
@@ -194,6 +260,15 @@ pub fn generate<const D: usize>(
 ) -> Result<PointCloud<D>, CloudError> {
     check_domain(domain, spec)?;
     let h = spec.spacing;
+    if let Some(field) = spec.spacing_field() {
+        let (points, spacings) = graded_lattice_cloud(domain, &field)?;
+        if points.is_empty() {
+            return Err(CloudError::EmptyDomain { spacing: h });
+        }
+        let mut cloud = PointCloud::with_kinds(points, NodeKind::Interior, h);
+        cloud.node_spacing = Some(spacings);
+        return Ok(cloud);
+    }
     let boundary_nodes = match spec.boundary {
         BoundaryMode::Embedded => Vec::new(),
         BoundaryMode::Fitted => sample_boundary(domain, h)?,
@@ -230,6 +305,7 @@ impl<const D: usize> PointCloud<D> {
             points,
             kinds,
             spacing,
+            node_spacing: None,
         }
     }
 
@@ -256,7 +332,13 @@ impl<const D: usize> PointCloud<D> {
             points,
             kinds,
             spacing,
+            node_spacing: None,
         })
+    }
+
+    /// `h_i`: the local spacing of node `i` (`h` for uniform clouds).
+    pub fn spacing_of(&self, i: usize) -> f64 {
+        self.node_spacing.as_ref().map_or(self.spacing, |s| s[i])
     }
 
     /// Number of nodes `N`.

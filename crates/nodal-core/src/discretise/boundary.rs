@@ -13,8 +13,8 @@ use crate::operator::{compatibility_vectors, Gradient};
 use crate::volume::{node_boundary_terms, NodeBoundary, VoronoiCells};
 use crate::Point;
 
-/// Pair radius of the boundary points over `h`: the inside node and the removed lattice site of a
-/// boundary point are at most this far apart.
+/// Pair radius of the boundary points over `h` (over `h_i` at node `i` of a graded cloud): the
+/// inside node and the removed lattice site of a boundary point are at most this far apart.
 const PAIR_RADIUS_RATIO: f64 = 1.5;
 
 /// Which boundary model an embedded cloud uses (fitted clouds always carry terms at nodes).
@@ -75,12 +75,15 @@ impl<const D: usize> BoundaryModel<D> {
             (Some(spec), BoundaryChoice::Points) if cloud.boundary_count() == 0 => {
                 let radius = PAIR_RADIUS_RATIO * cloud.spacing;
                 let outside = lattice_outside_sites(domain, spec, radius)?;
-                let raw = BoundaryPoints::pair(
+                let radii: Vec<f64> = (0..cloud.len())
+                    .map(|i| PAIR_RADIUS_RATIO * cloud.spacing_of(i))
+                    .collect();
+                let raw = BoundaryPoints::pair_within(
                     domain,
                     &cloud.points,
                     &cells.boundary_measure,
                     &outside,
-                    radius,
+                    &radii,
                 )?;
                 let points = raw.fixed(total)?;
                 let gap = |p: &BoundaryPoints<D>| {

@@ -1,6 +1,7 @@
 //! [`DiscretiseError`]: why the discrete operators of a cloud could not be built.
 
 use crate::embedded::EmbeddedError;
+use crate::kernel::KernelError;
 use crate::neighbours::NeighbourError;
 use crate::operator::{CorrectionError, OperatorError};
 use crate::volume::VolumeError;
@@ -12,6 +13,9 @@ pub enum DiscretiseError {
     /// The neighbour search.
     #[error("neighbour search: {0}")]
     Neighbours(#[from] NeighbourError),
+    /// The per-node supports of a graded cloud.
+    #[error("kernel: {0}")]
+    Kernel(#[from] KernelError),
     /// Voronoi cells, boundary terms at nodes or their fix.
     #[error("nodal volumes: {0}")]
     Volumes(#[from] VolumeError),

@@ -18,7 +18,9 @@ use crate::cloud::{CloudSpec, PointCloud};
 use crate::embedded::correct_exact_embedded;
 use crate::geometry::{Crack, Sdf};
 use crate::kernel::Kernel;
-use crate::neighbours::{find_neighbours, remove_hidden_pairs, Neighbours, SearchMethod};
+use crate::neighbours::{
+    find_neighbours, find_neighbours_variable, remove_hidden_pairs, Neighbours, SearchMethod,
+};
 use crate::operator::{
     build_gradient, compatibility, correct_approximate, correct_exact, reverse_pairs,
     Compatibility, Gradient, GradientKind, PairKernels,
@@ -131,11 +133,32 @@ const VORONOI_RADIUS_RATIO: f64 = 3.2;
 /// Iteration limit of the approximate correction.
 const APPROXIMATE_MAX_ITERATIONS: usize = 20_000;
 
+/// The stencils of support `H_i = H · s_i` (`s_i = 1` without `scales`), and for variable
+/// support their reach `ρ_i = (H_i + min_j H_j)/2` (every node within `ρ_i` of `x_i` is in
+/// `N(i)`).
+fn stencils<const D: usize>(
+    points: &[Point<D>],
+    support: f64,
+    scales: Option<&[f64]>,
+    search: SearchMethod,
+) -> Result<(Neighbours, Option<Vec<f64>>), DiscretiseError> {
+    let Some(scales) = scales else {
+        return Ok((find_neighbours(points, support, search, true)?, None));
+    };
+    let supports: Vec<f64> = scales.iter().map(|s| support * s).collect();
+    let neighbours = find_neighbours_variable(points, &supports, true)?;
+    let smallest = supports.iter().copied().fold(f64::INFINITY, f64::min);
+    let reach = supports.iter().map(|h| 0.5 * (h + smallest)).collect();
+    Ok((neighbours, Some(reach)))
+}
+
 /// Voronoi cells, searching a wider stencil when the operator's support cannot certify them.
+/// `scales` are `h_i / h` of a graded cloud.
 fn voronoi_cells<const D: usize>(
     cloud: &PointCloud<D>,
     neighbours: &Neighbours,
     support: f64,
+    scales: Option<&[f64]>,
     domain: &dyn Sdf<D>,
     spec: &DiscretisationSpec,
 ) -> Result<VoronoiCells<D>, DiscretiseError>
@@ -146,15 +169,23 @@ where
     let mut own = None;
     if radius < VORONOI_RADIUS_RATIO * cloud.spacing {
         radius = VORONOI_RADIUS_RATIO * cloud.spacing;
-        own = Some(find_neighbours(&cloud.points, radius, spec.search, true)?);
+        own = Some(stencils(&cloud.points, radius, scales, spec.search)?);
+    } else if let Some(scales) = scales {
+        let (_, reach) = stencils(&cloud.points, radius, Some(scales), spec.search)?;
+        own = Some((neighbours.clone(), reach));
     }
     for _ in 0..3 {
-        let stencils = own.as_ref().unwrap_or(neighbours);
+        let (stencils_used, reach) = match &own {
+            Some((n, reach)) => (n, reach.as_deref()),
+            None => (neighbours, None),
+        };
         let samples = spec.voronoi_samples;
-        match Dim::<D>::voronoi_cells(&cloud.points, stencils, domain, samples, &spec.cracks) {
+        let points = &cloud.points;
+        match Dim::<D>::voronoi_cells(points, stencils_used, domain, samples, &spec.cracks, reach)
+        {
             Err(VolumeError::UncertifiedCell { .. }) => {
                 radius *= 1.5;
-                own = Some(find_neighbours(&cloud.points, radius, spec.search, true)?);
+                own = Some(stencils(&cloud.points, radius, scales, spec.search)?);
             }
             other => return Ok(other?),
         }
@@ -182,6 +213,12 @@ fn visible<const D: usize>(
 
 /// Builds the operators of `cloud` (`spec` of its lattice, needed for the boundary points of an
 /// embedded cloud) and corrects the gradient as `spec` asks.
+///
+/// `kernel` has the support `H` of the nominal spacing `h`. On a graded cloud (local spacings
+/// `h_i`, [`PointCloud::node_spacing`]) node `i` has support `H_i = H h_i / h`, a pair the
+/// support `H_ij = (H_i + H_j)/2` ([`find_neighbours_variable`], [`PairKernels::variable`]),
+/// the Voronoi stencils are certified node by node and the boundary points pair within
+/// `1.5 h_i`; a uniform cloud gives exactly the operators of one support `H`.
 ///
 /// With `spec.cracks`, the stencils follow the visibility criterion (no pair across a crack)
 /// and the Voronoi cells are cut by the cracks, whose faces join the boundary terms at nodes
@@ -215,11 +252,22 @@ where
             "cracks need boundary terms at nodes: embedded boundary points do not see crack faces",
         ));
     }
-    let geometric = find_neighbours(points, kernel.support(), spec.search, true)?;
+    let scales: Option<Vec<f64>> = cloud
+        .node_spacing
+        .as_ref()
+        .map(|hi| hi.iter().map(|h| h / cloud.spacing).collect());
+    let scales = scales.as_deref();
+    let (geometric, _) = stencils(points, kernel.support(), scales, spec.search)?;
     let neighbours = visible(points, &geometric, &spec.cracks)?;
-    let kernels = PairKernels::new(points, &neighbours, kernel);
+    let kernels = match scales {
+        None => PairKernels::new(points, &neighbours, kernel),
+        Some(scales) => {
+            let supports: Vec<f64> = scales.iter().map(|s| kernel.support() * s).collect();
+            PairKernels::variable(points, &neighbours, kernel, &supports)?
+        }
+    };
     lap(&mut timings, "neighbours");
-    let cells = voronoi_cells(cloud, &geometric, kernel.support(), domain, spec)?;
+    let cells = voronoi_cells(cloud, &geometric, kernel.support(), scales, domain, spec)?;
     let volumes = match spec.volumes {
         VolumeChoice::Shepard => shepard_volumes(&neighbours, &kernels),
         VolumeChoice::Voronoi => cells.volumes.clone(),

@@ -58,15 +58,40 @@ impl<const D: usize> BoundaryPoints<D> {
         outside: &[Point<D>],
         pair_radius: f64,
     ) -> Result<Self, EmbeddedError> {
-        if node_measures.len() != nodes.len() {
-            return Err(EmbeddedError::LengthMismatch {
-                what: "node measures",
-                len: node_measures.len(),
-                expected: nodes.len(),
-            });
+        let radii = vec![pair_radius; nodes.len()];
+        Self::pair_within(domain, nodes, node_measures, outside, &radii)
+    }
+
+    /// [`pair`](Self::pair) with a pair radius per node, `|x_o − x_i| < r_i = pair_radii[i]`
+    /// (graded clouds: `r_i` proportional to the local spacing `h_i`).
+    ///
+    /// # Errors
+    /// Those of [`pair`](Self::pair); [`EmbeddedError::LengthMismatch`] for `pair_radii` too.
+    pub fn pair_within(
+        domain: &dyn Sdf<D>,
+        nodes: &[Point<D>],
+        node_measures: &[f64],
+        outside: &[Point<D>],
+        pair_radii: &[f64],
+    ) -> Result<Self, EmbeddedError> {
+        for (what, len) in [
+            ("node measures", node_measures.len()),
+            ("pair radii", pair_radii.len()),
+        ] {
+            if len != nodes.len() {
+                return Err(EmbeddedError::LengthMismatch {
+                    what,
+                    len,
+                    expected: nodes.len(),
+                });
+            }
         }
-        if !(pair_radius.is_finite() && pair_radius > 0.0) {
-            return Err(EmbeddedError::InvalidRadius(pair_radius));
+        let mut pair_radius = 0.0_f64;
+        for &r in pair_radii {
+            if !(r.is_finite() && r > 0.0) {
+                return Err(EmbeddedError::InvalidRadius(r));
+            }
+            pair_radius = pair_radius.max(r);
         }
         if outside.is_empty() {
             return match node_measures.iter().position(|&s| s > 0.0) {
@@ -74,12 +99,16 @@ impl<const D: usize> BoundaryPoints<D> {
                 None => Ok(Self::empty()),
             };
         }
+        if nodes.is_empty() {
+            return Ok(Self::empty());
+        }
         let sites = CellList::new(outside, pair_radius)?;
         let rows: Vec<Vec<(u32, Point<D>, Point<D>, f64)>> = (0..nodes.len())
             .into_par_iter()
             .map(|i| {
                 if node_measures[i] > 0.0 {
-                    node_points(domain, nodes, node_measures[i], outside, &sites, i)
+                    let r2 = pair_radii[i] * pair_radii[i];
+                    node_points(domain, nodes, node_measures[i], outside, &sites, r2, i)
                 } else {
                     Ok(Vec::new())
                 }
@@ -200,18 +229,24 @@ impl<const D: usize> BoundaryPoints<D> {
     }
 }
 
-/// The boundary points of node `i`: `(i, x_b, n_b, s_b)`, outside sites in ascending order.
+/// The boundary points of node `i`: `(i, x_b, n_b, s_b)` for the outside sites within
+/// `√r2` of `x_i` (`sites` holds them within the largest pair radius), in ascending order.
 fn node_points<const D: usize>(
     domain: &dyn Sdf<D>,
     nodes: &[Point<D>],
     measure: f64,
     outside: &[Point<D>],
     sites: &CellList<D>,
+    r2: f64,
     i: usize,
 ) -> Result<Vec<(u32, Point<D>, Point<D>, f64)>, EmbeddedError> {
     let xi = nodes[i];
     let mut near: Vec<u32> = Vec::new();
-    sites.for_each_within(&xi, |o| near.push(o));
+    sites.for_each_within(&xi, |o| {
+        if (outside[o as usize] - xi).norm_squared() < r2 {
+            near.push(o);
+        }
+    });
     near.sort_unstable();
     if near.is_empty() {
         // Rare fallback (a boundary cell with no site in the first shell): the nearest site.

@@ -25,6 +25,10 @@ use crate::Point;
 /// cloud's nodes; a site of the continuation, with linear index `l'` in the continued lattice,
 /// uses stream `site_count + l'`. Output order: the continued lattice's (first axis fastest).
 ///
+/// A graded lattice ([`CloudSpec::grading`]) is continued the same way, each root cell of the
+/// continuation refined by the rule of [`SpacingField::leaves`](crate::cloud::SpacingField::leaves):
+/// the outside sites are the leaves the restriction removed, at the local spacing.
+///
 /// # Errors
 /// [`EmbeddedError::InvalidRadius`] for a `width` that is not positive and finite,
 /// [`EmbeddedError::NotALattice`] for [`Layout::PoissonDisk`] (pass its own outside samples to
@@ -61,6 +65,10 @@ pub(super) fn continued_sites<const D: usize>(
     }
     let lattice = Lattice::centred(&bbox, h, spec.boundary == BoundaryMode::Fitted)?;
     let layers = (width / h).ceil() as usize + 1;
+    if let Some(field) = spec.spacing_field() {
+        let leaves = field.leaves(&lattice, layers, |x, _| keep(domain.distance(x)))?;
+        return Ok(leaves.into_iter().map(|(x, _)| x).collect());
+    }
     let counts: [usize; D] = std::array::from_fn(|a| lattice.counts[a] + 2 * layers);
     let total: usize = counts.iter().product();
     let original = lattice.site_count();

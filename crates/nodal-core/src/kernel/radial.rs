@@ -11,6 +11,8 @@ use crate::Point;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Kernel<const D: usize> {
     kind: KernelKind,
+    /// `σ_D`.
+    sigma: f64,
     support: f64,
     inv_support: f64,
     /// `σ_D / H^D`.
@@ -28,15 +30,33 @@ impl<const D: usize> Kernel<D> {
             return Err(KernelError::InvalidSupport(support));
         }
         let sigma = kind.sigma(D).ok_or(KernelError::UnsupportedDimension(D))?;
+        Ok(Self::scaled(kind, sigma, support))
+    }
+
+    /// The same kind with support radius `H = support`: equal to
+    /// `Kernel::new(self.kind(), support)`, without looking `σ_D` up again (for per-pair
+    /// supports `H_ij`).
+    ///
+    /// # Errors
+    /// [`KernelError::InvalidSupport`] for `H ≤ 0` or non-finite.
+    pub fn with_support(&self, support: f64) -> Result<Self, KernelError> {
+        if !(support > 0.0 && support.is_finite()) {
+            return Err(KernelError::InvalidSupport(support));
+        }
+        Ok(Self::scaled(self.kind, self.sigma, support))
+    }
+
+    fn scaled(kind: KernelKind, sigma: f64, support: f64) -> Self {
         let inv_support = 1.0 / support;
         let norm = sigma * inv_support.powi(D as i32);
-        Ok(Self {
+        Self {
             kind,
+            sigma,
             support,
             inv_support,
             norm,
             norm_deriv: norm * inv_support,
-        })
+        }
     }
 
     /// The kernel shape.
@@ -101,6 +121,16 @@ mod tests {
             Kernel::<4>::new(KernelKind::CubicSpline, 1.0),
             Err(KernelError::UnsupportedDimension(4))
         );
+    }
+
+    #[test]
+    fn with_support_equals_new() {
+        let k = Kernel::<2>::new(KernelKind::WendlandC2, 1.0).unwrap();
+        assert_eq!(
+            k.with_support(0.37),
+            Kernel::<2>::new(KernelKind::WendlandC2, 0.37)
+        );
+        assert_eq!(k.with_support(0.0), Err(KernelError::InvalidSupport(0.0)));
     }
 
     #[test]

@@ -63,7 +63,7 @@ impl<'a, const D: usize> Stencil<'a, D> {
             neighbours: neighbours.neighbours(i),
             value: &kernels.value[range.clone()],
             gradient: &kernels.gradient[range],
-            self_value: kernels.self_value,
+            self_value: kernels.self_value[i],
         }
     }
 

@@ -1,47 +1,98 @@
 //! Kernel values cached once per neighbour update (one entry per directed pair).
 
+use std::convert::Infallible;
+
 use rayon::prelude::*;
 
-use crate::kernel::Kernel;
+use crate::kernel::{Kernel, KernelError};
 use crate::neighbours::Neighbours;
 use crate::Point;
 
-/// `W_ij` and `∇W_ij = ∇_{x_i} W(|x_i − x_j|)` for every directed pair `k = (i, j)` of a stencil
-/// set, in CSR order, plus `W(0)` for the self term. Operators read these; they never re-evaluate
-/// the kernel.
+/// `W_ij` and `∇W_ij = ∇_{x_i} W(|x_i − x_j|, H_ij)` for every directed pair `k = (i, j)` of a
+/// stencil set, in CSR order, plus `W_ii = W(0, H_i)` for the self terms. Operators read these;
+/// they never re-evaluate the kernel.
+///
+/// With one support `H` ([`new`](Self::new)) `H_ij = H_i = H`; with per-node supports
+/// ([`variable`](Self::variable)) `H_ij = (H_i + H_j)/2`, the pair support of
+/// [`find_neighbours_variable`](crate::neighbours::find_neighbours_variable). Either way
+/// `W_ij = W_ji` and `∇W_ij = −∇W_ji` exactly: `x_i − x_j` is the exact negation of
+/// `x_j − x_i`, its norm is the same, and `H_i + H_j = H_j + H_i` in floating point.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PairKernels<const D: usize> {
     /// `W_ij` per pair.
     pub value: Vec<f64>,
     /// `∇W_ij` per pair.
     pub gradient: Vec<Point<D>>,
-    /// `W(0)`.
-    pub self_value: f64,
+    /// `W_ii = W(0, H_i)` per node.
+    pub self_value: Vec<f64>,
 }
 
 impl<const D: usize> PairKernels<D> {
     /// Evaluates `kernel` on every pair of `neighbours` (parallel; identical to serial).
     pub fn new(points: &[Point<D>], neighbours: &Neighbours, kernel: &Kernel<D>) -> Self {
+        let (value, gradient) = Self::pairs(neighbours, |i, j| {
+            Ok::<_, Infallible>(kernel.value_and_gradient(&(points[i] - points[j])))
+        })
+        .unwrap_or_else(|e| match e {});
+        Self {
+            value,
+            gradient,
+            self_value: vec![kernel.value(0.0); neighbours.node_count()],
+        }
+    }
+
+    /// Evaluates the kind of `kernel` with the pair support `H_ij = (H_i + H_j)/2`,
+    /// `H_i = supports[i]`, on every pair of `neighbours`, and `W(0, H_i)` at every node
+    /// (parallel; identical to serial).
+    ///
+    /// # Errors
+    /// [`KernelError::InvalidSupport`] for an `H_i` that is not positive and finite.
+    ///
+    /// # Panics
+    /// If `supports` or `points` is shorter than the node count of `neighbours`.
+    pub fn variable(
+        points: &[Point<D>],
+        neighbours: &Neighbours,
+        kernel: &Kernel<D>,
+        supports: &[f64],
+    ) -> Result<Self, KernelError> {
+        let self_value = supports
+            .iter()
+            .map(|&h| kernel.with_support(h).map(|k| k.value(0.0)))
+            .collect::<Result<_, _>>()?;
+        let (value, gradient) = Self::pairs(neighbours, |i, j| {
+            let pair = kernel.with_support(0.5 * (supports[i] + supports[j]))?;
+            Ok(pair.value_and_gradient(&(points[i] - points[j])))
+        })?;
+        Ok(Self {
+            value,
+            gradient,
+            self_value,
+        })
+    }
+
+    /// `(W_ij, ∇W_ij)` from `pair(i, j)` for every directed pair, in CSR order.
+    fn pairs<E: Send>(
+        neighbours: &Neighbours,
+        pair: impl Fn(usize, usize) -> Result<(f64, Point<D>), E> + Sync,
+    ) -> Result<(Vec<f64>, Vec<Point<D>>), E> {
         let rows: Vec<(Vec<f64>, Vec<Point<D>>)> = (0..neighbours.node_count())
             .into_par_iter()
             .map(|i| {
-                neighbours
+                let row: Result<Vec<(f64, Point<D>)>, E> = neighbours
                     .neighbours(i)
                     .iter()
-                    .map(|&j| kernel.value_and_gradient(&(points[i] - points[j as usize])))
-                    .unzip()
+                    .map(|&j| pair(i, j as usize))
+                    .collect();
+                row.map(|r| r.into_iter().unzip())
             })
-            .collect();
+            .collect::<Result<_, E>>()?;
         let mut value = Vec::with_capacity(neighbours.pair_count());
         let mut gradient = Vec::with_capacity(neighbours.pair_count());
         for (v, g) in rows {
             value.extend(v);
             gradient.extend(g);
         }
-        Self {
-            value,
-            gradient,
-            self_value: kernel.value(0.0),
-        }
+        Ok((value, gradient))
     }
 }

@@ -1,6 +1,6 @@
 //! Dimension dispatch for the Voronoi cells: exact clipping in 2D, a sub-grid in 3D.
 
-use super::{voronoi_cells_2d_cracked, voronoi_cells_3d, VolumeError, VoronoiCells};
+use super::{voronoi_cells_2d_cracked, voronoi_cells_2d_reach, voronoi_cells_3d, VolumeError, VoronoiCells};
 use crate::geometry::{Crack, Sdf};
 use crate::neighbours::Neighbours;
 use crate::Point;
@@ -10,8 +10,10 @@ use crate::Point;
 pub struct Dim<const D: usize>;
 
 /// Voronoi cells clipped by `Ω` in dimension `D`: [`voronoi_cells_2d_cracked`] (exact; the
-/// sample count is ignored) or [`voronoi_cells_3d`] (sub-grid of `samples_per_spacing` cells per
-/// spacing; cracks are 2D only and give [`VolumeError::CracksIn3d`]).
+/// sample count is ignored), or [`voronoi_cells_2d_reach`] when `reach` gives the per-node
+/// reach of variable-support stencils; [`voronoi_cells_3d`] (sub-grid of `samples_per_spacing`
+/// cells per spacing, owners by a global nearest-node search, so `reach` is not needed; cracks
+/// are 2D only and give [`VolumeError::CracksIn3d`]).
 pub trait VoronoiCellsIn<const D: usize> {
     /// See the trait documentation.
     fn voronoi_cells(
@@ -20,6 +22,7 @@ pub trait VoronoiCellsIn<const D: usize> {
         domain: &dyn Sdf<D>,
         samples_per_spacing: usize,
         cracks: &[Crack],
+        reach: Option<&[f64]>,
     ) -> Result<VoronoiCells<D>, VolumeError>;
 }
 
@@ -30,8 +33,12 @@ impl VoronoiCellsIn<2> for Dim<2> {
         domain: &dyn Sdf<2>,
         _samples_per_spacing: usize,
         cracks: &[Crack],
+        reach: Option<&[f64]>,
     ) -> Result<VoronoiCells<2>, VolumeError> {
-        voronoi_cells_2d_cracked(points, neighbours, domain, cracks)
+        match reach {
+            Some(reach) => voronoi_cells_2d_reach(points, neighbours, domain, cracks, reach),
+            None => voronoi_cells_2d_cracked(points, neighbours, domain, cracks),
+        }
     }
 }
 
@@ -42,6 +49,7 @@ impl VoronoiCellsIn<3> for Dim<3> {
         domain: &dyn Sdf<3>,
         samples_per_spacing: usize,
         cracks: &[Crack],
+        _reach: Option<&[f64]>,
     ) -> Result<VoronoiCells<3>, VolumeError> {
         if !cracks.is_empty() {
             return Err(VolumeError::CracksIn3d);

@@ -5,6 +5,7 @@
 //!   tolerance-driven refinement of curved arcs: `V_i = |cell_i ∩ Ω|`,
 //!   `Γ_i = ∫_{∂Ω ∩ cell_i} n dS`, `s_i = ∫_{∂Ω ∩ cell_i} dS`;
 //!   [`voronoi_cells_2d_cracked`] also cuts the cells by cracks, whose faces join `∂Ω`;
+//!   [`voronoi_cells_2d_reach`] certifies the cells of variable-support stencils node by node;
 //! * [`voronoi_cells_3d`] — the same quantities in 3D by a background sub-grid;
 //! * [`fix_boundary_weights`] — the minimal-norm change of the `s_b` that enforces the
 //!   geometric precondition `Σ_b s_b n_b = 0`, `Σ_b s_b n_b ⊗ x_b = (Σ_i V_i) I`;
@@ -40,7 +41,7 @@ pub use error::VolumeError;
 pub use fix::{fix_boundary_weights, precondition_gap, PreconditionGap};
 pub use node_boundary::{node_boundary_terms, NodeBoundary};
 pub use shepard::shepard_volumes;
-pub use voronoi2d::{voronoi_cells_2d, voronoi_cells_2d_cracked};
+pub use voronoi2d::{voronoi_cells_2d, voronoi_cells_2d_cracked, voronoi_cells_2d_reach};
 pub use voronoi3d::voronoi_cells_3d;
 
 use crate::neighbours::Neighbours;

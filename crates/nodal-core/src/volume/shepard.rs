@@ -5,9 +5,9 @@ use rayon::prelude::*;
 use crate::neighbours::Neighbours;
 use crate::operator::PairKernels;
 
-/// Shepard (number-density) volumes `V_i = 1 / (W(0) + Σ_{j ∈ N(i)} W_ij)`.
+/// Shepard (number-density) volumes `V_i = 1 / (W_ii + Σ_{j ∈ N(i)} W_ij)`.
 ///
-/// The sum runs over the stencil, self term included (`W(0) = kernels.self_value`). On an
+/// The sum runs over the stencil, self term included (`W_ii = kernels.self_value[i]`). On an
 /// infinite lattice of step `h` this is `h^D` up to the kernel's discretisation error; near a
 /// free boundary the missing neighbours make `V_i` too large. One gather per node, summed in CSR
 /// order: the parallel result equals the serial one bit for bit.
@@ -23,7 +23,7 @@ pub fn shepard_volumes<const D: usize>(
         .into_par_iter()
         .map(|i| {
             let sum: f64 = kernels.value[offsets[i]..offsets[i + 1]].iter().sum();
-            1.0 / (kernels.self_value + sum)
+            1.0 / (kernels.self_value[i] + sum)
         })
         .collect()
 }

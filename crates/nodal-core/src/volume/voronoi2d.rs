@@ -71,18 +71,46 @@ pub fn voronoi_cells_2d_cracked(
     cracks: &[Crack],
 ) -> Result<VoronoiCells<2>, VolumeError> {
     check_inputs(points, neighbours)?;
+    let rho = (0..points.len())
+        .into_par_iter()
+        .map(|i| stencil_radius(points, neighbours, i))
+        .reduce(|| 0.0, f64::max);
+    voronoi_cells_2d_reach(points, neighbours, domain, cracks, &vec![rho; points.len()])
+}
+
+/// [`voronoi_cells_2d_cracked`] of stencils whose reach differs from node to node: every node
+/// within `reach[i] = ρ_i` of `x_i` is in `N(i)` (variable-support stencils
+/// `|x_j − x_i| < (H_i + H_j)/2` have `ρ_i = (H_i + min_j H_j)/2`). Node `i`'s cell is cut
+/// from the square of half-width `ρ_i` and certified when it lies within `ρ_i / 2` of `x_i`
+/// (any node outside `N(i)` is at least `ρ_i` away, so its bisector is beyond `ρ_i / 2`).
+/// [`voronoi_cells_2d_cracked`] is this with `ρ_i = ρ` for every node.
+///
+/// # Errors
+/// Those of [`voronoi_cells_2d_cracked`], and [`VolumeError::LengthMismatch`] if `reach` and
+/// `points` differ in length.
+pub fn voronoi_cells_2d_reach(
+    points: &[Point<2>],
+    neighbours: &Neighbours,
+    domain: &dyn Sdf<2>,
+    cracks: &[Crack],
+    reach: &[f64],
+) -> Result<VoronoiCells<2>, VolumeError> {
+    check_inputs(points, neighbours)?;
+    if reach.len() != points.len() {
+        return Err(VolumeError::LengthMismatch {
+            what: "stencil reach",
+            len: reach.len(),
+            expected: points.len(),
+        });
+    }
     let features: Vec<Point<2>> = domain
         .feature_points()
         .into_iter()
         .filter(|f| domain.distance(f).abs() <= 1e-12 * f.amax().max(1.0))
         .collect();
-    let rho = (0..points.len())
-        .into_par_iter()
-        .map(|i| stencil_radius(points, neighbours, i))
-        .reduce(|| 0.0, f64::max);
     let pieces: Vec<(ClippedCell, Vec<Beyond>)> = (0..points.len())
         .into_par_iter()
-        .map(|i| cell_of(points, neighbours, domain, &features, cracks, rho, i))
+        .map(|i| cell_of(points, neighbours, domain, &features, cracks, reach[i], i))
         .collect::<Result<_, _>>()?;
     let mut cells: Vec<ClippedCell> = pieces.iter().map(|p| p.0).collect();
     for (i, (_, beyond)) in pieces.iter().enumerate() {
