@@ -22,6 +22,7 @@ fn bench_domain<const D: usize>(
                 spacing: h,
                 layout: *layout,
                 boundary: *boundary,
+                grading: None,
             };
             let count = generate(&domain as &dyn Sdf<D>, &spec).unwrap().len();
             g.throughput(Throughput::Elements(count as u64));

@@ -44,6 +44,7 @@ impl Setup {
                 seed: 1,
             },
             boundary: BoundaryMode::Fitted,
+            grading: None,
         };
         let cloud = generate(&domain, &spec).unwrap();
         let kernel = Kernel::<2>::new(KernelKind::WendlandC2, 2.6 * h).unwrap();
@@ -94,6 +95,7 @@ impl Setup {
             gradient: &self.gradient,
             boundary: &self.boundary,
             spacing: self.spacing,
+            node_spacing: None,
         }
     }
 

@@ -28,6 +28,7 @@ fn jittered_lattice<const D: usize>(n: usize) -> (Vec<Point<D>>, f64) {
             seed: 1,
         },
         boundary: BoundaryMode::Embedded,
+        grading: None,
     };
     (generate(&domain, &spec).expect("valid spec").points, h)
 }

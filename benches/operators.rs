@@ -42,7 +42,7 @@ where
     .unwrap();
     let kernels = PairKernels::new(&cloud.points, &neighbours, &kernel);
     let wide = find_neighbours(&cloud.points, 3.2 * h, SearchMethod::CellList, true).unwrap();
-    let cells = Dim::<D>::voronoi_cells(&cloud.points, &wide, domain, 4, &[]).unwrap();
+    let cells = Dim::<D>::voronoi_cells(&cloud.points, &wide, domain, 4, &[], None).unwrap();
     let boundary =
         node_boundary_terms(&cloud.points, &cells.boundary, cells.volumes.iter().sum()).unwrap();
     let volumes = cells.volumes;
@@ -86,6 +86,7 @@ where
                 seed: 1,
             },
             boundary: BoundaryMode::Fitted,
+            grading: None,
         };
         let cloud = generate(&domain as &dyn Sdf<D>, &spec).unwrap();
         group.throughput(Throughput::Elements(cloud.len() as u64));

@@ -45,6 +45,7 @@ fn pipeline(h: f64) -> f64 {
             seed: 1,
         },
         boundary: BoundaryMode::Fitted,
+        grading: None,
     };
     let cloud = generate(&domain, &lattice).unwrap();
     let kernel = Kernel::<2>::new(KernelKind::WendlandC2, 2.6 * h).unwrap();
@@ -86,6 +87,7 @@ fn pipeline(h: f64) -> f64 {
         gradient: &d.gradient,
         boundary: &samples,
         spacing: h,
+        node_spacing: None,
     };
     let problem = Diffusion {
         conductivity: 1.0,

@@ -57,6 +57,7 @@ fn main() {
             seed: 1,
         },
         boundary: BoundaryMode::Embedded,
+        grading: None,
     };
     let jittered = generate(&disk, &spec).expect("valid spec");
 

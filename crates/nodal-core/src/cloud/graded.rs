@@ -72,8 +72,9 @@ impl SpacingField<'_> {
     /// `o + h k` of the cell-centred `lattice`, `k_a ∈ [−layers, n_a + layers)` (computed as in
     /// [`Lattice::site`], so the root sites inside the lattice are bitwise its sites). A cell of
     /// edge `s` and centre `c` is split into its `2^D` children (centres `c ± s/4`, first axis
-    /// fastest, `−` first) while `s > √2 · h(c)`, so a leaf's edge is `h(c)` rounded to the
-    /// nearest `h / 2^ℓ` in log scale: `h(c)/√2 < s ≤ √2 h(c)` (or `s = h` where `h(c) ≥ h/√2`).
+    /// fastest, `−` first) while `s > √2 · h(c)`, so a leaf's edge is `h(x)` rounded to the
+    /// nearest `h / 2^ℓ` in log scale: `s ≤ √2 h(c)` at its centre `c`, and `s > h(c')/√2` at
+    /// its parent's centre `c'` (`|c − c'| = s/√2`), unless `s = h`.
     /// A constant `g ≥ 1/√2` splits nothing: the leaves are the lattice's sites. Root cells run
     /// in parallel and the result is collected in root order, each root's leaves depth first:
     /// the same on every thread count.

@@ -362,3 +362,5 @@ impl<const D: usize> PointCloud<D> {
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_graded;

@@ -7,11 +7,7 @@ fn unit_square() -> Cuboid<2> {
 }
 
 fn spec(spacing: f64, layout: Layout, boundary: BoundaryMode) -> CloudSpec {
-    CloudSpec {
-        spacing,
-        layout,
-        boundary,
-    }
+    CloudSpec::uniform(spacing, layout, boundary)
 }
 
 fn min_distance<const D: usize>(points: &[Point<D>]) -> f64 {

@@ -46,6 +46,7 @@ mod tests {
                 spacing: h,
                 layout: crate::cloud::Layout::Lattice,
                 boundary: crate::cloud::BoundaryMode::Embedded,
+                grading: None,
             },
         )
         .unwrap();

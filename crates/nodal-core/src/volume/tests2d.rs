@@ -35,6 +35,7 @@ pub(super) fn cells_2d(
         spacing: h,
         layout,
         boundary,
+        grading: None,
     };
     let cloud = generate(domain, &spec).unwrap();
     // Jittered embedded clouds need H = 3h for certification (see `voronoi_cells_2d`).
@@ -174,6 +175,7 @@ fn too_small_a_stencil_is_reported() {
             spacing: h,
             layout: Layout::Lattice,
             boundary: BoundaryMode::Fitted,
+            grading: None,
         },
     )
     .unwrap();

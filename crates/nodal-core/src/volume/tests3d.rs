@@ -18,6 +18,7 @@ pub(super) fn cells_3d(
         spacing: h,
         layout,
         boundary: BoundaryMode::Fitted,
+        grading: None,
     };
     let cloud = generate(domain, &spec).unwrap();
     let nb = find_neighbours(&cloud.points, 2.6 * h, SearchMethod::CellList, true).unwrap();
@@ -108,6 +109,7 @@ fn invalid_samples_are_rejected() {
             spacing: 0.25,
             layout: Layout::Lattice,
             boundary: BoundaryMode::Fitted,
+            grading: None,
         },
     )
     .unwrap();

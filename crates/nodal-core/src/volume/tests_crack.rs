@@ -17,6 +17,7 @@ fn cracked(h: f64, layout: Layout, y0: f64) -> (PointCloud<2>, VoronoiCells<2>) 
         spacing: h,
         layout,
         boundary: BoundaryMode::Embedded,
+        grading: None,
     };
     let cloud = generate(&plate(), &spec).unwrap();
     let nb = find_neighbours(&cloud.points, 3.0 * h, SearchMethod::CellList, true).unwrap();

@@ -38,6 +38,7 @@ impl<const D: usize> Fixture<D> {
             gradient: &self.gradient,
             boundary: &self.boundary,
             spacing: self.spacing,
+            node_spacing: None,
         }
     }
 }
@@ -50,7 +51,7 @@ where
     let mut radius = 3.2 * h;
     loop {
         let nb = find_neighbours(points, radius, SearchMethod::CellList, true).unwrap();
-        match Dim::<D>::voronoi_cells(points, &nb, domain, 8, &[]) {
+        match Dim::<D>::voronoi_cells(points, &nb, domain, 8, &[], None) {
             Err(VolumeError::UncertifiedCell { .. }) => radius *= 1.5,
             other => return other.unwrap(),
         }
@@ -74,6 +75,7 @@ where
         spacing: h,
         layout: Layout::Jittered { jitter: 0.25, seed },
         boundary: BoundaryMode::Fitted,
+        grading: None,
     };
     let cloud = generate(&domain, &spec).unwrap();
     let points = cloud.points;
@@ -122,6 +124,7 @@ pub fn embedded_disk(h: f64, seed: u64, kind: GradientKind, corrected: bool) -> 
         spacing: h,
         layout: Layout::Jittered { jitter: 0.2, seed },
         boundary: BoundaryMode::Embedded,
+        grading: None,
     };
     let points = generate(&domain, &spec).unwrap().points;
     let kernel = Kernel::<2>::new(KernelKind::WendlandC2, 3.0 * h).unwrap();

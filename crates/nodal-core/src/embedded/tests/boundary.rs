@@ -11,6 +11,7 @@ fn continued_lattice_reproduces_the_generator_bit_for_bit() {
             spacing: 0.05,
             layout,
             boundary: BoundaryMode::Embedded,
+            grading: None,
         };
         let cloud = generate(&disk(), &spec).unwrap();
         let inside = sites::continued_sites(&disk(), &spec, 0.1, |phi| phi < 0.0).unwrap();

@@ -69,6 +69,7 @@ impl<const D: usize> Setup<D> {
             spacing: h,
             layout,
             boundary: BoundaryMode::Embedded,
+            grading: None,
         };
         let cloud = generate(domain, &spec).unwrap();
         let kernel = Kernel::<D>::new(KernelKind::WendlandC2, SUPPORT_RATIO * h).unwrap();

@@ -46,6 +46,7 @@ impl<const D: usize> Setup<D> {
             spacing: h,
             layout,
             boundary,
+            grading: None,
         };
         Self::from_cloud(generate(&domain, &spec).unwrap(), volumes)
     }
@@ -66,7 +67,7 @@ impl<const D: usize> Setup<D> {
             Volumes::Shepard => (0..cloud.len())
                 .map(|i| {
                     let range = neighbours.offsets()[i]..neighbours.offsets()[i + 1];
-                    1.0 / (kernels.self_value + kernels.value[range].iter().sum::<f64>())
+                    1.0 / (kernels.self_value[i] + kernels.value[range].iter().sum::<f64>())
                 })
                 .collect(),
         };
