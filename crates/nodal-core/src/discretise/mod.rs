@@ -8,6 +8,8 @@
 
 mod boundary;
 mod error;
+#[cfg(test)]
+mod tests;
 
 use std::time::Instant;
 

@@ -96,3 +96,69 @@ impl<const D: usize> PairKernels<D> {
         Ok((value, gradient))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    use super::*;
+    use crate::kernel::KernelKind;
+    use crate::neighbours::find_neighbours_variable;
+    use crate::operator::reverse_pairs;
+
+    /// 300 random points of the unit square with supports `H_i ∈ [0.08, 0.3)`.
+    fn random_cloud() -> (Vec<Point<2>>, Vec<f64>) {
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        (0..300)
+            .map(|_| {
+                let x = Point::<2>::from([rng.random::<f64>(), rng.random::<f64>()]);
+                (x, rng.random_range(0.08..0.3))
+            })
+            .unzip()
+    }
+
+    #[test]
+    fn variable_pair_kernels_are_symmetric_and_their_gradients_antisymmetric() {
+        let (points, supports) = random_cloud();
+        let neighbours = find_neighbours_variable(&points, &supports, true).unwrap();
+        let kernel = Kernel::<2>::new(KernelKind::WendlandC2, 1.0).unwrap();
+        let k = PairKernels::variable(&points, &neighbours, &kernel, &supports).unwrap();
+        let reverse = reverse_pairs(&neighbours);
+        for (p, &q) in reverse.iter().enumerate() {
+            assert_eq!(k.value[p], k.value[q]);
+            assert_eq!(k.gradient[p], -k.gradient[q]);
+            assert!(k.value[p] > 0.0, "pair {p} is inside its support");
+        }
+        for (i, &h) in supports.iter().enumerate() {
+            assert_eq!(k.self_value[i], kernel.with_support(h).unwrap().value(0.0));
+        }
+        let i = 17;
+        let start = neighbours.offsets()[i];
+        for (n, &j) in neighbours.neighbours(i).iter().enumerate() {
+            let pair = Kernel::<2>::new(
+                KernelKind::WendlandC2,
+                0.5 * (supports[i] + supports[j as usize]),
+            )
+            .unwrap();
+            let expected = pair.value_and_gradient(&(points[i] - points[j as usize]));
+            assert_eq!((k.value[start + n], k.gradient[start + n]), expected);
+        }
+    }
+
+    #[test]
+    fn one_support_gives_the_uniform_pair_kernels() {
+        let (points, _) = random_cloud();
+        let supports = vec![0.15; points.len()];
+        let neighbours = find_neighbours_variable(&points, &supports, false).unwrap();
+        let kernel = Kernel::<2>::new(KernelKind::QuinticSpline, 0.15).unwrap();
+        let variable = PairKernels::variable(&points, &neighbours, &kernel, &supports).unwrap();
+        assert_eq!(variable, PairKernels::new(&points, &neighbours, &kernel));
+        let mut bad = supports;
+        bad[3] = -1.0;
+        assert_eq!(
+            PairKernels::variable(&points, &neighbours, &kernel, &bad),
+            Err(KernelError::InvalidSupport(-1.0))
+        );
+    }
+}

@@ -23,6 +23,24 @@ fn continued_lattice_reproduces_the_generator_bit_for_bit() {
     }
 }
 
+#[test]
+fn continued_graded_lattice_reproduces_the_graded_generator() {
+    let spec = CloudSpec {
+        grading: Some(
+            crate::expression::Expression::parse("min(1, 0.25 + 2*abs(x - 0.5))").unwrap(),
+        ),
+        ..CloudSpec::uniform(0.05, Layout::Lattice, BoundaryMode::Embedded)
+    };
+    let cloud = generate(&disk(), &spec).unwrap();
+    assert!(cloud.node_spacing.as_ref().unwrap().contains(&0.0125));
+    let inside = sites::continued_sites(&disk(), &spec, 0.1, |phi| phi < 0.0).unwrap();
+    assert_eq!(inside, cloud.points);
+    let outside = lattice_outside_sites(&disk(), &spec, 0.1).unwrap();
+    assert!(outside
+        .iter()
+        .all(|x| (0.0..0.1).contains(&disk().distance(x))));
+}
+
 /// Prints `|Σ s_b − |∂Ω|| / |∂Ω|`, `|Σ_b Γ_b| / Σ s_b` and the precondition gaps before and
 /// after the fix, and checks `Σ s_b = Σ s_i`, the fixed precondition and `s_b ≥ 0`.
 fn report<const D: usize>(label: &str, s: &Setup<D>, perimeter: f64, volume: f64) {
