@@ -235,6 +235,13 @@ fn bad_input_exits_2_naming_the_key() {
             vec![],
             vec!["domain", "empty"],
         ),
+        (SQUARE.to_string(), vec!["--set", "cloud.layout=lattice", "--set", "cloud.grading=\"1 +\""], vec!["cloud.grading", "1 +"]),
+        (SQUARE.to_string(), vec!["--set", "cloud.layout=lattice", "--set", "cloud.grading=\"1 + t\""], vec!["cloud.grading", "t"]),
+        (SQUARE.to_string(), vec!["--set", "cloud.layout=lattice", "--set", "cloud.grading=\"x - 0.5\""], vec!["cloud.grading", "positive"]),
+        (SQUARE.to_string(), vec!["--set", "cloud.layout=lattice", "--set", "cloud.grading=\"1e-9\""], vec!["cloud.grading", "--max-nodes"]),
+        (SQUARE.to_string(), vec!["--set", "cloud.layout=lattice", "--set", "cloud.grading=\"min(1, 1e-9 + 10*(x - 0.5)^2)\""], vec!["cloud.grading", "h/2^10"]),
+        (SQUARE.to_string(), vec!["--set", "cloud.grading=\"0.5\""], vec!["cloud.grading", "lattice"]),
+        (SQUARE.to_string(), vec!["--set", "cloud.layout=lattice", "--set", "cloud.boundary=fitted", "--set", "cloud.grading=\"0.5\""], vec!["cloud.grading", "embedded"]),
         (SQUARE.replace("[case]", "[case]\n[case]"), vec![], vec!["line"]),
         (SQUARE.to_string(), vec!["--set", "nokey"], vec!["KEY=VALUE"]),
     ];

@@ -43,6 +43,34 @@ fn patch_tests_are_exact_when_corrected_and_wrong_when_not() {
     }
 }
 
+/// The embedded patch tests on graded lattices (spacing `h/4` on the line `x = 0.5`, growing to
+/// `h` at `|x − 0.5| = 3/8`): per-node supports `H_i`, pair supports `(H_i + H_j)/2`, per-node
+/// Voronoi reach and pair radii keep the corrected operators exact (measured 4e-14, 6e-14),
+/// and without the correction the error is about 20 %.
+#[test]
+fn graded_patch_tests_are_exact_when_corrected_and_wrong_when_not() {
+    let graded = [
+        "--set",
+        "cloud.layout=lattice",
+        "--set",
+        r#"cloud.grading="min(1, 0.25 + 2*abs(x - 0.5))""#,
+    ];
+    for case in [
+        "cases/patch_diffusion_2d_embedded.toml",
+        "cases/patch_elasticity_2d_embedded.toml",
+    ] {
+        let corrected = run_summary(case, &graded);
+        assert_eq!(metric(&corrected, "nodes"), 926.0, "{case}");
+        let error = metric(&corrected, "error_max_rel");
+        assert!(error <= 1e-9, "{case}: corrected max error {error:.3e}");
+        let mut plain_args = graded.to_vec();
+        plain_args.extend(["--set", "operators.correction=none"]);
+        let plain = run_summary(case, &plain_args);
+        let error = metric(&plain, "error_max_rel");
+        assert!(error >= 1e-2, "{case}: uncorrected max error {error:.3e}");
+    }
+}
+
 /// `VALIDATION.md`: corrected L2 rate ≥ 1.7 and H1 rate ≥ 0.85; uncorrected error > 30 % at the
 /// finest spacing or L2 rate < 0.8.
 #[test]
@@ -72,13 +100,44 @@ fn peterson_gross(t: f64) -> f64 {
     (3.0 - 3.13 * t + 3.66 * t * t - 1.53 * t * t * t) / (1.0 - t)
 }
 
-/// The plate with a hole converges: the error against the converged FE value for this geometry
-/// (3.1525, curved P2 on 2.6e5 nodes, `VALIDATION.md`) falls at every refinement, and the finest
-/// run (76k nodes on the quarter plate) is within 1 % of Peterson's handbook fit (3.135). At the
-/// issue's 1300-node budget the uniform cloud is far from it (1.96): a graded cloud would be
-/// needed. Heavy: run with `cargo test --release --test statics -- --ignored`.
+/// The issue's acceptance point: `cases/plate_with_hole.toml`, a lattice graded as
+/// `h(r) = r/16` from the hole (`h_min = R/16`) to the far-field `0.05`, has at most 1300 nodes
+/// (967) and `K_tg` within 2.3 % of Peterson's 3.135 (measured 3.0845, −1.6 %). The uniform
+/// cloud of 1187 nodes gives 1.957 (−38 %). The margin is not large: other gradings of the same
+/// budget scatter by several per cent (see the case file), so this checks the case as given.
 #[test]
-#[ignore = "heavy: 76k nodes, run in release"]
+fn plate_with_hole_graded_meets_the_issue_budget() {
+    let reference = peterson_gross(0.2);
+    let s = run_summary("cases/plate_with_hole.toml", &[]);
+    let nodes = metric(&s, "nodes");
+    assert!(nodes <= 1300.0, "{nodes} nodes");
+    let k = metric(&s, "stress_concentration");
+    assert!(
+        (k / reference - 1.0).abs() <= 0.023,
+        "K = {k} with {nodes} nodes"
+    );
+    let uniform = run_summary("cases/plate_with_hole.toml", &UNIFORM_1187);
+    assert_eq!(metric(&uniform, "nodes"), 1187.0);
+    let k = metric(&uniform, "stress_concentration");
+    assert!((k / reference - 1.0).abs() > 0.3, "uniform K = {k}");
+}
+
+/// The lattice of the same case at `h = 0.025` (1187 nodes), through the graded path with `g = 1`
+/// (K = 1.957, equal to the uniform path to 1e-12).
+const UNIFORM_1187: [&str; 4] = [
+    "--set",
+    "cloud.spacing=0.025",
+    "--set",
+    r#"cloud.grading="1""#,
+];
+
+/// The plate with a hole converges: the error against the converged FE value for this geometry
+/// (3.1525, curved P2 on 2.6e5 nodes, `VALIDATION.md`) falls at every refinement of the graded
+/// cloud (the grading of `plate_with_hole.toml` at every spacing, 236 to 63k nodes), and the
+/// finest run is within 1 % of Peterson's handbook fit (3.135). Heavy: run with
+/// `cargo test --release --test statics -- --ignored`.
+#[test]
+#[ignore = "heavy: 63k nodes, run in release"]
 fn plate_with_hole_converges_to_the_handbook_value() {
     let reference = peterson_gross(0.2);
     assert!((reference - 3.135).abs() < 1e-3);

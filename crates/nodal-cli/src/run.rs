@@ -153,10 +153,14 @@ fn build_clouds<const D: usize>(
             for spec in &specs {
                 let estimate = estimate_node_count(domain, spec).map_err(cloud_error)?;
                 if estimate > max_nodes as f64 {
+                    let (key, graded) = match spec.grading {
+                        Some(_) => ("cloud.grading", " with this grading"),
+                        None => (key, ""),
+                    };
                     return Err(InputError::key(
                         key,
                         format!(
-                            "spacing {} gives about {estimate:.3e} nodes, more than --max-nodes {max_nodes}",
+                            "spacing {}{graded} gives about {estimate:.3e} nodes, more than --max-nodes {max_nodes}",
                             spec.spacing
                         ),
                     ));
@@ -343,6 +347,10 @@ where
         let mut metrics = evaluation.metrics;
         let mut fields = evaluation.fields;
         metrics.insert("spacing".into(), cloud.spacing);
+        if let Some(spacings) = &cloud.node_spacing {
+            let finest = spacings.iter().copied().fold(f64::INFINITY, f64::min);
+            metrics.insert("spacing_min".into(), finest);
+        }
         if let Some(m) = domain_measure {
             metrics.insert("domain_measure".into(), m);
         }

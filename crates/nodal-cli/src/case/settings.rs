@@ -11,8 +11,8 @@ use nodal_core::neighbours::SearchMethod;
 use nodal_core::operator::GradientKind;
 
 use super::schema::{
-    BoundaryName, CaseFile, CloudSection, CorrectionName, EmbeddedBoundaryName, GradientName, KernelName,
-    LayoutName, Problem, SearchName, VolumesName,
+    BoundaryName, CaseFile, CloudSection, CorrectionName, EmbeddedBoundaryName, GradientName,
+    KernelName, LayoutName, Problem, SearchName, VolumesName,
 };
 use super::settings_solve::StaticSettings;
 use crate::error::InputError;

@@ -5,7 +5,8 @@ use std::time::Instant;
 use anyhow::Context;
 use nodal_core::cloud::PointCloud;
 use nodal_core::kernel::Kernel;
-use nodal_core::neighbours::{find_neighbours, Neighbours, SearchMethod};
+use nodal_core::neighbours::{find_neighbours, find_neighbours_variable, Neighbours, SearchMethod};
+use nodal_core::operator::PairKernels;
 use rayon::prelude::*;
 
 use super::{node_fields, Evaluation};
@@ -19,11 +20,14 @@ pub fn evaluate<const D: usize>(
     search: SearchMethod,
 ) -> anyhow::Result<Evaluation> {
     let start = Instant::now();
-    let neighbours = find_neighbours(&cloud.points, kernel.support(), search, true)
-        .context("neighbour search")?;
+    let neighbours = match supports(cloud, kernel) {
+        None => find_neighbours(&cloud.points, kernel.support(), search, true),
+        Some(supports) => find_neighbours_variable(&cloud.points, &supports, true),
+    }
+    .context("neighbour search")?;
     let search_seconds = start.elapsed().as_secs_f64();
     let start = Instant::now();
-    let shepard = shepard_sums(cloud, &neighbours, kernel);
+    let shepard = shepard_sums(cloud, &neighbours, kernel)?;
     let metrics = metrics(cloud, &neighbours, &shepard);
     let fields = fields(cloud, &neighbours, shepard);
     Ok(Evaluation {
@@ -36,17 +40,47 @@ pub fn evaluate<const D: usize>(
     })
 }
 
+/// `H_i = H h_i / h` of a graded cloud (`kernel` has the support `H` of the nominal `h`).
+fn supports<const D: usize>(cloud: &PointCloud<D>, kernel: &Kernel<D>) -> Option<Vec<f64>> {
+    let spacings = cloud.node_spacing.as_ref()?;
+    Some(
+        spacings
+            .iter()
+            .map(|h| kernel.support() * (h / cloud.spacing))
+            .collect(),
+    )
+}
+
 /// Shepard sums `σ_i = Σ_{j ∈ N(i) ∪ {i}} V W_ij` with the lattice volume `V = h^D` (a
 /// placeholder until nodal volumes exist): about 1 inside a uniform cloud, about 1/2 on a flat
-/// boundary. One gather per node, so serial and parallel results are identical.
+/// boundary. On a graded cloud `σ_i = Σ_{j ∈ N(i) ∪ {i}} h_j^D W(r_ij, H_ij)`. One gather per
+/// node, so serial and parallel results are identical.
 pub fn shepard_sums<const D: usize>(
     cloud: &PointCloud<D>,
     neighbours: &Neighbours,
     kernel: &Kernel<D>,
-) -> Vec<f64> {
+) -> anyhow::Result<Vec<f64>> {
+    if let Some(supports) = supports(cloud, kernel) {
+        let pairs = PairKernels::variable(&cloud.points, neighbours, kernel, &supports)
+            .context("pair kernels")?;
+        let volume = |i: usize| cloud.spacing_of(i).powi(D as i32);
+        return Ok((0..cloud.len())
+            .into_par_iter()
+            .map(|i| {
+                let range = neighbours.offsets()[i]..neighbours.offsets()[i + 1];
+                let sum: f64 = neighbours
+                    .neighbours(i)
+                    .iter()
+                    .zip(&pairs.value[range])
+                    .map(|(&j, w)| volume(j as usize) * w)
+                    .sum();
+                volume(i) * pairs.self_value[i] + sum
+            })
+            .collect());
+    }
     let volume = cloud.spacing.powi(D as i32);
     let w0 = kernel.value(0.0);
-    (0..cloud.len())
+    Ok((0..cloud.len())
         .into_par_iter()
         .map(|i| {
             let xi = cloud.points[i];
@@ -57,7 +91,7 @@ pub fn shepard_sums<const D: usize>(
                 .sum();
             volume * (w0 + sum)
         })
-        .collect()
+        .collect())
 }
 
 /// Smallest pair distance over `h` (∞ when no node has a neighbour).
@@ -110,7 +144,11 @@ pub fn metrics<const D: usize>(
         shepard.iter().copied().fold(f64::NEG_INFINITY, f64::max),
     );
     m.insert("shepard_sum_mean".into(), shepard.iter().sum::<f64>() / n);
-    m.insert("volume_sum".into(), n * cloud.spacing.powi(D as i32));
+    let volume_sum = match &cloud.node_spacing {
+        None => n * cloud.spacing.powi(D as i32),
+        Some(spacings) => spacings.iter().map(|h| h.powi(D as i32)).sum(),
+    };
+    m.insert("volume_sum".into(), volume_sum);
     m
 }
 
@@ -120,8 +158,10 @@ pub fn fields<const D: usize>(
     neighbours: &Neighbours,
     shepard: Vec<f64>,
 ) -> Vec<Field> {
-    let volume = cloud.spacing.powi(D as i32);
-    let mut fields = node_fields(cloud, neighbours, vec![volume; cloud.len()]);
+    let volumes = (0..cloud.len())
+        .map(|i| cloud.spacing_of(i).powi(D as i32))
+        .collect();
+    let mut fields = node_fields(cloud, neighbours, volumes);
     fields.push(Field::scalar("shepard_sum", shepard));
     fields
 }

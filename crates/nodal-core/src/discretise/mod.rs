@@ -183,8 +183,7 @@ where
         };
         let samples = spec.voronoi_samples;
         let points = &cloud.points;
-        match Dim::<D>::voronoi_cells(points, stencils_used, domain, samples, &spec.cracks, reach)
-        {
+        match Dim::<D>::voronoi_cells(points, stencils_used, domain, samples, &spec.cracks, reach) {
             Err(VolumeError::UncertifiedCell { .. }) => {
                 radius *= 1.5;
                 own = Some(stencils(&cloud.points, radius, scales, spec.search)?);

@@ -1,6 +1,8 @@
 //! Dimension dispatch for the Voronoi cells: exact clipping in 2D, a sub-grid in 3D.
 
-use super::{voronoi_cells_2d_cracked, voronoi_cells_2d_reach, voronoi_cells_3d, VolumeError, VoronoiCells};
+use super::{
+    voronoi_cells_2d_cracked, voronoi_cells_2d_reach, voronoi_cells_3d, VolumeError, VoronoiCells,
+};
 use crate::geometry::{Crack, Sdf};
 use crate::neighbours::Neighbours;
 use crate::Point;

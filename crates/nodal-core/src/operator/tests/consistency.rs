@@ -94,8 +94,17 @@ fn rsph1_and_mls_agree_with_their_definitions_on_one_node() {
     let mls = s.gradient(GradientKind::Mls);
     let start = s.neighbours.offsets()[i];
     let mut b = nalgebra::Matrix2::zeros();
-    let mut m =
-        nalgebra::Matrix3::new(s.kernels.self_value[i], 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+    let mut m = nalgebra::Matrix3::new(
+        s.kernels.self_value[i],
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+    );
     for (_, d, vj, w, dw) in st.pairs() {
         b += dw * vj * d.transpose();
         let p = nalgebra::Vector3::new(1.0, d[0], d[1]);
