@@ -43,24 +43,34 @@ fn patch_tests_are_exact_when_corrected_and_wrong_when_not() {
     }
 }
 
-/// The embedded patch tests on graded lattices (spacing `h/4` on the line `x = 0.5`, growing to
-/// `h` at `|x − 0.5| = 3/8`): per-node supports `H_i`, pair supports `(H_i + H_j)/2`, per-node
-/// Voronoi reach and pair radii keep the corrected operators exact (measured 4e-14, 6e-14),
-/// and without the correction the error is about 20 %.
+/// The embedded patch tests on graded lattices (2D: spacing `h/4` on the line `x = 0.5`, growing
+/// to `h` at `|x − 0.5| = 3/8`; 3D: `h/2` there, growing to `h`): per-node supports `H_i`, pair
+/// supports `(H_i + H_j)/2`, per-node Voronoi reach and pair radii keep the corrected operators
+/// exact (measured 4e-14, 6e-14, 1e-12), and without the correction the error is 19 %, 20 %
+/// and 410 %.
 #[test]
 fn graded_patch_tests_are_exact_when_corrected_and_wrong_when_not() {
-    let graded = [
-        "--set",
-        "cloud.layout=lattice",
-        "--set",
-        r#"cloud.grading="min(1, 0.25 + 2*abs(x - 0.5))""#,
-    ];
-    for case in [
-        "cases/patch_diffusion_2d_embedded.toml",
-        "cases/patch_elasticity_2d_embedded.toml",
+    for (case, grading, nodes) in [
+        (
+            "cases/patch_diffusion_2d_embedded.toml",
+            "min(1, 0.25 + 2*abs(x - 0.5))",
+            926.0,
+        ),
+        (
+            "cases/patch_elasticity_2d_embedded.toml",
+            "min(1, 0.25 + 2*abs(x - 0.5))",
+            926.0,
+        ),
+        (
+            "cases/patch_elasticity_3d_embedded.toml",
+            "min(1, 0.5 + abs(x - 0.5))",
+            912.0,
+        ),
     ] {
+        let grading = format!("cloud.grading={grading:?}");
+        let graded = ["--set", "cloud.layout=lattice", "--set", &grading];
         let corrected = run_summary(case, &graded);
-        assert_eq!(metric(&corrected, "nodes"), 926.0, "{case}");
+        assert_eq!(metric(&corrected, "nodes"), nodes, "{case}");
         let error = metric(&corrected, "error_max_rel");
         assert!(error <= 1e-9, "{case}: corrected max error {error:.3e}");
         let mut plain_args = graded.to_vec();

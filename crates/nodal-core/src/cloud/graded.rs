@@ -32,6 +32,8 @@ struct GradedCell<const D: usize> {
 }
 
 impl<const D: usize> GradedCell<D> {
+    /// The `2^D` halves: centres `c + (±s/4, …)`, child `k` taking `+` on axis `a` when bit
+    /// `a` of `k` is set.
     fn children(&self) -> impl Iterator<Item = GradedCell<D>> + '_ {
         let quarter = 0.25 * self.size;
         (0..1usize << D).map(move |c| GradedCell {
