@@ -325,11 +325,13 @@ fn help_shows_examples() {
 
 #[test]
 fn results_do_not_depend_on_the_thread_count() {
-    // A cloud, a correction with a sparse Cholesky, and a static solve on an embedded cloud.
+    // A cloud, a correction with a sparse Cholesky, a static solve on an embedded cloud, and
+    // one on a graded cloud.
     for name in [
         "cloud_square",
         "patch_diffusion_2d_embedded",
         "patch_elasticity_2d",
+        "plate_with_hole",
     ] {
         let out = tempfile::tempdir().unwrap();
         let mut frames = Vec::new();
