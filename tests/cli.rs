@@ -250,6 +250,13 @@ fn bad_input_exits_2_naming_the_key() {
             vec![],
             vec!["domain", "empty"],
         ),
+        (SQUARE.to_string(), vec!["--set", "cloud.layout=lattice", "--set", "cloud.grading=\"1 +\""], vec!["cloud.grading", "1 +"]),
+        (SQUARE.to_string(), vec!["--set", "cloud.layout=lattice", "--set", "cloud.grading=\"1 + t\""], vec!["cloud.grading", "t"]),
+        (SQUARE.to_string(), vec!["--set", "cloud.layout=lattice", "--set", "cloud.grading=\"x - 0.5\""], vec!["cloud.grading", "positive"]),
+        (SQUARE.to_string(), vec!["--set", "cloud.layout=lattice", "--set", "cloud.grading=\"1e-9\""], vec!["cloud.grading", "--max-nodes"]),
+        (SQUARE.to_string(), vec!["--set", "cloud.layout=lattice", "--set", "cloud.grading=\"min(1, 1e-9 + 10*(x - 0.5)^2)\""], vec!["cloud.grading", "h/2^10"]),
+        (SQUARE.to_string(), vec!["--set", "cloud.grading=\"0.5\""], vec!["cloud.grading", "lattice"]),
+        (SQUARE.to_string(), vec!["--set", "cloud.layout=lattice", "--set", "cloud.boundary=fitted", "--set", "cloud.grading=\"0.5\""], vec!["cloud.grading", "embedded"]),
         (SQUARE.replace("[case]", "[case]\n[case]"), vec![], vec!["line"]),
         (SQUARE.to_string(), vec!["--set", "nokey"], vec!["KEY=VALUE"]),
     ];
@@ -333,11 +340,13 @@ fn help_shows_examples() {
 
 #[test]
 fn results_do_not_depend_on_the_thread_count() {
-    // A cloud, a correction with a sparse Cholesky, and a static solve on an embedded cloud.
+    // A cloud, a correction with a sparse Cholesky, a static solve on an embedded cloud, and
+    // one on a graded cloud.
     for name in [
         "cloud_square",
         "patch_diffusion_2d_embedded",
         "patch_elasticity_2d",
+        "plate_with_hole",
     ] {
         let out = tempfile::tempdir().unwrap();
         let mut frames = Vec::new();
