@@ -26,11 +26,7 @@ use nodal::dynamics::{
 /// The oscillating plate at spacing `h`, released with `V_f = 0.05`, after 50 steps.
 fn plate(h: f64) -> Simulation<2> {
     let domain = Cuboid::new(Point::<2>::new(-0.06, -0.01), Point::<2>::new(0.2, 0.01)).unwrap();
-    let spec = CloudSpec {
-        spacing: h,
-        layout: Layout::Lattice,
-        boundary: BoundaryMode::Embedded,
-    };
+    let spec = CloudSpec::uniform(h, Layout::Lattice, BoundaryMode::Embedded);
     let cloud = generate(&domain, &spec).unwrap();
     let kernel = Kernel::<2>::new(KernelKind::WendlandC2, 2.6 * h).unwrap();
     let operators = DiscretisationSpec {

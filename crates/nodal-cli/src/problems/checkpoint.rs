@@ -107,7 +107,7 @@ fn flatten<const D: usize>(points: &[Point<D>]) -> Vec<f64> {
 
 fn points<const D: usize>(flat: &[f64]) -> Vec<Point<D>> {
     flat.chunks_exact(D)
-        .map(|c| Point::<D>::from_column_slice(c))
+        .map(Point::<D>::from_column_slice)
         .collect()
 }
 

@@ -101,8 +101,12 @@ where
         .collect();
     let body = Body::from_discretisation(cloud.points.clone(), &disc, dynamics.material.density);
     let loads = loads(&body, &disc, dynamics, flags, cloud.spacing)?;
+    // The CFL length is the finest spacing of the cloud (graded clouds have several).
+    let finest = cloud.node_spacing.as_ref().map_or(cloud.spacing, |h| {
+        h.iter().copied().fold(f64::INFINITY, f64::min)
+    });
     let numerics = Numerics {
-        spacing: cloud.spacing,
+        spacing: finest,
         cfl: dynamics.cfl,
         time_step: dynamics.time_step,
         hourglass: dynamics.hourglass,
@@ -265,7 +269,7 @@ where
     );
     metrics.insert(
         "min_spacing_ratio".into(),
-        min_pair_distance(&simulation) / cloud.spacing,
+        min_pair_distance(&simulation) / finest,
     );
     metrics.insert("compat_error_l2".into(), disc.compatibility.l2);
     metrics.insert("nodes".into(), cloud.len() as f64);

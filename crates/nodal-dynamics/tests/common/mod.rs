@@ -27,15 +27,12 @@ where
     Dim<D>: VoronoiCellsIn<D>,
 {
     let domain = Cuboid::new(Point::<D>::zeros(), size).unwrap();
-    let spec = CloudSpec {
-        spacing: h,
-        layout: if jitter > 0.0 {
-            Layout::Jittered { jitter, seed: 7 }
-        } else {
-            Layout::Lattice
-        },
-        boundary: BoundaryMode::Fitted,
+    let layout = if jitter > 0.0 {
+        Layout::Jittered { jitter, seed: 7 }
+    } else {
+        Layout::Lattice
     };
+    let spec = CloudSpec::uniform(h, layout, BoundaryMode::Fitted);
     let cloud = generate(&domain, &spec).unwrap();
     let kernel = Kernel::<D>::new(KernelKind::WendlandC2, 2.6 * h).unwrap();
     let operators = DiscretisationSpec {
