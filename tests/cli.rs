@@ -222,7 +222,7 @@ fn bad_input_exits_2_naming_the_key() {
         (SQUARE.to_string(), vec!["--set", "operators.support=1.0"], vec!["operators.support", "1"]),
         (SQUARE.to_string(), vec!["--set", "operators.kernel=gauss"], vec!["kernel", "gauss", "wendland_c2"]),
         (SQUARE.to_string(), vec!["--set", "cloud.layout=hexagonal"], vec!["layout", "hexagonal"]),
-        (SQUARE.to_string(), vec!["--set", "case.problem=\"dynamics\""], vec!["case.problem", "dynamics"]),
+        (SQUARE.to_string(), vec!["--set", "case.problem=\"dynamics\""], vec!["dynamics", "is required by problem"]),
         (SQUARE.to_string(), vec!["--set", "domain.min=[0.0, 0.0, 0.0]"], vec!["domain.min", "3"]),
         (SQUARE.to_string(), vec!["--set", "domain.max=[-1.0, 1.0]"], vec!["domain"]),
         (SQUARE.to_string(), vec!["--max-nodes", "50"], vec!["--max-nodes", "50"]),
