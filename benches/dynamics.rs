@@ -20,7 +20,7 @@ use nodal::core::operator::GradientKind;
 use nodal::core::Point;
 use nodal::dynamics::{
     cantilever_bending, Body, Loads, Material, MaterialModel, PrescribedVelocity, Settings,
-    Simulation,
+    Simulation, TotalLagrangian,
 };
 
 /// The oscillating plate at spacing `h`, released with `V_f = 0.05`, after 50 steps.
@@ -69,12 +69,12 @@ fn plate(h: f64) -> Simulation<2> {
         spacing: h,
         cfl: 0.4,
         time_step: None,
-        hourglass: 0.05,
         damping: 0.0,
         energy_limit: 100.0,
         bounds: None,
     };
-    let mut simulation = Simulation::new(body, material, &loads, settings, velocities);
+    let formulation = Box::new(TotalLagrangian::new(body, material, 0.05));
+    let mut simulation = Simulation::new(formulation, material, &loads, settings, velocities);
     for _ in 0..50 {
         simulation.step().unwrap();
     }
@@ -89,7 +89,7 @@ fn bench_step(c: &mut Criterion) {
         .measurement_time(Duration::from_secs(8));
     for h in [0.002, 0.0002] {
         let mut simulation = plate(h);
-        let n = simulation.body.len();
+        let n = simulation.len();
         group.throughput(Throughput::Elements(n as u64));
         for threads in [1, 2] {
             let pool = rayon::ThreadPoolBuilder::new()

@@ -11,11 +11,13 @@
 
 pub mod body;
 pub mod forces;
+pub mod formulation;
 pub mod material;
 pub mod tensor;
 
 pub use body::{Body, Pair};
 pub use forces::Forces;
+pub use formulation::{Formulation, TotalLagrangian};
 pub use material::{cauchy_stress, Material, MaterialModel, Tensor};
 pub mod error;
 pub mod loads;

@@ -114,7 +114,7 @@ impl Probe {
     /// The displacement and velocity of the particle now.
     pub fn read<const D: usize>(&self, simulation: &Simulation<D>) -> (Point<D>, Point<D>) {
         let i = self.particle;
-        let u = simulation.state.positions[i] - simulation.body.reference[i];
+        let u = simulation.state.positions[i] - simulation.formulation.reference()[i];
         (u, simulation.state.velocities[i])
     }
 

@@ -5,9 +5,8 @@ use rayon::prelude::*;
 
 use nodal_core::Point;
 
-use crate::body::Body;
 use crate::error::{coordinates, DynamicsError};
-use crate::forces::Forces;
+use crate::formulation::Formulation;
 use crate::loads::{external_forces, prescribed_table, Loads};
 use crate::material::Material;
 use crate::tensor::determinant;
@@ -21,8 +20,6 @@ pub struct Settings<const D: usize> {
     pub cfl: f64,
     /// A fixed time step instead of the CFL condition.
     pub time_step: Option<f64>,
-    /// Hourglass coefficient `c_hg`: the modulus of the hourglass energy is `G = c_hg μ`.
-    pub hourglass: f64,
     /// Mass-proportional damping `ζ` (1/time): `m dv/dt = f − ζ m v`.
     pub damping: f64,
     /// The run stops when kinetic + stored energy exceeds this factor times
@@ -66,18 +63,16 @@ impl Energies {
 }
 
 /// A body in motion.
-#[derive(Clone, Debug)]
+#[derive(Debug)]
 pub struct Simulation<const D: usize> {
-    /// The reference configuration.
-    pub body: Body<D>,
-    /// The material.
+    /// How the motion makes internal forces.
+    pub formulation: Box<dyn Formulation<D>>,
+    /// The material (wave speed, energy scale, output stresses).
     pub material: Material,
     /// Numerical settings.
     pub settings: Settings<D>,
     /// The current state.
     pub state: State<D>,
-    /// Forces at the current state.
-    pub forces: Forces<D>,
     /// The current energies.
     pub energies: Energies,
     /// `E(0)`.
@@ -96,30 +91,28 @@ impl<const D: usize> Simulation<D> {
     /// # Panics
     /// If `velocities` does not have one entry per node.
     pub fn new(
-        body: Body<D>,
+        formulation: Box<dyn Formulation<D>>,
         material: Material,
         loads: &Loads<D>,
         settings: Settings<D>,
         mut velocities: Vec<Point<D>>,
     ) -> Self {
-        assert_eq!(velocities.len(), body.len(), "initial velocities");
-        let prescribed = prescribed_table(loads, body.len());
-        let external = external_forces(loads, &body.masses);
+        let n = formulation.reference().len();
+        assert_eq!(velocities.len(), n, "initial velocities");
+        let prescribed = prescribed_table(loads, n);
+        let external = external_forces(loads, formulation.masses());
         apply_prescribed(&mut velocities, &prescribed);
         let state = State {
-            positions: body.reference.clone(),
+            positions: formulation.reference().to_vec(),
             velocities,
             time: 0.0,
             step: 0,
         };
-        let forces = Forces::new(&body);
-        let n = body.len();
         let mut simulation = Self {
-            body,
+            formulation,
             material,
             settings,
             state,
-            forces,
             energies: Energies::default(),
             initial_energy: 0.0,
             prescribed,
@@ -128,7 +121,7 @@ impl<const D: usize> Simulation<D> {
             previous: vec![Point::<D>::zeros(); n],
             sums: NodeSums::default(),
         };
-        simulation.evaluate();
+        simulation.evaluate(0.0);
         simulation.sums = simulation.node_sums();
         simulation.energies.kinetic = simulation.sums.kinetic;
         simulation.energies.stored = simulation.sums.stored;
@@ -143,7 +136,7 @@ impl<const D: usize> Simulation<D> {
     /// # Panics
     /// If `state` does not have one position and one velocity per node.
     pub fn resume(
-        body: Body<D>,
+        formulation: Box<dyn Formulation<D>>,
         material: Material,
         loads: &Loads<D>,
         settings: Settings<D>,
@@ -151,10 +144,15 @@ impl<const D: usize> Simulation<D> {
         energies: Energies,
         initial_energy: f64,
     ) -> Self {
-        assert_eq!(state.positions.len(), body.len(), "positions");
-        let mut simulation = Self::new(body, material, loads, settings, state.velocities.clone());
+        assert_eq!(
+            state.positions.len(),
+            formulation.reference().len(),
+            "positions"
+        );
+        let velocities = state.velocities.clone();
+        let mut simulation = Self::new(formulation, material, loads, settings, velocities);
         simulation.state = state;
-        simulation.evaluate();
+        simulation.evaluate(0.0);
         simulation.sums = simulation.node_sums();
         simulation.energies = Energies {
             kinetic: simulation.sums.kinetic,
@@ -200,7 +198,7 @@ impl<const D: usize> Simulation<D> {
                 apply_prescribed_one(v, &prescribed[i]);
                 *x += *v * dt;
             });
-        self.evaluate();
+        self.evaluate(dt);
         let (velocities, acceleration) = (&mut self.state.velocities, &self.acceleration);
         let prescribed = &self.prescribed;
         velocities.par_iter_mut().enumerate().for_each(|(i, v)| {
@@ -228,7 +226,7 @@ impl<const D: usize> Simulation<D> {
         self.state
             .positions
             .iter()
-            .zip(&self.body.reference)
+            .zip(self.formulation.reference())
             .map(|(x, r)| x - r)
             .collect()
     }
@@ -236,29 +234,47 @@ impl<const D: usize> Simulation<D> {
     /// The force that the prescribed velocities exert on the body, per node (zero elsewhere):
     /// on a prescribed component, minus the internal and external forces there.
     pub fn reactions(&self) -> Vec<Point<D>> {
-        (0..self.body.len()).map(|i| self.reaction(i)).collect()
+        (0..self.len()).map(|i| self.reaction(i)).collect()
     }
 
     fn reaction(&self, i: usize) -> Point<D> {
         let mut r = Point::<D>::zeros();
         for (c, value) in self.prescribed[i].iter().enumerate() {
             if value.is_some() {
-                r[c] = -(self.forces.force[i][c] + self.external[i][c]);
+                r[c] = -(self.formulation.forces()[i][c] + self.external[i][c]);
             }
         }
         r
     }
 
-    /// Internal forces at the current positions, then `a_i = (f_i + f_i^ext)/m_i` (zero on
-    /// prescribed components).
-    fn evaluate(&mut self) {
-        self.forces.evaluate(
-            &self.body,
-            &self.material,
-            self.settings.hourglass * self.material.mu,
-            &self.state.positions,
-        );
-        let (forces, external, masses) = (&self.forces.force, &self.external, &self.body.masses);
+    /// The number of particles.
+    pub fn len(&self) -> usize {
+        self.state.positions.len()
+    }
+
+    /// Whether there is no particle.
+    pub fn is_empty(&self) -> bool {
+        self.state.positions.is_empty()
+    }
+
+    /// `F_i` of the current state.
+    pub fn deformation(&self) -> &[crate::material::Tensor<D>] {
+        self.formulation.deformation()
+    }
+
+    /// The smallest distance between two interacting particles now.
+    pub fn min_pair_distance(&self) -> f64 {
+        self.formulation.min_pair_distance(&self.state.positions)
+    }
+
+    /// Internal forces at the current positions, reached by a drift of `dt`, then
+    /// `a_i = (f_i + f_i^ext)/m_i` (zero on prescribed components).
+    fn evaluate(&mut self, dt: f64) {
+        self.formulation
+            .evaluate(&self.state.positions, &self.state.velocities, dt);
+        let formulation = &self.formulation;
+        let (forces, external, masses) =
+            (formulation.forces(), &self.external, formulation.masses());
         let prescribed = &self.prescribed;
         self.acceleration
             .par_iter_mut()
@@ -278,13 +294,14 @@ impl<const D: usize> Simulation<D> {
     fn node_sums(&self) -> NodeSums {
         let state = &self.state;
         let bounds = self.settings.bounds.as_ref();
+        let (masses, energies) = (self.formulation.masses(), self.formulation.energies());
         let chunk = |range: std::ops::Range<usize>| {
             let mut sums = NodeSums::default();
             for i in range {
                 let (x, v) = (&state.positions[i], &state.velocities[i]);
                 let speed_squared = v.norm_squared();
-                sums.kinetic += 0.5 * self.body.masses[i] * speed_squared;
-                sums.stored += self.forces.energy[i];
+                sums.kinetic += 0.5 * masses[i] * speed_squared;
+                sums.stored += energies[i];
                 sums.power += (self.external[i] + self.reaction(i)).dot(v);
                 sums.speed = sums.speed.max(speed_squared);
                 let first = |slot: &mut Option<usize>, bad: bool| {
@@ -293,7 +310,7 @@ impl<const D: usize> Simulation<D> {
                     }
                 };
                 first(&mut sums.bad_position, !is_finite(x));
-                first(&mut sums.bad_energy, !self.forces.energy[i].is_finite());
+                first(&mut sums.bad_energy, !energies[i].is_finite());
                 first(&mut sums.bad_velocity, !is_finite(v));
                 if let Some((low, high)) = bounds {
                     first(
@@ -304,7 +321,7 @@ impl<const D: usize> Simulation<D> {
             }
             sums
         };
-        let n = self.body.len();
+        let n = self.len();
         let chunks: Vec<NodeSums> = (0..n.div_ceil(CHUNK))
             .into_par_iter()
             .map(|k| chunk(k * CHUNK..((k + 1) * CHUNK).min(n)))
@@ -331,7 +348,7 @@ impl<const D: usize> Simulation<D> {
         if let Some(i) = sums.bad_energy {
             return Err(DynamicsError::Inverted {
                 particle: i,
-                determinant: determinant(&self.forces.deformation[i]),
+                determinant: determinant(&self.deformation()[i]),
                 position: coordinates(&state.positions[i]),
                 step,
                 time,
@@ -354,7 +371,7 @@ impl<const D: usize> Simulation<D> {
                 time,
             });
         }
-        let volume: f64 = self.body.volumes.iter().sum();
+        let volume: f64 = self.formulation.reference_volumes().iter().sum();
         let scale = self.initial_energy.abs()
             + self.energies.external_work.abs()
             + 1e-6 * self.material.mu * volume;

@@ -16,8 +16,8 @@ use nodal_core::kernel::Kernel;
 use nodal_core::volume::{Dim, VoronoiCellsIn};
 use nodal_core::Point;
 use nodal_dynamics::{
-    cantilever_bending, cauchy_stress, Body, Loads, PrescribedVelocity, Probe, Quantity,
-    Settings as Numerics, Simulation, Tensor,
+    cantilever_bending, cauchy_stress, Body, Formulation, Loads, PrescribedVelocity, Probe,
+    Quantity, Settings as Numerics, Simulation, Tensor, TotalLagrangian,
 };
 
 use super::checkpoint::{Checkpoint, History, CHECKPOINT};
@@ -109,7 +109,6 @@ where
         spacing: finest,
         cfl: dynamics.cfl,
         time_step: dynamics.time_step,
-        hourglass: dynamics.hourglass,
         damping: dynamics.damping,
         energy_limit: dynamics.energy_limit,
         bounds: dynamics.bounds.as_ref().map(|(a, b)| (point(a), point(b))),
@@ -131,6 +130,13 @@ where
             )
         })
         .collect();
+    let formulation = |body| -> Box<dyn Formulation<D>> {
+        Box::new(TotalLagrangian::new(
+            body,
+            dynamics.material,
+            dynamics.hourglass,
+        ))
+    };
     let end_time = dynamics.end_time;
     let mut output_seconds = 0.0;
     let mut write_scheduled = |simulation: &Simulation<D>, file: &str, series: &mut Series| {
@@ -179,7 +185,7 @@ where
             record.restore(probe);
         }
         let simulation = Simulation::resume(
-            body,
+            formulation(body),
             dynamics.material,
             &loads,
             numerics,
@@ -191,7 +197,13 @@ where
         (simulation, series, saved.history, saved.frame)
     } else {
         let velocities = initial_velocities(&body.reference, &dynamics.initial_velocity);
-        let simulation = Simulation::new(body, dynamics.material, &loads, numerics, velocities);
+        let simulation = Simulation::new(
+            formulation(body),
+            dynamics.material,
+            &loads,
+            numerics,
+            velocities,
+        );
         std::fs::create_dir_all(directory)
             .with_context(|| format!("cannot create {}", directory.display()))?;
         write_resolved_case(case, directory)?;
@@ -264,12 +276,11 @@ where
     metrics.insert("wave_speed".into(), simulation.wave_speed());
     metrics.insert(
         "particle_steps_per_second".into(),
-        simulation.body.len() as f64 * (simulation.state.step - first_step) as f64
-            / stepping_seconds,
+        simulation.len() as f64 * (simulation.state.step - first_step) as f64 / stepping_seconds,
     );
     metrics.insert(
         "min_spacing_ratio".into(),
-        min_pair_distance(&simulation) / finest,
+        simulation.min_pair_distance() / finest,
     );
     metrics.insert("compat_error_l2".into(), disc.compatibility.l2);
     metrics.insert("nodes".into(), cloud.len() as f64);
@@ -426,20 +437,6 @@ fn initial_velocities<const D: usize>(
     }
 }
 
-/// The smallest distance between two stencil neighbours.
-fn min_pair_distance<const D: usize>(simulation: &Simulation<D>) -> f64 {
-    let x = &simulation.state.positions;
-    (0..simulation.body.len())
-        .flat_map(|i| {
-            simulation
-                .body
-                .row(i)
-                .iter()
-                .map(move |p| (x[p.j as usize] - x[i]).norm())
-        })
-        .fold(f64::INFINITY, f64::min)
-}
-
 /// `F` embedded in 3D (plane strain: `F_zz = 1`).
 fn embed<const D: usize>(f: &Tensor<D>) -> Tensor<3> {
     let mut g = Tensor::<3>::identity();
@@ -456,10 +453,9 @@ fn frame_fields<const D: usize>(
     disc: &Discretisation<D>,
     flags: &[(String, Vec<u8>)],
 ) -> Vec<Field> {
-    let n = simulation.body.len();
+    let n = simulation.len();
     let stresses: Vec<Tensor<3>> = simulation
-        .forces
-        .deformation
+        .deformation()
         .iter()
         .map(|f| {
             let f3 = embed(f);
@@ -477,7 +473,10 @@ fn frame_fields<const D: usize>(
         .collect();
     let mut fields = vec![
         Field::count("node_id", (0..n as u32).collect()),
-        Field::scalar("volume", simulation.body.volumes.clone()),
+        Field::scalar(
+            "volume",
+            simulation.formulation.reference_volumes().to_vec(),
+        ),
         Field::vector("displacement", &simulation.displacements()),
         Field::vector("velocity", &simulation.state.velocities),
         Field::scalar("stress_xx", component(0, 0)),
@@ -488,8 +487,7 @@ fn frame_fields<const D: usize>(
         Field::scalar(
             "jacobian",
             simulation
-                .forces
-                .deformation
+                .deformation()
                 .iter()
                 .map(nodal_dynamics::tensor::determinant)
                 .collect(),
@@ -622,7 +620,7 @@ fn metrics<const D: usize>(
         for (c, axis) in ["x", "y", "z"].iter().take(D).enumerate() {
             metrics.insert(
                 format!("probe_{name}_position_{axis}"),
-                simulation.body.reference[probe.particle][c],
+                simulation.formulation.reference()[probe.particle][c],
             );
         }
     }

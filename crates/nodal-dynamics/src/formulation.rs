@@ -1,0 +1,99 @@
+//! [`Formulation`]: how a body turns its motion into internal forces, and the total-Lagrangian
+//! one, [`TotalLagrangian`].
+
+use nodal_core::Point;
+
+use crate::body::Body;
+use crate::forces::Forces;
+use crate::material::{Material, Tensor};
+
+/// The internal forces of a body as a function of its motion; [`Simulation`](crate::Simulation)
+/// integrates in time whatever formulation it is given.
+pub trait Formulation<const D: usize>: Send + Sync + std::fmt::Debug {
+    /// Reference positions `X_i`.
+    fn reference(&self) -> &[Point<D>];
+    /// Masses `m_i`.
+    fn masses(&self) -> &[f64];
+    /// Reference volumes `V⁰_i`.
+    fn reference_volumes(&self) -> &[f64];
+    /// Evaluates the forces at positions `x`, reached by a drift of `dt` with velocities `v`
+    /// (history variables such as an integrated `F` advance with them; `dt = 0` evaluates the
+    /// current state without advancing anything).
+    fn evaluate(&mut self, x: &[Point<D>], v: &[Point<D>], dt: f64);
+    /// `f_i` of the last evaluation.
+    fn forces(&self) -> &[Point<D>];
+    /// Stored energy per particle of the last evaluation.
+    fn energies(&self) -> &[f64];
+    /// `F_i` of the last evaluation.
+    fn deformation(&self) -> &[Tensor<D>];
+    /// The smallest distance between two particles that interact, at positions `x`.
+    fn min_pair_distance(&self, x: &[Point<D>]) -> f64;
+}
+
+/// Operators of the reference configuration, built once: `F_i = I + Σ_j (u_j − u_i) ⊗ a_ij` and
+/// the forces of [`Forces`], with the hourglass modulus `G = c_hg μ`.
+#[derive(Clone, Debug)]
+pub struct TotalLagrangian<const D: usize> {
+    /// The reference configuration.
+    pub body: Body<D>,
+    /// The material.
+    pub material: Material,
+    /// `G`.
+    pub hourglass_modulus: f64,
+    forces: Forces<D>,
+}
+
+impl<const D: usize> TotalLagrangian<D> {
+    /// The formulation of `body` with hourglass coefficient `c_hg` (`G = c_hg μ`).
+    pub fn new(body: Body<D>, material: Material, hourglass: f64) -> Self {
+        let forces = Forces::new(&body);
+        Self {
+            body,
+            material,
+            hourglass_modulus: hourglass * material.mu,
+            forces,
+        }
+    }
+}
+
+impl<const D: usize> Formulation<D> for TotalLagrangian<D> {
+    fn reference(&self) -> &[Point<D>] {
+        &self.body.reference
+    }
+
+    fn masses(&self) -> &[f64] {
+        &self.body.masses
+    }
+
+    fn reference_volumes(&self) -> &[f64] {
+        &self.body.volumes
+    }
+
+    fn evaluate(&mut self, x: &[Point<D>], _v: &[Point<D>], _dt: f64) {
+        self.forces
+            .evaluate(&self.body, &self.material, self.hourglass_modulus, x);
+    }
+
+    fn forces(&self) -> &[Point<D>] {
+        &self.forces.force
+    }
+
+    fn energies(&self) -> &[f64] {
+        &self.forces.energy
+    }
+
+    fn deformation(&self) -> &[Tensor<D>] {
+        &self.forces.deformation
+    }
+
+    fn min_pair_distance(&self, x: &[Point<D>]) -> f64 {
+        (0..self.body.len())
+            .flat_map(|i| {
+                self.body
+                    .row(i)
+                    .iter()
+                    .map(move |p| (x[p.j as usize] - x[i]).norm())
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
+}
