@@ -311,3 +311,70 @@ fn restart_needs_a_checkpoint() {
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("case.resolved.toml"), "{}", stderr(&o));
 }
+
+/// Nominal axial force per unit out-of-plane length of a plane-strain neo-Hookean bar of
+/// thickness `h0` stretched by `stretch` with free lateral faces (`P_22 = 0` solved by bisection).
+fn neo_hookean_bar_force(young: f64, poisson: f64, stretch: f64, h0: f64) -> f64 {
+    let lambda = young * poisson / ((1.0 + poisson) * (1.0 - 2.0 * poisson));
+    let mu = young / (2.0 * (1.0 + poisson));
+    let lateral = |l2: f64| mu * (l2 - 1.0 / l2) + lambda * (stretch * l2).ln() / l2;
+    let (mut low, mut high) = (0.1, 1.0);
+    for _ in 0..200 {
+        let mid = 0.5 * (low + high);
+        if lateral(low) * lateral(mid) <= 0.0 {
+            high = mid;
+        } else {
+            low = mid;
+        }
+    }
+    let j = stretch * 0.5 * (low + high);
+    (mu * (stretch - 1.0 / stretch) + lambda * j.ln() / stretch) * h0
+}
+
+#[test]
+#[ignore = "validation: 5 s in release"]
+fn updated_lagrangian_bar_shows_the_tension_instability() {
+    // VALIDATION.md: without stabilisation the stretched bar clumps and breaks.
+    let s = run_summary("cases/tension_bar.toml", &[]);
+    let spacing = s["metrics"]["min_spacing_ratio"].as_f64().unwrap();
+    assert!(spacing < 0.3, "smallest neighbour distance {spacing} h");
+}
+
+#[test]
+#[ignore = "validation: 10 s in release"]
+fn total_lagrangian_bar_stretches_smoothly_with_the_analytic_force() {
+    // The same bar in the total-Lagrangian formulation (the cure SPHinXsys uses), to 50 %.
+    let s = run_summary(
+        "cases/tension_bar.toml",
+        &[
+            "--set",
+            "dynamics.formulation=\"total_lagrangian\"",
+            "--set",
+            "operators.correction=\"exact\"",
+            "--set",
+            "dynamics.end_time=0.95",
+        ],
+    );
+    let m = &s["metrics"];
+    assert!(m["min_spacing_ratio"].as_f64().unwrap() >= 0.5);
+    // Free length between the innermost held (x = 0.025) and pulled (x = 0.975) columns.
+    let stretch = 1.0 + 0.5 * m["end_time"].as_f64().unwrap() / 0.95;
+    let analytic = neo_hookean_bar_force(1.0e6, 0.3, stretch, 0.1);
+    for (key, sign) in [("reaction_pulled_x", 1.0), ("reaction_held_x", -1.0)] {
+        let force = sign * m[key].as_f64().unwrap();
+        let error = (force / analytic - 1.0).abs();
+        assert!(error <= 0.05, "{key}: {force} against {analytic} ({error})");
+    }
+}
+
+#[test]
+#[ignore = "validation: 3 s in release"]
+fn a_free_body_with_the_uniform_pressure_stays_at_rest() {
+    let s = run_summary("cases/free_body_rest.toml", &[]);
+    let m = &s["metrics"];
+    let h = s["spacing"].as_f64().unwrap();
+    let moved =
+        m["probe_edge_max"].as_f64().unwrap().abs() + m["probe_edge_min"].as_f64().unwrap().abs();
+    assert!(moved < 1e-3 * h, "the edge moved by {moved}");
+    assert!(m["energy_kinetic"].as_f64().unwrap() < 1e-12);
+}

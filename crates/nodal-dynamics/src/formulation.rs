@@ -28,6 +28,18 @@ pub trait Formulation<const D: usize>: Send + Sync + std::fmt::Debug {
     fn deformation(&self) -> &[Tensor<D>];
     /// The smallest distance between two particles that interact, at positions `x`.
     fn min_pair_distance(&self, x: &[Point<D>]) -> f64;
+    /// The part of [`forces`](Self::forces) that does not derive from the stored energy (a
+    /// stabilisation), whose work the energy balance counts with the external work; `None`
+    /// when every force derives from it.
+    fn nonconservative_forces(&self) -> Option<&[Point<D>]> {
+        None
+    }
+    /// History variables to save in a checkpoint (none by default).
+    fn state_variables(&self) -> Vec<f64> {
+        Vec::new()
+    }
+    /// Restores [`state_variables`](Self::state_variables).
+    fn set_state_variables(&mut self, _values: &[f64]) {}
 }
 
 /// Operators of the reference configuration, built once: `F_i = I + Σ_j (u_j − u_i) ⊗ a_ij` and

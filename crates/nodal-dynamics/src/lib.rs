@@ -1,11 +1,13 @@
 //! `nodal-dynamics`: explicit dynamics of elastic solids in large deformation with nodal
 //! integration (`METHOD.md` §6).
 //!
-//! The pipeline continues the one of `nodal-core`: a cloud's operators in the reference
-//! configuration make a [`Body`]; [`Forces`] evaluates `F_i = I + ∇_i u`, the stresses of a
-//! [`Material`] and the internal forces as the exact negative gradient of the discrete energy;
+//! The pipeline continues the one of `nodal-core`. A [`Formulation`] turns motion into internal
+//! forces: [`TotalLagrangian`] (a cloud's operators in the reference configuration make a
+//! [`Body`]; [`Forces`] evaluates `F_i = I + ∇_i u`, the stresses of a [`Material`] and the
+//! forces as the exact negative gradient of the discrete energy) or [`UpdatedLagrangian`]
+//! (operators of the current configuration, `F` integrated, the uniform pressure).
 //! [`Simulation`] advances positions and velocities with velocity Verlet under [`Loads`], watches
-//! for blow-ups and keeps the energy balance; [`Probe`] records point histories.
+//! for blow-ups and keeps the energy balance; [`Probe`] follows particles.
 
 #![warn(missing_docs)]
 
@@ -14,6 +16,7 @@ pub mod forces;
 pub mod formulation;
 pub mod material;
 pub mod tensor;
+pub mod updated;
 
 pub use body::{Body, Pair};
 pub use forces::Forces;
@@ -29,4 +32,5 @@ pub use error::DynamicsError;
 pub use loads::{Loads, PrescribedVelocity};
 pub use modes::cantilever_bending;
 pub use probe::{Probe, Quantity, ZeroCrossings};
-pub use simulation::{Energies, Settings, Simulation, State};
+pub use simulation::{Energies, Saved, Settings, Simulation, State};
+pub use updated::{UpdatedLagrangian, UpdatedOptions};

@@ -1,4 +1,4 @@
-//! [`Simulation`]: velocity-Verlet time integration of a [`Body`] under [`Loads`], with the
+//! [`Simulation`]: velocity-Verlet time integration of a body (any [`Formulation`]) under [`Loads`], with the
 //! energy balance and the checks that stop a run which goes wrong.
 
 use rayon::prelude::*;
@@ -49,7 +49,8 @@ pub struct Energies {
     pub kinetic: f64,
     /// Stored energy `U` (strain plus hourglass).
     pub stored: f64,
-    /// Work `W` of the external forces and of the prescribed velocities (reactions).
+    /// Work `W` of the external forces, of the prescribed velocities (reactions) and of the
+    /// forces that do not derive from `U` (a stabilisation).
     pub external_work: f64,
     /// Energy `D` taken by the damping.
     pub dissipated: f64,
@@ -60,6 +61,19 @@ impl Energies {
     pub fn total(&self) -> f64 {
         self.kinetic + self.stored + self.dissipated - self.external_work
     }
+}
+
+/// What a checkpoint holds of a run: enough to continue it bit for bit.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Saved<const D: usize> {
+    /// Positions, velocities, time, steps.
+    pub state: State<D>,
+    /// The formulation's history ([`Formulation::state_variables`]).
+    pub variables: Vec<f64>,
+    /// The energy accounts; only `external_work` and `dissipated` are read.
+    pub energies: Energies,
+    /// `E(0)`.
+    pub initial_energy: f64,
 }
 
 /// A body in motion.
@@ -129,37 +143,32 @@ impl<const D: usize> Simulation<D> {
         simulation
     }
 
-    /// Continues from a saved `state` with its energy accounts (`energies.external_work`,
-    /// `energies.dissipated`) and `initial_energy`: the forces, sums and accelerations are
-    /// recomputed from the state, so the run goes on bit for bit as if it had not stopped.
+    /// Continues from a [`Saved`] run: the forces, sums and accelerations are recomputed from
+    /// it, so the run goes on bit for bit as if it had not stopped.
     ///
     /// # Panics
-    /// If `state` does not have one position and one velocity per node.
+    /// If the saved state does not have one position and one velocity per node.
     pub fn resume(
         formulation: Box<dyn Formulation<D>>,
         material: Material,
         loads: &Loads<D>,
         settings: Settings<D>,
-        state: State<D>,
-        energies: Energies,
-        initial_energy: f64,
+        saved: Saved<D>,
     ) -> Self {
-        assert_eq!(
-            state.positions.len(),
-            formulation.reference().len(),
-            "positions"
-        );
-        let velocities = state.velocities.clone();
+        let n = formulation.reference().len();
+        assert_eq!(saved.state.positions.len(), n, "positions");
+        let velocities = saved.state.velocities.clone();
         let mut simulation = Self::new(formulation, material, loads, settings, velocities);
-        simulation.state = state;
+        simulation.state = saved.state;
+        simulation.formulation.set_state_variables(&saved.variables);
         simulation.evaluate(0.0);
         simulation.sums = simulation.node_sums();
         simulation.energies = Energies {
             kinetic: simulation.sums.kinetic,
             stored: simulation.sums.stored,
-            ..energies
+            ..saved.energies
         };
-        simulation.initial_energy = initial_energy;
+        simulation.initial_energy = saved.initial_energy;
         simulation
     }
 
@@ -295,6 +304,7 @@ impl<const D: usize> Simulation<D> {
         let state = &self.state;
         let bounds = self.settings.bounds.as_ref();
         let (masses, energies) = (self.formulation.masses(), self.formulation.energies());
+        let nonconservative = self.formulation.nonconservative_forces();
         let chunk = |range: std::ops::Range<usize>| {
             let mut sums = NodeSums::default();
             for i in range {
@@ -303,6 +313,9 @@ impl<const D: usize> Simulation<D> {
                 sums.kinetic += 0.5 * masses[i] * speed_squared;
                 sums.stored += energies[i];
                 sums.power += (self.external[i] + self.reaction(i)).dot(v);
+                if let Some(f) = nonconservative {
+                    sums.power += f[i].dot(v);
+                }
                 sums.speed = sums.speed.max(speed_squared);
                 let first = |slot: &mut Option<usize>, bad: bool| {
                     if bad && slot.is_none() {

@@ -30,6 +30,12 @@ pub struct DynamicsSection {
     /// A fixed time step instead of the CFL condition.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub time_step: Option<f64>,
+    /// Uniform pressure `P_u` of the updated-Lagrangian stabilisation.
+    #[serde(default)]
+    pub uniform_pressure: f64,
+    /// Neighbour-list skin over the support (updated Lagrangian).
+    #[serde(default = "default_skin")]
+    pub skin: f64,
     /// Hourglass coefficient `c_hg` (modulus `c_hg μ`).
     #[serde(default = "default_hourglass")]
     pub hourglass: f64,
@@ -55,6 +61,10 @@ pub struct DynamicsSection {
 
 fn default_cfl() -> f64 {
     0.4
+}
+
+fn default_skin() -> f64 {
+    0.2
 }
 
 fn default_hourglass() -> f64 {

@@ -5,8 +5,8 @@ use nodal_core::expression::Expression;
 use nodal_dynamics::{Material, MaterialModel};
 
 use super::schema::{
-    CaseFile, ConditionKind, DynamicsSection, FormulationName, MaterialName, ModeName,
-    ProbeQuantity, Problem, ValueSpec, ValuesSpec,
+    CaseFile, ConditionKind, DynamicsSection, FormulationName, GradientName, MaterialName,
+    ModeName, ProbeQuantity, Problem, ValueSpec, ValuesSpec,
 };
 use crate::error::InputError;
 
@@ -63,6 +63,12 @@ pub struct DynamicsSettings {
     pub cfl: f64,
     /// `dynamics.time_step`.
     pub time_step: Option<f64>,
+    /// `dynamics.formulation`.
+    pub formulation: FormulationName,
+    /// `dynamics.uniform_pressure`.
+    pub uniform_pressure: f64,
+    /// `dynamics.skin`.
+    pub skin: f64,
     /// `dynamics.hourglass`.
     pub hourglass: f64,
     /// `dynamics.damping`.
@@ -120,10 +126,21 @@ impl DynamicsSettings {
             .dynamics
             .as_ref()
             .ok_or_else(|| InputError::key("dynamics", "is required by problem \"dynamics\""))?;
-        if s.formulation == FormulationName::UpdatedLagrangian {
+        if s.formulation == FormulationName::UpdatedLagrangian
+            && !matches!(
+                case.operators.gradient,
+                GradientName::Sph | GradientName::Rsph1
+            )
+        {
             return Err(InputError::key(
-                "dynamics.formulation",
-                "\"updated_lagrangian\" is not available in this version; use \"total_lagrangian\"",
+                "operators.gradient",
+                "the updated-Lagrangian formulation uses \"sph\" or \"rsph1\"",
+            ));
+        }
+        if s.formulation == FormulationName::TotalLagrangian && s.uniform_pressure != 0.0 {
+            return Err(InputError::key(
+                "dynamics.uniform_pressure",
+                "acts in the updated-Lagrangian formulation only (set dynamics.formulation = \"updated_lagrangian\")",
             ));
         }
         let young = positive("dynamics.young", s.young)?;
@@ -189,6 +206,9 @@ impl DynamicsSettings {
                 .time_step
                 .map(|dt| positive("dynamics.time_step", dt))
                 .transpose()?,
+            formulation: s.formulation,
+            uniform_pressure: non_negative("dynamics.uniform_pressure", s.uniform_pressure)?,
+            skin: positive("dynamics.skin", s.skin)?,
             hourglass: non_negative("dynamics.hourglass", s.hourglass)?,
             damping: non_negative("dynamics.damping", s.damping)?,
             energy_limit: positive("dynamics.energy_limit", s.energy_limit)?,

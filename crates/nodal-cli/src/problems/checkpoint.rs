@@ -7,7 +7,7 @@ use std::path::Path;
 
 use anyhow::Context;
 use nodal_core::Point;
-use nodal_dynamics::{Energies, Probe, State, ZeroCrossings};
+use nodal_dynamics::{Energies, Probe, Saved, State, ZeroCrossings};
 use serde::{Deserialize, Serialize};
 
 use crate::io::atomic::write_atomic;
@@ -85,6 +85,9 @@ pub struct Checkpoint {
     pub positions: Vec<f64>,
     /// Velocities, `D` numbers per particle.
     pub velocities: Vec<f64>,
+    /// The formulation's history variables (the updated-Lagrangian `F_i`).
+    #[serde(default)]
+    pub variables: Vec<f64>,
     /// Work of the external forces and reactions.
     pub external_work: f64,
     /// Energy taken by damping.
@@ -113,8 +116,10 @@ fn points<const D: usize>(flat: &[f64]) -> Vec<Point<D>> {
 
 impl Checkpoint {
     /// The checkpoint of a run.
+    #[allow(clippy::too_many_arguments)]
     pub fn new<const D: usize>(
         state: &State<D>,
+        variables: Vec<f64>,
         energies: &Energies,
         initial_energy: f64,
         frame: usize,
@@ -128,6 +133,7 @@ impl Checkpoint {
             time: state.time,
             positions: flatten(&state.positions),
             velocities: flatten(&state.velocities),
+            variables,
             external_work: energies.external_work,
             dissipated: energies.dissipated,
             initial_energy,
@@ -138,22 +144,22 @@ impl Checkpoint {
         }
     }
 
-    /// The saved state.
-    pub fn state<const D: usize>(&self) -> State<D> {
-        State {
-            positions: points(&self.positions),
-            velocities: points(&self.velocities),
-            time: self.time,
-            step: self.step,
-        }
-    }
-
-    /// The saved energy accounts (kinetic and stored are recomputed on resuming).
-    pub fn energies(&self) -> Energies {
-        Energies {
-            external_work: self.external_work,
-            dissipated: self.dissipated,
-            ..Energies::default()
+    /// The saved run (kinetic and stored energies are recomputed on resuming).
+    pub fn saved<const D: usize>(&self) -> Saved<D> {
+        Saved {
+            state: State {
+                positions: points(&self.positions),
+                velocities: points(&self.velocities),
+                time: self.time,
+                step: self.step,
+            },
+            variables: self.variables.clone(),
+            energies: Energies {
+                external_work: self.external_work,
+                dissipated: self.dissipated,
+                ..Energies::default()
+            },
+            initial_energy: self.initial_energy,
         }
     }
 

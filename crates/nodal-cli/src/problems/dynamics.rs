@@ -17,12 +17,13 @@ use nodal_core::volume::{Dim, VoronoiCellsIn};
 use nodal_core::Point;
 use nodal_dynamics::{
     cantilever_bending, cauchy_stress, Body, Formulation, Loads, PrescribedVelocity, Probe,
-    Quantity, Settings as Numerics, Simulation, Tensor, TotalLagrangian,
+    Quantity, Settings as Numerics, Simulation, Tensor, TotalLagrangian, UpdatedLagrangian,
+    UpdatedOptions,
 };
 
 use super::checkpoint::{Checkpoint, History, CHECKPOINT};
 use super::Evaluation;
-use crate::case::schema::{ConditionKind, ProbeQuantity};
+use crate::case::schema::{ConditionKind, FormulationName, ProbeQuantity};
 use crate::case::settings_dynamics::{DynamicsSettings, InitialVelocity};
 use crate::case::{CaseFile, Settings};
 use crate::error::Interrupted;
@@ -93,6 +94,10 @@ where
     let dynamics = settings.dynamics.as_ref().expect("checked by Settings");
     let mut operators = settings.operators.spec(settings.search);
     operators.boundary = BoundaryChoice::Nodes;
+    if dynamics.formulation == FormulationName::UpdatedLagrangian {
+        // The reference operators give the volumes and the boundary terms only.
+        operators.correction = nodal_core::discretise::CorrectionChoice::None;
+    }
     let disc = discretise(cloud, spec, kernel, domain, &operators)?;
     let mut timings: Vec<(String, f64)> = disc
         .timings
@@ -130,12 +135,25 @@ where
             )
         })
         .collect();
-    let formulation = |body| -> Box<dyn Formulation<D>> {
-        Box::new(TotalLagrangian::new(
-            body,
-            dynamics.material,
-            dynamics.hourglass,
-        ))
+    let formulation = |body: Body<D>| -> Box<dyn Formulation<D>> {
+        match dynamics.formulation {
+            FormulationName::TotalLagrangian => Box::new(TotalLagrangian::new(
+                body,
+                dynamics.material,
+                dynamics.hourglass,
+            )),
+            FormulationName::UpdatedLagrangian => Box::new(UpdatedLagrangian::new(
+                body.reference,
+                body.volumes,
+                dynamics.material,
+                *kernel,
+                UpdatedOptions {
+                    gradient: operators.gradient,
+                    skin: dynamics.skin,
+                    uniform_pressure: dynamics.uniform_pressure,
+                },
+            )),
+        }
     };
     let end_time = dynamics.end_time;
     let mut output_seconds = 0.0;
@@ -189,9 +207,7 @@ where
             dynamics.material,
             &loads,
             numerics,
-            saved.state(),
-            saved.energies(),
-            saved.initial_energy,
+            saved.saved(),
         );
         let series = Series::resume(directory, &settings.name, saved.series.clone());
         (simulation, series, saved.history, saved.frame)
@@ -515,6 +531,7 @@ fn checkpoint<const D: usize>(
 ) -> anyhow::Result<()> {
     Checkpoint::new(
         &simulation.state,
+        simulation.formulation.state_variables(),
         &simulation.energies,
         simulation.initial_energy,
         frame,

@@ -1,0 +1,321 @@
+//! [`UpdatedLagrangian`]: operators of the current configuration, the deformation gradient
+//! integrated in time, and the uniform-pressure stabilisation (`METHOD.md` §6).
+//!
+//! Every evaluation rebuilds the pair kernels and the gradient on the current positions (the
+//! neighbour lists only when a particle has moved by half the skin since the last search).
+//! Kinematics: `L_i = Σ_j (v_j − v_i) ⊗ a_ij`, `F_i ← (I − Δt L_i/2)⁻¹ (I + Δt L_i/2) F_i`.
+//! Forces, the negative adjoint of the gradient with current volumes `V_i = J_i V⁰_i` and the
+//! Cauchy stress `σ_i`: `f_k = V_k σ_k Σ_j a_kj − Σ_j V_j σ_j a_jk`, so that
+//! `−Σ_k f_k·v_k = Σ_i V_i σ_i : L_i`, the rate of the stored energy `Σ_i V⁰_i ψ(F_i)`.
+//!
+//! The uniform pressure `P_u` is a stress `−P_u I` added in the momentum balance, minus the same
+//! pressure acting from outside on the current boundary:
+//! `f_k += −P_u (g_k − cof(F_k) g⁰_k)`, with `g_k = V_k Σ_j a_kj − Σ_j V_j a_jk`, the force of a
+//! unit pressure through the negative adjoint (`g_k = −V_k (∇*1)_k` away from the boundary, so
+//! zero inside a compatible cloud), and `g⁰_k` its value in the reference configuration,
+//! carried to the current one by Nanson's formula (`cof F = J F⁻ᵀ` maps reference area vectors
+//! to current ones). A stress-free body at rest feels no force and does not inflate; in the
+//! particle interactions the stress becomes `σ − P_u I`, which a large enough `P_u` keeps
+//! compressive — the classical cure of the tension instability (Swegle et al. 1995) — and an
+//! incompatible arrangement feels a net push toward compatibility.
+
+use rayon::prelude::*;
+
+use nodal_core::kernel::Kernel;
+use nodal_core::neighbours::{find_neighbours, Neighbours, SearchMethod};
+use nodal_core::operator::{reverse_pairs, rsph1_row, sph_row, GradientKind, PairKernels, Stencil};
+use nodal_core::Point;
+
+use crate::formulation::Formulation;
+use crate::material::{Material, Tensor};
+use crate::tensor::{cofactor, determinant};
+
+/// Options of [`UpdatedLagrangian`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct UpdatedOptions {
+    /// `"sph"` (`a_ij = V_j ∇W_ij`) or `"rsph1"` (Bonet–Lok corrected; a row whose moment
+    /// matrix is singular falls back to SPH).
+    pub gradient: GradientKind,
+    /// Extra search radius over the support: lists are rebuilt when a particle has moved by
+    /// half of it.
+    pub skin: f64,
+    /// The uniform pressure `P_u` (pressure units; 0 turns the stabilisation off).
+    pub uniform_pressure: f64,
+}
+
+/// The updated-Lagrangian formulation of a cloud.
+#[derive(Clone, Debug)]
+pub struct UpdatedLagrangian<const D: usize> {
+    reference: Vec<Point<D>>,
+    masses: Vec<f64>,
+    reference_volumes: Vec<f64>,
+    material: Material,
+    kernel: Kernel<D>,
+    options: UpdatedOptions,
+    /// `F_i` at the last accepted evaluation.
+    deformation: Vec<Tensor<D>>,
+    /// `F_i` before it (an evaluation with `dt > 0` advances from here).
+    previous_deformation: Vec<Tensor<D>>,
+    reference_drive: Vec<Point<D>>,
+    neighbours: Neighbours,
+    reverse: Vec<usize>,
+    searched_at: Vec<Point<D>>,
+    force: Vec<Point<D>>,
+    pressure_force: Vec<Point<D>>,
+    energy: Vec<f64>,
+    /// Neighbour searches so far.
+    pub searches: usize,
+}
+
+/// `g_k = V_k Σ_j a_kj − Σ_j V_j a_jk`: the force of a unit uniform pressure through the negative
+/// adjoint of the gradient `a` on `neighbours` (`reverse` pairs, volumes `V`).
+fn pressure_vectors<const D: usize>(
+    neighbours: &Neighbours,
+    reverse: &[usize],
+    a: &[Point<D>],
+    volumes: &[f64],
+) -> Vec<Point<D>> {
+    let offsets = neighbours.offsets();
+    (0..neighbours.node_count())
+        .into_par_iter()
+        .map(|k| {
+            let range = offsets[k]..offsets[k + 1];
+            let own: Point<D> = a[range.clone()].iter().sum::<Point<D>>() * volumes[k];
+            neighbours
+                .neighbours(k)
+                .iter()
+                .zip(&reverse[range])
+                .fold(own, |g, (&j, &p)| g - a[p] * volumes[j as usize])
+        })
+        .collect()
+}
+
+fn inverse<const D: usize>(a: &Tensor<D>) -> Tensor<D> {
+    cofactor(a).transpose() / determinant(a)
+}
+
+impl<const D: usize> UpdatedLagrangian<D> {
+    /// The formulation of particles at `reference` with volumes `V⁰_i`, density `ρ₀`, kernel
+    /// (support `H`) and options.
+    ///
+    /// # Panics
+    /// If the neighbour search fails (non-finite positions).
+    pub fn new(
+        reference: Vec<Point<D>>,
+        reference_volumes: Vec<f64>,
+        material: Material,
+        kernel: Kernel<D>,
+        options: UpdatedOptions,
+    ) -> Self {
+        let n = reference.len();
+        let masses = reference_volumes
+            .iter()
+            .map(|v| material.density * v)
+            .collect();
+        let radius = kernel.support() * (1.0 + options.skin);
+        let neighbours = find_neighbours(&reference, radius, SearchMethod::CellList, true)
+            .expect("finite reference positions");
+        let reverse = reverse_pairs(&neighbours);
+        let mut formulation = Self {
+            searched_at: reference.clone(),
+            reference,
+            masses,
+            reference_volumes,
+            material,
+            kernel,
+            options,
+            deformation: vec![Tensor::<D>::identity(); n],
+            previous_deformation: vec![Tensor::<D>::identity(); n],
+            reference_drive: Vec::new(),
+            neighbours,
+            reverse,
+            force: vec![Point::<D>::zeros(); n],
+            pressure_force: vec![Point::<D>::zeros(); n],
+            energy: vec![0.0; n],
+            searches: 1,
+        };
+        let kernels = PairKernels::new(&formulation.reference, &formulation.neighbours, &kernel);
+        let a = formulation.gradient(
+            &formulation.reference,
+            &kernels,
+            &formulation.reference_volumes,
+        );
+        formulation.reference_drive = pressure_vectors(
+            &formulation.neighbours,
+            &formulation.reverse,
+            &a,
+            &formulation.reference_volumes,
+        );
+        formulation
+    }
+
+    fn refresh_neighbours(&mut self, x: &[Point<D>]) {
+        let moved = x
+            .par_iter()
+            .zip(&self.searched_at)
+            .map(|(a, b)| (a - b).norm())
+            .reduce(|| 0.0, f64::max);
+        if moved > 0.5 * self.options.skin * self.kernel.support() {
+            let radius = self.kernel.support() * (1.0 + self.options.skin);
+            if let Ok(neighbours) = find_neighbours(x, radius, SearchMethod::CellList, true) {
+                self.reverse = reverse_pairs(&neighbours);
+                self.neighbours = neighbours;
+                self.searched_at.copy_from_slice(x);
+                self.searches += 1;
+            }
+        }
+    }
+
+    /// The gradient rows `a_ij` at positions `x` with volumes `volumes`.
+    fn gradient(&self, x: &[Point<D>], kernels: &PairKernels<D>, volumes: &[f64]) -> Vec<Point<D>> {
+        let nb = &self.neighbours;
+        let offsets = nb.offsets();
+        let mut coefficients = vec![Point::<D>::zeros(); nb.pair_count()];
+        let mut rows: Vec<&mut [Point<D>]> = Vec::with_capacity(nb.node_count());
+        let mut rest = coefficients.as_mut_slice();
+        for i in 0..nb.node_count() {
+            let (row, tail) = rest.split_at_mut(offsets[i + 1] - offsets[i]);
+            rows.push(row);
+            rest = tail;
+        }
+        rows.into_par_iter().enumerate().for_each(|(i, row)| {
+            let stencil = Stencil::new(i, x, nb, kernels, volumes);
+            let corrected =
+                self.options.gradient == GradientKind::Rsph1 && rsph1_row(&stencil, row).is_ok();
+            if !corrected {
+                sph_row(&stencil, row).expect("the SPH row cannot fail");
+            }
+        });
+        coefficients
+    }
+}
+
+impl<const D: usize> Formulation<D> for UpdatedLagrangian<D> {
+    fn reference(&self) -> &[Point<D>] {
+        &self.reference
+    }
+
+    fn masses(&self) -> &[f64] {
+        &self.masses
+    }
+
+    fn reference_volumes(&self) -> &[f64] {
+        &self.reference_volumes
+    }
+
+    fn evaluate(&mut self, x: &[Point<D>], v: &[Point<D>], dt: f64) {
+        self.refresh_neighbours(x);
+        if dt > 0.0 {
+            self.previous_deformation.copy_from_slice(&self.deformation);
+        }
+        let kernels = PairKernels::new(x, &self.neighbours, &self.kernel);
+        let volumes: Vec<f64> = self
+            .previous_deformation
+            .iter()
+            .zip(&self.reference_volumes)
+            .map(|(f, v0)| determinant(f) * v0)
+            .collect();
+        let a = self.gradient(x, &kernels, &volumes);
+        let nb = &self.neighbours;
+        let offsets = nb.offsets();
+        let material = self.material;
+        let (previous, reference_volumes) = (&self.previous_deformation, &self.reference_volumes);
+        let updated: Vec<(Tensor<D>, Tensor<D>, f64)> = (0..nb.node_count())
+            .into_par_iter()
+            .map(|i| {
+                let mut f = previous[i];
+                if dt > 0.0 {
+                    let l = nb
+                        .neighbours(i)
+                        .iter()
+                        .zip(&a[offsets[i]..])
+                        .fold(Tensor::<D>::zeros(), |l, (&j, aij)| {
+                            l + (v[j as usize] - v[i]) * aij.transpose()
+                        });
+                    let half = l * (0.5 * dt);
+                    let identity = Tensor::<D>::identity();
+                    f = inverse(&(identity - half)) * (identity + half) * f;
+                }
+                let (density, stress) = material.energy_and_stress(&f);
+                // V_i σ_i = J V⁰ P Fᵀ / J.
+                let conjugate = stress * f.transpose() * reference_volumes[i];
+                (f, conjugate, reference_volumes[i] * density)
+            })
+            .collect();
+        let pressure = self.options.uniform_pressure;
+        let drive = (pressure != 0.0).then(|| pressure_vectors(nb, &self.reverse, &a, &volumes));
+        let (reverse, reference_drive) = (&self.reverse, &self.reference_drive);
+        let pressure_force = &mut self.pressure_force;
+        if let Some(drive) = &drive {
+            pressure_force
+                .par_iter_mut()
+                .enumerate()
+                .for_each(|(k, f)| {
+                    *f = (cofactor(&updated[k].0) * reference_drive[k] - drive[k]) * pressure;
+                });
+        }
+        let pressure_force = &self.pressure_force;
+        self.force
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(k, force)| {
+                let range = offsets[k]..offsets[k + 1];
+                let sum_a: Point<D> = a[range.clone()].iter().sum();
+                let mut total = updated[k].1 * sum_a;
+                for (&j, &p) in nb.neighbours(k).iter().zip(&reverse[range]) {
+                    total -= updated[j as usize].1 * a[p];
+                }
+                if drive.is_some() {
+                    total += pressure_force[k];
+                }
+                *force = total;
+            });
+        for (i, (f, _, e)) in updated.into_iter().enumerate() {
+            self.deformation[i] = f;
+            self.energy[i] = e;
+        }
+    }
+
+    fn forces(&self) -> &[Point<D>] {
+        &self.force
+    }
+
+    fn energies(&self) -> &[f64] {
+        &self.energy
+    }
+
+    fn deformation(&self) -> &[Tensor<D>] {
+        &self.deformation
+    }
+
+    fn min_pair_distance(&self, x: &[Point<D>]) -> f64 {
+        let support = self.kernel.support();
+        (0..self.neighbours.node_count())
+            .flat_map(|i| {
+                self.neighbours
+                    .neighbours(i)
+                    .iter()
+                    .map(move |&j| (x[j as usize] - x[i]).norm())
+            })
+            .filter(|r| *r < support)
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    fn nonconservative_forces(&self) -> Option<&[Point<D>]> {
+        (self.options.uniform_pressure != 0.0).then_some(self.pressure_force.as_slice())
+    }
+
+    fn state_variables(&self) -> Vec<f64> {
+        self.deformation
+            .iter()
+            .flat_map(|f| f.iter().copied())
+            .collect()
+    }
+
+    fn set_state_variables(&mut self, values: &[f64]) {
+        for (f, chunk) in self.deformation.iter_mut().zip(values.chunks_exact(D * D)) {
+            *f = Tensor::<D>::from_column_slice(chunk);
+        }
+        self.previous_deformation.copy_from_slice(&self.deformation);
+    }
+}
