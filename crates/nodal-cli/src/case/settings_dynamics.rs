@@ -33,9 +33,9 @@ pub enum InitialVelocity {
 pub struct DynamicCondition {
     /// The region, `None` for `"all"`.
     pub region: Option<String>,
-    /// `velocity` or `traction`.
+    /// `velocity`, `traction` or `stress`.
     pub kind: ConditionKind,
-    /// Per component; `None` is `"free"` (velocity only).
+    /// Per component (a stress in Voigt order); `None` is `"free"` (velocity only).
     pub values: Vec<Option<f64>>,
 }
 
@@ -314,23 +314,31 @@ fn conditions(case: &CaseFile, dimension: usize) -> Result<Vec<DynamicCondition>
                 ));
             }
         };
-        if !matches!(c.kind, ConditionKind::Velocity | ConditionKind::Traction) {
+        if !matches!(
+            c.kind,
+            ConditionKind::Velocity | ConditionKind::Traction | ConditionKind::Stress
+        ) {
             return Err(InputError::key(
                 &format!("{key}.type"),
                 format!(
-                    "{:?} does not apply to problem \"dynamics\"; use \"velocity\" (a clamp is value = 0) or \"traction\"",
+                    "{:?} does not apply to problem \"dynamics\"; use \"velocity\" (a clamp is value = 0), \"traction\" or \"stress\"",
                     c.kind
                 ),
             ));
         }
+        let components = if c.kind == ConditionKind::Stress {
+            dimension * (dimension + 1) / 2
+        } else {
+            dimension
+        };
         let value_key = format!("{key}.value");
         let specs: Vec<ValueSpec> = match &c.value {
-            ValuesSpec::One(v) => vec![v.clone(); dimension],
-            ValuesSpec::PerComponent(v) if v.len() == dimension => v.clone(),
+            ValuesSpec::One(v) => vec![v.clone(); components],
+            ValuesSpec::PerComponent(v) if v.len() == components => v.clone(),
             ValuesSpec::PerComponent(v) => {
                 return Err(InputError::key(
                     &value_key,
-                    format!("has {} entries, expected {dimension}", v.len()),
+                    format!("has {} entries, expected {components}", v.len()),
                 ))
             }
         };

@@ -325,6 +325,21 @@ fn point<const D: usize>(v: &[f64]) -> Point<D> {
     Point::<D>::from_iterator(v.iter().copied())
 }
 
+/// A symmetric tensor from Voigt components (2D `[xx, yy, xy]`, 3D `[xx, yy, zz, yz, xz, xy]`).
+fn voigt_tensor<const D: usize>(v: &[f64]) -> Tensor<D> {
+    let mut t = Tensor::<D>::zeros();
+    let pairs: &[(usize, usize)] = if D == 2 {
+        &[(0, 0), (1, 1), (0, 1)]
+    } else {
+        &[(0, 0), (1, 1), (2, 2), (1, 2), (0, 2), (0, 1)]
+    };
+    for (&(a, b), value) in pairs.iter().zip(v) {
+        t[(a, b)] = *value;
+        t[(b, a)] = *value;
+    }
+    t
+}
+
 /// The nodes of each region flagged in `flags`.
 fn region_nodes(flags: &[(String, Vec<u8>)], name: &Option<String>) -> Vec<usize> {
     match name {
@@ -337,8 +352,9 @@ fn region_nodes(flags: &[(String, Vec<u8>)], name: &Option<String>) -> Vec<usize
     }
 }
 
-/// Gravity, tractions `t s_k` on the nodes of a region that carry boundary measure `s_k`, and
-/// prescribed velocities on the nodes of a region.
+/// Gravity, tractions `t s_k` on the nodes of a region that carry boundary measure
+/// `Γ_k = s_k n_k` (or `σ Γ_k` for a prescribed stress, exact at corners), and prescribed
+/// velocities on the nodes of a region.
 fn loads<const D: usize>(
     body: &Body<D>,
     disc: &Discretisation<D>,
@@ -378,7 +394,7 @@ fn loads<const D: usize>(
                     .push(PrescribedVelocity { nodes, velocity });
             }
             _ => {
-                let traction = Point::<D>::from_iterator(c.values.iter().map(|v| v.unwrap_or(0.0)));
+                let values: Vec<f64> = c.values.iter().map(|v| v.unwrap_or(0.0)).collect();
                 let loaded: Vec<usize> = nodes
                     .into_iter()
                     .filter(|&i| terms[i].norm() > 0.0)
@@ -393,7 +409,12 @@ fn loads<const D: usize>(
                     ));
                 }
                 for i in loaded {
-                    loads.nodal_forces.push((i, traction * terms[i].norm()));
+                    let force = if c.kind == ConditionKind::Stress {
+                        voigt_tensor::<D>(&values) * terms[i]
+                    } else {
+                        point::<D>(&values) * terms[i].norm()
+                    };
+                    loads.nodal_forces.push((i, force));
                 }
             }
         }
