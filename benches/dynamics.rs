@@ -74,7 +74,7 @@ fn plate(h: f64) -> Simulation<2> {
         bounds: None,
     };
     let formulation = Box::new(TotalLagrangian::new(body, material, 0.05));
-    let mut simulation = Simulation::new(formulation, material, &loads, settings, velocities);
+    let mut simulation = Simulation::new(formulation, material, None, &loads, settings, velocities);
     for _ in 0..50 {
         simulation.step().unwrap();
     }

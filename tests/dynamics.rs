@@ -409,3 +409,20 @@ fn a_prescribed_stress_is_carried_to_the_held_end() {
     );
     assert!(m["energy_kinetic"].as_f64().unwrap() < 1e-10, "not at rest");
 }
+
+#[test]
+#[ignore = "validation: 10 s in release"]
+fn rubber_rings_bounce_and_separate_without_fragmenting() {
+    // VALIDATION.md (Gray et al. 2001): the rings meet, bounce and separate; energy within 5 %.
+    let s = run_summary("cases/rubber_rings.toml", &[]);
+    let m = &s["metrics"];
+    assert_eq!(m["bodies"].as_f64(), Some(2.0));
+    // The left ring started at +238 along x, the right one at −238: both reversed.
+    assert!(m["body_0_velocity_x"].as_f64().unwrap() < -50.0);
+    assert!(m["body_1_velocity_x"].as_f64().unwrap() > 50.0);
+    // Apart by more than the contact distance (h), and each ring in one piece.
+    assert!(m["body_gap_ratio"].as_f64().unwrap() > 1.0);
+    assert!(m["min_spacing_ratio"].as_f64().unwrap() >= 0.5);
+    let drift = m["energy_drift_rel"].as_f64().unwrap();
+    assert!(drift <= 0.05, "energy drift {drift}");
+}

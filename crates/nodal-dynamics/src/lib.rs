@@ -12,6 +12,7 @@
 #![warn(missing_docs)]
 
 pub mod body;
+pub mod contact;
 pub mod forces;
 pub mod formulation;
 pub mod material;
@@ -19,6 +20,7 @@ pub mod tensor;
 pub mod updated;
 
 pub use body::{Body, Pair};
+pub use contact::{bodies, Contact};
 pub use forces::Forces;
 pub use formulation::{Formulation, TotalLagrangian};
 pub use material::{cauchy_stress, Material, MaterialModel, Tensor};

@@ -5,6 +5,7 @@ use rayon::prelude::*;
 
 use nodal_core::Point;
 
+use crate::contact::Contact;
 use crate::error::{coordinates, DynamicsError};
 use crate::formulation::Formulation;
 use crate::loads::{external_forces, prescribed_table, Loads};
@@ -83,6 +84,8 @@ pub struct Simulation<const D: usize> {
     pub formulation: Box<dyn Formulation<D>>,
     /// The material (wave speed, energy scale, output stresses).
     pub material: Material,
+    /// Contact between bodies, if any.
+    pub contact: Option<Contact<D>>,
     /// Numerical settings.
     pub settings: Settings<D>,
     /// The current state.
@@ -107,6 +110,7 @@ impl<const D: usize> Simulation<D> {
     pub fn new(
         formulation: Box<dyn Formulation<D>>,
         material: Material,
+        contact: Option<Contact<D>>,
         loads: &Loads<D>,
         settings: Settings<D>,
         mut velocities: Vec<Point<D>>,
@@ -125,6 +129,7 @@ impl<const D: usize> Simulation<D> {
         let mut simulation = Self {
             formulation,
             material,
+            contact,
             settings,
             state,
             energies: Energies::default(),
@@ -151,6 +156,7 @@ impl<const D: usize> Simulation<D> {
     pub fn resume(
         formulation: Box<dyn Formulation<D>>,
         material: Material,
+        contact: Option<Contact<D>>,
         loads: &Loads<D>,
         settings: Settings<D>,
         saved: Saved<D>,
@@ -158,7 +164,7 @@ impl<const D: usize> Simulation<D> {
         let n = formulation.reference().len();
         assert_eq!(saved.state.positions.len(), n, "positions");
         let velocities = saved.state.velocities.clone();
-        let mut simulation = Self::new(formulation, material, loads, settings, velocities);
+        let mut simulation = Self::new(formulation, material, contact, loads, settings, velocities);
         simulation.state = saved.state;
         simulation.formulation.set_state_variables(&saved.variables);
         simulation.evaluate(0.0);
@@ -276,20 +282,28 @@ impl<const D: usize> Simulation<D> {
         self.formulation.min_pair_distance(&self.state.positions)
     }
 
-    /// Internal forces at the current positions, reached by a drift of `dt`, then
-    /// `a_i = (f_i + f_i^ext)/m_i` (zero on prescribed components).
+    /// Internal and contact forces at the current positions, reached by a drift of `dt`, then
+    /// `a_i = (f_i + f_i^contact + f_i^ext)/m_i` (zero on prescribed components).
     fn evaluate(&mut self, dt: f64) {
         self.formulation
             .evaluate(&self.state.positions, &self.state.velocities, dt);
+        if let Some(contact) = &mut self.contact {
+            contact.evaluate(&self.state.positions);
+        }
         let formulation = &self.formulation;
         let (forces, external, masses) =
             (formulation.forces(), &self.external, formulation.masses());
+        let contact = self.contact.as_ref().map(|c| c.force.as_slice());
         let prescribed = &self.prescribed;
         self.acceleration
             .par_iter_mut()
             .enumerate()
             .for_each(|(i, a)| {
-                *a = (forces[i] + external[i]) / masses[i];
+                let mut total = forces[i] + external[i];
+                if let Some(contact) = contact {
+                    total += contact[i];
+                }
+                *a = total / masses[i];
                 for (c, value) in prescribed[i].iter().enumerate() {
                     if value.is_some() {
                         a[c] = 0.0;
@@ -305,6 +319,7 @@ impl<const D: usize> Simulation<D> {
         let bounds = self.settings.bounds.as_ref();
         let (masses, energies) = (self.formulation.masses(), self.formulation.energies());
         let nonconservative = self.formulation.nonconservative_forces();
+        let contact = self.contact.as_ref();
         let chunk = |range: std::ops::Range<usize>| {
             let mut sums = NodeSums::default();
             for i in range {
@@ -312,6 +327,9 @@ impl<const D: usize> Simulation<D> {
                 let speed_squared = v.norm_squared();
                 sums.kinetic += 0.5 * masses[i] * speed_squared;
                 sums.stored += energies[i];
+                if let Some(contact) = contact {
+                    sums.stored += contact.energy[i];
+                }
                 sums.power += (self.external[i] + self.reaction(i)).dot(v);
                 if let Some(f) = nonconservative {
                     sums.power += f[i].dot(v);

@@ -57,6 +57,25 @@ pub struct DynamicsSection {
     /// Initial velocity.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub initial_velocity: Option<InitialVelocitySpec>,
+    /// Contact between bodies (the connected parts of the reference cloud).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub contact: Option<ContactSpec>,
+}
+
+/// `dynamics.contact`.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ContactSpec {
+    /// Contact distance over the finest spacing `h`.
+    #[serde(default = "one")]
+    pub distance: f64,
+    /// Pair stiffness over `E h^{d−2}`.
+    #[serde(default = "one")]
+    pub stiffness: f64,
+}
+
+fn one() -> f64 {
+    1.0
 }
 
 fn default_cfl() -> f64 {

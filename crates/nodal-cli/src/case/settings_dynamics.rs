@@ -81,6 +81,8 @@ pub struct DynamicsSettings {
     pub bounds: Option<(Vec<f64>, Vec<f64>)>,
     /// `dynamics.frames`.
     pub frames: usize,
+    /// `dynamics.contact`: distance over `h`, stiffness over `E h^{d−2}`.
+    pub contact: Option<(f64, f64)>,
     /// `[dynamics.initial_velocity]`.
     pub initial_velocity: InitialVelocity,
     /// `[[boundary_conditions]]`, in priority order.
@@ -218,6 +220,16 @@ impl DynamicsSettings {
             },
             bounds,
             frames,
+            contact: s
+                .contact
+                .as_ref()
+                .map(|c| {
+                    Ok::<_, InputError>((
+                        positive("dynamics.contact.distance", c.distance)?,
+                        positive("dynamics.contact.stiffness", c.stiffness)?,
+                    ))
+                })
+                .transpose()?,
             initial_velocity: initial_velocity(s, &material, dimension)?,
             conditions: conditions(case, dimension)?,
             probes: probes(case, dimension)?,

@@ -16,9 +16,9 @@ use nodal_core::kernel::Kernel;
 use nodal_core::volume::{Dim, VoronoiCellsIn};
 use nodal_core::Point;
 use nodal_dynamics::{
-    cantilever_bending, cauchy_stress, Body, Formulation, Loads, PrescribedVelocity, Probe,
-    Quantity, Settings as Numerics, Simulation, Tensor, TotalLagrangian, UpdatedLagrangian,
-    UpdatedOptions,
+    bodies, cantilever_bending, cauchy_stress, Body, Contact, Formulation, Loads,
+    PrescribedVelocity, Probe, Quantity, Settings as Numerics, Simulation, Tensor, TotalLagrangian,
+    UpdatedLagrangian, UpdatedOptions,
 };
 
 use super::checkpoint::{Checkpoint, History, CHECKPOINT};
@@ -155,6 +155,18 @@ where
             )),
         }
     };
+    let body_of = bodies(&disc.neighbours);
+    let body_count = body_of.iter().max().map_or(0, |b| b + 1);
+    let contact = dynamics.contact.map(|(distance, stiffness)| {
+        let young = dynamics.material.mu
+            * (3.0 * dynamics.material.lambda + 2.0 * dynamics.material.mu)
+            / (dynamics.material.lambda + dynamics.material.mu);
+        Contact::new(
+            body_of.clone(),
+            distance * finest,
+            stiffness * young * finest.powi(D as i32 - 2),
+        )
+    });
     let end_time = dynamics.end_time;
     let mut output_seconds = 0.0;
     let mut write_scheduled = |simulation: &Simulation<D>, file: &str, series: &mut Series| {
@@ -205,6 +217,7 @@ where
         let simulation = Simulation::resume(
             formulation(body),
             dynamics.material,
+            contact.clone(),
             &loads,
             numerics,
             saved.saved(),
@@ -216,6 +229,7 @@ where
         let simulation = Simulation::new(
             formulation(body),
             dynamics.material,
+            contact.clone(),
             &loads,
             numerics,
             velocities,
@@ -299,6 +313,16 @@ where
         simulation.min_pair_distance() / finest,
     );
     metrics.insert("compat_error_l2".into(), disc.compatibility.l2);
+    metrics.insert("bodies".into(), f64::from(body_count));
+    if body_count > 1 {
+        body_metrics(
+            &mut metrics,
+            &simulation,
+            &body_of,
+            body_count as usize,
+            finest,
+        );
+    }
     metrics.insert("nodes".into(), cloud.len() as f64);
     metrics.insert(
         "neighbours_mean".into(),
@@ -472,6 +496,50 @@ fn initial_velocities<const D: usize>(
                 .collect()
         }
     }
+}
+
+/// Per body `body_<k>_velocity_<axis>` and `body_<k>_centre_<axis>` (mass-weighted), and
+/// `body_gap_ratio`: the smallest distance between particles of different bodies over `h`
+/// (capped at 10).
+fn body_metrics<const D: usize>(
+    metrics: &mut Metrics,
+    simulation: &Simulation<D>,
+    body_of: &[u32],
+    count: usize,
+    h: f64,
+) {
+    let masses = simulation.formulation.masses();
+    let state = &simulation.state;
+    let mut mass = vec![0.0; count];
+    let mut momentum = vec![Point::<D>::zeros(); count];
+    let mut moment = vec![Point::<D>::zeros(); count];
+    for i in 0..simulation.len() {
+        let b = body_of[i] as usize;
+        mass[b] += masses[i];
+        momentum[b] += state.velocities[i] * masses[i];
+        moment[b] += state.positions[i] * masses[i];
+    }
+    for b in 0..count {
+        for (c, axis) in ["x", "y", "z"].iter().take(D).enumerate() {
+            metrics.insert(
+                format!("body_{b}_velocity_{axis}"),
+                momentum[b][c] / mass[b],
+            );
+            metrics.insert(format!("body_{b}_centre_{axis}"), moment[b][c] / mass[b]);
+        }
+    }
+    let cap = 10.0 * h;
+    let mut gap = cap;
+    if let Ok(list) = nodal_core::neighbours::CellList::new(&state.positions, cap) {
+        for (i, x) in state.positions.iter().enumerate() {
+            list.for_each_within(x, |j| {
+                if body_of[j as usize] != body_of[i] {
+                    gap = gap.min((state.positions[j as usize] - x).norm());
+                }
+            });
+        }
+    }
+    metrics.insert("body_gap_ratio".into(), gap / h);
 }
 
 /// `F` embedded in 3D (plane strain: `F_zz = 1`).

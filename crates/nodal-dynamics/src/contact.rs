@@ -1,0 +1,136 @@
+//! [`Contact`]: a penalty between particles of different bodies, so that bodies bounce instead
+//! of passing through or merging.
+//!
+//! Particles `i`, `j` of different bodies closer than the contact distance `d` store the energy
+//! `½ k (d − r_ij)²`, `r_ij = |x_i − x_j|`, and repel with `f_i = k (d − r_ij) (x_i − x_j)/r_ij`
+//! (a conservative force: its energy joins the stored energy of the balance). The pairs are
+//! found on the current positions at every evaluation with a cell list of radius `d`; each
+//! particle sums its own pairs (a gather: parallel results equal serial ones).
+
+use rayon::prelude::*;
+
+use nodal_core::neighbours::{CellList, Neighbours};
+use nodal_core::Point;
+
+/// The body of every particle: the connected components of the stencil graph `neighbours`
+/// (numbered from 0 in order of their lowest particle).
+pub fn bodies(neighbours: &Neighbours) -> Vec<u32> {
+    let n = neighbours.node_count();
+    let mut body = vec![u32::MAX; n];
+    let mut count = 0;
+    let mut stack = Vec::new();
+    for start in 0..n {
+        if body[start] != u32::MAX {
+            continue;
+        }
+        body[start] = count;
+        stack.push(start);
+        while let Some(i) = stack.pop() {
+            for &j in neighbours.neighbours(i) {
+                if body[j as usize] == u32::MAX {
+                    body[j as usize] = count;
+                    stack.push(j as usize);
+                }
+            }
+        }
+        count += 1;
+    }
+    body
+}
+
+/// The contact penalty between bodies.
+#[derive(Clone, Debug)]
+pub struct Contact<const D: usize> {
+    /// Body of each particle.
+    pub bodies: Vec<u32>,
+    /// Contact distance `d`.
+    pub distance: f64,
+    /// Penalty stiffness `k` of a pair (force per length).
+    pub stiffness: f64,
+    /// `f_i` of the last evaluation.
+    pub force: Vec<Point<D>>,
+    /// Contact energy per particle (half of each pair's) of the last evaluation.
+    pub energy: Vec<f64>,
+}
+
+impl<const D: usize> Contact<D> {
+    /// A contact between the `bodies` with distance `d` and stiffness `k`.
+    pub fn new(bodies: Vec<u32>, distance: f64, stiffness: f64) -> Self {
+        let n = bodies.len();
+        Self {
+            bodies,
+            distance,
+            stiffness,
+            force: vec![Point::<D>::zeros(); n],
+            energy: vec![0.0; n],
+        }
+    }
+
+    /// Evaluates the penalty at positions `x` (non-finite positions are skipped; the caller's
+    /// checks report them).
+    pub fn evaluate(&mut self, x: &[Point<D>]) {
+        let (d, k) = (self.distance, self.stiffness);
+        let bodies = &self.bodies;
+        let Ok(list) = CellList::new(x, d) else {
+            self.force.iter_mut().for_each(|f| *f = Point::<D>::zeros());
+            self.energy.iter_mut().for_each(|e| *e = 0.0);
+            return;
+        };
+        self.force
+            .par_iter_mut()
+            .zip(self.energy.par_iter_mut())
+            .enumerate()
+            .for_each(|(i, (f, e))| {
+                let mut force = Point::<D>::zeros();
+                let mut energy = 0.0;
+                list.for_each_within(&x[i], |j| {
+                    let j = j as usize;
+                    if bodies[j] != bodies[i] {
+                        let offset = x[i] - x[j];
+                        let r = offset.norm();
+                        if r > 0.0 {
+                            let overlap = d - r;
+                            force += offset * (k * overlap / r);
+                            energy += 0.25 * k * overlap * overlap;
+                        }
+                    }
+                });
+                *f = force;
+                *e = energy;
+            });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn two_separate_clusters_are_two_bodies_and_repel_only_across() {
+        let x = vec![
+            Point::<2>::new(0.0, 0.0),
+            Point::<2>::new(0.1, 0.0),
+            Point::<2>::new(0.25, 0.0),
+            Point::<2>::new(0.35, 0.0),
+        ];
+        let nb = nodal_core::neighbours::brute_force(&x, 0.12);
+        let b = bodies(&nb);
+        assert_eq!(b, vec![0, 0, 1, 1]);
+        let mut contact = Contact::new(b, 0.2, 10.0);
+        contact.evaluate(&x);
+        // Only the pair (1, 2), 0.15 apart, is in contact: overlap 0.05.
+        assert!((contact.force[1][0] + 0.5).abs() < 1e-12);
+        assert!((contact.force[2][0] - 0.5).abs() < 1e-12);
+        assert_eq!(contact.force[0], Point::<2>::zeros());
+        let energy: f64 = contact.energy.iter().sum();
+        assert!((energy - 0.5 * 10.0 * 0.05 * 0.05).abs() < 1e-15);
+        // Forces are minus the gradient of the energy.
+        let step = 1e-7;
+        let mut moved = x.clone();
+        moved[1][0] += step;
+        let mut other = Contact::new(contact.bodies.clone(), 0.2, 10.0);
+        other.evaluate(&moved);
+        let derivative = (other.energy.iter().sum::<f64>() - energy) / step;
+        assert!((derivative + contact.force[1][0]).abs() < 1e-5);
+    }
+}
