@@ -146,9 +146,10 @@ fn reduced_plate_run_reports_the_metrics_of_the_issue() {
 fn bad_dynamics_input_is_named() {
     for (set, key) in [
         ("dynamics.cfl=1.5", "dynamics.cfl"),
+        ("dynamics.uniform_pressure=1e5", "dynamics.uniform_pressure"),
         (
-            "dynamics.formulation=\"updated_lagrangian\"",
-            "dynamics.formulation",
+            "dynamics.contact={distance=0.0}",
+            "dynamics.contact.distance",
         ),
         ("dynamics.end_time=-1.0", "dynamics.end_time"),
         (
@@ -425,4 +426,22 @@ fn rubber_rings_bounce_and_separate_without_fragmenting() {
     assert!(m["min_spacing_ratio"].as_f64().unwrap() >= 0.5);
     let drift = m["energy_drift_rel"].as_f64().unwrap();
     assert!(drift <= 0.05, "energy drift {drift}");
+}
+
+#[test]
+fn the_updated_lagrangian_formulation_takes_sph_or_rsph1() {
+    let out = tempfile::tempdir().unwrap();
+    let dir = out.path().join("o");
+    let o = nodal(&[
+        "run",
+        "cases/tension_bar.toml",
+        "--out",
+        dir.to_str().unwrap(),
+        "-q",
+        "--set",
+        "operators.gradient=mls",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("operators.gradient"), "{}", stderr(&o));
+    assert!(!dir.exists());
 }
