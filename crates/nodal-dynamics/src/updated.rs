@@ -41,6 +41,38 @@ pub struct UpdatedOptions {
     pub skin: f64,
     /// The uniform pressure `P_u` (pressure units; 0 turns the stabilisation off).
     pub uniform_pressure: f64,
+    /// Monaghan–Gray artificial stress `(ε, n)` (Gray, Monaghan & Swift 2001), the classical
+    /// cure to compare with: `f_k += Σ_j V_k V_j (R_k + R_j) (W_kj / W(h))^n ∇W_kj`, with
+    /// `R_i = −ε ⟨σ_i⟩₊` the tensile part of the Cauchy stress (its positive principal
+    /// components), `h` the spacing.
+    pub artificial_stress: Option<(f64, f64)>,
+    /// The particle spacing `h` (of `W(h)` above).
+    pub spacing: f64,
+}
+
+/// The tensile part `⟨σ⟩₊ = Σ_a max(s_a, 0) e_a ⊗ e_a` of a symmetric tensor.
+pub fn tensile_part<const D: usize>(sigma: &Tensor<D>) -> Tensor<D> {
+    let mut full = nalgebra::Matrix3::<f64>::zeros();
+    for a in 0..D {
+        for b in 0..D {
+            full[(a, b)] = 0.5 * (sigma[(a, b)] + sigma[(b, a)]);
+        }
+    }
+    let eigen = full.symmetric_eigen();
+    let mut positive = nalgebra::Matrix3::<f64>::zeros();
+    for (k, value) in eigen.eigenvalues.iter().enumerate() {
+        if *value > 0.0 {
+            let e = eigen.eigenvectors.column(k);
+            positive += e * e.transpose() * *value;
+        }
+    }
+    let mut out = Tensor::<D>::zeros();
+    for a in 0..D {
+        for b in 0..D {
+            out[(a, b)] = positive[(a, b)];
+        }
+    }
+    out
 }
 
 /// The updated-Lagrangian formulation of a cloud.
@@ -61,7 +93,7 @@ pub struct UpdatedLagrangian<const D: usize> {
     reverse: Vec<usize>,
     searched_at: Vec<Point<D>>,
     force: Vec<Point<D>>,
-    pressure_force: Vec<Point<D>>,
+    stabilisation_force: Vec<Point<D>>,
     energy: Vec<f64>,
     /// Neighbour searches so far.
     pub searches: usize,
@@ -130,7 +162,7 @@ impl<const D: usize> UpdatedLagrangian<D> {
             neighbours,
             reverse,
             force: vec![Point::<D>::zeros(); n],
-            pressure_force: vec![Point::<D>::zeros(); n],
+            stabilisation_force: vec![Point::<D>::zeros(); n],
             energy: vec![0.0; n],
             searches: 1,
         };
@@ -245,16 +277,45 @@ impl<const D: usize> Formulation<D> for UpdatedLagrangian<D> {
         let pressure = self.options.uniform_pressure;
         let drive = (pressure != 0.0).then(|| pressure_vectors(nb, &self.reverse, &a, &volumes));
         let (reverse, reference_drive) = (&self.reverse, &self.reference_drive);
-        let pressure_force = &mut self.pressure_force;
-        if let Some(drive) = &drive {
-            pressure_force
-                .par_iter_mut()
-                .enumerate()
-                .for_each(|(k, f)| {
-                    *f = (cofactor(&updated[k].0) * reference_drive[k] - drive[k]) * pressure;
-                });
-        }
-        let pressure_force = &self.pressure_force;
+        let artificial = self.options.artificial_stress.map(|(epsilon, n)| {
+            let r: Vec<Tensor<D>> = updated
+                .par_iter()
+                .zip(reference_volumes.par_iter())
+                .map(|((f, conjugate, _), v0)| {
+                    let sigma = conjugate / (determinant(f) * v0);
+                    tensile_part(&sigma) * (-epsilon)
+                })
+                .collect();
+            (r, n, self.kernel.value(self.options.spacing))
+        });
+        let stabilised = drive.is_some() || artificial.is_some();
+        let kernels_ref = &kernels;
+        self.stabilisation_force
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(k, f)| {
+                let mut total = Point::<D>::zeros();
+                if let Some(drive) = &drive {
+                    total += (cofactor(&updated[k].0) * reference_drive[k] - drive[k]) * pressure;
+                }
+                if let Some((r, n, w_h)) = &artificial {
+                    let volume_k = determinant(&updated[k].0) * reference_volumes[k];
+                    let range = offsets[k]..offsets[k + 1];
+                    for ((&j, w), g) in nb
+                        .neighbours(k)
+                        .iter()
+                        .zip(&kernels_ref.value[range.clone()])
+                        .zip(&kernels_ref.gradient[range])
+                    {
+                        let j = j as usize;
+                        let volume_j = determinant(&updated[j].0) * reference_volumes[j];
+                        let weight = volume_k * volume_j * (w / w_h).powf(*n);
+                        total += (r[k] + r[j]) * g * weight;
+                    }
+                }
+                *f = total;
+            });
+        let stabilisation_force = &self.stabilisation_force;
         self.force
             .par_iter_mut()
             .enumerate()
@@ -265,8 +326,8 @@ impl<const D: usize> Formulation<D> for UpdatedLagrangian<D> {
                 for (&j, &p) in nb.neighbours(k).iter().zip(&reverse[range]) {
                     total -= updated[j as usize].1 * a[p];
                 }
-                if drive.is_some() {
-                    total += pressure_force[k];
+                if stabilised {
+                    total += stabilisation_force[k];
                 }
                 *force = total;
             });
@@ -302,7 +363,8 @@ impl<const D: usize> Formulation<D> for UpdatedLagrangian<D> {
     }
 
     fn nonconservative_forces(&self) -> Option<&[Point<D>]> {
-        (self.options.uniform_pressure != 0.0).then_some(self.pressure_force.as_slice())
+        (self.options.uniform_pressure != 0.0 || self.options.artificial_stress.is_some())
+            .then_some(self.stabilisation_force.as_slice())
     }
 
     fn state_variables(&self) -> Vec<f64> {
@@ -317,5 +379,26 @@ impl<const D: usize> Formulation<D> for UpdatedLagrangian<D> {
             *f = Tensor::<D>::from_column_slice(chunk);
         }
         self.previous_deformation.copy_from_slice(&self.deformation);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_tensile_part_keeps_the_positive_principal_stresses() {
+        // σ = R diag(3, −2) Rᵀ with R a rotation by 0.3.
+        let (c, s) = (0.3f64.cos(), 0.3f64.sin());
+        let r = Tensor::<2>::new(c, -s, s, c);
+        let sigma = r * Tensor::<2>::new(3.0, 0.0, 0.0, -2.0) * r.transpose();
+        let expected = r * Tensor::<2>::new(3.0, 0.0, 0.0, 0.0) * r.transpose();
+        assert!((tensile_part(&sigma) - expected).norm() < 1e-12);
+        assert_eq!(
+            tensile_part(&(-Tensor::<3>::identity())),
+            Tensor::<3>::zeros()
+        );
+        let tension = Tensor::<3>::identity() * 2.0;
+        assert!((tensile_part(&tension) - tension).norm() < 1e-12);
     }
 }

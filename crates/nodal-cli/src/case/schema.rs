@@ -9,8 +9,8 @@ use std::path::PathBuf;
 use serde::{Deserialize, Serialize};
 
 pub use super::schema_dynamics::{
-    BoundsSpec, ContactSpec, DynamicsSection, FormulationName, InitialVelocitySpec, MaterialName,
-    ModeName, ProbeQuantity, ProbeSpec,
+    ArtificialStressSpec, BoundsSpec, ContactSpec, DynamicsSection, FormulationName,
+    InitialVelocitySpec, MaterialName, ModeName, ProbeQuantity, ProbeSpec,
 };
 pub use super::schema_solve::{
     ConditionKind, ConditionSpec, DiffusionSection, DirichletName, ElasticityModel,

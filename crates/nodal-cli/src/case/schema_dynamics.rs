@@ -33,6 +33,9 @@ pub struct DynamicsSection {
     /// Uniform pressure `P_u` of the updated-Lagrangian stabilisation.
     #[serde(default)]
     pub uniform_pressure: f64,
+    /// Monaghan–Gray artificial stress (updated Lagrangian).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub artificial_stress: Option<ArtificialStressSpec>,
     /// Neighbour-list skin over the support (updated Lagrangian).
     #[serde(default = "default_skin")]
     pub skin: f64,
@@ -60,6 +63,26 @@ pub struct DynamicsSection {
     /// Contact between bodies (the connected parts of the reference cloud).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub contact: Option<ContactSpec>,
+}
+
+/// `dynamics.artificial_stress`.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ArtificialStressSpec {
+    /// `ε`.
+    #[serde(default = "default_epsilon")]
+    pub epsilon: f64,
+    /// `n`.
+    #[serde(default = "default_exponent")]
+    pub exponent: f64,
+}
+
+fn default_epsilon() -> f64 {
+    0.3
+}
+
+fn default_exponent() -> f64 {
+    4.0
 }
 
 /// `dynamics.contact`.

@@ -309,8 +309,15 @@ fn grading(cloud: &CloudSection) -> Result<Option<Expression>, InputError> {
 
 fn operator_settings(case: &CaseFile) -> Result<OperatorSettings, InputError> {
     let o = &case.operators;
+    let updated_lagrangian = case
+        .dynamics
+        .as_ref()
+        .is_some_and(|d| d.formulation == super::schema::FormulationName::UpdatedLagrangian);
     let correction = o.correction.unwrap_or(match case.case.problem {
         Problem::Cloud | Problem::Operators => CorrectionName::None,
+        // Its operators are rebuilt on the current positions; the reference ones only give
+        // volumes and boundary terms.
+        Problem::Dynamics if updated_lagrangian => CorrectionName::None,
         _ => CorrectionName::Exact,
     });
     let gradient = match o.gradient {

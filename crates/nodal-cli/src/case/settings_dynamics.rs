@@ -69,6 +69,8 @@ pub struct DynamicsSettings {
     pub uniform_pressure: f64,
     /// `dynamics.skin`.
     pub skin: f64,
+    /// `dynamics.artificial_stress`: `(ε, n)`.
+    pub artificial_stress: Option<(f64, f64)>,
     /// `dynamics.hourglass`.
     pub hourglass: f64,
     /// `dynamics.damping`.
@@ -137,6 +139,12 @@ impl DynamicsSettings {
             return Err(InputError::key(
                 "operators.gradient",
                 "the updated-Lagrangian formulation uses \"sph\" or \"rsph1\"",
+            ));
+        }
+        if s.formulation == FormulationName::TotalLagrangian && s.artificial_stress.is_some() {
+            return Err(InputError::key(
+                "dynamics.artificial_stress",
+                "acts in the updated-Lagrangian formulation only (set dynamics.formulation = \"updated_lagrangian\")",
             ));
         }
         if s.formulation == FormulationName::TotalLagrangian && s.uniform_pressure != 0.0 {
@@ -211,6 +219,16 @@ impl DynamicsSettings {
             formulation: s.formulation,
             uniform_pressure: non_negative("dynamics.uniform_pressure", s.uniform_pressure)?,
             skin: positive("dynamics.skin", s.skin)?,
+            artificial_stress: s
+                .artificial_stress
+                .as_ref()
+                .map(|a| {
+                    Ok::<_, InputError>((
+                        positive("dynamics.artificial_stress.epsilon", a.epsilon)?,
+                        positive("dynamics.artificial_stress.exponent", a.exponent)?,
+                    ))
+                })
+                .transpose()?,
             hourglass: non_negative("dynamics.hourglass", s.hourglass)?,
             damping: non_negative("dynamics.damping", s.damping)?,
             energy_limit: positive("dynamics.energy_limit", s.energy_limit)?,

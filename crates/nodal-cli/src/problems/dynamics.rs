@@ -151,6 +151,8 @@ where
                     gradient: operators.gradient,
                     skin: dynamics.skin,
                     uniform_pressure: dynamics.uniform_pressure,
+                    artificial_stress: dynamics.artificial_stress,
+                    spacing: finest,
                 },
             )),
         }
@@ -175,7 +177,7 @@ where
             &directory.join(file),
             &settings.name,
             coordinates(&simulation.state.positions),
-            frame_fields(simulation, &disc, flags),
+            frame_fields(simulation, cloud, &disc, flags),
         )?;
         series
             .push(simulation.state.time, file)
@@ -553,12 +555,14 @@ fn embed<const D: usize>(f: &Tensor<D>) -> Tensor<3> {
     g
 }
 
+/// The point arrays of a frame: those of every problem (`node_id`, reference `volume`,
+/// `neighbour_count` of the reference stencils, `boundary`), then the motion and the stresses.
 fn frame_fields<const D: usize>(
     simulation: &Simulation<D>,
+    cloud: &PointCloud<D>,
     disc: &Discretisation<D>,
     flags: &[(String, Vec<u8>)],
 ) -> Vec<Field> {
-    let n = simulation.len();
     let stresses: Vec<Tensor<3>> = simulation
         .deformation()
         .iter()
@@ -576,12 +580,12 @@ fn frame_fields<const D: usize>(
             (1.5 * deviator.norm_squared()).sqrt()
         })
         .collect();
-    let mut fields = vec![
-        Field::count("node_id", (0..n as u32).collect()),
-        Field::scalar(
-            "volume",
-            simulation.formulation.reference_volumes().to_vec(),
-        ),
+    let mut fields = super::node_fields(
+        cloud,
+        &disc.neighbours,
+        simulation.formulation.reference_volumes().to_vec(),
+    );
+    fields.extend([
         Field::vector("displacement", &simulation.displacements()),
         Field::vector("velocity", &simulation.state.velocities),
         Field::scalar("stress_xx", component(0, 0)),
@@ -598,7 +602,7 @@ fn frame_fields<const D: usize>(
                 .collect(),
         ),
         Field::vector("dual_one", &disc.dual_one()),
-    ];
+    ]);
     if D == 3 {
         fields.push(Field::scalar("stress_yz", component(1, 2)));
         fields.push(Field::scalar("stress_xz", component(0, 2)));
