@@ -8,6 +8,7 @@ use super::schema::{
     CaseFile, ConditionKind, DynamicsSection, FormulationName, GradientName, MaterialName,
     ModeName, ProbeQuantity, Problem, ValueSpec, ValuesSpec,
 };
+use super::settings_solve::{condition_region, positive};
 use crate::error::InputError;
 
 /// The initial velocity field.
@@ -91,17 +92,6 @@ pub struct DynamicsSettings {
     pub conditions: Vec<DynamicCondition>,
     /// `[[probes]]`.
     pub probes: Vec<ProbeSettings>,
-}
-
-fn positive(key: &str, v: f64) -> Result<f64, InputError> {
-    if v.is_finite() && v > 0.0 {
-        Ok(v)
-    } else {
-        Err(InputError::key(
-            key,
-            format!("must be positive and finite, got {v}"),
-        ))
-    }
 }
 
 fn vector(key: &str, v: &[f64], dimension: usize) -> Result<Vec<f64>, InputError> {
@@ -333,17 +323,7 @@ fn conditions(case: &CaseFile, dimension: usize) -> Result<Vec<DynamicCondition>
     let mut out = Vec::with_capacity(case.boundary_conditions.len());
     for (k, c) in case.boundary_conditions.iter().enumerate() {
         let key = format!("boundary_conditions[{k}]");
-        let region = match c.region.as_str() {
-            "all" => None,
-            name if case.regions.contains_key(name) => Some(name.to_string()),
-            name => {
-                let known: Vec<&str> = case.regions.keys().map(String::as_str).collect();
-                return Err(InputError::key(
-                    &format!("{key}.region"),
-                    format!("{name:?} is not a region; use \"all\" or one of {known:?}"),
-                ));
-            }
-        };
+        let region = condition_region(case, &key, &c.region)?;
         if !matches!(
             c.kind,
             ConditionKind::Velocity | ConditionKind::Traction | ConditionKind::Stress

@@ -117,7 +117,27 @@ fn value(key: &str, spec: &ValueSpec, allow_free: bool) -> Result<Value, InputEr
     }
 }
 
-fn positive(key: &str, v: f64) -> Result<f64, InputError> {
+/// The region of condition `key`: `None` for `"all"`, else a name of `[regions]`.
+pub(crate) fn condition_region(
+    case: &CaseFile,
+    key: &str,
+    name: &str,
+) -> Result<Option<String>, InputError> {
+    match name {
+        "all" => Ok(None),
+        name if case.regions.contains_key(name) => Ok(Some(name.to_string())),
+        name => {
+            let known: Vec<&str> = case.regions.keys().map(String::as_str).collect();
+            Err(InputError::key(
+                &format!("{key}.region"),
+                format!("{name:?} is not a region; use \"all\" or one of {known:?}"),
+            ))
+        }
+    }
+}
+
+/// `v` if positive and finite, else an error naming `key`.
+pub(crate) fn positive(key: &str, v: f64) -> Result<f64, InputError> {
     if v.is_finite() && v > 0.0 {
         Ok(v)
     } else {
@@ -165,17 +185,7 @@ impl StaticSettings {
         let mut conditions = Vec::with_capacity(case.boundary_conditions.len());
         for (k, c) in case.boundary_conditions.iter().enumerate() {
             let key = format!("boundary_conditions[{k}]");
-            let region = match c.region.as_str() {
-                "all" => None,
-                name if case.regions.contains_key(name) => Some(name.to_string()),
-                name => {
-                    let known: Vec<&str> = case.regions.keys().map(String::as_str).collect();
-                    return Err(InputError::key(
-                        &format!("{key}.region"),
-                        format!("{name:?} is not a region; use \"all\" or one of {known:?}"),
-                    ));
-                }
-            };
+            let region = condition_region(case, &key, &c.region)?;
             let allowed: &[ConditionKind] = match problem {
                 Problem::Diffusion => &[ConditionKind::Dirichlet, ConditionKind::Neumann],
                 _ => &[

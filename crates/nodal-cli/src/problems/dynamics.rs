@@ -20,6 +20,7 @@ use nodal_dynamics::{
     PrescribedVelocity, Probe, Quantity, Settings as Numerics, Simulation, Tensor, TotalLagrangian,
     UpdatedLagrangian, UpdatedOptions,
 };
+use nodal_elliptic::voigt_pairs;
 
 use super::checkpoint::{Checkpoint, History, CHECKPOINT};
 use super::Evaluation;
@@ -330,7 +331,7 @@ where
         "neighbours_mean".into(),
         disc.neighbours.pair_count() as f64 / cloud.len() as f64,
     );
-    for (name, nodes) in reaction_regions(flags, &loads) {
+    for (name, nodes) in reaction_regions(dynamics, flags) {
         let reactions = simulation.reactions();
         let total: Point<D> = nodes.iter().map(|&i| reactions[i]).sum();
         for (c, axis) in ["x", "y", "z"].iter().take(D).enumerate() {
@@ -351,15 +352,10 @@ fn point<const D: usize>(v: &[f64]) -> Point<D> {
     Point::<D>::from_iterator(v.iter().copied())
 }
 
-/// A symmetric tensor from Voigt components (2D `[xx, yy, xy]`, 3D `[xx, yy, zz, yz, xz, xy]`).
+/// A symmetric tensor from Voigt components ([`voigt_pairs`] order).
 fn voigt_tensor<const D: usize>(v: &[f64]) -> Tensor<D> {
     let mut t = Tensor::<D>::zeros();
-    let pairs: &[(usize, usize)] = if D == 2 {
-        &[(0, 0), (1, 1), (0, 1)]
-    } else {
-        &[(0, 0), (1, 1), (2, 2), (1, 2), (0, 2), (0, 1)]
-    };
-    for (&(a, b), value) in pairs.iter().zip(v) {
+    for (&(a, b), value) in voigt_pairs(D).iter().zip(v) {
         t[(a, b)] = *value;
         t[(b, a)] = *value;
     }
@@ -448,22 +444,20 @@ fn loads<const D: usize>(
     Ok(loads)
 }
 
-/// Regions of velocity conditions, whose reactions are reported.
-fn reaction_regions<const D: usize>(
+/// The named regions of velocity conditions (each once), whose reactions are reported.
+fn reaction_regions(
+    dynamics: &DynamicsSettings,
     flags: &[(String, Vec<u8>)],
-    loads: &Loads<D>,
 ) -> Vec<(String, Vec<usize>)> {
-    flags
-        .iter()
-        .filter_map(|(name, _)| {
-            let nodes = region_nodes(flags, &Some(name.clone()));
-            loads
-                .prescribed
-                .iter()
-                .any(|p| p.nodes == nodes)
-                .then(|| (name.clone(), nodes))
-        })
-        .collect()
+    let mut regions: Vec<(String, Vec<usize>)> = Vec::new();
+    for c in &dynamics.conditions {
+        if let (ConditionKind::Velocity, Some(name)) = (c.kind, &c.region) {
+            if !regions.iter().any(|(n, _)| n == name) {
+                regions.push((name.clone(), region_nodes(flags, &c.region)));
+            }
+        }
+    }
+    regions
 }
 
 fn initial_velocities<const D: usize>(
