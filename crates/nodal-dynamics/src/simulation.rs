@@ -99,6 +99,8 @@ pub struct Simulation<const D: usize> {
     acceleration: Vec<Point<D>>,
     previous: Vec<Point<D>>,
     sums: NodeSums,
+    /// `V_tot = Σ V⁰_i`, the volume of the energy floor.
+    volume: f64,
 }
 
 impl<const D: usize> Simulation<D> {
@@ -139,7 +141,9 @@ impl<const D: usize> Simulation<D> {
             acceleration: vec![Point::<D>::zeros(); n],
             previous: vec![Point::<D>::zeros(); n],
             sums: NodeSums::default(),
+            volume: 0.0,
         };
+        simulation.volume = simulation.formulation.reference_volumes().iter().sum();
         simulation.evaluate(0.0);
         simulation.sums = simulation.node_sums();
         simulation.energies.kinetic = simulation.sums.kinetic;
@@ -402,10 +406,9 @@ impl<const D: usize> Simulation<D> {
                 time,
             });
         }
-        let volume: f64 = self.formulation.reference_volumes().iter().sum();
         let scale = self.initial_energy.abs()
             + self.energies.external_work.abs()
-            + 1e-6 * self.material.mu * volume;
+            + 1e-6 * self.material.mu * self.volume;
         let limit = self.settings.energy_limit * scale;
         let energy = self.energies.kinetic + self.energies.stored;
         if energy > limit {

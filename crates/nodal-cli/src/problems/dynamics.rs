@@ -645,12 +645,17 @@ fn record<const D: usize>(
         .scale
         .max(simulation.initial_energy.abs())
         .max(e.kinetic + e.stored + e.dissipated);
-    let mut probe_row = vec![t];
+    let mut probe_row = row.then(|| Vec::with_capacity(1 + 2 * D * probes.len()));
+    if let Some(r) = &mut probe_row {
+        r.push(t);
+    }
     for probe in probes.iter_mut() {
         let (u, v) = probe.record(simulation);
-        probe_row.extend(u.iter().chain(v.iter()));
+        if let Some(r) = &mut probe_row {
+            r.extend(u.iter().chain(v.iter()));
+        }
     }
-    if row {
+    if let Some(probe_row) = probe_row {
         history.energy_rows.push(vec![
             simulation.state.step as f64,
             t,
