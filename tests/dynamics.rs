@@ -56,9 +56,6 @@ fn large_amplitude_plate_matches_sphinxsys() {
     assert!((peak / 0.113 - 1.0).abs() <= 0.1, "tip peak {peak}");
     let drift = m["energy_drift_rel"].as_f64().unwrap();
     assert!(drift <= 0.02, "energy drift {drift}");
-    // 10× PySPH 1.0b2 single-threaded (1.8e5 particle-steps/s on this machine) is the goal;
-    // asserted in the benchmark, reported here.
-    assert!(m["particle_steps_per_second"].as_f64().unwrap() > 0.0);
 }
 
 #[test]
@@ -122,7 +119,12 @@ fn an_unstable_run_stops_with_a_diagnosis_and_keeps_its_output() {
 fn reduced_plate_run_reports_the_metrics_of_the_issue() {
     let s = run_summary(
         "cases/oscillating_plate.toml",
-        &["--set", "dynamics.end_time=0.01"],
+        &[
+            "--set",
+            "dynamics.end_time=0.01",
+            "--set",
+            r#"probes=[{name="tip", position=[0.2, 0.0], component="y"}, {name="root", position=[-0.03, 0.0], component="y"}]"#,
+        ],
     );
     let m = &s["metrics"];
     for key in [
@@ -138,8 +140,10 @@ fn reduced_plate_run_reports_the_metrics_of_the_issue() {
         assert!(m[key].as_f64().is_some(), "metrics.{key}");
     }
     assert!(m["end_time"].as_f64().unwrap() >= 0.01);
-    // A clamp holds: its particles never move.
-    assert!(m["min_spacing_ratio"].as_f64().unwrap() > 0.9);
+    // The clamp holds: a particle inside it never moves, while the tip does.
+    assert_eq!(m["probe_root_max"].as_f64(), Some(0.0));
+    assert_eq!(m["probe_root_min"].as_f64(), Some(0.0));
+    assert!(m["probe_tip_max"].as_f64().unwrap() > 1e-3);
 }
 
 #[test]
@@ -369,7 +373,7 @@ fn total_lagrangian_bar_stretches_smoothly_with_the_analytic_force() {
 }
 
 #[test]
-#[ignore = "validation: 3 s in release"]
+#[ignore = "validation: 6 s in release"]
 fn a_free_body_with_the_uniform_pressure_stays_at_rest() {
     let s = run_summary("cases/free_body_rest.toml", &[]);
     let m = &s["metrics"];
@@ -378,6 +382,26 @@ fn a_free_body_with_the_uniform_pressure_stays_at_rest() {
         m["probe_edge_max"].as_f64().unwrap().abs() + m["probe_edge_min"].as_f64().unwrap().abs();
     assert!(moved < 1e-3 * h, "the edge moved by {moved}");
     assert!(m["energy_kinetic"].as_f64().unwrap() < 1e-12);
+    // At rest the design makes the body force-free; in rigid translation the cloud moves and
+    // the pressure must still cancel: no strain (measured 4e-12 of the kinetic energy 19.6) and
+    // no change of spacing.
+    let s = run_summary(
+        "cases/free_body_rest.toml",
+        &[
+            "--set",
+            r#"dynamics.initial_velocity={value=["1.0", "0.5"]}"#,
+        ],
+    );
+    let m = &s["metrics"];
+    let (stored, kinetic) = (
+        m["energy_stored"].as_f64().unwrap(),
+        m["energy_kinetic"].as_f64().unwrap(),
+    );
+    assert!(
+        stored < 1e-9 * kinetic,
+        "stored {stored}, kinetic {kinetic}"
+    );
+    assert!((m["min_spacing_ratio"].as_f64().unwrap() - 1.0).abs() < 1e-5);
 }
 
 #[test]
