@@ -19,6 +19,7 @@ pub mod geometry;
 pub mod kernel;
 pub mod neighbours;
 pub mod operator;
+pub mod quadrature;
 pub mod volume;
 
 /// A point or vector of `R^D`.

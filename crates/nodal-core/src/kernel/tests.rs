@@ -1,33 +1,7 @@
 //! Whole-kernel checks: unit integral by exact quadrature and the support-ratio floor.
 
 use super::{Kernel, KernelKind};
-
-/// Gauss–Legendre nodes and weights on `[−1, 1]` by Newton iteration on `P_n` (Golub–Welsch
-/// is not needed for `n ≤ 20`): exact for polynomials of degree `≤ 2n − 1`.
-fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
-    (0..n)
-        .map(|i| {
-            let mut x = (std::f64::consts::PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
-            let mut dp = 0.0;
-            for _ in 0..100 {
-                // P_n(x) and P_n'(x) by the three-term recurrence.
-                let (mut p0, mut p1) = (1.0, x);
-                for k in 2..=n {
-                    let p2 = ((2 * k - 1) as f64 * x * p1 - (k - 1) as f64 * p0) / k as f64;
-                    p0 = p1;
-                    p1 = p2;
-                }
-                dp = n as f64 * (x * p1 - p0) / (x * x - 1.0);
-                let dx = p1 / dp;
-                x -= dx;
-                if dx.abs() < 1e-16 {
-                    break;
-                }
-            }
-            (x, 2.0 / ((1.0 - x * x) * dp * dp))
-        })
-        .collect()
-}
+use crate::quadrature::gauss_legendre;
 
 /// `∫_{R^D} W dV = |S^{D−1}| Σ_pieces ∫ W(r) r^{D−1} dr`, Gauss–Legendre with 12 points on each
 /// polynomial piece: the integrand has degree ≤ 13 + (D − 1) ≤ 23 = 2·12 − 1, so the rule is

@@ -92,4 +92,24 @@ pub enum VolumeError {
     /// Cracks are straight segments of 2D domains.
     #[error("cracks are supported in 2D only")]
     CracksIn3d,
+    /// The integration grid of partition-of-unity volumes needs cells and points.
+    #[error(
+        "the integration grid needs at least 1 cell per spacing and 1 point per cell, got \
+         {cells_per_spacing} cells per spacing and order {order}"
+    )]
+    InvalidGrid {
+        /// Cells per spacing asked for.
+        cells_per_spacing: usize,
+        /// Gauss points per cell and axis asked for.
+        order: usize,
+    },
+    /// The MLS moment matrix is singular at a quadrature point: too few nodes cover it.
+    #[error(
+        "the shape functions are undefined at {point:?}: fewer than D + 1 nodes in general \
+         position lie within the kernel support (increase the support)"
+    )]
+    NoPartitionOfUnity {
+        /// The quadrature point.
+        point: Vec<f64>,
+    },
 }

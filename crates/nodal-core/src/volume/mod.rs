@@ -11,6 +11,9 @@
 //!   geometric precondition `Σ_b s_b n_b = 0`, `Σ_b s_b n_b ⊗ x_b = (Σ_i V_i) I`;
 //!   [`precondition_gap`] measures it, and [`node_boundary_terms`] applies it to the boundary
 //!   terms carried by nodes;
+//! * [`partition_volumes`] — partition-of-unity volumes `V_i = ∫_Ω φ_i dV` (MLS shape
+//!   functions on a background [`IntegrationGrid`]) with their derivatives `∂V_i/∂x_j`;
+//!   [`shepard_derivatives`] gives those of Shepard volumes ([`VolumeDerivatives`]);
 //! * [`VoronoiCellsIn`] picks the 2D or 3D construction for generic code.
 //!
 //! Every driver runs per node (or per grid slab) on rayon and each task writes only its own
@@ -19,10 +22,12 @@
 mod cell2d;
 mod clip2d;
 mod crack2d;
+mod derivatives;
 mod dimension;
 mod error;
 mod fix;
 mod node_boundary;
+mod partition;
 mod shepard;
 mod voronoi2d;
 mod voronoi3d;
@@ -35,11 +40,15 @@ mod tests3d;
 mod tests_crack;
 #[cfg(test)]
 mod tests_fix;
+#[cfg(test)]
+mod tests_partition;
 
+pub use derivatives::{shepard_derivatives, VolumeDerivatives};
 pub use dimension::{Dim, VoronoiCellsIn};
 pub use error::VolumeError;
 pub use fix::{fix_boundary_weights, precondition_gap, PreconditionGap};
 pub use node_boundary::{node_boundary_terms, NodeBoundary};
+pub use partition::{partition_volumes, IntegrationGrid, PartitionVolumes};
 pub use shepard::shepard_volumes;
 pub use voronoi2d::{voronoi_cells_2d, voronoi_cells_2d_cracked, voronoi_cells_2d_reach};
 pub use voronoi3d::voronoi_cells_3d;
