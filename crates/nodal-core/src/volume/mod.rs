@@ -13,7 +13,8 @@
 //!   terms carried by nodes;
 //! * [`partition_volumes`] — partition-of-unity volumes `V_i = ∫_Ω φ_i dV` (MLS shape
 //!   functions on a background [`IntegrationGrid`]) with their derivatives `∂V_i/∂x_j`;
-//!   [`shepard_derivatives`] gives those of Shepard volumes ([`VolumeDerivatives`]);
+//!   [`shepard_derivatives`] and [`voronoi_derivatives_2d`] give those of Shepard and 2D
+//!   Voronoi volumes ([`VolumeDerivatives`]);
 //! * [`VoronoiCellsIn`] picks the 2D or 3D construction for generic code.
 //!
 //! Every driver runs per node (or per grid slab) on rayon and each task writes only its own
@@ -31,6 +32,7 @@ mod partition;
 mod shepard;
 mod voronoi2d;
 mod voronoi3d;
+mod voronoi_derivatives2d;
 
 #[cfg(test)]
 mod tests2d;
@@ -41,7 +43,7 @@ mod tests_crack;
 #[cfg(test)]
 mod tests_fix;
 #[cfg(test)]
-mod tests_partition;
+mod tests_derivatives;
 
 pub use derivatives::{shepard_derivatives, VolumeDerivatives};
 pub use dimension::{Dim, VoronoiCellsIn};
@@ -52,6 +54,7 @@ pub use partition::{partition_volumes, IntegrationGrid, PartitionVolumes};
 pub use shepard::shepard_volumes;
 pub use voronoi2d::{voronoi_cells_2d, voronoi_cells_2d_cracked, voronoi_cells_2d_reach};
 pub use voronoi3d::voronoi_cells_3d;
+pub use voronoi_derivatives2d::voronoi_derivatives_2d;
 
 use crate::neighbours::Neighbours;
 use crate::Point;

@@ -109,6 +109,27 @@ fn shepard_derivatives_match_finite_differences() {
     }
 }
 
+#[test]
+fn voronoi_derivatives_match_finite_differences() {
+    let h = 0.1;
+    let domain = unit_box::<2>();
+    for seed in [4, 9] {
+        let cloud = jittered(&domain, h, seed);
+        let nb = find_neighbours(&cloud.points, 2.6 * h, SearchMethod::CellList, true).unwrap();
+        let dv = voronoi_derivatives_2d(&cloud.points, &nb, &domain).unwrap();
+        let volumes = |p: &[Point<2>]| voronoi_cells_2d(p, &nb, &domain).unwrap().volumes;
+        let nodes: Vec<usize> = (0..cloud.points.len()).step_by(3).collect();
+        let error = fd_error(&cloud.points, &nb, &dv, &nodes, 1e-7 * h, volumes);
+        assert!(error < 1e-6, "seed {seed}: relative FD error {error:.2e}");
+        // Translation rate: −Γ_i, the boundary term of the clipped cells.
+        let cells = voronoi_cells_2d(&cloud.points, &nb, &domain).unwrap();
+        for i in 0..cloud.points.len() {
+            let gap = (dv.translation_rate(&nb, i) + cells.boundary[i]).norm();
+            assert!(gap < 1e-12, "node {i}: {gap:.2e}");
+        }
+    }
+}
+
 fn partition_fd<const D: usize>(h: f64, grid: IntegrationGrid, seed: u64) -> f64 {
     let domain = unit_box::<D>();
     let cloud = jittered(&domain, h, seed);
