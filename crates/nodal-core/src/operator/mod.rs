@@ -10,6 +10,8 @@
 //!   [`rsph0_row`], [`rsph1_row`], [`mls_row`], each reading a [`Stencil`].
 //! - [`dual_gradient`], [`divergence`], [`compatibility_vectors`] and [`compatibility`] give the
 //!   discrete integration by parts and the compatibility defect `‖∇*1‖` (`METHOD.md` §1).
+//! - [`volume_gradient`] and [`volume_divergence`] derive the dual gradient and the primal
+//!   divergence from nodal volumes and their derivatives (`METHOD.md` §5).
 //! - [`correct_exact`] makes a linearly consistent gradient compatible (`METHOD.md` §3);
 //!   [`correct_approximate`] makes it compatible up to a target `‖∇̃*1‖_L2`, iteratively.
 
@@ -25,6 +27,7 @@ mod pair_kernels;
 mod rsph0;
 mod rsph1;
 mod sph;
+mod volume;
 
 pub use approximate::{
     correct_approximate, correct_approximate_with, ApproximateCorrection, Krylov, Preconditioner,
@@ -46,6 +49,7 @@ pub use pair_kernels::PairKernels;
 pub use rsph0::rsph0_row;
 pub use rsph1::rsph1_row;
 pub use sph::sph_row;
+pub use volume::{volume_divergence, volume_gradient};
 
 #[cfg(test)]
 mod tests;

@@ -41,9 +41,9 @@ mod tests3d;
 #[cfg(test)]
 mod tests_crack;
 #[cfg(test)]
-mod tests_fix;
-#[cfg(test)]
 mod tests_derivatives;
+#[cfg(test)]
+mod tests_fix;
 
 pub use derivatives::{shepard_derivatives, VolumeDerivatives};
 pub use dimension::{Dim, VoronoiCellsIn};

@@ -7,6 +7,7 @@ mod correction;
 mod dual;
 mod errors;
 mod scaling;
+mod volume;
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
