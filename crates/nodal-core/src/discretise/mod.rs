@@ -23,11 +23,15 @@ use crate::kernel::Kernel;
 use crate::neighbours::{
     find_neighbours, find_neighbours_variable, remove_hidden_pairs, Neighbours, SearchMethod,
 };
+use crate::operator::volume_gradient;
 use crate::operator::{
     build_gradient, compatibility, correct_approximate, correct_exact, reverse_pairs,
     Compatibility, Gradient, GradientKind, PairKernels,
 };
-use crate::volume::{shepard_volumes, Dim, VolumeError, VoronoiCells, VoronoiCellsIn};
+use crate::volume::{
+    node_boundary_terms, partition_volumes, shepard_derivatives, shepard_volumes, Dim,
+    IntegrationGrid, VolumeDerivatives, VolumeError, VoronoiCells, VoronoiCellsIn,
+};
 use crate::Point;
 
 /// Nodal volumes `V_i`.
@@ -38,6 +42,10 @@ pub enum VolumeChoice {
     /// Voronoi cells clipped by the domain.
     #[default]
     Voronoi,
+    /// Partition-of-unity volumes `V_i = ∫_Ω φ_i` on an integration grid
+    /// ([`partition_volumes`]); their boundary terms are the domain terms
+    /// `B_i = −Σ_j ∂V_i/∂x_j` at nodes, whatever the cloud, and the stencils reach `2H`.
+    Integrated(IntegrationGrid),
 }
 
 /// The compatibility correction of the gradient.
@@ -212,6 +220,30 @@ fn visible<const D: usize>(
     Ok(remove_hidden_pairs(&planar, neighbours, cracks))
 }
 
+/// `∂V_i/∂x_j` of Shepard or (2D, uncracked) Voronoi volumes on `neighbours`.
+fn classical_volume_derivatives<const D: usize>(
+    cloud: &PointCloud<D>,
+    neighbours: &Neighbours,
+    kernels: &PairKernels<D>,
+    volumes: &[f64],
+    domain: &dyn Sdf<D>,
+    spec: &DiscretisationSpec,
+) -> Result<VolumeDerivatives<D>, DiscretiseError>
+where
+    Dim<D>: VoronoiCellsIn<D>,
+{
+    match spec.volumes {
+        VolumeChoice::Shepard => Ok(shepard_derivatives(neighbours, kernels, volumes)),
+        VolumeChoice::Voronoi => Ok(Dim::<D>::voronoi_derivatives(
+            &cloud.points,
+            neighbours,
+            domain,
+            &spec.cracks,
+        )?),
+        VolumeChoice::Integrated(_) => unreachable!("integrated volumes carry their derivatives"),
+    }
+}
+
 /// Builds the operators of `cloud` (`spec` of its lattice, needed for the boundary points of an
 /// embedded cloud) and corrects the gradient as `spec` asks.
 ///
@@ -258,7 +290,21 @@ where
         .as_ref()
         .map(|hi| hi.iter().map(|h| h / cloud.spacing).collect());
     let scales = scales.as_deref();
-    let (geometric, _) = stencils(points, kernel.support(), scales, spec.search)?;
+    let integrated = match spec.volumes {
+        VolumeChoice::Integrated(grid) => Some(grid),
+        _ => None,
+    };
+    if integrated.is_some() && scales.is_some() {
+        return Err(DiscretiseError::Unsupported(
+            "partition-of-unity volumes need one support: the cloud is graded",
+        ));
+    }
+    // Partition-of-unity volumes couple every pair of nodes whose supports overlap.
+    let reach = match integrated {
+        Some(_) => 2.0 * kernel.support() * (1.0 + 1e-9),
+        None => kernel.support(),
+    };
+    let (geometric, _) = stencils(points, reach, scales, spec.search)?;
     let neighbours = visible(points, &geometric, &spec.cracks)?;
     let kernels = match scales {
         None => PairKernels::new(points, &neighbours, kernel),
@@ -269,13 +315,46 @@ where
     };
     lap(&mut timings, "neighbours");
     let cells = voronoi_cells(cloud, &geometric, kernel.support(), scales, domain, spec)?;
-    let volumes = match spec.volumes {
-        VolumeChoice::Shepard => shepard_volumes(&neighbours, &kernels),
-        VolumeChoice::Voronoi => cells.volumes.clone(),
+    let (volumes, integrated_derivatives) = match spec.volumes {
+        VolumeChoice::Shepard => (shepard_volumes(&neighbours, &kernels), None),
+        VolumeChoice::Voronoi => (cells.volumes.clone(), None),
+        VolumeChoice::Integrated(grid) => {
+            let pu = partition_volumes(points, &neighbours, kernel, domain, cloud.spacing, grid)?;
+            (pu.volumes, Some(pu.derivatives))
+        }
     };
-    let boundary = BoundaryModel::new(cloud, lattice, domain, &cells, &volumes, spec.boundary)?;
+    let boundary = match &integrated_derivatives {
+        Some(derivatives) => {
+            let terms: Vec<Point<D>> = (0..points.len())
+                .map(|i| -derivatives.translation_rate(&neighbours, i))
+                .collect();
+            let total = volumes.iter().sum();
+            BoundaryModel::Nodes(node_boundary_terms(points, &terms, total)?)
+        }
+        None => BoundaryModel::new(cloud, lattice, domain, &cells, &volumes, spec.boundary)?,
+    };
     lap(&mut timings, "volumes");
-    let gradient = build_gradient(spec.gradient, points, &neighbours, &kernels, &volumes)?;
+    let gradient = if spec.gradient == GradientKind::Volume {
+        if spec.correction != CorrectionChoice::None {
+            return Err(DiscretiseError::Unsupported(
+                "the volume gradient is compatible by construction: no correction applies",
+            ));
+        }
+        let derivatives = match integrated_derivatives {
+            Some(d) => d,
+            None => {
+                classical_volume_derivatives(cloud, &neighbours, &kernels, &volumes, domain, spec)?
+            }
+        };
+        volume_gradient(
+            &neighbours,
+            &reverse_pairs(&neighbours),
+            &volumes,
+            &derivatives,
+        )
+    } else {
+        build_gradient(spec.gradient, points, &neighbours, &kernels, &volumes)?
+    };
     let reverse = reverse_pairs(&neighbours);
     let c = boundary.compatibility_vectors(&gradient, &neighbours, &reverse, &volumes);
     let initial_compatibility = compatibility(&c, &volumes);

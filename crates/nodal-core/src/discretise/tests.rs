@@ -4,7 +4,7 @@
 use super::*;
 use crate::cloud::{generate, BoundaryMode, Layout};
 use crate::expression::Expression;
-use crate::geometry::{Ball, Cuboid, Difference, Shape};
+use crate::geometry::{Ball, Cuboid, Difference, Sdf, Shape};
 use crate::kernel::KernelKind;
 
 /// `[0, 1]²` minus the disk of radius 0.2 at the origin, a lattice of step 0.1 graded to
@@ -66,4 +66,109 @@ fn corrected_operators_of_a_graded_cloud_are_consistent_and_compatible() {
             d.compatibility.max
         );
     }
+}
+
+/// Partition-of-unity volumes with their own gradient, on an embedded disk and on a fitted
+/// square: `Σ V_i` is the grid's measure, the volume gradient is exact on linear fields and
+/// compatible to round-off with the volumes' boundary terms, without any correction; other
+/// combinations of the volume gradient are refused or built as asked.
+#[test]
+fn partition_volumes_give_consistent_compatible_operators_without_correction() {
+    let disk = Ball::new(Point::<2>::repeat(0.5), 0.4).unwrap();
+    let square = Cuboid::new(Point::<2>::zeros(), Point::repeat(1.0)).unwrap();
+    let jitter = Layout::Jittered {
+        jitter: 0.25,
+        seed: 2,
+    };
+    let grid = IntegrationGrid {
+        cells_per_spacing: 2,
+        order: 2,
+    };
+    let spec = DiscretisationSpec {
+        gradient: GradientKind::Volume,
+        volumes: VolumeChoice::Integrated(grid),
+        correction: CorrectionChoice::None,
+        ..spec(BoundaryChoice::Points)
+    };
+    for (domain, boundary) in [
+        (&disk as &dyn Sdf<2>, BoundaryMode::Embedded),
+        (&square, BoundaryMode::Fitted),
+    ] {
+        let lattice = CloudSpec::uniform(0.1, jitter, boundary);
+        let cloud = generate(domain, &lattice).unwrap();
+        let kernel = Kernel::<2>::new(KernelKind::WendlandC4, 2.6 * cloud.spacing).unwrap();
+        let d = discretise(&cloud, Some(&lattice), &kernel, domain, &spec).unwrap();
+        let consistency = d.gradient.consistency_errors(&d.neighbours, &cloud.points);
+        let worst = consistency.iter().copied().fold(0.0, f64::max);
+        assert!(worst < 1e-10, "{boundary:?}: consistency {worst:e}");
+        assert!(
+            d.compatibility.max < 1e-12,
+            "{boundary:?}: {:e}",
+            d.compatibility.max
+        );
+        let total: f64 = d.volumes.iter().sum();
+        let classical = DiscretisationSpec {
+            gradient: GradientKind::Sph,
+            ..spec.clone()
+        };
+        let sph = discretise(&cloud, Some(&lattice), &kernel, domain, &classical).unwrap();
+        assert_eq!(sph.volumes, d.volumes);
+        assert!(
+            sph.compatibility.max > 1.0,
+            "SPH on PU volumes is not compatible"
+        );
+        if boundary == BoundaryMode::Fitted {
+            assert!((total - 1.0).abs() < 1e-13, "Σ V = {total}");
+        }
+    }
+    let corrected = DiscretisationSpec {
+        correction: CorrectionChoice::Exact,
+        ..spec
+    };
+    let cloud = generate(
+        &square,
+        &CloudSpec::uniform(0.2, jitter, BoundaryMode::Fitted),
+    )
+    .unwrap();
+    let kernel = Kernel::<2>::new(KernelKind::WendlandC4, 2.6 * cloud.spacing).unwrap();
+    assert!(matches!(
+        discretise(&cloud, None, &kernel, &square, &corrected),
+        Err(DiscretiseError::Unsupported(_))
+    ));
+}
+
+/// The volume gradient of Voronoi volumes is compatible with the cells' boundary terms (it is
+/// not linearly consistent); in 3D it is refused with a clear error.
+#[test]
+fn voronoi_volume_gradient_is_compatible_in_2d_and_refused_in_3d() {
+    let square = Cuboid::new(Point::<2>::zeros(), Point::repeat(1.0)).unwrap();
+    let jitter = Layout::Jittered {
+        jitter: 0.25,
+        seed: 4,
+    };
+    let volume = DiscretisationSpec {
+        gradient: GradientKind::Volume,
+        correction: CorrectionChoice::None,
+        ..spec(BoundaryChoice::Nodes)
+    };
+    let cloud = generate(
+        &square,
+        &CloudSpec::uniform(0.1, jitter, BoundaryMode::Fitted),
+    )
+    .unwrap();
+    let kernel = Kernel::<2>::new(KernelKind::WendlandC2, 2.6 * cloud.spacing).unwrap();
+    let d = discretise(&cloud, None, &kernel, &square, &volume).unwrap();
+    assert!(d.compatibility.max < 1e-10, "{:e}", d.compatibility.max);
+    let cube = Cuboid::new(Point::<3>::zeros(), Point::repeat(1.0)).unwrap();
+    let cloud = generate(
+        &cube,
+        &CloudSpec::uniform(0.25, jitter, BoundaryMode::Fitted),
+    )
+    .unwrap();
+    let kernel = Kernel::<3>::new(KernelKind::WendlandC2, 2.6 * cloud.spacing).unwrap();
+    let error = discretise(&cloud, None, &kernel, &cube, &volume).unwrap_err();
+    assert!(
+        error.to_string().contains("not available for 3D"),
+        "{error}"
+    );
 }

@@ -137,6 +137,7 @@ pub(super) fn build<const D: usize>(
         GradientKind::Rsph0 => rsph0_row::<D>,
         GradientKind::Rsph1 => rsph1_row::<D>,
         GradientKind::Mls => mls_row::<D>,
+        GradientKind::Volume => return Err(OperatorError::NeedsVolumeDerivatives),
     };
     let mut coefficients = vec![Point::<D>::zeros(); neighbours.pair_count()];
     let mut rows: Vec<&mut [Point<D>]> = Vec::with_capacity(neighbours.node_count());
@@ -169,7 +170,7 @@ fn failing_node(e: &OperatorError) -> usize {
         OperatorError::SingularMoment { node, .. } | OperatorError::InvalidVolume { node, .. } => {
             node
         }
-        OperatorError::LengthMismatch { .. } => 0,
+        OperatorError::LengthMismatch { .. } | OperatorError::NeedsVolumeDerivatives => 0,
     }
 }
 

@@ -34,4 +34,10 @@ pub enum OperatorError {
         /// Its Frobenius condition number `‖M‖_F ‖M⁻¹‖_F` (`inf` if not invertible).
         condition: f64,
     },
+    /// [`GradientKind::Volume`](super::GradientKind::Volume) is built from the derivatives of
+    /// the volumes ([`volume_gradient`](super::volume_gradient)), not from kernels.
+    #[error(
+        "the volume gradient is built from volume derivatives (volume_gradient), not from kernels"
+    )]
+    NeedsVolumeDerivatives,
 }

@@ -14,24 +14,41 @@ pub enum GradientKind {
     /// Order-1 moving least squares, diffuse derivative ([`mls_row`](super::mls_row)). Linearly
     /// consistent.
     Mls,
+    /// The dual gradient of the nodal volumes, `a_ji = −(∂V_i/∂x_j)/V_j`
+    /// ([`volume_gradient`](super::volume_gradient), `METHOD.md` §5): built from volume
+    /// derivatives by [`discretise`](crate::discretise::discretise), not by
+    /// [`build_gradient`](super::build_gradient). Compatible by construction; linearly
+    /// consistent with partition-of-unity volumes only.
+    Volume,
 }
 
 impl GradientKind {
-    /// Every kind, in declaration order.
-    pub const ALL: [GradientKind; 4] = [
+    /// The classical kinds, built from kernels and volumes by
+    /// [`build_gradient`](super::build_gradient), in declaration order.
+    pub const CLASSICAL: [GradientKind; 4] = [
         GradientKind::Sph,
         GradientKind::Rsph0,
         GradientKind::Rsph1,
         GradientKind::Mls,
     ];
 
-    /// Lower-case name: "sph", "rsph0", "rsph1", "mls".
+    /// Every kind, in declaration order.
+    pub const ALL: [GradientKind; 5] = [
+        GradientKind::Sph,
+        GradientKind::Rsph0,
+        GradientKind::Rsph1,
+        GradientKind::Mls,
+        GradientKind::Volume,
+    ];
+
+    /// Lower-case name: "sph", "rsph0", "rsph1", "mls", "volume".
     pub fn name(self) -> &'static str {
         match self {
             GradientKind::Sph => "sph",
             GradientKind::Rsph0 => "rsph0",
             GradientKind::Rsph1 => "rsph1",
             GradientKind::Mls => "mls",
+            GradientKind::Volume => "volume",
         }
     }
 
@@ -40,7 +57,8 @@ impl GradientKind {
         Self::ALL.into_iter().find(|k| k.name() == s)
     }
 
-    /// `true` for the kinds that are exact on linear fields (RSPH1, MLS).
+    /// `true` for the kernel gradients that are exact on linear fields (RSPH1, MLS); the volume
+    /// gradient's consistency depends on the volumes.
     pub fn is_linearly_consistent(self) -> bool {
         matches!(self, GradientKind::Rsph1 | GradientKind::Mls)
     }

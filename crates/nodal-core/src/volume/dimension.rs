@@ -1,7 +1,8 @@
 //! Dimension dispatch for the Voronoi cells: exact clipping in 2D, a sub-grid in 3D.
 
 use super::{
-    voronoi_cells_2d_cracked, voronoi_cells_2d_reach, voronoi_cells_3d, VolumeError, VoronoiCells,
+    voronoi_cells_2d_cracked, voronoi_cells_2d_reach, voronoi_cells_3d, voronoi_derivatives_2d,
+    VolumeDerivatives, VolumeError, VoronoiCells,
 };
 use crate::geometry::{Crack, Sdf};
 use crate::neighbours::Neighbours;
@@ -26,6 +27,15 @@ pub trait VoronoiCellsIn<const D: usize> {
         cracks: &[Crack],
         reach: Option<&[f64]>,
     ) -> Result<VoronoiCells<D>, VolumeError>;
+
+    /// `∂V_i/∂x_j` of the cells: [`voronoi_derivatives_2d`] in 2D without cracks,
+    /// [`VolumeError::NoVoronoiDerivatives`] otherwise.
+    fn voronoi_derivatives(
+        points: &[Point<D>],
+        neighbours: &Neighbours,
+        domain: &dyn Sdf<D>,
+        cracks: &[Crack],
+    ) -> Result<VolumeDerivatives<D>, VolumeError>;
 }
 
 impl VoronoiCellsIn<2> for Dim<2> {
@@ -42,6 +52,18 @@ impl VoronoiCellsIn<2> for Dim<2> {
             None => voronoi_cells_2d_cracked(points, neighbours, domain, cracks),
         }
     }
+
+    fn voronoi_derivatives(
+        points: &[Point<2>],
+        neighbours: &Neighbours,
+        domain: &dyn Sdf<2>,
+        cracks: &[Crack],
+    ) -> Result<VolumeDerivatives<2>, VolumeError> {
+        if !cracks.is_empty() {
+            return Err(VolumeError::NoVoronoiDerivatives("cells cut by cracks"));
+        }
+        voronoi_derivatives_2d(points, neighbours, domain)
+    }
 }
 
 impl VoronoiCellsIn<3> for Dim<3> {
@@ -57,5 +79,16 @@ impl VoronoiCellsIn<3> for Dim<3> {
             return Err(VolumeError::CracksIn3d);
         }
         voronoi_cells_3d(points, neighbours, domain, samples_per_spacing)
+    }
+
+    fn voronoi_derivatives(
+        _points: &[Point<3>],
+        _neighbours: &Neighbours,
+        _domain: &dyn Sdf<3>,
+        _cracks: &[Crack],
+    ) -> Result<VolumeDerivatives<3>, VolumeError> {
+        Err(VolumeError::NoVoronoiDerivatives(
+            "3D cells (a sub-grid approximation)",
+        ))
     }
 }

@@ -112,4 +112,7 @@ pub enum VolumeError {
         /// The quadrature point.
         point: Vec<f64>,
     },
+    /// Voronoi volume derivatives exist for exact 2D cells only.
+    #[error("Voronoi volume derivatives are not available for {0}: use partition-of-unity or Shepard volumes")]
+    NoVoronoiDerivatives(&'static str),
 }

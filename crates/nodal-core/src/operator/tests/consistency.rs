@@ -8,7 +8,7 @@ fn check_consistency<const D: usize>(setup: &Setup<D>, label: &str) {
     let ones = vec![3.7; n];
     let slope = Point::<D>::from_fn(|k, _| 1.0 + k as f64);
     let linear: Vec<f64> = points.iter().map(|x| slope.dot(x) - 0.3).collect();
-    for kind in GradientKind::ALL {
+    for kind in GradientKind::CLASSICAL {
         let g = setup.gradient(kind);
         // Zero order: ∇c = 0 to round-off, and Σ_j A_ij = 0 (A_ii + Σ_j a_ij).
         let scale = g.coefficients.iter().map(|a| a.norm()).fold(0.0, f64::max);
@@ -75,7 +75,7 @@ fn consistency_on_poisson_disk_cloud() {
 fn parallel_build_equals_serial_bit_for_bit() {
     let s = Setup::<2>::unit_box(0.04, jittered(7), BoundaryMode::Fitted, Volumes::Shepard);
     let (points, nb, k, v) = (&s.cloud.points, &s.neighbours, &s.kernels, &s.volumes);
-    for kind in GradientKind::ALL {
+    for kind in GradientKind::CLASSICAL {
         let parallel = build::build(kind, points, nb, k, v, true).unwrap();
         let serial = build::build(kind, points, nb, k, v, false).unwrap();
         assert_eq!(parallel, serial, "{kind}");
@@ -135,7 +135,7 @@ fn names_round_trip() {
     assert_eq!(GradientKind::from_name("SPH"), None);
     assert_eq!(
         GradientKind::ALL.map(GradientKind::name),
-        ["sph", "rsph0", "rsph1", "mls"]
+        ["sph", "rsph0", "rsph1", "mls", "volume"]
     );
 }
 
@@ -153,7 +153,7 @@ proptest::proptest! {
         let boundary = if fitted { BoundaryMode::Fitted } else { BoundaryMode::Embedded };
         let s = Setup::<2>::unit_box(0.08, Layout::Jittered { jitter, seed }, boundary, Volumes::Shepard);
         let n = s.cloud.len();
-        for kind in GradientKind::ALL {
+        for kind in GradientKind::CLASSICAL {
             let g = s.gradient(kind);
             let constant = g.apply(&s.neighbours, &vec![1.0; n]);
             proptest::prop_assert!(constant.iter().all(|c| c.norm() == 0.0), "{kind}");

@@ -63,7 +63,7 @@ fn integration_by_parts_in_3d() {
     for boundary_mode in [BoundaryMode::Embedded, BoundaryMode::Fitted] {
         let s = Setup::<3>::unit_box(0.125, jittered(8), boundary_mode, Volumes::Shepard);
         let boundary = random_boundary(&s.cloud, 99);
-        for kind in GradientKind::ALL {
+        for kind in GradientKind::CLASSICAL {
             let defect = integration_by_parts_defect(&s, &s.gradient(kind), &boundary, 5);
             assert!(defect <= 1e-12, "{kind} {boundary_mode:?}: {defect:e}");
         }
@@ -77,7 +77,7 @@ fn compatibility_vectors_are_minus_volume_times_dual_of_one() {
         let reverse = reverse_pairs(&s.neighbours);
         let boundary = s.box_boundary_weights();
         let ones = vec![1.0; s.cloud.len()];
-        for kind in GradientKind::ALL {
+        for kind in GradientKind::CLASSICAL {
             let g = s.gradient(kind);
             let c = compatibility_vectors(&g, &s.neighbours, &reverse, &s.volumes, &boundary);
             let dual = dual_gradient(&g, &s.neighbours, &reverse, &s.volumes, &boundary, &ones);
@@ -113,7 +113,7 @@ fn interior_compatibility_vanishes_on_an_exact_lattice() {
     let support = SUPPORT_RATIO * h;
     let reverse = reverse_pairs(&s.neighbours);
     let zero = vec![Point::<2>::zeros(); s.cloud.len()];
-    for kind in GradientKind::ALL {
+    for kind in GradientKind::CLASSICAL {
         let g = s.gradient(kind);
         let c = compatibility_vectors(&g, &s.neighbours, &reverse, &s.volumes, &zero);
         let margin = if kind == GradientKind::Sph { 1.0 } else { 2.0 } * support;
@@ -150,7 +150,7 @@ proptest! {
         jitter in 0.0..0.45f64,
         fitted in any::<bool>(),
         shepard in any::<bool>(),
-        kind in prop::sample::select(GradientKind::ALL.to_vec()),
+        kind in prop::sample::select(GradientKind::CLASSICAL.to_vec()),
     ) {
         let boundary_mode = if fitted { BoundaryMode::Fitted } else { BoundaryMode::Embedded };
         let volumes = if shepard { Volumes::Shepard } else { Volumes::Lattice };
@@ -169,7 +169,7 @@ proptest! {
         let r = random_scalars(s.cloud.len(), seed);
         s.volumes = r.iter().map(|r| 0.01 * (1.5 + r)).collect();
         let boundary = random_vectors::<2>(s.cloud.len(), seed + 11);
-        for kind in GradientKind::ALL {
+        for kind in GradientKind::CLASSICAL {
             let defect = integration_by_parts_defect(&s, &s.gradient(kind), &boundary, seed + 5);
             prop_assert!(defect <= 1e-12, "{kind}: {defect:e}");
         }

@@ -10,7 +10,7 @@ fn collinear_stencils_are_singular_for_rsph1_and_mls_only() {
         .collect();
     let cloud = PointCloud::from_points(points, None, 0.1).unwrap();
     let s = Setup::from_cloud(cloud, Volumes::Lattice);
-    for kind in GradientKind::ALL {
+    for kind in GradientKind::CLASSICAL {
         let result = build_gradient(kind, &s.cloud.points, &s.neighbours, &s.kernels, &s.volumes);
         if kind.is_linearly_consistent() {
             match result {

@@ -70,7 +70,7 @@ fn slope(y: &[f64]) -> f64 {
 #[test]
 fn dual_of_one_grows_as_h_decreases_on_jittered_clouds() {
     for volumes in [Volumes::Lattice, Volumes::Shepard] {
-        for kind in GradientKind::ALL {
+        for kind in GradientKind::CLASSICAL {
             let (norms, deep) = dual_norms(kind, jittered, volumes, 1.0);
             println!(
                 "jittered ±25 %, {volumes:?} volumes, {:>5}: ‖∇*1‖_L2 = {} slope {:.2}; \
@@ -90,7 +90,7 @@ fn dual_of_one_grows_as_h_decreases_on_jittered_clouds() {
 
 #[test]
 fn dual_of_one_on_an_exact_lattice_is_a_boundary_layer() {
-    for kind in GradientKind::ALL {
+    for kind in GradientKind::CLASSICAL {
         let (norms, deep) = dual_norms(kind, |_| Layout::Lattice, Volumes::Lattice, 2.0);
         let p = slope(&norms);
         println!(
