@@ -193,15 +193,9 @@ fn partition_volumes_reproduce_linear_fields_exactly() {
     let reverse = reverse_pairs(&nb);
     let slope = Point::<2>::new(0.7, -1.3);
     let f: Vec<f64> = cloud.points.iter().map(|x| 2.0 + slope.dot(x)).collect();
-    let offsets = nb.offsets();
-    for j in 0..cloud.points.len() {
-        let mut dual = -pu.derivatives.diagonal[j] * f[j];
-        for p in offsets[j]..offsets[j + 1] {
-            let i = nb.neighbours(j)[p - offsets[j]] as usize;
-            dual -= pu.derivatives.pairs[reverse[p]] * f[i];
-        }
-        let gradient = dual / pu.volumes[j];
-        assert!((gradient - slope).norm() < 1e-10, "node {j}: {gradient:?}");
+    let gradient = crate::operator::volume_gradient(&nb, &reverse, &pu.volumes, &pu.derivatives);
+    for (j, g) in gradient.apply(&nb, &f).iter().enumerate() {
+        assert!((g - slope).norm() < 1e-10, "node {j}: {g:?}");
     }
     let force = pu.derivatives.total_volume_gradient(&nb, &reverse);
     assert!(force.iter().all(|f| f.norm() < 1e-13), "∂V_tot/∂x ≠ 0");
