@@ -50,7 +50,7 @@ pub use dimension::{Dim, VoronoiCellsIn};
 pub use error::VolumeError;
 pub use fix::{fix_boundary_weights, precondition_gap, PreconditionGap};
 pub use node_boundary::{node_boundary_terms, NodeBoundary};
-pub use partition::{partition_volumes, IntegrationGrid, PartitionVolumes};
+pub use partition::{partition_volumes, shape_functions, IntegrationGrid, PartitionVolumes};
 pub use shepard::shepard_volumes;
 pub use voronoi2d::{voronoi_cells_2d, voronoi_cells_2d_cracked, voronoi_cells_2d_reach};
 pub use voronoi3d::voronoi_cells_3d;

@@ -27,8 +27,9 @@ pub struct IntegrationGrid {
 }
 
 impl Default for IntegrationGrid {
-    /// Four cells per spacing and a 3-point rule; about 1e-6 relative on the dual gradient's
-    /// compatibility (see the module tests for the measured convergence).
+    /// Four cells per spacing and a 3-point rule: the patch test of
+    /// `nodal-elliptic/tests/partition_volumes.rs` (`h = 1/8`, Wendland C4, `H = 2.6 h`) is then
+    /// exact to 1.4e-7; 4 × 8 gives 2.5e-10 (that file lists the convergence).
     fn default() -> Self {
         Self {
             cells_per_spacing: 4,
@@ -157,6 +158,37 @@ impl<const D: usize> NodeIntegral<D> {
 
     /// Adds `weight · (φ_i, ∂φ_i/∂x_j)` at the point `y`; `active[0]` is node `i`.
     fn add(&mut self, active: &[Active<D>], weight: f64, y: &Point<D>) -> Result<(), VolumeError> {
+        let moments = Moments::new(active, y)?;
+        let own = &active[0];
+        let q_i = moments.q(own);
+        let phi = own.w * q_i;
+        let g = moments.inverse * (own.d - moments.centroid) * own.w;
+        let c = moments.c;
+        self.volume += weight * phi;
+        self.diagonal += (own.grad * q_i - c * own.w) * weight;
+        for a in active {
+            let r = phi + g.dot(&a.d);
+            let q_j = moments.q(a);
+            let term = (a.grad * (r * q_j) + (g * q_j - c * r) * a.w) * weight;
+            match a.local {
+                None => self.diagonal -= term,
+                Some(p) => self.pairs[p] -= term,
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The centred moments of the nodes active at `y`: `m_0`, `d̄`, `S⁻¹` and `c = S⁻¹ d̄`.
+struct Moments<const D: usize> {
+    m0: f64,
+    centroid: Point<D>,
+    inverse: SMatrix<f64, D, D>,
+    c: Point<D>,
+}
+
+impl<const D: usize> Moments<D> {
+    fn new(active: &[Active<D>], y: &Point<D>) -> Result<Self, VolumeError> {
         let m0: f64 = active.iter().map(|a| a.w).sum();
         let centroid = active
             .iter()
@@ -169,25 +201,47 @@ impl<const D: usize> NodeIntegral<D> {
         let inverse = checked_inverse(&schur).ok_or_else(|| VolumeError::NoPartitionOfUnity {
             point: y.iter().copied().collect(),
         })?;
-        let c = inverse * centroid;
-        let q = |a: &Active<D>| 1.0 / m0 - (a.d - centroid).dot(&c);
-        let own = &active[0];
-        let q_i = q(own);
-        let phi = own.w * q_i;
-        let g = inverse * (own.d - centroid) * own.w;
-        self.volume += weight * phi;
-        self.diagonal += (own.grad * q_i - c * own.w) * weight;
-        for a in active {
-            let r = phi + g.dot(&a.d);
-            let q_j = q(a);
-            let term = (a.grad * (r * q_j) + (g * q_j - c * r) * a.w) * weight;
-            match a.local {
-                None => self.diagonal -= term,
-                Some(p) => self.pairs[p] -= term,
-            }
-        }
-        Ok(())
+        Ok(Self {
+            m0,
+            centroid,
+            inverse,
+            c: inverse * centroid,
+        })
     }
+
+    /// `q_k = 1/m_0 − (d_k − d̄)·c`, so that `φ_k = W_k q_k`.
+    fn q(&self, a: &Active<D>) -> f64 {
+        1.0 / self.m0 - (a.d - self.centroid).dot(&self.c)
+    }
+}
+
+/// The shape functions of [`partition_volumes`] at a point `y`: `(k, φ_k(y))` for every node
+/// `k` of `candidates` within the support of `y` (the candidates must include all of them, e.g.
+/// the stencil of radius `H` of the node nearest to `y` together with that node). Boundary
+/// integrals of data, `∫_∂Ω φ_k g dS`, are sums of these at boundary quadrature points.
+///
+/// # Errors
+/// [`VolumeError::NoPartitionOfUnity`] if fewer than `D + 1` nodes in general position cover `y`.
+pub fn shape_functions<const D: usize>(
+    points: &[Point<D>],
+    candidates: impl IntoIterator<Item = usize>,
+    kernel: &Kernel<D>,
+    y: &Point<D>,
+) -> Result<Vec<(usize, f64)>, VolumeError> {
+    let mut nodes = Vec::new();
+    let mut active = Vec::new();
+    for k in candidates {
+        if (points[k] - y).norm() < kernel.support() {
+            nodes.push(k);
+            active.push(Active::at(None, &points[k], y, kernel));
+        }
+    }
+    let moments = Moments::new(&active, y)?;
+    Ok(nodes
+        .into_iter()
+        .zip(&active)
+        .map(|(k, a)| (k, a.w * moments.q(a)))
+        .collect())
 }
 
 /// `S⁻¹` if its Frobenius condition `‖S‖ ‖S⁻¹‖` is at most [`MAX_MOMENT_CONDITION`] (the
