@@ -259,6 +259,10 @@ fn bad_input_exits_2_naming_the_key() {
         (SQUARE.to_string(), vec!["--set", "cloud.layout=lattice", "--set", "cloud.boundary=fitted", "--set", "cloud.grading=\"0.5\""], vec!["cloud.grading", "embedded"]),
         (SQUARE.replace("[case]", "[case]\n[case]"), vec![], vec!["line"]),
         (SQUARE.to_string(), vec!["--set", "nokey"], vec!["KEY=VALUE"]),
+        (SQUARE.to_string(), vec!["--set", "operators.integration_cells=0"], vec!["operators.integration_cells", "0"]),
+        (SQUARE.to_string(), vec!["--set", "operators.integration_order=40"], vec!["operators.integration_order", "40"]),
+        (SQUARE.to_string(), vec!["--set", "operators.gradient=volume", "--set", "operators.correction=exact"], vec!["operators.correction", "compatible by construction"]),
+        (SQUARE.to_string(), vec!["--set", "operators.volumes=integrated", "--set", "cloud.layout=lattice", "--set", "cloud.grading=\"0.5\""], vec!["operators.volumes", "cloud.grading"]),
     ];
     for (text, extra, needles) in cases {
         let (code, err) = check_text(&text, &extra);
@@ -458,6 +462,44 @@ fn exact_correction_reaches_round_off_in_2d_and_3d() {
         );
         assert!(m["precondition_gap"].as_f64().unwrap() <= 1e-12, "{case}");
     }
+}
+
+/// Partition-of-unity volumes and their dual gradient on the embedded disk: linearly
+/// consistent and compatible to round-off at every spacing, with no correction; SPH on the same
+/// volumes is not compatible.
+#[test]
+fn partition_volume_operators_are_consistent_and_compatible() {
+    let case = "cases/operators_pu_volumes.toml";
+    let s = run_summary(case, &["--set", "study.spacings=[0.1, 0.05]"]);
+    for key in ["consistency_error_max", "compat_error_max"] {
+        for value in s["study"][key].as_array().unwrap() {
+            assert!(value.as_f64().unwrap() <= 1e-10, "{key}: {value}");
+        }
+    }
+    let volume_sum = s["metrics"]["volume_sum"].as_f64().unwrap();
+    let area = std::f64::consts::PI * 0.16;
+    assert!((volume_sum / area - 1.0).abs() < 1e-3, "Σ V = {volume_sum}");
+    let sph = run_summary(
+        case,
+        &[
+            "--set",
+            "study.spacings=[0.05]",
+            "--set",
+            "operators.gradient=sph",
+        ],
+    );
+    assert!(sph["metrics"]["compat_error_max"].as_f64().unwrap() > 1.0);
+}
+
+#[test]
+fn a_static_problem_refuses_integrated_volumes() {
+    let text = std::fs::read_to_string("cases/poisson_square.toml").unwrap();
+    let (code, err) = check_text(&text, &["--set", "operators.volumes=integrated"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("operators.volumes") && err.contains("static"),
+        "{err}"
+    );
 }
 
 #[test]

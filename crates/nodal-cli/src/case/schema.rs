@@ -6,6 +6,7 @@
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
+use nodal_core::volume::IntegrationGrid;
 use serde::{Deserialize, Serialize};
 
 pub use super::schema_dynamics::{
@@ -261,6 +262,20 @@ pub struct OperatorsSection {
     /// `operators.voronoi_samples`: sub-cells per spacing of the 3D Voronoi approximation.
     #[serde(default = "default_voronoi_samples")]
     pub voronoi_samples: i64,
+    /// `operators.integration_cells`: integration cells per spacing of `"integrated"` volumes.
+    #[serde(default = "default_integration_cells")]
+    pub integration_cells: i64,
+    /// `operators.integration_order`: Gauss points per cell and axis of `"integrated"` volumes.
+    #[serde(default = "default_integration_order")]
+    pub integration_order: i64,
+}
+
+fn default_integration_cells() -> i64 {
+    IntegrationGrid::default().cells_per_spacing as i64
+}
+
+fn default_integration_order() -> i64 {
+    IntegrationGrid::default().order as i64
 }
 
 fn default_tolerance() -> f64 {
@@ -284,6 +299,8 @@ pub enum GradientName {
     Rsph1,
     /// Moving least squares, order 1, diffuse derivative.
     Mls,
+    /// The dual gradient of the nodal volumes, `a_ji = −(∂V_i/∂x_j)/V_j`.
+    Volume,
 }
 
 /// `operators.volumes`.
@@ -295,6 +312,8 @@ pub enum VolumesName {
     /// Voronoi cells clipped by the domain.
     #[default]
     Voronoi,
+    /// Partition-of-unity volumes `V_i = ∫_Ω φ_i` on an integration grid.
+    Integrated,
 }
 
 /// `operators.embedded_boundary`.
@@ -336,6 +355,8 @@ impl Default for OperatorsSection {
             correction_tolerance: default_tolerance(),
             embedded_boundary: EmbeddedBoundaryName::default(),
             voronoi_samples: default_voronoi_samples(),
+            integration_cells: default_integration_cells(),
+            integration_order: default_integration_order(),
         }
     }
 }

@@ -9,6 +9,7 @@ use nodal_core::geometry::Crack;
 use nodal_core::kernel::KernelKind;
 use nodal_core::neighbours::SearchMethod;
 use nodal_core::operator::GradientKind;
+use nodal_core::volume::IntegrationGrid;
 
 use super::schema::{
     BoundaryName, CaseFile, CloudSection, CorrectionName, EmbeddedBoundaryName, GradientName,
@@ -51,6 +52,8 @@ pub struct OperatorSettings {
     pub tolerance: f64,
     /// `operators.voronoi_samples`.
     pub voronoi_samples: usize,
+    /// `operators.integration_cells`, `operators.integration_order`.
+    pub integration: IntegrationGrid,
     /// `operators.embedded_boundary`.
     pub embedded_boundary: EmbeddedBoundaryName,
     /// `[[cracks]]`.
@@ -315,6 +318,8 @@ fn operator_settings(case: &CaseFile) -> Result<OperatorSettings, InputError> {
         .is_some_and(|d| d.formulation == super::schema::FormulationName::UpdatedLagrangian);
     let correction = o.correction.unwrap_or(match case.case.problem {
         Problem::Cloud | Problem::Operators => CorrectionName::None,
+        // Compatible by construction.
+        _ if o.gradient == GradientName::Volume => CorrectionName::None,
         // Its operators are rebuilt on the current positions; the reference ones only give
         // volumes and boundary terms.
         Problem::Dynamics if updated_lagrangian => CorrectionName::None,
@@ -325,7 +330,28 @@ fn operator_settings(case: &CaseFile) -> Result<OperatorSettings, InputError> {
         GradientName::Rsph0 => GradientKind::Rsph0,
         GradientName::Rsph1 => GradientKind::Rsph1,
         GradientName::Mls => GradientKind::Mls,
+        GradientName::Volume => GradientKind::Volume,
     };
+    if gradient == GradientKind::Volume && correction != CorrectionName::None {
+        return Err(InputError::key(
+            "operators.correction",
+            "the volume gradient is compatible by construction: use \"none\"",
+        ));
+    }
+    if o.volumes == VolumesName::Integrated {
+        if matches!(case.case.problem, Problem::Diffusion | Problem::Elasticity) {
+            return Err(InputError::key(
+                "operators.volumes",
+                "\"integrated\" volumes are not available to the static solvers yet: their boundary data must be integrated against the shape functions on ∂Ω (done in nodal-elliptic/tests/partition_volumes.rs for a box, not by the CLI); use them with problem = \"operators\" or \"dynamics\"",
+            ));
+        }
+        if case.cloud.grading.is_some() {
+            return Err(InputError::key(
+                "operators.volumes",
+                "\"integrated\" volumes need one kernel support: remove cloud.grading",
+            ));
+        }
+    }
     if correction != CorrectionName::None && !gradient.is_linearly_consistent() {
         return Err(InputError::key(
             "operators.correction",
@@ -350,24 +376,33 @@ fn operator_settings(case: &CaseFile) -> Result<OperatorSettings, InputError> {
             format!("must be positive, got {}", o.correction_tolerance),
         ));
     }
-    let voronoi_samples = match o.voronoi_samples {
-        s @ 1..=32 => s as usize,
-        s => {
-            return Err(InputError::key(
-                "operators.voronoi_samples",
-                format!("must be between 1 and 32, got {s}"),
-            ))
-        }
+    let voronoi_samples = bounded("operators.voronoi_samples", o.voronoi_samples, 1, 32)?;
+    let integration = IntegrationGrid {
+        cells_per_spacing: bounded("operators.integration_cells", o.integration_cells, 1, 32)?,
+        order: bounded("operators.integration_order", o.integration_order, 1, 12)?,
     };
     Ok(OperatorSettings {
         gradient,
         volumes: o.volumes,
+        integration,
         correction,
         tolerance: o.correction_tolerance,
         voronoi_samples,
         embedded_boundary: o.embedded_boundary,
         cracks: super::settings_crack::cracks(case)?,
     })
+}
+
+/// `value` of `key` as a count in `[low, high]`.
+fn bounded(key: &str, value: i64, low: i64, high: i64) -> Result<usize, InputError> {
+    if (low..=high).contains(&value) {
+        Ok(value as usize)
+    } else {
+        Err(InputError::key(
+            key,
+            format!("must be between {low} and {high}, got {value}"),
+        ))
+    }
 }
 
 fn kernel_kind(name: KernelName) -> KernelKind {

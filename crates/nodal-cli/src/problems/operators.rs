@@ -26,6 +26,7 @@ impl OperatorSettings {
             volumes: match self.volumes {
                 VolumesName::Shepard => VolumeChoice::Shepard,
                 VolumesName::Voronoi => VolumeChoice::Voronoi,
+                VolumesName::Integrated => VolumeChoice::Integrated(self.integration),
             },
             correction: match self.correction {
                 CorrectionName::None => CorrectionChoice::None,
