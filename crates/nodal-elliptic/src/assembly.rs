@@ -181,16 +181,6 @@ fn assemble_node<const D: usize>(
     rhs
 }
 
-/// The row of `u_b = u_i + ∇_i u·(x_b − x_i)` over `[i, N(i)…]`: `δ_q0 + G_i[:, q]·offset`.
-pub(crate) fn extrapolation_row<const D: usize>(
-    gradient_row: &[nodal_core::Point<D>],
-    offset: &nodal_core::Point<D>,
-) -> Vec<f64> {
-    let mut row: Vec<f64> = gradient_row.iter().map(|a| a.dot(offset)).collect();
-    row[0] += 1.0;
-    row
-}
-
 /// A scalar row over local nodes spread onto component `c` of `m` (local dof `m q + c`).
 pub(crate) fn on_component(row: &[f64], m: usize, c: usize) -> Vec<f64> {
     let mut out = vec![0.0; row.len() * m];

@@ -1,7 +1,12 @@
 //! [`BoundarySamples`]: where boundary integrals are evaluated.
 
 use nodal_core::embedded::BoundaryPoints;
+use nodal_core::geometry::BoundaryQuadraturePoint;
+use nodal_core::kernel::Kernel;
+use nodal_core::neighbours::Neighbours;
+use nodal_core::volume::{shape_functions, VolumeError};
 use nodal_core::Point;
+use rayon::prelude::*;
 
 /// Boundary samples `b`: where boundary integrals `Σ_b s_b f_b ≈ ∫_∂Ω f dS` are evaluated.
 ///
@@ -13,8 +18,12 @@ use nodal_core::Point;
 ///   `b = (i, o)` with `x_b ∈ ∂Ω`; values are extrapolated from the inside node,
 ///   `u_b = u_i + ∇_i u·(x_b − x_i)` (`METHOD.md` §4).
 ///
-/// Problems always evaluate `u_b` by this extrapolation; at fitted samples the offset is zero and
-/// `u_b = u_i`.
+/// - **Interpolated samples** ([`interpolated`](Self::interpolated)): a point of a quadrature
+///   of `∂Ω` with `u_b = Σ_k φ_k(x_b) u_k`, the shape functions of partition-of-unity volumes
+///   (`METHOD.md` §5), so boundary data are integrated against the same functions as the volumes.
+///
+/// Problems evaluate `u_b` by the sample's [`rows`](Self::rows) when given, by the extrapolation
+/// otherwise; at fitted samples the offset is zero and `u_b = u_i`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BoundarySamples<const D: usize> {
     /// `i(b)`, the node the sample belongs to.
@@ -25,6 +34,9 @@ pub struct BoundarySamples<const D: usize> {
     pub normal: Vec<Point<D>>,
     /// `s_b`, the scalar measure.
     pub measure: Vec<f64>,
+    /// Per sample, `u_b` as a row over the stencil `[i(b), N(i(b))…]` of its node; `None`: the
+    /// extrapolation `u_b = u_i + ∇_i u·(x_b − x_i)`.
+    pub rows: Option<Vec<Vec<f64>>>,
 }
 
 impl<const D: usize> BoundarySamples<D> {
@@ -41,6 +53,7 @@ impl<const D: usize> BoundarySamples<D> {
             position: Vec::new(),
             normal: Vec::new(),
             measure: Vec::new(),
+            rows: None,
         };
         for (j, (x, gamma)) in points.iter().zip(terms).enumerate() {
             let s = gamma.norm();
@@ -61,6 +74,71 @@ impl<const D: usize> BoundarySamples<D> {
             position: points.position.clone(),
             normal: points.normal.clone(),
             measure: points.measure.clone(),
+            rows: None,
+        }
+    }
+
+    /// The points of a boundary quadrature of `∂Ω` as samples of the partition-of-unity
+    /// shape functions of `kernel` ([`shape_functions`]): sample `b` belongs to the node
+    /// nearest to `x_b`, and its row holds `φ_k(x_b)` at the position of `k` in that node's
+    /// stencil. `neighbours` must be the stencils of radius `2H` of the partition-of-unity
+    /// volumes, which hold every node within `H` of a point whose nearest node is within `H`.
+    ///
+    /// # Errors
+    /// [`VolumeError::NoPartitionOfUnity`] where too few nodes cover a quadrature point.
+    pub fn interpolated(
+        points: &[Point<D>],
+        neighbours: &Neighbours,
+        kernel: &Kernel<D>,
+        quadrature: &[BoundaryQuadraturePoint<D>],
+    ) -> Result<Self, VolumeError> {
+        let nearest = |y: &Point<D>| {
+            (0..points.len())
+                .min_by(|&a, &b| (points[a] - y).norm().total_cmp(&(points[b] - y).norm()))
+                .expect("a cloud has nodes")
+        };
+        let rows: Vec<(usize, Vec<f64>)> = quadrature
+            .par_iter()
+            .map(|q| {
+                let i = nearest(&q.position);
+                let stencil = neighbours.neighbours(i);
+                let candidates = std::iter::once(i).chain(stencil.iter().map(|&j| j as usize));
+                let mut row = vec![0.0; stencil.len() + 1];
+                for (k, phi) in shape_functions(points, candidates, kernel, &q.position)? {
+                    let position = match stencil.binary_search(&(k as u32)) {
+                        Ok(p) => p + 1,
+                        Err(_) => 0,
+                    };
+                    row[position] = phi;
+                }
+                Ok((i, row))
+            })
+            .collect::<Result<_, VolumeError>>()?;
+        Ok(Self {
+            node: rows.iter().map(|(i, _)| *i as u32).collect(),
+            position: quadrature.iter().map(|q| q.position).collect(),
+            normal: quadrature.iter().map(|q| q.normal).collect(),
+            measure: quadrature.iter().map(|q| q.weight).collect(),
+            rows: Some(rows.into_iter().map(|(_, r)| r).collect()),
+        })
+    }
+
+    /// The row of `u_b` over `[i(b), N(i(b))…]`: the sample's own row, or the extrapolation
+    /// `δ_q0 + G_i[:, q]·(x_b − x_i)` from the gradient row `G_i` of its node.
+    pub(crate) fn value_row(
+        &self,
+        b: usize,
+        gradient_row: &[Point<D>],
+        points: &[Point<D>],
+    ) -> Vec<f64> {
+        match &self.rows {
+            Some(rows) => rows[b].clone(),
+            None => {
+                let offset = self.offset(b, points);
+                let mut row: Vec<f64> = gradient_row.iter().map(|a| a.dot(&offset)).collect();
+                row[0] += 1.0;
+                row
+            }
         }
     }
 

@@ -4,7 +4,7 @@ use nalgebra::DMatrix;
 use nodal_core::Point;
 use rayon::prelude::*;
 
-use crate::assembly::{assemble, extrapolation_row, LocalBuilder, LocalForm};
+use crate::assembly::{assemble, LocalBuilder, LocalForm};
 use crate::dirichlet::Constraints;
 use crate::{
     solve_system, DirichletMethod, Discretisation, EllipticError, LinearSolver, LinearSystem,
@@ -172,7 +172,7 @@ impl Diffusion<'_> {
         form.load[0] += disc.volumes[i] * self.source[i];
         for &b in samples {
             let s = disc.boundary.measure[b];
-            let e = extrapolation_row(&g, &disc.boundary.offset(b, disc.points));
+            let e = disc.boundary.value_row(b, &g, disc.points);
             match (self.conditions[b], self.dirichlet) {
                 (ScalarCondition::Natural, _)
                 | (ScalarCondition::Dirichlet(_), DirichletMethod::Strong) => {}

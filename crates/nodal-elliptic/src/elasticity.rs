@@ -4,7 +4,7 @@ use nalgebra::{DMatrix, SMatrix};
 use nodal_core::Point;
 use rayon::prelude::*;
 
-use crate::assembly::{assemble, extrapolation_row, on_component, LocalBuilder, LocalForm};
+use crate::assembly::{assemble, on_component, LocalBuilder, LocalForm};
 use crate::dirichlet::Constraints;
 use crate::material::voigt_pairs;
 use crate::rigid::free_rigid_modes;
@@ -274,7 +274,7 @@ impl<const D: usize> LinearElasticity<'_, D> {
             let cond = &self.conditions[s_index];
             let s = disc.boundary.measure[s_index];
             let n = disc.boundary.normal[s_index];
-            let e = extrapolation_row(&g, &disc.boundary.offset(s_index, disc.points));
+            let e = disc.boundary.value_row(s_index, &g, disc.points);
             for c in 0..D {
                 let e_c = on_component(&e, D, c);
                 match (cond.fixed[c], self.dirichlet) {

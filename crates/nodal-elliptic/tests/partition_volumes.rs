@@ -1,6 +1,7 @@
 //! Static solves with the operators of partition-of-unity volumes (`METHOD.md` §5): the dual
-//! gradient of `V_i = ∫_Ω φ_i` as the gradient, its boundary terms from the volumes, and the
-//! boundary data integrated against the same shape functions on `∂Ω`. The only error left on a
+//! gradient of `V_i = ∫_Ω φ_i` as the gradient, and the boundary data integrated against the
+//! same shape functions on a quadrature of `∂Ω` ([`BoundarySamples::interpolated`], Nitsche
+//! Dirichlet). The only error left on a
 //! linear field is the integration grid's: the patch test passes to round-off on a fine grid
 //! and fails measurably on a coarse one.
 
@@ -10,23 +11,20 @@ use nodal_core::cloud::{generate, BoundaryMode, CloudSpec, Layout, PointCloud};
 use nodal_core::discretise::{
     discretise, BoundaryChoice, CorrectionChoice, Discretisation, DiscretisationSpec, VolumeChoice,
 };
-use nodal_core::geometry::Cuboid;
+use nodal_core::geometry::{Cuboid, Sdf};
 use nodal_core::kernel::{Kernel, KernelKind};
 use nodal_core::neighbours::SearchMethod;
 use nodal_core::operator::GradientKind;
-use nodal_core::quadrature::gauss_legendre;
-use nodal_core::volume::{shape_functions, IntegrationGrid};
+use nodal_core::volume::IntegrationGrid;
 use nodal_core::Point;
 use nodal_elliptic::norms::{relative_h1_seminorm, relative_l2};
-use nodal_elliptic::{
-    solve_system, BoundarySamples, Diffusion, DirichletMethod, LinearSolver, Pattern,
-    ScalarCondition,
-};
+use nodal_elliptic::{BoundarySamples, Diffusion, DirichletMethod, LinearSolver, ScalarCondition};
 
 /// Support over spacing.
 const SUPPORT_RATIO: f64 = 2.6;
 
 struct Setup {
+    domain: Cuboid<2>,
     cloud: PointCloud<2>,
     kernel: Kernel<2>,
     operators: Discretisation<2>,
@@ -55,102 +53,57 @@ fn setup(h: f64, grid: IntegrationGrid) -> Setup {
     };
     let operators = discretise(&cloud, None, &kernel, &square, &spec).unwrap();
     Setup {
+        domain: square,
         cloud,
         kernel,
         operators,
     }
 }
 
-/// `∫_∂Ω φ_k g dS` for every node `k`, `g(y, n)` the flux density, by 8-point Gauss–Legendre
-/// on pieces of length `h/8` of the four sides of the unit square.
-fn boundary_load(s: &Setup, g: impl Fn(&Point<2>, &Point<2>) -> f64) -> Vec<f64> {
-    let pieces = (8.0 / s.cloud.spacing).round() as usize;
-    let rule = gauss_legendre(8);
-    let sides = [
-        (
-            Point::<2>::from([0.0, 0.0]),
-            Point::<2>::from([1.0, 0.0]),
-            Point::<2>::from([0.0, -1.0]),
-        ),
-        (
-            Point::<2>::from([1.0, 0.0]),
-            Point::<2>::from([0.0, 1.0]),
-            Point::<2>::from([1.0, 0.0]),
-        ),
-        (
-            Point::<2>::from([0.0, 1.0]),
-            Point::<2>::from([1.0, 0.0]),
-            Point::<2>::from([0.0, 1.0]),
-        ),
-        (
-            Point::<2>::from([0.0, 0.0]),
-            Point::<2>::from([0.0, 1.0]),
-            Point::<2>::from([-1.0, 0.0]),
-        ),
-    ];
-    let mut load = vec![0.0; s.cloud.len()];
-    for (origin, direction, normal) in sides {
-        for piece in 0..pieces {
-            for (t, w) in &rule {
-                let along = (piece as f64 + 0.5 * (t + 1.0)) / pieces as f64;
-                let y = origin + direction * along;
-                let weight = 0.5 * w / pieces as f64;
-                let phi = shape_functions(&s.cloud.points, 0..s.cloud.len(), &s.kernel, &y);
-                for (k, value) in phi.unwrap() {
-                    load[k] += weight * value * g(&y, &normal);
-                }
-            }
-        }
-    }
-    load
-}
-
-/// Solves `−Δu = source` with the flux `g = ∇u·n` of `exact` on all of `∂Ω` and `u` pinned at
-/// node 0; returns `u_i`.
-fn solve_neumann(
+/// Solves `−Δu = source` with the conditions `condition(y, n)` on the points of an 8-point
+/// Gauss–Legendre quadrature of `∂Ω` on pieces of length `h/8`, sampled by the shape
+/// functions of the volumes; Dirichlet by Nitsche. Returns `u_i`.
+fn solve(
     s: &Setup,
     source: &[f64],
-    exact: impl Fn(&Point<2>) -> f64,
-    flux: impl Fn(&Point<2>, &Point<2>) -> f64,
+    condition: impl Fn(&Point<2>, &Point<2>) -> ScalarCondition,
 ) -> Vec<f64> {
-    let pin = BoundarySamples {
-        node: vec![0],
-        position: vec![s.cloud.points[0]],
-        normal: vec![Point::<2>::from([1.0, 0.0])],
-        measure: vec![1.0],
-    };
+    let quadrature = s
+        .domain
+        .boundary_quadrature(s.cloud.spacing / 8.0, 8)
+        .unwrap();
+    let neighbours = &s.operators.neighbours;
+    let samples =
+        BoundarySamples::interpolated(&s.cloud.points, neighbours, &s.kernel, &quadrature).unwrap();
+    let conditions: Vec<ScalarCondition> = (0..samples.len())
+        .map(|b| condition(&samples.position[b], &samples.normal[b]))
+        .collect();
     let disc = nodal_elliptic::Discretisation {
         points: &s.cloud.points,
-        neighbours: &s.operators.neighbours,
+        neighbours,
         volumes: &s.operators.volumes,
         gradient: &s.operators.gradient,
-        boundary: &pin,
+        boundary: &samples,
         spacing: s.cloud.spacing,
         node_spacing: None,
     };
-    let conditions = [ScalarCondition::Dirichlet(exact(&s.cloud.points[0]))];
     let problem = Diffusion {
         conductivity: 1.0,
         source,
         conditions: &conditions,
-        dirichlet: DirichletMethod::Strong,
+        dirichlet: DirichletMethod::Nitsche { penalty: 20.0 },
     };
-    let mut system = problem
-        .assemble(&disc, &Pattern::two_ring(&s.operators.neighbours))
-        .unwrap();
-    for (f, b) in system.rhs.iter_mut().zip(boundary_load(s, flux)) {
-        *f += b;
-    }
-    solve_system(&system, LinearSolver::Cholesky).unwrap().0
+    problem.solve(&disc, LinearSolver::Cholesky).unwrap().u
 }
 
-/// `max |u_i − u(x_i)| / max |u(x_i)|` of the linear field `u = 1 + 2x − 3y`.
+/// `max |u_i − u(x_i)| / max |u(x_i)|` of the linear field `u = 1 + 2x − 3y`, Dirichlet on all
+/// of `∂Ω`.
 fn patch_error(h: f64, grid: IntegrationGrid) -> f64 {
     let s = setup(h, grid);
     let slope = Point::<2>::from([2.0, -3.0]);
     let exact = |x: &Point<2>| 1.0 + slope.dot(x);
     let source = vec![0.0; s.cloud.len()];
-    let u = solve_neumann(&s, &source, exact, |_, n| slope.dot(n));
+    let u = solve(&s, &source, |y, _| ScalarCondition::Dirichlet(exact(y)));
     let scale = s
         .cloud
         .points
@@ -165,11 +118,12 @@ fn patch_error(h: f64, grid: IntegrationGrid) -> f64 {
     error / scale
 }
 
-/// The patch test with partition-of-unity volumes (`h = 1/8`, 25 % jitter): below 1e-9 with
-/// 4 cells per spacing and an 8-point rule, and far off on coarse grids, where the volumes'
-/// quadrature no longer matches the boundary integral of the shape functions. Measured
-/// (cells per spacing × rule): 1×1 1.1e-1, 1×2 4.0e-2, 2×2 7.4e-4, 2×3 7.1e-5, 4×3 1.4e-7,
-/// 4×4 2.2e-8, 4×5 3.8e-9, 4×6 1.3e-9, 4×8 2.5e-10, 8×4 3.2e-10, 8×6 1.6e-11.
+/// The patch test with partition-of-unity volumes (`h = 1/8`, 25 % jitter, Dirichlet on all of
+/// `∂Ω`): below 1e-9 with 4 cells per spacing and an 8-point rule, and far off on coarse grids,
+/// where the volumes' quadrature no longer matches the boundary integral of the shape
+/// functions. Measured (cells per spacing × rule): 1×1 1.1e-1, 2×2 7.3e-4, 4×8 2.5e-10; with
+/// Neumann data and one pinned node instead: 1×2 4.0e-2, 2×3 7.1e-5, 4×3 1.4e-7, 4×4 2.2e-8,
+/// 4×5 3.8e-9, 4×6 1.3e-9, 8×4 3.2e-10, 8×6 1.6e-11.
 #[test]
 fn partition_volume_patch_test_passes_on_a_fine_grid_only() {
     let error = |cells_per_spacing, order| {
@@ -199,8 +153,8 @@ fn poisson_gradient(x: &Point<2>) -> Point<2> {
     ])
 }
 
-/// `(L2, H1 seminorm)` relative errors of `u = sin(πx) eʸ + xy`, pure Neumann data and one
-/// pinned node, after removing the volume-weighted mean of the error.
+/// `(L2, H1 seminorm)` relative errors of `u = sin(πx) eʸ + xy`, Dirichlet on `x = 0`
+/// (Nitsche), Neumann `∇u·n` elsewhere.
 fn poisson_errors(h: f64, grid: IntegrationGrid) -> (f64, f64) {
     let s = setup(h, grid);
     let source: Vec<f64> = s
@@ -209,24 +163,19 @@ fn poisson_errors(h: f64, grid: IntegrationGrid) -> (f64, f64) {
         .iter()
         .map(|x| (PI * PI - 1.0) * (PI * x[0]).sin() * x[1].exp())
         .collect();
-    let u = solve_neumann(&s, &source, poisson_exact, |y, n| {
-        poisson_gradient(y).dot(n)
+    let u = solve(&s, &source, |y, n| {
+        if y[0] < 1e-12 {
+            ScalarCondition::Dirichlet(poisson_exact(y))
+        } else {
+            ScalarCondition::Neumann(poisson_gradient(y).dot(n))
+        }
     });
     let exact: Vec<f64> = s.cloud.points.iter().map(poisson_exact).collect();
     let volumes = &s.operators.volumes;
-    let total: f64 = volumes.iter().sum();
-    let mean = u
-        .iter()
-        .zip(&exact)
-        .zip(volumes)
-        .map(|((u, e), v)| (u - e) * v)
-        .sum::<f64>()
-        / total;
-    let shifted: Vec<f64> = u.iter().map(|u| u - mean).collect();
     let gradient = s.operators.gradient.apply(&s.operators.neighbours, &u);
     let exact_gradient: Vec<Point<2>> = s.cloud.points.iter().map(poisson_gradient).collect();
     (
-        relative_l2(volumes, &shifted, &exact),
+        relative_l2(volumes, &u, &exact),
         relative_h1_seminorm(volumes, &gradient, &exact_gradient),
     )
 }
@@ -234,9 +183,9 @@ fn poisson_errors(h: f64, grid: IntegrationGrid) -> (f64, f64) {
 /// Convergence of Poisson with partition-of-unity volumes against the integration grid, over
 /// `h = 0.1 … 0.0125` (`cargo test --release -p nodal-elliptic --test partition_volumes --
 /// --ignored --nocapture` prints the table). Measured: with 2×3 and 4×4 grids (identical to
-/// 4 digits) L2 5.26e-2, 2.91e-2, 9.64e-3, 2.32e-3 and H1 8.27e-2, 4.80e-2, 2.70e-2, 1.30e-2
-/// (local rates 0.85, 1.59, 2.06 and 0.79, 0.83, 1.05: optimal once `h ≤ 0.025`); on the 1×1
-/// grid the H1 error does not converge (1.98e-1 … 2.48e-1) and L2 stalls near 5e-2.
+/// 4 digits) L2 5.62e-2, 2.94e-2, 9.67e-3, 2.33e-3 and H1 7.09e-2, 4.63e-2, 2.68e-2, 1.30e-2
+/// (local rates 0.93, 1.60, 2.05 and 0.61, 0.79, 1.05: optimal once `h ≤ 0.025`); on the 1×1
+/// grid the H1 error does not converge (1.96e-1 … 2.48e-1) and L2 stalls near 7e-2.
 #[test]
 #[ignore = "convergence study, about a minute in release"]
 fn poisson_with_partition_volumes_converges_when_the_grid_is_fine_enough() {

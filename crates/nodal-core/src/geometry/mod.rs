@@ -8,6 +8,7 @@
 //! `Ω`) and [`estimate_measure`] (`|Ω|` by grid sampling).
 
 mod aabb;
+mod boundary_quadrature;
 mod crack;
 mod csg;
 mod cylinder;
@@ -17,6 +18,7 @@ mod primitives;
 mod query;
 
 pub use aabb::Aabb;
+pub use boundary_quadrature::BoundaryQuadraturePoint;
 pub use crack::Crack;
 pub use csg::{Difference, Intersection, Union};
 pub use cylinder::Cylinder;
@@ -48,6 +50,17 @@ pub trait Sdf<const D: usize>: Send + Sync + std::fmt::Debug {
     /// lie on its own boundary (|φ| ≤ 1e-12·scale). Default: none.
     fn feature_points(&self) -> Vec<Point<D>> {
         Vec::new()
+    }
+
+    /// A quadrature of `∂Ω` with pieces of size at most `length` and an `order`-point
+    /// Gauss–Legendre rule per piece and direction, for the shapes whose boundary has a
+    /// parametrisation (boxes, 2D balls); `None` for the others (the default).
+    fn boundary_quadrature(
+        &self,
+        _length: f64,
+        _order: usize,
+    ) -> Option<Vec<BoundaryQuadraturePoint<D>>> {
+        None
     }
 }
 

@@ -1,6 +1,6 @@
 //! Exact signed distances of the axis-aligned box, the ball and the half-space.
 
-use super::{check_finite, Aabb, GeometryError, Sdf};
+use super::{check_finite, Aabb, BoundaryQuadraturePoint, GeometryError, Sdf};
 use crate::Point;
 
 /// The axis-aligned box `(min, max)`. With centre `c = (min + max)/2`, half-extent
@@ -14,6 +14,16 @@ pub struct Cuboid<const D: usize> {
 }
 
 impl<const D: usize> Cuboid<D> {
+    /// The lower corner.
+    pub fn min(&self) -> Point<D> {
+        self.min
+    }
+
+    /// The upper corner.
+    pub fn max(&self) -> Point<D> {
+        self.max
+    }
+
     /// The box `Π_k (min_k, max_k)`. `Err(InvalidBox)` unless both corners are finite and
     /// `min_k < max_k` for every `k`.
     pub fn new(min: Point<D>, max: Point<D>) -> Result<Self, GeometryError> {
@@ -63,6 +73,16 @@ impl<const D: usize> Sdf<D> for Cuboid<D> {
         Aabb::new(self.min, self.max)
     }
 
+    fn boundary_quadrature(
+        &self,
+        length: f64,
+        order: usize,
+    ) -> Option<Vec<BoundaryQuadraturePoint<D>>> {
+        Some(super::boundary_quadrature::cuboid_quadrature(
+            self, length, order,
+        ))
+    }
+
     /// The `2^D` corners; bit `k` of the corner index selects `max_k` over `min_k`.
     fn feature_points(&self) -> Vec<Point<D>> {
         (0..1usize << D)
@@ -87,6 +107,16 @@ pub struct Ball<const D: usize> {
 }
 
 impl<const D: usize> Ball<D> {
+    /// The centre.
+    pub fn centre(&self) -> Point<D> {
+        self.centre
+    }
+
+    /// The radius.
+    pub fn radius(&self) -> f64 {
+        self.radius
+    }
+
     /// `Err(NonFinitePoint)` for a non-finite centre, `Err(NonPositiveRadius)` unless
     /// `0 < radius < ∞`.
     pub fn new(centre: Point<D>, radius: f64) -> Result<Self, GeometryError> {
@@ -119,6 +149,14 @@ impl<const D: usize> Sdf<D> for Ball<D> {
             self.centre.add_scalar(-self.radius),
             self.centre.add_scalar(self.radius),
         )
+    }
+
+    fn boundary_quadrature(
+        &self,
+        length: f64,
+        order: usize,
+    ) -> Option<Vec<BoundaryQuadraturePoint<D>>> {
+        super::boundary_quadrature::ball_quadrature(self, length, order)
     }
 }
 
