@@ -491,15 +491,45 @@ fn partition_volume_operators_are_consistent_and_compatible() {
     assert!(sph["metrics"]["compat_error_max"].as_f64().unwrap() > 1.0);
 }
 
+/// The patch test with partition-of-unity volumes through the CLI: exact to 1e-9 on its 4 × 8
+/// integration grid (measured 2.5e-10), wrong by more than 1e-4 on a 2 × 2 grid (7.3e-4).
 #[test]
-fn a_static_problem_refuses_integrated_volumes() {
-    let text = std::fs::read_to_string("cases/poisson_square.toml").unwrap();
-    let (code, err) = check_text(&text, &["--set", "operators.volumes=integrated"]);
+fn partition_volume_patch_test_depends_on_the_integration_grid() {
+    let case = "cases/patch_pu_volumes.toml";
+    let fine = run_summary(case, &[]);
+    let error = fine["metrics"]["error_max_rel"].as_f64().unwrap();
+    assert!(error <= 1e-9, "4x8 grid: {error:.3e}");
+    let coarse = run_summary(
+        case,
+        &[
+            "--set",
+            "operators.integration_cells=2",
+            "--set",
+            "operators.integration_order=2",
+        ],
+    );
+    let error = coarse["metrics"]["error_max_rel"].as_f64().unwrap();
+    assert!(error >= 1e-4, "2x2 grid: {error:.3e}");
+}
+
+#[test]
+fn integrated_volumes_need_a_boundary_quadrature_and_no_crack() {
+    let patch = std::fs::read_to_string("cases/patch_pu_volumes.toml").unwrap();
+    let holed = patch.replace(
+        "[domain]\nshape = \"box\"\nmin = [0.0, 0.0]\nmax = [1.0, 1.0]",
+        "[domain]\nshape = \"difference\"\nbase = { shape = \"box\", min = [0.0, 0.0], max = [1.0, 1.0] }\nminus = [{ shape = \"disk\", centre = [0.5, 0.5], radius = 0.2 }]",
+    );
+    assert_ne!(holed, patch);
+    let (code, err) = check_text(&holed, &[]);
     assert_eq!(code, 2, "{err}");
     assert!(
-        err.contains("operators.volumes") && err.contains("static"),
+        err.contains("operators.volumes") && err.contains("quadrature"),
         "{err}"
     );
+    let crack = std::fs::read_to_string("cases/centre_crack.toml").unwrap();
+    let (code, err) = check_text(&crack, &["--set", "operators.volumes=integrated"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("cracks"), "{err}");
 }
 
 #[test]

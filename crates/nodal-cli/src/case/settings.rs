@@ -339,16 +339,16 @@ fn operator_settings(case: &CaseFile) -> Result<OperatorSettings, InputError> {
         ));
     }
     if o.volumes == VolumesName::Integrated {
-        if matches!(case.case.problem, Problem::Diffusion | Problem::Elasticity) {
-            return Err(InputError::key(
-                "operators.volumes",
-                "\"integrated\" volumes are not available to the static solvers yet: their boundary data must be integrated against the shape functions on ∂Ω (done in nodal-elliptic/tests/partition_volumes.rs for a box, not by the CLI); use them with problem = \"operators\" or \"dynamics\"",
-            ));
-        }
         if case.cloud.grading.is_some() {
             return Err(InputError::key(
                 "operators.volumes",
                 "\"integrated\" volumes need one kernel support: remove cloud.grading",
+            ));
+        }
+        if !case.cracks.is_empty() {
+            return Err(InputError::key(
+                "operators.volumes",
+                "\"integrated\" volumes do not see cracks (their shape functions reach across them): use \"voronoi\"",
             ));
         }
     }

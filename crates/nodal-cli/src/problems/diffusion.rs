@@ -69,7 +69,7 @@ where
         conductivity: k,
         source: &source,
         conditions: &conditions,
-        dirichlet: dirichlet_method(&statics.solver, &d),
+        dirichlet: dirichlet_method(&statics.solver, &d, &samples),
     };
     let (solution, assembly_seconds) = assemble_and_solve(
         &d.neighbours,

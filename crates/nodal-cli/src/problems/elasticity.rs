@@ -185,7 +185,7 @@ where
         .map(|x| Point::<D>::from_fn(|k, _| problem.body_force[k].eval(coordinates(x))))
         .collect();
     let disc = forms(cloud, &d, &samples);
-    let dirichlet = dirichlet_method(&statics.solver, &d);
+    let dirichlet = dirichlet_method(&statics.solver, &d, &samples);
     let elasticity = LinearElasticity {
         material,
         body_force: &body_force,

@@ -2,9 +2,10 @@
 //! each sample from the regions, expression evaluation at points, the solver options.
 
 use nodal_core::cloud::PointCloud;
-use nodal_core::discretise::{BoundaryModel, Discretisation};
+use nodal_core::discretise::{BoundaryModel, Discretisation, VolumeChoice};
 use nodal_core::expression::Expression;
-use nodal_core::geometry::Shape;
+use nodal_core::geometry::{BoundaryQuadraturePoint, Shape};
+use nodal_core::volume::IntegrationGrid;
 use nodal_core::Point;
 use nodal_elliptic::{
     solve_system, BoundarySamples, DirichletMethod, LinearSolver, LinearSystem, Pattern,
@@ -19,8 +20,8 @@ use crate::io::summary::Metrics;
 /// embedded samples lie on `∂Ω` to the root-finding tolerance, not exactly.
 pub const REGION_TOLERANCE: f64 = 1e-6;
 
-/// The boundary samples of a discretisation: its boundary nodes (fitted clouds, or terms at
-/// nodes) or its boundary points (embedded clouds).
+/// The boundary samples of a discretisation with a classical boundary model: its boundary nodes
+/// (fitted clouds, or terms at nodes) or its boundary points (embedded clouds).
 pub fn samples<const D: usize>(
     cloud: &PointCloud<D>,
     discretisation: &Discretisation<D>,
@@ -107,11 +108,12 @@ pub fn linear_solver(settings: &SolverSettings) -> LinearSolver {
     }
 }
 
-/// The Dirichlet method of `settings`: as asked, or strong on fitted clouds (samples at nodes)
-/// and Nitsche on embedded ones.
+/// The Dirichlet method of `settings`: as asked, or strong where the samples sit on nodes
+/// (fitted clouds) and Nitsche on embedded clouds and on interpolated samples.
 pub fn dirichlet_method<const D: usize>(
     settings: &SolverSettings,
     discretisation: &Discretisation<D>,
+    samples: &BoundarySamples<D>,
 ) -> DirichletMethod {
     let nitsche = DirichletMethod::Nitsche {
         penalty: settings.penalty,
@@ -119,6 +121,7 @@ pub fn dirichlet_method<const D: usize>(
     match (settings.dirichlet, &discretisation.boundary) {
         (Some(DirichletName::Strong), _) => DirichletMethod::Strong,
         (Some(DirichletName::Nitsche), _) | (None, BoundaryModel::Points { .. }) => nitsche,
+        (None, BoundaryModel::Nodes(_)) if samples.rows.is_some() => nitsche,
         (None, BoundaryModel::Nodes(_)) => DirichletMethod::Strong,
     }
 }
@@ -185,10 +188,34 @@ where
 {
     let statics = settings.statics.as_ref().expect("checked by Settings");
     let operators = settings.operators.spec(settings.search);
+    let quadrature = match operators.volumes {
+        VolumeChoice::Integrated(grid) => Some(boundary_quadrature(cloud, domain, grid)?),
+        _ => None,
+    };
     let d = nodal_core::discretise::discretise(cloud, spec, kernel, domain, &operators)?;
-    let samples = samples(cloud, &d);
+    let samples = match quadrature {
+        Some(q) => BoundarySamples::interpolated(&cloud.points, &d.neighbours, kernel, &q)?,
+        None => samples(cloud, &d),
+    };
     let assigned = assign_conditions(&samples, &statics.conditions, regions, cloud.spacing)?;
     Ok((d, samples, assigned))
+}
+
+/// The boundary quadrature of partition-of-unity volumes: Gauss points on pieces of
+/// `h / cells_per_spacing` of `∂Ω`, two more per piece than the volumes' rule. The samples on it
+/// take the values of the shape functions, so boundary data meet the same `φ_k` as the volumes.
+fn boundary_quadrature<const D: usize>(
+    cloud: &PointCloud<D>,
+    domain: &dyn nodal_core::geometry::Sdf<D>,
+    grid: IntegrationGrid,
+) -> Result<Vec<BoundaryQuadraturePoint<D>>, InputError> {
+    let length = cloud.spacing / grid.cells_per_spacing as f64;
+    domain.boundary_quadrature(length, grid.order + 2).ok_or_else(|| {
+        InputError::key(
+            "operators.volumes",
+            "\"integrated\" volumes integrate the boundary data on a quadrature of ∂Ω, which this domain does not have: use a box, or a disk in 2D",
+        )
+    })
 }
 
 /// The borrowed view `nodal-elliptic` assembles from.
