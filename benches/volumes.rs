@@ -62,7 +62,16 @@ fn volumes(c: &mut Criterion) {
     group.bench_function(BenchmarkId::new("partition_of_unity_4x3", "2e3"), |b| {
         b.iter(|| {
             let grid = IntegrationGrid::default();
-            partition_volumes(&cloud.points, &wide, &kernel, &square, cloud.spacing, grid).unwrap()
+            partition_volumes(
+                &cloud.points,
+                &wide,
+                &kernel,
+                &square,
+                cloud.spacing,
+                grid,
+                &[],
+            )
+            .unwrap()
         })
     });
     group.finish();

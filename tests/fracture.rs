@@ -38,3 +38,25 @@ fn centre_crack_sif_converges_to_tada() {
         }
     }
 }
+
+/// The same crack with partition-of-unity volumes and their dual gradient
+/// (`cases/centre_crack_volumes.toml`): within 3 % at the finest spacing and the error falling
+/// at every refinement (measured 15.5 %, 6.0 %, 2.8 %). About a minute in release.
+#[test]
+#[ignore = "partition-of-unity volumes at 2e4 nodes: run in release"]
+fn centre_crack_with_partition_volumes_converges_to_tada() {
+    let summary = run_summary("cases/centre_crack_volumes.toml", &[]);
+    let errors: Vec<f64> = summary["study"]["sif_normalized"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|k| (k.as_f64().unwrap() / tada(0.2) - 1.0).abs())
+        .collect();
+    println!("errors against Tada: {errors:?}");
+    assert_eq!(errors.len(), 3);
+    assert!(errors[2] <= 0.03, "finest: {errors:?}");
+    assert!(
+        errors[0] > errors[1] && errors[1] > errors[2],
+        "not decreasing: {errors:?}"
+    );
+}

@@ -1,7 +1,7 @@
 //! [`BoundarySamples`]: where boundary integrals are evaluated.
 
 use nodal_core::embedded::BoundaryPoints;
-use nodal_core::geometry::BoundaryQuadraturePoint;
+use nodal_core::geometry::{BoundaryQuadraturePoint, Crack};
 use nodal_core::kernel::Kernel;
 use nodal_core::neighbours::Neighbours;
 use nodal_core::volume::{shape_functions, VolumeError};
@@ -82,7 +82,8 @@ impl<const D: usize> BoundarySamples<D> {
     /// shape functions of `kernel` ([`shape_functions`]): sample `b` belongs to the node
     /// nearest to `x_b`, and its row holds `φ_k(x_b)` at the position of `k` in that node's
     /// stencil. `neighbours` must be the stencils of radius `2H` of the partition-of-unity
-    /// volumes, which hold every node within `H` of a point whose nearest node is within `H`.
+    /// volumes, which hold every node within `H` of a point whose nearest node is within `H`;
+    /// with `cracks` only the nodes that see the point take part.
     ///
     /// # Errors
     /// [`VolumeError::NoPartitionOfUnity`] where too few nodes cover a quadrature point.
@@ -91,6 +92,7 @@ impl<const D: usize> BoundarySamples<D> {
         neighbours: &Neighbours,
         kernel: &Kernel<D>,
         quadrature: &[BoundaryQuadraturePoint<D>],
+        cracks: &[Crack],
     ) -> Result<Self, VolumeError> {
         let nearest = |y: &Point<D>| {
             (0..points.len())
@@ -104,7 +106,7 @@ impl<const D: usize> BoundarySamples<D> {
                 let stencil = neighbours.neighbours(i);
                 let candidates = std::iter::once(i).chain(stencil.iter().map(|&j| j as usize));
                 let mut row = vec![0.0; stencil.len() + 1];
-                for (k, phi) in shape_functions(points, candidates, kernel, &q.position)? {
+                for (k, phi) in shape_functions(points, candidates, kernel, &q.position, cracks)? {
                     let position = match stencil.binary_search(&(k as u32)) {
                         Ok(p) => p + 1,
                         Err(_) => 0,

@@ -74,7 +74,8 @@ fn solve(
         .unwrap();
     let neighbours = &s.operators.neighbours;
     let samples =
-        BoundarySamples::interpolated(&s.cloud.points, neighbours, &s.kernel, &quadrature).unwrap();
+        BoundarySamples::interpolated(&s.cloud.points, neighbours, &s.kernel, &quadrature, &[])
+            .unwrap();
     let conditions: Vec<ScalarCondition> = (0..samples.len())
         .map(|b| condition(&samples.position[b], &samples.normal[b]))
         .collect();

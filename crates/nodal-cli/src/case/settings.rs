@@ -345,12 +345,6 @@ fn operator_settings(case: &CaseFile) -> Result<OperatorSettings, InputError> {
                 "\"integrated\" volumes need one kernel support: remove cloud.grading",
             ));
         }
-        if !case.cracks.is_empty() {
-            return Err(InputError::key(
-                "operators.volumes",
-                "\"integrated\" volumes do not see cracks (their shape functions reach across them): use \"voronoi\"",
-            ));
-        }
     }
     if correction != CorrectionName::None && !gradient.is_linearly_consistent() {
         return Err(InputError::key(

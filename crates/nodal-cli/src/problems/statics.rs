@@ -194,7 +194,10 @@ where
     };
     let d = nodal_core::discretise::discretise(cloud, spec, kernel, domain, &operators)?;
     let samples = match quadrature {
-        Some(q) => BoundarySamples::interpolated(&cloud.points, &d.neighbours, kernel, &q)?,
+        Some(q) => {
+            let cracks = &settings.operators.cracks;
+            BoundarySamples::interpolated(&cloud.points, &d.neighbours, kernel, &q, cracks)?
+        }
         None => samples(cloud, &d),
     };
     let assigned = assign_conditions(&samples, &statics.conditions, regions, cloud.spacing)?;

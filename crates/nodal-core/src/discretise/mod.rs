@@ -305,7 +305,11 @@ where
         None => kernel.support(),
     };
     let (geometric, _) = stencils(points, reach, scales, spec.search)?;
-    let neighbours = visible(points, &geometric, &spec.cracks)?;
+    // Partition-of-unity volumes see cracks through their shape functions, point by point.
+    let neighbours = match integrated {
+        Some(_) => geometric.clone(),
+        None => visible(points, &geometric, &spec.cracks)?,
+    };
     let kernels = match scales {
         None => PairKernels::new(points, &neighbours, kernel),
         Some(scales) => {
@@ -319,7 +323,8 @@ where
         VolumeChoice::Shepard => (shepard_volumes(&neighbours, &kernels), None),
         VolumeChoice::Voronoi => (cells.volumes.clone(), None),
         VolumeChoice::Integrated(grid) => {
-            let pu = partition_volumes(points, &neighbours, kernel, domain, cloud.spacing, grid)?;
+            let (h, cracks) = (cloud.spacing, &spec.cracks);
+            let pu = partition_volumes(points, &neighbours, kernel, domain, h, grid, cracks)?;
             (pu.volumes, Some(pu.derivatives))
         }
     };

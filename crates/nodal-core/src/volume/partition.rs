@@ -5,7 +5,7 @@ use nalgebra::SMatrix;
 use rayon::prelude::*;
 
 use super::{VolumeDerivatives, VolumeError};
-use crate::geometry::Sdf;
+use crate::geometry::{Crack, Sdf};
 use crate::kernel::Kernel;
 use crate::neighbours::Neighbours;
 use crate::operator::MAX_MOMENT_CONDITION;
@@ -70,12 +70,17 @@ pub struct PartitionVolumes<const D: usize> {
 /// support `H` of `x_i`; the nodes active at such a point lie within `2H` of `x_i`, so
 /// `neighbours` must hold every pair closer than `2H` (`H = kernel.support()`).
 ///
+/// With `cracks` (2D), `φ_k(y)` involves only the nodes that see `y` (the segment `[x_k, y]`
+/// crosses no crack, the visibility criterion): the shape functions are cut along the cracks,
+/// whose faces become boundary, and `neighbours` must be the stencils *before* the visibility
+/// criterion (a node may see `y` without seeing `x_i`).
+///
 /// Every task writes only its node's entries: the result is identical to a serial run.
 ///
 /// # Errors
 /// [`VolumeError::UnboundedDomain`], [`VolumeError::InvalidGrid`] for zero cells or order, and
 /// [`VolumeError::NoPartitionOfUnity`] at a point of Ω that fewer than `D + 1` nodes in general
-/// position cover.
+/// position cover, [`VolumeError::CracksIn3d`].
 pub fn partition_volumes<const D: usize>(
     points: &[Point<D>],
     neighbours: &Neighbours,
@@ -83,8 +88,10 @@ pub fn partition_volumes<const D: usize>(
     domain: &dyn Sdf<D>,
     spacing: f64,
     grid: IntegrationGrid,
+    cracks: &[Crack],
 ) -> Result<PartitionVolumes<D>, VolumeError> {
     super::check_inputs(points, neighbours)?;
+    let sees = visibility(cracks)?;
     let layout = GridLayout::new(domain, spacing, grid)?;
     let offsets = neighbours.offsets();
     let rows: Vec<NodeIntegral<D>> = (0..points.len())
@@ -94,12 +101,15 @@ pub fn partition_volumes<const D: usize>(
             let mut row = NodeIntegral::new(stencil.len());
             let mut active = Vec::with_capacity(stencil.len() + 1);
             for (y, weight) in layout.points_near(&points[i], kernel.support(), domain) {
+                if !sees(&points[i], &y) {
+                    continue;
+                }
                 active.clear();
                 active.push(Active::at(None, &points[i], &y, kernel));
                 for (local, &j) in stencil.iter().enumerate() {
-                    let d = points[j as usize] - y;
-                    if d.norm() < kernel.support() {
-                        active.push(Active::at(Some(local), &points[j as usize], &y, kernel));
+                    let x = &points[j as usize];
+                    if (x - y).norm() < kernel.support() && sees(x, &y) {
+                        active.push(Active::at(Some(local), x, &y, kernel));
                     }
                 }
                 row.add(&active, weight, &y)?;
@@ -220,18 +230,23 @@ impl<const D: usize> Moments<D> {
 /// the stencil of radius `H` of the node nearest to `y` together with that node). Boundary
 /// integrals of data, `∫_∂Ω φ_k g dS`, are sums of these at boundary quadrature points.
 ///
+/// With `cracks`, only the nodes that see `y` take part, as in [`partition_volumes`].
+///
 /// # Errors
-/// [`VolumeError::NoPartitionOfUnity`] if fewer than `D + 1` nodes in general position cover `y`.
+/// [`VolumeError::NoPartitionOfUnity`] if fewer than `D + 1` nodes in general position cover `y`,
+/// [`VolumeError::CracksIn3d`].
 pub fn shape_functions<const D: usize>(
     points: &[Point<D>],
     candidates: impl IntoIterator<Item = usize>,
     kernel: &Kernel<D>,
     y: &Point<D>,
+    cracks: &[Crack],
 ) -> Result<Vec<(usize, f64)>, VolumeError> {
+    let sees = visibility(cracks)?;
     let mut nodes = Vec::new();
     let mut active = Vec::new();
     for k in candidates {
-        if (points[k] - y).norm() < kernel.support() {
+        if (points[k] - y).norm() < kernel.support() && sees(&points[k], y) {
             nodes.push(k);
             active.push(Active::at(None, &points[k], y, kernel));
         }
@@ -242,6 +257,17 @@ pub fn shape_functions<const D: usize>(
         .zip(&active)
         .map(|(k, a)| (k, a.w * moments.q(a)))
         .collect())
+}
+
+/// `sees(x, y)`: the segment `[x, y]` crosses none of the (2D) `cracks`.
+fn visibility<const D: usize>(
+    cracks: &[Crack],
+) -> Result<impl Fn(&Point<D>, &Point<D>) -> bool + Sync + '_, VolumeError> {
+    if D != 2 && !cracks.is_empty() {
+        return Err(VolumeError::CracksIn3d);
+    }
+    let planar = |x: &Point<D>| Point::<2>::from([x[0], x[1]]);
+    Ok(move |x: &Point<D>, y: &Point<D>| cracks.iter().all(|c| !c.crosses(&planar(x), &planar(y))))
 }
 
 /// `S⁻¹` if its Frobenius condition `‖S‖ ‖S⁻¹‖` is at most [`MAX_MOMENT_CONDITION`] (the

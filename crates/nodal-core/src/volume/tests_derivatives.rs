@@ -134,9 +134,9 @@ fn partition_fd<const D: usize>(h: f64, grid: IntegrationGrid, seed: u64) -> f64
     let domain = unit_box::<D>();
     let cloud = jittered(&domain, h, seed);
     let (kernel, nb) = setup(&cloud, h);
-    let pu = partition_volumes(&cloud.points, &nb, &kernel, &domain, h, grid).unwrap();
+    let pu = partition_volumes(&cloud.points, &nb, &kernel, &domain, h, grid, &[]).unwrap();
     let volumes = |p: &[Point<D>]| {
-        partition_volumes(p, &nb, &kernel, &domain, h, grid)
+        partition_volumes(p, &nb, &kernel, &domain, h, grid, &[])
             .unwrap()
             .volumes
     };
@@ -186,7 +186,7 @@ fn partition_volumes_reproduce_linear_fields_exactly() {
         cells_per_spacing: 1,
         order: 2,
     };
-    let pu = partition_volumes(&cloud.points, &nb, &kernel, &domain, h, grid).unwrap();
+    let pu = partition_volumes(&cloud.points, &nb, &kernel, &domain, h, grid, &[]).unwrap();
     assert!((pu.grid_measure - 1.0).abs() < 1e-14);
     let total: f64 = pu.volumes.iter().sum();
     assert!((total - pu.grid_measure).abs() < 1e-13, "{total}");

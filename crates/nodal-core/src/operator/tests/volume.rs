@@ -60,7 +60,7 @@ fn families(h: f64, seed: u64) -> Vec<Family> {
         cells_per_spacing: 2,
         order: 3,
     };
-    let pu = partition_volumes(&cloud.points, &wide, &kernel, &domain, h, grid).unwrap();
+    let pu = partition_volumes(&cloud.points, &wide, &kernel, &domain, h, grid, &[]).unwrap();
     let zero = vec![Point::<2>::zeros(); cloud.len()];
     let pu_terms = domain_terms(&wide, &pu.derivatives);
     vec![
