@@ -4,7 +4,7 @@
 use super::*;
 use crate::cloud::{generate, BoundaryMode, Layout};
 use crate::expression::Expression;
-use crate::geometry::{Ball, Cuboid, Difference, Sdf, Shape};
+use crate::geometry::{Ball, Crack, Cuboid, Difference, Sdf, Shape};
 use crate::kernel::KernelKind;
 
 /// `[0, 1]²` minus the disk of radius 0.2 at the origin, a lattice of step 0.1 graded to
@@ -170,5 +170,65 @@ fn voronoi_volume_gradient_is_compatible_in_2d_and_refused_in_3d() {
     assert!(
         error.to_string().contains("not available for 3D"),
         "{error}"
+    );
+}
+
+/// A crack cuts the partition-of-unity shape functions (visibility per point): the volumes
+/// still sum to the grid's measure, the volume gradient stays exact on linear fields and
+/// compatible, and two nodes facing each other across the crack are all but decoupled.
+#[test]
+fn partition_volumes_follow_the_visibility_of_a_crack() {
+    let square = Cuboid::new(Point::<2>::zeros(), Point::repeat(1.0)).unwrap();
+    let crack = Crack::new(Point::from([0.3, 0.51]), Point::from([0.7, 0.51]));
+    let lattice = CloudSpec::uniform(0.1, Layout::Lattice, BoundaryMode::Fitted);
+    let cloud = generate(&square, &lattice).unwrap();
+    let kernel = Kernel::<2>::new(KernelKind::WendlandC4, 2.6 * cloud.spacing).unwrap();
+    let spec = DiscretisationSpec {
+        gradient: GradientKind::Volume,
+        volumes: VolumeChoice::Integrated(IntegrationGrid {
+            cells_per_spacing: 2,
+            order: 2,
+        }),
+        correction: CorrectionChoice::None,
+        cracks: vec![crack],
+        ..spec(BoundaryChoice::Nodes)
+    };
+    let d = discretise(&cloud, None, &kernel, &square, &spec).unwrap();
+    let total: f64 = d.volumes.iter().sum();
+    assert!((total - 1.0).abs() < 1e-13, "Σ V = {total}");
+    let consistency = d.gradient.consistency_errors(&d.neighbours, &cloud.points);
+    assert!(consistency.iter().all(|e| *e < 1e-10));
+    assert!(d.compatibility.max < 1e-12, "{:e}", d.compatibility.max);
+    // The nodes nearest to points just below and above the middle of the crack: their
+    // supports overlap across it and, barely, around the tips (0.21 away for H = 0.26), so
+    // their coupling all but vanishes (1.4e-14 measured against O(1) in the row).
+    let nearest = |y: Point<2>| {
+        (0..cloud.len())
+            .min_by(|&a, &b| {
+                (cloud.points[a] - y)
+                    .norm()
+                    .total_cmp(&(cloud.points[b] - y).norm())
+            })
+            .unwrap()
+    };
+    let (below, above) = (
+        nearest(Point::from([0.5, 0.46])),
+        nearest(Point::from([0.5, 0.56])),
+    );
+    assert!(crack.crosses(&cloud.points[below], &cloud.points[above]));
+    let p = d
+        .neighbours
+        .neighbours(below)
+        .binary_search(&(above as u32))
+        .unwrap();
+    let row = &d.gradient.coefficients[d.neighbours.offsets()[below]..];
+    let largest = row[..d.neighbours.neighbours(below).len()]
+        .iter()
+        .map(|a| a.norm())
+        .fold(0.0, f64::max);
+    assert!(
+        row[p].norm() < 1e-10 * largest,
+        "{:e} of {largest:e}",
+        row[p].norm()
     );
 }
