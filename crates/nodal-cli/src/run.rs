@@ -23,7 +23,7 @@ use crate::io::plot::write_convergence_png;
 use crate::io::series::Series;
 use crate::io::summary::{Metrics, Study, Summary};
 use crate::io::vtk::{coordinates, write_frame, Field};
-use crate::problems::{cloud, diffusion, dynamics, elasticity, operators};
+use crate::problems::{adaptation, cloud, diffusion, dynamics, elasticity, operators};
 use crate::progress::{Progress, Verbosity};
 
 /// Default of `--max-nodes`.
@@ -352,6 +352,37 @@ where
     let mut run_metrics = Vec::with_capacity(runs);
     for (k, ((cloud, regions), kernel)) in clouds.iter().zip(&regions).zip(&kernels).enumerate() {
         let run_start = Instant::now();
+        let adapted = match &settings.adapt {
+            Some(_) => {
+                let domain = geometry.domain.as_deref().expect("checked by Settings");
+                let spec = settings.cloud_spec(cloud.spacing);
+                let label = format!("run {}/{runs}", k + 1);
+                let a = adaptation::adapt_cloud(
+                    cloud,
+                    spec.as_ref(),
+                    kernel,
+                    domain,
+                    settings,
+                    &progress,
+                    &label,
+                )?;
+                timings.insert(
+                    "adapt".into(),
+                    timings.get("adapt").unwrap_or(&0.0) + a.metrics["adapt_seconds"],
+                );
+                Some(a)
+            }
+            None => None,
+        };
+        // The problem runs on the adapted cloud, its regions selected anew.
+        let adapted_regions;
+        let (cloud, regions) = match &adapted {
+            Some(a) => {
+                adapted_regions = select_regions(&geometry, &a.cloud, case)?;
+                (&a.cloud, &adapted_regions)
+            }
+            None => (cloud, regions),
+        };
         progress.stage(&format!(
             "run {}/{runs}: {}",
             k + 1,
@@ -403,6 +434,9 @@ where
         }
         let mut metrics = evaluation.metrics;
         let mut fields = evaluation.fields;
+        if let Some(a) = &adapted {
+            a.report_into(&mut metrics);
+        }
         metrics.insert("spacing".into(), cloud.spacing);
         if let Some(spacings) = &cloud.node_spacing {
             let finest = spacings.iter().copied().fold(f64::INFINITY, f64::min);
@@ -429,6 +463,9 @@ where
         };
         std::fs::create_dir_all(&run_dir)
             .with_context(|| format!("cannot create {}", run_dir.display()))?;
+        if let Some(a) = &adapted {
+            a.write(&run_dir)?;
+        }
         let frame = format!("{}_0000.vtp", settings.name);
         write_frame(
             &run_dir.join(&frame),

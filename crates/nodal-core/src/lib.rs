@@ -4,13 +4,15 @@
 //! a domain at spacing `h`) → [`neighbours`] (stencils `N(i) = {j : |x_j − x_i| < H}`) →
 //! [`kernel`] (`W_ij`, `∇W_ij`) → [`volume`] and [`operator`] (gradients, compatibility and its
 //! correction) → [`embedded`] (boundary points and the correction with extension for clouds
-//! without boundary nodes); [`discretise`] runs these steps for one cloud. Every item is generic
+//! without boundary nodes); [`discretise`] runs these steps for one cloud, and [`adapt`] moves
+//! the nodes of a cloud by the uniform-pressure flow until its operators are nearly compatible. Every item is generic
 //! over the dimension `D` (2 or 3). Alongside, [`expression`] parses user expressions
 //! `f(x, y, z, t)` (sources, boundary data, exact solutions) and evaluates them with exact
 //! gradients and Hessians.
 
 #![warn(missing_docs)]
 
+pub mod adapt;
 pub mod cloud;
 pub mod discretise;
 pub mod embedded;

@@ -58,6 +58,9 @@ pub struct CaseFile {
     /// `[[probes]]` (problem `"dynamics"`).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub probes: Vec<ProbeSpec>,
+    /// `[adapt]`: move the nodes by the uniform-pressure flow before the problem runs.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub adapt: Option<AdaptSection>,
     /// `[study]`: run once per spacing and fit convergence rates.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub study: Option<StudySection>,
@@ -375,6 +378,43 @@ pub enum SearchName {
     KdTree,
     /// O(N²) reference.
     BruteForce,
+}
+
+/// `[adapt]`: cloud adaptation by the uniform-pressure flow `δx_i = −α h_i² (∇*1)_i`.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct AdaptSection {
+    /// `adapt.step`: `α`.
+    #[serde(default = "default_adapt_step")]
+    pub step: f64,
+    /// `adapt.iterations`: the largest number of accepted iterations.
+    #[serde(default = "default_adapt_iterations")]
+    pub iterations: i64,
+    /// `adapt.target`: stop when `‖∇*1‖_L2 ≤ target`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub target: Option<f64>,
+    /// `adapt.max_move`: the largest move of a node per iteration, over `h`.
+    #[serde(default = "default_adapt_max_move")]
+    pub max_move: f64,
+    /// `adapt.margin`: interior nodes end at `φ ≤ −margin · h`.
+    #[serde(default = "default_adapt_margin")]
+    pub margin: f64,
+}
+
+fn default_adapt_step() -> f64 {
+    nodal_core::adapt::AdaptSpec::default().step
+}
+
+fn default_adapt_iterations() -> i64 {
+    nodal_core::adapt::AdaptSpec::default().iterations as i64
+}
+
+fn default_adapt_max_move() -> f64 {
+    nodal_core::adapt::AdaptSpec::default().max_move
+}
+
+fn default_adapt_margin() -> f64 {
+    nodal_core::adapt::AdaptSpec::default().margin
 }
 
 /// `[study]`.

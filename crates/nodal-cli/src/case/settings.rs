@@ -84,6 +84,8 @@ pub struct Settings {
     pub statics: Option<StaticSettings>,
     /// Keys of problem `"dynamics"`.
     pub dynamics: Option<DynamicsSettings>,
+    /// `[adapt]`: the uniform-pressure flow run on every cloud before the problem.
+    pub adapt: Option<nodal_core::adapt::AdaptSpec>,
     /// Output directory.
     pub output: PathBuf,
     /// Warnings about keys that have no effect.
@@ -243,6 +245,7 @@ impl Settings {
         };
         let operators = operator_settings(case)?;
         let statics = StaticSettings::from_case(case, dimension)?;
+        let adapt = super::settings_adapt::adapt_settings(case)?;
         let dynamics = DynamicsSettings::from_case(case, dimension)?;
         if dynamics.is_some() && is_study {
             return Err(InputError::key(
@@ -268,6 +271,7 @@ impl Settings {
             operators,
             statics,
             dynamics,
+            adapt,
             output,
             warnings,
         })

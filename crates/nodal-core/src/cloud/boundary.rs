@@ -53,13 +53,21 @@ pub fn sample_boundary<const D: usize>(
 }
 
 /// Newton projection onto the zero level set; `None` if it does not converge.
-fn project<const D: usize>(
+fn project<const D: usize>(domain: &dyn Sdf<D>, x: Point<D>, tolerance: f64) -> Option<Point<D>> {
+    project_to_level(domain, x, 0.0, tolerance)
+}
+
+/// Newton projection onto the level set `φ = level`, `x ← x − (φ(x) − level) ∇φ(x) / |∇φ(x)|²`
+/// (at most 8 steps), stopped when `|φ(x) − level| ≤ tolerance`; `None` if it does not get
+/// there (a vanishing gradient, a re-entrant corner).
+pub(crate) fn project_to_level<const D: usize>(
     domain: &dyn Sdf<D>,
     mut x: Point<D>,
+    level: f64,
     tolerance: f64,
 ) -> Option<Point<D>> {
     for _ in 0..PROJECTION_STEPS {
-        let phi = domain.distance(&x);
+        let phi = domain.distance(&x) - level;
         if phi.abs() <= tolerance {
             return Some(x);
         }
@@ -70,7 +78,7 @@ fn project<const D: usize>(
         }
         x -= g * (phi / g2);
     }
-    (domain.distance(&x).abs() <= tolerance).then_some(x)
+    ((domain.distance(&x) - level).abs() <= tolerance).then_some(x)
 }
 
 /// Greedy thinning: keeps, in order, the points at distance ≥ `radius` from all kept ones.

@@ -18,6 +18,7 @@ use crate::expression::Expression;
 use crate::geometry::{estimate_measure, GeometryError, Sdf};
 use crate::Point;
 
+pub(crate) use boundary::project_to_level;
 pub use boundary::sample_boundary;
 pub use graded::{graded_lattice_cloud, SpacingField};
 pub use lattice::{lattice_cloud, Lattice};
