@@ -105,9 +105,9 @@ pub fn proposed_moves<const D: usize>(
 ///   node never ends closer to ∂Ω than the margin, or than it already was); otherwise that
 ///   point projected onto `φ = ℓ_i` (it slides along the limit), and if the projection fails
 ///   the move halved until the limit holds (at most 30 times, then no move);
-/// - [`Motion::Slide`]: the tangential move `δ_i − (δ_i·n_i) n_i` projected back onto `φ = 0`;
-///   no move if the projection fails, ends outside (`φ > 0`) or lands farther than twice the
-///   tangential move (it jumped to another part of ∂Ω);
+/// - [`Motion::Slide`]: the tangential move `δ_i − (δ_i·n_i) n_i` projected back onto ∂Ω
+///   (to `−10⁻¹² h_i ≤ φ ≤ 0`); no move if the projection fails, ends outside (`φ > 0`) or lands
+///   farther than twice the tangential move (it jumped to another part of ∂Ω);
 /// - [`Motion::Fixed`]: no move.
 pub fn constrained_positions<const D: usize>(
     cloud: &PointCloud<D>,
@@ -165,18 +165,25 @@ fn free_move<const D: usize>(
 }
 
 /// A boundary node's tangential move, projected back onto ∂Ω (see [`constrained_positions`]).
+/// The projection aims at `φ = −tolerance`, so that the node ends at `−2 tolerance ≤ φ ≤ 0`
+/// (on ∂Ω, never outside); a node that does not move is projected the same way when it sits
+/// outside by round-off.
 fn slide<const D: usize>(
     domain: &dyn Sdf<D>,
     x: Point<D>,
     delta: Point<D>,
     tolerance: f64,
 ) -> Point<D> {
-    let Some(n) = normal(domain, &x) else {
-        return x;
+    let onto = |p: Point<D>| {
+        project_to_level(domain, p, -tolerance, tolerance).filter(|q| domain.distance(q) <= 0.0)
     };
-    let tangential = delta - n * delta.dot(&n);
-    match project_to_level(domain, x + tangential, 0.0, tolerance) {
-        Some(p) if domain.distance(&p) <= 0.0 && (p - x).norm() <= 2.0 * tangential.norm() => p,
-        _ => x,
+    let moved = normal(domain, &x).and_then(|n| {
+        let tangential = delta - n * delta.dot(&n);
+        onto(x + tangential).filter(|p| (p - x).norm() <= 2.0 * tangential.norm())
+    });
+    match moved {
+        Some(p) => p,
+        None if domain.distance(&x) > 0.0 => onto(x).unwrap_or(x),
+        None => x,
     }
 }
