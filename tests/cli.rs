@@ -46,8 +46,8 @@ fn check_accepts_every_case_and_writes_nothing() {
     }
 }
 
-/// Overrides that make a case quick: a study reduced to its coarsest spacing, a dynamics run to
-/// its first few hundred steps. The full cases run in release in `.ci/run` and in the
+/// Overrides that make a case quick: a study reduced to its coarsest spacing, an adaptation to
+/// two iterations, a dynamics run to its first few hundred steps. The full cases run in release in `.ci/run` and in the
 /// validation tests; here every case only has to run.
 fn reduced(case: &Path) -> Vec<String> {
     let text = std::fs::read_to_string(case).unwrap();
@@ -63,6 +63,9 @@ fn reduced(case: &Path) -> Vec<String> {
             .filter_map(|v| v.as_float())
             .fold(0.0, f64::max);
         sets.push(format!("study.spacings=[{coarsest}]"));
+    }
+    if table.contains_key("adapt") {
+        sets.push("adapt.iterations=2".into());
     }
     if let Some(end) = table
         .get("dynamics")
