@@ -256,23 +256,26 @@ fn target_and_parameter_checks() {
     }
 }
 
-/// Measurement, not a check: the defect history of the fitted and the embedded square at
-/// h = 0.05 and 0.025, SPH with Shepard volumes, and where the residual sits (boundary nodes,
-/// the first layer within `h`, the rest). `cargo test --release -p nodal-core adapt -- --ignored --nocapture`.
+/// Measurement, not a check: the defect history of the fitted and the embedded square, SPH
+/// (and RSPH1) with Shepard volumes, and where the residual sits (corners, sliding boundary
+/// nodes, the interior layer within `1.5 h` of ∂Ω, the rest) and its largest node. `cargo test --release -p nodal-core adapt -- --ignored --nocapture`.
 #[test]
 #[ignore = "measurement; run in release"]
 fn defect_history_and_where_it_remains() {
     let domain = unit_square();
+    let (sph, rsph1) = (GradientKind::Sph, GradientKind::Rsph1);
     let runs = [
-        (BoundaryMode::Fitted, 0.0, 0.05),
-        (BoundaryMode::Fitted, 0.25, 0.05),
-        (BoundaryMode::Fitted, 0.25, 0.025),
-        (BoundaryMode::Fitted, 0.25, 0.0125),
-        (BoundaryMode::Fitted, 0.25, 0.01),
-        (BoundaryMode::Embedded, 0.25, 0.05),
-        (BoundaryMode::Embedded, 0.25, 0.025),
+        (sph, BoundaryMode::Fitted, 0.0, 0.05),
+        (sph, BoundaryMode::Fitted, 0.25, 0.05),
+        (sph, BoundaryMode::Fitted, 0.25, 0.025),
+        (sph, BoundaryMode::Fitted, 0.25, 0.0125),
+        (sph, BoundaryMode::Fitted, 0.25, 0.01),
+        (sph, BoundaryMode::Embedded, 0.25, 0.05),
+        (sph, BoundaryMode::Embedded, 0.25, 0.025),
+        (rsph1, BoundaryMode::Fitted, 0.25, 0.05),
+        (rsph1, BoundaryMode::Fitted, 0.25, 0.0125),
     ];
-    for (boundary, jitter, h) in runs {
+    for (gradient, boundary, jitter, h) in runs {
         {
             let layout = Layout::Jittered { jitter, seed: 1 };
             let lattice = CloudSpec::uniform(h, layout, boundary);
@@ -281,7 +284,7 @@ fn defect_history_and_where_it_remains() {
                 iterations: 200,
                 ..AdaptSpec::default()
             };
-            let spec = operators(GradientKind::Sph);
+            let spec = operators(gradient);
             let a = adapt(
                 &cloud,
                 Some(&lattice),
@@ -299,28 +302,36 @@ fn defect_history_and_where_it_remains() {
                 .map(|r| format!("{:.3}", r.compatibility.l2))
                 .collect();
             let d = &a.discretisation;
-            let mut parts = [0.0; 3];
+            let motion = motions(&a.cloud, &domain);
+            let mut parts = [0.0; 4];
+            let mut largest = (0.0, 0);
             for (j, x) in a.cloud.points.iter().enumerate() {
                 let depth = -domain.distance(x);
-                let part = if a.cloud.kinds[j] == NodeKind::Boundary {
-                    0
-                } else if depth < 1.5 * h {
-                    1
-                } else {
-                    2
+                let part = match motion[j] {
+                    Motion::Fixed => 0,
+                    Motion::Slide => 1,
+                    Motion::Free if depth < 1.5 * h => 2,
+                    Motion::Free => 3,
                 };
-                parts[part] += d.compatibility_vectors[j].norm_squared() / d.volumes[j];
+                let c = d.compatibility_vectors[j];
+                parts[part] += c.norm_squared() / d.volumes[j];
+                if c.norm() / d.volumes[j] > largest.0 {
+                    largest = (c.norm() / d.volumes[j], j);
+                }
             }
+            let total: f64 = parts.iter().sum();
+            let share: Vec<String> = parts.iter().map(|p| format!("{:.2}", p / total)).collect();
             println!(
-                "{boundary:?} jitter {jitter} h = {h}: {} iterations, {} trials, {:?}; l2 every 25: {}; final {:.3}; l2² share boundary nodes {:.2}, depth < 1.5h {:.2}, rest {:.2}",
+                "{gradient:?} {boundary:?} jitter {jitter} h = {h}: {} iterations, {} trials, {:?}; l2 every 25: {}; final {:.3}; share of l2² at corners, sliding boundary nodes, depth < 1.5h, the rest: {}; max {:.1} at {:?} ({:?})",
                 a.iterations(),
                 a.trials,
                 a.stop,
                 l2.join(" "),
                 d.compatibility.l2,
-                parts[0] / parts.iter().sum::<f64>(),
-                parts[1] / parts.iter().sum::<f64>(),
-                parts[2] / parts.iter().sum::<f64>(),
+                share.join(" "),
+                largest.0,
+                a.cloud.points[largest.1].as_slice(),
+                motion[largest.1],
             );
         }
     }
