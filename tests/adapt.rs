@@ -37,8 +37,10 @@ fn read_rows(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
     (header, rows)
 }
 
-/// Every node of `adapted_cloud.csv` in the unit square: boundary nodes on an edge, interior
-/// nodes at least `margin · h` inside.
+/// Every node of `adapted_cloud.csv` in the unit square: boundary nodes on an edge (to 1e-15:
+/// the generator leaves some at `y = −4e-17`, which the box's signed distance rounds to 0, and
+/// the read-back of the cloud checks `φ ≤ 0` with that distance), interior nodes at least
+/// `margin · h` inside.
 fn assert_inside_the_unit_square(path: &Path, h: f64, margin: f64) -> usize {
     let (header, rows) = read_rows(path);
     assert_eq!(header, ["x", "y", "boundary"]);
@@ -46,7 +48,7 @@ fn assert_inside_the_unit_square(path: &Path, h: f64, margin: f64) -> usize {
         let depth = r[0].min(r[1]).min(1.0 - r[0]).min(1.0 - r[1]);
         if r[2] == 1.0 {
             assert!(
-                (0.0..=1e-10 * h).contains(&depth),
+                (-1e-15..=1e-10 * h).contains(&depth),
                 "boundary node {i}: {r:?}"
             );
         } else {
@@ -57,8 +59,8 @@ fn assert_inside_the_unit_square(path: &Path, h: f64, margin: f64) -> usize {
 }
 
 /// The case, made quick (h = 0.05, where the boundary layer bounds the reduction to about
-/// 3×: 4.81 → 1.56, see the README); then the adapted cloud, read back without `[adapt]`,
-/// gives the same `compat_error_l2`, bit for bit.
+/// 3×: 4.81 → 1.56, see the README), on two threads and on one (the same cloud, bit for bit);
+/// then the adapted cloud, read back without `[adapt]`, gives the same `compat_error_l2`.
 #[test]
 fn adaptation_lowers_the_defect_keeps_the_square_and_reads_back() {
     let out = tempfile::tempdir().unwrap();
@@ -100,6 +102,18 @@ fn adaptation_lowers_the_defect_keeps_the_square_and_reads_back() {
     let cloud = dir.join("adapted_cloud.csv");
     let nodes = assert_inside_the_unit_square(&cloud, h, 0.25);
     assert_eq!(nodes as f64, metric(&s, "nodes"));
+    let serial = out.path().join("serial");
+    let quick = [
+        "--set",
+        "cloud.spacing=0.05",
+        "--set",
+        "adapt.iterations=100",
+    ];
+    run(CASE, &serial, &[&quick[..], &["--threads", "1"]].concat());
+    assert!(
+        std::fs::read(serial.join("adapted_cloud.csv")).unwrap() == std::fs::read(&cloud).unwrap(),
+        "the adapted cloud depends on the thread count"
+    );
 
     let mut case: toml::Table = toml::from_str(&std::fs::read_to_string(CASE).unwrap()).unwrap();
     case.remove("adapt");

@@ -366,10 +366,7 @@ where
                     &progress,
                     &label,
                 )?;
-                timings.insert(
-                    "adapt".into(),
-                    timings.get("adapt").unwrap_or(&0.0) + a.metrics["adapt_seconds"],
-                );
+                *timings.entry("adapt".into()).or_insert(0.0) += a.metrics["adapt_seconds"];
                 Some(a)
             }
             None => None,

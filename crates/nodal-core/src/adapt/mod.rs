@@ -224,7 +224,9 @@ where
         let points = constrained_positions(&current, &motion, &delta, domain, parameters.margin);
         let trial = PointCloud {
             points,
-            ..current.clone()
+            kinds: current.kinds.clone(),
+            spacing: current.spacing,
+            node_spacing: current.node_spacing.clone(),
         };
         trials += 1;
         let trial_operators = build(&trial, history.len())?;
