@@ -87,6 +87,8 @@ pub struct Settings {
     pub statics: Option<StaticSettings>,
     /// Keys of problem `"dynamics"`.
     pub dynamics: Option<DynamicsSettings>,
+    /// `[adapt]`: the uniform-pressure flow run on every cloud before the problem.
+    pub adapt: Option<nodal_core::adapt::AdaptSpec>,
     /// Output directory.
     pub output: PathBuf,
     /// Warnings about keys that have no effect.
@@ -246,6 +248,7 @@ impl Settings {
         };
         let operators = operator_settings(case)?;
         let statics = StaticSettings::from_case(case, dimension)?;
+        let adapt = super::settings_adapt::adapt_settings(case)?;
         let dynamics = DynamicsSettings::from_case(case, dimension)?;
         if dynamics.is_some() && is_study {
             return Err(InputError::key(
@@ -271,6 +274,7 @@ impl Settings {
             operators,
             statics,
             dynamics,
+            adapt,
             output,
             warnings,
         })
@@ -338,13 +342,11 @@ fn operator_settings(case: &CaseFile) -> Result<OperatorSettings, InputError> {
             "the volume gradient is compatible by construction: use \"none\"",
         ));
     }
-    if o.volumes == VolumesName::Integrated {
-        if case.cloud.grading.is_some() {
-            return Err(InputError::key(
-                "operators.volumes",
-                "\"integrated\" volumes need one kernel support: remove cloud.grading",
-            ));
-        }
+    if o.volumes == VolumesName::Integrated && case.cloud.grading.is_some() {
+        return Err(InputError::key(
+            "operators.volumes",
+            "\"integrated\" volumes need one kernel support: remove cloud.grading",
+        ));
     }
     if correction != CorrectionName::None && !gradient.is_linearly_consistent() {
         return Err(InputError::key(
