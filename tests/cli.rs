@@ -537,28 +537,35 @@ fn integrated_volumes_need_a_boundary_quadrature_and_no_crack() {
 
 #[test]
 fn approximate_correction_keeps_the_defect_bounded() {
-    // METHOD.md §3: ‖∇̃*1‖ = O(1) instead of O(1/h); here the target is 1.
-    let s = run_summary(
-        "cases/operators_square.toml",
-        &[
-            "--set",
-            "operators.correction=approximate",
-            "--set",
-            "operators.correction_tolerance=1.0",
-        ],
-    );
-    let study = &s["study"];
-    for (after, before) in study["compat_error_l2"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .zip(study["compat_error_l2_initial"].as_array().unwrap())
-    {
-        let (after, before) = (after.as_f64().unwrap(), before.as_f64().unwrap());
-        assert!(
-            after <= 1.0 && before > 3.0,
-            "{after} (uncorrected {before})"
+    // METHOD.md §3: ‖∇̃*1‖ = O(1) instead of O(1/h); here the target is 1. The embedded disk
+    // uses boundary points (the coupled system of matrix volumes); its uncorrected defect grows
+    // 2.1 → 10.9 over the study, the corrected one stays at 0.74–0.97 (2–5 iterations).
+    for (case, uncorrected_floor) in [
+        ("cases/operators_square.toml", 3.0),
+        ("cases/operators_disk_embedded.toml", 2.0),
+    ] {
+        let s = run_summary(
+            case,
+            &[
+                "--set",
+                "operators.correction=approximate",
+                "--set",
+                "operators.correction_tolerance=1.0",
+            ],
         );
+        let study = &s["study"];
+        for (after, before) in study["compat_error_l2"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .zip(study["compat_error_l2_initial"].as_array().unwrap())
+        {
+            let (after, before) = (after.as_f64().unwrap(), before.as_f64().unwrap());
+            assert!(
+                after <= 1.0 && before > uncorrected_floor,
+                "{case}: {after} (uncorrected {before})"
+            );
+        }
+        assert!(s["metrics"]["consistency_error_max"].as_f64().unwrap() <= 1e-10);
     }
-    assert!(s["metrics"]["consistency_error_max"].as_f64().unwrap() <= 1e-10);
 }

@@ -357,15 +357,6 @@ fn operator_settings(case: &CaseFile) -> Result<OperatorSettings, InputError> {
             ),
         ));
     }
-    if correction == CorrectionName::Approximate
-        && case.cloud.boundary == BoundaryName::Embedded
-        && o.embedded_boundary == EmbeddedBoundaryName::Points
-    {
-        return Err(InputError::key(
-            "operators.correction",
-            "\"approximate\" is not available with boundary points (the coupled system of matrix volumes); use \"exact\", or operators.embedded_boundary = \"nodes\"",
-        ));
-    }
     if !(o.correction_tolerance.is_finite() && o.correction_tolerance > 0.0) {
         return Err(InputError::key(
             "operators.correction_tolerance",

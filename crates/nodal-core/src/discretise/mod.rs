@@ -17,7 +17,7 @@ pub use boundary::{BoundaryChoice, BoundaryModel};
 pub use error::DiscretiseError;
 
 use crate::cloud::{CloudSpec, PointCloud};
-use crate::embedded::correct_exact_embedded;
+use crate::embedded::{correct_approximate_embedded, correct_exact_embedded};
 use crate::geometry::{Crack, Sdf};
 use crate::kernel::Kernel;
 use crate::neighbours::{
@@ -398,10 +398,23 @@ where
             let report = cost(None, Some(r.iterations), Some(r.converged));
             (r.gradient, Some(report))
         }
-        (CorrectionChoice::Approximate { .. }, BoundaryModel::Points { .. }) => {
-            return Err(DiscretiseError::Unsupported(
-                "the approximate correction is not available with boundary points",
-            ))
+        (
+            CorrectionChoice::Approximate { tolerance },
+            BoundaryModel::Points { matrix_volumes, .. },
+        ) => {
+            let r = correct_approximate_embedded(
+                points,
+                &neighbours,
+                w,
+                matrix_volumes,
+                &volumes,
+                &gradient,
+                &c,
+                tolerance,
+                APPROXIMATE_MAX_ITERATIONS,
+            )?;
+            let report = cost(None, Some(r.iterations), Some(r.converged));
+            (r.gradient, Some(report))
         }
     };
     let compatibility_vectors = if correction.is_some() {

@@ -17,6 +17,7 @@
 //! 4. [`correct_exact_embedded`]: the least-change correction `λ_ij = W_ij M_iᵀ r_ij(μ)` with
 //!    one coupled `DN × DN` solve.
 
+mod approximate;
 mod compat;
 mod correction;
 mod error;
@@ -27,6 +28,7 @@ mod weights;
 #[cfg(test)]
 mod tests;
 
+pub use approximate::{correct_approximate_embedded, EmbeddedApproximate};
 pub use compat::{embedded_compatibility_vectors, matrix_volumes, stokes_residual};
 pub use correction::{
     correct_exact_embedded, embedded_corrected_coefficients, EmbeddedCompatibilityMatrix,
