@@ -346,6 +346,58 @@ fn updated_lagrangian_bar_shows_the_tension_instability() {
 }
 
 #[test]
+#[ignore = "validation: 25 s in release"]
+fn updated_lagrangian_bar_with_strong_hourglass_control_does_not_break() {
+    // The hourglass control removes the pairing modes that break the bar: with c_hg = 10 it
+    // stretches to 50 % in one piece (measured: smallest neighbour distance 0.87 h, largest
+    // axial gap 1.5 h, the affine spacing). It does not make it right: the end reactions are
+    // 26 500 against the analytic 40 244 (README), so this checks the absence of fracture only.
+    let s = run_summary(
+        "cases/tension_bar.toml",
+        &[
+            "--set",
+            "dynamics.hourglass=10.0",
+            "--set",
+            "dynamics.end_time=0.95",
+        ],
+    );
+    let m = &s["metrics"];
+    assert!(m["end_time"].as_f64().unwrap() >= 0.95);
+    let spacing = m["min_spacing_ratio"].as_f64().unwrap();
+    assert!(spacing >= 0.5, "smallest neighbour distance {spacing} h");
+}
+
+#[test]
+#[ignore = "validation: 40 s in release"]
+fn updated_lagrangian_plate_with_hourglass_control_is_stable() {
+    // Without hourglass control the large-amplitude plate blows up at 0.155 s in the
+    // updated-Lagrangian formulation; with c_hg = 1 it runs (measured to 0.6 s: period 0.266 s,
+    // tip peak 0.110, energy drift 1.6 %, smallest neighbour distance 0.90 h). SPHinXsys: tip
+    // peak ≈ 0.113 (VALIDATION.md).
+    let s = run_summary(
+        "cases/oscillating_plate.toml",
+        &[
+            "--set",
+            "dynamics.formulation=\"updated_lagrangian\"",
+            "--set",
+            "operators.correction=\"none\"",
+            "--set",
+            "dynamics.hourglass=1.0",
+            "--set",
+            "dynamics.end_time=0.3",
+        ],
+    );
+    let m = &s["metrics"];
+    assert!(m["end_time"].as_f64().unwrap() >= 0.3);
+    let peak = m["probe_tip_max"].as_f64().unwrap();
+    assert!((peak / 0.113 - 1.0).abs() <= 0.1, "tip peak {peak}");
+    let spacing = m["min_spacing_ratio"].as_f64().unwrap();
+    assert!(spacing >= 0.5, "smallest neighbour distance {spacing} h");
+    let drift = m["energy_drift_rel"].as_f64().unwrap();
+    assert!(drift <= 0.02, "energy drift {drift}");
+}
+
+#[test]
 #[ignore = "validation: 10 s in release"]
 fn total_lagrangian_bar_stretches_smoothly_with_the_analytic_force() {
     // The same bar in the total-Lagrangian formulation (the cure SPHinXsys uses), to 50 %.

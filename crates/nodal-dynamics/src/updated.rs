@@ -8,6 +8,16 @@
 //! Cauchy stress `σ_i`: `f_k = V_k σ_k Σ_j a_kj − Σ_j V_j σ_j a_jk`, so that
 //! `−Σ_k f_k·v_k = Σ_i V_i σ_i : L_i`, the rate of the stored energy `Σ_i V⁰_i ψ(F_i)`.
 //!
+//! Hourglass control, as in the total-Lagrangian formulation and on its fixed pairs (those of
+//! the reference configuration): the stored energy has the extra term
+//! `½ G Σ_i Σ_j w_ij |r_ij|²`, `r_ij = (x_j − x_i) − F_i ΔX_ij` (what the integrated `F_i`
+//! misses of the pair; zero for every affine motion), `ΔX_ij = X_j − X_i`,
+//! `w_ij = V⁰_i V⁰_j W(|ΔX_ij|) / (σ⁰_i |ΔX_ij|²)`, `σ⁰_i = Σ_k V⁰_k W(|ΔX_ik|)` (with `k = i`).
+//! Its `F`-derivative adds `−G Σ_j w_ij r_ij ⊗ ΔX_ij Fᵀ_i` to `V_i σ_i` in the forces above,
+//! its position derivative adds `G Σ_j [w_kj r_kj − w_jk r_jk]` to `f_k`, so the power balance
+//! still holds exactly. Without it the cloud has zero-energy (pairing) modes in which it
+//! stretches while `F` does not, which the tension instability feeds.
+//!
 //! The uniform pressure `P_u` is a stress `−P_u I` added in the momentum balance, minus the same
 //! pressure acting from outside on the current boundary:
 //! `f_k += −P_u (g_k − cof(F_k) g⁰_k)`, with `g_k = V_k Σ_j a_kj − Σ_j V_j a_jk`, the force of a
@@ -46,6 +56,8 @@ pub struct UpdatedOptions {
     /// `R_i = −ε ⟨σ_i⟩₊` the tensile part of the Cauchy stress (its positive principal
     /// components), `h` the spacing.
     pub artificial_stress: Option<(f64, f64)>,
+    /// The hourglass modulus `G` (pressure units; 0 turns the control off).
+    pub hourglass: f64,
     /// The particle spacing `h` (of `W(h)` above).
     pub spacing: f64,
 }
@@ -89,6 +101,10 @@ pub struct UpdatedLagrangian<const D: usize> {
     /// `F_i` before it (an evaluation with `dt > 0` advances from here).
     previous_deformation: Vec<Tensor<D>>,
     reference_drive: Vec<Point<D>>,
+    /// The pairs of the reference configuration (the hourglass control's).
+    reference_pairs: Neighbours,
+    /// `w_ij` on `reference_pairs`, and `w_ji` at the same place.
+    hourglass_weights: Vec<(f64, f64)>,
     neighbours: Neighbours,
     reverse: Vec<usize>,
     searched_at: Vec<Point<D>>,
@@ -159,6 +175,8 @@ impl<const D: usize> UpdatedLagrangian<D> {
             deformation: vec![Tensor::<D>::identity(); n],
             previous_deformation: vec![Tensor::<D>::identity(); n],
             reference_drive: Vec::new(),
+            reference_pairs: neighbours.clone(),
+            hourglass_weights: Vec::new(),
             neighbours,
             reverse,
             force: vec![Point::<D>::zeros(); n],
@@ -178,6 +196,37 @@ impl<const D: usize> UpdatedLagrangian<D> {
             &a,
             &formulation.reference_volumes,
         );
+        let nb = &formulation.reference_pairs;
+        let (reference, volumes) = (&formulation.reference, &formulation.reference_volumes);
+        let range = |i: usize| nb.offsets()[i]..nb.offsets()[i + 1];
+        let sums: Vec<f64> = (0..n)
+            .map(|i| {
+                nb.neighbours(i)
+                    .iter()
+                    .zip(&kernels.value[range(i)])
+                    .fold(kernels.self_value[i] * volumes[i], |sum, (&j, w)| {
+                        sum + w * volumes[j as usize]
+                    })
+            })
+            .collect();
+        let weights: Vec<f64> = (0..n)
+            .flat_map(|i| {
+                nb.neighbours(i)
+                    .iter()
+                    .zip(&kernels.value[range(i)])
+                    .map(|(&j, w)| {
+                        let j = j as usize;
+                        let distance_squared = (reference[j] - reference[i]).norm_squared();
+                        volumes[i] * volumes[j] * w / (sums[i] * distance_squared)
+                    })
+                    .collect::<Vec<_>>()
+            })
+            .collect();
+        formulation.hourglass_weights = weights
+            .iter()
+            .zip(&formulation.reverse)
+            .map(|(w, &p)| (*w, weights[p]))
+            .collect();
         formulation
     }
 
@@ -252,6 +301,12 @@ impl<const D: usize> Formulation<D> for UpdatedLagrangian<D> {
         let offsets = nb.offsets();
         let material = self.material;
         let (previous, reference_volumes) = (&self.previous_deformation, &self.reference_volumes);
+        let (hourglass, pairs, weights, reference) = (
+            self.options.hourglass,
+            &self.reference_pairs,
+            &self.hourglass_weights,
+            &self.reference,
+        );
         let updated: Vec<(Tensor<D>, Tensor<D>, f64)> = (0..nb.node_count())
             .into_par_iter()
             .map(|i| {
@@ -269,9 +324,27 @@ impl<const D: usize> Formulation<D> for UpdatedLagrangian<D> {
                     f = inverse(&(identity - half)) * (identity + half) * f;
                 }
                 let (density, stress) = material.energy_and_stress(&f);
-                // V_i σ_i = J V⁰ P Fᵀ / J.
-                let conjugate = stress * f.transpose() * reference_volumes[i];
-                (f, conjugate, reference_volumes[i] * density)
+                // V_i σ_i = J V⁰ P Fᵀ / J, with the hourglass term −G Σ_j w_ij r_ij ⊗ ΔX_ij Fᵀ.
+                let mut hourglass_conjugate = Tensor::<D>::zeros();
+                let mut hourglass_energy = 0.0;
+                if hourglass != 0.0 {
+                    let range = pairs.offsets()[i]..pairs.offsets()[i + 1];
+                    for (&j, (w, _)) in pairs.neighbours(i).iter().zip(&weights[range]) {
+                        let j = j as usize;
+                        let offset = reference[j] - reference[i];
+                        let r = x[j] - x[i] - f * offset;
+                        let gw = hourglass * w;
+                        hourglass_conjugate += (r * gw) * offset.transpose();
+                        hourglass_energy += gw * r.norm_squared();
+                    }
+                }
+                let conjugate = stress * f.transpose() * reference_volumes[i]
+                    - hourglass_conjugate * f.transpose();
+                (
+                    f,
+                    conjugate,
+                    reference_volumes[i] * density + 0.5 * hourglass_energy,
+                )
             })
             .collect();
         let pressure = self.options.uniform_pressure;
@@ -289,7 +362,6 @@ impl<const D: usize> Formulation<D> for UpdatedLagrangian<D> {
             (r, n, self.kernel.value(self.options.spacing))
         });
         let stabilised = drive.is_some() || artificial.is_some();
-        let kernels_ref = &kernels;
         self.stabilisation_force
             .par_iter_mut()
             .enumerate()
@@ -304,8 +376,8 @@ impl<const D: usize> Formulation<D> for UpdatedLagrangian<D> {
                     for ((&j, w), g) in nb
                         .neighbours(k)
                         .iter()
-                        .zip(&kernels_ref.value[range.clone()])
-                        .zip(&kernels_ref.gradient[range])
+                        .zip(&kernels.value[range.clone()])
+                        .zip(&kernels.gradient[range])
                     {
                         let j = j as usize;
                         let volume_j = determinant(&updated[j].0) * reference_volumes[j];
@@ -325,6 +397,16 @@ impl<const D: usize> Formulation<D> for UpdatedLagrangian<D> {
                 let mut total = updated[k].1 * sum_a;
                 for (&j, &p) in nb.neighbours(k).iter().zip(&reverse[range]) {
                     total -= updated[j as usize].1 * a[p];
+                }
+                if hourglass != 0.0 {
+                    let range = pairs.offsets()[k]..pairs.offsets()[k + 1];
+                    for (&j, (w, w_reverse)) in pairs.neighbours(k).iter().zip(&weights[range]) {
+                        let j = j as usize;
+                        let (dx, offset) = (x[j] - x[k], reference[j] - reference[k]);
+                        total += ((dx - updated[k].0 * offset) * *w
+                            + (dx - updated[j].0 * offset) * *w_reverse)
+                            * hourglass;
+                    }
                 }
                 if stabilised {
                     total += stabilisation_force[k];

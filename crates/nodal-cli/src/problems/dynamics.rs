@@ -153,6 +153,7 @@ where
                     skin: dynamics.skin,
                     uniform_pressure: dynamics.uniform_pressure,
                     artificial_stress: dynamics.artificial_stress,
+                    hourglass: dynamics.hourglass * dynamics.material.mu,
                     spacing: finest,
                 },
             )),
