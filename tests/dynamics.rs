@@ -239,12 +239,33 @@ fn twisting_column_runs_stably_to_half_a_second() {
 #[cfg(unix)]
 #[test]
 fn an_interrupted_run_restarts_bit_for_bit() {
-    let sets = [
+    restarts_bit_for_bit(&[]);
+}
+
+/// The same in the updated-Lagrangian formulation, whose checkpoint carries `F_i` and the
+/// `F_i` of the step before (the volumes of the last gradient), with its hourglass control.
+#[cfg(unix)]
+#[test]
+fn an_interrupted_updated_lagrangian_run_restarts_bit_for_bit() {
+    restarts_bit_for_bit(&[
+        "--set",
+        "dynamics.formulation=\"updated_lagrangian\"",
+        "--set",
+        "operators.correction=\"none\"",
+        "--set",
+        "dynamics.hourglass=1.0",
+    ]);
+}
+
+#[cfg(unix)]
+fn restarts_bit_for_bit(extra: &[&str]) {
+    let mut sets = vec![
         "--set",
         "dynamics.end_time=0.05",
         "--set",
         "dynamics.frames=5",
     ];
+    sets.extend(extra);
     let out = tempfile::tempdir().unwrap();
     let whole = out.path().join("whole");
     let cut = out.path().join("cut");
@@ -255,7 +276,7 @@ fn an_interrupted_run_restarts_bit_for_bit() {
         whole.to_str().unwrap(),
         "-q",
     ];
-    args.extend(sets);
+    args.extend(&sets);
     let o = nodal(&args);
     assert!(o.status.success(), "{}", stderr(&o));
 
@@ -267,7 +288,7 @@ fn an_interrupted_run_restarts_bit_for_bit() {
             cut.to_str().unwrap(),
             "-q",
         ])
-        .args(sets)
+        .args(&sets)
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .stderr(std::process::Stdio::piped())
         .spawn()

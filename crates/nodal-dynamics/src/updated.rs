@@ -98,7 +98,7 @@ pub struct UpdatedLagrangian<const D: usize> {
     options: UpdatedOptions,
     /// `F_i` at the last accepted evaluation.
     deformation: Vec<Tensor<D>>,
-    /// `F_i` before it (an evaluation with `dt > 0` advances from here).
+    /// `F_i` before it, whose `J_i V⁰_i` are the volumes of the last gradient.
     previous_deformation: Vec<Tensor<D>>,
     reference_drive: Vec<Point<D>>,
     /// The pairs of the reference configuration (the hourglass control's).
@@ -300,7 +300,7 @@ impl<const D: usize> Formulation<D> for UpdatedLagrangian<D> {
         let nb = &self.neighbours;
         let offsets = nb.offsets();
         let material = self.material;
-        let (previous, reference_volumes) = (&self.previous_deformation, &self.reference_volumes);
+        let (current, reference_volumes) = (&self.deformation, &self.reference_volumes);
         let (hourglass, pairs, weights, reference) = (
             self.options.hourglass,
             &self.reference_pairs,
@@ -310,7 +310,8 @@ impl<const D: usize> Formulation<D> for UpdatedLagrangian<D> {
         let updated: Vec<(Tensor<D>, Tensor<D>, f64)> = (0..nb.node_count())
             .into_par_iter()
             .map(|i| {
-                let mut f = previous[i];
+                // F_i of the last evaluation (the one before it when `dt > 0`, copied above).
+                let mut f = current[i];
                 if dt > 0.0 {
                     let l = nb
                         .neighbours(i)
@@ -449,18 +450,31 @@ impl<const D: usize> Formulation<D> for UpdatedLagrangian<D> {
             .then_some(self.stabilisation_force.as_slice())
     }
 
+    /// `F_i`, then the `F_i` before them (whose `J_i` gave the volumes of the last gradient).
     fn state_variables(&self) -> Vec<f64> {
         self.deformation
             .iter()
+            .chain(&self.previous_deformation)
             .flat_map(|f| f.iter().copied())
             .collect()
     }
 
+    /// Restores [`state_variables`](Formulation::state_variables); with `F_i` only (`D² N`
+    /// values), the previous ones are taken equal to them.
     fn set_state_variables(&mut self, values: &[f64]) {
-        for (f, chunk) in self.deformation.iter_mut().zip(values.chunks_exact(D * D)) {
-            *f = Tensor::<D>::from_column_slice(chunk);
+        let mut chunks = values.chunks_exact(D * D);
+        for f in self
+            .deformation
+            .iter_mut()
+            .chain(&mut self.previous_deformation)
+        {
+            if let Some(chunk) = chunks.next() {
+                *f = Tensor::<D>::from_column_slice(chunk);
+            }
         }
-        self.previous_deformation.copy_from_slice(&self.deformation);
+        if values.len() < 2 * D * D * self.deformation.len() {
+            self.previous_deformation.copy_from_slice(&self.deformation);
+        }
     }
 }
 

@@ -85,7 +85,8 @@ pub struct Checkpoint {
     pub positions: Vec<f64>,
     /// Velocities, `D` numbers per particle.
     pub velocities: Vec<f64>,
-    /// The formulation's history variables (the updated-Lagrangian `F_i`).
+    /// The formulation's history variables (the updated-Lagrangian `F_i` and those of the step
+    /// before).
     #[serde(default)]
     pub variables: Vec<f64>,
     /// Work of the external forces and reactions.
