@@ -4,7 +4,7 @@
 use nodal_core::geometry::Crack;
 use nodal_core::Point;
 
-use super::schema::{BoundaryName, CaseFile, EmbeddedBoundaryName, SifSection};
+use super::schema::{BoundaryName, CaseFile, EmbeddedBoundaryName, SifSection, VolumesName};
 use crate::error::InputError;
 
 /// Validated `[elasticity.sif]`.
@@ -44,8 +44,10 @@ pub fn cracks(case: &CaseFile) -> Result<Vec<Crack>, InputError> {
     if case.case.dimension != 2 {
         return Err(InputError::key("cracks", "cracks are supported in 2D only"));
     }
+    // Partition-of-unity volumes carry their boundary terms at nodes whatever the model.
     if case.cloud.boundary == BoundaryName::Embedded
         && case.operators.embedded_boundary == EmbeddedBoundaryName::Points
+        && case.operators.volumes != VolumesName::Integrated
     {
         return Err(InputError::key(
             "operators.embedded_boundary",

@@ -280,7 +280,12 @@ where
     };
     let points = &cloud.points;
     let embedded_points = lattice.is_some() && cloud.boundary_count() == 0;
-    if !spec.cracks.is_empty() && embedded_points && spec.boundary == BoundaryChoice::Points {
+    let integrated_volumes = matches!(spec.volumes, VolumeChoice::Integrated(_));
+    if !spec.cracks.is_empty()
+        && embedded_points
+        && spec.boundary == BoundaryChoice::Points
+        && !integrated_volumes
+    {
         return Err(DiscretiseError::Unsupported(
             "cracks need boundary terms at nodes: embedded boundary points do not see crack faces",
         ));
