@@ -12,8 +12,8 @@ use crate::Point;
 /// this fraction of `|e|²`.
 const ON_BISECTOR: f64 = 1e-10;
 
-/// The derivatives of the Voronoi volumes `V_i = |cell_i ∩ Ω|` of [`voronoi_cells_2d`]
-/// (`super::voronoi_cells_2d`) with Ω fixed. Moving `x_j` moves only the face `f_ij` between
+/// The derivatives of the Voronoi volumes `V_i = |cell_i ∩ Ω|` of
+/// [`voronoi_cells_2d`](super::voronoi_cells_2d) with Ω fixed. Moving `x_j` moves only the face `f_ij` between
 /// the cells of `i` and `j` (the bisector of `x_i`, `x_j`), whose points `y` travel along the
 /// normal `n_ij = (x_j − x_i)/r_ij` at the rate `(x_j − y)·δx_j / r_ij`; hence, with `A_ij`
 /// the length of `f_ij ∩ Ω` and `c_ij` its midpoint,
