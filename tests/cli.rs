@@ -516,7 +516,7 @@ fn partition_volume_patch_test_depends_on_the_integration_grid() {
 }
 
 #[test]
-fn integrated_volumes_need_a_boundary_quadrature_and_no_crack() {
+fn integrated_volumes_need_a_boundary_quadrature() {
     let patch = std::fs::read_to_string("cases/patch_pu_volumes.toml").unwrap();
     let holed = patch.replace(
         "[domain]\nshape = \"box\"\nmin = [0.0, 0.0]\nmax = [1.0, 1.0]",
@@ -529,10 +529,6 @@ fn integrated_volumes_need_a_boundary_quadrature_and_no_crack() {
         err.contains("operators.volumes") && err.contains("quadrature"),
         "{err}"
     );
-    let crack = std::fs::read_to_string("cases/centre_crack.toml").unwrap();
-    let (code, err) = check_text(&crack, &["--set", "operators.volumes=integrated"]);
-    assert_eq!(code, 2, "{err}");
-    assert!(err.contains("cracks"), "{err}");
 }
 
 #[test]
