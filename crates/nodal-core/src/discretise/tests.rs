@@ -201,7 +201,7 @@ fn partition_volumes_follow_the_visibility_of_a_crack() {
     assert!(d.compatibility.max < 1e-12, "{:e}", d.compatibility.max);
     // The nodes nearest to points just below and above the middle of the crack: their
     // supports overlap across it and, barely, around the tips (0.21 away for H = 0.26), so
-    // their coupling all but vanishes (1.4e-14 measured against O(1) in the row).
+    // their coupling all but vanishes (measured 1.4e-14).
     let nearest = |y: Point<2>| {
         (0..cloud.len())
             .min_by(|&a, &b| {

@@ -22,6 +22,20 @@ use crate::Point;
 /// rather than a warning.
 pub const MAX_MOMENT_CONDITION: f64 = 1e10;
 
+/// `M⁻¹` if its Frobenius condition `κ_F(M) = ‖M‖_F ‖M⁻¹‖_F` is at most
+/// [`MAX_MOMENT_CONDITION`]; otherwise `Err(κ_F)` (`inf` when `M` is not invertible).
+pub(crate) fn conditioned_inverse<const D: usize>(
+    m: &SMatrix<f64, D, D>,
+) -> Result<SMatrix<f64, D, D>, f64> {
+    let inverse = m.try_inverse().ok_or(f64::INFINITY)?;
+    let condition = m.norm() * inverse.norm();
+    if condition.is_finite() && condition <= MAX_MOMENT_CONDITION {
+        Ok(inverse)
+    } else {
+        Err(condition)
+    }
+}
+
 /// Everything a row rule reads at node `i = node`: positions, volumes, the stencil `N(i)` and
 /// the cached `W_ij`, `∇W_ij` of its pairs (in the order of `neighbours`).
 #[derive(Clone, Copy, Debug)]
@@ -86,17 +100,10 @@ impl<'a, const D: usize> Stencil<'a, D> {
         &self,
         m: SMatrix<f64, D, D>,
     ) -> Result<SMatrix<f64, D, D>, OperatorError> {
-        let singular = |condition| OperatorError::SingularMoment {
+        conditioned_inverse(&m).map_err(|condition| OperatorError::SingularMoment {
             node: self.node,
             condition,
-        };
-        let inverse = m.try_inverse().ok_or(singular(f64::INFINITY))?;
-        let condition = m.norm() * inverse.norm();
-        if condition.is_finite() && condition <= MAX_MOMENT_CONDITION {
-            Ok(inverse)
-        } else {
-            Err(singular(condition))
-        }
+        })
     }
 }
 

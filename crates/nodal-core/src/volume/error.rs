@@ -115,4 +115,10 @@ pub enum VolumeError {
     /// Voronoi volume derivatives exist for exact 2D cells only.
     #[error("Voronoi volume derivatives are not available for {0}: use partition-of-unity or Shepard volumes")]
     NoVoronoiDerivatives(&'static str),
+    /// The integration grid of partition-of-unity volumes would have too many points.
+    #[error("the integration grid would have {points:.3e} quadrature points; reduce operators.integration_cells or operators.integration_order")]
+    TooManyQuadraturePoints {
+        /// Points requested.
+        points: f64,
+    },
 }

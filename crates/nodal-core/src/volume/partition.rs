@@ -8,7 +8,7 @@ use super::{VolumeDerivatives, VolumeError};
 use crate::geometry::{Crack, Sdf};
 use crate::kernel::Kernel;
 use crate::neighbours::Neighbours;
-use crate::operator::MAX_MOMENT_CONDITION;
+use crate::operator::conditioned_inverse;
 use crate::quadrature::gauss_legendre;
 use crate::Point;
 
@@ -78,7 +78,7 @@ pub struct PartitionVolumes<const D: usize> {
 /// Every task writes only its node's entries: the result is identical to a serial run.
 ///
 /// # Errors
-/// [`VolumeError::UnboundedDomain`], [`VolumeError::InvalidGrid`] for zero cells or order, and
+/// [`VolumeError::UnboundedDomain`], [`VolumeError::InvalidGrid`] for zero cells or order, [`VolumeError::TooManyQuadraturePoints`], and
 /// [`VolumeError::NoPartitionOfUnity`] at a point of Ω that fewer than `D + 1` nodes in general
 /// position cover, [`VolumeError::CracksIn3d`].
 pub fn partition_volumes<const D: usize>(
@@ -208,7 +208,7 @@ impl<const D: usize> Moments<D> {
             let e = a.d - centroid;
             s + e * e.transpose() * a.w
         });
-        let inverse = checked_inverse(&schur).ok_or_else(|| VolumeError::NoPartitionOfUnity {
+        let inverse = conditioned_inverse(&schur).map_err(|_| VolumeError::NoPartitionOfUnity {
             point: y.iter().copied().collect(),
         })?;
         Ok(Self {
@@ -270,14 +270,6 @@ fn visibility<const D: usize>(
     Ok(move |x: &Point<D>, y: &Point<D>| cracks.iter().all(|c| !c.crosses(&planar(x), &planar(y))))
 }
 
-/// `S⁻¹` if its Frobenius condition `‖S‖ ‖S⁻¹‖` is at most [`MAX_MOMENT_CONDITION`] (the
-/// guard of the gradients' moment matrices).
-fn checked_inverse<const D: usize>(s: &SMatrix<f64, D, D>) -> Option<SMatrix<f64, D, D>> {
-    let inverse = s.try_inverse()?;
-    let condition = s.norm() * inverse.norm();
-    (condition.is_finite() && condition <= MAX_MOMENT_CONDITION).then_some(inverse)
-}
-
 /// The integration grid laid on the bounding box of Ω.
 struct GridLayout<const D: usize> {
     origin: Point<D>,
@@ -304,8 +296,9 @@ impl<const D: usize> GridLayout<D> {
             (((bounds.max[a] - bounds.min[a]) / cell).ceil() as usize).max(1)
         });
         let total: f64 = cells.iter().map(|&n| n as f64).product();
-        if total * (grid.order as f64).powi(D as i32) > MAX_QUADRATURE_POINTS {
-            return Err(VolumeError::TooManySubcells { cells: total });
+        let points = total * (grid.order as f64).powi(D as i32);
+        if points > MAX_QUADRATURE_POINTS {
+            return Err(VolumeError::TooManyQuadraturePoints { points });
         }
         let rule = gauss_legendre(grid.order)
             .into_iter()
