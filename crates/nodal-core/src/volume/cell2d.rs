@@ -24,6 +24,19 @@ pub(super) fn stencil_radius<const D: usize>(
         .fold(0.0, f64::max)
 }
 
+/// `ρ = max_i ρ_i`, the longest pair of the stencil set: the half-width of every node's square
+/// in the uniform-reach construction.
+pub(super) fn largest_stencil_radius<const D: usize>(
+    points: &[Point<D>],
+    neighbours: &Neighbours,
+) -> f64 {
+    use rayon::prelude::*;
+    (0..points.len())
+        .into_par_iter()
+        .map(|i| stencil_radius(points, neighbours, i))
+        .reduce(|| 0.0, f64::max)
+}
+
 /// The cell `{y ∈ Q : |y − x_i| ≤ |y − x_j| ∀ j ∈ N(i)}` as a counter-clockwise convex polygon
 /// in coordinates relative to `x_i`, where `Q` is the square of half-width `half_width` centred
 /// on `x_i`.

@@ -2,7 +2,7 @@
 
 use rayon::prelude::*;
 
-use super::cell2d::{bisector_cell, stencil_radius};
+use super::cell2d::{bisector_cell, largest_stencil_radius};
 use super::clip2d::{clip_cell, ClippedCell};
 use super::crack2d::{centroid, cut_by_cracks, owner_of_piece};
 use super::{check_inputs, VolumeError, VoronoiCells};
@@ -71,10 +71,7 @@ pub fn voronoi_cells_2d_cracked(
     cracks: &[Crack],
 ) -> Result<VoronoiCells<2>, VolumeError> {
     check_inputs(points, neighbours)?;
-    let rho = (0..points.len())
-        .into_par_iter()
-        .map(|i| stencil_radius(points, neighbours, i))
-        .reduce(|| 0.0, f64::max);
+    let rho = largest_stencil_radius(points, neighbours);
     voronoi_cells_2d_reach(points, neighbours, domain, cracks, &vec![rho; points.len()])
 }
 

@@ -2,7 +2,7 @@
 
 use rayon::prelude::*;
 
-use super::cell2d::{bisector_cell, stencil_radius};
+use super::cell2d::{bisector_cell, largest_stencil_radius};
 use super::{check_inputs, VolumeDerivatives, VolumeError};
 use crate::geometry::{crossing, Sdf};
 use crate::neighbours::Neighbours;
@@ -38,10 +38,7 @@ pub fn voronoi_derivatives_2d(
     domain: &dyn Sdf<2>,
 ) -> Result<VolumeDerivatives<2>, VolumeError> {
     check_inputs(points, neighbours)?;
-    let rho = (0..points.len())
-        .into_par_iter()
-        .map(|i| stencil_radius(points, neighbours, i))
-        .reduce(|| 0.0, f64::max);
+    let rho = largest_stencil_radius(points, neighbours);
     let rows: Vec<(Point<2>, Vec<Point<2>>)> = (0..points.len())
         .into_par_iter()
         .map(|i| node_derivatives(points, neighbours, domain, rho, i))
