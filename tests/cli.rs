@@ -395,33 +395,43 @@ fn uncorrected_compatibility_defect_grows_like_one_over_h() {
     }
 }
 
-/// SPH and RSPH0 have a second, boundary-layer part of the defect (`∝ h^-1/2`, `METHOD.md` §1)
-/// that dominates at coarse spacings: over the cases' own spacings (0.1 → 0.0125) their fitted
-/// rate is −0.60 … −0.68 (the METHOD.md prototype's own SPH figures, 6.5 → 23.9, give −0.63).
-/// Two more halvings reach the interior `h^-1` regime: the local rate between the two finest
-/// spacings is what this test checks. Heavy (1e5 nodes): run with
+/// Every uncorrected gradient's defect grows like `h⁻¹` in the interior (`METHOD.md` §1).
+/// SPH and RSPH0 have a second, boundary-layer part (`O(1/h)` over a layer of width `~H`, so
+/// `∝ h^-1/2` in L2) that dominates at coarse spacings: over the cases' own spacings
+/// (0.1 → 0.0125) their total `rate_compat_error_l2` is −0.58 … −0.73 (the METHOD.md
+/// prototype's own figures, SPH 6.5 → 23.9 and RSPH0 5.3 → 17.4, give −0.63 and −0.57; this
+/// code gives 6.26 → 24.0 and 5.04 → 17.4), and the layer holds 55–99 % of `‖∇*1‖²` there.
+/// On 0.025 → 0.003125 the interior mean `compat_error_rms_interior` (nodes farther than `2H`
+/// from the boundary) has rates −0.99 … −1.05 for all four gradients on both clouds, while
+/// the total rate of SPH and RSPH0 is still −0.68 … −0.80. Heavy (1e5 nodes): run with
 /// `cargo test --release --test cli -- --ignored`.
 #[test]
 #[ignore = "heavy: 1e5 nodes, run in release"]
-fn sph_and_rsph0_defect_reaches_one_over_h_asymptotically() {
+fn every_uncorrected_defect_grows_like_one_over_h_in_the_interior() {
     for case in [
         "cases/operators_square.toml",
         "cases/operators_disk_embedded.toml",
     ] {
-        for gradient in ["sph", "rsph0"] {
+        for gradient in ["sph", "rsph0", "rsph1", "mls"] {
             let s = run_summary(
                 case,
                 &[
                     "--set",
                     &format!("operators.gradient={gradient}"),
                     "--set",
-                    "study.spacings=[0.00625, 0.003125]",
+                    "study.spacings=[0.025, 0.0125, 0.00625, 0.003125]",
                 ],
             );
-            let rate = s["study"]["rate_compat_error_l2"].as_f64().unwrap();
+            let study = &s["study"];
+            let interior = study["rate_compat_error_rms_interior"].as_f64().unwrap();
             assert!(
-                (-1.3..=-0.7).contains(&rate),
-                "{case} {gradient}: local rate {rate} between h = 0.00625 and 0.003125"
+                (-1.3..=-0.7).contains(&interior),
+                "{case} {gradient}: interior rate {interior}"
+            );
+            let total = study["rate_compat_error_l2"].as_f64().unwrap();
+            assert!(
+                !matches!(gradient, "sph" | "rsph0") || total > interior + 0.1,
+                "{case} {gradient}: the boundary layer makes the total rate {total} shallower than the interior one {interior}"
             );
         }
     }

@@ -8,7 +8,7 @@ use nodal_core::discretise::{
 use nodal_core::geometry::Sdf;
 use nodal_core::kernel::Kernel;
 use nodal_core::neighbours::{Neighbours, SearchMethod};
-use nodal_core::operator::Gradient;
+use nodal_core::operator::{compatibility_over, Gradient};
 use nodal_core::volume::{Dim, VoronoiCellsIn};
 use nodal_core::Point;
 
@@ -123,6 +123,47 @@ pub fn discretisation_metrics<const D: usize>(
     metrics
 }
 
+/// `‖∇*1‖` over the interior nodes, farther than `2H` from `∂Ω` (`H` the support radius):
+/// the dual at such a node sums rows whose stencils do not reach the boundary, so this is the
+/// defect of the jittered arrangement alone. Near the boundary the defect of SPH and RSPH0
+/// (whose rows are not linearly consistent there) is `O(1/h)` over a layer of width `~H`,
+/// which contributes only `h^{-1/2}` to the L2 norm; the interior part is the one that grows
+/// like `h⁻¹`. Metrics (of the final operator, as `compat_error_l2`):
+/// `compat_error_rms_interior = sqrt(Σ_j V_j |∇*1_j|² / Σ_j V_j)` over the interior nodes (a
+/// mean, because the interior grows as `h` falls), `compat_error_max_interior`, and
+/// `interior_nodes` (zero, and no interior figures, when `2H` exceeds the inradius).
+fn interior_metrics<const D: usize>(
+    metrics: &mut Metrics,
+    cloud: &PointCloud<D>,
+    d: &Discretisation<D>,
+    domain: &dyn Sdf<D>,
+    support: f64,
+) {
+    let interior: Vec<bool> = cloud
+        .points
+        .iter()
+        .map(|x| domain.distance(x) < -2.0 * support)
+        .collect();
+    let measure = compatibility_over(&d.compatibility_vectors, &d.volumes, &interior);
+    let measure_of_interior: f64 = d
+        .volumes
+        .iter()
+        .zip(&interior)
+        .filter_map(|(v, k)| k.then_some(v))
+        .sum();
+    let rms = if measure_of_interior > 0.0 {
+        measure.l2 / measure_of_interior.sqrt()
+    } else {
+        0.0
+    };
+    metrics.insert("compat_error_rms_interior".into(), rms);
+    metrics.insert("compat_error_max_interior".into(), measure.max);
+    metrics.insert(
+        "interior_nodes".into(),
+        interior.iter().filter(|k| **k).count() as f64,
+    );
+}
+
 /// The per-node arrays of a [`Discretisation`]: the common ones, `dual_one`, `consistency_error`.
 pub fn discretisation_fields<const D: usize>(
     cloud: &PointCloud<D>,
@@ -151,8 +192,10 @@ where
     Dim<D>: VoronoiCellsIn<D>,
 {
     let d = discretise(cloud, spec, kernel, domain, &settings.spec(search))?;
+    let mut metrics = discretisation_metrics(cloud, &d);
+    interior_metrics(&mut metrics, cloud, &d, domain, kernel.support());
     Ok(Evaluation {
-        metrics: discretisation_metrics(cloud, &d),
+        metrics,
         fields: discretisation_fields(cloud, &d),
         timings: d
             .timings

@@ -145,13 +145,36 @@ pub struct Compatibility {
 /// If `c` and `volumes` differ in length.
 pub fn compatibility<const D: usize>(c: &[Point<D>], volumes: &[f64]) -> Compatibility {
     assert_eq!(c.len(), volumes.len(), "compatibility vectors and volumes");
-    let (sum, max) = c
-        .iter()
-        .zip(volumes)
-        .fold((0.0, 0.0_f64), |(sum, max), (c, v)| {
-            let n2 = c.norm_squared();
-            (sum + n2 / v, max.max(n2.sqrt() / v))
-        });
+    norms(c.iter().zip(volumes))
+}
+
+/// [`compatibility`] over the nodes `j` with `keep[j]` only (zero when there is none), e.g. the
+/// nodes far enough from the boundary that no row of the dual at `j` sees it.
+///
+/// # Panics
+/// If `c`, `volumes` and `keep` differ in length.
+pub fn compatibility_over<const D: usize>(
+    c: &[Point<D>],
+    volumes: &[f64],
+    keep: &[bool],
+) -> Compatibility {
+    assert_eq!(c.len(), volumes.len(), "compatibility vectors and volumes");
+    assert_eq!(c.len(), keep.len(), "compatibility vectors and selection");
+    norms(
+        c.iter()
+            .zip(volumes)
+            .zip(keep)
+            .filter_map(|(cv, k)| k.then_some(cv)),
+    )
+}
+
+fn norms<'a, const D: usize>(
+    terms: impl Iterator<Item = (&'a Point<D>, &'a f64)>,
+) -> Compatibility {
+    let (sum, max) = terms.fold((0.0, 0.0_f64), |(sum, max), (c, v)| {
+        let n2 = c.norm_squared();
+        (sum + n2 / v, max.max(n2.sqrt() / v))
+    });
     Compatibility {
         l2: sum.sqrt(),
         max,

@@ -40,7 +40,8 @@ pub use correction::{
 };
 pub(crate) use correction::{local_residual_matrix, reduced_numbering};
 pub use dual::{
-    compatibility, compatibility_vectors, divergence, dual_gradient, reverse_pairs, Compatibility,
+    compatibility, compatibility_over, compatibility_vectors, divergence, dual_gradient,
+    reverse_pairs, Compatibility,
 };
 pub use error::OperatorError;
 pub use gradient::Gradient;
