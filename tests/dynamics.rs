@@ -366,13 +366,27 @@ fn updated_lagrangian_bar_shows_the_tension_instability() {
     assert!(spacing < 0.3, "smallest neighbour distance {spacing} h");
 }
 
+/// The end reactions of a tension-bar run against the analytic bar at its final stretch, as
+/// `(held, pulled)` relative errors (signed). `free_length` is the distance between the
+/// innermost held and pulled columns (0.025 and 0.975 at h = 0.01), which the pulled end
+/// lengthens at 0.5.
+fn bar_reaction_errors(m: &serde_json::Value, free_length: f64) -> (f64, f64) {
+    let stretch = 1.0 + 0.5 * m["end_time"].as_f64().unwrap() / free_length;
+    let analytic = neo_hookean_bar_force(1.0e6, 0.3, stretch, 0.1);
+    (
+        -m["reaction_held_x"].as_f64().unwrap() / analytic - 1.0,
+        m["reaction_pulled_x"].as_f64().unwrap() / analytic - 1.0,
+    )
+}
+
 #[test]
 #[ignore = "validation: 25 s in release"]
-fn updated_lagrangian_bar_with_strong_hourglass_control_does_not_break() {
+fn updated_lagrangian_bar_with_strong_hourglass_control_does_not_break_but_loses_force() {
     // The hourglass control removes the pairing modes that break the bar: with c_hg = 10 it
     // stretches to 50 % in one piece (measured: smallest neighbour distance 0.87 h, largest
-    // axial gap 1.5 h, the affine spacing). It does not make it right: the end reactions are
-    // 26 500 against the analytic 40 244 (README), so this checks the absence of fracture only.
+    // axial gap 1.5 h, the affine spacing). It does not make it right: the integrated F falls
+    // behind the geometry and the end reactions are 26 532 / 26 850 against the analytic 40 244
+    // (−34 %); `tension_bar_stabilised` adds the uniform pressure that cures this.
     let s = run_summary(
         "cases/tension_bar.toml",
         &[
@@ -386,6 +400,46 @@ fn updated_lagrangian_bar_with_strong_hourglass_control_does_not_break() {
     assert!(m["end_time"].as_f64().unwrap() >= 0.95);
     let spacing = m["min_spacing_ratio"].as_f64().unwrap();
     assert!(spacing >= 0.5, "smallest neighbour distance {spacing} h");
+    let (held, pulled) = bar_reaction_errors(m, 0.95);
+    assert!(
+        held < -0.2 && pulled < -0.2,
+        "reactions {held:+.3} / {pulled:+.3} of the analytic force"
+    );
+}
+
+#[test]
+#[ignore = "validation: 20 s in release"]
+fn uniform_pressure_cures_the_tension_bar() {
+    // VALIDATION.md, issue 5: the updated-Lagrangian bar with the uniform pressure neither
+    // clumps nor breaks, and carries the analytic force (measured: smallest neighbour distance
+    // 0.79 h, reactions 40 069 / 40 944 against 40 244, energy balance to 9e-5).
+    assert_cures_the_tension_bar(&[], 0.95);
+}
+
+#[test]
+#[ignore = "validation: 150 s in release"]
+fn uniform_pressure_cures_the_tension_bar_on_a_finer_cloud() {
+    // The same at h = 0.005 (4000 particles), the case's P_u unchanged (measured: 0.78 h,
+    // reactions 40 040 / 41 300, energy balance to 6e-5).
+    // Columns at 0.0275 and 0.9725 are the innermost held and pulled ones.
+    assert_cures_the_tension_bar(&["--set", "cloud.spacing=0.005"], 0.945);
+}
+
+fn assert_cures_the_tension_bar(extra: &[&str], free_length: f64) {
+    let s = run_summary("cases/tension_bar_stabilised.toml", extra);
+    let m = &s["metrics"];
+    assert!(m["end_time"].as_f64().unwrap() >= 0.95);
+    let spacing = m["min_spacing_ratio"].as_f64().unwrap();
+    assert!(spacing >= 0.5, "smallest neighbour distance {spacing} h");
+    let (held, pulled) = bar_reaction_errors(m, free_length);
+    for (end, error) in [("held", held), ("pulled", pulled)] {
+        assert!(
+            error.abs() <= 0.05,
+            "{end} reaction {error:+.4} of the analytic force"
+        );
+    }
+    let drift = m["energy_drift_rel"].as_f64().unwrap();
+    assert!(drift <= 0.02, "energy drift {drift}");
 }
 
 #[test]
@@ -435,13 +489,12 @@ fn total_lagrangian_bar_stretches_smoothly_with_the_analytic_force() {
     );
     let m = &s["metrics"];
     assert!(m["min_spacing_ratio"].as_f64().unwrap() >= 0.5);
-    // Free length between the innermost held (x = 0.025) and pulled (x = 0.975) columns.
-    let stretch = 1.0 + 0.5 * m["end_time"].as_f64().unwrap() / 0.95;
-    let analytic = neo_hookean_bar_force(1.0e6, 0.3, stretch, 0.1);
-    for (key, sign) in [("reaction_pulled_x", 1.0), ("reaction_held_x", -1.0)] {
-        let force = sign * m[key].as_f64().unwrap();
-        let error = (force / analytic - 1.0).abs();
-        assert!(error <= 0.05, "{key}: {force} against {analytic} ({error})");
+    let (held, pulled) = bar_reaction_errors(m, 0.95);
+    for (end, error) in [("held", held), ("pulled", pulled)] {
+        assert!(
+            error.abs() <= 0.05,
+            "{end} reaction {error:+.4} of the analytic force"
+        );
     }
 }
 

@@ -34,6 +34,11 @@ pub trait Formulation<const D: usize>: Send + Sync + std::fmt::Debug {
     fn nonconservative_forces(&self) -> Option<&[Point<D>]> {
         None
     }
+    /// `(∇*1)_i` of the operator the last evaluation used, when it is not the reference one (an
+    /// updated-Lagrangian gradient of the current positions); `None` otherwise.
+    fn current_dual_one(&self) -> Option<Vec<Point<D>>> {
+        None
+    }
     /// History variables to save in a checkpoint (none by default).
     fn state_variables(&self) -> Vec<f64> {
         Vec::new()

@@ -109,6 +109,8 @@ pub struct UpdatedLagrangian<const D: usize> {
     reverse: Vec<usize>,
     searched_at: Vec<Point<D>>,
     force: Vec<Point<D>>,
+    /// `g_k` of the last evaluation (see [`pressure_vectors`]).
+    unit_pressure_force: Vec<Point<D>>,
     stabilisation_force: Vec<Point<D>>,
     energy: Vec<f64>,
     /// Neighbour searches so far.
@@ -180,6 +182,7 @@ impl<const D: usize> UpdatedLagrangian<D> {
             neighbours,
             reverse,
             force: vec![Point::<D>::zeros(); n],
+            unit_pressure_force: vec![Point::<D>::zeros(); n],
             stabilisation_force: vec![Point::<D>::zeros(); n],
             energy: vec![0.0; n],
             searches: 1,
@@ -349,7 +352,8 @@ impl<const D: usize> Formulation<D> for UpdatedLagrangian<D> {
             })
             .collect();
         let pressure = self.options.uniform_pressure;
-        let drive = (pressure != 0.0).then(|| pressure_vectors(nb, &self.reverse, &a, &volumes));
+        self.unit_pressure_force = pressure_vectors(nb, &self.reverse, &a, &volumes);
+        let drive = (pressure != 0.0).then_some(&self.unit_pressure_force);
         let (reverse, reference_drive) = (&self.reverse, &self.reference_drive);
         let artificial = self.options.artificial_stress.map(|(epsilon, n)| {
             let r: Vec<Tensor<D>> = updated
@@ -368,7 +372,7 @@ impl<const D: usize> Formulation<D> for UpdatedLagrangian<D> {
             .enumerate()
             .for_each(|(k, f)| {
                 let mut total = Point::<D>::zeros();
-                if let Some(drive) = &drive {
+                if let Some(drive) = drive {
                     total += (cofactor(&updated[k].0) * reference_drive[k] - drive[k]) * pressure;
                 }
                 if let Some((r, n, w_h)) = &artificial {
@@ -448,6 +452,21 @@ impl<const D: usize> Formulation<D> for UpdatedLagrangian<D> {
     fn nonconservative_forces(&self) -> Option<&[Point<D>]> {
         (self.options.uniform_pressure != 0.0 || self.options.artificial_stress.is_some())
             .then_some(self.stabilisation_force.as_slice())
+    }
+
+    /// `(∇*1)_k = −g_k / V_k` of the current gradient, with the volumes `J_k V⁰_k` it was built
+    /// with. There are no boundary terms in this formulation, so at a free surface it is the
+    /// (non-zero) outward area vector over the volume; inside, it measures how far the current
+    /// cloud is from compatibility.
+    fn current_dual_one(&self) -> Option<Vec<Point<D>>> {
+        Some(
+            self.unit_pressure_force
+                .iter()
+                .zip(&self.previous_deformation)
+                .zip(&self.reference_volumes)
+                .map(|((g, f), v0)| -g / (determinant(f) * v0))
+                .collect(),
+        )
     }
 
     /// `F_i`, then the `F_i` before them (whose `J_i` gave the volumes of the last gradient).

@@ -598,6 +598,9 @@ fn frame_fields<const D: usize>(
         ),
         Field::vector("dual_one", &disc.dual_one()),
     ]);
+    if let Some(current) = simulation.formulation.current_dual_one() {
+        fields.push(Field::vector("dual_one_current", &current));
+    }
     if D == 3 {
         fields.push(Field::scalar("stress_yz", component(1, 2)));
         fields.push(Field::scalar("stress_xz", component(0, 2)));
