@@ -60,34 +60,46 @@ fn large_amplitude_plate_matches_sphinxsys() {
 
 #[test]
 fn dynamics_does_not_depend_on_the_thread_count() {
-    let out = tempfile::tempdir().unwrap();
-    let mut outputs = Vec::new();
-    for threads in ["1", "2"] {
-        let dir = out.path().join(threads);
-        let o = nodal(&[
-            "run",
-            "cases/oscillating_plate.toml",
-            "--out",
-            dir.to_str().unwrap(),
-            "--threads",
-            threads,
-            "-q",
-            "--set",
-            "dynamics.end_time=0.004",
-            "--set",
-            "dynamics.frames=2",
-        ]);
-        assert!(o.status.success(), "{}", stderr(&o));
-        outputs.push((
-            std::fs::read(dir.join("oscillating_plate_0002.vtp")).unwrap(),
-            std::fs::read(dir.join("energy.csv")).unwrap(),
-            std::fs::read(dir.join("probes.csv")).unwrap(),
-        ));
+    // Both formulations: the total-Lagrangian plate, and the updated-Lagrangian bar with its
+    // hourglass control, uniform pressure and neighbour updates (the pulled end moves 10 mm,
+    // several times half the skin).
+    for (case, name, end_time) in [
+        ("cases/oscillating_plate.toml", "oscillating_plate", "0.004"),
+        (
+            "cases/tension_bar_stabilised.toml",
+            "tension_bar_stabilised",
+            "0.02",
+        ),
+    ] {
+        let out = tempfile::tempdir().unwrap();
+        let mut outputs = Vec::new();
+        for threads in ["1", "2"] {
+            let dir = out.path().join(threads);
+            let o = nodal(&[
+                "run",
+                case,
+                "--out",
+                dir.to_str().unwrap(),
+                "--threads",
+                threads,
+                "-q",
+                "--set",
+                &format!("dynamics.end_time={end_time}"),
+                "--set",
+                "dynamics.frames=2",
+            ]);
+            assert!(o.status.success(), "{case}: {}", stderr(&o));
+            outputs.push((
+                std::fs::read(dir.join(format!("{name}_0002.vtp"))).unwrap(),
+                std::fs::read(dir.join("energy.csv")).unwrap(),
+                std::fs::read(dir.join("probes.csv")).ok(),
+            ));
+        }
+        assert!(
+            outputs[0] == outputs[1],
+            "{case}: outputs differ between 1 and 2 threads"
+        );
     }
-    assert!(
-        outputs[0] == outputs[1],
-        "outputs differ between 1 and 2 threads"
-    );
 }
 
 #[test]
