@@ -4,6 +4,9 @@
 //! particles) and at dx = 0.0002 (1.3e5 particles), on 1 and 2 threads. Criterion reports
 //! particle-steps per second as "elements/s". Goals (issue 5): ≥ 1.9e6 single-threaded on the
 //! case (10× PySPH 1.0b2, 1.8e5 on this machine), and 2 threads ≥ 1.8× one thread at 1e5.
+//! The same plate in the updated-Lagrangian formulation (group `dynamics_step_updated`: RSPH1
+//! rebuilt on the current positions every step, hourglass control `c_hg = 1`, the uniform
+//! pressure's vectors) measures what the current-configuration operators cost.
 //! Run with `cargo bench --bench dynamics`.
 
 use std::time::Duration;
@@ -19,12 +22,13 @@ use nodal::core::neighbours::SearchMethod;
 use nodal::core::operator::GradientKind;
 use nodal::core::Point;
 use nodal::dynamics::{
-    cantilever_bending, Body, Loads, Material, MaterialModel, PrescribedVelocity, Settings,
-    Simulation, TotalLagrangian,
+    cantilever_bending, Body, Formulation, Loads, Material, MaterialModel, PrescribedVelocity,
+    Settings, Simulation, TotalLagrangian, UpdatedLagrangian, UpdatedOptions,
 };
 
-/// The oscillating plate at spacing `h`, released with `V_f = 0.05`, after 50 steps.
-fn plate(h: f64) -> Simulation<2> {
+/// The oscillating plate at spacing `h`, released with `V_f = 0.05`, after 50 steps, in the
+/// total-Lagrangian formulation or (`updated`) the updated-Lagrangian one.
+fn plate(h: f64, updated: bool) -> Simulation<2> {
     let domain = Cuboid::new(Point::<2>::new(-0.06, -0.01), Point::<2>::new(0.2, 0.01)).unwrap();
     let spec = CloudSpec::uniform(h, Layout::Lattice, BoundaryMode::Embedded);
     let cloud = generate(&domain, &spec).unwrap();
@@ -73,7 +77,24 @@ fn plate(h: f64) -> Simulation<2> {
         energy_limit: 100.0,
         bounds: None,
     };
-    let formulation = Box::new(TotalLagrangian::new(body, material, 0.05));
+    let formulation: Box<dyn Formulation<2>> = if updated {
+        Box::new(UpdatedLagrangian::new(
+            body.reference,
+            body.volumes,
+            material,
+            kernel,
+            UpdatedOptions {
+                gradient: GradientKind::Rsph1,
+                skin: 0.2,
+                uniform_pressure: 0.0,
+                artificial_stress: None,
+                hourglass: material.mu,
+                spacing: h,
+            },
+        ))
+    } else {
+        Box::new(TotalLagrangian::new(body, material, 0.05))
+    };
     let mut simulation = Simulation::new(formulation, material, None, &loads, settings, velocities);
     for _ in 0..50 {
         simulation.step().unwrap();
@@ -82,13 +103,19 @@ fn plate(h: f64) -> Simulation<2> {
 }
 
 fn bench_step(c: &mut Criterion) {
-    let mut group = c.benchmark_group("dynamics_step");
+    for (name, updated) in [("dynamics_step", false), ("dynamics_step_updated", true)] {
+        bench_formulation(c, name, updated);
+    }
+}
+
+fn bench_formulation(c: &mut Criterion, name: &str, updated: bool) {
+    let mut group = c.benchmark_group(name);
     group
         .sample_size(20)
         .warm_up_time(Duration::from_secs(2))
         .measurement_time(Duration::from_secs(8));
     for h in [0.002, 0.0002] {
-        let mut simulation = plate(h);
+        let mut simulation = plate(h, updated);
         let n = simulation.len();
         group.throughput(Throughput::Elements(n as u64));
         for threads in [1, 2] {

@@ -108,6 +108,13 @@ pub struct UpdatedLagrangian<const D: usize> {
     neighbours: Neighbours,
     reverse: Vec<usize>,
     searched_at: Vec<Point<D>>,
+    /// Buffers of an evaluation, kept so a step allocates nothing: the pair kernels at the
+    /// current positions, the gradient `a_ij`, the volumes `J_i V⁰_i`, and per particle the
+    /// updated `F_i`, `V_i σ_i` (with the hourglass term) and the stored energy.
+    kernels: PairKernels<D>,
+    coefficients: Vec<Point<D>>,
+    volumes: Vec<f64>,
+    updated: Vec<(Tensor<D>, Tensor<D>, f64)>,
     force: Vec<Point<D>>,
     /// `g_k` of the last evaluation (see [`pressure_vectors`]).
     unit_pressure_force: Vec<Point<D>>,
@@ -118,26 +125,52 @@ pub struct UpdatedLagrangian<const D: usize> {
 }
 
 /// `g_k = V_k Σ_j a_kj − Σ_j V_j a_jk`: the force of a unit uniform pressure through the negative
-/// adjoint of the gradient `a` on `neighbours` (`reverse` pairs, volumes `V`).
+/// adjoint of the gradient `a` on `neighbours` (`reverse` pairs, volumes `V`), into `g`.
 fn pressure_vectors<const D: usize>(
     neighbours: &Neighbours,
     reverse: &[usize],
     a: &[Point<D>],
     volumes: &[f64],
-) -> Vec<Point<D>> {
+    g: &mut [Point<D>],
+) {
     let offsets = neighbours.offsets();
-    (0..neighbours.node_count())
-        .into_par_iter()
-        .map(|k| {
-            let range = offsets[k]..offsets[k + 1];
-            let own: Point<D> = a[range.clone()].iter().sum::<Point<D>>() * volumes[k];
-            neighbours
-                .neighbours(k)
-                .iter()
-                .zip(&reverse[range])
-                .fold(own, |g, (&j, &p)| g - a[p] * volumes[j as usize])
-        })
-        .collect()
+    g.par_iter_mut().enumerate().for_each(|(k, g)| {
+        let range = offsets[k]..offsets[k + 1];
+        let own: Point<D> = a[range.clone()].iter().sum::<Point<D>>() * volumes[k];
+        *g = neighbours
+            .neighbours(k)
+            .iter()
+            .zip(&reverse[range])
+            .fold(own, |g, (&j, &p)| g - a[p] * volumes[j as usize]);
+    });
+}
+
+/// The gradient rows `a_ij` at positions `x` on `neighbours` with `kernels` and `volumes`, into
+/// `a`: RSPH1 when asked and regular, SPH otherwise.
+fn gradient_rows<const D: usize>(
+    kind: GradientKind,
+    x: &[Point<D>],
+    neighbours: &Neighbours,
+    kernels: &PairKernels<D>,
+    volumes: &[f64],
+    a: &mut Vec<Point<D>>,
+) {
+    let offsets = neighbours.offsets();
+    a.resize(neighbours.pair_count(), Point::<D>::zeros());
+    let mut rows: Vec<&mut [Point<D>]> = Vec::with_capacity(neighbours.node_count());
+    let mut rest = a.as_mut_slice();
+    for i in 0..neighbours.node_count() {
+        let (row, tail) = rest.split_at_mut(offsets[i + 1] - offsets[i]);
+        rows.push(row);
+        rest = tail;
+    }
+    rows.into_par_iter().enumerate().for_each(|(i, row)| {
+        let stencil = Stencil::new(i, x, neighbours, kernels, volumes);
+        let corrected = kind == GradientKind::Rsph1 && rsph1_row(&stencil, row).is_ok();
+        if !corrected {
+            sph_row(&stencil, row).expect("the SPH row cannot fail");
+        }
+    });
 }
 
 fn inverse<const D: usize>(a: &Tensor<D>) -> Tensor<D> {
@@ -181,6 +214,14 @@ impl<const D: usize> UpdatedLagrangian<D> {
             hourglass_weights: Vec::new(),
             neighbours,
             reverse,
+            kernels: PairKernels {
+                value: Vec::new(),
+                gradient: Vec::new(),
+                self_value: Vec::new(),
+            },
+            coefficients: Vec::new(),
+            volumes: Vec::new(),
+            updated: vec![(Tensor::<D>::identity(), Tensor::<D>::zeros(), 0.0); n],
             force: vec![Point::<D>::zeros(); n],
             unit_pressure_force: vec![Point::<D>::zeros(); n],
             stabilisation_force: vec![Point::<D>::zeros(); n],
@@ -188,16 +229,22 @@ impl<const D: usize> UpdatedLagrangian<D> {
             searches: 1,
         };
         let kernels = PairKernels::new(&formulation.reference, &formulation.neighbours, &kernel);
-        let a = formulation.gradient(
+        let mut a = Vec::new();
+        gradient_rows(
+            options.gradient,
             &formulation.reference,
+            &formulation.neighbours,
             &kernels,
             &formulation.reference_volumes,
+            &mut a,
         );
-        formulation.reference_drive = pressure_vectors(
+        formulation.reference_drive = vec![Point::<D>::zeros(); n];
+        pressure_vectors(
             &formulation.neighbours,
             &formulation.reverse,
             &a,
             &formulation.reference_volumes,
+            &mut formulation.reference_drive,
         );
         let nb = &formulation.reference_pairs;
         let (reference, volumes) = (&formulation.reference, &formulation.reference_volumes);
@@ -249,29 +296,6 @@ impl<const D: usize> UpdatedLagrangian<D> {
             }
         }
     }
-
-    /// The gradient rows `a_ij` at positions `x` with volumes `volumes`.
-    fn gradient(&self, x: &[Point<D>], kernels: &PairKernels<D>, volumes: &[f64]) -> Vec<Point<D>> {
-        let nb = &self.neighbours;
-        let offsets = nb.offsets();
-        let mut coefficients = vec![Point::<D>::zeros(); nb.pair_count()];
-        let mut rows: Vec<&mut [Point<D>]> = Vec::with_capacity(nb.node_count());
-        let mut rest = coefficients.as_mut_slice();
-        for i in 0..nb.node_count() {
-            let (row, tail) = rest.split_at_mut(offsets[i + 1] - offsets[i]);
-            rows.push(row);
-            rest = tail;
-        }
-        rows.into_par_iter().enumerate().for_each(|(i, row)| {
-            let stencil = Stencil::new(i, x, nb, kernels, volumes);
-            let corrected =
-                self.options.gradient == GradientKind::Rsph1 && rsph1_row(&stencil, row).is_ok();
-            if !corrected {
-                sph_row(&stencil, row).expect("the SPH row cannot fail");
-            }
-        });
-        coefficients
-    }
 }
 
 impl<const D: usize> Formulation<D> for UpdatedLagrangian<D> {
@@ -292,14 +316,22 @@ impl<const D: usize> Formulation<D> for UpdatedLagrangian<D> {
         if dt > 0.0 {
             self.previous_deformation.copy_from_slice(&self.deformation);
         }
-        let kernels = PairKernels::new(x, &self.neighbours, &self.kernel);
-        let volumes: Vec<f64> = self
-            .previous_deformation
-            .iter()
+        self.kernels.update(x, &self.neighbours, &self.kernel);
+        self.volumes.resize(x.len(), 0.0);
+        self.volumes
+            .par_iter_mut()
+            .zip(&self.previous_deformation)
             .zip(&self.reference_volumes)
-            .map(|(f, v0)| determinant(f) * v0)
-            .collect();
-        let a = self.gradient(x, &kernels, &volumes);
+            .for_each(|((v, f), v0)| *v = determinant(f) * v0);
+        gradient_rows(
+            self.options.gradient,
+            x,
+            &self.neighbours,
+            &self.kernels,
+            &self.volumes,
+            &mut self.coefficients,
+        );
+        let (kernels, volumes, a) = (&self.kernels, &self.volumes, &self.coefficients);
         let nb = &self.neighbours;
         let offsets = nb.offsets();
         let material = self.material;
@@ -310,9 +342,10 @@ impl<const D: usize> Formulation<D> for UpdatedLagrangian<D> {
             &self.hourglass_weights,
             &self.reference,
         );
-        let updated: Vec<(Tensor<D>, Tensor<D>, f64)> = (0..nb.node_count())
-            .into_par_iter()
-            .map(|i| {
+        self.updated
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(i, updated)| {
                 // F_i of the last evaluation (the one before it when `dt > 0`, copied above).
                 let mut f = current[i];
                 if dt > 0.0 {
@@ -344,15 +377,15 @@ impl<const D: usize> Formulation<D> for UpdatedLagrangian<D> {
                 }
                 let conjugate = stress * f.transpose() * reference_volumes[i]
                     - hourglass_conjugate * f.transpose();
-                (
+                *updated = (
                     f,
                     conjugate,
                     reference_volumes[i] * density + 0.5 * hourglass_energy,
-                )
-            })
-            .collect();
+                );
+            });
+        let updated = &self.updated;
         let pressure = self.options.uniform_pressure;
-        self.unit_pressure_force = pressure_vectors(nb, &self.reverse, &a, &volumes);
+        pressure_vectors(nb, &self.reverse, a, volumes, &mut self.unit_pressure_force);
         let drive = (pressure != 0.0).then_some(&self.unit_pressure_force);
         let (reverse, reference_drive) = (&self.reverse, &self.reference_drive);
         let artificial = self.options.artificial_stress.map(|(epsilon, n)| {
@@ -418,10 +451,14 @@ impl<const D: usize> Formulation<D> for UpdatedLagrangian<D> {
                 }
                 *force = total;
             });
-        for (i, (f, _, e)) in updated.into_iter().enumerate() {
-            self.deformation[i] = f;
-            self.energy[i] = e;
-        }
+        self.deformation
+            .par_iter_mut()
+            .zip(self.energy.par_iter_mut())
+            .zip(&self.updated)
+            .for_each(|((f, e), (updated_f, _, energy))| {
+                *f = *updated_f;
+                *e = *energy;
+            });
     }
 
     fn forces(&self) -> &[Point<D>] {

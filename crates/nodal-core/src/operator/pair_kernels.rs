@@ -30,15 +30,26 @@ pub struct PairKernels<const D: usize> {
 impl<const D: usize> PairKernels<D> {
     /// Evaluates `kernel` on every pair of `neighbours` (parallel; identical to serial).
     pub fn new(points: &[Point<D>], neighbours: &Neighbours, kernel: &Kernel<D>) -> Self {
-        let (value, gradient) = Self::pairs(neighbours, |i, j| {
+        let mut kernels = Self {
+            value: Vec::new(),
+            gradient: Vec::new(),
+            self_value: Vec::new(),
+        };
+        kernels.update(points, neighbours, kernel);
+        kernels
+    }
+
+    /// [`new`](Self::new) in place: re-evaluates `kernel` at `points` on the pairs of
+    /// `neighbours`, reusing the storage (no allocation once it is large enough), so a
+    /// formulation that moves its points every step does not reallocate these arrays.
+    pub fn update(&mut self, points: &[Point<D>], neighbours: &Neighbours, kernel: &Kernel<D>) {
+        self.self_value.clear();
+        self.self_value
+            .resize(neighbours.node_count(), kernel.value(0.0));
+        self.fill(neighbours, |i, j| {
             Ok::<_, Infallible>(kernel.value_and_gradient(&(points[i] - points[j])))
         })
         .unwrap_or_else(|e| match e {});
-        Self {
-            value,
-            gradient,
-            self_value: vec![kernel.value(0.0); neighbours.node_count()],
-        }
     }
 
     /// Evaluates the kind of `kernel` with the pair support `H_ij = (H_i + H_j)/2`,
@@ -60,40 +71,46 @@ impl<const D: usize> PairKernels<D> {
             .iter()
             .map(|&h| kernel.with_support(h).map(|k| k.value(0.0)))
             .collect::<Result<_, _>>()?;
-        let (value, gradient) = Self::pairs(neighbours, |i, j| {
+        let mut kernels = Self {
+            value: Vec::new(),
+            gradient: Vec::new(),
+            self_value,
+        };
+        kernels.fill(neighbours, |i, j| {
             let pair = kernel.with_support(0.5 * (supports[i] + supports[j]))?;
             Ok(pair.value_and_gradient(&(points[i] - points[j])))
         })?;
-        Ok(Self {
-            value,
-            gradient,
-            self_value,
-        })
+        Ok(kernels)
     }
 
-    /// `(W_ij, ∇W_ij)` from `pair(i, j)` for every directed pair, in CSR order.
-    fn pairs<E: Send>(
+    /// Sets `(W_ij, ∇W_ij)` to `pair(i, j)` for every directed pair, in CSR order, in parallel
+    /// over the rows, in the existing storage.
+    fn fill<E: Send>(
+        &mut self,
         neighbours: &Neighbours,
         pair: impl Fn(usize, usize) -> Result<(f64, Point<D>), E> + Sync,
-    ) -> Result<(Vec<f64>, Vec<Point<D>>), E> {
-        let rows: Vec<(Vec<f64>, Vec<Point<D>>)> = (0..neighbours.node_count())
-            .into_par_iter()
-            .map(|i| {
-                let row: Result<Vec<(f64, Point<D>)>, E> = neighbours
-                    .neighbours(i)
-                    .iter()
-                    .map(|&j| pair(i, j as usize))
-                    .collect();
-                row.map(|r| r.into_iter().unzip())
-            })
-            .collect::<Result<_, E>>()?;
-        let mut value = Vec::with_capacity(neighbours.pair_count());
-        let mut gradient = Vec::with_capacity(neighbours.pair_count());
-        for (v, g) in rows {
-            value.extend(v);
-            gradient.extend(g);
+    ) -> Result<(), E> {
+        let count = neighbours.pair_count();
+        self.value.resize(count, 0.0);
+        self.gradient.resize(count, Point::<D>::zeros());
+        let offsets = neighbours.offsets();
+        let mut rows = Vec::with_capacity(neighbours.node_count());
+        let (mut values, mut gradients) = (self.value.as_mut_slice(), self.gradient.as_mut_slice());
+        for i in 0..neighbours.node_count() {
+            let length = offsets[i + 1] - offsets[i];
+            let (value, rest_values) = values.split_at_mut(length);
+            let (gradient, rest_gradients) = gradients.split_at_mut(length);
+            rows.push((value, gradient));
+            (values, gradients) = (rest_values, rest_gradients);
         }
-        Ok((value, gradient))
+        rows.into_par_iter()
+            .enumerate()
+            .try_for_each(|(i, (value, gradient))| {
+                for ((&j, w), g) in neighbours.neighbours(i).iter().zip(value).zip(gradient) {
+                    (*w, *g) = pair(i, j as usize)?;
+                }
+                Ok(())
+            })
     }
 }
 
