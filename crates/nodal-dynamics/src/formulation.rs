@@ -6,6 +6,7 @@ use nodal_core::Point;
 use crate::body::Body;
 use crate::forces::Forces;
 use crate::material::{Material, Tensor};
+use crate::stability::hourglass_frequency;
 
 /// The internal forces of a body as a function of its motion; [`Simulation`](crate::Simulation)
 /// integrates in time whatever formulation it is given.
@@ -34,6 +35,12 @@ pub trait Formulation<const D: usize>: Send + Sync + std::fmt::Debug {
     fn nonconservative_forces(&self) -> Option<&[Point<D>]> {
         None
     }
+    /// A bound on the highest frequency `ω_hg` of the hourglass control
+    /// ([`hourglass_frequency`](crate::stability::hourglass_frequency)), which the CFL condition
+    /// adds to the elastic waves; 0 without the control.
+    fn hourglass_frequency(&self) -> f64 {
+        0.0
+    }
     /// History variables to save in a checkpoint (none by default).
     fn state_variables(&self) -> Vec<f64> {
         Vec::new()
@@ -52,6 +59,8 @@ pub struct TotalLagrangian<const D: usize> {
     pub material: Material,
     /// `G`.
     pub hourglass_modulus: f64,
+    /// `ω_hg` of [`Formulation::hourglass_frequency`].
+    hourglass_frequency: f64,
     forces: Forces<D>,
 }
 
@@ -59,10 +68,26 @@ impl<const D: usize> TotalLagrangian<D> {
     /// The formulation of `body` with hourglass coefficient `c_hg` (`G = c_hg μ`).
     pub fn new(body: Body<D>, material: Material, hourglass: f64) -> Self {
         let forces = Forces::new(&body);
+        let hourglass_modulus = hourglass * material.mu;
+        let hourglass_frequency = if hourglass_modulus == 0.0 {
+            0.0
+        } else {
+            let pairs = &body.pairs;
+            hourglass_frequency(
+                &body.reference,
+                &body.masses,
+                &body.offsets,
+                &pairs.iter().map(|p| p.j).collect::<Vec<_>>(),
+                &pairs.iter().map(|p| p.a).collect::<Vec<_>>(),
+                &pairs.iter().map(|p| p.weight).collect::<Vec<_>>(),
+                hourglass_modulus,
+            )
+        };
         Self {
             body,
             material,
-            hourglass_modulus: hourglass * material.mu,
+            hourglass_modulus,
+            hourglass_frequency,
             forces,
         }
     }
@@ -96,6 +121,10 @@ impl<const D: usize> Formulation<D> for TotalLagrangian<D> {
 
     fn deformation(&self) -> &[Tensor<D>] {
         &self.forces.deformation
+    }
+
+    fn hourglass_frequency(&self) -> f64 {
+        self.hourglass_frequency
     }
 
     fn min_pair_distance(&self, x: &[Point<D>]) -> f64 {

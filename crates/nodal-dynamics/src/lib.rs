@@ -29,6 +29,7 @@ pub mod loads;
 pub mod modes;
 pub mod probe;
 pub mod simulation;
+pub mod stability;
 
 pub use error::DynamicsError;
 pub use loads::{Loads, PrescribedVelocity};

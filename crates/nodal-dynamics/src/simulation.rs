@@ -17,7 +17,9 @@ use crate::tensor::determinant;
 pub struct Settings<const D: usize> {
     /// Nominal particle spacing `h` (length), the length of the CFL condition.
     pub spacing: f64,
-    /// CFL number: `Δt = cfl · h / (c + max_i |v_i|)`, `c = √((λ + 2μ)/ρ₀)`.
+    /// CFL number: `Δt = cfl · h / (c + max_i |v_i|)`, `c = √(c_d² + c_hg²)`, the
+    /// dilatational wave speed `c_d = √((λ + 2μ)/ρ₀)` and the one of the hourglass control
+    /// `c_hg = h ω_hg / 2` ([`crate::stability`]).
     pub cfl: f64,
     /// A fixed time step instead of the CFL condition.
     pub time_step: Option<f64>,
@@ -182,12 +184,17 @@ impl<const D: usize> Simulation<D> {
         simulation
     }
 
-    /// The dilatational wave speed `c`.
+    /// The wave speed of the CFL condition, `c = √(c_d² + c_hg²)`: the dilatational one
+    /// `c_d = √((λ + 2μ)/ρ₀)` and the one of the hourglass control `c_hg = h ω_hg / 2`, from the
+    /// bound `ω_hg` of [`Formulation::hourglass_frequency`] ([`crate::stability`]); `c = c_d`
+    /// exactly without the control.
     pub fn wave_speed(&self) -> f64 {
-        self.material.wave_speed()
+        let hourglass = 0.5 * self.settings.spacing * self.formulation.hourglass_frequency();
+        self.material.wave_speed().hypot(hourglass)
     }
 
-    /// The next time step: fixed, or `cfl · h / (c + max_i |v_i|)`.
+    /// The next time step: fixed, or `cfl · h / (c + max_i |v_i|)` with `c` the
+    /// [`wave_speed`](Self::wave_speed).
     pub fn time_step(&self) -> f64 {
         self.settings.time_step.unwrap_or_else(|| {
             self.settings.cfl * self.settings.spacing / (self.wave_speed() + self.sums.speed)

@@ -38,6 +38,7 @@ use nodal_core::Point;
 
 use crate::formulation::Formulation;
 use crate::material::{Material, Tensor};
+use crate::stability::hourglass_frequency;
 use crate::tensor::{cofactor, determinant};
 
 /// Options of [`UpdatedLagrangian`].
@@ -113,6 +114,8 @@ pub struct UpdatedLagrangian<const D: usize> {
     energy: Vec<f64>,
     /// Neighbour searches so far.
     pub searches: usize,
+    /// `ω_hg` of [`Formulation::hourglass_frequency`], on the reference pairs and gradient.
+    hourglass_frequency: f64,
 }
 
 /// `g_k = V_k Σ_j a_kj − Σ_j V_j a_jk`: the force of a unit uniform pressure through the negative
@@ -183,6 +186,7 @@ impl<const D: usize> UpdatedLagrangian<D> {
             stabilisation_force: vec![Point::<D>::zeros(); n],
             energy: vec![0.0; n],
             searches: 1,
+            hourglass_frequency: 0.0,
         };
         let kernels = PairKernels::new(&formulation.reference, &formulation.neighbours, &kernel);
         let a = formulation.gradient(
@@ -227,6 +231,18 @@ impl<const D: usize> UpdatedLagrangian<D> {
             .zip(&formulation.reverse)
             .map(|(w, &p)| (*w, weights[p]))
             .collect();
+        if options.hourglass != 0.0 {
+            let nb = &formulation.reference_pairs;
+            formulation.hourglass_frequency = hourglass_frequency(
+                &formulation.reference,
+                &formulation.masses,
+                nb.offsets(),
+                nb.indices(),
+                &a,
+                &weights,
+                options.hourglass,
+            );
+        }
         formulation
     }
 
@@ -443,6 +459,10 @@ impl<const D: usize> Formulation<D> for UpdatedLagrangian<D> {
             })
             .filter(|r| *r < support)
             .fold(f64::INFINITY, f64::min)
+    }
+
+    fn hourglass_frequency(&self) -> f64 {
+        self.hourglass_frequency
     }
 
     fn nonconservative_forces(&self) -> Option<&[Point<D>]> {
