@@ -20,7 +20,7 @@ use nodal::core::operator::GradientKind;
 use nodal::core::Point;
 use nodal::dynamics::{
     cantilever_bending, Body, Loads, Material, MaterialModel, PrescribedVelocity, Settings,
-    Simulation, TotalLagrangian,
+    Simulation, TimeFunction, TotalLagrangian,
 };
 
 /// The oscillating plate at spacing `h`, released with `V_f = 0.05`, after 50 steps.
@@ -61,7 +61,10 @@ fn plate(h: f64) -> Simulation<2> {
     let loads = Loads {
         prescribed: vec![PrescribedVelocity {
             nodes: clamp,
-            velocity: [Some(0.0), Some(0.0)],
+            velocity: [
+                Some(TimeFunction::Constant(0.0)),
+                Some(TimeFunction::Constant(0.0)),
+            ],
         }],
         ..Loads::default()
     };

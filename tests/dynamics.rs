@@ -169,6 +169,10 @@ fn bad_dynamics_input_is_named() {
             "boundary_conditions[0].value",
         ),
         (
+            "boundary_conditions=[{region=\"clamp\", type=\"velocity\", value=[\"0.5*min(t/0.05\", 0.0]}]",
+            "boundary_conditions[0].value",
+        ),
+        (
             "dynamics.initial_velocity.length=0.0",
             "dynamics.initial_velocity.length",
         ),
@@ -254,6 +258,16 @@ fn an_interrupted_updated_lagrangian_run_restarts_bit_for_bit() {
         "operators.correction=\"none\"",
         "--set",
         "dynamics.hourglass=1.0",
+    ]);
+}
+
+/// The same with a velocity that ramps up in time, prescribed on the clamp.
+#[cfg(unix)]
+#[test]
+fn an_interrupted_run_with_a_ramped_velocity_restarts_bit_for_bit() {
+    restarts_bit_for_bit(&[
+        "--set",
+        r#"boundary_conditions=[{region="clamp", type="velocity", value=["0.5*min(t/0.02, 1)", 0.0]}]"#,
     ]);
 }
 

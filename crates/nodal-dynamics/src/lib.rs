@@ -32,7 +32,7 @@ pub mod simulation;
 pub mod stability;
 
 pub use error::DynamicsError;
-pub use loads::{Loads, PrescribedVelocity};
+pub use loads::{Loads, PrescribedVelocity, TimeFunction};
 pub use modes::cantilever_bending;
 pub use probe::{Probe, Quantity, ZeroCrossings};
 pub use simulation::{Energies, Saved, Settings, Simulation, State};

@@ -8,7 +8,7 @@ use nodal_core::Point;
 use crate::contact::Contact;
 use crate::error::{coordinates, DynamicsError};
 use crate::formulation::Formulation;
-use crate::loads::{external_forces, prescribed_table, Loads};
+use crate::loads::{external_forces, Loads, Prescribed};
 use crate::material::Material;
 use crate::tensor::determinant;
 
@@ -52,8 +52,9 @@ pub struct Energies {
     pub kinetic: f64,
     /// Stored energy `U` (strain plus hourglass).
     pub stored: f64,
-    /// Work `W` of the external forces, of the prescribed velocities (reactions) and of the
-    /// forces that do not derive from `U` (a stabilisation).
+    /// Work `W` of the external forces, of the prescribed velocities (their reactions, and the
+    /// kinetic energy they give the prescribed components when they change with time) and of
+    /// the forces that do not derive from `U` (a stabilisation).
     pub external_work: f64,
     /// Energy `D` taken by the damping.
     pub dissipated: f64,
@@ -96,7 +97,7 @@ pub struct Simulation<const D: usize> {
     pub energies: Energies,
     /// `E(0)`.
     pub initial_energy: f64,
-    prescribed: Vec<[Option<f64>; D]>,
+    prescribed: Prescribed<D>,
     external: Vec<Point<D>>,
     acceleration: Vec<Point<D>>,
     previous: Vec<Point<D>>,
@@ -107,7 +108,7 @@ pub struct Simulation<const D: usize> {
 
 impl<const D: usize> Simulation<D> {
     /// Starts at rest in the reference configuration with `velocities` (prescribed components
-    /// are overwritten).
+    /// are overwritten by their values at `t = 0`).
     ///
     /// # Panics
     /// If `velocities` does not have one entry per node.
@@ -121,9 +122,12 @@ impl<const D: usize> Simulation<D> {
     ) -> Self {
         let n = formulation.reference().len();
         assert_eq!(velocities.len(), n, "initial velocities");
-        let prescribed = prescribed_table(loads, n);
+        let prescribed = Prescribed::new(loads, n);
         let external = external_forces(loads, formulation.masses());
-        apply_prescribed(&mut velocities, &prescribed);
+        let values = prescribed.values_at(0.0);
+        for (i, v) in velocities.iter_mut().enumerate() {
+            prescribed.apply(i, v, &values);
+        }
         let state = State {
             positions: formulation.reference().to_vec(),
             velocities,
@@ -202,7 +206,10 @@ impl<const D: usize> Simulation<D> {
     }
 
     /// Advances one step of `Δt` = [`time_step`](Self::time_step): half kick, drift, forces,
-    /// half kick. Damping is integrated semi-implicitly.
+    /// half kick. Damping is integrated semi-implicitly. A prescribed component takes its value
+    /// `v̂(t + Δt/2)` for the drift and `v̂(t + Δt)` after the second kick, so its position
+    /// follows `x(t + Δt) = x(t) + Δt v̂(t + Δt/2)`, the midpoint rule of `∫ v̂ dt` (exact when
+    /// `v̂` is linear in `t` over the step); its reaction's power enters the work as before.
     ///
     /// # Errors
     /// [`DynamicsError`] when the new state is not finite, inverted, out of bounds or its energy
@@ -213,6 +220,7 @@ impl<const D: usize> Simulation<D> {
         let kinetic_before = self.sums.kinetic;
         let (positions, velocities) = (&mut self.state.positions, &mut self.state.velocities);
         let (acceleration, prescribed) = (&self.acceleration, &self.prescribed);
+        let values = prescribed.values_at(self.state.time + 0.5 * dt);
         positions
             .par_iter_mut()
             .zip(velocities.par_iter_mut())
@@ -221,21 +229,25 @@ impl<const D: usize> Simulation<D> {
             .for_each(|(i, ((x, v), previous))| {
                 *previous = *x;
                 *v = *v * (1.0 - 0.5 * damping * dt) + acceleration[i] * (0.5 * dt);
-                apply_prescribed_one(v, &prescribed[i]);
+                prescribed.apply(i, v, &values);
                 *x += *v * dt;
             });
         self.evaluate(dt);
         let (velocities, acceleration) = (&mut self.state.velocities, &self.acceleration);
         let prescribed = &self.prescribed;
+        let values = prescribed.values_at(self.state.time + dt);
         velocities.par_iter_mut().enumerate().for_each(|(i, v)| {
             *v = (*v + acceleration[i] * (0.5 * dt)) / (1.0 + 0.5 * damping * dt);
-            apply_prescribed_one(v, &prescribed[i]);
+            prescribed.apply(i, v, &values);
         });
         self.state.time += dt;
         self.state.step += 1;
-        let power_before = self.sums.power;
+        let before = self.sums;
         self.sums = self.node_sums();
-        self.energies.external_work += 0.5 * dt * (power_before + self.sums.power);
+        // The reactions' power (trapezoidal rule) and, exactly, the kinetic energy the prescribed
+        // components gain when their velocity changes with time.
+        self.energies.external_work += 0.5 * dt * (before.power + self.sums.power)
+            + (self.sums.prescribed_kinetic - before.prescribed_kinetic);
         self.energies.dissipated += dt * damping * (kinetic_before + self.sums.kinetic);
         self.energies.kinetic = self.sums.kinetic;
         self.energies.stored = self.sums.stored;
@@ -265,8 +277,8 @@ impl<const D: usize> Simulation<D> {
 
     fn reaction(&self, i: usize) -> Point<D> {
         let mut r = Point::<D>::zeros();
-        for (c, value) in self.prescribed[i].iter().enumerate() {
-            if value.is_some() {
+        for c in 0..D {
+            if self.prescribed.is_prescribed(i, c) {
                 r[c] = -(self.formulation.forces()[i][c] + self.external[i][c]);
             }
         }
@@ -315,8 +327,8 @@ impl<const D: usize> Simulation<D> {
                     total += contact[i];
                 }
                 *a = total / masses[i];
-                for (c, value) in prescribed[i].iter().enumerate() {
-                    if value.is_some() {
+                for c in 0..D {
+                    if prescribed.is_prescribed(i, c) {
                         a[c] = 0.0;
                     }
                 }
@@ -337,6 +349,11 @@ impl<const D: usize> Simulation<D> {
                 let (x, v) = (&state.positions[i], &state.velocities[i]);
                 let speed_squared = v.norm_squared();
                 sums.kinetic += 0.5 * masses[i] * speed_squared;
+                for c in 0..D {
+                    if self.prescribed.is_prescribed(i, c) {
+                        sums.prescribed_kinetic += 0.5 * masses[i] * v[c] * v[c];
+                    }
+                }
                 sums.stored += energies[i];
                 if let Some(contact) = contact {
                     sums.stored += contact.energy[i];
@@ -445,6 +462,8 @@ const CHUNK: usize = 4096;
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 struct NodeSums {
     kinetic: f64,
+    /// `½ Σ m_i v_ic²` over the prescribed components.
+    prescribed_kinetic: f64,
     stored: f64,
     power: f64,
     /// `max_i |v_i|` (squared until the final combination).
@@ -460,6 +479,7 @@ impl NodeSums {
     fn combine(self, later: Self) -> Self {
         Self {
             kinetic: self.kinetic + later.kinetic,
+            prescribed_kinetic: self.prescribed_kinetic + later.prescribed_kinetic,
             stored: self.stored + later.stored,
             power: self.power + later.power,
             speed: self.speed.max(later.speed),
@@ -473,18 +493,4 @@ impl NodeSums {
 
 fn is_finite<const D: usize>(p: &Point<D>) -> bool {
     p.iter().all(|c| c.is_finite())
-}
-
-fn apply_prescribed<const D: usize>(velocities: &mut [Point<D>], table: &[[Option<f64>; D]]) {
-    for (v, p) in velocities.iter_mut().zip(table) {
-        apply_prescribed_one(v, p);
-    }
-}
-
-fn apply_prescribed_one<const D: usize>(v: &mut Point<D>, prescribed: &[Option<f64>; D]) {
-    for (c, value) in prescribed.iter().enumerate() {
-        if let Some(value) = value {
-            v[c] = *value;
-        }
-    }
 }

@@ -2,7 +2,7 @@
 //! conditions and probes. Every error names its key.
 
 use nodal_core::expression::Expression;
-use nodal_dynamics::{Material, MaterialModel};
+use nodal_dynamics::{Material, MaterialModel, TimeFunction};
 
 use super::schema::{
     CaseFile, ConditionKind, DynamicsSection, FormulationName, GradientName, MaterialName,
@@ -36,8 +36,9 @@ pub struct DynamicCondition {
     pub region: Option<String>,
     /// `velocity`, `traction` or `stress`.
     pub kind: ConditionKind,
-    /// Per component (a stress in Voigt order); `None` is `"free"` (velocity only).
-    pub values: Vec<Option<f64>>,
+    /// Per component (a stress in Voigt order); `None` is `"free"`. Velocities may be
+    /// expressions of `t`; tractions and stresses are constants.
+    pub values: Vec<Option<TimeFunction>>,
 }
 
 /// One validated `[[probes]]` entry.
@@ -352,24 +353,16 @@ fn conditions(case: &CaseFile, dimension: usize) -> Result<Vec<DynamicCondition>
                 ))
             }
         };
+        let velocity = c.kind == ConditionKind::Velocity;
         let values = specs
             .iter()
             .map(|v| match v {
-                ValueSpec::Number(x) if x.is_finite() => Ok(Some(*x)),
-                ValueSpec::Text(t) if t.trim() == "free" && c.kind == ConditionKind::Velocity => {
-                    Ok(None)
-                }
+                ValueSpec::Number(x) if x.is_finite() => Ok(Some(TimeFunction::Constant(*x))),
+                ValueSpec::Text(t) if velocity && t.trim() == "free" => Ok(None),
+                ValueSpec::Text(t) if velocity => velocity_of_time(t, &value_key).map(Some),
                 other => Err(InputError::key(
                     &value_key,
-                    format!(
-                        "{:?}: a dynamics condition takes numbers{}",
-                        other.text(),
-                        if c.kind == ConditionKind::Velocity {
-                            " or \"free\""
-                        } else {
-                            ""
-                        }
-                    ),
+                    format!("{:?}: tractions and stresses take numbers", other.text()),
                 )),
             })
             .collect::<Result<_, _>>()?;
@@ -380,6 +373,19 @@ fn conditions(case: &CaseFile, dimension: usize) -> Result<Vec<DynamicCondition>
         });
     }
     Ok(out)
+}
+
+/// A prescribed velocity component given as text: an expression of `t` only.
+fn velocity_of_time(text: &str, key: &str) -> Result<TimeFunction, InputError> {
+    let f =
+        Expression::parse(text).map_err(|err| InputError::key(key, format!("{text:?}: {err}")))?;
+    if let Some(name) = ["x", "y", "z"].into_iter().find(|name| f.uses(name)) {
+        return Err(InputError::key(
+            key,
+            format!("{text:?} uses {name}: a prescribed velocity is a number, \"free\" or an expression of t"),
+        ));
+    }
+    Ok(TimeFunction::OfTime(f))
 }
 
 fn probes(case: &CaseFile, dimension: usize) -> Result<Vec<ProbeSettings>, InputError> {

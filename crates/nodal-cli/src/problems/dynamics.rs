@@ -408,16 +408,21 @@ fn loads<const D: usize>(
                         format!("{:?} holds no particle at spacing {spacing}", c.region),
                     ));
                 }
-                let mut velocity = [None; D];
+                let mut velocity: [_; D] = std::array::from_fn(|_| None);
                 for (slot, v) in velocity.iter_mut().zip(&c.values) {
-                    *slot = *v;
+                    slot.clone_from(v);
                 }
                 loads
                     .prescribed
                     .push(PrescribedVelocity { nodes, velocity });
             }
             _ => {
-                let values: Vec<f64> = c.values.iter().map(|v| v.unwrap_or(0.0)).collect();
+                // Tractions and stresses are constants (checked by the settings).
+                let values: Vec<f64> = c
+                    .values
+                    .iter()
+                    .map(|v| v.as_ref().map_or(0.0, |f| f.at(0.0)))
+                    .collect();
                 let loaded: Vec<usize> = nodes
                     .into_iter()
                     .filter(|&i| terms[i].norm() > 0.0)
