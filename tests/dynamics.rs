@@ -177,6 +177,10 @@ fn bad_dynamics_input_is_named() {
             "dynamics.initial_velocity.length",
         ),
         ("dynamics.poisson=0.5", "dynamics.poisson"),
+        (
+            "dynamics.artificial_viscosity={alpha=-1.0}",
+            "dynamics.artificial_viscosity.alpha",
+        ),
         ("study.spacings=[0.004, 0.002]", "study"),
     ] {
         let out = tempfile::tempdir().unwrap();

@@ -30,6 +30,7 @@ pub mod modes;
 pub mod probe;
 pub mod simulation;
 pub mod stability;
+pub mod viscosity;
 
 pub use error::DynamicsError;
 pub use loads::{Loads, PrescribedVelocity, TimeFunction};
@@ -37,3 +38,4 @@ pub use modes::cantilever_bending;
 pub use probe::{Probe, Quantity, ZeroCrossings};
 pub use simulation::{Energies, Saved, Settings, Simulation, State};
 pub use updated::{UpdatedLagrangian, UpdatedOptions};
+pub use viscosity::{ArtificialViscosity, ViscosityCoefficients};

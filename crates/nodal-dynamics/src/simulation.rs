@@ -11,6 +11,7 @@ use crate::formulation::Formulation;
 use crate::loads::{external_forces, Loads, Prescribed};
 use crate::material::Material;
 use crate::tensor::determinant;
+use crate::viscosity::ArtificialViscosity;
 
 /// Numerical settings of a run.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -89,6 +90,8 @@ pub struct Simulation<const D: usize> {
     pub material: Material,
     /// Contact between bodies, if any.
     pub contact: Option<Contact<D>>,
+    /// Artificial viscosity, if any (set by [`with_viscosity`](Self::with_viscosity)).
+    pub viscosity: Option<ArtificialViscosity<D>>,
     /// Numerical settings.
     pub settings: Settings<D>,
     /// The current state.
@@ -138,6 +141,7 @@ impl<const D: usize> Simulation<D> {
             formulation,
             material,
             contact,
+            viscosity: None,
             settings,
             state,
             energies: Energies::default(),
@@ -186,6 +190,18 @@ impl<const D: usize> Simulation<D> {
         };
         simulation.initial_energy = saved.initial_energy;
         simulation
+    }
+
+    /// The same run with an artificial viscosity, whose force joins the internal ones and whose
+    /// work (dissipation, `≤ 0`) the energy balance counts with the external work. The forces
+    /// are evaluated again; the energies are unchanged (the viscosity stores none). After
+    /// [`resume`](Self::resume) the first force sees the full-step velocities instead of the
+    /// half-step ones of an uninterrupted run, so such a restart is not bit for bit.
+    pub fn with_viscosity(mut self, viscosity: ArtificialViscosity<D>) -> Self {
+        self.viscosity = Some(viscosity);
+        self.evaluate(0.0);
+        self.sums = self.node_sums();
+        self
     }
 
     /// The wave speed of the CFL condition, `c = √(c_d² + c_hg²)`: the dilatational one
@@ -270,7 +286,7 @@ impl<const D: usize> Simulation<D> {
     }
 
     /// The force that the prescribed velocities exert on the body, per node (zero elsewhere):
-    /// on a prescribed component, minus the internal and external forces there.
+    /// on a prescribed component, minus the internal, viscous and external forces there.
     pub fn reactions(&self) -> Vec<Point<D>> {
         (0..self.len()).map(|i| self.reaction(i)).collect()
     }
@@ -280,6 +296,9 @@ impl<const D: usize> Simulation<D> {
         for c in 0..D {
             if self.prescribed.is_prescribed(i, c) {
                 r[c] = -(self.formulation.forces()[i][c] + self.external[i][c]);
+                if let Some(viscosity) = &self.viscosity {
+                    r[c] -= viscosity.force[i][c];
+                }
             }
         }
         r
@@ -305,18 +324,29 @@ impl<const D: usize> Simulation<D> {
         self.formulation.min_pair_distance(&self.state.positions)
     }
 
-    /// Internal and contact forces at the current positions, reached by a drift of `dt`, then
-    /// `a_i = (f_i + f_i^contact + f_i^ext)/m_i` (zero on prescribed components).
+    /// Internal, contact and viscous forces at the current positions, reached by a drift of `dt`
+    /// (the viscous ones with the current velocities: the half-step ones within a step), then
+    /// `a_i = (f_i + f_i^contact + f_i^visc + f_i^ext)/m_i` (zero on prescribed components).
     fn evaluate(&mut self, dt: f64) {
         self.formulation
             .evaluate(&self.state.positions, &self.state.velocities, dt);
         if let Some(contact) = &mut self.contact {
             contact.evaluate(&self.state.positions);
         }
+        if let Some(viscosity) = &mut self.viscosity {
+            let formulation = &self.formulation;
+            viscosity.evaluate(
+                &self.state.positions,
+                &self.state.velocities,
+                formulation.masses(),
+                formulation.deformation(),
+            );
+        }
         let formulation = &self.formulation;
         let (forces, external, masses) =
             (formulation.forces(), &self.external, formulation.masses());
         let contact = self.contact.as_ref().map(|c| c.force.as_slice());
+        let viscous = self.viscosity.as_ref().map(|v| v.force.as_slice());
         let prescribed = &self.prescribed;
         self.acceleration
             .par_iter_mut()
@@ -325,6 +355,9 @@ impl<const D: usize> Simulation<D> {
                 let mut total = forces[i] + external[i];
                 if let Some(contact) = contact {
                     total += contact[i];
+                }
+                if let Some(viscous) = viscous {
+                    total += viscous[i];
                 }
                 *a = total / masses[i];
                 for c in 0..D {
@@ -342,6 +375,7 @@ impl<const D: usize> Simulation<D> {
         let bounds = self.settings.bounds.as_ref();
         let (masses, energies) = (self.formulation.masses(), self.formulation.energies());
         let nonconservative = self.formulation.nonconservative_forces();
+        let viscosity = self.viscosity.as_ref();
         let contact = self.contact.as_ref();
         let chunk = |range: std::ops::Range<usize>| {
             let mut sums = NodeSums::default();
@@ -361,6 +395,9 @@ impl<const D: usize> Simulation<D> {
                 sums.power += (self.external[i] + self.reaction(i)).dot(v);
                 if let Some(f) = nonconservative {
                     sums.power += f[i].dot(v);
+                }
+                if let Some(viscosity) = viscosity {
+                    sums.power += viscosity.force[i].dot(v);
                 }
                 sums.speed = sums.speed.max(speed_squared);
                 let first = |slot: &mut Option<usize>, bad: bool| {

@@ -36,6 +36,8 @@ pub struct DynamicsSection {
     /// Monaghan–Gray artificial stress (updated Lagrangian).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub artificial_stress: Option<ArtificialStressSpec>,
+    /// Monaghan–Gingold artificial viscosity `(α, β)`.
+    pub artificial_viscosity: Option<ArtificialViscositySpec>,
     /// Neighbour-list skin over the support (updated Lagrangian).
     #[serde(default = "default_skin")]
     pub skin: f64,
@@ -75,6 +77,22 @@ pub struct ArtificialStressSpec {
     /// `n`.
     #[serde(default = "default_exponent")]
     pub exponent: f64,
+}
+
+/// `dynamics.artificial_viscosity`.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ArtificialViscositySpec {
+    /// `α`.
+    #[serde(default = "one")]
+    pub alpha: f64,
+    /// `β`.
+    #[serde(default = "two")]
+    pub beta: f64,
+}
+
+fn two() -> f64 {
+    2.0
 }
 
 fn default_epsilon() -> f64 {

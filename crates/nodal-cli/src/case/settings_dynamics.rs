@@ -2,7 +2,7 @@
 //! conditions and probes. Every error names its key.
 
 use nodal_core::expression::Expression;
-use nodal_dynamics::{Material, MaterialModel, TimeFunction};
+use nodal_dynamics::{Material, MaterialModel, TimeFunction, ViscosityCoefficients};
 
 use super::schema::{
     CaseFile, ConditionKind, DynamicsSection, FormulationName, GradientName, MaterialName,
@@ -73,6 +73,8 @@ pub struct DynamicsSettings {
     pub skin: f64,
     /// `dynamics.artificial_stress`: `(ε, n)`.
     pub artificial_stress: Option<(f64, f64)>,
+    /// `dynamics.artificial_viscosity`: `(α, β)`.
+    pub artificial_viscosity: Option<ViscosityCoefficients>,
     /// `dynamics.hourglass`.
     pub hourglass: f64,
     /// `dynamics.damping`.
@@ -218,6 +220,16 @@ impl DynamicsSettings {
                         positive("dynamics.artificial_stress.epsilon", a.epsilon)?,
                         positive("dynamics.artificial_stress.exponent", a.exponent)?,
                     ))
+                })
+                .transpose()?,
+            artificial_viscosity: s
+                .artificial_viscosity
+                .as_ref()
+                .map(|a| {
+                    Ok::<_, InputError>(ViscosityCoefficients {
+                        alpha: non_negative("dynamics.artificial_viscosity.alpha", a.alpha)?,
+                        beta: non_negative("dynamics.artificial_viscosity.beta", a.beta)?,
+                    })
                 })
                 .transpose()?,
             hourglass: non_negative("dynamics.hourglass", s.hourglass)?,

@@ -16,9 +16,9 @@ use nodal_core::kernel::Kernel;
 use nodal_core::volume::{Dim, VoronoiCellsIn};
 use nodal_core::Point;
 use nodal_dynamics::{
-    bodies, cantilever_bending, cauchy_stress, Body, Contact, Formulation, Loads,
-    PrescribedVelocity, Probe, Quantity, Settings as Numerics, Simulation, Tensor, TotalLagrangian,
-    UpdatedLagrangian, UpdatedOptions,
+    bodies, cantilever_bending, cauchy_stress, ArtificialViscosity, Body, Contact, Formulation,
+    Loads, PrescribedVelocity, Probe, Quantity, Settings as Numerics, Simulation, Tensor,
+    TotalLagrangian, UpdatedLagrangian, UpdatedOptions,
 };
 use nodal_elliptic::voigt_pairs;
 
@@ -171,6 +171,18 @@ where
             stiffness * young * finest.powi(D as i32 - 2),
         )
     });
+    // The artificial viscosity on the reference stencils, ∇W at the current positions.
+    let viscous = |simulation: Simulation<D>| match dynamics.artificial_viscosity {
+        Some(coefficients) => simulation.with_viscosity(ArtificialViscosity::new(
+            coefficients,
+            disc.neighbours.clone(),
+            *kernel,
+            finest,
+            dynamics.material.wave_speed(),
+            dynamics.material.density,
+        )),
+        None => simulation,
+    };
     let end_time = dynamics.end_time;
     let mut output_seconds = 0.0;
     let mut write_scheduled = |simulation: &Simulation<D>, file: &str, series: &mut Series| {
@@ -218,26 +230,26 @@ where
         for (record, probe) in saved.probes.iter().zip(&mut probes) {
             record.restore(probe);
         }
-        let simulation = Simulation::resume(
+        let simulation = viscous(Simulation::resume(
             formulation(body),
             dynamics.material,
             contact.clone(),
             &loads,
             numerics,
             saved.saved(),
-        );
+        ));
         let series = Series::resume(directory, &settings.name, saved.series.clone());
         (simulation, series, saved.history, saved.frame)
     } else {
         let velocities = initial_velocities(&body.reference, &dynamics.initial_velocity);
-        let simulation = Simulation::new(
+        let simulation = viscous(Simulation::new(
             formulation(body),
             dynamics.material,
             contact.clone(),
             &loads,
             numerics,
             velocities,
-        );
+        ));
         std::fs::create_dir_all(directory)
             .with_context(|| format!("cannot create {}", directory.display()))?;
         write_resolved_case(case, directory)?;
