@@ -36,8 +36,8 @@ pub trait Formulation<const D: usize>: Send + Sync + std::fmt::Debug {
         None
     }
     /// A bound on the highest frequency `ω_hg` of the hourglass control
-    /// ([`hourglass_frequency`](crate::stability::hourglass_frequency)), which the CFL condition
-    /// adds to the elastic waves; 0 without the control.
+    /// ([`stability::hourglass_frequency`](crate::stability::hourglass_frequency)), which the
+    /// CFL condition adds to the elastic waves; 0 without the control.
     fn hourglass_frequency(&self) -> f64 {
         0.0
     }
