@@ -23,7 +23,7 @@ use nodal::core::operator::GradientKind;
 use nodal::core::Point;
 use nodal::dynamics::{
     cantilever_bending, Body, Formulation, Loads, Material, MaterialModel, PrescribedVelocity,
-    Settings, Simulation, TotalLagrangian, UpdatedLagrangian, UpdatedOptions,
+    Settings, Simulation, TimeFunction, TotalLagrangian, UpdatedLagrangian, UpdatedOptions,
 };
 
 /// The oscillating plate at spacing `h`, released with `V_f = 0.05`, after 50 steps, in the
@@ -65,7 +65,10 @@ fn plate(h: f64, updated: bool) -> Simulation<2> {
     let loads = Loads {
         prescribed: vec![PrescribedVelocity {
             nodes: clamp,
-            velocity: [Some(0.0), Some(0.0)],
+            velocity: [
+                Some(TimeFunction::Constant(0.0)),
+                Some(TimeFunction::Constant(0.0)),
+            ],
         }],
         ..Loads::default()
     };

@@ -29,10 +29,13 @@ pub mod loads;
 pub mod modes;
 pub mod probe;
 pub mod simulation;
+pub mod stability;
+pub mod viscosity;
 
 pub use error::DynamicsError;
-pub use loads::{Loads, PrescribedVelocity};
+pub use loads::{Loads, PrescribedVelocity, TimeFunction};
 pub use modes::cantilever_bending;
 pub use probe::{Probe, Quantity, ZeroCrossings};
 pub use simulation::{Energies, Saved, Settings, Simulation, State};
 pub use updated::{UpdatedLagrangian, UpdatedOptions};
+pub use viscosity::{ArtificialViscosity, ViscosityCoefficients};

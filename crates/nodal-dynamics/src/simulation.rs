@@ -8,16 +8,19 @@ use nodal_core::Point;
 use crate::contact::Contact;
 use crate::error::{coordinates, DynamicsError};
 use crate::formulation::Formulation;
-use crate::loads::{external_forces, prescribed_table, Loads};
+use crate::loads::{external_forces, Loads, Prescribed};
 use crate::material::Material;
 use crate::tensor::determinant;
+use crate::viscosity::ArtificialViscosity;
 
 /// Numerical settings of a run.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Settings<const D: usize> {
     /// Nominal particle spacing `h` (length), the length of the CFL condition.
     pub spacing: f64,
-    /// CFL number: `Δt = cfl · h / (c + max_i |v_i|)`, `c = √((λ + 2μ)/ρ₀)`.
+    /// CFL number: `Δt = cfl · h / (c + max_i |v_i|)`, `c = √(c_d² + c_hg²)`, the
+    /// dilatational wave speed `c_d = √((λ + 2μ)/ρ₀)` and the one of the hourglass control
+    /// `c_hg = h ω_hg / 2` ([`crate::stability`]).
     pub cfl: f64,
     /// A fixed time step instead of the CFL condition.
     pub time_step: Option<f64>,
@@ -50,8 +53,9 @@ pub struct Energies {
     pub kinetic: f64,
     /// Stored energy `U` (strain plus hourglass).
     pub stored: f64,
-    /// Work `W` of the external forces, of the prescribed velocities (reactions) and of the
-    /// forces that do not derive from `U` (a stabilisation).
+    /// Work `W` of the external forces, of the prescribed velocities (their reactions, and the
+    /// kinetic energy they give the prescribed components when they change with time) and of
+    /// the forces that do not derive from `U` (a stabilisation).
     pub external_work: f64,
     /// Energy `D` taken by the damping.
     pub dissipated: f64,
@@ -86,6 +90,8 @@ pub struct Simulation<const D: usize> {
     pub material: Material,
     /// Contact between bodies, if any.
     pub contact: Option<Contact<D>>,
+    /// Artificial viscosity, if any (set by [`with_viscosity`](Self::with_viscosity)).
+    pub viscosity: Option<ArtificialViscosity<D>>,
     /// Numerical settings.
     pub settings: Settings<D>,
     /// The current state.
@@ -94,7 +100,7 @@ pub struct Simulation<const D: usize> {
     pub energies: Energies,
     /// `E(0)`.
     pub initial_energy: f64,
-    prescribed: Vec<[Option<f64>; D]>,
+    prescribed: Prescribed<D>,
     external: Vec<Point<D>>,
     acceleration: Vec<Point<D>>,
     previous: Vec<Point<D>>,
@@ -105,7 +111,7 @@ pub struct Simulation<const D: usize> {
 
 impl<const D: usize> Simulation<D> {
     /// Starts at rest in the reference configuration with `velocities` (prescribed components
-    /// are overwritten).
+    /// are overwritten by their values at `t = 0`).
     ///
     /// # Panics
     /// If `velocities` does not have one entry per node.
@@ -119,9 +125,12 @@ impl<const D: usize> Simulation<D> {
     ) -> Self {
         let n = formulation.reference().len();
         assert_eq!(velocities.len(), n, "initial velocities");
-        let prescribed = prescribed_table(loads, n);
+        let prescribed = Prescribed::new(loads, n);
         let external = external_forces(loads, formulation.masses());
-        apply_prescribed(&mut velocities, &prescribed);
+        let values = prescribed.values_at(0.0);
+        for (i, v) in velocities.iter_mut().enumerate() {
+            prescribed.apply(i, v, &values);
+        }
         let state = State {
             positions: formulation.reference().to_vec(),
             velocities,
@@ -132,6 +141,7 @@ impl<const D: usize> Simulation<D> {
             formulation,
             material,
             contact,
+            viscosity: None,
             settings,
             state,
             energies: Energies::default(),
@@ -182,12 +192,29 @@ impl<const D: usize> Simulation<D> {
         simulation
     }
 
-    /// The dilatational wave speed `c`.
-    pub fn wave_speed(&self) -> f64 {
-        self.material.wave_speed()
+    /// The same run with an artificial viscosity, whose force joins the internal ones and whose
+    /// work (dissipation, `≤ 0`) the energy balance counts with the external work. The forces
+    /// are evaluated again; the energies are unchanged (the viscosity stores none). After
+    /// [`resume`](Self::resume) the first force sees the full-step velocities instead of the
+    /// half-step ones of an uninterrupted run, so such a restart is not bit for bit.
+    pub fn with_viscosity(mut self, viscosity: ArtificialViscosity<D>) -> Self {
+        self.viscosity = Some(viscosity);
+        self.evaluate(0.0);
+        self.sums = self.node_sums();
+        self
     }
 
-    /// The next time step: fixed, or `cfl · h / (c + max_i |v_i|)`.
+    /// The wave speed of the CFL condition, `c = √(c_d² + c_hg²)`: the dilatational one
+    /// `c_d = √((λ + 2μ)/ρ₀)` and the one of the hourglass control `c_hg = h ω_hg / 2`, from the
+    /// bound `ω_hg` of [`Formulation::hourglass_frequency`] ([`crate::stability`]); `c = c_d`
+    /// exactly without the control.
+    pub fn wave_speed(&self) -> f64 {
+        let hourglass = 0.5 * self.settings.spacing * self.formulation.hourglass_frequency();
+        self.material.wave_speed().hypot(hourglass)
+    }
+
+    /// The next time step: fixed, or `cfl · h / (c + max_i |v_i|)` with `c` the
+    /// [`wave_speed`](Self::wave_speed).
     pub fn time_step(&self) -> f64 {
         self.settings.time_step.unwrap_or_else(|| {
             self.settings.cfl * self.settings.spacing / (self.wave_speed() + self.sums.speed)
@@ -195,7 +222,10 @@ impl<const D: usize> Simulation<D> {
     }
 
     /// Advances one step of `Δt` = [`time_step`](Self::time_step): half kick, drift, forces,
-    /// half kick. Damping is integrated semi-implicitly.
+    /// half kick. Damping is integrated semi-implicitly. A prescribed component takes its value
+    /// `v̂(t + Δt/2)` for the drift and `v̂(t + Δt)` after the second kick, so its position
+    /// follows `x(t + Δt) = x(t) + Δt v̂(t + Δt/2)`, the midpoint rule of `∫ v̂ dt` (exact when
+    /// `v̂` is linear in `t` over the step); its reaction's power enters the work as before.
     ///
     /// # Errors
     /// [`DynamicsError`] when the new state is not finite, inverted, out of bounds or its energy
@@ -206,6 +236,7 @@ impl<const D: usize> Simulation<D> {
         let kinetic_before = self.sums.kinetic;
         let (positions, velocities) = (&mut self.state.positions, &mut self.state.velocities);
         let (acceleration, prescribed) = (&self.acceleration, &self.prescribed);
+        let values = prescribed.values_at(self.state.time + 0.5 * dt);
         positions
             .par_iter_mut()
             .zip(velocities.par_iter_mut())
@@ -214,21 +245,25 @@ impl<const D: usize> Simulation<D> {
             .for_each(|(i, ((x, v), previous))| {
                 *previous = *x;
                 *v = *v * (1.0 - 0.5 * damping * dt) + acceleration[i] * (0.5 * dt);
-                apply_prescribed_one(v, &prescribed[i]);
+                prescribed.apply(i, v, &values);
                 *x += *v * dt;
             });
         self.evaluate(dt);
         let (velocities, acceleration) = (&mut self.state.velocities, &self.acceleration);
         let prescribed = &self.prescribed;
+        let values = prescribed.values_at(self.state.time + dt);
         velocities.par_iter_mut().enumerate().for_each(|(i, v)| {
             *v = (*v + acceleration[i] * (0.5 * dt)) / (1.0 + 0.5 * damping * dt);
-            apply_prescribed_one(v, &prescribed[i]);
+            prescribed.apply(i, v, &values);
         });
         self.state.time += dt;
         self.state.step += 1;
-        let power_before = self.sums.power;
+        let before = self.sums;
         self.sums = self.node_sums();
-        self.energies.external_work += 0.5 * dt * (power_before + self.sums.power);
+        // The reactions' power (trapezoidal rule) and, exactly, the kinetic energy the prescribed
+        // components gain when their velocity changes with time.
+        self.energies.external_work += 0.5 * dt * (before.power + self.sums.power)
+            + (self.sums.prescribed_kinetic - before.prescribed_kinetic);
         self.energies.dissipated += dt * damping * (kinetic_before + self.sums.kinetic);
         self.energies.kinetic = self.sums.kinetic;
         self.energies.stored = self.sums.stored;
@@ -251,16 +286,19 @@ impl<const D: usize> Simulation<D> {
     }
 
     /// The force that the prescribed velocities exert on the body, per node (zero elsewhere):
-    /// on a prescribed component, minus the internal and external forces there.
+    /// on a prescribed component, minus the internal, viscous and external forces there.
     pub fn reactions(&self) -> Vec<Point<D>> {
         (0..self.len()).map(|i| self.reaction(i)).collect()
     }
 
     fn reaction(&self, i: usize) -> Point<D> {
         let mut r = Point::<D>::zeros();
-        for (c, value) in self.prescribed[i].iter().enumerate() {
-            if value.is_some() {
+        for c in 0..D {
+            if self.prescribed.is_prescribed(i, c) {
                 r[c] = -(self.formulation.forces()[i][c] + self.external[i][c]);
+                if let Some(viscosity) = &self.viscosity {
+                    r[c] -= viscosity.force[i][c];
+                }
             }
         }
         r
@@ -286,18 +324,29 @@ impl<const D: usize> Simulation<D> {
         self.formulation.min_pair_distance(&self.state.positions)
     }
 
-    /// Internal and contact forces at the current positions, reached by a drift of `dt`, then
-    /// `a_i = (f_i + f_i^contact + f_i^ext)/m_i` (zero on prescribed components).
+    /// Internal, contact and viscous forces at the current positions, reached by a drift of `dt`
+    /// (the viscous ones with the current velocities: the half-step ones within a step), then
+    /// `a_i = (f_i + f_i^contact + f_i^visc + f_i^ext)/m_i` (zero on prescribed components).
     fn evaluate(&mut self, dt: f64) {
         self.formulation
             .evaluate(&self.state.positions, &self.state.velocities, dt);
         if let Some(contact) = &mut self.contact {
             contact.evaluate(&self.state.positions);
         }
+        if let Some(viscosity) = &mut self.viscosity {
+            let formulation = &self.formulation;
+            viscosity.evaluate(
+                &self.state.positions,
+                &self.state.velocities,
+                formulation.masses(),
+                formulation.deformation(),
+            );
+        }
         let formulation = &self.formulation;
         let (forces, external, masses) =
             (formulation.forces(), &self.external, formulation.masses());
         let contact = self.contact.as_ref().map(|c| c.force.as_slice());
+        let viscous = self.viscosity.as_ref().map(|v| v.force.as_slice());
         let prescribed = &self.prescribed;
         self.acceleration
             .par_iter_mut()
@@ -307,9 +356,12 @@ impl<const D: usize> Simulation<D> {
                 if let Some(contact) = contact {
                     total += contact[i];
                 }
+                if let Some(viscous) = viscous {
+                    total += viscous[i];
+                }
                 *a = total / masses[i];
-                for (c, value) in prescribed[i].iter().enumerate() {
-                    if value.is_some() {
+                for c in 0..D {
+                    if prescribed.is_prescribed(i, c) {
                         a[c] = 0.0;
                     }
                 }
@@ -323,6 +375,7 @@ impl<const D: usize> Simulation<D> {
         let bounds = self.settings.bounds.as_ref();
         let (masses, energies) = (self.formulation.masses(), self.formulation.energies());
         let nonconservative = self.formulation.nonconservative_forces();
+        let viscosity = self.viscosity.as_ref();
         let contact = self.contact.as_ref();
         let chunk = |range: std::ops::Range<usize>| {
             let mut sums = NodeSums::default();
@@ -330,6 +383,11 @@ impl<const D: usize> Simulation<D> {
                 let (x, v) = (&state.positions[i], &state.velocities[i]);
                 let speed_squared = v.norm_squared();
                 sums.kinetic += 0.5 * masses[i] * speed_squared;
+                for c in 0..D {
+                    if self.prescribed.is_prescribed(i, c) {
+                        sums.prescribed_kinetic += 0.5 * masses[i] * v[c] * v[c];
+                    }
+                }
                 sums.stored += energies[i];
                 if let Some(contact) = contact {
                     sums.stored += contact.energy[i];
@@ -337,6 +395,9 @@ impl<const D: usize> Simulation<D> {
                 sums.power += (self.external[i] + self.reaction(i)).dot(v);
                 if let Some(f) = nonconservative {
                     sums.power += f[i].dot(v);
+                }
+                if let Some(viscosity) = viscosity {
+                    sums.power += viscosity.force[i].dot(v);
                 }
                 sums.speed = sums.speed.max(speed_squared);
                 let first = |slot: &mut Option<usize>, bad: bool| {
@@ -438,6 +499,8 @@ const CHUNK: usize = 4096;
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 struct NodeSums {
     kinetic: f64,
+    /// `½ Σ m_i v_ic²` over the prescribed components.
+    prescribed_kinetic: f64,
     stored: f64,
     power: f64,
     /// `max_i |v_i|` (squared until the final combination).
@@ -453,6 +516,7 @@ impl NodeSums {
     fn combine(self, later: Self) -> Self {
         Self {
             kinetic: self.kinetic + later.kinetic,
+            prescribed_kinetic: self.prescribed_kinetic + later.prescribed_kinetic,
             stored: self.stored + later.stored,
             power: self.power + later.power,
             speed: self.speed.max(later.speed),
@@ -466,18 +530,4 @@ impl NodeSums {
 
 fn is_finite<const D: usize>(p: &Point<D>) -> bool {
     p.iter().all(|c| c.is_finite())
-}
-
-fn apply_prescribed<const D: usize>(velocities: &mut [Point<D>], table: &[[Option<f64>; D]]) {
-    for (v, p) in velocities.iter_mut().zip(table) {
-        apply_prescribed_one(v, p);
-    }
-}
-
-fn apply_prescribed_one<const D: usize>(v: &mut Point<D>, prescribed: &[Option<f64>; D]) {
-    for (c, value) in prescribed.iter().enumerate() {
-        if let Some(value) = value {
-            v[c] = *value;
-        }
-    }
 }
