@@ -8,7 +8,7 @@ use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Through
 use nodal::core::cloud::{generate, BoundaryMode, CloudSpec, Layout, PointCloud};
 use nodal::core::geometry::{Cuboid, Sdf};
 use nodal::core::kernel::{Kernel, KernelKind};
-use nodal::core::neighbours::{find_neighbours, Neighbours, SearchMethod};
+use nodal::core::neighbours::{find_neighbours, Bodies, Neighbours, SearchMethod};
 use nodal::core::operator::{
     build_gradient, compatibility_vectors, correct_approximate, correct_exact, reverse_pairs,
     Gradient, GradientKind, PairKernels,
@@ -43,8 +43,9 @@ where
     let kernels = PairKernels::new(&cloud.points, &neighbours, &kernel);
     let wide = find_neighbours(&cloud.points, 3.2 * h, SearchMethod::CellList, true).unwrap();
     let cells = Dim::<D>::voronoi_cells(&cloud.points, &wide, domain, 4, &[], None).unwrap();
+    let bodies = Bodies::new(&neighbours);
     let boundary =
-        node_boundary_terms(&cloud.points, &cells.boundary, cells.volumes.iter().sum()).unwrap();
+        node_boundary_terms(&cloud.points, &cells.boundary, &bodies, &cells.volumes).unwrap();
     let volumes = cells.volumes;
     let gradient = build_gradient(
         GradientKind::Rsph1,

@@ -9,39 +9,13 @@
 
 use rayon::prelude::*;
 
-use nodal_core::neighbours::{CellList, Neighbours};
+use nodal_core::neighbours::CellList;
 use nodal_core::Point;
-
-/// The body of every particle: the connected components of the stencil graph `neighbours`
-/// (numbered from 0 in order of their lowest particle).
-pub fn bodies(neighbours: &Neighbours) -> Vec<u32> {
-    let n = neighbours.node_count();
-    let mut body = vec![u32::MAX; n];
-    let mut count = 0;
-    let mut stack = Vec::new();
-    for start in 0..n {
-        if body[start] != u32::MAX {
-            continue;
-        }
-        body[start] = count;
-        stack.push(start);
-        while let Some(i) = stack.pop() {
-            for &j in neighbours.neighbours(i) {
-                if body[j as usize] == u32::MAX {
-                    body[j as usize] = count;
-                    stack.push(j as usize);
-                }
-            }
-        }
-        count += 1;
-    }
-    body
-}
 
 /// The contact penalty between bodies.
 #[derive(Clone, Debug)]
 pub struct Contact<const D: usize> {
-    /// Body of each particle.
+    /// Body of each particle ([`Bodies`](nodal_core::neighbours::Bodies)).
     pub bodies: Vec<u32>,
     /// Contact distance `d`.
     pub distance: f64,
@@ -104,6 +78,7 @@ impl<const D: usize> Contact<D> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nodal_core::neighbours::Bodies;
 
     #[test]
     fn two_separate_clusters_are_two_bodies_and_repel_only_across() {
@@ -114,7 +89,7 @@ mod tests {
             Point::<2>::new(0.35, 0.0),
         ];
         let nb = nodal_core::neighbours::brute_force(&x, 0.12);
-        let b = bodies(&nb);
+        let b = Bodies::new(&nb).of;
         assert_eq!(b, vec![0, 0, 1, 1]);
         let mut contact = Contact::new(b, 0.2, 10.0);
         contact.evaluate(&x);

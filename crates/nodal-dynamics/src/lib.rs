@@ -20,7 +20,7 @@ pub mod tensor;
 pub mod updated;
 
 pub use body::{Body, Pair};
-pub use contact::{bodies, Contact};
+pub use contact::Contact;
 pub use forces::Forces;
 pub use formulation::{Formulation, TotalLagrangian};
 pub use material::{cauchy_stress, Material, MaterialModel, Tensor};

@@ -16,9 +16,9 @@ use nodal_core::kernel::Kernel;
 use nodal_core::volume::{Dim, VoronoiCellsIn};
 use nodal_core::Point;
 use nodal_dynamics::{
-    bodies, cantilever_bending, cauchy_stress, Body, Contact, Formulation, Loads,
-    PrescribedVelocity, Probe, Quantity, Settings as Numerics, Simulation, Tensor, TotalLagrangian,
-    UpdatedLagrangian, UpdatedOptions,
+    cantilever_bending, cauchy_stress, Body, Contact, Formulation, Loads, PrescribedVelocity,
+    Probe, Quantity, Settings as Numerics, Simulation, Tensor, TotalLagrangian, UpdatedLagrangian,
+    UpdatedOptions,
 };
 use nodal_elliptic::voigt_pairs;
 
@@ -159,8 +159,8 @@ where
             )),
         }
     };
-    let body_of = bodies(&disc.neighbours);
-    let body_count = body_of.iter().max().map_or(0, |b| b + 1);
+    let body_of = &disc.bodies.of;
+    let body_count = disc.bodies.count;
     let contact = dynamics.contact.map(|(distance, stiffness)| {
         let young = dynamics.material.mu
             * (3.0 * dynamics.material.lambda + 2.0 * dynamics.material.mu)
@@ -317,15 +317,9 @@ where
         simulation.min_pair_distance() / finest,
     );
     metrics.insert("compat_error_l2".into(), disc.compatibility.l2);
-    metrics.insert("bodies".into(), f64::from(body_count));
+    metrics.insert("bodies".into(), body_count as f64);
     if body_count > 1 {
-        body_metrics(
-            &mut metrics,
-            &simulation,
-            &body_of,
-            body_count as usize,
-            finest,
-        );
+        body_metrics(&mut metrics, &simulation, body_of, body_count, finest);
     }
     metrics.insert("nodes".into(), cloud.len() as f64);
     metrics.insert(

@@ -8,7 +8,7 @@ use crate::embedded::{
     embedded_compatibility_vectors, lattice_outside_sites, matrix_volumes, BoundaryPoints,
 };
 use crate::geometry::Sdf;
-use crate::neighbours::Neighbours;
+use crate::neighbours::{Bodies, Neighbours};
 use crate::operator::{compatibility_vectors, Gradient};
 use crate::volume::{node_boundary_terms, NodeBoundary, VoronoiCells};
 use crate::Point;
@@ -28,14 +28,17 @@ pub enum BoundaryChoice {
 }
 
 /// The boundary discretisation of a run, each model changed by the least amount that makes its
-/// geometric precondition exact (without it no consistent gradient can be compatible):
+/// geometric precondition exact on every body (connected part of the stencil graph,
+/// [`Bodies`]; without it no consistent gradient can be compatible):
 /// - **terms at nodes** (fitted clouds, and embedded ones with [`BoundaryChoice::Nodes`]):
 ///   `Γ_j = ∫_{∂Ω ∩ cell_j} n dS` from the Voronoi cells clipped by Ω;
-///   `C_j = Σ_i V_i A_ij − Γ_j`; precondition `Σ_j Γ_j = 0`, `Σ_j Γ_j ⊗ x_j = (Σ_i V_i) I`;
+///   `C_j = Σ_i V_i A_ij − Γ_j`; precondition `Σ_{j∈B_k} Γ_j = 0`,
+///   `Σ_{j∈B_k} Γ_j ⊗ x_j = (Σ_{i∈B_k} V_i) I` on every body `B_k`;
 /// - **boundary points** (embedded clouds, the default): `b = (i, o)` where the segment from an
 ///   inside node to a removed lattice site crosses ∂Ω, boundary values extrapolated
 ///   `u_b = u_i + ∇_i u·(x_b − x_i)`, matrix volumes `M_i = V_i I − Σ_{b∈B(i)} Γ_b ⊗ (x_b − x_i)`,
-///   `C_j = Σ_i M_i A_ij − Σ_{b∈B(j)} Γ_b` (`METHOD.md` §4, Fougeron & Aubry, CMAME 2019).
+///   `C_j = Σ_i M_i A_ij − Σ_{b∈B(j)} Γ_b` (`METHOD.md` §4, Fougeron & Aubry, CMAME 2019); the
+///   same precondition over the boundary points of each body.
 #[derive(Clone, Debug, PartialEq)]
 pub enum BoundaryModel<const D: usize> {
     /// Terms `Γ_j` carried by nodes.
@@ -48,9 +51,9 @@ pub enum BoundaryModel<const D: usize> {
         matrix_volumes: Vec<SMatrix<f64, D, D>>,
         /// `Σ_{b∈B(j)} Γ_b` per node.
         node_vectors: Vec<Point<D>>,
-        /// Relative precondition gap before the fix.
+        /// Relative precondition gap before the fix (worst body).
         gap_before: f64,
-        /// Relative precondition gap after the fix.
+        /// Relative precondition gap after the fix (worst body).
         gap_after: f64,
     },
 }
@@ -58,7 +61,8 @@ pub enum BoundaryModel<const D: usize> {
 impl<const D: usize> BoundaryModel<D> {
     /// Builds the model: boundary points when `choice` is [`BoundaryChoice::Points`], the
     /// cloud has no boundary node and its lattice `spec` is known (the outside sites are the
-    /// removed lattice sites); terms at nodes otherwise.
+    /// removed lattice sites); terms at nodes otherwise. `bodies` are the connected parts of the
+    /// operator's stencil graph.
     ///
     /// # Errors
     /// Those of the outside sites, the pairing, the weight fix and the matrix volumes.
@@ -68,9 +72,9 @@ impl<const D: usize> BoundaryModel<D> {
         domain: &dyn Sdf<D>,
         cells: &VoronoiCells<D>,
         volumes: &[f64],
+        bodies: &Bodies,
         choice: BoundaryChoice,
     ) -> Result<Self, DiscretiseError> {
-        let total: f64 = volumes.iter().sum();
         match (spec, choice) {
             (Some(spec), BoundaryChoice::Points) if cloud.boundary_count() == 0 => {
                 let radius = PAIR_RADIUS_RATIO * cloud.spacing;
@@ -85,9 +89,9 @@ impl<const D: usize> BoundaryModel<D> {
                     &outside,
                     &radii,
                 )?;
-                let points = raw.fixed(total)?;
+                let points = raw.fixed(bodies, volumes)?;
                 let gap = |p: &BoundaryPoints<D>| {
-                    let g = p.precondition_gap(total);
+                    let g = p.precondition_gap(bodies, volumes);
                     g.zero_order.max(g.first_order)
                 };
                 let matrix_volumes = matrix_volumes(&cloud.points, volumes, &points)?;
@@ -102,7 +106,8 @@ impl<const D: usize> BoundaryModel<D> {
             _ => Ok(Self::Nodes(node_boundary_terms(
                 &cloud.points,
                 &cells.boundary,
-                total,
+                bodies,
+                volumes,
             )?)),
         }
     }

@@ -21,7 +21,8 @@ use crate::embedded::{correct_approximate_embedded, correct_exact_embedded};
 use crate::geometry::{Crack, Sdf};
 use crate::kernel::Kernel;
 use crate::neighbours::{
-    find_neighbours, find_neighbours_variable, remove_hidden_pairs, Neighbours, SearchMethod,
+    find_neighbours, find_neighbours_variable, remove_hidden_pairs, Bodies, Neighbours,
+    SearchMethod,
 };
 use crate::operator::volume_gradient;
 use crate::operator::{
@@ -100,6 +101,9 @@ pub struct CorrectionReport {
 pub struct Discretisation<const D: usize> {
     /// Stencils `N(i)` at the kernel support.
     pub neighbours: Neighbours,
+    /// The bodies: connected parts of the stencil graph, each corrected and given the
+    /// geometric precondition separately.
+    pub bodies: Bodies,
     /// `W_ij`, `∇W_ij` per pair.
     pub kernels: PairKernels<D>,
     /// The Voronoi cells clipped by Ω (boundary terms and measures come from them).
@@ -322,6 +326,7 @@ where
             PairKernels::variable(points, &neighbours, kernel, &supports)?
         }
     };
+    let bodies = Bodies::new(&neighbours);
     lap(&mut timings, "neighbours");
     let cells = voronoi_cells(cloud, &geometric, kernel.support(), scales, domain, spec)?;
     let (volumes, integrated_derivatives) = match spec.volumes {
@@ -338,10 +343,17 @@ where
             let terms: Vec<Point<D>> = (0..points.len())
                 .map(|i| -derivatives.translation_rate(&neighbours, i))
                 .collect();
-            let total = volumes.iter().sum();
-            BoundaryModel::Nodes(node_boundary_terms(points, &terms, total)?)
+            BoundaryModel::Nodes(node_boundary_terms(points, &terms, &bodies, &volumes)?)
         }
-        None => BoundaryModel::new(cloud, lattice, domain, &cells, &volumes, spec.boundary)?,
+        None => BoundaryModel::new(
+            cloud,
+            lattice,
+            domain,
+            &cells,
+            &volumes,
+            &bodies,
+            spec.boundary,
+        )?,
     };
     lap(&mut timings, "volumes");
     let gradient = if spec.gradient == GradientKind::Volume {
@@ -431,6 +443,7 @@ where
     lap(&mut timings, "correction");
     Ok(Discretisation {
         neighbours,
+        bodies,
         kernels,
         cells,
         volumes,

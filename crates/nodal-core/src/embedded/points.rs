@@ -6,8 +6,8 @@ use rayon::prelude::*;
 use super::weights::node_shares;
 use super::EmbeddedError;
 use crate::geometry::{crossing, normal, Sdf};
-use crate::neighbours::CellList;
-use crate::volume::{fix_boundary_weights, precondition_gap, PreconditionGap};
+use crate::neighbours::{Bodies, CellList};
+use crate::volume::{body_precondition_gap, fix_body_boundary_weights, PreconditionGap};
 use crate::Point;
 
 /// Boundary points `b = (i, o)` of an embedded cloud (`METHOD.md` §4; Fougeron & Aubry,
@@ -202,26 +202,54 @@ impl<const D: usize> BoundaryPoints<D> {
         m
     }
 
-    /// The gap to the geometric precondition `Σ_b Γ_b = 0`, `Σ_b Γ_b ⊗ x_b = V I`
-    /// ([`precondition_gap`]), `V = total_volume = Σ_i V_i`.
-    pub fn precondition_gap(&self, total_volume: f64) -> PreconditionGap {
-        // The three slices have one length by construction.
-        precondition_gap(&self.position, &self.measure, &self.normal, total_volume).unwrap_or(
-            PreconditionGap {
-                zero_order: f64::NAN,
-                first_order: f64::NAN,
-            },
+    /// The body of every point, that of its inside node `i(b)`.
+    ///
+    /// # Panics
+    /// If some `i(b)` is not a node of `bodies`.
+    fn point_bodies(&self, bodies: &Bodies) -> Vec<u32> {
+        self.inside.iter().map(|&i| bodies.of[i as usize]).collect()
+    }
+
+    /// The gap to the geometric precondition on every body `B_k` of `bodies` (a point belongs
+    /// to the body of `i(b)`), `Σ_{b∈B_k} Γ_b = 0`, `Σ_{b∈B_k} Γ_b ⊗ x_b = V_k I`,
+    /// `V_k = Σ_{i∈B_k} V_i` from the nodal `volumes`: the worst body
+    /// ([`body_precondition_gap`]).
+    ///
+    /// # Panics
+    /// If `volumes` or `bodies` do not describe the nodes of the points.
+    pub fn precondition_gap(&self, bodies: &Bodies, volumes: &[f64]) -> PreconditionGap {
+        let point_bodies = self.point_bodies(bodies);
+        // The slices have one length by construction and every body is < bodies.count.
+        body_precondition_gap(
+            &self.position,
+            &self.measure,
+            &self.normal,
+            &point_bodies,
+            &bodies.sums(volumes),
         )
+        .unwrap_or(PreconditionGap {
+            zero_order: f64::NAN,
+            first_order: f64::NAN,
+        })
     }
 
     /// The same points with the minimal-norm change of the `s_b` that makes the geometric
-    /// precondition exact ([`fix_boundary_weights`], `METHOD.md` §1).
+    /// precondition exact on every body of `bodies` ([`fix_body_boundary_weights`],
+    /// `METHOD.md` §1; `volumes` as in [`precondition_gap`](Self::precondition_gap)).
     ///
     /// # Errors
-    /// [`EmbeddedError::Volume`] if the constraints cannot be met.
-    pub fn fixed(&self, total_volume: f64) -> Result<Self, EmbeddedError> {
-        let measure =
-            fix_boundary_weights(&self.position, &self.measure, &self.normal, total_volume)?;
+    /// [`EmbeddedError::Volume`] if the constraints of some body cannot be met.
+    ///
+    /// # Panics
+    /// If `volumes` or `bodies` do not describe the nodes of the points.
+    pub fn fixed(&self, bodies: &Bodies, volumes: &[f64]) -> Result<Self, EmbeddedError> {
+        let measure = fix_body_boundary_weights(
+            &self.position,
+            &self.measure,
+            &self.normal,
+            &self.point_bodies(bodies),
+            &bodies.sums(volumes),
+        )?;
         Ok(Self {
             measure,
             ..self.clone()

@@ -6,12 +6,14 @@
 //!   `|x_j − x_i| < (H_i + H_j)/2`;
 //! * [`brute_force`], [`brute_force_variable`] — the `O(N²)` references;
 //! * [`remove_hidden_pairs`] — the visibility criterion: no pair across a crack;
-//! * [`CellList`], [`KdTreeSearch`] — reusable search structures (build once, query any point).
+//! * [`CellList`], [`KdTreeSearch`] — reusable search structures (build once, query any point);
+//! * [`Bodies`] — the connected components of the stencil graph.
 //!
 //! Every method evaluates the same floating-point predicate `(x_j − x_i).norm_squared() < H²`
 //! (or `< ((H_i + H_j)/2)²`), so all results are equal as values of [`Neighbours`], including
 //! ties on exact lattices, and the parallel results equal the serial ones bit for bit.
 
+mod bodies;
 mod brute;
 mod cell_list;
 mod csr;
@@ -25,6 +27,7 @@ mod search;
 mod tests;
 mod visibility;
 
+pub use bodies::Bodies;
 pub use brute::{brute_force, brute_force_variable};
 pub use cell_list::CellList;
 pub use csr::Neighbours;

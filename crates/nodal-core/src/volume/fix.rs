@@ -108,6 +108,117 @@ pub fn fix_boundary_weights<const D: usize>(
     Ok(fixed.iter().copied().collect())
 }
 
+/// The gap to the geometric precondition on every body `k` separately,
+/// `Σ_{b∈k} s_b n_b = 0`, `Σ_{b∈k} s_b n_b ⊗ x_b = V_k I` ([`precondition_gap`] of each body's
+/// points), the worst over the bodies of each order: `point_bodies[b]` is the body of point `b`
+/// (e.g. that of its node, [`Bodies`](crate::neighbours::Bodies)), `body_volumes[k] = V_k`. A
+/// NaN gap of one body (no boundary points) makes the result NaN.
+///
+/// # Errors
+/// [`VolumeError::LengthMismatch`] if the slices differ in length or a body is
+/// `≥ body_volumes.len()`.
+pub fn body_precondition_gap<const D: usize>(
+    positions: &[Point<D>],
+    measures: &[f64],
+    normals: &[Point<D>],
+    point_bodies: &[u32],
+    body_volumes: &[f64],
+) -> Result<PreconditionGap, VolumeError> {
+    let mut worst = PreconditionGap {
+        zero_order: 0.0,
+        first_order: 0.0,
+    };
+    let worse = |a: f64, b: f64| if a.is_nan() || b > a { b } else { a };
+    for (members, volume) in body_points(positions, measures, normals, point_bodies, body_volumes)?
+        .iter()
+        .zip(body_volumes)
+    {
+        let (x, s, n) = select(members, positions, measures, normals);
+        let gap = precondition_gap(&x, &s, &n, *volume)?;
+        worst.zero_order = worse(gap.zero_order, worst.zero_order);
+        worst.first_order = worse(gap.first_order, worst.first_order);
+    }
+    Ok(worst)
+}
+
+/// [`fix_boundary_weights`] on every body separately: the `s'_b` closest to `s_b` such that
+/// `Σ_{b∈k} s'_b n_b = 0` and `Σ_{b∈k} s'_b n_b ⊗ x_b = V_k I` for every body `k`
+/// (`point_bodies[b]` the body of point `b`, `body_volumes[k] = V_k`). No stencil joins two
+/// bodies, so the compatibility correction needs the precondition on each
+/// ([`correct_exact`](crate::operator::correct_exact)); the global one is their sum. The
+/// constraints of different bodies involve disjoint weights, so the minimal-norm change is the
+/// one of each body. With one body it is [`fix_boundary_weights`] exactly.
+///
+/// # Errors
+/// Those of [`fix_boundary_weights`] for the first body that fails (a body without boundary
+/// points cannot meet `V_k I`), and [`VolumeError::LengthMismatch`] as [`body_precondition_gap`].
+pub fn fix_body_boundary_weights<const D: usize>(
+    positions: &[Point<D>],
+    measures: &[f64],
+    normals: &[Point<D>],
+    point_bodies: &[u32],
+    body_volumes: &[f64],
+) -> Result<Vec<f64>, VolumeError> {
+    let mut fixed = measures.to_vec();
+    for (members, volume) in body_points(positions, measures, normals, point_bodies, body_volumes)?
+        .iter()
+        .zip(body_volumes)
+    {
+        let (x, s, n) = select(members, positions, measures, normals);
+        for (&b, value) in members
+            .iter()
+            .zip(fix_boundary_weights(&x, &s, &n, *volume)?)
+        {
+            fixed[b] = value;
+        }
+    }
+    Ok(fixed)
+}
+
+/// The points of every body, ascending, after the length checks.
+fn body_points<const D: usize>(
+    positions: &[Point<D>],
+    measures: &[f64],
+    normals: &[Point<D>],
+    point_bodies: &[u32],
+    body_volumes: &[f64],
+) -> Result<Vec<Vec<usize>>, VolumeError> {
+    check_lengths(positions, measures, normals)?;
+    if point_bodies.len() != positions.len() {
+        return Err(VolumeError::LengthMismatch {
+            what: "point bodies",
+            len: point_bodies.len(),
+            expected: positions.len(),
+        });
+    }
+    let mut members = vec![Vec::new(); body_volumes.len()];
+    for (b, &k) in point_bodies.iter().enumerate() {
+        members
+            .get_mut(k as usize)
+            .ok_or(VolumeError::LengthMismatch {
+                what: "body volumes",
+                len: body_volumes.len(),
+                expected: k as usize + 1,
+            })?
+            .push(b);
+    }
+    Ok(members)
+}
+
+/// The positions, measures and normals of the points `members`.
+fn select<const D: usize>(
+    members: &[usize],
+    positions: &[Point<D>],
+    measures: &[f64],
+    normals: &[Point<D>],
+) -> (Vec<Point<D>>, Vec<f64>, Vec<Point<D>>) {
+    (
+        members.iter().map(|&b| positions[b]).collect(),
+        members.iter().map(|&b| measures[b]).collect(),
+        members.iter().map(|&b| normals[b]).collect(),
+    )
+}
+
 /// The three per-boundary-point slices have one length.
 fn check_lengths<const D: usize>(
     positions: &[Point<D>],

@@ -9,8 +9,9 @@
 //! * [`voronoi_cells_3d`] — the same quantities in 3D by a background sub-grid;
 //! * [`fix_boundary_weights`] — the minimal-norm change of the `s_b` that enforces the
 //!   geometric precondition `Σ_b s_b n_b = 0`, `Σ_b s_b n_b ⊗ x_b = (Σ_i V_i) I`;
-//!   [`precondition_gap`] measures it, and [`node_boundary_terms`] applies it to the boundary
-//!   terms carried by nodes;
+//!   [`precondition_gap`] measures it; [`fix_body_boundary_weights`] and
+//!   [`body_precondition_gap`] do the same on every body (connected part) of a cloud, and
+//!   [`node_boundary_terms`] applies them to the boundary terms carried by nodes;
 //! * [`partition_volumes`] — partition-of-unity volumes `V_i = ∫_Ω φ_i dV` (MLS shape
 //!   functions on a background [`IntegrationGrid`]) with their derivatives `∂V_i/∂x_j`;
 //!   [`shepard_derivatives`] and [`voronoi_derivatives_2d`] give those of Shepard and 2D
@@ -48,7 +49,10 @@ mod tests_fix;
 pub use derivatives::{shepard_derivatives, VolumeDerivatives};
 pub use dimension::{Dim, VoronoiCellsIn};
 pub use error::VolumeError;
-pub use fix::{fix_boundary_weights, precondition_gap, PreconditionGap};
+pub use fix::{
+    body_precondition_gap, fix_body_boundary_weights, fix_boundary_weights, precondition_gap,
+    PreconditionGap,
+};
 pub use node_boundary::{node_boundary_terms, NodeBoundary};
 pub use partition::{partition_volumes, shape_functions, IntegrationGrid, PartitionVolumes};
 pub use shepard::shepard_volumes;

@@ -3,7 +3,7 @@
 use super::*;
 use crate::cloud::{generate, BoundaryMode, CloudSpec, Layout, PointCloud};
 use crate::geometry::{Crack, Cuboid};
-use crate::neighbours::{find_neighbours, SearchMethod};
+use crate::neighbours::{find_neighbours, Bodies, SearchMethod};
 
 /// `[−0.5, 0.5] × [−1, 1]`, area 2.
 fn plate() -> Cuboid<2> {
@@ -97,7 +97,10 @@ fn jittered_cracked_cells_tile_and_meet_the_precondition_after_the_fix() {
     let faces: f64 = near.iter().map(|&i| -cells.boundary[i][1]).sum();
     assert!(near.iter().all(|&i| cells.boundary[i][1] < -0.3 * h));
     assert!(faces > 0.1, "{faces}");
-    let fixed = node_boundary_terms(&cloud.points, &cells.boundary, cells.total_volume()).unwrap();
+    let nb = find_neighbours(&cloud.points, 3.0 * h, SearchMethod::CellList, true).unwrap();
+    let bodies = Bodies::new(&nb);
+    let fixed =
+        node_boundary_terms(&cloud.points, &cells.boundary, &bodies, &cells.volumes).unwrap();
     assert!(fixed.gap_after.zero_order < 1e-12 && fixed.gap_after.first_order < 1e-12);
     let sum: Point<2> = fixed.terms.iter().sum();
     assert!(sum.norm() < 1e-12);

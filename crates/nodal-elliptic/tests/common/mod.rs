@@ -10,7 +10,7 @@ use nodal_core::embedded::{
 };
 use nodal_core::geometry::{Ball, Cuboid, Sdf};
 use nodal_core::kernel::{Kernel, KernelKind};
-use nodal_core::neighbours::{find_neighbours, Neighbours, SearchMethod};
+use nodal_core::neighbours::{find_neighbours, Bodies, Neighbours, SearchMethod};
 use nodal_core::operator::{
     build_gradient, compatibility_vectors, correct_exact, reverse_pairs, Gradient, GradientKind,
     PairKernels,
@@ -85,8 +85,8 @@ where
     let kernels = PairKernels::new(&points, &neighbours, &kernel);
     let cells = cells(&points, h, &domain);
     let volumes = cells.volumes.clone();
-    let total: f64 = volumes.iter().sum();
-    let terms = node_boundary_terms(&points, &cells.boundary, total)
+    let bodies = Bodies::new(&neighbours);
+    let terms = node_boundary_terms(&points, &cells.boundary, &bodies, &volumes)
         .unwrap()
         .terms;
     let mut gradient = build_gradient(kind, &points, &neighbours, &kernels, &volumes).unwrap();
@@ -133,12 +133,11 @@ pub fn embedded_disk(h: f64, seed: u64, kind: GradientKind, corrected: bool) -> 
     let kernels = PairKernels::new(&points, &neighbours, &kernel);
     let cells = cells(&points, h, &domain);
     let volumes = cells.volumes.clone();
-    let total: f64 = volumes.iter().sum();
     let radius = 1.5 * h;
     let outside = lattice_outside_sites(&domain, &spec, radius).unwrap();
     let raw =
         BoundaryPoints::pair(&domain, &points, &cells.boundary_measure, &outside, radius).unwrap();
-    let fixed = raw.fixed(total).unwrap();
+    let fixed = raw.fixed(&Bodies::new(&neighbours), &volumes).unwrap();
     let mut gradient = build_gradient(kind, &points, &neighbours, &kernels, &volumes).unwrap();
     if corrected {
         let mv = matrix_volumes(&points, &volumes, &fixed).unwrap();

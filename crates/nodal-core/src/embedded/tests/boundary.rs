@@ -47,8 +47,8 @@ fn report<const D: usize>(label: &str, s: &Setup<D>, perimeter: f64, volume: f64
     let total = s.raw.total_measure();
     let cells: f64 = s.cells.boundary_measure.iter().sum();
     let gamma: Point<D> = s.raw.boundary_vectors().iter().sum();
-    let before = s.raw.precondition_gap(s.cells.total_volume());
-    let after = s.boundary.precondition_gap(s.cells.total_volume());
+    let before = s.raw.precondition_gap(&s.bodies, &s.cells.volumes);
+    let after = s.boundary.precondition_gap(&s.bodies, &s.cells.volumes);
     let change = s
         .raw
         .measure
@@ -99,7 +99,7 @@ fn disk_boundary_measure_and_precondition() {
         for x in &s.raw.position {
             assert!(disk().distance(x).abs() < 1e-12);
         }
-        let gap = s.raw.precondition_gap(s.cells.total_volume());
+        let gap = s.raw.precondition_gap(&s.bodies, &s.cells.volumes);
         assert!(gap.zero_order < 0.05 && gap.first_order < 0.05, "{gap:?}");
     }
 }

@@ -199,7 +199,7 @@ fn embedded_timings() {
         s.boundary.len(),
         corrected.matrix_nonzeros,
         max_norm(&c_after) / max_norm(&c),
-        s.raw.precondition_gap(s.cells.total_volume()),
+        s.raw.precondition_gap(&s.bodies, &s.cells.volumes),
     );
     assert!(max_norm(&c_after) <= 1e-10 * max_norm(&c));
 }

@@ -9,7 +9,7 @@ use super::*;
 use crate::cloud::{generate, BoundaryMode, CloudSpec, Layout, PointCloud};
 use crate::geometry::{Ball, Cuboid, Difference, Sdf, Shape};
 use crate::kernel::{Kernel, KernelKind};
-use crate::neighbours::{find_neighbours, Neighbours, SearchMethod};
+use crate::neighbours::{find_neighbours, Bodies, Neighbours, SearchMethod};
 use crate::operator::{build_gradient, Gradient, GradientKind, PairKernels};
 use crate::volume::{voronoi_cells_2d, voronoi_cells_3d, VoronoiCells};
 use crate::Point;
@@ -49,6 +49,8 @@ const PAIR_RATIO: f64 = 1.5;
 struct Setup<const D: usize> {
     cloud: PointCloud<D>,
     neighbours: Neighbours,
+    /// The connected parts of the stencil graph.
+    bodies: Bodies,
     kernels: PairKernels<D>,
     cells: VoronoiCells<D>,
     /// Boundary points before the fix of the precondition.
@@ -91,11 +93,13 @@ impl<const D: usize> Setup<D> {
             PAIR_RATIO * h,
         )
         .unwrap();
-        let boundary = raw.fixed(cells.total_volume()).unwrap();
+        let bodies = Bodies::new(&neighbours);
+        let boundary = raw.fixed(&bodies, &cells.volumes).unwrap();
         let matrix_volumes = matrix_volumes(&cloud.points, &cells.volumes, &boundary).unwrap();
         Self {
             cloud,
             neighbours,
+            bodies,
             kernels,
             cells,
             raw,
