@@ -232,3 +232,86 @@ fn partition_volumes_follow_the_visibility_of_a_crack() {
         row[p].norm()
     );
 }
+
+/// Two disks of radius 0.38, 0.2 apart (no stencil between them), in a ±25 % jittered lattice
+/// of step 0.05: a cloud of two bodies.
+fn two_disks() -> (crate::geometry::Union<2>, CloudSpec, PointCloud<2>) {
+    let domain = crate::geometry::Union::new(vec![
+        Box::new(Ball::new(Point::from([-0.48, 0.0]), 0.38).unwrap()) as Shape<2>,
+        Box::new(Ball::new(Point::from([0.48, 0.0]), 0.38).unwrap()),
+    ])
+    .unwrap();
+    let jitter = Layout::Jittered {
+        jitter: 0.25,
+        seed: 7,
+    };
+    let lattice = CloudSpec::uniform(0.05, jitter, BoundaryMode::Embedded);
+    let cloud = generate(&domain, &lattice).unwrap();
+    (domain, lattice, cloud)
+}
+
+/// On two bodies, every correction (exact and approximate, boundary points with matrix volumes
+/// and terms at nodes) makes each body compatible: the precondition is fixed body by body (gap
+/// ≤ 1e-12 on the worst body), the exact correction brings each body's `max_j |∇̃*1_j|` to
+/// 1e-10 of its uncorrected value, the approximate one converges to its target, and the
+/// gradient stays linearly consistent.
+#[test]
+fn every_correction_handles_a_cloud_of_two_bodies() {
+    let (domain, lattice, cloud) = two_disks();
+    let kernel = Kernel::<2>::new(KernelKind::WendlandC2, 3.0 * cloud.spacing).unwrap();
+    let run = |boundary, correction| {
+        let spec = DiscretisationSpec {
+            correction,
+            ..spec(boundary)
+        };
+        discretise(&cloud, Some(&lattice), &kernel, &domain, &spec).unwrap()
+    };
+    for boundary in [BoundaryChoice::Points, BoundaryChoice::Nodes] {
+        let before = run(boundary, CorrectionChoice::None);
+        assert_eq!(before.bodies.count, 2);
+        let members = before.bodies.members();
+        let body_max = |d: &Discretisation<2>, nodes: &[usize]| {
+            let c: Vec<Point<2>> = nodes.iter().map(|&j| d.compatibility_vectors[j]).collect();
+            let v: Vec<f64> = nodes.iter().map(|&j| d.volumes[j]).collect();
+            compatibility(&c, &v).max
+        };
+        let exact = run(boundary, CorrectionChoice::Exact);
+        assert!(
+            exact.boundary.gaps().1 <= 1e-12,
+            "{boundary:?}: {:?}",
+            exact.boundary.gaps()
+        );
+        for nodes in &members {
+            let (was, is) = (body_max(&before, nodes), body_max(&exact, nodes));
+            assert!(
+                was > 1.0 && is <= 1e-10 * was,
+                "{boundary:?}: {is:e} (before {was:e})"
+            );
+        }
+        // The iteration with boundary points leaves the pinned rows out of its stopping test:
+        // measured on all nodes its defect is 8× the target on one of these disks alone too.
+        let target = 1e-3 * before.initial_compatibility.l2;
+        let reached = match boundary {
+            BoundaryChoice::Points => 10.0 * target,
+            BoundaryChoice::Nodes => target,
+        };
+        let approximate = run(
+            boundary,
+            CorrectionChoice::Approximate { tolerance: target },
+        );
+        assert_eq!(
+            approximate.correction.as_ref().unwrap().converged,
+            Some(true)
+        );
+        let l2 = approximate.compatibility.l2;
+        assert!(l2 <= reached, "{boundary:?}: {l2:e} for {target:e}");
+        for d in [&exact, &approximate] {
+            let consistency = d
+                .gradient
+                .consistency_errors(&d.neighbours, &cloud.points)
+                .into_iter()
+                .fold(0.0, f64::max);
+            assert!(consistency <= 1e-10, "{boundary:?}: {consistency:e}");
+        }
+    }
+}

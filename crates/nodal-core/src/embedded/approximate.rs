@@ -6,7 +6,7 @@
 //! is linearly consistent with the pattern of `∇` for *any* multipliers `μ`, and the corrected
 //! defect is affine in them, `C̃ = C + S μ`: the residual of `S μ = −C` is `−C̃`, so
 //! `‖∇̃*1‖_L2² = Σ_j |C̃_j|² / V_j` is read off the iteration (over the unpinned nodes; the
-//! `D + 1` pinned ones are left out of the stopping test, and the caller measures the result).
+//! `D + 1` pinned ones per body are left out of the stopping test, and the caller measures the result).
 //! Here `S` couples the components (`M_i M_iᵀ`), so the iteration runs on the `DN` unknowns at
 //! once: conjugate residuals with a Jacobi preconditioner on the assembled reduced `S`, whose
 //! products are serial sparse products over the stored lower triangle (deterministic).

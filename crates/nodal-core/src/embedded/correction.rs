@@ -18,11 +18,14 @@
 //! (Kronecker product; dof `(j, c)` numbered `D j + c`), `(R_i u)_j = r_ij(u)`. It couples the
 //! components through `M_i M_iᵀ`; for `M_i = V_i I` it splits into the `D` fitted systems
 //! `S_fit = Σ_i V_i² R_iᵀ diag(W) R_i`. `S` is symmetric positive semi-definite; when every
-//! `M_i` is invertible its null space is the fields affine in each component (`D(D + 1)`
-//! dimensions), and `−C` is orthogonal to it iff the geometric precondition holds
-//! (`Σ_j C_j = −Σ_b Γ_b`, `Σ_j C_j ⊗ x_j = V I − Σ_b Γ_b ⊗ x_b`). The null space is removed by
-//! pinning all components of `D + 1` nodes in general position (`μ = 0` there); the reduced
-//! matrix is symmetric positive definite and factored by faer's sparse Cholesky.
+//! `M_i` is invertible its null space is the fields affine in each component on each body (the
+//! connected components `B_k` of the stencil graph, [`Bodies`](crate::neighbours::Bodies):
+//! `D(D + 1)` dimensions per body), and `−C` is orthogonal to it iff the geometric precondition
+//! holds on every body (`Σ_{j∈B_k} C_j = −Σ_{b∈B_k} Γ_b`,
+//! `Σ_{j∈B_k} C_j ⊗ x_j = V_k I − Σ_{b∈B_k} Γ_b ⊗ x_b`, `b ∈ B_k` when `i(b) ∈ B_k`,
+//! `V_k = Σ_{i∈B_k} V_i`). The null space is removed by pinning all components of `D + 1` nodes
+//! in general position per body (`μ = 0` there); the reduced matrix is symmetric positive
+//! definite and factored by faer's sparse Cholesky.
 //!
 //! **Difference form.** `∇̃_i u = (I − Λ_i) ∇_i u + Σ_j λ_ij (u_j − u_i)`,
 //! `Λ_i = Σ_j λ_ij ⊗ (x_j − x_i)`, so `ã_ik = (I − Λ_i) a_ik + λ_ik`. Linear consistency is kept:
@@ -54,7 +57,7 @@ pub struct EmbeddedCorrected<const D: usize> {
 }
 
 /// The reduced coupled matrix `S` of the embedded correction (module notes), lower triangle,
-/// with all `D` components of `D + 1` pinned nodes removed.
+/// with all `D` components of `D + 1` pinned nodes per body removed.
 #[derive(Clone, Debug)]
 pub struct EmbeddedCompatibilityMatrix {
     /// Lower triangle of the reduced `S` (dof `(j, c)` at `D · reduced[j] + c`).
@@ -199,8 +202,9 @@ fn local_triplets<const D: usize>(
 /// Corrects a linearly consistent `gradient` so that the embedded defects vanish,
 /// `C̃_j = Σ_i M_i Ã_ij − G_j = 0`: `c` holds the uncorrected `C_j` of
 /// [`embedded_compatibility_vectors`](super::embedded_compatibility_vectors), `w` the `W_ij`,
-/// `matrix_volumes` the `M_i`. The geometric precondition must hold at the boundary points
-/// (see [`BoundaryPoints::fixed`](super::BoundaryPoints::fixed)).
+/// `matrix_volumes` the `M_i`. The cloud may hold several bodies; the geometric precondition
+/// must hold at the boundary points of each (see
+/// [`BoundaryPoints::fixed`](super::BoundaryPoints::fixed)).
 ///
 /// # Errors
 /// As [`EmbeddedCompatibilityMatrix::assemble`], and [`CorrectionError::Factorisation`].

@@ -8,10 +8,17 @@
 //! multiplier field `μ^c` per component, `λ^c_ij = W_ij V_i r_ij(μ^c)`, and the multipliers solve
 //! `S μ^c = −C^c`, `S = Σ_i V_i² R_iᵀ diag_j(W_ij) R_i`, `(R_i u)_j = r_ij(u)`:
 //! D systems with one symmetric positive semi-definite matrix whose null space is the affine
-//! functions. They are solvable iff the geometric precondition `Σ_j Γ_j = 0`,
-//! `Σ_j Γ_j ⊗ x_j = (Σ_i V_i) I` holds. The null space is removed by pinning `D + 1` nodes in
-//! general position (`μ = 0` there), and the reduced matrix is factored once by faer's sparse
-//! Cholesky.
+//! functions on each body.
+//!
+//! **Several bodies.** The bodies `B_k` are the connected components of the stencil graph
+//! ([`Bodies`]). No stencil joins two bodies, so `S` is block diagonal over them and its null
+//! space is the fields affine on each body separately (`(D + 1) × bodies` dimensions). The
+//! systems are solvable iff `−C^c` is orthogonal to it, that is iff the geometric precondition
+//! holds on every body: `Σ_{j∈B_k} Γ_j = 0`, `Σ_{j∈B_k} Γ_j ⊗ x_j = (Σ_{i∈B_k} V_i) I` (summing
+//! `C_j u_j` over `B_k` for `u = 1` and `u = x`, with `u = 0` on the other bodies). The null space
+//! is removed by pinning `D + 1` nodes in general position in every body (`μ = 0` there), and
+//! the reduced matrix, symmetric positive definite, is factored once by faer's sparse Cholesky.
+//! A connected cloud is one body, and the pinned nodes are then those of a single-body choice.
 //!
 //! In difference form the corrected coefficients are `ã_ik = (I − Λ_i) a_ik + λ_ik` with
 //! `Λ_i = Σ_j λ_ij ⊗ (x_j − x_i)`.
@@ -23,7 +30,7 @@ use nalgebra::{DMatrix, SMatrix};
 use rayon::prelude::*;
 
 use super::Gradient;
-use crate::neighbours::Neighbours;
+use crate::neighbours::{Bodies, Neighbours};
 use crate::Point;
 
 /// Why the correction failed.
@@ -38,11 +45,19 @@ pub enum CorrectionError {
         /// `‖Σ_j a_ij ⊗ (x_j − x_i) − I‖`.
         error: f64,
     },
-    /// Fewer nodes than `D + 1`, or all nodes on a line / plane.
-    #[error("the cloud has no {0} nodes in general position")]
-    Degenerate(usize),
-    /// The sparse Cholesky factorisation failed (a disconnected cloud makes `S` singular).
-    #[error("the sparse Cholesky factorisation of S failed: {0} (is the cloud connected?)")]
+    /// A body (a connected component of the stencil graph, [`Bodies`]) has fewer than `D + 1`
+    /// nodes, or all its nodes on a line / plane: its affine null space of `S` cannot be pinned.
+    #[error("body {body} ({nodes} nodes) has no {needed} nodes in general position to pin the affine null space of the correction")]
+    Degenerate {
+        /// The body, numbered as [`Bodies`].
+        body: usize,
+        /// Its node count.
+        nodes: usize,
+        /// `D + 1`.
+        needed: usize,
+    },
+    /// The sparse Cholesky factorisation of the reduced `S` failed.
+    #[error("the sparse Cholesky factorisation of S failed: {0}")]
     Factorisation(String),
 }
 
@@ -82,14 +97,47 @@ pub(crate) fn local_residual_matrix<const D: usize>(
     r
 }
 
-/// `D + 1` nodes in general position: the first node, the farthest from it, then repeatedly the
-/// node farthest from the affine hull of those chosen.
+/// `D + 1` nodes in general position in every body ([`Bodies`]): in each, its lowest node, the
+/// node of the body farthest from it, then repeatedly the node of the body farthest from the
+/// affine hull of those chosen. Bodies in ascending order, so a connected cloud pins the same
+/// nodes, in the same order, as a choice over the whole cloud.
+///
+/// # Errors
+/// [`CorrectionError::Degenerate`] naming the first body with fewer than `D + 1` nodes, or
+/// with all its nodes on one line / plane (also for an empty cloud, as body 0 of 0 nodes).
 pub(crate) fn pinned_nodes<const D: usize>(
     points: &[Point<D>],
+    bodies: &Bodies,
 ) -> Result<Vec<usize>, CorrectionError> {
-    let mut chosen = vec![0usize];
+    if points.is_empty() {
+        return Err(CorrectionError::Degenerate {
+            body: 0,
+            nodes: 0,
+            needed: D + 1,
+        });
+    }
+    let mut pinned = Vec::with_capacity(bodies.count * (D + 1));
+    for (body, members) in bodies.members().iter().enumerate() {
+        let degenerate = CorrectionError::Degenerate {
+            body,
+            nodes: members.len(),
+            needed: D + 1,
+        };
+        pinned.extend(body_pinned_nodes(points, members).ok_or(degenerate)?);
+    }
+    Ok(pinned)
+}
+
+/// `D + 1` nodes of `members` (ascending, not empty) in general position, or `None` if the
+/// farthest node from the affine hull of those chosen is within `1e-8 ×` the body's extent.
+fn body_pinned_nodes<const D: usize>(points: &[Point<D>], members: &[usize]) -> Option<Vec<usize>> {
+    let mut chosen = vec![members[0]];
+    let origin = points[members[0]];
+    let scale = members
+        .iter()
+        .map(|&k| (points[k] - origin).norm())
+        .fold(0.0, f64::max);
     while chosen.len() < D + 1 {
-        let origin = points[chosen[0]];
         let basis: Vec<Point<D>> = {
             let mut b: Vec<Point<D>> = Vec::new();
             for &c in &chosen[1..] {
@@ -108,26 +156,26 @@ pub(crate) fn pinned_nodes<const D: usize>(
             }
             v.norm()
         };
-        let (best, far) = points
-            .iter()
-            .enumerate()
-            .map(|(k, p)| (k, distance(p)))
-            .fold((0, 0.0), |acc, x| if x.1 > acc.1 { x } else { acc });
-        let scale = points
-            .iter()
-            .map(|p| (p - origin).norm())
-            .fold(0.0, f64::max);
+        let (best, far) =
+            members
+                .iter()
+                .map(|&k| (k, distance(&points[k])))
+                .fold(
+                    (members[0], 0.0),
+                    |acc, x| if x.1 > acc.1 { x } else { acc },
+                );
         if far.is_nan() || far <= 1e-8 * scale {
-            return Err(CorrectionError::Degenerate(D + 1));
+            return None;
         }
         chosen.push(best);
     }
-    Ok(chosen)
+    Some(chosen)
 }
 
 /// Checks that `gradient` is linearly consistent (`consistency_errors ≤ 1e-8`), then numbers the
-/// nodes with the `D + 1` pinned nodes of [`pinned_nodes`] removed (`None` for a pinned node):
-/// the common first step of every solve of `S μ = −C`.
+/// nodes with the `D + 1` pinned nodes per body of [`pinned_nodes`] removed (`None` for a pinned
+/// node): the common first step of every solve of `S μ = −C`, fitted or embedded, exact or
+/// approximate.
 pub(crate) fn reduced_numbering<const D: usize>(
     points: &[Point<D>],
     neighbours: &Neighbours,
@@ -141,11 +189,15 @@ pub(crate) fn reduced_numbering<const D: usize>(
     {
         return Err(CorrectionError::NotLinearlyConsistent { node, error });
     }
-    let pinned = pinned_nodes(points)?;
+    let mut is_pinned = vec![false; points.len()];
+    for k in pinned_nodes(points, &Bodies::new(neighbours))? {
+        is_pinned[k] = true;
+    }
     let mut next = 0;
-    Ok((0..points.len())
-        .map(|k| {
-            (!pinned.contains(&k)).then(|| {
+    Ok(is_pinned
+        .iter()
+        .map(|&pinned| {
+            (!pinned).then(|| {
                 next += 1;
                 next - 1
             })
@@ -153,9 +205,8 @@ pub(crate) fn reduced_numbering<const D: usize>(
         .collect())
 }
 
-/// The reduced compatibility matrix: `S` with the rows and columns of `D + 1` pinned nodes
-/// removed (lower triangle, faer CSC), which is symmetric positive definite on a connected
-/// cloud.
+/// The reduced compatibility matrix: `S` with the rows and columns of `D + 1` pinned nodes per
+/// body removed (lower triangle, faer CSC), which is symmetric positive definite.
 #[derive(Clone, Debug)]
 pub struct CompatibilityMatrix {
     /// Lower triangle of the reduced `S`.
@@ -170,7 +221,7 @@ impl CompatibilityMatrix {
     ///
     /// # Errors
     /// [`CorrectionError`] for a gradient that is not linearly consistent (tolerance 1e-8) or a
-    /// degenerate cloud.
+    /// body that cannot be pinned ([`CorrectionError::Degenerate`]).
     pub fn assemble<const D: usize>(
         points: &[Point<D>],
         neighbours: &Neighbours,
@@ -247,12 +298,13 @@ impl CompatibilityMatrix {
 
 /// Corrects a linearly consistent `gradient` so that `C̃_j = Σ_i V_i Ã_ij − Γ_j = 0` (boundary
 /// terms `Γ_j` at nodes: fitted clouds). `c` holds the uncorrected compatibility vectors `C_j`
-/// and `w` the pair kernel values `W_ij`. The geometric precondition must hold for the result
-/// to be compatible (otherwise the residual `C̃` is what remains orthogonal to the pinning).
+/// and `w` the pair kernel values `W_ij`. The cloud may hold several bodies (module notes); the
+/// geometric precondition must hold on each of them for the result to be compatible (otherwise
+/// the residual `C̃` is what remains orthogonal to the pinning).
 ///
 /// # Errors
-/// [`CorrectionError`] for a gradient that is not linearly consistent (tolerance 1e-8), a
-/// degenerate cloud, or a failed factorisation.
+/// [`CorrectionError`] for a gradient that is not linearly consistent (tolerance 1e-8), a body
+/// that cannot be pinned ([`CorrectionError::Degenerate`]), or a failed factorisation.
 pub fn correct_exact<const D: usize>(
     points: &[Point<D>],
     neighbours: &Neighbours,

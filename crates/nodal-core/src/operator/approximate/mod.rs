@@ -10,8 +10,9 @@
 //!
 //! so the residual of `S μ = −C` *is* `−C̃` and `‖∇̃*1‖_L2² = Σ_j |C̃_j|² / V_j` is read off the
 //! iteration. [`correct_approximate`] runs a preconditioned Krylov method on `S` (applied
-//! matrix-free, `D + 1` nodes pinned to remove the affine null space, `D` right-hand sides at
-//! once) and stops as soon as that norm is below the tolerance; then it forms `∇̃` once.
+//! matrix-free, `D + 1` nodes pinned per body to remove the affine null space, `D` right-hand
+//! sides at once; several bodies are handled as by [`correct_exact`](super::correct_exact)) and
+//! stops as soon as that norm is below the tolerance; then it forms `∇̃` once.
 //!
 //! The slides' target is `‖∇̃*1‖ = O(1)` instead of the `O(h^-1)` of the classical gradients.
 //! Cost per iteration: two gathers over the pairs, about the cost of two gradient evaluations.
@@ -133,7 +134,7 @@ pub fn correct_approximate<const D: usize>(
 ///
 /// # Errors
 /// [`CorrectionError`] for a gradient that is not linearly consistent (tolerance 1e-8) or a
-/// degenerate cloud.
+/// body that cannot be pinned ([`CorrectionError::Degenerate`]).
 ///
 /// # Panics
 /// If the stencils are not symmetric, or `w`, `volumes`, `c` do not match the cloud.

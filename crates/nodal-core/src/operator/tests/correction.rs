@@ -103,3 +103,159 @@ fn correction_rejects_a_gradient_that_is_not_linearly_consistent() {
         "{e:?}"
     );
 }
+
+/// Two jittered fitted unit boxes, the second shifted by 2 along `x` (a gap of 1, beyond `H`: no
+/// pair between them), with the box volumes and boundary weights of each, so that the geometric
+/// precondition holds on each body: the cloud (body 0 first), `Γ_j`, and the node count of
+/// body 0.
+fn two_boxes<const D: usize>(h: f64, seeds: [u64; 2]) -> (Setup<D>, Vec<Point<D>>, usize) {
+    let boxes = seeds.map(|seed| {
+        let mut s = Setup::<D>::unit_box(h, jittered(seed), BoundaryMode::Fitted, Volumes::Lattice);
+        s.volumes = box_volumes(&s);
+        s
+    });
+    let first = boxes[0].cloud.len();
+    let mut cloud = boxes[0].cloud.clone();
+    let mut shift = Point::<D>::zeros();
+    shift[0] = 2.0;
+    cloud
+        .points
+        .extend(boxes[1].cloud.points.iter().map(|x| x + shift));
+    cloud.kinds.extend_from_slice(&boxes[1].cloud.kinds);
+    let gamma = [
+        boxes[0].box_boundary_weights(),
+        boxes[1].box_boundary_weights(),
+    ]
+    .concat();
+    let volumes = [boxes[0].volumes.clone(), boxes[1].volumes.clone()].concat();
+    let mut setup = Setup::from_cloud(cloud, Volumes::Lattice);
+    setup.volumes = volumes;
+    (setup, gamma, first)
+}
+
+/// `max_j |C_j / V_j|` over the nodes `range`.
+fn body_max<const D: usize>(c: &[Point<D>], volumes: &[f64], range: std::ops::Range<usize>) -> f64 {
+    compatibility(&c[range.clone()], &volumes[range]).max
+}
+
+/// On a cloud of two bodies, `S` is singular with `D + 1` pins in all: the correction pins
+/// `D + 1` nodes per body, and then each body is compatible to 1e-10 of its own uncorrected
+/// defect, linearly consistent to 1e-10, with the pattern kept, and its corrected coefficients
+/// are those the body gets alone (to 1e-9 of the largest).
+fn check_two_bodies<const D: usize>(h: f64, kind: GradientKind) {
+    let (setup, gamma, first) = two_boxes::<D>(h, [5, 6]);
+    let n = setup.cloud.len();
+    assert_eq!(crate::neighbours::Bodies::new(&setup.neighbours).count, 2);
+    let base = setup.gradient(kind);
+    let reverse = reverse_pairs(&setup.neighbours);
+    let c = compatibility_vectors(&base, &setup.neighbours, &reverse, &setup.volumes, &gamma);
+    let corrected = correct_exact(
+        &setup.cloud.points,
+        &setup.neighbours,
+        &setup.kernels.value,
+        &setup.volumes,
+        &base,
+        &c,
+    )
+    .unwrap();
+    let g = &corrected.gradient;
+    assert_eq!(
+        g.coefficients.len(),
+        base.coefficients.len(),
+        "sparsity pattern kept"
+    );
+    let pinned = corrected.multipliers[0]
+        .iter()
+        .filter(|m| **m == 0.0)
+        .count();
+    assert_eq!(pinned, 2 * (D + 1), "D + 1 pinned nodes per body");
+    let c_after = compatibility_vectors(g, &setup.neighbours, &reverse, &setup.volumes, &gamma);
+    for range in [0..first, first..n] {
+        let before = body_max(&c, &setup.volumes, range.clone());
+        let after = body_max(&c_after, &setup.volumes, range.clone());
+        assert!(
+            after <= 1e-10 * before,
+            "{kind}, nodes {range:?}: max |∇̃*1| {after:.3e} (before {before:.3e})"
+        );
+    }
+    let consistency = g
+        .consistency_errors(&setup.neighbours, &setup.cloud.points)
+        .into_iter()
+        .fold(0.0, f64::max);
+    assert!(
+        consistency <= 1e-10,
+        "{kind}: consistency error {consistency:.3e}"
+    );
+    // Body 1 alone, corrected on its own: the same coefficients.
+    let mut alone = Setup::<D>::unit_box(h, jittered(6), BoundaryMode::Fitted, Volumes::Lattice);
+    alone.volumes = box_volumes(&alone);
+    let alone_base = alone.gradient(kind);
+    let alone_reverse = reverse_pairs(&alone.neighbours);
+    let alone_gamma = alone.box_boundary_weights();
+    let alone_c = compatibility_vectors(
+        &alone_base,
+        &alone.neighbours,
+        &alone_reverse,
+        &alone.volumes,
+        &alone_gamma,
+    );
+    let alone_corrected = correct_exact(
+        &alone.cloud.points,
+        &alone.neighbours,
+        &alone.kernels.value,
+        &alone.volumes,
+        &alone_base,
+        &alone_c,
+    )
+    .unwrap();
+    let offset = setup.neighbours.offsets()[first];
+    let body_1 = &g.coefficients[offset..];
+    assert_eq!(body_1.len(), alone_corrected.gradient.coefficients.len());
+    let largest = body_1.iter().map(|a| a.norm()).fold(0.0, f64::max);
+    let difference = body_1
+        .iter()
+        .zip(&alone_corrected.gradient.coefficients)
+        .map(|(a, b)| (a - b).norm())
+        .fold(0.0, f64::max);
+    assert!(
+        difference <= 1e-9 * largest,
+        "{kind}: body 1 differs from its own correction by {difference:.3e} (largest {largest:.3e})"
+    );
+}
+
+#[test]
+fn exact_correction_makes_each_of_two_bodies_compatible_in_2d() {
+    check_two_bodies::<2>(0.05, GradientKind::Rsph1);
+    check_two_bodies::<2>(0.05, GradientKind::Mls);
+}
+
+#[test]
+fn exact_correction_makes_each_of_two_bodies_compatible_in_3d() {
+    check_two_bodies::<3>(0.2, GradientKind::Rsph1);
+}
+
+/// A body too small to pin `D + 1` affinely independent nodes (two nodes beside a 2D box) is an
+/// error that names it and its node count, not a panic. (No linearly consistent gradient exists
+/// on such a body, so the pinning is called directly.)
+#[test]
+fn a_body_without_d_plus_one_nodes_in_general_position_is_refused() {
+    let mut cloud =
+        Setup::<2>::unit_box(0.1, jittered(1), BoundaryMode::Fitted, Volumes::Lattice).cloud;
+    cloud.points.push(Point::<2>::new(3.0, 0.0));
+    cloud.points.push(Point::<2>::new(3.1, 0.0));
+    cloud.kinds.extend([NodeKind::Interior; 2]);
+    let setup = Setup::from_cloud(cloud, Volumes::Lattice);
+    let bodies = crate::neighbours::Bodies::new(&setup.neighbours);
+    assert_eq!(bodies.count, 2);
+    let e = super::super::correction::pinned_nodes(&setup.cloud.points, &bodies);
+    assert_eq!(
+        e,
+        Err(CorrectionError::Degenerate {
+            body: 1,
+            nodes: 2,
+            needed: 3
+        })
+    );
+    let message = e.unwrap_err().to_string();
+    assert!(message.contains("body 1 (2 nodes)"), "{message}");
+}
