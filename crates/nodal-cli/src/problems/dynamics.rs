@@ -17,8 +17,8 @@ use nodal_core::volume::{Dim, VoronoiCellsIn};
 use nodal_core::Point;
 use nodal_dynamics::{
     cantilever_bending, cauchy_stress, ArtificialViscosity, Body, Contact, Formulation, Loads,
-    PrescribedVelocity, Probe, Quantity, Settings as Numerics, Simulation, Tensor,
-    TotalLagrangian, UpdatedLagrangian, UpdatedOptions,
+    PrescribedVelocity, Probe, Quantity, Settings as Numerics, Simulation, Tensor, TotalLagrangian,
+    UpdatedLagrangian, UpdatedOptions,
 };
 use nodal_elliptic::voigt_pairs;
 
