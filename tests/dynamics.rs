@@ -415,8 +415,8 @@ fn updated_lagrangian_bar_with_strong_hourglass_control_does_not_break_but_loses
     // The hourglass control removes the pairing modes that break the bar: with c_hg = 10 it
     // stretches to 50 % in one piece (measured: smallest neighbour distance 0.87 h, largest
     // axial gap 1.5 h, the affine spacing). It does not make it right: the integrated F falls
-    // behind the geometry and the end reactions are 26 532 / 26 850 against the analytic 40 244
-    // (−34 %); `tension_bar_stabilised` adds the uniform pressure that cures this.
+    // behind the geometry and the end reactions are 27 633 / 24 039 against the analytic 40 244
+    // (−31 %, −40 %); `tension_bar_stabilised` adds the uniform pressure that cures this.
     let s = run_summary(
         "cases/tension_bar.toml",
         &[
@@ -442,7 +442,7 @@ fn updated_lagrangian_bar_with_strong_hourglass_control_does_not_break_but_loses
 fn uniform_pressure_cures_the_tension_bar() {
     // VALIDATION.md, issue 5: the updated-Lagrangian bar with the uniform pressure neither
     // clumps nor breaks, and carries the analytic force (measured: smallest neighbour distance
-    // 0.79 h, reactions 40 069 / 40 944 against 40 244, energy balance to 9e-5).
+    // 0.78 h, reactions 40 073 / 40 841 against 40 244, energy balance to 6e-5).
     assert_cures_the_tension_bar(&[], 0.95);
 }
 
@@ -450,7 +450,7 @@ fn uniform_pressure_cures_the_tension_bar() {
 #[ignore = "validation: 150 s in release"]
 fn uniform_pressure_cures_the_tension_bar_on_a_finer_cloud() {
     // The same at h = 0.005 (4000 particles), the case's P_u unchanged (measured: 0.78 h,
-    // reactions 40 040 / 41 300, energy balance to 6e-5).
+    // reactions 40 033 / 41 306 against 40 267, energy balance to 3.5e-5).
     // Columns at 0.0275 and 0.9725 are the innermost held and pulled ones.
     assert_cures_the_tension_bar(&["--set", "cloud.spacing=0.005"], 0.945);
 }
