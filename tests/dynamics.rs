@@ -277,6 +277,17 @@ fn an_interrupted_updated_lagrangian_run_restarts_bit_for_bit() {
     ]);
 }
 
+/// The same with the artificial viscosity, whose forces (computed with half-step velocities)
+/// the checkpoint carries.
+#[cfg(unix)]
+#[test]
+fn an_interrupted_run_with_artificial_viscosity_restarts_bit_for_bit() {
+    restarts_bit_for_bit(&[
+        "--set",
+        "dynamics.artificial_viscosity={ alpha = 1.0, beta = 2.0 }",
+    ]);
+}
+
 /// The same with a velocity that ramps up in time, prescribed on the clamp.
 #[cfg(unix)]
 #[test]

@@ -195,13 +195,35 @@ impl<const D: usize> Simulation<D> {
     /// The same run with an artificial viscosity, whose force joins the internal ones and whose
     /// work (dissipation, `≤ 0`) the energy balance counts with the external work. The forces
     /// are evaluated again; the energies are unchanged (the viscosity stores none). After
-    /// [`resume`](Self::resume) the first force sees the full-step velocities instead of the
-    /// half-step ones of an uninterrupted run, so such a restart is not bit for bit.
+    /// [`resume`](Self::resume) this first viscous force sees the full-step velocities, where an
+    /// uninterrupted run had the half-step ones: give it back the saved
+    /// [`viscous_forces`](Self::viscous_forces) with
+    /// [`restore_viscous_forces`](Self::restore_viscous_forces) to continue bit for bit.
     pub fn with_viscosity(mut self, viscosity: ArtificialViscosity<D>) -> Self {
         self.viscosity = Some(viscosity);
         self.evaluate(0.0);
         self.sums = self.node_sums();
         self
+    }
+
+    /// The viscous forces of the last evaluation (what a checkpoint keeps), if there is a
+    /// viscosity.
+    pub fn viscous_forces(&self) -> Option<&[Point<D>]> {
+        self.viscosity.as_ref().map(|v| v.force.as_slice())
+    }
+
+    /// Puts back the viscous forces of the step a checkpoint was written at, and the
+    /// accelerations and sums that depend on them; nothing without a viscosity.
+    ///
+    /// # Panics
+    /// If `forces` does not hold one force per particle.
+    pub fn restore_viscous_forces(&mut self, forces: Vec<Point<D>>) {
+        assert_eq!(forces.len(), self.len(), "one viscous force per particle");
+        if let Some(viscosity) = &mut self.viscosity {
+            viscosity.force = forces;
+            self.accelerations();
+            self.sums = self.node_sums();
+        }
     }
 
     /// The wave speed of the CFL condition, `c = √(c_d² + c_hg²)`: the dilatational one
@@ -326,7 +348,7 @@ impl<const D: usize> Simulation<D> {
 
     /// Internal, contact and viscous forces at the current positions, reached by a drift of `dt`
     /// (the viscous ones with the current velocities: the half-step ones within a step), then
-    /// `a_i = (f_i + f_i^contact + f_i^visc + f_i^ext)/m_i` (zero on prescribed components).
+    /// the [`accelerations`](Self::accelerations).
     fn evaluate(&mut self, dt: f64) {
         self.formulation
             .evaluate(&self.state.positions, &self.state.velocities, dt);
@@ -342,6 +364,12 @@ impl<const D: usize> Simulation<D> {
                 formulation.deformation(),
             );
         }
+        self.accelerations();
+    }
+
+    /// `a_i = (f_i + f_i^contact + f_i^visc + f_i^ext)/m_i` from the forces of the last
+    /// evaluation (zero on prescribed components).
+    fn accelerations(&mut self) {
         let formulation = &self.formulation;
         let (forces, external, masses) =
             (formulation.forces(), &self.external, formulation.masses());

@@ -103,6 +103,11 @@ pub struct Checkpoint {
     pub history: History,
     /// The probes' online state, in case order.
     pub probes: Vec<ProbeRecord>,
+    /// The artificial viscosity's forces at this step, `D` numbers per particle (empty without
+    /// one): they were computed with the half-step velocities, which the checkpoint does not
+    /// keep, so a restart takes them from here.
+    #[serde(default)]
+    pub viscous_forces: Vec<f64>,
 }
 
 fn flatten<const D: usize>(points: &[Point<D>]) -> Vec<f64> {
@@ -142,7 +147,20 @@ impl Checkpoint {
             series: series.to_vec(),
             history: history.clone(),
             probes: probes.iter().map(ProbeRecord::of).collect(),
+            viscous_forces: Vec::new(),
         }
+    }
+
+    /// The checkpoint with the viscous forces of its step.
+    pub fn with_viscous_forces<const D: usize>(mut self, forces: Option<&[Point<D>]>) -> Self {
+        self.viscous_forces = forces.map(flatten).unwrap_or_default();
+        self
+    }
+
+    /// The saved viscous forces, if the run had a viscosity and they are one per particle.
+    pub fn viscous_forces<const D: usize>(&self) -> Option<Vec<Point<D>>> {
+        (!self.viscous_forces.is_empty() && self.viscous_forces.len() == self.positions.len())
+            .then(|| points(&self.viscous_forces))
     }
 
     /// The saved run (kinetic and stored energies are recomputed on resuming).

@@ -230,7 +230,7 @@ where
         for (record, probe) in saved.probes.iter().zip(&mut probes) {
             record.restore(probe);
         }
-        let simulation = viscous(Simulation::resume(
+        let mut simulation = viscous(Simulation::resume(
             formulation(body),
             dynamics.material,
             contact.clone(),
@@ -238,6 +238,10 @@ where
             numerics,
             saved.saved(),
         ));
+        if let (Some(forces), Some(_)) = (saved.viscous_forces::<D>(), simulation.viscous_forces())
+        {
+            simulation.restore_viscous_forces(forces);
+        }
         let series = Series::resume(directory, &settings.name, saved.series.clone());
         (simulation, series, saved.history, saved.frame)
     } else {
@@ -641,6 +645,7 @@ fn checkpoint<const D: usize>(
         history,
         probes,
     )
+    .with_viscous_forces(simulation.viscous_forces())
     .write(directory)
 }
 
