@@ -400,7 +400,7 @@ fn uncorrected_compatibility_defect_grows_like_one_over_h() {
 /// `∝ h^-1/2` in L2) that dominates at coarse spacings: over the cases' own spacings
 /// (0.1 → 0.0125) their total `rate_compat_error_l2` is −0.58 … −0.73 (the METHOD.md
 /// prototype's own figures, SPH 6.5 → 23.9 and RSPH0 5.3 → 17.4, give −0.63 and −0.57; this
-/// code gives 6.26 → 24.0 and 5.04 → 17.4), and the layer holds 55–99 % of `‖∇*1‖²` there.
+/// code gives 6.26 → 24.0 and 5.04 → 17.4), and the nodes within `H + h` of the boundary hold 55–100 % of `‖∇*1‖²` there.
 /// On 0.025 → 0.003125 the interior mean `compat_error_rms_interior` (nodes farther than `2H`
 /// from the boundary) has rates −0.99 … −1.05 for all four gradients on both clouds, while
 /// the total rate of SPH and RSPH0 is still −0.68 … −0.80. Heavy (1e5 nodes): run with
