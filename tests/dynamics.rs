@@ -63,12 +63,18 @@ fn dynamics_does_not_depend_on_the_thread_count() {
     // Both formulations: the total-Lagrangian plate, and the updated-Lagrangian bar with its
     // hourglass control, uniform pressure and neighbour updates (the pulled end moves 10 mm,
     // several times half the skin).
-    for (case, name, end_time) in [
-        ("cases/oscillating_plate.toml", "oscillating_plate", "0.004"),
+    for (case, name, end_time, header) in [
+        (
+            "cases/oscillating_plate.toml",
+            "oscillating_plate",
+            "0.004",
+            "time,reaction_clamp_x,reaction_clamp_y\n",
+        ),
         (
             "cases/tension_bar_stabilised.toml",
             "tension_bar_stabilised",
             "0.02",
+            "time,reaction_held_x,reaction_held_y,reaction_pulled_x,reaction_pulled_y\n",
         ),
     ] {
         let out = tempfile::tempdir().unwrap();
@@ -93,12 +99,19 @@ fn dynamics_does_not_depend_on_the_thread_count() {
                 std::fs::read(dir.join(format!("{name}_0002.vtp"))).unwrap(),
                 std::fs::read(dir.join("energy.csv")).unwrap(),
                 std::fs::read(dir.join("probes.csv")).ok(),
+                std::fs::read_to_string(dir.join("reactions.csv")).ok(),
             ));
         }
         assert!(
             outputs[0] == outputs[1],
             "{case}: outputs differ between 1 and 2 threads"
         );
+        let reactions = outputs[0].3.as_deref().unwrap_or_default();
+        assert!(
+            reactions.starts_with(header),
+            "{case}: reactions.csv header"
+        );
+        assert!(reactions.lines().count() > 10, "{case}: reactions.csv rows");
     }
 }
 
@@ -351,7 +364,12 @@ fn restarts_bit_for_bit(extra: &[&str]) {
 
     let o = nodal(&["run", "--restart", cut.to_str().unwrap(), "-q"]);
     assert!(o.status.success(), "{}", stderr(&o));
-    for file in ["oscillating_plate_0005.vtp", "energy.csv", "probes.csv"] {
+    for file in [
+        "oscillating_plate_0005.vtp",
+        "energy.csv",
+        "probes.csv",
+        "reactions.csv",
+    ] {
         let a = std::fs::read(whole.join(file)).unwrap();
         let b = std::fs::read(cut.join(file)).unwrap();
         assert!(a == b, "{file} differs after the restart");

@@ -64,6 +64,9 @@ pub struct History {
     pub energy_rows: Vec<Vec<f64>>,
     /// Rows of `probes.csv`.
     pub probe_rows: Vec<Vec<f64>>,
+    /// Rows of `reactions.csv`.
+    #[serde(default)]
+    pub reaction_rows: Vec<Vec<f64>>,
     /// `max_t |E(t) − E(0)|`.
     pub drift: f64,
     /// The largest of `|E(0)|` and `K + U + D` seen.

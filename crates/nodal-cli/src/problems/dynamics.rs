@@ -199,6 +199,7 @@ where
         output_seconds += clock.elapsed().as_secs_f64();
         anyhow::Ok(())
     };
+    let regions = reaction_regions(dynamics, flags);
     let frame_file = |k: usize| format!("{}_{k:04}.vtp", settings.name);
     let (mut simulation, mut series, mut history, mut frame) = if restart {
         let saved = Checkpoint::read(directory)?;
@@ -265,7 +266,7 @@ where
             stride,
             ..History::default()
         };
-        record(&mut history, &simulation, &mut probes, true);
+        record(&mut history, &simulation, &mut probes, &regions, true);
         write_scheduled(&simulation, &frame_file(0), &mut series)?;
         checkpoint(&simulation, 0, &series, &history, &probes, directory)?;
         (simulation, series, history, 0)
@@ -282,7 +283,7 @@ where
             break;
         }
         let row = simulation.state.step % history.stride == 0;
-        record(&mut history, &simulation, &mut probes, row);
+        record(&mut history, &simulation, &mut probes, &regions, row);
         let due = (simulation.state.time / end_time * dynamics.frames as f64 + 1e-9).floor();
         if due as usize > frame {
             frame = due as usize;
@@ -293,7 +294,7 @@ where
             let file = format!("{}_step{}.vtp", settings.name, simulation.state.step);
             write_scheduled(&simulation, &file, &mut series)?;
             checkpoint(&simulation, frame, &series, &history, &probes, directory)?;
-            write_tables(&history, directory, &probes)?;
+            write_tables(&history, directory, &probes, &regions)?;
             return Err(Interrupted {
                 message: format!(
                     "interrupted at step {}, t = {:e}: wrote {file} and {CHECKPOINT}; continue with: nodal run --restart {}",
@@ -311,7 +312,7 @@ where
         }
     }
     let stepping_seconds = stepping.elapsed().as_secs_f64() - output_seconds;
-    write_tables(&history, directory, &probes)?;
+    write_tables(&history, directory, &probes, &regions)?;
     if let Some(e) = failure {
         return Err(anyhow::anyhow!(
             "the run stopped: {e}. The last good frame is frame {frame} in {}; energy.csv and probes.csv hold the history up to the failure",
@@ -342,9 +343,8 @@ where
         "neighbours_mean".into(),
         disc.neighbours.pair_count() as f64 / cloud.len() as f64,
     );
-    for (name, nodes) in reaction_regions(dynamics, flags) {
-        let reactions = simulation.reactions();
-        let total: Point<D> = nodes.iter().map(|&i| reactions[i]).sum();
+    let totals = reaction_totals(&simulation, &regions);
+    for ((name, _), total) in regions.iter().zip(totals) {
         for (c, axis) in ["x", "y", "z"].iter().take(D).enumerate() {
             metrics.insert(format!("reaction_{name}_{axis}"), total[c]);
         }
@@ -458,6 +458,18 @@ fn loads<const D: usize>(
         }
     }
     Ok(loads)
+}
+
+/// The total reaction of each region.
+fn reaction_totals<const D: usize>(
+    simulation: &Simulation<D>,
+    regions: &[(String, Vec<usize>)],
+) -> Vec<Point<D>> {
+    let reactions = simulation.reactions();
+    regions
+        .iter()
+        .map(|(_, nodes)| nodes.iter().map(|&i| reactions[i]).sum())
+        .collect()
 }
 
 /// The named regions of velocity conditions (each once), whose reactions are reported.
@@ -654,6 +666,7 @@ fn record<const D: usize>(
     history: &mut History,
     simulation: &Simulation<D>,
     probes: &mut [Probe],
+    regions: &[(String, Vec<usize>)],
     row: bool,
 ) {
     let e = &simulation.energies;
@@ -686,11 +699,25 @@ fn record<const D: usize>(
             e.total(),
         ]);
         history.probe_rows.push(probe_row);
+        if !regions.is_empty() {
+            let totals = reaction_totals(simulation, regions);
+            history.reaction_rows.push(
+                std::iter::once(t)
+                    .chain(totals.iter().flat_map(|r| r.iter().copied()))
+                    .collect(),
+            );
+        }
     }
 }
 
-/// `energy.csv` and `probes.csv`.
-fn write_tables(history: &History, directory: &Path, probes: &[Probe]) -> anyhow::Result<()> {
+/// `energy.csv`, `probes.csv` (with probes) and `reactions.csv` (with velocity regions:
+/// `time, reaction_<region>_<axis>…`).
+fn write_tables(
+    history: &History,
+    directory: &Path,
+    probes: &[Probe],
+    regions: &[(String, Vec<usize>)],
+) -> anyhow::Result<()> {
     let header: Vec<String> = [
         "step",
         "time",
@@ -714,6 +741,20 @@ fn write_tables(history: &History, directory: &Path, probes: &[Probe]) -> anyhow
             }
         }
         write_table(&directory.join("probes.csv"), &header, &history.probe_rows)?;
+    }
+    if !regions.is_empty() && !history.reaction_rows.is_empty() {
+        let dimension = (history.reaction_rows[0].len() - 1) / regions.len();
+        let mut header = vec!["time".to_string()];
+        for (name, _) in regions {
+            for axis in ["x", "y", "z"].iter().take(dimension) {
+                header.push(format!("reaction_{name}_{axis}"));
+            }
+        }
+        write_table(
+            &directory.join("reactions.csv"),
+            &header,
+            &history.reaction_rows,
+        )?;
     }
     Ok(())
 }
