@@ -497,8 +497,9 @@ fn assert_cures_the_tension_bar(extra: &[&str], free_length: f64) {
             "{end} reaction {error:+.4} of the analytic force"
         );
     }
+    // Measured 6e-5 and 3.5e-5: a bound well above those, well below the 2 % of the plates.
     let drift = m["energy_drift_rel"].as_f64().unwrap();
-    assert!(drift <= 0.02, "energy drift {drift}");
+    assert!(drift <= 1e-3, "energy drift {drift}");
 }
 
 #[test]

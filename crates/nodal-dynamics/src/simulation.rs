@@ -308,7 +308,10 @@ impl<const D: usize> Simulation<D> {
     }
 
     /// The force that the prescribed velocities exert on the body, per node (zero elsewhere):
-    /// on a prescribed component, minus the internal, viscous and external forces there.
+    /// on a prescribed component, minus the internal, viscous and external forces there. It
+    /// leaves out contact forces on prescribed particles and, while a prescribed velocity
+    /// changes in time, the inertia `m dv̂/dt` of the particle (the energy balance counts that
+    /// kinetic energy separately).
     pub fn reactions(&self) -> Vec<Point<D>> {
         (0..self.len()).map(|i| self.reaction(i)).collect()
     }

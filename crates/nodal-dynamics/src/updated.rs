@@ -109,9 +109,11 @@ pub struct UpdatedLagrangian<const D: usize> {
     neighbours: Neighbours,
     reverse: Vec<usize>,
     searched_at: Vec<Point<D>>,
-    /// Buffers of an evaluation, kept so a step allocates nothing: the pair kernels at the
-    /// current positions, the gradient `a_ij`, the volumes `J_i V⁰_i`, and per particle the
-    /// updated `F_i`, `V_i σ_i` (with the hourglass term) and the stored energy.
+    /// Buffers of an evaluation, kept so a step does not reallocate its per-pair and
+    /// per-particle arrays (only an index of row slices, and the artificial stress when on):
+    /// the pair kernels at the current positions, the gradient `a_ij`, the volumes `J_i V⁰_i`,
+    /// and per particle the updated `F_i`, `V_i σ_i` (with the hourglass term) and the stored
+    /// energy.
     kernels: PairKernels<D>,
     coefficients: Vec<Point<D>>,
     volumes: Vec<f64>,

@@ -131,7 +131,8 @@ pub fn discretisation_metrics<const D: usize>(
 /// like `h⁻¹`. Metrics (of the final operator, as `compat_error_l2`):
 /// `compat_error_rms_interior = sqrt(Σ_j V_j |∇*1_j|² / Σ_j V_j)` over the interior nodes (a
 /// mean, because the interior grows as `h` falls), `compat_error_max_interior`, and
-/// `interior_nodes` (zero, and no interior figures, when `2H` exceeds the inradius).
+/// `interior_nodes` (all three zero when `2H` exceeds the inradius: not a perfect operator,
+/// no interior; a study then reports no rate for them).
 fn interior_metrics<const D: usize>(
     metrics: &mut Metrics,
     cloud: &PointCloud<D>,

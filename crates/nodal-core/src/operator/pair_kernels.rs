@@ -40,8 +40,9 @@ impl<const D: usize> PairKernels<D> {
     }
 
     /// [`new`](Self::new) in place: re-evaluates `kernel` at `points` on the pairs of
-    /// `neighbours`, reusing the storage (no allocation once it is large enough), so a
-    /// formulation that moves its points every step does not reallocate these arrays.
+    /// `neighbours`, reusing the storage (no allocation once it is large enough, beyond an
+    /// index of row slices), so a formulation that moves its points every step does not
+    /// reallocate these arrays.
     pub fn update(&mut self, points: &[Point<D>], neighbours: &Neighbours, kernel: &Kernel<D>) {
         self.self_value.clear();
         self.self_value

@@ -112,7 +112,8 @@ pub fn fix_boundary_weights<const D: usize>(
 /// `Σ_{b∈k} s_b n_b = 0`, `Σ_{b∈k} s_b n_b ⊗ x_b = V_k I` ([`precondition_gap`] of each body's
 /// points), the worst over the bodies of each order: `point_bodies[b]` is the body of point `b`
 /// (e.g. that of its node, [`Bodies`](crate::neighbours::Bodies)), `body_volumes[k] = V_k`. A
-/// NaN gap of one body (no boundary points) makes the result NaN.
+/// body without boundary points has the zero-order gap `0/0`, which is skipped; its first-order
+/// gap, 1, still reports it.
 ///
 /// # Errors
 /// [`VolumeError::LengthMismatch`] if the slices differ in length or a body is
