@@ -1,17 +1,24 @@
-//! Operator construction and the exact compatibility correction on fitted, ±25 % jittered unit
-//! squares / cubes (Wendland C2, H = 2.6 h, Voronoi volumes, RSPH1), at about 1e4 and 1e5 nodes
-//! in 2D and 1e4 in 3D. Run with `cargo bench --bench operators`.
+//! Operator construction and the exact and approximate compatibility corrections on fitted,
+//! ±25 % jittered unit squares / cubes (Wendland C2, H = 2.6 h, Voronoi volumes, RSPH1), at about
+//! 1e4 and 1e5 nodes in 2D and 1e4 in 3D; and both corrections with boundary points (matrix
+//! volumes, the coupled system) on embedded disks / balls cut out of ±20 % jittered lattices
+//! (MLS). Run with `cargo bench --bench operators`.
 
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use nodal::core::cloud::{generate, BoundaryMode, CloudSpec, Layout, PointCloud};
-use nodal::core::geometry::{Cuboid, Sdf};
+use nodal::core::discretise::{
+    discretise, BoundaryChoice, BoundaryModel, CorrectionChoice, Discretisation,
+    DiscretisationSpec, VolumeChoice,
+};
+use nodal::core::embedded::{correct_approximate_embedded, correct_exact_embedded};
+use nodal::core::geometry::{Ball, Cuboid, Sdf};
 use nodal::core::kernel::{Kernel, KernelKind};
 use nodal::core::neighbours::{find_neighbours, Bodies, Neighbours, SearchMethod};
 use nodal::core::operator::{
     build_gradient, compatibility_vectors, correct_approximate, correct_exact, reverse_pairs,
-    Gradient, GradientKind, PairKernels,
+    Gradient, GradientKind, PairKernels, Solver,
 };
 use nodal::core::volume::{node_boundary_terms, Dim, VoronoiCellsIn};
 use nodal::core::Point;
@@ -125,9 +132,94 @@ where
     group.finish();
 }
 
+/// The uncorrected operators of the ball of radius 0.5 centred in the unit cube (a disk in 2D)
+/// with about `n` nodes: boundary points, matrix volumes, MLS.
+fn embedded<const D: usize>(n: f64) -> (Discretisation<D>, PointCloud<D>)
+where
+    Dim<D>: VoronoiCellsIn<D>,
+{
+    let domain = Ball::new(Point::<D>::repeat(0.5), 0.5).unwrap();
+    let measure = if D == 2 {
+        std::f64::consts::PI / 4.0
+    } else {
+        std::f64::consts::PI / 6.0
+    };
+    let lattice = CloudSpec {
+        spacing: (measure / n).powf(1.0 / D as f64),
+        layout: Layout::Jittered {
+            jitter: 0.2,
+            seed: 1,
+        },
+        boundary: BoundaryMode::Embedded,
+        grading: None,
+    };
+    let cloud = generate(&domain as &dyn Sdf<D>, &lattice).unwrap();
+    let kernel = Kernel::<D>::new(KernelKind::WendlandC2, 2.6 * cloud.spacing).unwrap();
+    let spec = DiscretisationSpec {
+        gradient: GradientKind::Mls,
+        volumes: VolumeChoice::Voronoi,
+        correction: CorrectionChoice::None,
+        boundary: BoundaryChoice::Points,
+        voronoi_samples: 4,
+        search: SearchMethod::CellList,
+        cracks: Vec::new(),
+    };
+    let d = discretise(&cloud, Some(&lattice), &kernel, &domain, &spec).unwrap();
+    (d, cloud)
+}
+
+/// Both corrections with boundary points, the exact one up to `exact_up_to` nodes.
+fn bench_embedded<const D: usize>(c: &mut Criterion, nodes: &[f64], exact_up_to: f64)
+where
+    Dim<D>: VoronoiCellsIn<D>,
+{
+    let mut group = c.benchmark_group(format!("operators_embedded_{D}d"));
+    group
+        .sample_size(10)
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(5));
+    for &n in nodes {
+        let (d, cloud) = embedded::<D>(n);
+        let BoundaryModel::Points { matrix_volumes, .. } = &d.boundary else {
+            unreachable!("boundary points were asked for")
+        };
+        let (p, nb, w) = (&cloud.points, &d.neighbours, &d.kernels.value);
+        let (g, cv) = (&d.gradient, &d.compatibility_vectors);
+        group.throughput(Throughput::Elements(cloud.len() as u64));
+        let label = format!("{n:.0e}");
+        if n <= exact_up_to {
+            group.bench_function(BenchmarkId::new("exact_correction", &label), |b| {
+                b.iter(|| correct_exact_embedded(p, nb, w, matrix_volumes, g, cv).unwrap())
+            });
+        }
+        group.bench_function(BenchmarkId::new("approximate_correction_1", &label), |b| {
+            b.iter(|| {
+                let r = correct_approximate_embedded(
+                    p,
+                    nb,
+                    w,
+                    matrix_volumes,
+                    &d.volumes,
+                    g,
+                    cv,
+                    1.0,
+                    20_000,
+                    Solver::default(),
+                )
+                .unwrap();
+                assert!(r.converged);
+                r
+            })
+        });
+    }
+    group.finish();
+}
+
 fn operators(c: &mut Criterion) {
     bench_dimension::<2>(c, &[1e4, 1e5], 1e5);
     bench_dimension::<3>(c, &[2e3, 1e4], 1e4);
+    bench_embedded::<2>(c, &[1e4, 1e5], 1e4);
+    bench_embedded::<3>(c, &[2e3, 1e4], 2e3);
 }
 
 criterion_group!(benches, operators);

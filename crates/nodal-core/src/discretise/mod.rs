@@ -27,7 +27,7 @@ use crate::neighbours::{
 use crate::operator::volume_gradient;
 use crate::operator::{
     build_gradient, compatibility, correct_approximate, correct_exact, reverse_pairs,
-    Compatibility, Gradient, GradientKind, PairKernels,
+    Compatibility, Gradient, GradientKind, PairKernels, Solver,
 };
 use crate::volume::{
     node_boundary_terms, partition_volumes, shepard_derivatives, shepard_volumes, Dim,
@@ -429,6 +429,7 @@ where
                 &c,
                 tolerance,
                 APPROXIMATE_MAX_ITERATIONS,
+                Solver::default(),
             )?;
             let report = cost(None, Some(r.iterations), Some(r.converged));
             (r.gradient, Some(report))

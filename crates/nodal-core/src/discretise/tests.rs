@@ -253,7 +253,8 @@ fn two_disks() -> (crate::geometry::Union<2>, CloudSpec, PointCloud<2>) {
 /// On two bodies, every correction (exact and approximate, boundary points with matrix volumes
 /// and terms at nodes) makes each body compatible: the precondition is fixed body by body (gap
 /// ≤ 1e-12 on the worst body), the exact correction brings each body's `max_j |∇̃*1_j|` to
-/// 1e-10 of its uncorrected value, the approximate one converges to its target, and the
+/// 1e-10 of its uncorrected value, the approximate one reaches its target (measured on every
+/// node after forming `∇̃`), and the
 /// gradient stays linearly consistent.
 #[test]
 fn every_correction_handles_a_cloud_of_two_bodies() {
@@ -288,13 +289,7 @@ fn every_correction_handles_a_cloud_of_two_bodies() {
                 "{boundary:?}: {is:e} (before {was:e})"
             );
         }
-        // The iteration with boundary points leaves the pinned rows out of its stopping test:
-        // measured on all nodes its defect is 8× the target on one of these disks alone too.
         let target = 1e-3 * before.initial_compatibility.l2;
-        let reached = match boundary {
-            BoundaryChoice::Points => 10.0 * target,
-            BoundaryChoice::Nodes => target,
-        };
         let approximate = run(
             boundary,
             CorrectionChoice::Approximate { tolerance: target },
@@ -304,7 +299,7 @@ fn every_correction_handles_a_cloud_of_two_bodies() {
             Some(true)
         );
         let l2 = approximate.compatibility.l2;
-        assert!(l2 <= reached, "{boundary:?}: {l2:e} for {target:e}");
+        assert!(l2 <= target, "{boundary:?}: {l2:e} for {target:e}");
         for d in [&exact, &approximate] {
             let consistency = d
                 .gradient

@@ -81,25 +81,8 @@ impl EmbeddedCompatibilityMatrix {
         matrix_volumes: &[SMatrix<f64, D, D>],
         gradient: &Gradient<D>,
     ) -> Result<Self, EmbeddedError> {
+        check_lengths(points.len(), neighbours, w, matrix_volumes, gradient, &[])?;
         let n = points.len();
-        for (what, len, expected) in [
-            ("matrix volumes", matrix_volumes.len(), n),
-            ("neighbours", neighbours.node_count(), n),
-            ("kernel values", w.len(), neighbours.pair_count()),
-            (
-                "gradient",
-                gradient.coefficients.len(),
-                neighbours.pair_count(),
-            ),
-        ] {
-            if len != expected {
-                return Err(EmbeddedError::LengthMismatch {
-                    what,
-                    len,
-                    expected,
-                });
-            }
-        }
         let reduced = reduced_numbering(points, neighbours, gradient)?;
         check_matrix_volumes(matrix_volumes)?;
         let size = reduced.iter().flatten().count() * D;
@@ -140,8 +123,43 @@ impl EmbeddedCompatibilityMatrix {
     }
 }
 
+/// The lengths of the inputs against `n` nodes and the pairs of `neighbours`, and the
+/// per-node `extra` arrays (name, length) against `n`.
+pub(super) fn check_lengths<const D: usize>(
+    n: usize,
+    neighbours: &Neighbours,
+    w: &[f64],
+    matrix_volumes: &[SMatrix<f64, D, D>],
+    gradient: &Gradient<D>,
+    extra: &[(&'static str, usize)],
+) -> Result<(), EmbeddedError> {
+    let pairs = neighbours.pair_count();
+    let per_pair = [
+        ("kernel values", w.len(), pairs),
+        ("gradient", gradient.coefficients.len(), pairs),
+    ];
+    let per_node = [
+        ("matrix volumes", matrix_volumes.len()),
+        ("neighbours", neighbours.node_count()),
+    ];
+    let per_node = per_node
+        .iter()
+        .chain(extra)
+        .map(|&(what, len)| (what, len, n));
+    for (what, len, expected) in per_node.chain(per_pair) {
+        if len != expected {
+            return Err(EmbeddedError::LengthMismatch {
+                what,
+                len,
+                expected,
+            });
+        }
+    }
+    Ok(())
+}
+
 /// Every `M_i` invertible with `κ_F(M_i) ≤ MAX_MATRIX_VOLUME_CONDITION` (lowest failing node).
-fn check_matrix_volumes<const D: usize>(
+pub(super) fn check_matrix_volumes<const D: usize>(
     matrix_volumes: &[SMatrix<f64, D, D>],
 ) -> Result<(), EmbeddedError> {
     for (node, m) in matrix_volumes.iter().enumerate() {

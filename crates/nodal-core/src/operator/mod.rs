@@ -33,6 +33,7 @@ pub use approximate::{
     correct_approximate, correct_approximate_with, ApproximateCorrection, Krylov, Preconditioner,
     Solver,
 };
+pub(crate) use approximate::{iterate, CompatibilityOperator, MatrixVolumeProducts};
 pub(crate) use build::conditioned_inverse;
 pub use build::{build_gradient, Stencil, MAX_MOMENT_CONDITION};
 pub use correction::{

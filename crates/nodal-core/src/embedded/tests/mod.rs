@@ -1,5 +1,6 @@
 //! Tests of the embedded boundary: sites, boundary measures, the precondition, the correction.
 
+mod approximate;
 mod boundary;
 mod correction;
 

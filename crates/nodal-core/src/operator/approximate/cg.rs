@@ -1,5 +1,7 @@
-//! Preconditioned conjugate gradients or conjugate residuals on the pinned `S`, `D` right-hand sides at once, stopped
-//! on the compatibility defect itself.
+//! Preconditioned conjugate gradients or conjugate residuals on the pinned `S`, `D` right-hand
+//! sides at once (as `D` independent systems when the node metric does not couple the
+//! components, as one system of `D N` unknowns when it does), stopped on the compatibility
+//! defect itself.
 //!
 //! The iterate `μ` is zero at the pinned nodes and so are the search directions; the residual
 //! `r = −C − S μ = −C̃` is kept on *all* nodes (the pinned rows are never used by the
@@ -12,7 +14,7 @@
 
 use rayon::prelude::*;
 
-use super::operator::CompatibilityOperator;
+use super::operator::{CompatibilityOperator, NodeMetric};
 use crate::Point;
 
 /// Nodes per partial sum of a deterministic reduction.
@@ -30,9 +32,15 @@ pub(super) fn chunked_sum<const D: usize>(
     partial.into_iter().fold(Point::<D>::zeros(), |s, x| s + x)
 }
 
-/// Componentwise inner products `(Σ_j a_j^c b_j^c)_c`.
-fn dot<const D: usize>(a: &[Point<D>], b: &[Point<D>]) -> Point<D> {
-    chunked_sum(a.len(), |j| a[j].component_mul(&b[j]))
+/// The Krylov inner products: componentwise `(Σ_j a_j^c b_j^c)_c` for decoupled systems, their
+/// sum `Σ_c Σ_j a_j^c b_j^c` in every component for a coupled one.
+fn dot<const D: usize, P: NodeMetric<D>>(a: &[Point<D>], b: &[Point<D>]) -> Point<D> {
+    let by_component = chunked_sum(a.len(), |j| a[j].component_mul(&b[j]));
+    if P::COUPLED {
+        Point::<D>::repeat(by_component.sum())
+    } else {
+        by_component
+    }
 }
 
 /// `‖∇̃*1‖_L2 = sqrt(Σ_j |C̃_j|² / V_j)` from `r = ±C̃`.
@@ -49,11 +57,11 @@ fn ratio<const D: usize>(a: &Point<D>, b: &Point<D>) -> Point<D> {
 }
 
 /// Outcome of [`solve`].
-pub(super) struct Solution<const D: usize> {
-    pub(super) mu: Vec<Point<D>>,
-    pub(super) iterations: usize,
+pub(crate) struct Solution<const D: usize> {
+    pub(crate) mu: Vec<Point<D>>,
+    pub(crate) iterations: usize,
     /// `‖∇̃*1‖_L2` of the true residual `C̃ = C + S μ` at exit.
-    pub(super) defect: f64,
+    pub(crate) defect: f64,
 }
 
 /// The Krylov method of the approximate correction.
@@ -104,9 +112,9 @@ fn xpay<const D: usize>(p: &mut [Point<D>], beta: &Point<D>, z: &[Point<D>]) {
 /// Iterations of `method` from `(μ, r)` until the recurrence residual meets `tolerance` or the
 /// iteration count reaches `max_iterations`.
 #[allow(clippy::too_many_arguments)]
-fn sweep<const D: usize, F: Fn(&[Point<D>]) -> Vec<Point<D>>>(
+fn sweep<const D: usize, P: NodeMetric<D>, F: Fn(&[Point<D>]) -> Vec<Point<D>>>(
     method: Krylov,
-    s: &CompatibilityOperator<'_, D>,
+    s: &CompatibilityOperator<'_, D, P>,
     p_inv: &Masked<'_, D, F>,
     mu: &mut [Point<D>],
     r: &mut [Point<D>],
@@ -120,15 +128,15 @@ fn sweep<const D: usize, F: Fn(&[Point<D>]) -> Vec<Point<D>>>(
         |r: &[Point<D>], k: usize| defect_norm(r, s.volumes) <= tolerance || k >= max_iterations;
     match method {
         Krylov::ConjugateGradient => {
-            let mut rz = dot(r, &z);
+            let mut rz = dot::<D, P>(r, &z);
             while !done(r, *iterations) {
                 let q = s.apply(&p);
-                let alpha = ratio(&rz, &dot(&p, &q));
+                let alpha = ratio(&rz, &dot::<D, P>(&p, &q));
                 axpy(mu, &alpha, &p);
                 axpy(r, &-alpha, &q);
                 *iterations += 1;
                 z = p_inv.apply(r);
-                let rz_new = dot(r, &z);
+                let rz_new = dot::<D, P>(r, &z);
                 xpay(&mut p, &ratio(&rz_new, &rz), &z);
                 rz = rz_new;
             }
@@ -136,16 +144,16 @@ fn sweep<const D: usize, F: Fn(&[Point<D>]) -> Vec<Point<D>>>(
         Krylov::ConjugateResidual => {
             let mut sz = s.apply(&z);
             let mut sp = sz.clone();
-            let mut zsz = dot(&z, &sz);
+            let mut zsz = dot::<D, P>(&z, &sz);
             while !done(r, *iterations) {
                 let psp = p_inv.apply(&sp);
-                let alpha = ratio(&zsz, &dot(&sp, &psp));
+                let alpha = ratio(&zsz, &dot::<D, P>(&sp, &psp));
                 axpy(mu, &alpha, &p);
                 axpy(r, &-alpha, &sp);
                 axpy(&mut z, &-alpha, &psp);
                 *iterations += 1;
                 sz = s.apply(&z);
-                let zsz_new = dot(&z, &sz);
+                let zsz_new = dot::<D, P>(&z, &sz);
                 let beta = ratio(&zsz_new, &zsz);
                 xpay(&mut p, &beta, &z);
                 xpay(&mut sp, &beta, &sz);
@@ -158,9 +166,9 @@ fn sweep<const D: usize, F: Fn(&[Point<D>]) -> Vec<Point<D>>>(
 /// `method` for `S μ = −C` with `μ = 0` on `pinned`, preconditioner `z = P(r)` (applied to `r`
 /// zeroed on the pinned nodes; it must keep them zero), until `‖∇̃*1‖_L2 ≤ tolerance` or
 /// `max_iterations` iterations.
-pub(super) fn solve<const D: usize>(
+pub(super) fn solve<const D: usize, P: NodeMetric<D>>(
     method: Krylov,
-    s: &CompatibilityOperator<'_, D>,
+    s: &CompatibilityOperator<'_, D, P>,
     c: &[Point<D>],
     pinned: &[bool],
     precondition: impl Fn(&[Point<D>]) -> Vec<Point<D>>,

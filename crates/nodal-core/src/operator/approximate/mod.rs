@@ -47,7 +47,11 @@
 //! the boundary nodes). Reaching `‖∇̃*1‖ ≤ 1` costs 3–16 % of the exact correction in 2D and
 //! grows slowly with `1/h` (14 iterations at h = 0.00625); `≤ 0.1` is cheaper than the exact
 //! correction only for MLS. Open: a preconditioner that fixes the `h^-4` conditioning
-//! (multigrid, additive Schwarz on stencil patches), and embedded clouds (`METHOD.md` §4).
+//! (multigrid, additive Schwarz on stencil patches).
+//!
+//! The same iteration serves embedded clouds with boundary points
+//! ([`correct_approximate_embedded`](crate::embedded::correct_approximate_embedded)): there the
+//! node metric `V_i² I` of `S` becomes `M_i M_iᵀ` ([`NodeMetric`]), which couples the components.
 
 mod cg;
 pub(crate) mod operator;
@@ -57,7 +61,10 @@ use super::{corrected_coefficients, reverse_pairs, CorrectionError, Gradient};
 use crate::neighbours::Neighbours;
 use crate::Point;
 pub use cg::Krylov;
-use operator::CompatibilityOperator;
+pub(crate) use cg::Solution;
+pub(crate) use operator::{
+    CompatibilityOperator, MatrixVolumeProducts, NodeMetric, SquaredVolumes,
+};
 
 /// How [`correct_approximate_with`] solves `S μ = −C`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -163,28 +170,11 @@ pub fn correct_approximate_with<const D: usize>(
         neighbours,
         w,
         volumes,
+        metric: SquaredVolumes(volumes),
         gradient,
         reverse: reverse_pairs(neighbours),
     };
-    let inverse_diagonal: Vec<f64> = match solver.preconditioner {
-        Preconditioner::Identity => vec![1.0; n],
-        Preconditioner::Jacobi => s.diagonal().iter().map(|d| 1.0 / d).collect(),
-    };
-    let precondition = |r: &[Point<D>]| -> Vec<Point<D>> {
-        r.iter()
-            .zip(&inverse_diagonal)
-            .map(|(r, d)| r * *d)
-            .collect()
-    };
-    let solution = cg::solve(
-        solver.method,
-        &s,
-        c,
-        &pinned,
-        precondition,
-        tolerance,
-        max_iterations,
-    );
+    let solution = iterate(&s, c, &pinned, solver, tolerance, max_iterations);
     let multipliers: Vec<Vec<f64>> = (0..D)
         .map(|comp| solution.mu.iter().map(|m| m[comp]).collect())
         .collect();
@@ -196,4 +186,35 @@ pub fn correct_approximate_with<const D: usize>(
         compat_error_l2: solution.defect,
         converged: solution.defect <= tolerance,
     })
+}
+
+/// `solver` on `S μ = −C` with `μ = 0` on the `pinned` nodes until `‖∇̃*1‖_L2 ≤ tolerance` or
+/// `max_iterations` iterations, for any node metric (fitted and embedded corrections).
+pub(crate) fn iterate<const D: usize, P: NodeMetric<D>>(
+    s: &CompatibilityOperator<'_, D, P>,
+    c: &[Point<D>],
+    pinned: &[bool],
+    solver: Solver,
+    tolerance: f64,
+    max_iterations: usize,
+) -> Solution<D> {
+    let inverse_diagonal: Vec<Point<D>> = match solver.preconditioner {
+        Preconditioner::Identity => vec![Point::<D>::repeat(1.0); c.len()],
+        Preconditioner::Jacobi => s.diagonal().iter().map(|d| d.map(|d| 1.0 / d)).collect(),
+    };
+    let precondition = |r: &[Point<D>]| -> Vec<Point<D>> {
+        r.iter()
+            .zip(&inverse_diagonal)
+            .map(|(r, d)| r.component_mul(d))
+            .collect()
+    };
+    cg::solve(
+        solver.method,
+        s,
+        c,
+        pinned,
+        precondition,
+        tolerance,
+        max_iterations,
+    )
 }

@@ -1,9 +1,11 @@
 //! The compatibility matrix `S` applied without assembling it.
 //!
-//! With `d_ij = x_j − x_i`, `G_i = ∇_i μ` (one column per component) and the weighted residuals
-//! `ρ_ij = W_ij V_i² r_ij(μ) = W_ij V_i² (μ_j − μ_i − G_iᵀ d_ij)`, the product
-//! `S μ = Σ_i V_i² R_iᵀ diag_j(W_ij) R_i μ` reads, since the coefficient of `u_j` in `r_ik(u)` is
-//! `δ_kj − δ_ij − A_ij·d_ik`,
+//! `S = Σ_i (R_iᵀ diag_j(W_ij) R_i) ⊗ P_i` with a symmetric positive `D × D` metric per node:
+//! `P_i = V_i² I` on fitted clouds (the `D` components decouple into equal systems) and
+//! `P_i = M_i M_iᵀ` with the matrix volumes of embedded clouds (`METHOD.md` §4; the components
+//! couple). With `d_ij = x_j − x_i`, `G_i = ∇_i μ` (one column per component) and the weighted
+//! residuals `ρ_ij = W_ij P_i r_ij(μ) = W_ij P_i (μ_j − μ_i − G_iᵀ d_ij)`, the product reads,
+//! since the coefficient of `u_j` in `r_ik(u)` is `δ_kj − δ_ij − A_ij·d_ik`,
 //!
 //! `(S μ)_j = Σ_{i∈N(j)} ρ_ij − σ_j − Σ_i Λ_iᵀ A_ij`, `σ_i = Σ_k ρ_ik`, `Λ_i = Σ_k d_ik ⊗ ρ_ik`.
 //!
@@ -18,12 +20,57 @@ use crate::neighbours::Neighbours;
 use crate::operator::Gradient;
 use crate::Point;
 
-/// The `D` compatibility systems' matrix `S` (one per component, all equal), matrix-free.
-pub(crate) struct CompatibilityOperator<'a, const D: usize> {
+/// The node metric `P_i` of `S = Σ_i (R_iᵀ diag(W) R_i) ⊗ P_i`.
+pub(crate) trait NodeMetric<const D: usize>: Sync {
+    /// Whether `P_i` couples the components: then the `D` fields are one system and the Krylov
+    /// scalars are shared; otherwise they are `D` independent systems with their own scalars.
+    const COUPLED: bool;
+    /// `w P_i v`.
+    fn weighted(&self, i: usize, w: f64, v: Point<D>) -> Point<D>;
+    /// The diagonal of `P_i`.
+    fn diagonal(&self, i: usize) -> Point<D>;
+}
+
+/// `P_i = V_i² I`: the fitted correction.
+pub(crate) struct SquaredVolumes<'a>(pub(crate) &'a [f64]);
+
+impl<const D: usize> NodeMetric<D> for SquaredVolumes<'_> {
+    const COUPLED: bool = false;
+    fn weighted(&self, i: usize, w: f64, v: Point<D>) -> Point<D> {
+        v * (w * self.0[i] * self.0[i])
+    }
+    fn diagonal(&self, i: usize) -> Point<D> {
+        Point::<D>::repeat(self.0[i].powi(2))
+    }
+}
+
+/// `P_i = M_i M_iᵀ` with the matrix volumes `M_i`: the embedded correction.
+pub(crate) struct MatrixVolumeProducts<const D: usize>(pub(crate) Vec<SMatrix<f64, D, D>>);
+
+impl<const D: usize> MatrixVolumeProducts<D> {
+    pub(crate) fn new(matrix_volumes: &[SMatrix<f64, D, D>]) -> Self {
+        Self(matrix_volumes.iter().map(|m| m * m.transpose()).collect())
+    }
+}
+
+impl<const D: usize> NodeMetric<D> for MatrixVolumeProducts<D> {
+    const COUPLED: bool = true;
+    fn weighted(&self, i: usize, w: f64, v: Point<D>) -> Point<D> {
+        self.0[i] * v * w
+    }
+    fn diagonal(&self, i: usize) -> Point<D> {
+        self.0[i].diagonal()
+    }
+}
+
+/// The compatibility matrix `S` with the node metric `P`, matrix-free.
+pub(crate) struct CompatibilityOperator<'a, const D: usize, P> {
     pub(crate) points: &'a [Point<D>],
     pub(crate) neighbours: &'a Neighbours,
     pub(crate) w: &'a [f64],
+    /// The `V_i` of the stopping norm `Σ_j |C̃_j|² / V_j`.
     pub(crate) volumes: &'a [f64],
+    pub(crate) metric: P,
     pub(crate) gradient: &'a Gradient<D>,
     /// For pair `(i, j)`, the index of pair `(j, i)`.
     pub(crate) reverse: Vec<usize>,
@@ -32,7 +79,7 @@ pub(crate) struct CompatibilityOperator<'a, const D: usize> {
 /// Per-node quantities of one product: `G_i = ∇_i μ`, `σ_i`, `Λ_i`.
 type NodeTerms<const D: usize> = (SMatrix<f64, D, D>, Point<D>, SMatrix<f64, D, D>);
 
-impl<const D: usize> CompatibilityOperator<'_, D> {
+impl<const D: usize, P: NodeMetric<D>> CompatibilityOperator<'_, D, P> {
     /// The pair range of node `i`.
     fn range(&self, i: usize) -> std::ops::Range<usize> {
         self.neighbours.offsets()[i]..self.neighbours.offsets()[i + 1]
@@ -50,7 +97,7 @@ impl<const D: usize> CompatibilityOperator<'_, D> {
             })
     }
 
-    /// `ρ_ij = W_ij V_i² (μ_j − μ_i − G_iᵀ d_ij)` for the pair stored at `pair`.
+    /// `ρ_ij = W_ij P_i (μ_j − μ_i − G_iᵀ d_ij)` for the pair stored at `pair`.
     fn rho(
         &self,
         mu: &[Point<D>],
@@ -60,7 +107,8 @@ impl<const D: usize> CompatibilityOperator<'_, D> {
         pair: usize,
     ) -> Point<D> {
         let d = self.points[j] - self.points[i];
-        (mu[j] - mu[i] - g_i.transpose() * d) * (self.w[pair] * self.volumes[i] * self.volumes[i])
+        self.metric
+            .weighted(i, self.w[pair], mu[j] - mu[i] - g_i.transpose() * d)
     }
 
     fn node_terms(&self, mu: &[Point<D>], i: usize) -> NodeTerms<D> {
@@ -108,11 +156,11 @@ impl<const D: usize> CompatibilityOperator<'_, D> {
             .collect()
     }
 
-    /// The diagonal `S_jj = Σ_i V_i² Σ_k W_ik (R_i)_kj²`: with `M_i = Σ_k W_ik d_ik ⊗ d_ik`,
-    /// `m_i = Σ_k W_ik d_ik`, `ω_i = Σ_k W_ik`, the own term is
-    /// `V_j² (ω_j + 2 A_jj·m_j + A_jjᵀ M_j A_jj)` and node `i ∈ N(j)` adds
-    /// `V_i² (a_ijᵀ M_i a_ij − 2 W_ij a_ij·d_ij + W_ij)`.
-    pub(crate) fn diagonal(&self) -> Vec<f64> {
+    /// The diagonal `S_(jc)(jc) = Σ_i (P_i)_cc Σ_k W_ik (R_i)_kj²`: with
+    /// `Q_i = Σ_k W_ik d_ik ⊗ d_ik`, `m_i = Σ_k W_ik d_ik`, `ω_i = Σ_k W_ik`, the own term is
+    /// `diag(P_j) (ω_j + 2 A_jj·m_j + A_jjᵀ Q_j A_jj)` and node `i ∈ N(j)` adds
+    /// `diag(P_i) (a_ijᵀ Q_i a_ij − 2 W_ij a_ij·d_ij + W_ij)`.
+    pub(crate) fn diagonal(&self) -> Vec<Point<D>> {
         let n = self.neighbours.node_count();
         let moments: Vec<(f64, Point<D>, SMatrix<f64, D, D>)> = (0..n)
             .into_par_iter()
@@ -136,7 +184,7 @@ impl<const D: usize> CompatibilityOperator<'_, D> {
             .map(|j| {
                 let (omega, m, big) = &moments[j];
                 let a_jj = self.gradient.diagonal(self.neighbours, j);
-                let own = self.volumes[j].powi(2)
+                let own = self.metric.diagonal(j)
                     * (omega + 2.0 * a_jj.dot(m) + (a_jj.transpose() * big * a_jj)[0]);
                 let range = self.range(j);
                 self.neighbours
@@ -149,7 +197,7 @@ impl<const D: usize> CompatibilityOperator<'_, D> {
                         let d = self.points[j] - self.points[i];
                         let wk = self.w[k];
                         let big_i = &moments[i].2;
-                        acc + self.volumes[i].powi(2)
+                        acc + self.metric.diagonal(i)
                             * ((a.transpose() * big_i * a)[0] - 2.0 * wk * a.dot(&d) + wk)
                     })
             })

@@ -3,7 +3,7 @@
 
 use super::correction::box_volumes;
 use super::*;
-use crate::operator::approximate::operator::CompatibilityOperator;
+use crate::operator::approximate::operator::{CompatibilityOperator, SquaredVolumes};
 
 /// A fitted jittered unit box with the exact boundary weights and volumes of the geometric
 /// precondition, a base gradient and its compatibility vectors.
@@ -33,12 +33,13 @@ impl<const D: usize> Case<D> {
         }
     }
 
-    fn operator(&self) -> CompatibilityOperator<'_, D> {
+    fn operator(&self) -> CompatibilityOperator<'_, D, SquaredVolumes<'_>> {
         CompatibilityOperator {
             points: &self.setup.cloud.points,
             neighbours: &self.setup.neighbours,
             w: &self.setup.kernels.value,
             volumes: &self.setup.volumes,
+            metric: SquaredVolumes(&self.setup.volumes),
             gradient: &self.base,
             reverse: self.reverse.clone(),
         }
@@ -131,7 +132,7 @@ fn matrix_free_product_and_diagonal_equal_the_assembled_matrix() {
         .collect();
     let operator = case.operator();
     let product = operator.apply(&mu);
-    let diagonal = operator.diagonal();
+    let diagonal: Vec<f64> = operator.diagonal().iter().map(|d| d[0]).collect();
     let size = assembled.lower.nrows();
     let mut expected = vec![0.0; size];
     let mut expected_diagonal = vec![0.0; size];
