@@ -114,12 +114,15 @@ impl Diffusion<'_> {
                 });
             }
         }
-        if !self
-            .conditions
-            .iter()
-            .any(|c| matches!(c, ScalarCondition::Dirichlet(_)))
-        {
-            return Err(EllipticError::NoDirichlet);
+        let (bodies, body_of) = disc.sample_bodies();
+        let mut held = vec![false; bodies];
+        for (condition, &body) in self.conditions.iter().zip(&body_of) {
+            if matches!(condition, ScalarCondition::Dirichlet(_)) {
+                held[body] = true;
+            }
+        }
+        if let Some(body) = held.iter().position(|held| !held) {
+            return Err(EllipticError::NoDirichlet { body, bodies });
         }
         Ok(())
     }

@@ -1,6 +1,6 @@
 //! [`Discretisation`]: the discrete operators a problem is assembled from.
 
-use nodal_core::neighbours::Neighbours;
+use nodal_core::neighbours::{Bodies, Neighbours};
 use nodal_core::operator::Gradient;
 use nodal_core::Point;
 
@@ -37,6 +37,20 @@ impl<const D: usize> Discretisation<'_, D> {
     /// Number of nodes.
     pub fn node_count(&self) -> usize {
         self.points.len()
+    }
+
+    /// The number of bodies (the connected parts of the stencil graph, numbered as
+    /// [`Bodies`]) and the body of every boundary sample's node. `K` is block diagonal over the
+    /// bodies, so each needs its own Dirichlet conditions.
+    pub(crate) fn sample_bodies(&self) -> (usize, Vec<usize>) {
+        let bodies = Bodies::new(self.neighbours);
+        let of = self
+            .boundary
+            .node
+            .iter()
+            .map(|&i| bodies.of[i as usize] as usize)
+            .collect();
+        (bodies.count, of)
     }
 
     /// Checks lengths and the spacing.

@@ -169,22 +169,25 @@ impl<const D: usize> LinearElasticity<'_, D> {
                 });
             }
         }
-        let fixed: Vec<(Point<D>, usize)> = self
-            .conditions
-            .iter()
-            .enumerate()
-            .flat_map(|(b, cond)| {
+        let (bodies, body_of) = disc.sample_bodies();
+        let mut fixed: Vec<Vec<(Point<D>, usize)>> = vec![Vec::new(); bodies];
+        for (b, (condition, &body)) in self.conditions.iter().zip(&body_of).enumerate() {
+            fixed[body].extend(
                 (0..D)
-                    .filter(|&c| cond.fixed[c].is_some())
-                    .map(move |c| (disc.boundary.position[b], c))
-            })
-            .collect();
-        let free = free_rigid_modes(&fixed);
-        if free > 0 {
-            return Err(EllipticError::RigidModesFree {
-                free,
-                modes: D * (D + 1) / 2,
-            });
+                    .filter(|&c| condition.fixed[c].is_some())
+                    .map(|c| (disc.boundary.position[b], c)),
+            );
+        }
+        for (body, constraints) in fixed.iter().enumerate() {
+            let free = free_rigid_modes(constraints);
+            if free > 0 {
+                return Err(EllipticError::RigidModesFree {
+                    free,
+                    modes: D * (D + 1) / 2,
+                    body,
+                    bodies,
+                });
+            }
         }
         Ok(())
     }

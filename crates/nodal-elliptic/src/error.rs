@@ -34,16 +34,27 @@ pub enum EllipticError {
         /// The dimension of the discretisation.
         dimension: usize,
     },
-    /// Scalar problem without any Dirichlet sample: `K` is singular.
-    #[error("no Dirichlet condition: u is defined only up to a constant (K is singular); prescribe u on at least one boundary sample")]
-    NoDirichlet,
-    /// The Dirichlet constraints leave some rigid-body modes free: `K` is singular.
-    #[error("the Dirichlet constraints leave {free} of the {modes} rigid-body modes free (K is singular); fix more displacement components, at points not all on one line")]
+    /// Scalar problem with a body that has no Dirichlet sample: `K` is singular.
+    #[error("no Dirichlet condition{}: u is defined only up to a constant (K is singular); prescribe u on at least one boundary sample{}", on_body(*body, *bodies), of_each(*bodies))]
+    NoDirichlet {
+        /// The first body without one, numbered as
+        /// [`Bodies`](nodal_core::neighbours::Bodies).
+        body: usize,
+        /// The number of bodies (connected parts of the stencil graph).
+        bodies: usize,
+    },
+    /// The Dirichlet constraints leave some rigid-body modes of a body free: `K` is singular.
+    #[error("the Dirichlet constraints leave {free} of the {modes} rigid-body modes free{} (K is singular); fix more displacement components, at points not all on one line{}", on_body(*body, *bodies), of_each(*bodies))]
     RigidModesFree {
         /// Number of free rigid modes.
         free: usize,
         /// Number of rigid modes in this dimension (3 in 2D, 6 in 3D).
         modes: usize,
+        /// The first body with free modes, numbered as
+        /// [`Bodies`](nodal_core::neighbours::Bodies).
+        body: usize,
+        /// The number of bodies (connected parts of the stencil graph).
+        bodies: usize,
     },
     /// Strong imposition needs the sample to sit at its node.
     #[error("strong Dirichlet at sample {sample}: x_b is {distance:.3e} away from its node {node} (more than 1e-12 h = {tolerance:.3e}); use DirichletMethod::Nitsche for boundary points off the nodes")]
@@ -84,4 +95,22 @@ pub enum EllipticError {
     /// The conjugate gradient stopped without reaching its tolerance, or met an indefinite matrix.
     #[error("conjugate gradient failed: {0}")]
     ConjugateGradient(String),
+}
+
+/// `" on body k of n (…)"` when the cloud has several bodies, nothing for one.
+fn on_body(body: usize, bodies: usize) -> String {
+    if bodies > 1 {
+        format!(" on body {body} of {bodies} (bodies are the connected parts of the stencil graph, numbered from 0 by their lowest node)")
+    } else {
+        String::new()
+    }
+}
+
+/// `" of each body"` when the cloud has several bodies.
+fn of_each(bodies: usize) -> &'static str {
+    if bodies > 1 {
+        " of each body"
+    } else {
+        ""
+    }
 }

@@ -28,7 +28,7 @@ fn diffusion_without_dirichlet_is_rejected() {
         dirichlet: DirichletMethod::Strong,
     };
     let e = problem.solve(&f.disc(), LinearSolver::Auto).unwrap_err();
-    assert_eq!(e, EllipticError::NoDirichlet);
+    assert_eq!(e, EllipticError::NoDirichlet { body: 0, bodies: 1 });
     assert!(e.to_string().contains("up to a constant"), "{e}");
 }
 
@@ -60,7 +60,15 @@ fn elasticity_with_one_fixed_node_leaves_the_rotation_free() {
             [None, None]
         }
     });
-    assert_eq!(e, EllipticError::RigidModesFree { free: 1, modes: 3 });
+    assert_eq!(
+        e,
+        EllipticError::RigidModesFree {
+            free: 1,
+            modes: 3,
+            body: 0,
+            bodies: 1
+        }
+    );
     println!("{e}");
 }
 
@@ -73,13 +81,29 @@ fn elasticity_with_only_x_fixed_on_a_line_leaves_a_translation_free() {
             [None, None]
         }
     });
-    assert_eq!(e, EllipticError::RigidModesFree { free: 1, modes: 3 });
+    assert_eq!(
+        e,
+        EllipticError::RigidModesFree {
+            free: 1,
+            modes: 3,
+            body: 0,
+            bodies: 1
+        }
+    );
 }
 
 #[test]
 fn elasticity_without_constraints_leaves_all_modes_free() {
     let e = elasticity_error(|_, _| [None, None]);
-    assert_eq!(e, EllipticError::RigidModesFree { free: 3, modes: 3 });
+    assert_eq!(
+        e,
+        EllipticError::RigidModesFree {
+            free: 3,
+            modes: 3,
+            body: 0,
+            bodies: 1
+        }
+    );
 }
 
 #[test]
@@ -181,4 +205,92 @@ fn bad_parameters_are_rejected() {
         problem.solve(&f.disc(), LinearSolver::Auto),
         Err(EllipticError::LengthMismatch { what: "source", .. })
     ));
+}
+
+/// Two boxes side by side (`x ∈ [0, 1]` and `[2, 3]`) make two bodies and a block-diagonal `K`:
+/// conditions that hold the first box only leave the second free, and the error names it.
+#[test]
+fn every_body_needs_its_own_dirichlet_conditions() {
+    let f = common::fitted_boxes::<2>(0.2, 1, GradientKind::Mls, true, 2);
+    let source = vec![1.0; f.points.len()];
+    let body_force = vec![Point::<2>::from([0.0, -1.0]); f.points.len()];
+    let on_left_edge =
+        |x: &Point<2>, of_both: bool| x[0] < 1e-9 || (of_both && x[0] < 2.0 + 1e-9 && x[0] > 1.5);
+    for of_both in [false, true] {
+        let scalar: Vec<ScalarCondition> = f
+            .boundary
+            .position
+            .iter()
+            .map(|x| {
+                if on_left_edge(x, of_both) {
+                    ScalarCondition::Dirichlet(0.0)
+                } else {
+                    ScalarCondition::Neumann(0.0)
+                }
+            })
+            .collect();
+        let diffusion = Diffusion {
+            conductivity: 1.0,
+            source: &source,
+            conditions: &scalar,
+            dirichlet: DirichletMethod::Strong,
+        };
+        let vector: Vec<VectorCondition<2>> = f
+            .boundary
+            .position
+            .iter()
+            .map(|x| VectorCondition {
+                fixed: if on_left_edge(x, of_both) {
+                    [Some(0.0), Some(0.0)]
+                } else {
+                    [None, None]
+                },
+                traction: Point::<2>::zeros(),
+            })
+            .collect();
+        let elasticity = LinearElasticity {
+            material: MATERIAL,
+            body_force: &body_force,
+            conditions: &vector,
+            dirichlet: DirichletMethod::Strong,
+        };
+        let scalar_result = diffusion.solve(&f.disc(), LinearSolver::Auto);
+        let vector_result = elasticity.solve(&f.disc(), LinearSolver::Auto);
+        if of_both {
+            // The two bodies carry the same load with the same support: the same solution.
+            let u = scalar_result.unwrap().u;
+            let w: Vec<f64> = vector_result
+                .unwrap()
+                .u
+                .iter()
+                .flat_map(|d| [d[0], d[1]])
+                .collect();
+            for (field, per_node) in [(&u, 1), (&w, 2)] {
+                let half = field.len() / 2;
+                let gap = (0..half)
+                    .map(|k| (field[k] - field[half + k]).abs())
+                    .fold(0.0, f64::max);
+                let scale = field.iter().map(|v| v.abs()).fold(0.0, f64::max);
+                assert!(
+                    scale > 0.0 && gap <= 1e-8 * scale,
+                    "{per_node} per node: {gap:e} of {scale:e}"
+                );
+            }
+        } else {
+            let e = scalar_result.unwrap_err();
+            assert_eq!(e, EllipticError::NoDirichlet { body: 1, bodies: 2 });
+            assert!(e.to_string().contains("on body 1 of 2"), "{e}");
+            let e = vector_result.unwrap_err();
+            assert_eq!(
+                e,
+                EllipticError::RigidModesFree {
+                    free: 3,
+                    modes: 3,
+                    body: 1,
+                    bodies: 2
+                }
+            );
+            assert!(e.to_string().contains("on body 1 of 2"), "{e}");
+        }
+    }
 }

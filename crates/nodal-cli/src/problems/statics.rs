@@ -144,7 +144,7 @@ pub fn solve_metrics(metrics: &mut Metrics, report: &nodal_elliptic::SolveReport
 pub fn solve_error(e: nodal_elliptic::EllipticError) -> anyhow::Error {
     use nodal_elliptic::EllipticError as E;
     match e {
-        E::NoDirichlet | E::RigidModesFree { .. } | E::ConflictingDirichlet { .. } => {
+        E::NoDirichlet { .. } | E::RigidModesFree { .. } | E::ConflictingDirichlet { .. } => {
             InputError::key("boundary_conditions", e).into()
         }
         E::StrongDirichletOffNode { .. } => InputError::key(

@@ -8,7 +8,7 @@ use nodal_core::embedded::{
     correct_exact_embedded, embedded_compatibility_vectors, lattice_outside_sites, matrix_volumes,
     BoundaryPoints,
 };
-use nodal_core::geometry::{Ball, Cuboid, Sdf};
+use nodal_core::geometry::{Ball, Cuboid, Sdf, Shape, Union};
 use nodal_core::kernel::{Kernel, KernelKind};
 use nodal_core::neighbours::{find_neighbours, Bodies, Neighbours, SearchMethod};
 use nodal_core::operator::{
@@ -70,20 +70,56 @@ pub fn fitted_box<const D: usize>(
 where
     Dim<D>: VoronoiCellsIn<D>,
 {
-    let domain = Cuboid::new(Point::<D>::zeros(), Point::<D>::repeat(1.0)).unwrap();
+    fitted_boxes(h, seed, kind, corrected, 1)
+}
+
+/// As [`fitted_box`], with `copies` of the box's cloud side by side at `x = 0, 2, 4, …`: a
+/// cloud of `copies` bodies (no stencil crosses the gaps), the later copies numbered after.
+pub fn fitted_boxes<const D: usize>(
+    h: f64,
+    seed: u64,
+    kind: GradientKind,
+    corrected: bool,
+    copies: usize,
+) -> Fixture<D>
+where
+    Dim<D>: VoronoiCellsIn<D>,
+{
+    let cuboid = |k: usize| {
+        let shift = Point::<D>::from_fn(|c, _| if c == 0 { 2.0 * k as f64 } else { 0.0 });
+        Cuboid::new(shift, shift + Point::<D>::repeat(1.0)).unwrap()
+    };
     let spec = CloudSpec {
         spacing: h,
         layout: Layout::Jittered { jitter: 0.25, seed },
         boundary: BoundaryMode::Fitted,
         grading: None,
     };
-    let cloud = generate(&domain, &spec).unwrap();
-    let points = cloud.points;
+    let one = generate(&cuboid(0), &spec).unwrap().points;
+    let points: Vec<Point<D>> = (0..copies)
+        .flat_map(|k| {
+            let shift = cuboid(k).min();
+            one.iter().map(move |x| x + shift)
+        })
+        .collect();
+    let domain: Box<dyn Sdf<D>> = if copies == 1 {
+        Box::new(cuboid(0))
+    } else {
+        Box::new(
+            Union::new(
+                (0..copies)
+                    .map(|k| Box::new(cuboid(k)) as Shape<D>)
+                    .collect(),
+            )
+            .unwrap(),
+        )
+    };
+    let domain = domain.as_ref();
     let kernel = Kernel::<D>::new(KernelKind::WendlandC2, 2.6 * h).unwrap();
     let neighbours =
         find_neighbours(&points, kernel.support(), SearchMethod::CellList, true).unwrap();
     let kernels = PairKernels::new(&points, &neighbours, &kernel);
-    let cells = cells(&points, h, &domain);
+    let cells = cells(&points, h, domain);
     let volumes = cells.volumes.clone();
     let bodies = Bodies::new(&neighbours);
     let terms = node_boundary_terms(&points, &cells.boundary, &bodies, &volumes)
