@@ -51,6 +51,16 @@ fn elasticity_error(fix: impl Fn(usize, &Point<2>) -> [Option<f64>; 2]) -> Ellip
     problem.solve(&f.disc(), LinearSolver::Auto).unwrap_err()
 }
 
+/// The error for `free` rigid modes left on a cloud of one body in 2D.
+fn free_modes_of_one_body(free: usize) -> EllipticError {
+    EllipticError::RigidModesFree {
+        free,
+        modes: 3,
+        body: 0,
+        bodies: 1,
+    }
+}
+
 #[test]
 fn elasticity_with_one_fixed_node_leaves_the_rotation_free() {
     let e = elasticity_error(|b, _| {
@@ -60,15 +70,7 @@ fn elasticity_with_one_fixed_node_leaves_the_rotation_free() {
             [None, None]
         }
     });
-    assert_eq!(
-        e,
-        EllipticError::RigidModesFree {
-            free: 1,
-            modes: 3,
-            body: 0,
-            bodies: 1
-        }
-    );
+    assert_eq!(e, free_modes_of_one_body(1));
     println!("{e}");
 }
 
@@ -81,29 +83,13 @@ fn elasticity_with_only_x_fixed_on_a_line_leaves_a_translation_free() {
             [None, None]
         }
     });
-    assert_eq!(
-        e,
-        EllipticError::RigidModesFree {
-            free: 1,
-            modes: 3,
-            body: 0,
-            bodies: 1
-        }
-    );
+    assert_eq!(e, free_modes_of_one_body(1));
 }
 
 #[test]
 fn elasticity_without_constraints_leaves_all_modes_free() {
     let e = elasticity_error(|_, _| [None, None]);
-    assert_eq!(
-        e,
-        EllipticError::RigidModesFree {
-            free: 3,
-            modes: 3,
-            body: 0,
-            bodies: 1
-        }
-    );
+    assert_eq!(e, free_modes_of_one_body(3));
 }
 
 #[test]
