@@ -389,6 +389,42 @@ fn restarts_bit_for_bit(extra: &[&str]) {
     }
 }
 
+/// A checkpoint without the viscous forces (an older nodal's, or a run that had no viscosity)
+/// restarts a run with viscosity, and says it cannot be bit for bit.
+#[test]
+fn a_restart_without_saved_viscous_forces_warns() {
+    let out = tempfile::tempdir().unwrap();
+    let dir = out.path().to_str().unwrap();
+    let o = nodal(&[
+        "run",
+        "cases/oscillating_plate.toml",
+        "--out",
+        dir,
+        "-q",
+        "--set",
+        "dynamics.end_time=0.002",
+        "--set",
+        "dynamics.artificial_viscosity={ alpha = 1.0, beta = 2.0 }",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let path = out.path().join("checkpoint.json");
+    let mut checkpoint = read_json(&path);
+    let saved = checkpoint
+        .as_object_mut()
+        .unwrap()
+        .remove("viscous_forces")
+        .unwrap();
+    assert!(!saved.as_array().unwrap().is_empty());
+    std::fs::write(&path, checkpoint.to_string()).unwrap();
+    let o = nodal(&["run", "--restart", dir]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("holds no artificial-viscosity forces"),
+        "{}",
+        stderr(&o)
+    );
+}
+
 #[test]
 fn restart_needs_a_checkpoint() {
     let out = tempfile::tempdir().unwrap();

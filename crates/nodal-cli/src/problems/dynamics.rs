@@ -239,9 +239,16 @@ where
             numerics,
             saved.saved(),
         ));
-        if let (Some(forces), Some(_)) = (saved.viscous_forces::<D>(), simulation.viscous_forces())
-        {
-            simulation.restore_viscous_forces(forces);
+        match (saved.viscous_forces::<D>(), simulation.viscous_forces()) {
+            (Some(forces), Some(_)) => simulation.restore_viscous_forces(forces),
+            (None, Some(_)) => progress.warn(&format!(
+                "{} holds no artificial-viscosity forces (its run had no \
+                 dynamics.artificial_viscosity, or an older nodal wrote it): they are recomputed \
+                 with the saved velocities, so the run will not equal an uninterrupted one bit \
+                 for bit",
+                directory.join(CHECKPOINT).display()
+            )),
+            _ => {}
         }
         let series = Series::resume(directory, &settings.name, saved.series.clone());
         (simulation, series, saved.history, saved.frame)
