@@ -3,7 +3,7 @@
 use nodal_core::embedded::BoundaryPoints;
 use nodal_core::geometry::{BoundaryQuadraturePoint, Crack};
 use nodal_core::kernel::Kernel;
-use nodal_core::neighbours::Neighbours;
+use nodal_core::neighbours::{NearestNode, Neighbours};
 use nodal_core::volume::{shape_functions, VolumeError};
 use nodal_core::Point;
 use rayon::prelude::*;
@@ -85,8 +85,11 @@ impl<const D: usize> BoundarySamples<D> {
     /// volumes, which hold every node within `H` of a point whose nearest node is within `H`;
     /// with `cracks` only the nodes that see the point take part.
     ///
+    /// The nearest node is found with a k-d tree ([`NearestNode`]), `O(log N)` per point.
+    ///
     /// # Errors
-    /// [`VolumeError::NoPartitionOfUnity`] where too few nodes cover a quadrature point.
+    /// [`VolumeError::NoPartitionOfUnity`] where too few nodes cover a quadrature point;
+    /// [`VolumeError::NoNeighbours`] for an empty or non-finite cloud.
     pub fn interpolated(
         points: &[Point<D>],
         neighbours: &Neighbours,
@@ -94,15 +97,11 @@ impl<const D: usize> BoundarySamples<D> {
         quadrature: &[BoundaryQuadraturePoint<D>],
         cracks: &[Crack],
     ) -> Result<Self, VolumeError> {
-        let nearest = |y: &Point<D>| {
-            (0..points.len())
-                .min_by(|&a, &b| (points[a] - y).norm().total_cmp(&(points[b] - y).norm()))
-                .expect("a cloud has nodes")
-        };
+        let tree = NearestNode::new(points, neighbours).map_err(|_| VolumeError::NoNeighbours)?;
         let rows: Vec<(usize, Vec<f64>)> = quadrature
             .par_iter()
             .map(|q| {
-                let i = nearest(&q.position);
+                let i = tree.nearest(&q.position);
                 let stencil = neighbours.neighbours(i);
                 let candidates = std::iter::once(i).chain(stencil.iter().map(|&j| j as usize));
                 let mut row = vec![0.0; stencil.len() + 1];

@@ -21,6 +21,7 @@ mod error;
 mod gather;
 mod grid;
 mod kdtree;
+mod nearest;
 mod predicate;
 mod search;
 #[cfg(test)]
@@ -33,5 +34,6 @@ pub use cell_list::CellList;
 pub use csr::Neighbours;
 pub use error::NeighbourError;
 pub use kdtree::KdTreeSearch;
+pub use nearest::NearestNode;
 pub use search::{find_neighbours, find_neighbours_variable, SearchMethod};
 pub use visibility::remove_hidden_pairs;

@@ -1,11 +1,10 @@
 //! Approximate 3D Voronoi volumes and boundary weights on a background sub-grid.
 
-use kiddo::{ImmutableKdTree, SquaredEuclidean};
 use rayon::prelude::*;
 
 use super::{check_inputs, VolumeError, VoronoiCells};
 use crate::geometry::{normal, Sdf};
-use crate::neighbours::Neighbours;
+use crate::neighbours::{NearestNode, Neighbours};
 use crate::Point;
 
 /// Largest number of sub-cells of the background grid.
@@ -67,10 +66,8 @@ pub fn voronoi_cells_3d(
         return Err(VolumeError::UnboundedDomain);
     }
     let grid = Grid::new(&bbox, h / samples_per_spacing as f64)?;
-    let coords: Vec<[f64; 3]> = points.iter().map(|p| (*p).into()).collect();
-    let tree = ImmutableKdTree::<f64, 3>::new_from_slice(&coords)
-        .map_err(|_| VolumeError::NoNeighbours)?;
-    let nearest = |x: &Point<3>| nearest_node(&tree, points, neighbours, x) as u32;
+    let tree = NearestNode::new(points, neighbours).map_err(|_| VolumeError::NoNeighbours)?;
+    let nearest = |x: &Point<3>| tree.nearest(x) as u32;
     let d = grid.step;
     let (dv, d_max) = (d.iter().product::<f64>(), d.max());
     let layer = grid.counts[0] * grid.counts[1];
@@ -211,33 +208,4 @@ fn median_spacing(points: &[Point<3>], neighbours: &Neighbours) -> Option<f64> {
     }
     d.sort_by(f64::total_cmp);
     Some(d[d.len() / 2])
-}
-
-/// The node nearest to `x`, ties to the lowest index: kiddo's answer, then a descent along the
-/// stencils on `(|x_j − x|², j)` (which only moves between tied or closer nodes).
-fn nearest_node(
-    tree: &ImmutableKdTree<f64, 3>,
-    points: &[Point<3>],
-    neighbours: &Neighbours,
-    x: &Point<3>,
-) -> usize {
-    let q: [f64; 3] = (*x).into();
-    let mut k = tree
-        .query(&q)
-        .nearest_one::<SquaredEuclidean<f64>>()
-        .execute()
-        .item as usize;
-    loop {
-        let mut best = ((points[k] - x).norm_squared(), k);
-        for &j in neighbours.neighbours(k) {
-            let d = (points[j as usize] - x).norm_squared();
-            if d < best.0 || (d == best.0 && (j as usize) < best.1) {
-                best = (d, j as usize);
-            }
-        }
-        if best.1 == k {
-            return k;
-        }
-        k = best.1;
-    }
 }

@@ -4,6 +4,7 @@ mod clouds;
 mod csr;
 mod errors;
 mod exact;
+mod nearest;
 mod properties;
 
 use super::*;
