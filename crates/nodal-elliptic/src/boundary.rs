@@ -89,7 +89,8 @@ impl<const D: usize> BoundarySamples<D> {
     ///
     /// # Errors
     /// [`VolumeError::NoPartitionOfUnity`] where too few nodes cover a quadrature point;
-    /// [`VolumeError::NoNeighbours`] for an empty or non-finite cloud.
+    /// [`VolumeError::NearestNodes`] if the nearest nodes cannot be searched (an empty cloud, a
+    /// non-finite node, stencils of another cloud).
     pub fn interpolated(
         points: &[Point<D>],
         neighbours: &Neighbours,
@@ -97,7 +98,17 @@ impl<const D: usize> BoundarySamples<D> {
         quadrature: &[BoundaryQuadraturePoint<D>],
         cracks: &[Crack],
     ) -> Result<Self, VolumeError> {
-        let tree = NearestNode::new(points, neighbours).map_err(|_| VolumeError::NoNeighbours)?;
+        if quadrature.is_empty() {
+            return Ok(Self {
+                node: Vec::new(),
+                position: Vec::new(),
+                normal: Vec::new(),
+                measure: Vec::new(),
+                rows: Some(Vec::new()),
+            });
+        }
+        let tree = NearestNode::new(points, neighbours)
+            .map_err(|e| VolumeError::NearestNodes(e.to_string()))?;
         let rows: Vec<(usize, Vec<f64>)> = quadrature
             .par_iter()
             .map(|q| {

@@ -234,13 +234,15 @@ pub fn correct_exact_embedded<const D: usize>(
     gradient: &Gradient<D>,
     c: &[Point<D>],
 ) -> Result<EmbeddedCorrected<D>, EmbeddedError> {
-    if c.len() != points.len() {
-        return Err(EmbeddedError::LengthMismatch {
-            what: "compatibility vectors",
-            len: c.len(),
-            expected: points.len(),
-        });
-    }
+    let extra = [("compatibility vectors", c.len())];
+    check_lengths(
+        points.len(),
+        neighbours,
+        w,
+        matrix_volumes,
+        gradient,
+        &extra,
+    )?;
     let s = EmbeddedCompatibilityMatrix::assemble(points, neighbours, w, matrix_volumes, gradient)?;
     let matrix_nonzeros = s.lower.compute_nnz();
     let llt = s

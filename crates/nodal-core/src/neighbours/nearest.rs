@@ -6,8 +6,9 @@ use super::predicate::check_points;
 use super::{NeighbourError, Neighbours};
 use crate::Point;
 
-/// Nearest-node queries on a cloud with its stencils: `argmin_j |x_j − x|`, ties to the lowest
-/// index, in `O(log N)` per query.
+/// Nearest-node queries on a cloud with its stencils: `argmin_j |x_j − x|` in `O(log N)` per
+/// query, ties to the lowest index among tied nodes joined through the stencils (ties between
+/// nodes farther apart than the support are left to kiddo).
 ///
 /// kiddo's nearest point is the start of a descent along the stencils on `(|x_j − x|², j)`,
 /// which only moves between tied or closer nodes, so the answer does not depend on how kiddo
@@ -22,10 +23,18 @@ impl<'a, const D: usize> NearestNode<'a, D> {
     /// The tree of `points`, whose stencils are `neighbours`.
     ///
     /// # Errors
-    /// [`NeighbourError::NonFinitePoint`] (as the searches), [`NeighbourError::KdTree`] for an
-    /// empty cloud or if kiddo fails.
+    /// [`NeighbourError::NonFinitePoint`] (as the searches), [`NeighbourError::InvalidCsr`] if
+    /// `neighbours` is not over `points`, [`NeighbourError::KdTree`] for an empty cloud or if
+    /// kiddo fails.
     pub fn new(points: &'a [Point<D>], neighbours: &'a Neighbours) -> Result<Self, NeighbourError> {
         check_points(points)?;
+        if neighbours.node_count() != points.len() {
+            return Err(NeighbourError::InvalidCsr(format!(
+                "stencils of {} nodes for a cloud of {}",
+                neighbours.node_count(),
+                points.len()
+            )));
+        }
         let coords: Vec<[f64; D]> = points.iter().map(|p| (*p).into()).collect();
         let tree = if coords.is_empty() {
             Err("an empty cloud has no nearest node".to_string())

@@ -45,6 +45,9 @@ pub enum VolumeError {
         /// The underlying error.
         source: GeometryError,
     },
+    /// The nearest-node search over the cloud could not be built.
+    #[error("cannot search the nearest nodes of the cloud: {0}")]
+    NearestNodes(String),
     /// The domain's bounding box is not finite.
     #[error("the domain is unbounded; intersect it with a box")]
     UnboundedDomain,

@@ -182,9 +182,11 @@ fn approximate_embedded_correction_reaches_the_target_on_every_node() {
     }
 }
 
+/// On more nodes than one chunk of the reductions (2048), so the partial sums are split.
 #[test]
 fn approximate_embedded_correction_is_independent_of_the_thread_count() {
-    let s = setup_2d(&plate(), 0.05, 2);
+    let s = setup_2d(&disk(), 0.0125, 2);
+    assert!(s.cloud.len() > 2048, "{} nodes", s.cloud.len());
     let g = s.gradient(GradientKind::Rsph1);
     let c = defect_of(&s, &g);
     let run = |threads| {
@@ -201,7 +203,7 @@ fn approximate_embedded_correction_is_independent_of_the_thread_count() {
                     &s.cells.volumes,
                     &g,
                     &c,
-                    1e-2,
+                    0.3,
                     10_000,
                     Solver::default(),
                 )
