@@ -160,22 +160,18 @@ fn gradient_rows<const D: usize>(
     volumes: &[f64],
     a: &mut Vec<Point<D>>,
 ) {
-    let offsets = neighbours.offsets();
     a.resize(neighbours.pair_count(), Point::<D>::zeros());
-    let mut rows: Vec<&mut [Point<D>]> = Vec::with_capacity(neighbours.node_count());
-    let mut rest = a.as_mut_slice();
-    for i in 0..neighbours.node_count() {
-        let (row, tail) = rest.split_at_mut(offsets[i + 1] - offsets[i]);
-        rows.push(row);
-        rest = tail;
-    }
-    rows.into_par_iter().enumerate().for_each(|(i, row)| {
-        let stencil = Stencil::new(i, x, neighbours, kernels, volumes);
-        let corrected = kind == GradientKind::Rsph1 && rsph1_row(&stencil, row).is_ok();
-        if !corrected {
-            sph_row(&stencil, row).expect("the SPH row cannot fail");
-        }
-    });
+    neighbours
+        .rows_mut(a)
+        .into_par_iter()
+        .enumerate()
+        .for_each(|(i, row)| {
+            let stencil = Stencil::new(i, x, neighbours, kernels, volumes);
+            let corrected = kind == GradientKind::Rsph1 && rsph1_row(&stencil, row).is_ok();
+            if !corrected {
+                sph_row(&stencil, row).expect("the SPH row cannot fail");
+            }
+        });
 }
 
 fn inverse<const D: usize>(a: &Tensor<D>) -> Tensor<D> {

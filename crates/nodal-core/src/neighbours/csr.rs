@@ -117,6 +117,23 @@ impl Neighbours {
         &self.offsets
     }
 
+    /// `data`, one entry per directed pair in CSR order, cut into the rows of the nodes (row
+    /// `i` holds the entries of the pairs `(i, j)`, `j ∈ N(i)`), for one task per row.
+    ///
+    /// # Panics
+    /// If `data` does not hold [`pair_count`](Self::pair_count) entries.
+    pub fn rows_mut<'a, T>(&self, data: &'a mut [T]) -> Vec<&'a mut [T]> {
+        assert_eq!(data.len(), self.pair_count(), "one entry per pair");
+        let mut rows = Vec::with_capacity(self.node_count());
+        let mut rest = data;
+        for w in self.offsets.windows(2) {
+            let (row, tail) = rest.split_at_mut(w[1] - w[0]);
+            rows.push(row);
+            rest = tail;
+        }
+        rows
+    }
+
     /// All stencils concatenated in node order.
     pub fn indices(&self) -> &[u32] {
         &self.indices

@@ -147,13 +147,7 @@ pub(super) fn build<const D: usize>(
         GradientKind::Volume => return Err(OperatorError::NeedsVolumeDerivatives),
     };
     let mut coefficients = vec![Point::<D>::zeros(); neighbours.pair_count()];
-    let mut rows: Vec<&mut [Point<D>]> = Vec::with_capacity(neighbours.node_count());
-    let mut rest = coefficients.as_mut_slice();
-    for i in 0..neighbours.node_count() {
-        let (row, tail) = rest.split_at_mut(neighbours.neighbours(i).len());
-        rows.push(row);
-        rest = tail;
-    }
+    let rows = neighbours.rows_mut(&mut coefficients);
     let fill = |(i, row): (usize, &mut [Point<D>])| {
         rule(&Stencil::new(i, points, neighbours, kernels, volumes), row).err()
     };

@@ -17,19 +17,16 @@ pub(super) fn box_volumes<const D: usize>(setup: &Setup<D>) -> Vec<f64> {
         .collect()
 }
 
-fn check_correction<const D: usize>(h: f64, seed: u64, kind: GradientKind) {
-    let mut setup = Setup::<D>::unit_box(h, jittered(seed), BoundaryMode::Fitted, Volumes::Lattice);
-    setup.volumes = box_volumes(&setup);
-    let gamma = setup.box_boundary_weights();
-    // The geometric precondition holds exactly for these weights.
-    let total: f64 = setup.volumes.iter().sum();
-    assert!((total - 1.0).abs() < 1e-12);
-    let sum_gamma: Point<D> = gamma.iter().sum();
-    assert!(sum_gamma.norm() < 1e-12);
+/// The defect of `kind` on `setup` with boundary weights `gamma`, and its exact correction:
+/// `(reverse pairs, C, corrected)`, the sparsity pattern checked.
+fn correct_on<const D: usize>(
+    setup: &Setup<D>,
+    gamma: &[Point<D>],
+    kind: GradientKind,
+) -> (Vec<usize>, Vec<Point<D>>, Corrected<D>) {
     let base = setup.gradient(kind);
     let reverse = reverse_pairs(&setup.neighbours);
-    let c = compatibility_vectors(&base, &setup.neighbours, &reverse, &setup.volumes, &gamma);
-    let before = compatibility(&c, &setup.volumes);
+    let c = compatibility_vectors(&base, &setup.neighbours, &reverse, &setup.volumes, gamma);
     let corrected = correct_exact(
         &setup.cloud.points,
         &setup.neighbours,
@@ -39,13 +36,26 @@ fn check_correction<const D: usize>(h: f64, seed: u64, kind: GradientKind) {
         &c,
     )
     .unwrap();
-    let g = &corrected.gradient;
-
     assert_eq!(
-        g.coefficients.len(),
+        corrected.gradient.coefficients.len(),
         base.coefficients.len(),
         "sparsity pattern kept"
     );
+    (reverse, c, corrected)
+}
+
+fn check_correction<const D: usize>(h: f64, seed: u64, kind: GradientKind) {
+    let mut setup = Setup::<D>::unit_box(h, jittered(seed), BoundaryMode::Fitted, Volumes::Lattice);
+    setup.volumes = box_volumes(&setup);
+    let gamma = setup.box_boundary_weights();
+    // The geometric precondition holds exactly for these weights.
+    let total: f64 = setup.volumes.iter().sum();
+    assert!((total - 1.0).abs() < 1e-12);
+    let sum_gamma: Point<D> = gamma.iter().sum();
+    assert!(sum_gamma.norm() < 1e-12);
+    let (reverse, c, corrected) = correct_on(&setup, &gamma, kind);
+    let before = compatibility(&c, &setup.volumes);
+    let g = &corrected.gradient;
     let c_after = compatibility_vectors(g, &setup.neighbours, &reverse, &setup.volumes, &gamma);
     let after = compatibility(&c_after, &setup.volumes);
     assert!(
@@ -146,24 +156,8 @@ fn check_two_bodies<const D: usize>(h: f64, kind: GradientKind) {
     let (setup, gamma, first) = two_boxes::<D>(h, [5, 6]);
     let n = setup.cloud.len();
     assert_eq!(crate::neighbours::Bodies::new(&setup.neighbours).count, 2);
-    let base = setup.gradient(kind);
-    let reverse = reverse_pairs(&setup.neighbours);
-    let c = compatibility_vectors(&base, &setup.neighbours, &reverse, &setup.volumes, &gamma);
-    let corrected = correct_exact(
-        &setup.cloud.points,
-        &setup.neighbours,
-        &setup.kernels.value,
-        &setup.volumes,
-        &base,
-        &c,
-    )
-    .unwrap();
+    let (reverse, c, corrected) = correct_on(&setup, &gamma, kind);
     let g = &corrected.gradient;
-    assert_eq!(
-        g.coefficients.len(),
-        base.coefficients.len(),
-        "sparsity pattern kept"
-    );
     let pinned = corrected.multipliers[0]
         .iter()
         .filter(|m| **m == 0.0)
@@ -189,25 +183,7 @@ fn check_two_bodies<const D: usize>(h: f64, kind: GradientKind) {
     // Body 1 alone, corrected on its own: the same coefficients.
     let mut alone = Setup::<D>::unit_box(h, jittered(6), BoundaryMode::Fitted, Volumes::Lattice);
     alone.volumes = box_volumes(&alone);
-    let alone_base = alone.gradient(kind);
-    let alone_reverse = reverse_pairs(&alone.neighbours);
-    let alone_gamma = alone.box_boundary_weights();
-    let alone_c = compatibility_vectors(
-        &alone_base,
-        &alone.neighbours,
-        &alone_reverse,
-        &alone.volumes,
-        &alone_gamma,
-    );
-    let alone_corrected = correct_exact(
-        &alone.cloud.points,
-        &alone.neighbours,
-        &alone.kernels.value,
-        &alone.volumes,
-        &alone_base,
-        &alone_c,
-    )
-    .unwrap();
+    let (_, _, alone_corrected) = correct_on(&alone, &alone.box_boundary_weights(), kind);
     let offset = setup.neighbours.offsets()[first];
     let body_1 = &g.coefficients[offset..];
     assert_eq!(body_1.len(), alone_corrected.gradient.coefficients.len());
