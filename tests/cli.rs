@@ -378,7 +378,7 @@ fn results_do_not_depend_on_the_thread_count() {
 
 #[test]
 fn uncorrected_compatibility_defect_grows_like_one_over_h() {
-    // METHOD.md §1: ‖∇*1‖_L2 ∝ h^-1 for linearly consistent gradients on jittered clouds.
+    // docs/theory.md §1: ‖∇*1‖_L2 ∝ h^-1 for linearly consistent gradients on jittered clouds.
     for (case, gradient) in [
         ("cases/operators_square.toml", "rsph1"),
         ("cases/operators_square.toml", "mls"),
@@ -395,10 +395,10 @@ fn uncorrected_compatibility_defect_grows_like_one_over_h() {
     }
 }
 
-/// Every uncorrected gradient's defect grows like `h⁻¹` in the interior (`METHOD.md` §1).
+/// Every uncorrected gradient's defect grows like `h⁻¹` in the interior (`docs/theory.md` §1).
 /// SPH and RSPH0 have a second, boundary-layer part (`O(1/h)` over a layer of width `~H`, so
 /// `∝ h^-1/2` in L2) that dominates at coarse spacings: over the cases' own spacings
-/// (0.1 → 0.0125) their total `rate_compat_error_l2` is −0.58 … −0.73 (the METHOD.md
+/// (0.1 → 0.0125) their total `rate_compat_error_l2` is −0.58 … −0.73 (the docs/theory.md
 /// prototype's own figures, SPH 6.5 → 23.9 and RSPH0 5.3 → 17.4, give −0.63 and −0.57; this
 /// code gives 6.26 → 24.0 and 5.04 → 17.4), and the nodes within `H + h` of the boundary hold 55–100 % of `‖∇*1‖²` there.
 /// On 0.025 → 0.003125 the interior mean `compat_error_rms_interior` (nodes farther than `2H`
@@ -543,7 +543,7 @@ fn integrated_volumes_need_a_boundary_quadrature() {
 
 #[test]
 fn approximate_correction_keeps_the_defect_bounded() {
-    // METHOD.md §3: ‖∇̃*1‖ = O(1) instead of O(1/h); here the target is 1. The embedded disk
+    // docs/theory.md §3: ‖∇̃*1‖ = O(1) instead of O(1/h); here the target is 1. The embedded disk
     // uses boundary points (the coupled system of matrix volumes); its uncorrected defect grows
     // 2.1 → 10.9 over the study, the corrected one stays at 0.74–0.97 (2–5 iterations).
     for (case, uncorrected_floor) in [

@@ -1,5 +1,5 @@
 //! Internal forces of a total-Lagrangian body as the exact negative gradient of its discrete
-//! energy, so that the power balance `Σ_i v_i·f_i = −dE/dt` holds (`METHOD.md` §6).
+//! energy, so that the power balance `Σ_i v_i·f_i = −dE/dt` holds (`docs/theory.md` §6).
 //!
 //! With `u = x − X`, the deformation gradient of node `i` is
 //! `F_i = I + Σ_j (u_j − u_i) ⊗ a_ij`, and the energy is

@@ -1,5 +1,5 @@
 //! `nodal-dynamics`: explicit dynamics of elastic solids in large deformation with nodal
-//! integration (`METHOD.md` §6).
+//! integration (`docs/theory.md` §6).
 //!
 //! The pipeline continues the one of `nodal-core`. A [`Formulation`] turns motion into internal
 //! forces: [`TotalLagrangian`] (a cloud's operators in the reference configuration make a

@@ -1,5 +1,5 @@
 //! [`UpdatedLagrangian`]: operators of the current configuration, the deformation gradient
-//! integrated in time, and the uniform-pressure stabilisation (`METHOD.md` §6).
+//! integrated in time, and the uniform-pressure stabilisation (`docs/theory.md` §6).
 //!
 //! Every evaluation rebuilds the pair kernels and the gradient on the current positions (the
 //! neighbour lists only when a particle has moved by half the skin since the last search).

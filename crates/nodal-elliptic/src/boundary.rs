@@ -13,14 +13,14 @@ use rayon::prelude::*;
 /// - **Fitted clouds** ([`at_nodes`](Self::at_nodes)): a sample sits at a boundary node,
 ///   `x_b = x_{i(b)}`, with `Γ_b` the node's (fixed) boundary term, `s_b = |Γ_b|` and
 ///   `n_b = Γ_b / s_b`, so that `s_b n_b = Γ_b` is exactly the term of the discrete Stokes
-///   formula `Σ_i V_i ∇_i u = Σ_b Γ_b u_b` (`METHOD.md` §1).
+///   formula `Σ_i V_i ∇_i u = Σ_b Γ_b u_b` (`docs/theory.md` §1).
 /// - **Embedded clouds** ([`from_points`](Self::from_points)): a sample is a boundary point
 ///   `b = (i, o)` with `x_b ∈ ∂Ω`; values are extrapolated from the inside node,
-///   `u_b = u_i + ∇_i u·(x_b − x_i)` (`METHOD.md` §4).
+///   `u_b = u_i + ∇_i u·(x_b − x_i)` (`docs/theory.md` §4).
 ///
 /// - **Interpolated samples** ([`interpolated`](Self::interpolated)): a point of a quadrature
 ///   of `∂Ω` with `u_b = Σ_k φ_k(x_b) u_k`, the shape functions of partition-of-unity volumes
-///   (`METHOD.md` §5), so boundary data are integrated against the same functions as the volumes.
+///   (`docs/theory.md` §5), so boundary data are integrated against the same functions as the volumes.
 ///
 /// Problems evaluate `u_b` by the sample's [`rows`](Self::rows) when given, by the extrapolation
 /// otherwise; at fitted samples the offset is zero and `u_b = u_i`.

@@ -23,7 +23,7 @@ pub enum ScalarCondition {
 }
 
 /// `−∇·(k∇u) = s` in `Ω` with a condition per boundary sample. Weak form with nodal
-/// integration (`METHOD.md` §1): find `u` with, for all `v`,
+/// integration (`docs/theory.md` §1): find `u` with, for all `v`,
 /// `Σ_i V_i k ∇_i u·∇_i v = Σ_i V_i s_i v_i + Σ_{b ∈ Neumann} s_b g_b v_b`, i.e.
 /// `K = Σ_i V_i k G_iᵀ G_i` (`G_i` the gradient row of node `i`: `A_ii = −Σ_j a_ij` on `i`, `a_ij`
 /// on `j`), with `v_b = v_i + ∇_i v·(x_b − x_i)`.

@@ -14,7 +14,7 @@ pub enum DirichletMethod {
     /// [`EllipticError::ConflictingDirichlet`].
     Strong,
     /// Symmetric Nitsche on the extrapolated values `u_b = u_i + ∇_i u·(x_b − x_i)`
-    /// (`METHOD.md` §4), penalty `β` (`penalty`) times `k/h` (diffusion) or `E/h`
+    /// (`docs/theory.md` §4), penalty `β` (`penalty`) times `k/h` (diffusion) or `E/h`
     /// (elasticity). `β ≈ 20` works; too small a `β` makes `K` indefinite.
     Nitsche {
         /// The dimensionless penalty `β > 0`.

@@ -6,7 +6,7 @@ use nodal_core::Point;
 
 use crate::{BoundarySamples, EllipticError};
 
-/// The discrete operators a problem is assembled from (`METHOD.md` §1): nodes `x_i`, stencils
+/// The discrete operators a problem is assembled from (`docs/theory.md` §1): nodes `x_i`, stencils
 /// `N(i)`, volumes `V_i`, a gradient `∇_i u = Σ_j a_ij (u_j − u_i)` and the boundary samples.
 /// `spacing` is the nominal `h` (strong-Dirichlet tolerance); the Nitsche penalty `β/h_i` takes
 /// the local spacing `h_i` of the sample's node ([`spacing_at`](Self::spacing_at)).

@@ -48,7 +48,7 @@ impl<const D: usize> VectorCondition<D> {
     }
 }
 
-/// Linear elasticity (`METHOD.md` §1): `ε_i(u) = sym(Σ_j (u_j − u_i) ⊗ a_ij)`,
+/// Linear elasticity (`docs/theory.md` §1): `ε_i(u) = sym(Σ_j (u_j − u_i) ⊗ a_ij)`,
 /// `K = Σ_i V_i B_iᵀ D B_i` (`B_i` the Voigt strain rows of node `i`, engineering shear,
 /// [`voigt_pairs`](crate::voigt_pairs) ordering; `D` from [`Material::voigt_matrix`]), load
 /// `Σ_i V_i b_i·w_i + Σ_b s_b t_b·w_b` over the components not fixed, with

@@ -1,4 +1,4 @@
-//! Mode-I stress-intensity factor by the θ method (energy release rate, `METHOD.md` §7).
+//! Mode-I stress-intensity factor by the θ method (energy release rate, `docs/theory.md` §7).
 
 use nalgebra::Matrix2;
 use nodal_core::Point;

@@ -1,5 +1,5 @@
 //! `nodal-elliptic`: static weak forms with nodal integration on the operators of `nodal-core`,
-//! assembled symmetrically and solved with faer (`METHOD.md` §1, §4).
+//! assembled symmetrically and solved with faer (`docs/theory.md` §1, §4).
 //!
 //! A [`Discretisation`] gathers nodes, stencils, volumes `V_i`, a gradient in difference form and
 //! [`BoundarySamples`]. Problems ([`Diffusion`], [`LinearElasticity`]) build one local form per

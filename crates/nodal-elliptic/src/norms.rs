@@ -2,7 +2,7 @@
 //!
 //! Relative L2: `‖u − u*‖ / ‖u*‖` with `‖u‖² = Σ_i V_i |u_i|²`. Relative H1 *seminorm*:
 //! `sqrt(Σ_i V_i |∇_i u − ∇u*(x_i)|²) / sqrt(Σ_i V_i |∇u*(x_i)|²)`, where `∇_i u` is the computed
-//! solution's gradient by the discretisation's own operator (as in the `METHOD.md` prototype)
+//! solution's gradient by the discretisation's own operator (as in the `docs/theory.md` prototype)
 //! and `∇u*` the exact gradient at the nodes.
 
 use nalgebra::SMatrix;

@@ -1,4 +1,4 @@
-//! Convergence of Poisson on the fitted jittered unit square (`METHOD.md` §3 prototype):
+//! Convergence of Poisson on the fitted jittered unit square (`docs/theory.md` §3 prototype):
 //! `u = sin(πx) eʸ + xy`, `s = −Δu = (π² − 1) sin(πx) eʸ`, Dirichlet on `x = 0`, Neumann
 //! `g = ∇u·n_b` elsewhere.
 

@@ -1,4 +1,4 @@
-//! Static solves with the operators of partition-of-unity volumes (`METHOD.md` §5): the dual
+//! Static solves with the operators of partition-of-unity volumes (`docs/theory.md` §5): the dual
 //! gradient of `V_i = ∫_Ω φ_i` as the gradient, and the boundary data integrated against the
 //! same shape functions on a quadrature of `∂Ω` ([`BoundarySamples::interpolated`], Nitsche
 //! Dirichlet). The only error left on a

@@ -1,5 +1,5 @@
 //! Patch tests of diffusion: an affine `u` is reproduced to round-off iff the gradient is
-//! compatible (`METHOD.md` §1).
+//! compatible (`docs/theory.md` §1).
 
 mod common;
 

@@ -100,7 +100,7 @@ pub struct ElasticitySection {
     pub sif: Option<SifSection>,
 }
 
-/// `[elasticity.sif]`: `K_I` of a crack tip by the θ method (`METHOD.md` §7).
+/// `[elasticity.sif]`: `K_I` of a crack tip by the θ method (`docs/theory.md` §7).
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct SifSection {

@@ -1,5 +1,5 @@
 //! `problem = "diffusion"`: `−∇·(k∇u) = s` solved with nodal integration on the operators of
-//! the case (`METHOD.md` §1, §4), errors against `diffusion.exact` when it is given.
+//! the case (`docs/theory.md` §1, §4), errors against `diffusion.exact` when it is given.
 
 use nodal_core::cloud::{CloudSpec, PointCloud};
 use nodal_core::geometry::{Sdf, Shape};

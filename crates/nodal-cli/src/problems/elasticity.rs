@@ -1,5 +1,5 @@
 //! `problem = "elasticity"`: small-strain linear elasticity with nodal integration
-//! (`METHOD.md` §1, §4): displacement, stress, von Mises, strain energy, reactions, the stress
+//! (`docs/theory.md` §1, §4): displacement, stress, von Mises, strain energy, reactions, the stress
 //! concentration on a region, the stress-intensity factor of a crack tip, and errors against
 //! `elasticity.exact` when it is given.
 

@@ -1,5 +1,5 @@
 //! `[elasticity.sif]`: the metrics `energy_release_rate`, `sif` and `sif_normalized` of one
-//! crack tip, by the θ method of `nodal_elliptic` (`METHOD.md` §7).
+//! crack tip, by the θ method of `nodal_elliptic` (`docs/theory.md` §7).
 
 use nalgebra::{Matrix2, SMatrix};
 use nodal_core::Point;

@@ -1,5 +1,5 @@
 //! `problem = "operators"`: nodal volumes, a gradient, its compatibility defect `‖∇*1‖`, and
-//! the compatibility correction (`METHOD.md` §1–3), built by [`discretise`] and measured.
+//! the compatibility correction (`docs/theory.md` §1–3), built by [`discretise`] and measured.
 
 use nodal_core::cloud::{CloudSpec, PointCloud};
 use nodal_core::discretise::{

@@ -1,4 +1,4 @@
-//! [`adapt`]: cloud adaptation by the uniform-pressure flow (`METHOD.md` §6; Fougeron, Pierrot,
+//! [`adapt`]: cloud adaptation by the uniform-pressure flow (`docs/theory.md` §6; Fougeron, Pierrot,
 //! Aubry, ECCOMAS 2016).
 //!
 //! A uniform pressure `P_u` exerts on node `i` the force `−V_i ∇*_i P_u`, which vanishes for
@@ -63,7 +63,7 @@ pub struct AdaptSpec {
 }
 
 impl Default for AdaptSpec {
-    /// `α = 0.05` (`METHOD.md` §6's prototype), 100 iterations, no target, moves of at most
+    /// `α = 0.05` (`docs/theory.md` §6's prototype), 100 iterations, no target, moves of at most
     /// `0.1 h` per iteration, margin `0.25 h`.
     fn default() -> Self {
         Self {

@@ -74,7 +74,7 @@ fn is_sharp<const D: usize>(domain: &dyn Sdf<D>, x: &Point<D>, probe: f64) -> bo
 }
 
 /// The proposed moves of the uniform-pressure flow, `δx_i = −α h_i² (∇*1)_i = α h_i² C_i / V_i`
-/// (`METHOD.md` §6: the force `−V_i ∇*_i P_u` of a uniform pressure, per unit volume, which
+/// (`docs/theory.md` §6: the force `−V_i ∇*_i P_u` of a uniform pressure, per unit volume, which
 /// with Shepard volumes and the volume-derived dual is `P_u V_i⁻¹ ∂V_tot/∂x_i`), each shortened
 /// to at most `max_move · h_i`.
 pub fn proposed_moves<const D: usize>(

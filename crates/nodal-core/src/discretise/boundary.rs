@@ -37,7 +37,7 @@ pub enum BoundaryChoice {
 /// - **boundary points** (embedded clouds, the default): `b = (i, o)` where the segment from an
 ///   inside node to a removed lattice site crosses ∂Ω, boundary values extrapolated
 ///   `u_b = u_i + ∇_i u·(x_b − x_i)`, matrix volumes `M_i = V_i I − Σ_{b∈B(i)} Γ_b ⊗ (x_b − x_i)`,
-///   `C_j = Σ_i M_i A_ij − Σ_{b∈B(j)} Γ_b` (`METHOD.md` §4, Fougeron & Aubry, CMAME 2019); the
+///   `C_j = Σ_i M_i A_ij − Σ_{b∈B(j)} Γ_b` (`docs/theory.md` §4, Fougeron & Aubry, CMAME 2019); the
 ///   same precondition over the boundary points of each body.
 #[derive(Clone, Debug, PartialEq)]
 pub enum BoundaryModel<const D: usize> {

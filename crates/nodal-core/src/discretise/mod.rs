@@ -1,4 +1,4 @@
-//! [`discretise`]: the three choices of the nodal framework (`METHOD.md` §1) made for one cloud —
+//! [`discretise`]: the three choices of the nodal framework (`docs/theory.md` §1) made for one cloud —
 //! nodal volumes `V_i`, boundary weights `Γ_b`, a gradient `A_ij` — and the compatibility
 //! correction of that gradient (§3–4), in the order of the pipeline:
 //! neighbours → pair kernels → Voronoi cells → volumes → boundary model → gradient → correction.

@@ -1,6 +1,6 @@
 //! Approximate compatibility with boundary points: the coupled system of
 //! [`correct_exact_embedded`](super::correct_exact_embedded) solved only until the defect
-//! reaches a target (`METHOD.md` §3–4).
+//! reaches a target (`docs/theory.md` §3–4).
 //!
 //! As in the fitted case, `∇̃_i u = ∇_i u + Σ_j λ_ij r_ij(u)` with `λ_ij = W_ij M_iᵀ r_ij(μ)`
 //! is linearly consistent with the pattern of `∇` for *any* multipliers `μ`, and the corrected

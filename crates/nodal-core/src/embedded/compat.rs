@@ -1,7 +1,7 @@
-//! Matrix volumes and the defect of the embedded Stokes identity (`METHOD.md` §4).
+//! Matrix volumes and the defect of the embedded Stokes identity (`docs/theory.md` §4).
 //!
 //! **The identity.** With boundary values extrapolated from the inside node,
-//! `u_b = u_{i(b)} + ∇_{i(b)} u·(x_b − x_{i(b)})` (the discrete `H¹(C)` of `METHOD.md` §4), the
+//! `u_b = u_{i(b)} + ∇_{i(b)} u·(x_b − x_{i(b)})` (the discrete `H¹(C)` of `docs/theory.md` §4), the
 //! discrete Stokes formula `∮_C ∇u = ∮_∂C u n`, i.e. `Σ_i V_i ∇_i u = Σ_b Γ_b u_b`, reads
 //! `Σ_i V_i ∇_i u = Σ_b Γ_b u_{i(b)} + Σ_i [Σ_{b∈B(i)} Γ_b ⊗ (x_b − x_i)] ∇_i u`
 //! (`(a ⊗ c) v = a (c·v)`), that is
@@ -14,14 +14,14 @@
 //!
 //! `C_j := Σ_i M_i A_ij − G_j = M_j A_jj + Σ_{i∈N(j)} M_i a_ij − G_j = 0 ∈ R^D`.
 //!
-//! For `M_i = V_i I` and boundary points at nodes this is the fitted `C_j` of `METHOD.md` §1.
+//! For `M_i = V_i I` and boundary points at nodes this is the fitted `C_j` of `docs/theory.md` §1.
 //! Its size is measured like `‖∇*1‖`: `sqrt(Σ_j V_j |C_j/V_j|²)` by
 //! [`compatibility`](crate::operator::compatibility).
 //!
 //! **Precondition.** Summing `C_j u_j` over `j` for `u = 1` and `u = x` with a zero-order and
 //! linearly consistent gradient gives `Σ_j C_j = −Σ_b Γ_b` and
 //! `Σ_j C_j ⊗ x_j = Σ_i V_i I − Σ_b Γ_b ⊗ x_b`: the identity can hold only under the geometric
-//! precondition of `METHOD.md` §1 taken at the boundary points, `Σ_b Γ_b = 0`,
+//! precondition of `docs/theory.md` §1 taken at the boundary points, `Σ_b Γ_b = 0`,
 //! `Σ_b Γ_b ⊗ x_b = (Σ_i V_i) I`.
 
 use nalgebra::SMatrix;

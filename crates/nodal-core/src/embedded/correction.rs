@@ -1,4 +1,4 @@
-//! The exact compatibility correction with extension (`METHOD.md` §4; Fougeron & Aubry, CMAME
+//! The exact compatibility correction with extension (`docs/theory.md` §4; Fougeron & Aubry, CMAME
 //! 343, 2019), derived as the fitted one of [`operator::correct_exact`](crate::operator::correct_exact).
 //!
 //! **Unknowns.** Every linearly consistent gradient on the same stencils is

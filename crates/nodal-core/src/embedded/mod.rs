@@ -1,4 +1,4 @@
-//! Boundaries without boundary nodes (`METHOD.md` §4; G. Fougeron, D. Aubry, *Imposition of
+//! Boundaries without boundary nodes (`docs/theory.md` §4; G. Fougeron, D. Aubry, *Imposition of
 //! boundary conditions for elliptic equations in the context of non boundary fitted meshless
 //! methods*, CMAME 343 (2019) 506–529).
 //!

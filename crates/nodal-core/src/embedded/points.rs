@@ -10,7 +10,7 @@ use crate::neighbours::{Bodies, CellList};
 use crate::volume::{body_precondition_gap, fix_body_boundary_weights, PreconditionGap};
 use crate::Point;
 
-/// Boundary points `b = (i, o)` of an embedded cloud (`METHOD.md` §4; Fougeron & Aubry,
+/// Boundary points `b = (i, o)` of an embedded cloud (`docs/theory.md` §4; Fougeron & Aubry,
 /// CMAME 343, 2019): `x_b` is where the segment `[x_i, x_o]` from an inside node `i` to an
 /// outside site `o` crosses `∂Ω`, `n_b = ∇φ(x_b)/|∇φ(x_b)|` the outward unit normal, `s_b` the
 /// scalar measure, so that `Σ_b s_b f(x_b) ≈ ∫_∂Ω f dS` and `Γ_b = s_b n_b`.
@@ -235,7 +235,7 @@ impl<const D: usize> BoundaryPoints<D> {
 
     /// The same points with the minimal-norm change of the `s_b` that makes the geometric
     /// precondition exact on every body of `bodies` ([`fix_body_boundary_weights`],
-    /// `METHOD.md` §1; `volumes` as in [`precondition_gap`](Self::precondition_gap)).
+    /// `docs/theory.md` §1; `volumes` as in [`precondition_gap`](Self::precondition_gap)).
     ///
     /// # Errors
     /// [`EmbeddedError::Volume`] if the constraints of some body cannot be met.

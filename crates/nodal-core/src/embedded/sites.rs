@@ -13,7 +13,7 @@ use crate::Point;
 /// [`Layout::Jittered`]) which fall outside `Ω` within the band `0 ≤ φ < width`.
 ///
 /// **Why the generator's lattice.** A boundary point `b = (i, o)` is meant to be a stencil pair
-/// of the *unrestricted* cloud cut by `∂Ω` (`METHOD.md` §4): the outside end `o` is a node the
+/// of the *unrestricted* cloud cut by `∂Ω` (`docs/theory.md` §4): the outside end `o` is a node the
 /// restriction removed. Regenerating those removed nodes gives pairs with the same length and
 /// direction statistics as the interior pairs, independent of how the caller built stencils.
 ///

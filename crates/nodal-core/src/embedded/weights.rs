@@ -8,7 +8,7 @@ use crate::Point;
 ///
 /// **Why.** `s_i = |∂Ω ∩ cell_i|` from the clipped Voronoi cells is exact in 2D and robust on any
 /// cloud and in 3D, so `Σ_b s_b = Σ_i s_i = |∂Ω|` whatever the pairs; only the split inside one
-/// node is a choice. On lattice axis pairs the lattice rule of `METHOD.md` §4,
+/// node is a choice. On lattice axis pairs the lattice rule of `docs/theory.md` §4,
 /// `s_b = h^{D−1} |n_b·e_k|`, splits a node's measure in the proportions `|n_b·e_k|`; the rule
 /// here keeps those proportions for any direction. It also favours pairs along the normal, whose
 /// crossing lies on the part of `∂Ω` nearest to `x_i` (inside `cell_i`), over grazing pairs

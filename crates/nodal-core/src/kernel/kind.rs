@@ -72,7 +72,7 @@ impl KernelKind {
     /// `a = 0.5` (±50 % jitter) the worst case (`√(4 + 2) h` in 3D) is not covered, only the
     /// typical one; invertibility is then an empirical property to be checked per cloud. This is
     /// a floor, not a recommendation: accuracy usually wants more (`H ≈ 2.6 h` for Wendland C2,
-    /// METHOD.md).
+    /// docs/theory.md).
     pub fn min_support_ratio(self) -> f64 {
         match self {
             KernelKind::CubicSpline => 1.9,

@@ -7,7 +7,7 @@ use super::Neighbours;
 ///
 /// No stencil reaches from one body into another, so every operator built on the stencils is
 /// block diagonal over the bodies: the affine null space of the compatibility matrix `S`
-/// (`METHOD.md` §3), the geometric precondition and the contact between bodies are all taken
+/// (`docs/theory.md` §3), the geometric precondition and the contact between bodies are all taken
 /// body by body.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Bodies {

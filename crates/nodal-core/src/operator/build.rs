@@ -110,7 +110,7 @@ impl<'a, const D: usize> Stencil<'a, D> {
 /// Builds the gradient of `kind` in difference form `∇_i u = Σ_{j∈N(i)} a_ij (u_j − u_i)`,
 /// hence zero-order consistent by construction, from cached pair kernels and nodal volumes.
 ///
-/// The rules (`METHOD.md` §2) are [`sph_row`], [`rsph0_row`], [`rsph1_row`], [`mls_row`]. Rows
+/// The rules (`docs/theory.md` §2) are [`sph_row`], [`rsph0_row`], [`rsph1_row`], [`mls_row`]. Rows
 /// are filled in parallel, each node writing only its own row: the result equals the serial one
 /// bit for bit.
 ///

@@ -1,4 +1,4 @@
-//! The exact compatibility correction (Pierrot & Fougeron 2015; `METHOD.md` §3).
+//! The exact compatibility correction (Pierrot & Fougeron 2015; `docs/theory.md` §3).
 //!
 //! Every linearly consistent gradient on the same stencils reads
 //! `∇̃_i u = ∇_i u + Σ_{j∈N(i)} λ_ij r_ij(u)` with `r_ij(u) = u_j − u_i − ∇_i u·(x_j − x_i)`

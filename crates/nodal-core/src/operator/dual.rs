@@ -1,4 +1,4 @@
-//! The dual gradient `∇*`, the divergence and the compatibility vectors `C_j` (`METHOD.md` §1),
+//! The dual gradient `∇*`, the divergence and the compatibility vectors `C_j` (`docs/theory.md` §1),
 //! for boundary weights carried by the nodes (fitted clouds).
 //!
 //! With `A_ij = a_ij` (`j ≠ i`) and `A_ii = −Σ_j a_ij`, the discrete integration by parts

@@ -1,6 +1,6 @@
 //! [`GradientKind`]: which classical gradient to build.
 
-/// The gradients of `METHOD.md` §2, all built in difference form by
+/// The gradients of `docs/theory.md` §2, all built in difference form by
 /// [`build_gradient`](super::build_gradient).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum GradientKind {
@@ -15,7 +15,7 @@ pub enum GradientKind {
     /// consistent.
     Mls,
     /// The dual gradient of the nodal volumes, `a_ji = −(∂V_i/∂x_j)/V_j`
-    /// ([`volume_gradient`](super::volume_gradient), `METHOD.md` §5): built from volume
+    /// ([`volume_gradient`](super::volume_gradient), `docs/theory.md` §5): built from volume
     /// derivatives by [`discretise`](crate::discretise::discretise), not by
     /// [`build_gradient`](super::build_gradient). Compatible by construction; linearly
     /// consistent with partition-of-unity volumes only.

@@ -2,17 +2,17 @@
 //!
 //! A gradient is stored in difference form, `∇_i u = Σ_{j ∈ N(i)} a_ij (u_j − u_i)`, one vector
 //! `a_ij ∈ R^D` per directed pair of the CSR list (self excluded). In the notation of
-//! `METHOD.md`, `A_ij = a_ij` for `j ≠ i` and `A_ii = −Σ_j a_ij`, so every operator of this form
+//! `docs/theory.md`, `A_ij = a_ij` for `j ≠ i` and `A_ii = −Σ_j a_ij`, so every operator of this form
 //! is zero-order consistent by construction.
 //!
 //! - [`build_gradient`] builds the classical gradients of [`GradientKind`] (SPH, RSPH0, RSPH1,
 //!   MLS) from [`PairKernels`] and nodal volumes; the per-node rules are [`sph_row`],
 //!   [`rsph0_row`], [`rsph1_row`], [`mls_row`], each reading a [`Stencil`].
 //! - [`dual_gradient`], [`divergence`], [`compatibility_vectors`] and [`compatibility`] give the
-//!   discrete integration by parts and the compatibility defect `‖∇*1‖` (`METHOD.md` §1).
+//!   discrete integration by parts and the compatibility defect `‖∇*1‖` (`docs/theory.md` §1).
 //! - [`volume_gradient`] and [`volume_divergence`] derive the dual gradient and the primal
-//!   divergence from nodal volumes and their derivatives (`METHOD.md` §5).
-//! - [`correct_exact`] makes a linearly consistent gradient compatible (`METHOD.md` §3);
+//!   divergence from nodal volumes and their derivatives (`docs/theory.md` §5).
+//! - [`correct_exact`] makes a linearly consistent gradient compatible (`docs/theory.md` §3);
 //!   [`correct_approximate`] makes it compatible up to a target `‖∇̃*1‖_L2`, iteratively.
 
 mod approximate;

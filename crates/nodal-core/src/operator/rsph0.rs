@@ -8,7 +8,7 @@ use crate::Point;
 /// `σ_i = V_i W(0) + Σ_{k∈N(i)} V_k W_ik` (self term included) and
 /// `∇σ_i = Σ_{k∈N(i)} V_k ∇W_ik` (the self term has zero gradient).
 ///
-/// Choice made here (`METHOD.md` §2 leaves the slides' exact "order 0" variant open): the exact
+/// Choice made here (`docs/theory.md` §2 leaves the slides' exact "order 0" variant open): the exact
 /// gradient at `x = x_i` of the Shepard functions `ψ_j(x) = V_j W(|x − x_j|) / σ(x)`,
 /// `σ(x) = Σ_k V_k W(|x − x_k|)`, i.e. `∇σ` is kept. The full (non-difference) form
 /// `Σ_{j∈N(i)∪{i}} u_j ∇ψ_j(x_i)` is then already zero-order consistent, because `Σ_j ψ_j ≡ 1`;

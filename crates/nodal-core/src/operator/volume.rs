@@ -1,4 +1,4 @@
-//! Operators derived from nodal volumes alone (`METHOD.md` §5): the dual gradient
+//! Operators derived from nodal volumes alone (`docs/theory.md` §5): the dual gradient
 //! `V_j (∇*f)_j = −Σ_i f_i ∂V_i/∂x_j` as a [`Gradient`], and the primal divergence of the Lie
 //! derivative.
 

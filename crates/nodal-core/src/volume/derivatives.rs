@@ -11,7 +11,7 @@ use crate::Point;
 /// on a stencil set: `∂V_i/∂x_i` per node and `∂V_i/∂x_j` per directed pair `(i, j)` (CSR order
 /// of the [`Neighbours`] they were built on). Pairs outside the stencils have zero derivative.
 ///
-/// With them the volumes alone define the operators (`METHOD.md` §5): the dual gradient
+/// With them the volumes alone define the operators (`docs/theory.md` §5): the dual gradient
 /// `V_j (∇*f)_j = −Σ_i f_i ∂V_i/∂x_j` ([`dual_gradient`](crate::operator::volume_gradient)), and
 /// the primal divergence `V_i (∇·v)_i = Σ_j ∂V_i/∂x_j·v_j + B_i·v̄` when Ω follows the nodes.
 #[derive(Clone, Debug, PartialEq)]
@@ -26,7 +26,7 @@ impl<const D: usize> VolumeDerivatives<D> {
     /// `Σ_j ∂V_i/∂x_j` over every node `j` (self included): the rate of change of `V_i` when the
     /// whole cloud translates and Ω stays. Translation invariance,
     /// `V_i(x + a, Ω + a) = V_i(x, Ω)`, makes it `−B_i` with `B_i·a` the rate of change of `V_i`
-    /// when Ω alone translates by `a` — the domain (boundary) term of `METHOD.md` §5. It is zero
+    /// when Ω alone translates by `a` — the domain (boundary) term of `docs/theory.md` §5. It is zero
     /// for every node whose volume does not see Ω (interior Voronoi cells, all Shepard volumes).
     pub fn translation_rate(&self, neighbours: &Neighbours, i: usize) -> Point<D> {
         let range = neighbours.offsets()[i]..neighbours.offsets()[i + 1];
@@ -37,7 +37,7 @@ impl<const D: usize> VolumeDerivatives<D> {
 
     /// `∂V_tot/∂x_j = Σ_i ∂V_i/∂x_j` for every node `j` (a gather over the reverse pairs of a
     /// symmetric stencil set, `reverse[(j, i)] = (i, j)`): the uniform-pressure force
-    /// `P_u ∂V_tot/∂x_j` per unit pressure (`METHOD.md` §6), zero for volumes that sum to a
+    /// `P_u ∂V_tot/∂x_j` per unit pressure (`docs/theory.md` §6), zero for volumes that sum to a
     /// constant (Voronoi, partition of unity).
     pub fn total_volume_gradient(
         &self,

@@ -1,4 +1,4 @@
-//! The geometric precondition on boundary weights and its minimal-norm fix (`METHOD.md` §1).
+//! The geometric precondition on boundary weights and its minimal-norm fix (`docs/theory.md` §1).
 
 use nalgebra::{DMatrix, DVector, SMatrix};
 

@@ -1,4 +1,4 @@
-//! Nodal volumes `V_i` and boundary weights `Γ_b = s_b n_b` (`METHOD.md` §1, §4).
+//! Nodal volumes `V_i` and boundary weights `Γ_b = s_b n_b` (`docs/theory.md` §1, §4).
 //!
 //! * [`shepard_volumes`] — `V_i = 1 / Σ_j W_ij`, from cached pair kernels;
 //! * [`voronoi_cells_2d`] — Voronoi cells clipped by the domain, exact in 2D up to a

@@ -1,5 +1,5 @@
 //! Partition-of-unity volumes `V_i = ∫_Ω φ_i dV` on a background integration grid, with their
-//! exact derivatives `∂V_i/∂x_j` (`METHOD.md` §5).
+//! exact derivatives `∂V_i/∂x_j` (`docs/theory.md` §5).
 
 use nalgebra::SMatrix;
 use rayon::prelude::*;

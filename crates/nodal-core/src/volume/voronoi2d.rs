@@ -35,7 +35,7 @@ use crate::Point;
 /// `R(b − a)`, `R(t) = (t_y, −t_x)`, so `Σ_i Γ_i = 0` to round-off.
 ///
 /// For fitted clouds, `Γ_b` and `s_b` of the boundary nodes are the boundary weights of
-/// `METHOD.md` §1 (boundary nodes own the whole boundary, since interior nodes are at least `h/2`
+/// `docs/theory.md` §1 (boundary nodes own the whole boundary, since interior nodes are at least `h/2`
 /// inside). Per-node work is independent (rayon), so the result equals the serial one.
 ///
 /// # Errors

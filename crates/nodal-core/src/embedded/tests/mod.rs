@@ -15,7 +15,7 @@ use crate::operator::{build_gradient, Gradient, GradientKind, PairKernels};
 use crate::volume::{voronoi_cells_2d, voronoi_cells_3d, VoronoiCells};
 use crate::Point;
 
-/// `±20 %` jittered lattice (`METHOD.md` §4 prototype).
+/// `±20 %` jittered lattice (`docs/theory.md` §4 prototype).
 fn jittered(seed: u64) -> Layout {
     Layout::Jittered { jitter: 0.2, seed }
 }

@@ -1,5 +1,5 @@
 //! Approximate compatibility: the correction of [`correct_exact`](super::correct_exact) solved
-//! only until the defect `‖∇̃*1‖_L2` reaches a target (`METHOD.md` §3, "approximate
+//! only until the defect `‖∇̃*1‖_L2` reaches a target (`docs/theory.md` §3, "approximate
 //! compatibility").
 //!
 //! The corrected gradient is `∇̃_i u = ∇_i u + Σ_j λ_ij r_ij(u)` with `λ^c_ij = W_ij V_i r_ij(μ^c)`

@@ -2,7 +2,7 @@
 //!
 //! `S = Σ_i (R_iᵀ diag_j(W_ij) R_i) ⊗ P_i` with a symmetric positive `D × D` metric per node:
 //! `P_i = V_i² I` on fitted clouds (the `D` components decouple into equal systems) and
-//! `P_i = M_i M_iᵀ` with the matrix volumes of embedded clouds (`METHOD.md` §4; the components
+//! `P_i = M_i M_iᵀ` with the matrix volumes of embedded clouds (`docs/theory.md` §4; the components
 //! couple). With `d_ij = x_j − x_i`, `G_i = ∇_i μ` (one column per component) and the weighted
 //! residuals `ρ_ij = W_ij P_i r_ij(μ) = W_ij P_i (μ_j − μ_i − G_iᵀ d_ij)`, the product reads,
 //! since the coefficient of `u_j` in `r_ik(u)` is `δ_kj − δ_ij − A_ij·d_ik`,

@@ -85,7 +85,7 @@ fn parallel_build_equals_serial_bit_for_bit() {
 
 #[test]
 fn rsph1_and_mls_agree_with_their_definitions_on_one_node() {
-    // A direct evaluation of the formulas of METHOD.md §2 at one node, with the full
+    // A direct evaluation of the formulas of docs/theory.md §2 at one node, with the full
     // (D+1)×(D+1) MLS moment matrix.
     let s = Setup::<2>::unit_box(0.1, jittered(11), BoundaryMode::Fitted, Volumes::Shepard);
     let i = 40;

@@ -19,7 +19,7 @@ use crate::kernel::{Kernel, KernelKind};
 use crate::neighbours::{find_neighbours, Neighbours, SearchMethod};
 use crate::Point;
 
-/// Support ratio `H/h` of every test (Wendland C2, `METHOD.md`).
+/// Support ratio `H/h` of every test (Wendland C2, `docs/theory.md`).
 const SUPPORT_RATIO: f64 = 2.6;
 
 /// How the nodal volumes are chosen.

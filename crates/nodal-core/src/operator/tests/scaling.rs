@@ -1,4 +1,4 @@
-//! `‖∇*1‖_L2` against `h` on the fitted unit square (`METHOD.md` §1: `∝ h^−1` on perturbed
+//! `‖∇*1‖_L2` against `h` on the fitted unit square (`docs/theory.md` §1: `∝ h^−1` on perturbed
 //! clouds). A rough check: `Γ_j ≈ h^{D−1} n_j` at boundary nodes, not Voronoi weights.
 
 use super::*;

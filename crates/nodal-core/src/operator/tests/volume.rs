@@ -1,4 +1,4 @@
-//! Properties of the operators derived from volumes (`METHOD.md` §5): compatibility from
+//! Properties of the operators derived from volumes (`docs/theory.md` §5): compatibility from
 //! translation invariance, linear consistency of the partition-of-unity dual gradient, and the
 //! primal divergence's affine covariance (similarities only, for Voronoi volumes).
 
