@@ -1,7 +1,7 @@
 //! Assembly and solve of the 2D Poisson problem on fitted, ±25 % jittered unit squares
 //! (Wendland C2, H = 2.6 h, Voronoi volumes, MLS; uncorrected, which has the same sparsity as
 //! the corrected operator), at about 1e4 and 1e5 nodes. Run with `cargo bench --bench elliptic`;
-//! the whole pipeline is `benches/pipeline.rs`, its figures are in the README.
+//! the whole pipeline is `benches/pipeline.rs`, its figures are in docs/performance.md.
 
 use std::f64::consts::PI;
 use std::time::Duration;

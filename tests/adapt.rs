@@ -59,7 +59,7 @@ fn assert_inside_the_unit_square(path: &Path, h: f64, margin: f64) -> usize {
 }
 
 /// The case, made quick (h = 0.05, where the boundary layer bounds the reduction to about
-/// 3×: 4.81 → 1.56, see the README), on two threads and on one (the same cloud, bit for bit);
+/// 3×: 4.81 → 1.56, see docs/validation.md), on two threads and on one (the same cloud, bit for bit);
 /// then the adapted cloud, read back without `[adapt]`, gives the same `compat_error_l2`.
 #[test]
 fn adaptation_lowers_the_defect_keeps_the_square_and_reads_back() {

@@ -47,7 +47,7 @@ fn small_amplitude_plate_has_the_thin_plate_period() {
 #[test]
 #[ignore = "validation: 30 s in release"]
 fn large_amplitude_plate_matches_sphinxsys() {
-    // SPHinXsys (VALIDATION.md): T ≈ 0.2745 s, tip peak ≈ 0.113 at V_f = 0.05.
+    // SPHinXsys (docs/validation.md): T ≈ 0.2745 s, tip peak ≈ 0.113 at V_f = 0.05.
     let s = run_summary("cases/oscillating_plate.toml", &[]);
     let m = &s["metrics"];
     let period = m["probe_tip_period"].as_f64().unwrap();
@@ -253,7 +253,7 @@ fn the_summary_of_a_dynamics_run_is_complete() {
 #[test]
 #[ignore = "validation: 35 s in release"]
 fn twisting_column_runs_stably_to_half_a_second() {
-    // VALIDATION.md: runs stably to 0.5 s without hourglass or tension instability, energy
+    // docs/validation.md: runs stably to 0.5 s without hourglass or tension instability, energy
     // conserved. Measured: drift 2.6e-5, smallest neighbour distance 0.85 h (0.79 h without the
     // hourglass control).
     let s = run_summary("cases/twisting_column_3d.toml", &[]);
@@ -455,7 +455,7 @@ fn neo_hookean_bar_force(young: f64, poisson: f64, stretch: f64, h0: f64) -> f64
 #[test]
 #[ignore = "validation: 5 s in release"]
 fn updated_lagrangian_bar_shows_the_tension_instability() {
-    // VALIDATION.md: without stabilisation the stretched bar clumps and breaks.
+    // docs/validation.md: without stabilisation the stretched bar clumps and breaks.
     let s = run_summary("cases/tension_bar.toml", &[]);
     let spacing = s["metrics"]["min_spacing_ratio"].as_f64().unwrap();
     assert!(spacing < 0.3, "smallest neighbour distance {spacing} h");
@@ -505,7 +505,7 @@ fn updated_lagrangian_bar_with_strong_hourglass_control_does_not_break_but_loses
 #[test]
 #[ignore = "validation: 20 s in release"]
 fn uniform_pressure_cures_the_tension_bar() {
-    // VALIDATION.md, issue 5: the updated-Lagrangian bar with the uniform pressure neither
+    // docs/validation.md, issue 5: the updated-Lagrangian bar with the uniform pressure neither
     // clumps nor breaks, and carries the analytic force (measured: smallest neighbour distance
     // 0.78 h, reactions 40 073 / 40 841 against 40 244, energy balance to 6e-5).
     assert_cures_the_tension_bar(&[], 0.95);
@@ -544,7 +544,7 @@ fn updated_lagrangian_plate_with_hourglass_control_is_stable() {
     // Without hourglass control the large-amplitude plate blows up at 0.155 s in the
     // updated-Lagrangian formulation; with c_hg = 1 it runs (measured to 0.6 s: period 0.266 s,
     // tip peak 0.110, energy drift 1.6 %, smallest neighbour distance 0.90 h). SPHinXsys: tip
-    // peak ≈ 0.113 (VALIDATION.md).
+    // peak ≈ 0.113 (docs/validation.md).
     let s = run_summary(
         "cases/oscillating_plate.toml",
         &[
@@ -660,7 +660,7 @@ fn a_prescribed_stress_is_carried_to_the_held_end() {
 #[test]
 #[ignore = "validation: 10 s in release"]
 fn rubber_rings_bounce_and_separate_without_fragmenting() {
-    // VALIDATION.md (Gray et al. 2001): the rings meet, bounce and separate; energy within 5 %.
+    // docs/validation.md (Gray et al. 2001): the rings meet, bounce and separate; energy within 5 %.
     let s = run_summary("cases/rubber_rings.toml", &[]);
     let m = &s["metrics"];
     assert_eq!(m["bodies"].as_f64(), Some(2.0));

@@ -1,4 +1,4 @@
-//! Validation of cracks and the θ method against Tada's centre-crack factor (VALIDATION.md,
+//! Validation of cracks and the θ method against Tada's centre-crack factor (docs/validation.md,
 //! "centre crack"), by running `cases/centre_crack.toml` through the binary.
 
 mod common;

@@ -1,4 +1,4 @@
-//! The static solver end to end against outside references (`VALIDATION.md`): patch tests
+//! The static solver end to end against outside references (`docs/validation.md`): patch tests
 //! (exact with a compatible gradient, visibly wrong without), manufactured Poisson convergence
 //! rates, the plate with a hole against Peterson's handbook value, ill-posed cases refused.
 
@@ -81,7 +81,7 @@ fn graded_patch_tests_are_exact_when_corrected_and_wrong_when_not() {
     }
 }
 
-/// `VALIDATION.md`: corrected L2 rate ≥ 1.7 and H1 rate ≥ 0.85; uncorrected error > 30 % at the
+/// `docs/validation.md`: corrected L2 rate ≥ 1.7 and H1 rate ≥ 0.85; uncorrected error > 30 % at the
 /// finest spacing or L2 rate < 0.8.
 #[test]
 fn poisson_converges_optimally_only_when_corrected() {
@@ -142,7 +142,7 @@ const UNIFORM_1187: [&str; 4] = [
 ];
 
 /// The plate with a hole converges: the error against the converged FE value for this geometry
-/// (3.1525, curved P2 on 2.6e5 nodes, `VALIDATION.md`) falls at every refinement of the graded
+/// (3.1525, curved P2 on 2.6e5 nodes, `docs/validation.md`) falls at every refinement of the graded
 /// cloud (the grading of `plate_with_hole.toml` at every spacing, 236 to 63k nodes), and the
 /// finest run is within 1 % of Peterson's handbook fit (3.135). Heavy: run with
 /// `cargo test --release --test statics -- --ignored`.
