@@ -1,17 +1,14 @@
 //! `convergence.png`: a log–log plot of error measures against the spacing `h` of a study.
-//!
-//! Drawn with `plotters`' bitmap backend and encoded with `png`, all pure Rust: text is rendered
-//! by `ab_glyph` from DejaVu Sans, which the program embeds (`assets/DejaVuSans.ttf`, licence in
-//! `assets/LICENSE-DejaVu.txt`), so no font or library of the system is needed.
 
 use std::path::Path;
-use std::sync::OnceLock;
 
 use anyhow::{anyhow, Context};
+use plotters::coord::ranged1d::Ranged;
 use plotters::prelude::*;
-use plotters::style::{register_font, FontStyle};
 
-use super::atomic::write_atomic;
+use super::ticks::{decimal_axis, log_range, log_ticks, positive, tick_label};
+use super::{encode_png, ensure_font, FONT, PALETTE};
+use crate::io::atomic::write_atomic;
 
 /// One curve of a convergence plot: an error measure against the spacing.
 #[derive(Clone, Debug, PartialEq)]
@@ -30,21 +27,6 @@ pub struct ConvergenceSeries {
 pub const WIDTH: u32 = 800;
 /// Height of the image in pixels.
 pub const HEIGHT: u32 = 600;
-
-/// The family the embedded font is registered under: plotters' default, so every text uses it.
-const FONT: &str = "sans-serif";
-static FONT_BYTES: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
-
-/// Colour-blind-safe colours (Okabe–Ito, without the yellow that is unreadable on white).
-const PALETTE: [RGBColor; 7] = [
-    RGBColor(0, 114, 178),   // blue
-    RGBColor(213, 94, 0),    // vermillion
-    RGBColor(0, 158, 115),   // bluish green
-    RGBColor(204, 121, 167), // reddish purple
-    RGBColor(230, 159, 0),   // orange
-    RGBColor(86, 180, 233),  // sky blue
-    RGBColor(0, 0, 0),       // black
-];
 
 /// Legend: font size, width of the key area, inner margin (pixels).
 const LEGEND_FONT: u32 = 16;
@@ -115,17 +97,6 @@ fn legend_corner(
         .unwrap_or(Corner::UpperLeft)
 }
 
-/// Registers the embedded font once per process.
-fn ensure_font() -> anyhow::Result<()> {
-    static REGISTERED: OnceLock<bool> = OnceLock::new();
-    let ok = *REGISTERED.get_or_init(|| register_font(FONT, FontStyle::Normal, FONT_BYTES).is_ok());
-    if ok {
-        Ok(())
-    } else {
-        Err(anyhow!("the embedded font cannot be read"))
-    }
-}
-
 /// Writes a log–log PNG ([`WIDTH`]×[`HEIGHT`]) of every series: markers joined by lines, a legend
 /// entry `label (slope 1.82)` per series, x axis "spacing h", y axis `y_label`, title `title`.
 ///
@@ -156,10 +127,6 @@ fn usable_points(s: &ConvergenceSeries) -> Vec<(f64, f64)> {
     points
 }
 
-fn positive(v: f64) -> bool {
-    v.is_finite() && v > 0.0
-}
-
 fn legend_label(s: &ConvergenceSeries) -> String {
     match s.slope {
         Some(k) if k.is_finite() => format!("{} (slope {k:.2})", s.label),
@@ -167,126 +134,8 @@ fn legend_label(s: &ConvergenceSeries) -> String {
     }
 }
 
-/// Range of positive `values` widened by a margin in log space (at least 0.2 decade wide);
-/// `0.1..1` without values.
-fn log_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
-    let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
-        (lo.min(v), hi.max(v))
-    });
-    if !(lo.is_finite() && hi.is_finite()) {
-        return (0.1, 1.0);
-    }
-    let (mut a, mut b) = (lo.log10(), hi.log10());
-    if b - a < 0.2 {
-        let mid = 0.5 * (a + b);
-        a = mid - 0.1;
-        b = mid + 0.1;
-    }
-    let pad = 0.07 * (b - a);
-    (10f64.powf(a - pad), 10f64.powf(b + pad))
-}
-
-/// Values `m·10^e` in `[lo, hi]` for each mantissa `m` and every `step`-th exponent `e`.
-fn ticks_with(lo: f64, hi: f64, mantissas: &[f64], step: i32) -> Vec<f64> {
-    let first = lo.log10().floor() as i32 - 1;
-    let last = hi.log10().ceil() as i32 + 1;
-    let mut out = Vec::new();
-    for e in (first..=last).filter(|e| e.rem_euclid(step) == 0) {
-        for m in mantissas {
-            let v = m * 10f64.powi(e);
-            if v >= lo * (1.0 - 1e-9) && v <= hi * (1.0 + 1e-9) {
-                out.push(v);
-            }
-        }
-    }
-    out
-}
-
-/// Major (labelled) and minor tick values of a log axis over `[lo, hi]`: the coarsest of
-/// decades, 1-2-5, 1…9 and halves that gives at least three labels, and the next finer set.
-fn log_ticks(lo: f64, hi: f64) -> (Vec<f64>, Vec<f64>) {
-    let ones = [1.0];
-    let one_two_five = [1.0, 2.0, 5.0];
-    let digits: Vec<f64> = (1..=9).map(f64::from).collect();
-    let halves: Vec<f64> = (2..=19).map(|k| f64::from(k) * 0.5).collect();
-    let tenths: Vec<f64> = (10..=99).map(|k| f64::from(k) * 0.1).collect();
-    let decades = (hi / lo).log10();
-    if decades > 7.0 {
-        let step = (decades / 6.0).ceil() as i32;
-        return (
-            ticks_with(lo, hi, &ones, step),
-            ticks_with(lo, hi, &ones, 1),
-        );
-    }
-    let levels: [&[f64]; 5] = [&ones, &one_two_five, &digits, &halves, &tenths];
-    for (i, level) in levels.iter().enumerate() {
-        let major = ticks_with(lo, hi, level, 1);
-        if major.len() >= 3 || i + 1 == levels.len() {
-            let minor = match levels.get(i + 1) {
-                // Decades get 2…9 as minor lines, not 1-2-5.
-                Some(_) if i == 0 => ticks_with(lo, hi, &digits, 1),
-                Some(finer) => ticks_with(lo, hi, finer, 1),
-                None => Vec::new(),
-            };
-            return (major, minor);
-        }
-    }
-    unreachable!("the last level always returns")
-}
-
-/// `v` rounded to three significant digits as (mantissa text without trailing zeros, exponent).
-fn mantissa_exponent(v: f64) -> (String, i32) {
-    let s = format!("{v:.2e}");
-    let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
-    let m = if m.contains('.') {
-        m.trim_end_matches('0').trim_end_matches('.')
-    } else {
-        m
-    };
-    (m.to_string(), e.parse().unwrap_or(0))
-}
-
-fn superscript(e: i32) -> String {
-    e.to_string()
-        .chars()
-        .map(|c| match c {
-            '-' => '⁻',
-            '0' => '⁰',
-            '1' => '¹',
-            '2' => '²',
-            '3' => '³',
-            '4' => '⁴',
-            '5' => '⁵',
-            '6' => '⁶',
-            '7' => '⁷',
-            '8' => '⁸',
-            _ => '⁹',
-        })
-        .collect()
-}
-
-/// Whether an axis with these labelled ticks reads better in decimals than in powers of ten.
-fn decimal_axis(ticks: &[f64]) -> bool {
-    ticks.iter().all(|&v| (1e-3..1e4).contains(&v))
-}
-
-/// Tick label: `0.025` on a decimal axis, else `10⁻⁴` or `2.5×10⁻⁴`.
-fn tick_label(v: f64, decimal: bool) -> String {
-    if !positive(v) {
-        return format!("{v}");
-    }
-    let (m, e) = mantissa_exponent(v);
-    if decimal {
-        let after_point = m.split_once('.').map_or(0, |(_, f)| f.len() as i32);
-        let decimals = (after_point - e).max(0) as usize;
-        let rounded: f64 = format!("{m}e{e}").parse().unwrap_or(v);
-        format!("{rounded:.decimals$}")
-    } else if m == "1" {
-        format!("10{}", superscript(e))
-    } else {
-        format!("{m}×10{}", superscript(e))
-    }
-}
+/// A series with the points it draws.
+type Drawn<'a> = (&'a ConvergenceSeries, Vec<(f64, f64)>);
 
 /// Draws the plot and returns the encoded PNG.
 fn render_convergence_png(
@@ -295,7 +144,7 @@ fn render_convergence_png(
     series: &[ConvergenceSeries],
 ) -> anyhow::Result<Vec<u8>> {
     ensure_font()?;
-    let drawn: Vec<(&ConvergenceSeries, Vec<(f64, f64)>)> = series
+    let drawn: Vec<Drawn> = series
         .iter()
         .map(|s| (s, usable_points(s)))
         .filter(|(_, p)| !p.is_empty())
@@ -341,110 +190,122 @@ fn render_convergence_png(
             .light_line_style(RGBColor(234, 234, 234))
             .axis_style(RGBColor(60, 60, 60))
             .draw()?;
-
-        for (i, (s, points)) in drawn.iter().enumerate() {
-            let colour = PALETTE[i % PALETTE.len()];
-            let line = colour.stroke_width(2);
-            if points.len() >= 2 {
-                chart.draw_series(LineSeries::new(points.iter().copied(), line))?;
-            }
-            let fill = colour.filled();
-            let label = legend_label(s);
-            // Legend key: a short line through the marker; plotters anchors it at the key
-            // area's left edge, so it is drawn from there.
-            // A series drawn as a lone marker gets no line in its key either.
-            let key_line = if points.len() >= 2 {
-                line
-            } else {
-                TRANSPARENT.stroke_width(0)
-            };
-            let key = move |(x, y): (i32, i32)| {
-                EmptyElement::at((x + KEY_HALF, y))
-                    + PathElement::new(vec![(-KEY_HALF, 0), (KEY_HALF, 0)], key_line)
-            };
-            // A distinct marker per series, so curves stay apart in grey print too.
-            match (i / PALETTE.len() + i) % 4 {
-                0 => chart
-                    .draw_series(points.iter().map(|&p| Circle::new(p, 5, fill)))?
-                    .label(label)
-                    .legend(move |c| key(c) + Circle::new((0, 0), 5, fill)),
-                1 => chart
-                    .draw_series(points.iter().map(|&p| TriangleMarker::new(p, 7, fill)))?
-                    .label(label)
-                    .legend(move |c| key(c) + TriangleMarker::new((0, 0), 7, fill)),
-                2 => {
-                    chart
-                        .draw_series(points.iter().map(|&p| {
-                            EmptyElement::at(p) + Rectangle::new([(-5, -5), (5, 5)], fill)
-                        }))?
-                        .label(label)
-                        .legend(move |c| key(c) + Rectangle::new([(-5, -5), (5, 5)], fill))
-                }
-                _ => chart
-                    .draw_series(
-                        points
-                            .iter()
-                            .map(|&p| Cross::new(p, 5, colour.stroke_width(3))),
-                    )?
-                    .label(label)
-                    .legend(move |c| key(c) + Cross::new((0, 0), 5, colour.stroke_width(3))),
-            };
-        }
+        draw_curves(&mut chart, &drawn)?;
         if !drawn.is_empty() {
-            let mut text = MultiLineText::<_, String>::new((0, 0), (FONT, LEGEND_FONT));
-            for (s, _) in &drawn {
-                text.push_line(legend_label(s));
-            }
-            let (w, h) = text.estimate_dimension()?;
-            let size = (
-                w + LEGEND_KEY as i32 + 2 * LEGEND_MARGIN as i32,
-                h + 2 * LEGEND_MARGIN as i32,
-            );
-            let mut samples = Vec::new();
-            for (_, points) in &drawn {
-                samples.extend(points.iter().map(|p| chart.backend_coord(p)));
-                for pair in points.windows(2) {
-                    let (a, b) = (chart.backend_coord(&pair[0]), chart.backend_coord(&pair[1]));
-                    samples.extend((1..24).map(|k| {
-                        let t = f64::from(k) / 24.0;
-                        (
-                            a.0 + (t * f64::from(b.0 - a.0)) as i32,
-                            a.1 + (t * f64::from(b.1 - a.1)) as i32,
-                        )
-                    }));
-                }
-            }
-            let corner = legend_corner(chart.plotting_area().get_pixel_range(), size, &samples);
-            chart
-                .configure_series_labels()
-                .position(corner.position())
-                .margin(LEGEND_MARGIN)
-                .legend_area_size(LEGEND_KEY)
-                .label_font((FONT, LEGEND_FONT))
-                .background_style(WHITE.mix(0.92))
-                .border_style(RGBColor(120, 120, 120))
-                .draw()?;
+            draw_legend(&mut chart, &drawn)?;
         }
         root.present()?;
     }
-    encode_png(&pixels)
+    encode_png(&pixels, WIDTH, HEIGHT)
 }
 
-/// Encodes an RGB buffer of [`WIDTH`]×[`HEIGHT`] as PNG.
-fn encode_png(rgb: &[u8]) -> anyhow::Result<Vec<u8>> {
-    let mut out = Vec::new();
-    let mut encoder = png::Encoder::new(&mut out, WIDTH, HEIGHT);
-    encoder.set_color(png::ColorType::Rgb);
-    encoder.set_depth(png::BitDepth::Eight);
-    let mut writer = encoder.write_header()?;
-    writer.write_image_data(rgb)?;
-    writer.finish()?;
-    Ok(out)
+/// A chart of the bitmap backend with `f64` axes.
+type Chart<'a, X, Y> = ChartContext<'a, BitMapBackend<'a>, Cartesian2d<X, Y>>;
+
+/// Every series: a line through its points (from two points on), a marker per point and its
+/// legend entry.
+fn draw_curves<X, Y>(chart: &mut Chart<'_, X, Y>, drawn: &[Drawn]) -> anyhow::Result<()>
+where
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    for (i, (s, points)) in drawn.iter().enumerate() {
+        let colour = PALETTE[i % PALETTE.len()];
+        let line = colour.stroke_width(2);
+        if points.len() >= 2 {
+            chart.draw_series(LineSeries::new(points.iter().copied(), line))?;
+        }
+        let fill = colour.filled();
+        let label = legend_label(s);
+        // Legend key: a short line through the marker; plotters anchors it at the key
+        // area's left edge, so it is drawn from there.
+        // A series drawn as a lone marker gets no line in its key either.
+        let key_line = if points.len() >= 2 {
+            line
+        } else {
+            TRANSPARENT.stroke_width(0)
+        };
+        let key = move |(x, y): (i32, i32)| {
+            EmptyElement::at((x + KEY_HALF, y))
+                + PathElement::new(vec![(-KEY_HALF, 0), (KEY_HALF, 0)], key_line)
+        };
+        // A distinct marker per series, so curves stay apart in grey print too.
+        match (i / PALETTE.len() + i) % 4 {
+            0 => chart
+                .draw_series(points.iter().map(|&p| Circle::new(p, 5, fill)))?
+                .label(label)
+                .legend(move |c| key(c) + Circle::new((0, 0), 5, fill)),
+            1 => chart
+                .draw_series(points.iter().map(|&p| TriangleMarker::new(p, 7, fill)))?
+                .label(label)
+                .legend(move |c| key(c) + TriangleMarker::new((0, 0), 7, fill)),
+            2 => chart
+                .draw_series(
+                    points
+                        .iter()
+                        .map(|&p| EmptyElement::at(p) + Rectangle::new([(-5, -5), (5, 5)], fill)),
+                )?
+                .label(label)
+                .legend(move |c| key(c) + Rectangle::new([(-5, -5), (5, 5)], fill)),
+            _ => chart
+                .draw_series(
+                    points
+                        .iter()
+                        .map(|&p| Cross::new(p, 5, colour.stroke_width(3))),
+                )?
+                .label(label)
+                .legend(move |c| key(c) + Cross::new((0, 0), 5, colour.stroke_width(3))),
+        };
+    }
+    Ok(())
+}
+
+/// The legend, in the corner of the plotting area where it covers the fewest curve pixels.
+fn draw_legend<X, Y>(chart: &mut Chart<'_, X, Y>, drawn: &[Drawn]) -> anyhow::Result<()>
+where
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    let mut text = MultiLineText::<_, String>::new((0, 0), (FONT, LEGEND_FONT));
+    for (s, _) in drawn {
+        text.push_line(legend_label(s));
+    }
+    let (w, h) = text.estimate_dimension()?;
+    let size = (
+        w + LEGEND_KEY as i32 + 2 * LEGEND_MARGIN as i32,
+        h + 2 * LEGEND_MARGIN as i32,
+    );
+    let mut samples = Vec::new();
+    for (_, points) in drawn {
+        samples.extend(points.iter().map(|p| chart.backend_coord(p)));
+        for pair in points.windows(2) {
+            let (a, b) = (chart.backend_coord(&pair[0]), chart.backend_coord(&pair[1]));
+            samples.extend((1..24).map(|k| {
+                let t = f64::from(k) / 24.0;
+                (
+                    a.0 + (t * f64::from(b.0 - a.0)) as i32,
+                    a.1 + (t * f64::from(b.1 - a.1)) as i32,
+                )
+            }));
+        }
+    }
+    let corner = legend_corner(chart.plotting_area().get_pixel_range(), size, &samples);
+    chart
+        .configure_series_labels()
+        .position(corner.position())
+        .margin(LEGEND_MARGIN)
+        .legend_area_size(LEGEND_KEY)
+        .label_font((FONT, LEGEND_FONT))
+        .background_style(WHITE.mix(0.92))
+        .border_style(RGBColor(120, 120, 120))
+        .draw()?;
+    Ok(())
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::io::plot::test_support::decode;
 
     fn series(
         label: &str,
@@ -468,17 +329,6 @@ mod tests {
             series("L2 displacement", &h, &first, Some(1.1)),
             series("max |σ − σ_exact|", &h, &second, Some(2.0)),
         ]
-    }
-
-    /// Decodes a PNG into (width, height, RGB pixels).
-    fn decode(bytes: &[u8]) -> (u32, u32, Vec<u8>) {
-        let decoder = png::Decoder::new(std::io::Cursor::new(bytes));
-        let mut reader = decoder.read_info().unwrap();
-        let mut buf = vec![0; reader.output_buffer_size().unwrap()];
-        let info = reader.next_frame(&mut buf).unwrap();
-        assert_eq!(info.color_type, png::ColorType::Rgb);
-        buf.truncate(info.buffer_size());
-        (info.width, info.height, buf)
     }
 
     fn has_colour(rgb: &[u8], c: RGBColor) -> bool {
@@ -566,41 +416,6 @@ mod tests {
     }
 
     #[test]
-    fn tick_labels_read_as_decimals_or_powers_of_ten() {
-        assert_eq!(tick_label(0.025, true), "0.025");
-        assert_eq!(tick_label(0.1, true), "0.1");
-        assert_eq!(tick_label(2.0 * 10f64.powi(-2), true), "0.02");
-        assert_eq!(tick_label(3.0 * 10f64.powi(-2), true), "0.03");
-        assert_eq!(tick_label(200.0, true), "200");
-        assert_eq!(tick_label(1e-4, false), "10⁻⁴");
-        assert_eq!(tick_label(2.5e-7, false), "2.5×10⁻⁷");
-        assert_eq!(tick_label(1e12, false), "10¹²");
-        assert!(decimal_axis(&[0.01, 0.1, 1.0]));
-        assert!(!decimal_axis(&[1e-4, 1e-3]));
-    }
-
-    #[test]
-    fn log_ticks_give_at_least_three_labels() {
-        for (lo, hi) in [
-            (0.011, 0.11),
-            (1e-9, 1e-2),
-            (0.09, 0.11),
-            (1e-30, 1e30),
-            (3.0, 40.0),
-        ] {
-            let (major, minor) = log_ticks(lo, hi);
-            assert!(major.len() >= 3, "{lo}..{hi}: {major:?}");
-            assert!(major.len() <= 12, "{lo}..{hi}: {major:?}");
-            for v in major.iter().chain(&minor) {
-                assert!(*v >= lo * (1.0 - 1e-9) && *v <= hi * (1.0 + 1e-9));
-            }
-        }
-        let (major, minor) = log_ticks(0.011, 0.11);
-        assert_eq!(major.len(), 3); // 0.02, 0.05, 0.1
-        assert_eq!(minor.len(), 9); // 0.02 … 0.09, 0.1
-    }
-
-    #[test]
     fn the_legend_goes_to_the_emptiest_corner() {
         let area = (0..600, 0..400);
         // Nothing drawn: the preferred corner.
@@ -625,17 +440,8 @@ mod tests {
         assert_eq!(legend_corner(area, (200, 80), &falling), Corner::UpperRight);
     }
 
-    #[test]
-    fn ranges_have_a_margin_and_a_default() {
-        let (lo, hi) = log_range([0.01, 0.1].into_iter());
-        assert!(lo < 0.01 && hi > 0.1);
-        let (lo, hi) = log_range([0.5].into_iter());
-        assert!(lo < 0.5 && hi > 0.5);
-        assert_eq!(log_range(std::iter::empty()), (0.1, 1.0));
-    }
-
     /// Writes a sample to `$NODAL_PLOT_SAMPLE` (default: the temporary folder's `conv.png`)
-    /// to look at: `cargo test -p nodal-cli plot::tests::sample -- --ignored`.
+    /// to look at: `cargo test -p nodal-cli plot::convergence::tests::sample -- --ignored`.
     #[test]
     #[ignore = "writes a sample image outside a temporary folder"]
     fn sample() {
