@@ -1,12 +1,10 @@
 //! Hyperelastic materials: a stored energy `ψ(F)` per unit reference volume and its first
 //! Piola–Kirchhoff stress `P = ∂ψ/∂F`, in 2D (plane strain) and 3D.
 
-use nalgebra::SMatrix;
-
 use crate::tensor::{cofactor, determinant};
 
-/// A `D × D` matrix: deformation gradients and stresses.
-pub type Tensor<const D: usize> = SMatrix<f64, D, D>;
+// Defined in `tensor` (the materials use it, not the reverse); kept at `material::Tensor` too.
+pub use crate::tensor::Tensor;
 
 /// The constitutive law.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

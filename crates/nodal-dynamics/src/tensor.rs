@@ -1,6 +1,10 @@
-//! Determinant and cofactor of small matrices in 2D and 3D (no dimension bounds on callers).
+//! The small-matrix type [`Tensor`] and its determinant and cofactor in 2D and 3D (no dimension
+//! bounds on callers).
 
-use crate::material::Tensor;
+use nalgebra::SMatrix;
+
+/// A `D × D` matrix: deformation gradients and stresses.
+pub type Tensor<const D: usize> = SMatrix<f64, D, D>;
 
 /// `det A` for `D = 2` or `3`.
 pub fn determinant<const D: usize>(a: &Tensor<D>) -> f64 {
