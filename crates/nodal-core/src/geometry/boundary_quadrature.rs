@@ -1,6 +1,6 @@
-//! Quadratures of `∂Ω` for the primitives whose boundary has a parametrisation.
+//! Quadratures of `∂Ω` for the primitives whose boundary has a parametrisation (boxes and 2D
+//! balls, given by their corners and by centre and radius).
 
-use super::{Ball, Cuboid};
 use crate::quadrature::gauss_legendre;
 use crate::Point;
 
@@ -24,15 +24,15 @@ fn unit_rule(order: usize) -> Vec<(f64, f64)> {
         .collect()
 }
 
-/// The faces of the box, each split into pieces of side at most `length` along every axis of
+/// The faces of the box `[min, max]`, each split into pieces of side at most `length` along every axis of
 /// the face, with an `order^(D−1)` tensor Gauss–Legendre rule per piece: exact for polynomials
 /// of degree `2 order − 1` on each piece.
 pub(super) fn cuboid_quadrature<const D: usize>(
-    b: &Cuboid<D>,
+    min: Point<D>,
+    max: Point<D>,
     length: f64,
     order: usize,
 ) -> Vec<BoundaryQuadraturePoint<D>> {
-    let (min, max) = (b.min(), b.max());
     let rule = unit_rule(order);
     let pieces: [usize; D] =
         std::array::from_fn(|k| (((max[k] - min[k]) / length).ceil() as usize).max(1));
@@ -67,17 +67,17 @@ pub(super) fn cuboid_quadrature<const D: usize>(
     out
 }
 
-/// The circle of a 2D ball split into arcs of length at most `length`, a Gauss–Legendre rule
+/// The circle of a 2D ball (`centre`, `radius`) split into arcs of length at most `length`, a Gauss–Legendre rule
 /// in the angle on each; `None` in 3D.
 pub(super) fn ball_quadrature<const D: usize>(
-    b: &Ball<D>,
+    centre: Point<D>,
+    radius: f64,
     length: f64,
     order: usize,
 ) -> Option<Vec<BoundaryQuadraturePoint<D>>> {
     if D != 2 {
         return None;
     }
-    let (centre, radius) = (b.centre(), b.radius());
     let tau = std::f64::consts::TAU;
     let pieces = ((tau * radius / length).ceil() as usize).max(3);
     let step = tau / pieces as f64;
@@ -100,7 +100,7 @@ pub(super) fn ball_quadrature<const D: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::Sdf;
+    use crate::geometry::{Ball, Cuboid, Sdf};
 
     /// `∮ dS`, `∮ n dS = 0` and `∮ x ⊗ n dS = |Ω| I` (the divergence theorem) on a box in 2D and
     /// 3D and on a disk, every point on `∂Ω`.

@@ -79,7 +79,7 @@ impl<const D: usize> Sdf<D> for Cuboid<D> {
         order: usize,
     ) -> Option<Vec<BoundaryQuadraturePoint<D>>> {
         Some(super::boundary_quadrature::cuboid_quadrature(
-            self, length, order,
+            self.min, self.max, length, order,
         ))
     }
 
@@ -156,7 +156,7 @@ impl<const D: usize> Sdf<D> for Ball<D> {
         length: f64,
         order: usize,
     ) -> Option<Vec<BoundaryQuadraturePoint<D>>> {
-        super::boundary_quadrature::ball_quadrature(self, length, order)
+        super::boundary_quadrature::ball_quadrature(self.centre, self.radius, length, order)
     }
 }
 
