@@ -23,10 +23,10 @@ mod error;
 mod gradient;
 mod kind;
 mod mls;
-mod pair_kernels;
 mod rsph0;
 mod rsph1;
 mod sph;
+mod stencil;
 mod volume;
 
 pub use approximate::{
@@ -34,8 +34,7 @@ pub use approximate::{
     Solver,
 };
 pub(crate) use approximate::{iterate, CompatibilityOperator, MatrixVolumeProducts};
-pub(crate) use build::conditioned_inverse;
-pub use build::{build_gradient, Stencil, MAX_MOMENT_CONDITION};
+pub use build::build_gradient;
 pub use correction::{
     correct_exact, corrected_coefficients, CompatibilityMatrix, Corrected, CorrectionError,
 };
@@ -48,10 +47,13 @@ pub use error::OperatorError;
 pub use gradient::Gradient;
 pub use kind::GradientKind;
 pub use mls::mls_row;
-pub use pair_kernels::PairKernels;
+// Defined in `kernel` (below both the operators and the volumes); kept here, where the
+// operators read it, for the other crates that name it so.
+pub use crate::kernel::PairKernels;
 pub use rsph0::rsph0_row;
 pub use rsph1::rsph1_row;
 pub use sph::sph_row;
+pub use stencil::Stencil;
 pub use volume::{volume_divergence, volume_gradient};
 
 #[cfg(test)]

@@ -13,7 +13,7 @@ use crate::Point;
 ///
 /// # Errors
 /// [`OperatorError::SingularMoment`] if `B_i⁻¹` is singular or its condition exceeds
-/// [`MAX_MOMENT_CONDITION`](super::MAX_MOMENT_CONDITION) (fewer than `D` weighted neighbours in
+/// [`MAX_MOMENT_CONDITION`](crate::kernel::MAX_MOMENT_CONDITION) (fewer than `D` weighted neighbours in
 /// general position).
 ///
 /// # Panics

@@ -3,8 +3,8 @@
 
 use rayon::prelude::*;
 
+use crate::kernel::PairKernels;
 use crate::neighbours::Neighbours;
-use crate::operator::PairKernels;
 use crate::Point;
 
 /// The derivatives of nodal volumes `V_i(x_1, …, x_N, Ω)` with respect to the node positions,

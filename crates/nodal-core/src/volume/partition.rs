@@ -6,9 +6,9 @@ use rayon::prelude::*;
 
 use super::{VolumeDerivatives, VolumeError};
 use crate::geometry::{Crack, Sdf};
+use crate::kernel::conditioned_inverse;
 use crate::kernel::Kernel;
 use crate::neighbours::Neighbours;
-use crate::operator::conditioned_inverse;
 use crate::quadrature::gauss_legendre;
 use crate::Point;
 

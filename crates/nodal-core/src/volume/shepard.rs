@@ -2,8 +2,8 @@
 
 use rayon::prelude::*;
 
+use crate::kernel::PairKernels;
 use crate::neighbours::Neighbours;
-use crate::operator::PairKernels;
 
 /// Shepard (number-density) volumes `V_i = 1 / (W_ii + Σ_{j ∈ N(i)} W_ij)`.
 ///

@@ -4,9 +4,10 @@
 use super::*;
 use crate::cloud::{generate, BoundaryMode, CloudSpec, Layout, PointCloud};
 use crate::geometry::{Cuboid, Sdf};
+use crate::kernel::PairKernels;
 use crate::kernel::{Kernel, KernelKind};
 use crate::neighbours::{find_neighbours, Neighbours, SearchMethod};
-use crate::operator::{reverse_pairs, PairKernels};
+use crate::operator::reverse_pairs;
 
 /// Support over spacing of these tests.
 const SUPPORT_RATIO: f64 = 2.6;

@@ -9,9 +9,10 @@ use nalgebra::SMatrix;
 use super::*;
 use crate::cloud::{generate, BoundaryMode, CloudSpec, Layout, PointCloud};
 use crate::geometry::{Ball, Cuboid, Difference, Sdf, Shape};
+use crate::kernel::PairKernels;
 use crate::kernel::{Kernel, KernelKind};
 use crate::neighbours::{find_neighbours, Bodies, Neighbours, SearchMethod};
-use crate::operator::{build_gradient, Gradient, GradientKind, PairKernels};
+use crate::operator::{build_gradient, Gradient, GradientKind};
 use crate::volume::{voronoi_cells_2d, voronoi_cells_3d, VoronoiCells};
 use crate::Point;
 

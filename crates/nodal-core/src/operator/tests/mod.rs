@@ -15,7 +15,7 @@ use rand_chacha::ChaCha8Rng;
 use super::*;
 use crate::cloud::{generate, BoundaryMode, CloudSpec, Layout, NodeKind, PointCloud};
 use crate::geometry::Cuboid;
-use crate::kernel::{Kernel, KernelKind};
+use crate::kernel::{Kernel, KernelKind, MAX_MOMENT_CONDITION};
 use crate::neighbours::{find_neighbours, Neighbours, SearchMethod};
 use crate::Point;
 

@@ -4,7 +4,7 @@ use std::convert::Infallible;
 
 use rayon::prelude::*;
 
-use crate::kernel::{Kernel, KernelError};
+use super::{Kernel, KernelError};
 use crate::neighbours::Neighbours;
 use crate::Point;
 
