@@ -12,97 +12,34 @@
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
-use nodal::core::cloud::{generate, BoundaryMode, CloudSpec, Layout};
-use nodal::core::discretise::{
-    discretise, BoundaryChoice, CorrectionChoice, DiscretisationSpec, VolumeChoice,
-};
-use nodal::core::geometry::Cuboid;
-use nodal::core::kernel::{Kernel, KernelKind};
-use nodal::core::neighbours::SearchMethod;
 use nodal::core::operator::GradientKind;
-use nodal::core::Point;
-use nodal::dynamics::{
-    cantilever_bending, Body, Formulation, Loads, Material, MaterialModel, PrescribedVelocity,
-    Settings, Simulation, TimeFunction, TotalLagrangian, UpdatedLagrangian, UpdatedOptions,
-};
+use nodal::dynamics::reference::OscillatingPlate;
+use nodal::dynamics::{FormulationChoice, Simulation};
 
 /// The oscillating plate at spacing `h`, released with `V_f = 0.05`, after 50 steps, in the
-/// total-Lagrangian formulation or (`updated`) the updated-Lagrangian one.
+/// total-Lagrangian formulation or (`updated`) the updated-Lagrangian one with `c_hg = 1`.
 fn plate(h: f64, updated: bool) -> Simulation<2> {
-    let domain = Cuboid::new(Point::<2>::new(-0.06, -0.01), Point::<2>::new(0.2, 0.01)).unwrap();
-    let spec = CloudSpec::uniform(h, Layout::Lattice, BoundaryMode::Embedded);
-    let cloud = generate(&domain, &spec).unwrap();
-    let kernel = Kernel::<2>::new(KernelKind::WendlandC2, 2.6 * h).unwrap();
-    let operators = DiscretisationSpec {
-        gradient: GradientKind::Rsph1,
-        volumes: VolumeChoice::Voronoi,
-        correction: CorrectionChoice::Exact,
-        boundary: BoundaryChoice::Nodes,
-        voronoi_samples: 4,
-        search: SearchMethod::CellList,
-        cracks: Vec::new(),
-    };
-    let disc = discretise(&cloud, Some(&spec), &kernel, &domain, &operators).unwrap();
-    let material = Material::from_young_poisson(MaterialModel::NeoHookean, 2e6, 0.3975, 1000.0);
-    let body = Body::from_discretisation(cloud.points, &disc, material.density);
-    let c0 = (material.bulk_modulus() / material.density).sqrt();
-    let mode = cantilever_bending(0.2);
-    let velocities = body
-        .reference
-        .iter()
-        .map(|x| {
-            let vy = if x[0] > 0.0 {
-                0.05 * c0 * mode(x[0]) / mode(0.2)
-            } else {
-                0.0
-            };
-            Point::<2>::new(0.0, vy)
-        })
-        .collect();
-    let clamp = (0..body.len())
-        .filter(|&i| body.reference[i][0] < 0.0)
-        .collect();
-    let loads = Loads {
-        prescribed: vec![PrescribedVelocity {
-            nodes: clamp,
-            velocity: [
-                Some(TimeFunction::Constant(0.0)),
-                Some(TimeFunction::Constant(0.0)),
-            ],
-        }],
-        ..Loads::default()
-    };
-    let settings = Settings {
+    let plate = OscillatingPlate {
         spacing: h,
-        cfl: 0.4,
-        time_step: None,
-        damping: 0.0,
-        energy_limit: 100.0,
-        bounds: None,
+        ..OscillatingPlate::default()
     };
-    let formulation: Box<dyn Formulation<2>> = if updated {
-        Box::new(UpdatedLagrangian::new(
-            body.reference,
-            body.volumes,
-            material,
-            kernel,
-            UpdatedOptions {
-                gradient: GradientKind::Rsph1,
-                skin: 0.2,
-                uniform_pressure: 0.0,
-                artificial_stress: None,
-                hourglass: material.mu,
-                spacing: h,
-            },
-        ))
-    } else {
-        Box::new(TotalLagrangian::new(body, material, 0.05))
-    };
-    let mut simulation = Simulation::new(formulation, material, None, &loads, settings, velocities);
-    for _ in 0..50 {
-        simulation.step().unwrap();
+    let (cloud, disc, kernel) = plate.discretise().unwrap();
+    let mut problem = plate.problem(&cloud, 1.0);
+    if updated {
+        problem.formulation = FormulationChoice::UpdatedLagrangian {
+            gradient: GradientKind::Rsph1,
+            skin: 0.2,
+            uniform_pressure: 0.0,
+            artificial_stress: None,
+        };
+        problem.hourglass = 1.0;
     }
-    simulation
+    problem.probes.clear();
+    let mut run = problem.start(&cloud, &disc, &kernel).unwrap();
+    for _ in 0..50 {
+        run.simulation.step().unwrap();
+    }
+    run.simulation
 }
 
 fn bench_step(c: &mut Criterion) {

@@ -17,9 +17,9 @@ use crate::case::settings::cloud_error;
 use crate::case::shapes::build_shape;
 use crate::case::{load_case, CaseFile, CloudSource, Override, Settings};
 use crate::error::InputError;
-use crate::io::atomic::write_atomic;
 use crate::io::import::read_points;
 use crate::io::plot::write_convergence_png;
+use crate::io::resolved::write_resolved_case;
 use crate::io::series::Series;
 use crate::io::summary::{Metrics, Study, Summary};
 use crate::io::vtk::{coordinates, write_frame, Field};
@@ -506,20 +506,13 @@ where
     let study = settings
         .is_study
         .then(|| Study::from_runs(&settings.spacings, &run_metrics));
-    if let Some(series) = study.as_ref().map(Study::convergence_series) {
-        if !series.is_empty() {
-            let y_label = if series.iter().any(|s| s.label.contains("error")) {
-                "relative error"
-            } else {
-                "compatibility defect"
-            };
-            write_convergence_png(
-                &directory.join("convergence.png"),
-                &settings.name,
-                y_label,
-                &series,
-            )?;
-        }
+    if let Some(plot) = study.as_ref().and_then(Study::convergence_plot) {
+        write_convergence_png(
+            &directory.join("convergence.png"),
+            &settings.name,
+            plot.y_label,
+            &plot.series,
+        )?;
     }
     let last = clouds.last().expect("at least one run");
     write_resolved_case(case, &directory)?;
@@ -544,17 +537,6 @@ where
         summary,
         directory: Some(directory),
     })
-}
-
-/// Writes `case.resolved.toml`: the case with overrides applied and the output directory.
-pub(crate) fn write_resolved_case(case: &CaseFile, directory: &Path) -> anyhow::Result<()> {
-    let mut resolved = case.clone();
-    resolved.output.directory = Some(directory.to_path_buf());
-    let resolved =
-        toml::to_string_pretty(&resolved).context("cannot serialise the resolved case")?;
-    let path = directory.join("case.resolved.toml");
-    write_atomic(&path, resolved.as_bytes())
-        .with_context(|| format!("cannot write {}", path.display()))
 }
 
 /// Adds the time since `clock` to `timings[stage]` and restarts the clock.

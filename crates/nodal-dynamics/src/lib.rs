@@ -28,14 +28,23 @@ pub mod error;
 pub mod loads;
 pub mod modes;
 pub mod probe;
+pub mod problem;
+pub mod reference;
+pub mod run;
 pub mod simulation;
 pub mod stability;
+pub mod stress;
 pub mod viscosity;
 
 pub use error::DynamicsError;
 pub use loads::{Loads, PrescribedVelocity, TimeFunction};
 pub use modes::cantilever_bending;
 pub use probe::{Probe, Quantity, ZeroCrossings};
+pub use problem::{
+    Action, Condition, ContactScale, FormulationChoice, InitialVelocity, NodeSet, Numerics,
+    ProbeSpec, Problem, Resumed, SetupError,
+};
+pub use run::{Control, Ending, History, Observer, Quiet, Report, Run, RunError, Schedule};
 pub use simulation::{Energies, Saved, Settings, Simulation, State};
 pub use updated::{UpdatedLagrangian, UpdatedOptions};
 pub use viscosity::{ArtificialViscosity, ViscosityCoefficients};

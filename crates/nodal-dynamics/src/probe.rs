@@ -7,6 +7,8 @@ use crate::simulation::Simulation;
 
 /// What a probe's scalar signal reads.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum Quantity {
     /// `u = x − X`.
     #[default]
@@ -17,6 +19,7 @@ pub enum Quantity {
 
 /// Zero crossings of a sampled signal, linearly interpolated, kept as they come.
 #[derive(Clone, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ZeroCrossings {
     /// The last sample `(t, s)`.
     pub last: Option<(f64, f64)>,
@@ -57,6 +60,7 @@ impl ZeroCrossings {
 /// The particle nearest to a named reference position, and the extremes and zero crossings of
 /// one component of its displacement or velocity.
 #[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Probe {
     /// Its name.
     pub name: String,

@@ -57,7 +57,8 @@ pub struct UpdatedOptions {
     /// `R_i = −ε ⟨σ_i⟩₊` the tensile part of the Cauchy stress (its positive principal
     /// components), `h` the spacing.
     pub artificial_stress: Option<(f64, f64)>,
-    /// The hourglass modulus `G` (pressure units; 0 turns the control off).
+    /// The hourglass coefficient `c_hg`: the modulus of the control is `G = c_hg μ`, as in
+    /// [`TotalLagrangian`](crate::TotalLagrangian) (0 turns the control off).
     pub hourglass: f64,
     /// The particle spacing `h` (of `W(h)` above).
     pub spacing: f64,
@@ -127,6 +128,8 @@ pub struct UpdatedLagrangian<const D: usize> {
     pub searches: usize,
     /// `ω_hg` of [`Formulation::hourglass_frequency`], on the reference pairs and gradient.
     hourglass_frequency: f64,
+    /// The hourglass modulus `G = c_hg μ`.
+    hourglass_modulus: f64,
 }
 
 /// `g_k = V_k Σ_j a_kj − Σ_j V_j a_jk`: the force of a unit uniform pressure through the negative
@@ -229,6 +232,7 @@ impl<const D: usize> UpdatedLagrangian<D> {
             energy: vec![0.0; n],
             searches: 1,
             hourglass_frequency: 0.0,
+            hourglass_modulus: options.hourglass * material.mu,
         };
         let kernels = PairKernels::new(&formulation.reference, &formulation.neighbours, &kernel);
         let mut a = Vec::new();
@@ -279,7 +283,7 @@ impl<const D: usize> UpdatedLagrangian<D> {
             .zip(&formulation.reverse)
             .map(|(w, &p)| (*w, weights[p]))
             .collect();
-        if options.hourglass != 0.0 {
+        if formulation.hourglass_modulus != 0.0 {
             let nb = &formulation.reference_pairs;
             formulation.hourglass_frequency = hourglass_frequency(
                 &formulation.reference,
@@ -288,7 +292,7 @@ impl<const D: usize> UpdatedLagrangian<D> {
                 nb.indices(),
                 &a,
                 &weights,
-                options.hourglass,
+                formulation.hourglass_modulus,
             );
         }
         formulation
@@ -351,7 +355,7 @@ impl<const D: usize> Formulation<D> for UpdatedLagrangian<D> {
         let material = self.material;
         let (current, reference_volumes) = (&self.deformation, &self.reference_volumes);
         let (hourglass, pairs, weights, reference) = (
-            self.options.hourglass,
+            self.hourglass_modulus,
             &self.reference_pairs,
             &self.hourglass_weights,
             &self.reference,

@@ -329,6 +329,17 @@ fn operator_settings(case: &CaseFile) -> Result<OperatorSettings, InputError> {
         Problem::Dynamics if updated_lagrangian => CorrectionName::None,
         _ => CorrectionName::Exact,
     });
+    if updated_lagrangian && case.case.problem == Problem::Dynamics {
+        if let Some(c) = o.correction.filter(|c| *c != CorrectionName::None) {
+            return Err(InputError::key(
+                "operators.correction",
+                format!(
+                    "\"{}\": the updated-Lagrangian formulation rebuilds its gradient on the current positions and uses the reference operators for volumes and boundary terms only; remove the key or set \"none\"",
+                    if c == CorrectionName::Exact { "exact" } else { "approximate" }
+                ),
+            ));
+        }
+    }
     let gradient = match o.gradient {
         GradientName::Sph => GradientKind::Sph,
         GradientName::Rsph0 => GradientKind::Rsph0,

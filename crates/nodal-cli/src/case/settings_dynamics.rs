@@ -2,7 +2,9 @@
 //! conditions and probes. Every error names its key.
 
 use nodal_core::expression::Expression;
-use nodal_dynamics::{Material, MaterialModel, TimeFunction, ViscosityCoefficients};
+use nodal_dynamics::{
+    InitialVelocity, Material, MaterialModel, TimeFunction, ViscosityCoefficients,
+};
 
 use super::schema::{
     CaseFile, ConditionKind, DynamicsSection, FormulationName, GradientName, MaterialName,
@@ -10,24 +12,6 @@ use super::schema::{
 };
 use super::settings_solve::{condition_region, positive};
 use crate::error::InputError;
-
-/// The initial velocity field.
-#[derive(Clone, Debug, PartialEq)]
-pub enum InitialVelocity {
-    /// At rest.
-    Rest,
-    /// One expression of `x, y, z` per axis.
-    Field(Vec<Expression>),
-    /// The first bending mode of a cantilever along x, deflecting along y.
-    CantileverBending {
-        /// x of the clamped end.
-        root: f64,
-        /// Free length `L`.
-        length: f64,
-        /// Transverse velocity of the tip.
-        tip_velocity: f64,
-    },
-}
 
 /// One `[[boundary_conditions]]` entry of a dynamics case.
 #[derive(Clone, Debug, PartialEq)]

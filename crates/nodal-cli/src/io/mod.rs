@@ -4,6 +4,7 @@
 pub mod atomic;
 pub mod import;
 pub mod plot;
+pub mod resolved;
 pub mod series;
 pub mod summary;
 pub mod table;

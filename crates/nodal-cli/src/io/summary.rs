@@ -111,12 +111,22 @@ const PLOTTED: [(&str, &str); 3] = [
     ("compat_error_l2", "‖∇*1‖ L2"),
 ];
 
+/// What `convergence.png` shows: the y-axis label and the curves.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ConvergencePlot {
+    /// `"relative error"` or `"compatibility defect"`.
+    pub y_label: &'static str,
+    /// The curves, in the order of [`PLOTTED`].
+    pub series: Vec<crate::io::plot::ConvergenceSeries>,
+}
+
 impl Study {
-    /// The curves of `convergence.png`: the errors (`error_l2_rel`, `error_h1_rel`) present in the study, or
-    /// else the compatibility defect, with their fitted slopes; empty when the study has none.
-    pub fn convergence_series(&self) -> Vec<crate::io::plot::ConvergenceSeries> {
+    /// The curves of `convergence.png`: the errors (`error_l2_rel`, `error_h1_rel`) present in
+    /// the study, or else the compatibility defect, with their fitted slopes; `None` when the
+    /// study has none.
+    pub fn convergence_plot(&self) -> Option<ConvergencePlot> {
         let has_errors = self.columns.contains_key("error_l2_rel");
-        PLOTTED
+        let series: Vec<_> = PLOTTED
             .iter()
             .filter(|(name, _)| !has_errors || name.starts_with("error"))
             .filter_map(|(name, label)| {
@@ -131,7 +141,15 @@ impl Study {
                     slope: self.columns.get(&format!("rate_{name}"))?.as_f64(),
                 })
             })
-            .collect()
+            .collect();
+        (!series.is_empty()).then_some(ConvergencePlot {
+            y_label: if has_errors {
+                "relative error"
+            } else {
+                "compatibility defect"
+            },
+            series,
+        })
     }
 }
 

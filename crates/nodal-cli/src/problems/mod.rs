@@ -1,7 +1,6 @@
 //! One module per `case.problem`; each turns one run's cloud into an [`Evaluation`].
 
 pub mod adaptation;
-pub mod checkpoint;
 pub mod cloud;
 pub mod diffusion;
 pub mod dynamics;

@@ -1,0 +1,249 @@
+//! Problem `"dynamics"`: the case's settings become a [`nodal_dynamics::Problem`], whose
+//! [`Run`] the library advances to `dynamics.end_time`; this module writes what the run tells
+//! it (frames, checkpoints, tables) and turns its [`Report`] into the metrics of
+//! `summary.json`.
+
+mod checkpoint;
+mod output;
+mod problem;
+
+pub use checkpoint::{Checkpoint, CHECKPOINT};
+pub use output::PROGRESS_TICKS;
+
+use std::path::Path;
+use std::time::Instant;
+
+use anyhow::Context;
+use nodal_core::cloud::{CloudSpec, PointCloud};
+use nodal_core::discretise::{discretise, BoundaryChoice};
+use nodal_core::geometry::Sdf;
+use nodal_core::kernel::Kernel;
+use nodal_core::volume::{Dim, VoronoiCellsIn};
+use nodal_dynamics::{Ending, Report, Run, RunError};
+
+use super::Evaluation;
+use crate::case::{CaseFile, Settings};
+use crate::error::{InputError, Interrupted};
+use crate::io::resolved::write_resolved_case;
+use crate::io::series::Series;
+use crate::io::summary::Metrics;
+use crate::progress::Progress;
+use output::{install_interrupt_handler, Files};
+
+/// What a dynamics run starts from: the reference cloud and how to discretise it.
+pub struct Input<'a, const D: usize> {
+    /// The reference cloud.
+    pub cloud: &'a PointCloud<D>,
+    /// Its lattice spec, if generated.
+    pub spec: Option<&'a CloudSpec>,
+    /// The kernel.
+    pub kernel: &'a Kernel<D>,
+    /// The body's domain.
+    pub domain: &'a dyn Sdf<D>,
+    /// Region flags per node.
+    pub flags: &'a [(String, Vec<u8>)],
+    /// The case (written to `case.resolved.toml` when the output directory is created).
+    pub case: &'a CaseFile,
+    /// Continue from `checkpoint.json` in the output directory.
+    pub restart: bool,
+}
+
+/// Runs the case from `input`, writing into `directory` (created here), or continues it from
+/// the checkpoint in `directory`.
+pub fn run<const D: usize>(
+    input: &Input<'_, D>,
+    settings: &Settings,
+    directory: &Path,
+    progress: &Progress,
+) -> anyhow::Result<Evaluation>
+where
+    Dim<D>: VoronoiCellsIn<D>,
+{
+    let start = Instant::now();
+    let dynamics = settings.dynamics.as_ref().expect("checked by Settings");
+    let mut operators = settings.operators.spec(settings.search);
+    operators.boundary = BoundaryChoice::Nodes;
+    let disc = discretise(
+        input.cloud,
+        input.spec,
+        input.kernel,
+        input.domain,
+        &operators,
+    )?;
+    let mut timings: Vec<(String, f64)> = disc
+        .timings
+        .iter()
+        .map(|(s, t)| (s.to_string(), *t))
+        .collect();
+    let problem =
+        problem::problem::<D>(dynamics, operators.gradient, input.flags, input.cloud.len());
+    let setup_error = |e| problem::setup_error(e, input.cloud.spacing, directory);
+    let mut files = Files {
+        directory,
+        name: &settings.name,
+        cloud: input.cloud,
+        disc: &disc,
+        flags: input.flags,
+        series: Series::new(directory, &settings.name),
+        seconds: 0.0,
+        progress,
+        ticks: 0,
+    };
+    let mut run = if input.restart {
+        let saved = Checkpoint::read(directory)?;
+        if saved.dimension != D || saved.positions.len() != D * input.cloud.len() {
+            return Err(InputError::file(
+                &directory.join(CHECKPOINT),
+                format!(
+                    "holds {} particles in {}D; the case has {} in {D}D",
+                    saved.positions.len() / saved.dimension.max(1),
+                    saved.dimension,
+                    input.cloud.len()
+                ),
+            )
+            .into());
+        }
+        if problem.artificial_viscosity.is_some() && !saved.has_viscous_forces() {
+            progress.warn(&format!(
+                "{} holds no artificial-viscosity forces (its run had no \
+                 dynamics.artificial_viscosity, or an older nodal wrote it): they are recomputed \
+                 with the saved velocities, so the run will not equal an uninterrupted one bit \
+                 for bit",
+                directory.join(CHECKPOINT).display()
+            ));
+        }
+        files.series = Series::resume(directory, &settings.name, saved.series.clone());
+        problem
+            .resume(input.cloud, &disc, input.kernel, saved.resumed())
+            .map_err(setup_error)?
+    } else {
+        let run = problem
+            .start(input.cloud, &disc, input.kernel)
+            .map_err(setup_error)?;
+        std::fs::create_dir_all(directory)
+            .with_context(|| format!("cannot create {}", directory.display()))?;
+        write_resolved_case(input.case, directory)?;
+        run
+    };
+    timings.push(("setup".into(), start.elapsed().as_secs_f64()));
+    install_interrupt_handler(progress);
+    let first_step = run.simulation.state.step;
+    let stepping = Instant::now();
+    let ending = run.run_until(dynamics.end_time, &mut files);
+    let stepping_seconds = stepping.elapsed().as_secs_f64() - files.seconds;
+    match ending {
+        Ok(Ending::Reached) => files.write_tables(&run)?,
+        Ok(Ending::Stopped) => return Err(interrupted(&mut files, &run)),
+        Err(RunError::Observer(e)) => return Err(e),
+        Err(RunError::Dynamics(e)) => {
+            files.write_tables(&run)?;
+            return Err(anyhow::anyhow!(
+                "the run stopped: {e}. The last good frame is frame {} in {}; energy.csv and probes.csv hold the history up to the failure",
+                run.frame(),
+                files.series.path().display()
+            ));
+        }
+    }
+    let mut metrics = metrics(&run.report());
+    let steps = run.simulation.state.step;
+    metrics.insert(
+        "particle_steps_per_second".into(),
+        run.simulation.len() as f64 * (steps - first_step) as f64 / stepping_seconds,
+    );
+    metrics.insert("compat_error_l2".into(), disc.compatibility.l2);
+    body_metrics(&mut metrics, &run, &disc.bodies.of, disc.bodies.count);
+    metrics.insert("nodes".into(), input.cloud.len() as f64);
+    metrics.insert(
+        "neighbours_mean".into(),
+        disc.neighbours.pair_count() as f64 / input.cloud.len() as f64,
+    );
+    metrics.insert("wall_seconds".into(), start.elapsed().as_secs_f64());
+    timings.push(("stepping".into(), stepping_seconds));
+    timings.push(("output".into(), files.seconds));
+    Ok(Evaluation {
+        metrics,
+        fields: Vec::new(),
+        timings,
+    })
+}
+
+/// After Ctrl-C: a frame of the step reached, the checkpoint and the tables, and the error
+/// that says how to continue (or why saving failed).
+fn interrupted<const D: usize>(files: &mut Files<'_, D>, run: &Run<D>) -> anyhow::Error {
+    let state = &run.simulation.state;
+    let file = format!("{}_step{}.vtp", files.name, state.step);
+    let saved = files
+        .write_frame(run, &file)
+        .and_then(|()| files.write_checkpoint(run))
+        .and_then(|()| files.write_tables(run));
+    match saved {
+        Err(e) => e,
+        Ok(()) => Interrupted {
+            message: format!(
+                "interrupted at step {}, t = {:e}: wrote {file} and {CHECKPOINT}; continue with: nodal run --restart {}",
+                state.step,
+                state.time,
+                files.directory.display()
+            ),
+        }
+        .into(),
+    }
+}
+
+/// The metrics of a run's [`Report`].
+fn metrics<const D: usize>(report: &Report<D>) -> Metrics {
+    let mut metrics = Metrics::new();
+    let e = &report.energies;
+    metrics.insert("energy_initial".into(), report.initial_energy);
+    metrics.insert("energy_kinetic".into(), e.kinetic);
+    metrics.insert("energy_stored".into(), e.stored);
+    metrics.insert("external_work".into(), e.external_work);
+    metrics.insert("energy_dissipated".into(), e.dissipated);
+    metrics.insert("energy_drift_rel".into(), report.drift_relative);
+    let axes = ["x", "y", "z"];
+    for probe in &report.probes {
+        let name = &probe.name;
+        if let Some(p) = probe.period {
+            metrics.insert(format!("probe_{name}_period"), p);
+        }
+        metrics.insert(format!("probe_{name}_max"), probe.max);
+        metrics.insert(format!("probe_{name}_min"), probe.min);
+        for (axis, x) in axes.iter().zip(&probe.position) {
+            metrics.insert(format!("probe_{name}_position_{axis}"), *x);
+        }
+    }
+    let steps = report.steps as f64;
+    metrics.insert("steps".into(), steps);
+    metrics.insert("end_time".into(), report.time);
+    metrics.insert("time_step_mean".into(), report.time / steps);
+    metrics.insert("wave_speed".into(), report.wave_speed);
+    metrics.insert("min_spacing_ratio".into(), report.min_spacing_ratio);
+    for (name, total) in &report.reactions {
+        for (axis, r) in axes.iter().zip(total.iter()) {
+            metrics.insert(format!("reaction_{name}_{axis}"), *r);
+        }
+    }
+    metrics
+}
+
+/// `bodies`, and with several: per body `body_<k>_velocity_<axis>` and `body_<k>_centre_<axis>`
+/// (mass-weighted), and `body_gap_ratio`, the smallest distance between particles of different
+/// bodies over `h` (capped at 10).
+fn body_metrics<const D: usize>(
+    metrics: &mut Metrics,
+    run: &Run<D>,
+    body_of: &[u32],
+    count: usize,
+) {
+    metrics.insert("bodies".into(), count as f64);
+    if count < 2 {
+        return;
+    }
+    for (b, motion) in run.body_motion(body_of, count).iter().enumerate() {
+        for (c, axis) in ["x", "y", "z"].iter().take(D).enumerate() {
+            metrics.insert(format!("body_{b}_velocity_{axis}"), motion.velocity[c]);
+            metrics.insert(format!("body_{b}_centre_{axis}"), motion.centre[c]);
+        }
+    }
+    metrics.insert("body_gap_ratio".into(), run.body_gap_ratio(body_of, 10.0));
+}

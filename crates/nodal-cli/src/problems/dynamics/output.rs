@@ -1,0 +1,175 @@
+//! What a dynamics run writes: [`Files`], the [`Observer`] that writes a VTK frame and
+//! `checkpoint.json` for every scheduled frame, advances the progress bar and stops on Ctrl-C,
+//! and the tables `energy.csv`, `probes.csv`, `reactions.csv`.
+
+use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Once;
+use std::time::Instant;
+
+use anyhow::Context;
+use nodal_core::cloud::PointCloud;
+use nodal_core::discretise::Discretisation;
+use nodal_dynamics::run::{energy_header, probe_header, reaction_header};
+use nodal_dynamics::stress::{cauchy_stresses, jacobians, von_mises};
+use nodal_dynamics::{Control, Observer, Run};
+
+use super::checkpoint::Checkpoint;
+use crate::io::series::Series;
+use crate::io::table::write_table;
+use crate::io::vtk::{coordinates, write_frame, Field};
+use crate::progress::Progress;
+
+/// Ticks of the progress bar over the simulated time.
+pub const PROGRESS_TICKS: u64 = 200;
+
+/// Set by Ctrl-C: the run finishes its step, writes a frame and a checkpoint, and stops.
+static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+
+/// Installs the Ctrl-C handler once per process.
+pub fn install_interrupt_handler(progress: &Progress) {
+    static INSTALL: Once = Once::new();
+    INSTALL.call_once(|| {
+        if let Err(e) = ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::SeqCst)) {
+            progress.warn(&format!("Ctrl-C will not save a checkpoint: {e}"));
+        }
+    });
+}
+
+/// The output of one dynamics run in its directory.
+pub struct Files<'a, const D: usize> {
+    /// The output directory.
+    pub directory: &'a Path,
+    /// The case name (file names, the `.pvd`).
+    pub name: &'a str,
+    /// The reference cloud.
+    pub cloud: &'a PointCloud<D>,
+    /// Its reference discretisation.
+    pub disc: &'a Discretisation<D>,
+    /// Region flags per node.
+    pub flags: &'a [(String, Vec<u8>)],
+    /// The frames written.
+    pub series: Series,
+    /// Seconds spent writing.
+    pub seconds: f64,
+    /// The progress bar.
+    pub progress: &'a Progress,
+    /// Ticks shown.
+    pub ticks: u64,
+}
+
+impl<const D: usize> Files<'_, D> {
+    /// The file of scheduled frame `k`.
+    pub fn frame_file(&self, k: usize) -> String {
+        format!("{}_{k:04}.vtp", self.name)
+    }
+
+    /// Writes the frame of `run` now as `file` and adds it to the series.
+    pub fn write_frame(&mut self, run: &Run<D>, file: &str) -> anyhow::Result<()> {
+        let clock = Instant::now();
+        write_frame(
+            &self.directory.join(file),
+            self.name,
+            coordinates(&run.simulation.state.positions),
+            frame_fields(run, self.cloud, self.disc, self.flags),
+        )?;
+        self.series
+            .push(run.simulation.state.time, file)
+            .with_context(|| format!("cannot write {}", self.series.path().display()))?;
+        self.seconds += clock.elapsed().as_secs_f64();
+        Ok(())
+    }
+
+    /// Writes `checkpoint.json` for `run` now.
+    pub fn write_checkpoint(&self, run: &Run<D>) -> anyhow::Result<()> {
+        Checkpoint::of(run, self.series.frames()).write(self.directory)
+    }
+
+    /// `energy.csv`, `probes.csv` (with probes) and `reactions.csv` (with reaction sets).
+    pub fn write_tables(&self, run: &Run<D>) -> anyhow::Result<()> {
+        let (history, directory) = (&run.history, self.directory);
+        write_table(
+            &directory.join("energy.csv"),
+            &energy_header(),
+            &history.energy_rows,
+        )?;
+        if !run.probes.is_empty() {
+            write_table(
+                &directory.join("probes.csv"),
+                &probe_header(&run.probes, D),
+                &history.probe_rows,
+            )?;
+        }
+        if !run.reaction_sets.is_empty() && !history.reaction_rows.is_empty() {
+            write_table(
+                &directory.join("reactions.csv"),
+                &reaction_header(&run.reaction_sets, D),
+                &history.reaction_rows,
+            )?;
+        }
+        Ok(())
+    }
+}
+
+impl<const D: usize> Observer<D> for Files<'_, D> {
+    type Error = anyhow::Error;
+
+    fn frame(&mut self, run: &Run<D>, frame: usize) -> anyhow::Result<()> {
+        let file = self.frame_file(frame);
+        self.write_frame(run, &file)?;
+        self.write_checkpoint(run)
+    }
+
+    fn step(&mut self, run: &Run<D>) -> anyhow::Result<Control> {
+        if INTERRUPTED.load(Ordering::SeqCst) {
+            return Ok(Control::Stop);
+        }
+        let fraction = run.simulation.state.time / run.schedule.end_time;
+        let tick = (fraction * PROGRESS_TICKS as f64) as u64;
+        while self.ticks < tick.min(PROGRESS_TICKS) {
+            self.progress.advance();
+            self.ticks += 1;
+        }
+        Ok(Control::Continue)
+    }
+}
+
+/// The point arrays of a frame: those of every problem (`node_id`, reference `volume`,
+/// `neighbour_count` of the reference stencils, `boundary`), then the motion and the stresses.
+fn frame_fields<const D: usize>(
+    run: &Run<D>,
+    cloud: &PointCloud<D>,
+    disc: &Discretisation<D>,
+    flags: &[(String, Vec<u8>)],
+) -> Vec<Field> {
+    let simulation = &run.simulation;
+    let stresses = cauchy_stresses(&simulation.material, simulation.deformation());
+    let component = |a: usize, b: usize| stresses.iter().map(|s| s[(a, b)]).collect::<Vec<_>>();
+    let mut fields = crate::problems::node_fields(
+        cloud,
+        &disc.neighbours,
+        simulation.formulation.reference_volumes().to_vec(),
+    );
+    fields.extend([
+        Field::vector("displacement", &simulation.displacements()),
+        Field::vector("velocity", &simulation.state.velocities),
+        Field::scalar("stress_xx", component(0, 0)),
+        Field::scalar("stress_yy", component(1, 1)),
+        Field::scalar("stress_zz", component(2, 2)),
+        Field::scalar("stress_xy", component(0, 1)),
+        Field::scalar("von_mises", stresses.iter().map(von_mises).collect()),
+        Field::scalar("jacobian", jacobians(simulation.deformation())),
+        Field::vector("dual_one", &disc.dual_one()),
+    ]);
+    if let Some(current) = simulation.formulation.current_dual_one() {
+        fields.push(Field::vector("dual_one_current", &current));
+    }
+    if D == 3 {
+        fields.push(Field::scalar("stress_yz", component(1, 2)));
+        fields.push(Field::scalar("stress_xz", component(0, 2)));
+    }
+    for (name, f) in flags {
+        fields.push(Field::flag(&format!("region_{name}"), f.clone()));
+    }
+    fields
+}

@@ -1,0 +1,149 @@
+//! The case's validated dynamics settings as a [`Problem`]: node sets from the region flags,
+//! conditions, probes and numerics as library types.
+
+use std::path::Path;
+
+use nodal_core::operator::GradientKind;
+use nodal_core::Point;
+use nodal_dynamics::{
+    Action, Condition, ContactScale, FormulationChoice, NodeSet, Numerics, ProbeSpec, Problem,
+    Quantity, Schedule, SetupError, Tensor,
+};
+use nodal_elliptic::voigt_pairs;
+
+use super::CHECKPOINT;
+use crate::case::schema::{ConditionKind, FormulationName, ProbeQuantity};
+use crate::case::settings_dynamics::DynamicsSettings;
+use crate::error::InputError;
+
+fn point<const D: usize>(v: &[f64]) -> Point<D> {
+    Point::<D>::from_iterator(v.iter().copied())
+}
+
+/// A symmetric tensor from Voigt components ([`voigt_pairs`] order).
+fn voigt_tensor<const D: usize>(v: &[f64]) -> Tensor<D> {
+    let mut t = Tensor::<D>::zeros();
+    for (&(a, b), value) in voigt_pairs(D).iter().zip(v) {
+        t[(a, b)] = *value;
+        t[(b, a)] = *value;
+    }
+    t
+}
+
+/// The problem of `dynamics` on a cloud of `n` nodes with region `flags`; `gradient` is the
+/// one an updated-Lagrangian formulation rebuilds on the current positions.
+pub fn problem<const D: usize>(
+    dynamics: &DynamicsSettings,
+    gradient: GradientKind,
+    flags: &[(String, Vec<u8>)],
+    n: usize,
+) -> Problem<D> {
+    let formulation = match dynamics.formulation {
+        FormulationName::TotalLagrangian => FormulationChoice::TotalLagrangian,
+        FormulationName::UpdatedLagrangian => FormulationChoice::UpdatedLagrangian {
+            gradient,
+            skin: dynamics.skin,
+            uniform_pressure: dynamics.uniform_pressure,
+            artificial_stress: dynamics.artificial_stress,
+        },
+    };
+    let nodes = |region: &Option<String>| match region {
+        None => NodeSet::all(n),
+        Some(name) => flags.iter().find(|(f, _)| f == name).map_or_else(
+            || NodeSet {
+                name: Some(name.clone()),
+                nodes: Vec::new(),
+            },
+            |(_, f)| NodeSet::flagged(name, f),
+        ),
+    };
+    let conditions = dynamics
+        .conditions
+        .iter()
+        .map(|c| {
+            let action = match c.kind {
+                ConditionKind::Velocity => {
+                    let mut velocity: [_; D] = std::array::from_fn(|_| None);
+                    for (slot, v) in velocity.iter_mut().zip(&c.values) {
+                        slot.clone_from(v);
+                    }
+                    Action::Velocity(velocity)
+                }
+                kind => {
+                    // Tractions and stresses are constants (checked by the settings).
+                    let values: Vec<f64> = c
+                        .values
+                        .iter()
+                        .map(|v| v.as_ref().map_or(0.0, |f| f.at(0.0)))
+                        .collect();
+                    if kind == ConditionKind::Stress {
+                        Action::Stress(voigt_tensor::<D>(&values))
+                    } else {
+                        Action::Traction(point::<D>(&values))
+                    }
+                }
+            };
+            Condition {
+                nodes: nodes(&c.region),
+                action,
+            }
+        })
+        .collect();
+    let probes = dynamics
+        .probes
+        .iter()
+        .map(|p| ProbeSpec {
+            name: p.name.clone(),
+            position: point(&p.position),
+            quantity: match p.quantity {
+                ProbeQuantity::Displacement => Quantity::Displacement,
+                ProbeQuantity::Velocity => Quantity::Velocity,
+            },
+            component: p.component,
+        })
+        .collect();
+    Problem {
+        material: dynamics.material,
+        formulation,
+        hourglass: dynamics.hourglass,
+        gravity: point(&dynamics.gravity),
+        conditions,
+        initial_velocity: dynamics.initial_velocity.clone(),
+        contact: dynamics.contact.map(|(distance, stiffness)| ContactScale {
+            distance,
+            stiffness,
+        }),
+        artificial_viscosity: dynamics.artificial_viscosity,
+        probes,
+        numerics: Numerics {
+            cfl: dynamics.cfl,
+            time_step: dynamics.time_step,
+            damping: dynamics.damping,
+            energy_limit: dynamics.energy_limit,
+            bounds: dynamics.bounds.as_ref().map(|(a, b)| (point(a), point(b))),
+        },
+        schedule: Schedule {
+            end_time: dynamics.end_time,
+            frames: dynamics.frames,
+        },
+    }
+}
+
+/// A set-up error as bad input naming the case key (or the checkpoint in `directory`).
+pub fn setup_error(e: SetupError, spacing: f64, directory: &Path) -> InputError {
+    match e {
+        SetupError::EmptyCondition {
+            index,
+            region,
+            on_boundary,
+        } => InputError::key(
+            &format!("boundary_conditions[{index}].region"),
+            format!(
+                "{region:?} holds no particle{} at spacing {spacing}",
+                if on_boundary { " on the boundary" } else { "" }
+            ),
+        ),
+        SetupError::Mismatch(message) => InputError::file(&directory.join(CHECKPOINT), message),
+        other => InputError::new(other),
+    }
+}

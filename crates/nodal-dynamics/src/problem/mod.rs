@@ -1,0 +1,410 @@
+//! [`Problem`]: everything a dynamics run needs besides its discretised cloud — the material,
+//! the formulation and its stabilisation, the conditions on node sets, the initial velocity,
+//! contact, probes and the time-integration numerics — and [`Problem::start`] /
+//! [`Problem::resume`], which make a [`Run`] of a discretisation.
+//!
+//! Every physical scale is decided here, once: the hourglass modulus is `G = c_hg μ` in both
+//! formulations, the contact distance and stiffness are given relative to the finest spacing
+//! `h` and to `E h^{d−2}`, and the CFL length is the finest spacing of the cloud.
+
+mod conditions;
+mod initial;
+
+pub use conditions::{loads, reaction_sets, Action, Condition, NodeSet};
+pub use initial::InitialVelocity;
+
+use nodal_core::cloud::PointCloud;
+use nodal_core::discretise::Discretisation;
+use nodal_core::kernel::Kernel;
+use nodal_core::operator::GradientKind;
+use nodal_core::Point;
+use thiserror::Error;
+
+use crate::body::Body;
+use crate::contact::Contact;
+use crate::formulation::{Formulation, TotalLagrangian};
+use crate::material::Material;
+use crate::probe::{Probe, Quantity};
+use crate::run::{History, Run, Schedule};
+use crate::simulation::{Saved, Settings, Simulation};
+use crate::updated::{UpdatedLagrangian, UpdatedOptions};
+use crate::viscosity::{ArtificialViscosity, ViscosityCoefficients};
+
+/// How the motion makes internal forces.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum FormulationChoice {
+    /// The reference configuration's (corrected) operators, built once ([`TotalLagrangian`]).
+    #[default]
+    TotalLagrangian,
+    /// Operators of the current configuration and `F` integrated in time
+    /// ([`UpdatedLagrangian`]); the reference discretisation gives volumes and boundary terms
+    /// only.
+    UpdatedLagrangian {
+        /// `Sph` or `Rsph1`, rebuilt on the current positions.
+        gradient: GradientKind,
+        /// Extra search radius over the support, relative to it.
+        skin: f64,
+        /// The uniform pressure `P_u` (pressure units; 0 turns it off).
+        uniform_pressure: f64,
+        /// Monaghan–Gray artificial stress `(ε, n)`.
+        artificial_stress: Option<(f64, f64)>,
+    },
+}
+
+/// The contact penalty between bodies, relative to the cloud: distance `d = d_r h`, stiffness
+/// `k = k_r E h^{d−2}` (`h` the finest spacing, `E` Young's modulus).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactScale {
+    /// `d_r`.
+    pub distance: f64,
+    /// `k_r`.
+    pub stiffness: f64,
+}
+
+/// A probe to place: the particle nearest `position` in the reference configuration.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ProbeSpec<const D: usize> {
+    /// Its name.
+    pub name: String,
+    /// Where, in the reference configuration.
+    pub position: Point<D>,
+    /// What its signal reads.
+    pub quantity: Quantity,
+    /// Which component.
+    pub component: usize,
+}
+
+/// The time-integration numerics that do not depend on the cloud.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Numerics<const D: usize> {
+    /// CFL number of `Δt = cfl · h / (c + max|v|)`.
+    pub cfl: f64,
+    /// A fixed time step instead of the CFL condition.
+    pub time_step: Option<f64>,
+    /// Mass-proportional damping `ζ` (1/time).
+    pub damping: f64,
+    /// Energy blow-up factor ([`Settings::energy_limit`]).
+    pub energy_limit: f64,
+    /// A box no particle may leave.
+    pub bounds: Option<(Point<D>, Point<D>)>,
+}
+
+impl<const D: usize> Default for Numerics<D> {
+    /// `cfl = 0.4`, no damping, energy limit 100, no bounds (the case-file defaults).
+    fn default() -> Self {
+        Self {
+            cfl: 0.4,
+            time_step: None,
+            damping: 0.0,
+            energy_limit: 100.0,
+            bounds: None,
+        }
+    }
+}
+
+/// A dynamics problem on a body: what [`start`](Self::start) turns into a [`Run`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Problem<const D: usize> {
+    /// The material.
+    pub material: Material,
+    /// The formulation.
+    pub formulation: FormulationChoice,
+    /// The hourglass coefficient `c_hg` (`G = c_hg μ`, both formulations; 0 turns it off).
+    pub hourglass: f64,
+    /// Body acceleration `g`.
+    pub gravity: Point<D>,
+    /// Boundary conditions, in priority order.
+    pub conditions: Vec<Condition<D>>,
+    /// `v(0)`.
+    pub initial_velocity: InitialVelocity,
+    /// Contact between the bodies of the cloud (its connected parts), if any.
+    pub contact: Option<ContactScale>,
+    /// Monaghan–Gingold artificial viscosity `(α, β)`, if any.
+    pub artificial_viscosity: Option<ViscosityCoefficients>,
+    /// Probes.
+    pub probes: Vec<ProbeSpec<D>>,
+    /// Time-integration numerics.
+    pub numerics: Numerics<D>,
+    /// The run's end time and its number of frames.
+    pub schedule: Schedule,
+}
+
+impl<const D: usize> Problem<D> {
+    /// A total-Lagrangian problem of `material` with `c_hg = 0.05`, at rest, with no
+    /// condition, no probe, the default [`Numerics`], to `end_time` with 50 frames.
+    pub fn new(material: Material, end_time: f64) -> Self {
+        Self {
+            material,
+            formulation: FormulationChoice::TotalLagrangian,
+            hourglass: 0.05,
+            gravity: Point::<D>::zeros(),
+            conditions: Vec::new(),
+            initial_velocity: InitialVelocity::Rest,
+            contact: None,
+            artificial_viscosity: None,
+            probes: Vec::new(),
+            numerics: Numerics::default(),
+            schedule: Schedule {
+                end_time,
+                frames: 50,
+            },
+        }
+    }
+
+    /// The run of this problem on `cloud` discretised as `disc` with `kernel`, at `t = 0`,
+    /// its history holding the first row.
+    ///
+    /// # Errors
+    /// [`SetupError`] when a condition selects nothing or a probe lies in an empty cloud.
+    pub fn start(
+        &self,
+        cloud: &PointCloud<D>,
+        disc: &Discretisation<D>,
+        kernel: &Kernel<D>,
+    ) -> Result<Run<D>, SetupError> {
+        let parts = self.parts(cloud, disc)?;
+        let velocities = self.initial_velocity.at(&parts.body.reference);
+        let reference = parts.body.reference.clone();
+        let formulation = self.formulation(parts.body, kernel, parts.spacing);
+        let simulation = self.with_viscosity(
+            Simulation::new(
+                formulation,
+                self.material,
+                parts.contact,
+                &parts.loads,
+                parts.settings,
+                velocities,
+            ),
+            disc,
+            kernel,
+            parts.spacing,
+        );
+        let probes = self.place_probes(&reference)?;
+        Ok(Run::new(
+            simulation,
+            probes,
+            reaction_sets(&self.conditions),
+            self.schedule,
+            parts.spacing,
+        ))
+    }
+
+    /// The run of this problem continued from a saved one: `saved` the simulation's state,
+    /// `history`, `probes` and `frame` the run's (as [`Run`] exposes them), and the viscous
+    /// forces of the saved step when the run had a viscosity (`None` recomputes them with the
+    /// saved velocities, which does not continue bit for bit).
+    ///
+    /// # Errors
+    /// [`SetupError`] as [`start`](Self::start), and [`SetupError::Mismatch`] when the saved
+    /// state does not fit the cloud or the probes.
+    pub fn resume(
+        &self,
+        cloud: &PointCloud<D>,
+        disc: &Discretisation<D>,
+        kernel: &Kernel<D>,
+        saved: Resumed<D>,
+    ) -> Result<Run<D>, SetupError> {
+        let parts = self.parts(cloud, disc)?;
+        let n = parts.body.len();
+        if saved.state.state.positions.len() != n || saved.state.state.velocities.len() != n {
+            return Err(SetupError::Mismatch(format!(
+                "holds {} particles; the cloud has {n}",
+                saved.state.state.positions.len()
+            )));
+        }
+        let placed = self.place_probes(&parts.body.reference)?;
+        let same = |a: &Probe, b: &Probe| {
+            (a.particle, a.quantity, a.component, &a.name)
+                == (b.particle, b.quantity, b.component, &b.name)
+        };
+        if saved.probes.len() != placed.len()
+            || saved.probes.iter().zip(&placed).any(|(a, b)| !same(a, b))
+        {
+            return Err(SetupError::Mismatch(
+                "its probes do not match the problem's".into(),
+            ));
+        }
+        let formulation = self.formulation(parts.body, kernel, parts.spacing);
+        let mut simulation = self.with_viscosity(
+            Simulation::resume(
+                formulation,
+                self.material,
+                parts.contact,
+                &parts.loads,
+                parts.settings,
+                saved.state,
+            ),
+            disc,
+            kernel,
+            parts.spacing,
+        );
+        if let Some(forces) = saved.viscous_forces {
+            if forces.len() != n {
+                return Err(SetupError::Mismatch(format!(
+                    "holds {} viscous forces for {n} particles",
+                    forces.len()
+                )));
+            }
+            simulation.restore_viscous_forces(forces);
+        }
+        Ok(Run::resumed(
+            simulation,
+            saved.probes,
+            reaction_sets(&self.conditions),
+            self.schedule,
+            parts.spacing,
+            saved.history,
+            saved.frame,
+        ))
+    }
+
+    /// What both [`start`](Self::start) and [`resume`](Self::resume) build first.
+    fn parts(
+        &self,
+        cloud: &PointCloud<D>,
+        disc: &Discretisation<D>,
+    ) -> Result<Parts<D>, SetupError> {
+        let body = Body::from_discretisation(cloud.points.clone(), disc, self.material.density);
+        let loads = loads(disc, &self.conditions, self.gravity)?;
+        // The CFL length is the finest spacing of the cloud (graded clouds have several).
+        let spacing = cloud.node_spacing.as_ref().map_or(cloud.spacing, |h| {
+            h.iter().copied().fold(f64::INFINITY, f64::min)
+        });
+        let n = &self.numerics;
+        let settings = Settings {
+            spacing,
+            cfl: n.cfl,
+            time_step: n.time_step,
+            damping: n.damping,
+            energy_limit: n.energy_limit,
+            bounds: n.bounds,
+        };
+        let contact = self.contact.map(|scale| {
+            let m = &self.material;
+            let young = m.mu * (3.0 * m.lambda + 2.0 * m.mu) / (m.lambda + m.mu);
+            Contact::new(
+                disc.bodies.of.clone(),
+                scale.distance * spacing,
+                scale.stiffness * young * spacing.powi(D as i32 - 2),
+            )
+        });
+        Ok(Parts {
+            body,
+            loads,
+            settings,
+            contact,
+            spacing,
+        })
+    }
+
+    fn formulation(
+        &self,
+        body: Body<D>,
+        kernel: &Kernel<D>,
+        spacing: f64,
+    ) -> Box<dyn Formulation<D>> {
+        match self.formulation {
+            FormulationChoice::TotalLagrangian => {
+                Box::new(TotalLagrangian::new(body, self.material, self.hourglass))
+            }
+            FormulationChoice::UpdatedLagrangian {
+                gradient,
+                skin,
+                uniform_pressure,
+                artificial_stress,
+            } => Box::new(UpdatedLagrangian::new(
+                body.reference,
+                body.volumes,
+                self.material,
+                *kernel,
+                UpdatedOptions {
+                    gradient,
+                    skin,
+                    uniform_pressure,
+                    artificial_stress,
+                    hourglass: self.hourglass,
+                    spacing,
+                },
+            )),
+        }
+    }
+
+    /// The artificial viscosity on the reference stencils, `∇W` at the current positions.
+    fn with_viscosity(
+        &self,
+        simulation: Simulation<D>,
+        disc: &Discretisation<D>,
+        kernel: &Kernel<D>,
+        spacing: f64,
+    ) -> Simulation<D> {
+        match self.artificial_viscosity {
+            Some(coefficients) => simulation.with_viscosity(ArtificialViscosity::new(
+                coefficients,
+                disc.neighbours.clone(),
+                *kernel,
+                spacing,
+                self.material.wave_speed(),
+                self.material.density,
+            )),
+            None => simulation,
+        }
+    }
+
+    fn place_probes(&self, reference: &[Point<D>]) -> Result<Vec<Probe>, SetupError> {
+        if !self.probes.is_empty() && reference.is_empty() {
+            return Err(SetupError::Mismatch("probes need particles".into()));
+        }
+        Ok(self
+            .probes
+            .iter()
+            .map(|p| Probe::nearest(&p.name, &p.position, reference, p.quantity, p.component))
+            .collect())
+    }
+}
+
+/// What [`Problem::resume`] continues from.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Resumed<const D: usize> {
+    /// The simulation's saved state.
+    pub state: Saved<D>,
+    /// The tables and balances so far.
+    pub history: History,
+    /// The probes' state.
+    pub probes: Vec<Probe>,
+    /// The last scheduled frame written.
+    pub frame: usize,
+    /// The artificial viscosity's forces at the saved step, if saved.
+    pub viscous_forces: Option<Vec<Point<D>>>,
+}
+
+struct Parts<const D: usize> {
+    body: Body<D>,
+    loads: crate::loads::Loads<D>,
+    settings: Settings<D>,
+    contact: Option<Contact<D>>,
+    spacing: f64,
+}
+
+/// Why a problem cannot make a run.
+#[derive(Clone, Debug, Error, PartialEq)]
+#[non_exhaustive]
+pub enum SetupError {
+    /// A condition selects no node (a traction or stress: no node with a boundary term).
+    #[error("condition {index} ({region:?}) holds no particle{}", if *on_boundary { " on the boundary" } else { "" })]
+    EmptyCondition {
+        /// The condition's index.
+        index: usize,
+        /// Its node set's name.
+        region: Option<String>,
+        /// Whether it needed boundary nodes (a traction or a stress).
+        on_boundary: bool,
+    },
+    /// Dynamics needs boundary terms at nodes, not embedded boundary points.
+    #[error(
+        "dynamics needs boundary terms at nodes; the discretisation has embedded boundary points"
+    )]
+    BoundaryPoints,
+    /// A saved run does not fit the problem.
+    #[error("the saved run does not fit: {0}")]
+    Mismatch(String),
+}

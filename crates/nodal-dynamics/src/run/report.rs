@@ -1,0 +1,134 @@
+//! [`Report`]: the figures of a run — energies, drift, probes, reactions, the motion of each
+//! body — computed from its current state and history.
+
+use nodal_core::neighbours::CellList;
+use nodal_core::Point;
+
+use super::Run;
+use crate::simulation::Energies;
+
+/// The figures of one probe.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ProbeFigures {
+    /// Its name.
+    pub name: String,
+    /// The period of its signal ([`ZeroCrossings::period`](crate::ZeroCrossings::period)).
+    pub period: Option<f64>,
+    /// The largest value of its signal.
+    pub max: f64,
+    /// The smallest value.
+    pub min: f64,
+    /// The reference position of its particle.
+    pub position: Vec<f64>,
+}
+
+/// The motion of one body (a connected part of the cloud), mass-weighted.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BodyMotion<const D: usize> {
+    /// `Σ m_i v_i / Σ m_i`.
+    pub velocity: Point<D>,
+    /// `Σ m_i x_i / Σ m_i`.
+    pub centre: Point<D>,
+}
+
+/// The figures of a run at its current state.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Report<const D: usize> {
+    /// The energy accounts now.
+    pub energies: Energies,
+    /// `E(0)`.
+    pub initial_energy: f64,
+    /// [`History::drift_relative`](super::History::drift_relative).
+    pub drift_relative: f64,
+    /// Steps taken.
+    pub steps: u64,
+    /// Time reached.
+    pub time: f64,
+    /// The wave speed of the CFL condition.
+    pub wave_speed: f64,
+    /// The smallest distance between interacting particles over the finest spacing `h`.
+    pub min_spacing_ratio: f64,
+    /// The probes.
+    pub probes: Vec<ProbeFigures>,
+    /// The total reaction of each reaction set, by name.
+    pub reactions: Vec<(String, Point<D>)>,
+}
+
+impl<const D: usize> Run<D> {
+    /// The run's figures now.
+    pub fn report(&self) -> Report<D> {
+        let simulation = &self.simulation;
+        let reference = simulation.formulation.reference();
+        Report {
+            energies: simulation.energies,
+            initial_energy: simulation.initial_energy,
+            drift_relative: self.history.drift_relative(),
+            steps: simulation.state.step,
+            time: simulation.state.time,
+            wave_speed: simulation.wave_speed(),
+            min_spacing_ratio: simulation.min_pair_distance() / self.spacing,
+            probes: self
+                .probes
+                .iter()
+                .map(|p| ProbeFigures {
+                    name: p.name.clone(),
+                    period: p.crossings.period(),
+                    max: p.max,
+                    min: p.min,
+                    position: reference[p.particle].iter().copied().collect(),
+                })
+                .collect(),
+            reactions: self
+                .reaction_sets
+                .iter()
+                .map(|(name, _)| name.clone())
+                .zip(self.reaction_totals())
+                .collect(),
+        }
+    }
+
+    /// The mass-weighted velocity and centre of each of `count` bodies, `body_of[i]` the body
+    /// of particle `i`.
+    ///
+    /// # Panics
+    /// If `body_of` does not have one entry per particle below `count`.
+    pub fn body_motion(&self, body_of: &[u32], count: usize) -> Vec<BodyMotion<D>> {
+        let simulation = &self.simulation;
+        let masses = simulation.formulation.masses();
+        let state = &simulation.state;
+        let mut mass = vec![0.0; count];
+        let mut momentum = vec![Point::<D>::zeros(); count];
+        let mut moment = vec![Point::<D>::zeros(); count];
+        for i in 0..simulation.len() {
+            let b = body_of[i] as usize;
+            mass[b] += masses[i];
+            momentum[b] += state.velocities[i] * masses[i];
+            moment[b] += state.positions[i] * masses[i];
+        }
+        (0..count)
+            .map(|b| BodyMotion {
+                velocity: momentum[b] / mass[b],
+                centre: moment[b] / mass[b],
+            })
+            .collect()
+    }
+
+    /// The smallest distance between particles of different bodies over `h`, capped at
+    /// `cap` (found with a cell list of radius `cap h`).
+    pub fn body_gap_ratio(&self, body_of: &[u32], cap: f64) -> f64 {
+        let h = self.spacing;
+        let positions = &self.simulation.state.positions;
+        let radius = cap * h;
+        let mut gap = radius;
+        if let Ok(list) = CellList::new(positions, radius) {
+            for (i, x) in positions.iter().enumerate() {
+                list.for_each_within(x, |j| {
+                    if body_of[j as usize] != body_of[i] {
+                        gap = gap.min((positions[j as usize] - x).norm());
+                    }
+                });
+            }
+        }
+        gap / h
+    }
+}

@@ -1,0 +1,143 @@
+//! The oscillating plate through the library API (no case file): the period of its first
+//! bending mode against linear thin-plate theory at small amplitude and against SPHinXsys at
+//! `V_f = 0.05`, a run split in two that equals the whole run bit for bit, and the observer's
+//! events in order. The validations are ignored by default (release, about 30 s each):
+//! `cargo test --release -p nodal-dynamics --test plate -- --ignored`.
+
+use nodal_dynamics::reference::OscillatingPlate;
+use nodal_dynamics::{Control, Ending, Observer, Quiet, Report, Resumed, Run, Saved};
+
+/// The plate run to `end_time` with its figures.
+fn run_plate(plate: &OscillatingPlate, end_time: f64) -> Report<2> {
+    let (cloud, disc, kernel) = plate.discretise().unwrap();
+    let mut run = plate
+        .problem(&cloud, end_time)
+        .start(&cloud, &disc, &kernel)
+        .unwrap();
+    assert_eq!(
+        run.run_until(end_time, &mut Quiet).unwrap(),
+        Ending::Reached
+    );
+    run.report()
+}
+
+#[test]
+#[ignore = "validation: 30 s in release"]
+fn small_amplitude_plate_has_the_thin_plate_period() {
+    let plate = OscillatingPlate {
+        wave_fraction: 0.001,
+        ..OscillatingPlate::default()
+    };
+    let reference = plate.thin_plate_period();
+    assert!((reference - 0.254).abs() < 1e-3, "{reference}");
+    let report = run_plate(&plate, 1.0);
+    let period = report.probes[0].period.unwrap();
+    let error = (period / reference - 1.0).abs();
+    assert!(
+        error <= 0.05,
+        "period {period} against {reference}: {error}"
+    );
+    assert!(report.drift_relative <= 0.02, "{}", report.drift_relative);
+}
+
+#[test]
+#[ignore = "validation: 30 s in release"]
+fn large_amplitude_plate_matches_sphinxsys() {
+    // SPHinXsys (docs/validation.md): T ≈ 0.2745 s, tip peak ≈ 0.113 at V_f = 0.05.
+    let report = run_plate(&OscillatingPlate::default(), 1.0);
+    let period = report.probes[0].period.unwrap();
+    assert!((period / 0.2745 - 1.0).abs() <= 0.05, "period {period}");
+    let peak = report.probes[0].max;
+    assert!((peak / 0.113 - 1.0).abs() <= 0.1, "tip peak {peak}");
+    assert!(report.drift_relative <= 0.02, "{}", report.drift_relative);
+}
+
+/// Records the frames told and stops after `stop_after` steps.
+struct Recorder {
+    frames: Vec<(usize, u64)>,
+    steps: u64,
+    stop_after: u64,
+}
+
+impl Observer<2> for Recorder {
+    type Error = ();
+    fn frame(&mut self, run: &Run<2>, frame: usize) -> Result<(), ()> {
+        self.frames.push((frame, run.simulation.state.step));
+        Ok(())
+    }
+    fn step(&mut self, _run: &Run<2>) -> Result<Control, ()> {
+        self.steps += 1;
+        Ok(if self.steps == self.stop_after {
+            Control::Stop
+        } else {
+            Control::Continue
+        })
+    }
+}
+
+#[test]
+fn a_run_stopped_and_resumed_equals_the_whole_run() {
+    let plate = OscillatingPlate {
+        spacing: 0.004,
+        ..OscillatingPlate::default()
+    };
+    let (cloud, disc, kernel) = plate.discretise().unwrap();
+    let end_time = 0.004;
+    let mut problem = plate.problem(&cloud, end_time);
+    problem.schedule.frames = 4;
+    let mut whole = problem.start(&cloud, &disc, &kernel).unwrap();
+    let mut all = Recorder {
+        frames: Vec::new(),
+        steps: 0,
+        stop_after: u64::MAX,
+    };
+    assert_eq!(
+        whole.run_until(end_time, &mut all).unwrap(),
+        Ending::Reached
+    );
+    // Frame 0 at the start, then one per quarter of the run, each once.
+    let told: Vec<usize> = all.frames.iter().map(|f| f.0).collect();
+    assert_eq!(told, [0, 1, 2, 3, 4]);
+    assert!(all.steps > 20, "{}", all.steps);
+
+    let mut first = problem.start(&cloud, &disc, &kernel).unwrap();
+    let mut half = Recorder {
+        frames: Vec::new(),
+        steps: 0,
+        stop_after: all.steps / 2,
+    };
+    assert_eq!(
+        first.run_until(end_time, &mut half).unwrap(),
+        Ending::Stopped
+    );
+    let simulation = &first.simulation;
+    let saved = Resumed {
+        state: Saved {
+            state: simulation.state.clone(),
+            variables: simulation.formulation.state_variables(),
+            energies: simulation.energies,
+            initial_energy: simulation.initial_energy,
+        },
+        history: first.history.clone(),
+        probes: first.probes.clone(),
+        frame: first.frame(),
+        viscous_forces: None,
+    };
+    let mut second = problem.resume(&cloud, &disc, &kernel, saved).unwrap();
+    let mut rest = Recorder {
+        frames: Vec::new(),
+        steps: 0,
+        stop_after: u64::MAX,
+    };
+    assert_eq!(
+        second.run_until(end_time, &mut rest).unwrap(),
+        Ending::Reached
+    );
+    assert_eq!(half.steps + rest.steps, all.steps);
+    let mut frames = half.frames.clone();
+    frames.extend(&rest.frames);
+    assert_eq!(frames, all.frames);
+    assert_eq!(second.simulation.state, whole.simulation.state);
+    assert_eq!(second.history, whole.history);
+    assert_eq!(second.report(), whole.report());
+}
