@@ -1,61 +1,51 @@
-//! End-to-end tests of problem `"dynamics"`: the oscillating plate against thin-plate theory and
-//! SPHinXsys (release, ignored by default: `cargo test --release --test dynamics -- --ignored`),
-//! thread-count determinism, runs that go wrong, and bad input.
+//! End-to-end tests of problem `"dynamics"` through the binary: the case files against the
+//! library's reference problems, the tension bar, the rubber rings and the column (release,
+//! ignored by default: `cargo test --release --test dynamics -- --ignored`), thread-count
+//! determinism, restarts, runs that go wrong, and bad input. The plate's validations run
+//! through the library (`crates/nodal-dynamics/tests/plate.rs`).
 
 mod common;
 
 use common::{nodal, read_json, run_summary, stderr};
 
-/// `T = 2π/ω`, `ω² = E H² k⁴ / (12 ρ (1 − ν²))`, `kL = 1.875` (linear thin-plate theory), with
-/// E, ν, ρ, the thickness H (the domain's y extent) and L read from the case file.
-fn thin_plate_period(case: &str) -> f64 {
-    let table: toml::Table = toml::from_str(&std::fs::read_to_string(case).unwrap()).unwrap();
-    let number = |v: &toml::Value| v.as_float().unwrap();
-    let d = &table["dynamics"];
-    let (e, nu, rho) = (
-        number(&d["young"]),
-        number(&d["poisson"]),
-        number(&d["density"]),
-    );
-    let length = number(&d["initial_velocity"]["length"]);
-    let min = table["domain"]["min"].as_array().unwrap();
-    let max = table["domain"]["max"].as_array().unwrap();
-    let thickness = number(&max[1]) - number(&min[1]);
-    let k = nodal::dynamics::modes::CANTILEVER_FIRST_MODE_KL / length;
-    let omega = (e * thickness.powi(2) * k.powi(4) / (12.0 * rho * (1.0 - nu * nu))).sqrt();
-    2.0 * std::f64::consts::PI / omega
-}
-
+/// The plate's validations (thin-plate period, SPHinXsys) run through the library, on
+/// `nodal_dynamics::reference::OscillatingPlate` (`crates/nodal-dynamics/tests/plate.rs`); this
+/// shows that the case files are that same problem: the same figures, bit for bit.
 #[test]
-#[ignore = "validation: 30 s in release"]
-fn small_amplitude_plate_has_the_thin_plate_period() {
-    let case = "cases/oscillating_plate_linear.toml";
-    let reference = thin_plate_period(case);
-    assert!((reference - 0.254).abs() < 1e-3, "{reference}");
-    let s = run_summary(case, &[]);
-    let m = &s["metrics"];
-    let period = m["probe_tip_period"].as_f64().unwrap();
-    let error = (period / reference - 1.0).abs();
-    assert!(
-        error <= 0.05,
-        "period {period} against {reference}: {error}"
-    );
-    let drift = m["energy_drift_rel"].as_f64().unwrap();
-    assert!(drift <= 0.02, "energy drift {drift}");
-}
-
-#[test]
-#[ignore = "validation: 30 s in release"]
-fn large_amplitude_plate_matches_sphinxsys() {
-    // SPHinXsys (docs/validation.md): T ≈ 0.2745 s, tip peak ≈ 0.113 at V_f = 0.05.
-    let s = run_summary("cases/oscillating_plate.toml", &[]);
-    let m = &s["metrics"];
-    let period = m["probe_tip_period"].as_f64().unwrap();
-    assert!((period / 0.2745 - 1.0).abs() <= 0.05, "period {period}");
-    let peak = m["probe_tip_max"].as_f64().unwrap();
-    assert!((peak / 0.113 - 1.0).abs() <= 0.1, "tip peak {peak}");
-    let drift = m["energy_drift_rel"].as_f64().unwrap();
-    assert!(drift <= 0.02, "energy drift {drift}");
+fn the_plate_cases_are_the_library_reference_plate() {
+    use nodal::dynamics::reference::OscillatingPlate;
+    use nodal::dynamics::Quiet;
+    let end_time = 0.01;
+    for (case, wave_fraction) in [
+        ("cases/oscillating_plate.toml", 0.05),
+        ("cases/oscillating_plate_linear.toml", 0.001),
+    ] {
+        let s = run_summary(case, &["--set", "dynamics.end_time=0.01"]);
+        let m = &s["metrics"];
+        let plate = OscillatingPlate {
+            wave_fraction,
+            ..OscillatingPlate::default()
+        };
+        let (cloud, disc, kernel) = plate.discretise().unwrap();
+        let mut run = plate
+            .problem(&cloud, end_time)
+            .start(&cloud, &disc, &kernel)
+            .unwrap();
+        run.run_until(end_time, &mut Quiet).unwrap();
+        let report = run.report();
+        assert_eq!(m["steps"].as_f64(), Some(report.steps as f64), "{case}");
+        assert_eq!(m["probe_tip_max"].as_f64(), Some(report.probes[0].max), "{case}");
+        assert_eq!(
+            m["energy_kinetic"].as_f64(),
+            Some(report.energies.kinetic),
+            "{case}"
+        );
+        assert_eq!(
+            m["reaction_clamp_y"].as_f64(),
+            Some(report.reactions[0].1[1]),
+            "{case}"
+        );
+    }
 }
 
 #[test]

@@ -21,14 +21,16 @@ SKIPPED_METRICS = ("particle_steps_per_second",)
 
 
 def timing(key):
+    key = key.removeprefix("rate_")
     return key.endswith("_seconds") or key in SKIPPED_METRICS
 
 
 def metrics_of(summary):
     out = {k: v for k, v in summary.get("metrics", {}).items() if not timing(k)}
-    study = summary.get("study")
-    if study:
-        out["study"] = json.dumps(study, sort_keys=True)
+    study = summary.get("study") or {}
+    for key, value in study.get("columns", study).items():
+        if not timing(key):
+            out[f"study.{key}"] = json.dumps(value)
     return out
 
 

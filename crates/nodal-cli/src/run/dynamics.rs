@@ -1,0 +1,61 @@
+//! The dynamics run: one cloud, the library's run driven by [`problems::dynamics`], and the
+//! summary.
+
+use nodal_core::volume::{Dim, VoronoiCellsIn};
+
+use super::prepare::Prepared;
+use super::{Job, Outcome};
+use crate::io::resolved::write_resolved_case;
+use crate::problems::dynamics;
+use crate::progress::Progress;
+
+/// Runs (or restarts) the dynamics case of `job` on its prepared cloud.
+pub fn run<const D: usize>(job: &Job<'_>, prepared: Prepared<D>) -> anyhow::Result<Outcome>
+where
+    Dim<D>: VoronoiCellsIn<D>,
+{
+    let (case, settings, options) = (job.case, job.settings, job.options);
+    let Prepared {
+        geometry,
+        clouds,
+        regions,
+        kernels,
+        mut timings,
+        ..
+    } = prepared;
+    let directory = settings.output.clone();
+    let domain = geometry.domain.as_deref().expect("checked by Settings");
+    let cloud = &clouds[0];
+    job.progress.finish();
+    let progress = Progress::new(dynamics::PROGRESS_TICKS, options.verbosity);
+    let spec = settings.cloud_spec(cloud.spacing);
+    let input = dynamics::Input {
+        cloud,
+        spec: spec.as_ref(),
+        kernel: &kernels[0],
+        domain,
+        flags: &regions[0],
+        case,
+        restart: options.restart.is_some(),
+    };
+    let evaluation = dynamics::run(&input, settings, &directory, &progress)?;
+    progress.finish();
+    for (stage, seconds) in &evaluation.timings {
+        *timings.entry(stage.clone()).or_insert(0.0) += seconds;
+    }
+    let mut metrics = evaluation.metrics;
+    metrics.insert("spacing".into(), cloud.spacing);
+    write_resolved_case(case, &directory)?;
+    timings.insert("total".into(), job.start.elapsed().as_secs_f64());
+    let summary = job.summary(cloud.len(), cloud.spacing, metrics, None, timings);
+    summary.write(&directory.join("summary.json"))?;
+    progress.info(&format!(
+        "wrote {} (open {} in ParaView)",
+        directory.display(),
+        directory.join(format!("{}.pvd", settings.name)).display()
+    ));
+    Ok(Outcome {
+        summary,
+        directory: Some(directory),
+    })
+}

@@ -1,0 +1,175 @@
+//! The driver: case file → geometry → cloud → neighbours → problem → output, in three stages
+//! every problem goes through: [`prepare`] (everything the user supplied is checked and every
+//! run's cloud is built before the first file is written, so bad input never leaves a partial
+//! output), then the problem's run — a series of static runs ([`statics`]) or a dynamics run
+//! ([`dynamics`]) — and its output.
+
+mod dynamics;
+mod prepare;
+mod statics;
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use nodal_core::volume::{Dim, VoronoiCellsIn};
+
+use crate::case::schema::Problem;
+use crate::case::{load_case, CaseFile, Override, Settings};
+use crate::error::InputError;
+use crate::io::summary::{Metrics, Study, Summary};
+use crate::progress::{Progress, Verbosity};
+
+/// Default of `--max-nodes`.
+pub const DEFAULT_MAX_NODES: usize = 20_000_000;
+
+/// What to run and how.
+#[derive(Clone, Debug)]
+pub struct RunOptions {
+    /// The case file.
+    pub case: PathBuf,
+    /// `--set` overrides, in order.
+    pub overrides: Vec<Override>,
+    /// `--out`: replaces `output.directory`.
+    pub out: Option<PathBuf>,
+    /// `--max-nodes`: refuse runs whose estimated node count exceeds it.
+    pub max_nodes: usize,
+    /// `false` for `nodal check`: validate, build the clouds, write nothing.
+    pub write: bool,
+    /// `--restart DIR`: continue the dynamics run saved in `DIR` (the case is
+    /// `DIR/case.resolved.toml`, the output goes on in `DIR`).
+    pub restart: Option<PathBuf>,
+    /// How much to say.
+    pub verbosity: Verbosity,
+}
+
+/// What a run produced.
+#[derive(Clone, Debug)]
+pub struct Outcome {
+    /// The summary (also written to `summary.json` by `run`).
+    pub summary: Summary,
+    /// The output directory (`None` for `check`).
+    pub directory: Option<PathBuf>,
+}
+
+/// Runs (or checks) a case.
+pub fn execute(options: &RunOptions) -> anyhow::Result<Outcome> {
+    let case = load_case(&options.case, &options.overrides)?;
+    let mut settings = Settings::from_case(&case, &options.case)?;
+    if let Some(out) = &options.out {
+        settings.output = out.clone();
+    }
+    if let Some(directory) = &options.restart {
+        if settings.problem != Problem::Dynamics {
+            return Err(InputError::file(
+                &options.case,
+                "--restart continues a \"dynamics\" run; this case is not one",
+            )
+            .into());
+        }
+        settings.output = directory.clone();
+    }
+    match settings.dimension {
+        2 => execute_in::<2>(&case, &settings, options),
+        _ => execute_in::<3>(&case, &settings, options),
+    }
+}
+
+/// What every stage of a run reads: the case, its settings, the options and the progress bar.
+struct Job<'a> {
+    case: &'a CaseFile,
+    settings: &'a Settings,
+    options: &'a RunOptions,
+    progress: Progress,
+    start: Instant,
+}
+
+impl Job<'_> {
+    /// The summary of a run on `nodes` nodes at spacing `spacing`.
+    fn summary(
+        &self,
+        nodes: usize,
+        spacing: f64,
+        metrics: Metrics,
+        study: Option<Study>,
+        timings: Metrics,
+    ) -> Summary {
+        summary(
+            self.case,
+            self.settings,
+            nodes,
+            spacing,
+            metrics,
+            study,
+            timings,
+        )
+    }
+}
+
+fn execute_in<const D: usize>(
+    case: &CaseFile,
+    settings: &Settings,
+    options: &RunOptions,
+) -> anyhow::Result<Outcome>
+where
+    Dim<D>: VoronoiCellsIn<D>,
+{
+    let runs = settings.spacings.len() as u64;
+    let job = Job {
+        case,
+        settings,
+        options,
+        progress: Progress::new(
+            if options.write { 4 * runs } else { runs },
+            options.verbosity,
+        ),
+        start: Instant::now(),
+    };
+    for w in &settings.warnings {
+        job.progress.warn(w);
+    }
+    let prepared = prepare::prepare::<D>(&job)?;
+    if !options.write {
+        return Ok(prepared.check(&job));
+    }
+    if settings.problem == Problem::Dynamics {
+        dynamics::run(&job, prepared)
+    } else {
+        statics::run(&job, &prepared)
+    }
+}
+
+/// Adds the time since `clock` to `timings[stage]` and restarts the clock.
+fn lap(timings: &mut Metrics, stage: &str, clock: &mut Instant) {
+    *timings.entry(stage.to_string()).or_insert(0.0) += clock.elapsed().as_secs_f64();
+    *clock = Instant::now();
+}
+
+fn summary(
+    case: &CaseFile,
+    settings: &Settings,
+    nodes: usize,
+    spacing: f64,
+    metrics: Metrics,
+    study: Option<Study>,
+    timings: Metrics,
+) -> Summary {
+    Summary {
+        program: "nodal",
+        version: env!("CARGO_PKG_VERSION"),
+        case: settings.name.clone(),
+        description: case.case.description.clone(),
+        problem: settings.problem.name().to_string(),
+        dimension: settings.dimension,
+        nodes,
+        spacing,
+        threads: rayon::current_num_threads(),
+        metrics,
+        study,
+        timings,
+    }
+}
+
+/// Path helper for tests and tools: the `summary.json` of an output directory.
+pub fn summary_path(directory: &Path) -> PathBuf {
+    directory.join("summary.json")
+}

@@ -1,0 +1,248 @@
+//! The first stage of every run: the geometry, the clouds of every run (node counts checked
+//! before allocating), the regions' nodes and the kernels.
+
+use std::time::Instant;
+
+use nodal_core::cloud::{estimate_node_count, generate, PointCloud};
+use nodal_core::geometry::{estimate_measure, Shape};
+use nodal_core::kernel::Kernel;
+
+use super::{lap, Job, Outcome};
+use crate::case::settings::cloud_error;
+use crate::case::shapes::build_shape;
+use crate::case::{CaseFile, CloudSource, Settings};
+use crate::error::InputError;
+use crate::io::import::read_points;
+use crate::io::summary::Metrics;
+
+/// Everything a problem runs on, built and checked before anything is written.
+pub struct Prepared<const D: usize> {
+    /// The domain and the regions.
+    pub geometry: Geometry<D>,
+    /// The domain's measure, when it is bounded.
+    pub domain_measure: Option<f64>,
+    /// One cloud per run.
+    pub clouds: Vec<PointCloud<D>>,
+    /// Per run, the node flags of each region.
+    pub regions: Vec<Vec<(String, Vec<u8>)>>,
+    /// Per run, the kernel.
+    pub kernels: Vec<Kernel<D>>,
+    /// Seconds per stage so far.
+    pub timings: Metrics,
+}
+
+/// Builds the geometry, the clouds, the regions and the kernels of `job`.
+pub fn prepare<const D: usize>(job: &Job<'_>) -> anyhow::Result<Prepared<D>> {
+    let (case, settings, progress) = (job.case, job.settings, &job.progress);
+    let mut timings = Metrics::new();
+    let mut clock = Instant::now();
+    progress.stage("geometry");
+    let geometry = build_geometry::<D>(case)?;
+    let domain_measure = match &geometry.domain {
+        Some(d) if d.bounding_box().is_finite() => {
+            Some(estimate_measure(&**d, if D == 2 { 512 } else { 96 })?)
+        }
+        _ => None,
+    };
+    lap(&mut timings, "geometry", &mut clock);
+    progress.stage("cloud");
+    let clouds = build_clouds(settings, &geometry, job.options.max_nodes)?;
+    let regions: Vec<_> = clouds
+        .iter()
+        .map(|c| select_regions(&geometry, c, case))
+        .collect::<Result<_, _>>()?;
+    lap(&mut timings, "cloud", &mut clock);
+    let kernels: Vec<Kernel<D>> = clouds
+        .iter()
+        .map(|c| Kernel::new(settings.kernel, settings.support_ratio * c.spacing))
+        .collect::<Result<_, _>>()
+        .map_err(|e| InputError::key("operators.support", e))?;
+
+    Ok(Prepared {
+        geometry,
+        domain_measure,
+        clouds,
+        regions,
+        kernels,
+        timings,
+    })
+}
+
+impl<const D: usize> Prepared<D> {
+    /// `nodal check`: what each run's cloud holds, and a summary with no metrics.
+    pub fn check(self, job: &Job<'_>) -> Outcome {
+        let Self {
+            clouds,
+            regions,
+            timings,
+            ..
+        } = self;
+        let progress = &job.progress;
+        for (c, r) in clouds.iter().zip(&regions) {
+            progress.advance();
+            progress.info(&format!(
+                "h = {}: {} nodes ({} on the boundary){}",
+                c.spacing,
+                c.len(),
+                c.boundary_count(),
+                r.iter()
+                    .map(|(n, f)| format!(
+                        ", region {n}: {} nodes",
+                        f.iter().filter(|x| **x > 0).count()
+                    ))
+                    .collect::<String>()
+            ));
+        }
+        progress.finish();
+        let last = clouds.last().expect("at least one run");
+        let summary = job.summary(last.len(), last.spacing, Metrics::new(), None, timings);
+        Outcome {
+            summary,
+            directory: None,
+        }
+    }
+}
+
+/// The validated geometry of a case in dimension `D`.
+pub struct Geometry<const D: usize> {
+    /// The domain, if the case has one.
+    pub domain: Option<Shape<D>>,
+    /// The named regions.
+    pub regions: Vec<(String, Shape<D>)>,
+}
+
+fn build_geometry<const D: usize>(case: &CaseFile) -> Result<Geometry<D>, InputError> {
+    let domain = case
+        .domain
+        .as_ref()
+        .map(|d| build_shape::<D>(d, "domain"))
+        .transpose()?;
+    let regions = case
+        .regions
+        .iter()
+        .map(|(name, spec)| {
+            if !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
+                return Err(InputError::key(
+                    &format!("regions.{name}"),
+                    "region names use only letters, digits and '_' (they name output arrays)",
+                ));
+            }
+            Ok((
+                name.clone(),
+                build_shape::<D>(spec, &format!("regions.{name}"))?,
+            ))
+        })
+        .collect::<Result<_, _>>()?;
+    Ok(Geometry { domain, regions })
+}
+
+/// Builds the cloud of every run, checking node counts before allocating.
+fn build_clouds<const D: usize>(
+    settings: &Settings,
+    geometry: &Geometry<D>,
+    max_nodes: usize,
+) -> Result<Vec<PointCloud<D>>, InputError> {
+    match &settings.source {
+        CloudSource::File(path) => {
+            if settings.is_study {
+                return Err(InputError::key(
+                    "study.spacings",
+                    "a study needs a generated cloud; it cannot vary the spacing of cloud.file",
+                ));
+            }
+            let (points, kinds) = read_points::<D>(path)?;
+            if points.len() > max_nodes {
+                return Err(InputError::file(
+                    path,
+                    format!(
+                        "holds {} points, more than --max-nodes {max_nodes}",
+                        points.len()
+                    ),
+                ));
+            }
+            if let Some(domain) = &geometry.domain {
+                if let Some(i) = points.iter().position(|p| domain.distance(p) > 0.0) {
+                    return Err(InputError::file(
+                        path,
+                        format!(
+                            "point {i} at {:?} lies outside [domain]",
+                            points[i].as_slice()
+                        ),
+                    ));
+                }
+            }
+            let cloud = PointCloud::from_points(points, kinds, settings.spacings[0])
+                .map_err(cloud_error)?;
+            Ok(vec![cloud])
+        }
+        CloudSource::Generate { .. } => {
+            let domain = geometry.domain.as_deref().expect("checked by Settings");
+            let key = if settings.is_study {
+                "study.spacings"
+            } else {
+                "cloud.spacing"
+            };
+            let specs: Vec<_> = settings
+                .spacings
+                .iter()
+                .map(|&h| settings.cloud_spec(h).expect("generated source"))
+                .collect();
+            for spec in &specs {
+                let estimate = estimate_node_count(domain, spec).map_err(cloud_error)?;
+                if estimate > max_nodes as f64 {
+                    let (key, graded) = match spec.grading {
+                        Some(_) => ("cloud.grading", " with this grading"),
+                        None => (key, ""),
+                    };
+                    return Err(InputError::key(
+                        key,
+                        format!(
+                            "spacing {}{graded} gives about {estimate:.3e} nodes, more than --max-nodes {max_nodes}",
+                            spec.spacing
+                        ),
+                    ));
+                }
+            }
+            specs
+                .iter()
+                .map(|spec| generate(domain, spec).map_err(cloud_error))
+                .collect()
+        }
+    }
+}
+
+/// Flags of the nodes each region selects (`φ_region(x) ≤ 1e-9 h`); a region that selects no
+/// node is an error, unless it is read on the boundary (by boundary conditions or the stress
+/// concentration): an embedded cloud has no node there, and such regions hold boundary samples
+/// instead, which the problem checks.
+pub fn select_regions<const D: usize>(
+    geometry: &Geometry<D>,
+    cloud: &PointCloud<D>,
+    case: &CaseFile,
+) -> Result<Vec<(String, Vec<u8>)>, InputError> {
+    let tolerance = 1e-9 * cloud.spacing;
+    geometry
+        .regions
+        .iter()
+        .map(|(name, shape)| {
+            let flags: Vec<u8> = cloud
+                .points
+                .iter()
+                .map(|p| u8::from(shape.distance(p) <= tolerance))
+                .collect();
+            let on_boundary = case.boundary_conditions.iter().any(|c| &c.region == name)
+                || case
+                    .elasticity
+                    .as_ref()
+                    .and_then(|e| e.concentration_region.as_ref())
+                    == Some(name);
+            if !on_boundary && flags.iter().all(|f| *f == 0) {
+                return Err(InputError::key(
+                    &format!("regions.{name}"),
+                    format!("selects no node (spacing {})", cloud.spacing),
+                ));
+            }
+            Ok((name.clone(), flags))
+        })
+        .collect()
+}

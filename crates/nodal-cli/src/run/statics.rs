@@ -1,0 +1,223 @@
+//! A series of static runs (one, or one per spacing of a study): per run the optional cloud
+//! adaptation, the problem's evaluation, a frame and, for a study, a summary of its own; then
+//! the study, its convergence plot and the summary.
+
+use std::time::Instant;
+
+use anyhow::Context;
+use nodal_core::volume::{Dim, VoronoiCellsIn};
+
+use super::prepare::{select_regions, Prepared};
+use super::{lap, Job, Outcome};
+use crate::case::schema::Problem;
+use crate::io::plot::write_convergence_png;
+use crate::io::resolved::write_resolved_case;
+use crate::io::series::Series;
+use crate::io::summary::{Metrics, Study};
+use crate::io::vtk::{coordinates, write_frame, Field};
+use crate::problems::{adaptation, cloud, diffusion, elasticity, operators};
+
+/// Runs every run of `job` and writes their output.
+pub fn run<const D: usize>(job: &Job<'_>, prepared: &Prepared<D>) -> anyhow::Result<Outcome>
+where
+    Dim<D>: VoronoiCellsIn<D>,
+{
+    let (case, settings, progress) = (job.case, job.settings, &job.progress);
+    let Prepared {
+        geometry,
+        domain_measure,
+        clouds,
+        regions,
+        kernels,
+        ..
+    } = prepared;
+    let domain_measure = *domain_measure;
+    let mut timings = prepared.timings.clone();
+    let runs = settings.spacings.len();
+    let directory = settings.output.clone();
+    let mut top_series = Series::new(&directory, &settings.name);
+    let mut run_metrics = Vec::with_capacity(runs);
+    for (k, ((cloud, regions), kernel)) in clouds.iter().zip(regions).zip(kernels).enumerate() {
+        let run_start = Instant::now();
+        let adapted = match &settings.adapt {
+            Some(_) => {
+                let domain = geometry.domain.as_deref().expect("checked by Settings");
+                let spec = settings.cloud_spec(cloud.spacing);
+                let label = format!("run {}/{runs}", k + 1);
+                let a = adaptation::adapt_cloud(
+                    cloud,
+                    spec.as_ref(),
+                    kernel,
+                    domain,
+                    settings,
+                    progress,
+                    &label,
+                )?;
+                *timings.entry("adapt".into()).or_insert(0.0) += a.metrics["adapt_seconds"];
+                Some(a)
+            }
+            None => None,
+        };
+        // The problem runs on the adapted cloud, its regions selected anew.
+        let adapted_regions;
+        let (cloud, regions) = match &adapted {
+            Some(a) => {
+                adapted_regions = select_regions(geometry, &a.cloud, case)?;
+                (&a.cloud, &adapted_regions)
+            }
+            None => (cloud, regions),
+        };
+        progress.stage(&format!(
+            "run {}/{runs}: {}",
+            k + 1,
+            settings.problem.name()
+        ));
+        let evaluation = match settings.problem {
+            Problem::Cloud => cloud::evaluate(cloud, kernel, settings.search)?,
+            Problem::Operators => {
+                let domain = geometry.domain.as_deref().expect("checked by Settings");
+                let spec = settings.cloud_spec(cloud.spacing);
+                operators::evaluate(
+                    cloud,
+                    spec.as_ref(),
+                    kernel,
+                    domain,
+                    &settings.operators,
+                    settings.search,
+                )?
+            }
+            Problem::Diffusion => {
+                let domain = geometry.domain.as_deref().expect("checked by Settings");
+                let spec = settings.cloud_spec(cloud.spacing);
+                diffusion::evaluate(
+                    cloud,
+                    spec.as_ref(),
+                    kernel,
+                    domain,
+                    &geometry.regions,
+                    settings,
+                )?
+            }
+            Problem::Elasticity => {
+                let domain = geometry.domain.as_deref().expect("checked by Settings");
+                let spec = settings.cloud_spec(cloud.spacing);
+                elasticity::evaluate(
+                    cloud,
+                    spec.as_ref(),
+                    kernel,
+                    domain,
+                    &geometry.regions,
+                    regions,
+                    settings,
+                )?
+            }
+            other => unreachable!("problem {other:?} is rejected by Settings"),
+        };
+        for (stage, seconds) in &evaluation.timings {
+            *timings.entry(stage.clone()).or_insert(0.0) += seconds;
+        }
+        let mut metrics = evaluation.metrics;
+        let mut fields = evaluation.fields;
+        if let Some(a) = &adapted {
+            a.report_into(&mut metrics);
+        }
+        metrics.insert("spacing".into(), cloud.spacing);
+        if let Some(spacings) = &cloud.node_spacing {
+            let finest = spacings.iter().copied().fold(f64::INFINITY, f64::min);
+            metrics.insert("spacing_min".into(), finest);
+        }
+        if let Some(m) = domain_measure {
+            metrics.insert("domain_measure".into(), m);
+        }
+        for (name, flags) in regions {
+            metrics.insert(
+                format!("region_{name}_nodes"),
+                flags.iter().filter(|f| **f > 0).count() as f64,
+            );
+            fields.push(Field::flag(&format!("region_{name}"), flags.clone()));
+        }
+        progress.advance();
+        progress.advance();
+        let mut clock = Instant::now();
+        progress.stage(&format!("run {}/{runs}: output", k + 1));
+        let run_dir = if settings.is_study {
+            directory.join(format!("run_{k}"))
+        } else {
+            directory.clone()
+        };
+        std::fs::create_dir_all(&run_dir)
+            .with_context(|| format!("cannot create {}", run_dir.display()))?;
+        if let Some(a) = &adapted {
+            a.write(&run_dir)?;
+        }
+        let frame = format!("{}_0000.vtp", settings.name);
+        write_frame(
+            &run_dir.join(&frame),
+            &settings.name,
+            coordinates(&cloud.points),
+            fields,
+        )?;
+        if settings.is_study {
+            let mut series = Series::new(&run_dir, &settings.name);
+            series
+                .push(0.0, &frame)
+                .with_context(|| format!("cannot write {}", series.path().display()))?;
+            let s = job.summary(
+                cloud.len(),
+                cloud.spacing,
+                metrics.clone(),
+                None,
+                Metrics::new(),
+            );
+            s.write(&run_dir.join("summary.json"))?;
+            top_series.push(k as f64, &format!("run_{k}/{frame}"))
+        } else {
+            top_series.push(0.0, &frame)
+        }
+        .with_context(|| format!("cannot write {}", top_series.path().display()))?;
+        progress.advance();
+        lap(&mut timings, "output", &mut clock);
+        progress.advance();
+        progress.info(&format!(
+            "run {}/{runs}: h = {}: {} nodes, {:.1} neighbours per node ({:.2} s)",
+            k + 1,
+            cloud.spacing,
+            cloud.len(),
+            metrics["neighbours_mean"],
+            run_start.elapsed().as_secs_f64()
+        ));
+        run_metrics.push(metrics);
+    }
+    let study = settings
+        .is_study
+        .then(|| Study::from_runs(&settings.spacings, &run_metrics));
+    if let Some(plot) = study.as_ref().and_then(Study::convergence_plot) {
+        write_convergence_png(
+            &directory.join("convergence.png"),
+            &settings.name,
+            plot.y_label,
+            &plot.series,
+        )?;
+    }
+    let last = clouds.last().expect("at least one run");
+    write_resolved_case(case, &directory)?;
+    timings.insert("total".into(), job.start.elapsed().as_secs_f64());
+    let summary = job.summary(
+        last.len(),
+        last.spacing,
+        run_metrics.pop().unwrap_or_default(),
+        study,
+        timings,
+    );
+    summary.write(&directory.join("summary.json"))?;
+    progress.finish();
+    progress.info(&format!(
+        "wrote {} (open {} in ParaView)",
+        directory.display(),
+        top_series.path().display()
+    ));
+    Ok(Outcome {
+        summary,
+        directory: Some(directory),
+    })
+}
