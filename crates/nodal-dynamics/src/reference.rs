@@ -131,14 +131,14 @@ impl OscillatingPlate {
     /// `tip` on the y displacement at `(L, 0)`.
     pub fn problem(&self, cloud: &PointCloud<2>, end_time: f64) -> Problem<2> {
         let material = self.material();
-        let c0 = (material.bulk_modulus() / material.density).sqrt();
         let clamp: Vec<u8> = cloud.points.iter().map(|x| u8::from(x[0] <= 0.0)).collect();
         let mut problem = Problem::new(material, end_time);
-        problem.initial_velocity = InitialVelocity::CantileverBending {
-            root: 0.0,
-            length: self.length,
-            tip_velocity: self.wave_fraction * c0,
-        };
+        problem.initial_velocity = InitialVelocity::cantilever_wave_fraction(
+            0.0,
+            self.length,
+            self.wave_fraction,
+            &material,
+        );
         problem.conditions.push(Condition {
             nodes: NodeSet::flagged("clamp", &clamp),
             action: Action::Velocity([

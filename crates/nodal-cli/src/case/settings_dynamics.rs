@@ -292,26 +292,26 @@ fn initial_velocity(
                 return Err(InputError::key(&format!("{key}.root"), "must be finite"));
             }
             let length = positive(&format!("{key}.length"), required("length", v.length)?)?;
-            let c0 = (material.bulk_modulus() / material.density).sqrt();
-            let tip_velocity = match (v.tip_velocity, v.wave_fraction) {
-                (Some(t), None) if t.is_finite() => t,
-                (None, Some(f)) if f.is_finite() => f * c0,
-                (Some(_), Some(_)) => {
-                    return Err(InputError::key(
-                        key,
-                        "takes tip_velocity or wave_fraction, not both",
-                    ))
+            match (v.tip_velocity, v.wave_fraction) {
+                (Some(tip_velocity), None) if tip_velocity.is_finite() => {
+                    Ok(InitialVelocity::CantileverBending {
+                        root,
+                        length,
+                        tip_velocity,
+                    })
                 }
-                _ => return Err(InputError::key(
+                (None, Some(f)) if f.is_finite() => Ok(InitialVelocity::cantilever_wave_fraction(
+                    root, length, f, material,
+                )),
+                (Some(_), Some(_)) => Err(InputError::key(
+                    key,
+                    "takes tip_velocity or wave_fraction, not both",
+                )),
+                _ => Err(InputError::key(
                     key,
                     "needs a finite tip_velocity, or wave_fraction (V_f, in units of c₀ = √(K/ρ₀))",
                 )),
-            };
-            Ok(InitialVelocity::CantileverBending {
-                root,
-                length,
-                tip_velocity,
-            })
+            }
         }
     }
 }

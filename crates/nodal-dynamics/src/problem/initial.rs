@@ -3,6 +3,7 @@
 use nodal_core::expression::Expression;
 use nodal_core::Point;
 
+use crate::material::Material;
 use crate::modes::cantilever_bending;
 
 /// The initial velocity field `v_i(0)` (prescribed components are overwritten by their values at
@@ -28,6 +29,23 @@ pub enum InitialVelocity {
 }
 
 impl InitialVelocity {
+    /// The [`CantileverBending`](Self::CantileverBending) mode with the tip velocity
+    /// `v_tip = V_f c₀` given as a fraction `V_f` of the bulk wave speed `c₀ = √(K/ρ)` of
+    /// `material` (the convention of Gray, Monaghan & Swift 2001).
+    pub fn cantilever_wave_fraction(
+        root: f64,
+        length: f64,
+        wave_fraction: f64,
+        material: &Material,
+    ) -> Self {
+        let c0 = (material.bulk_modulus() / material.density).sqrt();
+        Self::CantileverBending {
+            root,
+            length,
+            tip_velocity: wave_fraction * c0,
+        }
+    }
+
     /// `v_i(0)` at every reference position.
     ///
     /// # Panics
