@@ -16,8 +16,8 @@ passes, 1 otherwise (each failure is named on stdout).
    (the file or anything below it) uses an item defined inside ``b``. A circle in any of these
    graphs fails the check, and each edge of the circle is shown with the line that makes it.
    So the top-level modules of a crate are checked against each other (``operator`` vs
-   ``volume``), and so are the children of every directory module (``operator/approximate`` vs
-   ``operator/correction``). Uses of the parent ``M`` itself (items defined in its ``mod.rs`` /
+   ``volume``), and so are the children of every directory module (``correction/exact`` vs
+   ``correction/pinned``). Uses of the parent ``M`` itself (items defined in its ``mod.rs`` /
    ``lib.rs``, such as ``crate::Point``) are not edges: a child depending on its own parent is
    not a circle.
 

@@ -8,17 +8,19 @@ use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use nodal::core::cloud::{generate, BoundaryMode, CloudSpec, Layout, PointCloud};
+use nodal::core::correction::{
+    correct_approximate, correct_approximate_embedded, correct_exact, correct_exact_embedded,
+    Solver,
+};
 use nodal::core::discretise::{
     discretise, BoundaryChoice, BoundaryModel, CorrectionChoice, Discretisation,
     DiscretisationSpec, VolumeChoice,
 };
-use nodal::core::embedded::{correct_approximate_embedded, correct_exact_embedded};
 use nodal::core::geometry::{Ball, Cuboid, Sdf};
-use nodal::core::kernel::{Kernel, KernelKind};
+use nodal::core::kernel::{Kernel, KernelKind, PairKernels};
 use nodal::core::neighbours::{find_neighbours, Bodies, Neighbours, SearchMethod};
 use nodal::core::operator::{
-    build_gradient, compatibility_vectors, correct_approximate, correct_exact, reverse_pairs,
-    Gradient, GradientKind, PairKernels, Solver,
+    build_gradient, compatibility_vectors, reverse_pairs, Gradient, GradientKind,
 };
 use nodal::core::volume::{node_boundary_terms, Dim, VoronoiCellsIn};
 use nodal::core::Point;

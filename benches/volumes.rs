@@ -8,9 +8,8 @@ use std::time::Duration;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use nodal::core::cloud::{generate, BoundaryMode, CloudSpec, Layout, PointCloud};
 use nodal::core::geometry::Cuboid;
-use nodal::core::kernel::{Kernel, KernelKind};
+use nodal::core::kernel::{Kernel, KernelKind, PairKernels};
 use nodal::core::neighbours::{find_neighbours, SearchMethod};
-use nodal::core::operator::PairKernels;
 use nodal::core::volume::{
     partition_volumes, shepard_derivatives, shepard_volumes, voronoi_derivatives_2d,
     IntegrationGrid,

@@ -1,9 +1,10 @@
 //! [`DiscretiseError`]: why the discrete operators of a cloud could not be built.
 
+use crate::correction::CorrectionError;
 use crate::embedded::EmbeddedError;
 use crate::kernel::KernelError;
 use crate::neighbours::NeighbourError;
-use crate::operator::{CorrectionError, OperatorError};
+use crate::operator::OperatorError;
 use crate::volume::VolumeError;
 
 /// Why [`discretise`](super::discretise) failed; each variant names its stage.
@@ -25,13 +26,13 @@ pub enum DiscretiseError {
         /// The largest radius tried.
         radius: f64,
     },
-    /// Boundary points, their weights, matrix volumes or the embedded correction.
+    /// Boundary points, their weights or matrix volumes.
     #[error("embedded boundary: {0}")]
     Embedded(#[from] EmbeddedError),
     /// The gradient (a singular moment matrix: a larger support may help).
     #[error("gradient (a larger support may help): {0}")]
     Gradient(#[from] OperatorError),
-    /// The compatibility correction.
+    /// The compatibility correction (with terms at nodes or boundary points).
     #[error("correction: {0}")]
     Correction(#[from] CorrectionError),
     /// A combination this version does not offer.

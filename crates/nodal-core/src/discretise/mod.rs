@@ -17,17 +17,19 @@ pub use boundary::{BoundaryChoice, BoundaryModel};
 pub use error::DiscretiseError;
 
 use crate::cloud::{CloudSpec, PointCloud};
-use crate::embedded::{correct_approximate_embedded, correct_exact_embedded};
+use crate::correction::{
+    correct_approximate, correct_approximate_embedded, correct_exact, correct_exact_embedded,
+    CorrectionError, Solver,
+};
 use crate::geometry::{Crack, Sdf};
-use crate::kernel::Kernel;
+use crate::kernel::{Kernel, KernelError, PairKernels};
 use crate::neighbours::{
     find_neighbours, find_neighbours_variable, remove_hidden_pairs, Bodies, Neighbours,
     SearchMethod,
 };
-use crate::operator::volume_gradient;
 use crate::operator::{
-    build_gradient, compatibility, correct_approximate, correct_exact, reverse_pairs,
-    Compatibility, Gradient, GradientKind, PairKernels, Solver,
+    build_gradient, compatibility, reverse_pairs, volume_gradient, Compatibility, Gradient,
+    GradientKind,
 };
 use crate::volume::{
     node_boundary_terms, partition_volumes, shepard_derivatives, shepard_volumes, Dim,
@@ -248,6 +250,110 @@ where
     }
 }
 
+/// The combinations of `spec` that [`discretise`] refuses for `cloud` (`lattice`: see there).
+fn check_supported<const D: usize>(
+    cloud: &PointCloud<D>,
+    lattice: Option<&CloudSpec>,
+    spec: &DiscretisationSpec,
+) -> Result<(), DiscretiseError> {
+    let embedded_points = lattice.is_some() && cloud.boundary_count() == 0;
+    let integrated_volumes = matches!(spec.volumes, VolumeChoice::Integrated(_));
+    if !spec.cracks.is_empty()
+        && embedded_points
+        && spec.boundary == BoundaryChoice::Points
+        && !integrated_volumes
+    {
+        return Err(DiscretiseError::Unsupported(
+            "cracks need boundary terms at nodes: embedded boundary points do not see crack faces",
+        ));
+    }
+    if integrated_volumes && cloud.node_spacing.is_some() {
+        return Err(DiscretiseError::Unsupported(
+            "partition-of-unity volumes need one support: the cloud is graded",
+        ));
+    }
+    if spec.gradient == GradientKind::Volume && spec.correction != CorrectionChoice::None {
+        return Err(DiscretiseError::Unsupported(
+            "the volume gradient is compatible by construction: no correction applies",
+        ));
+    }
+    Ok(())
+}
+
+/// `W_ij`, `∇W_ij` of `kernel` on `neighbours`: one support, or `H_i = H scales[i]`.
+fn pair_kernels<const D: usize>(
+    points: &[Point<D>],
+    neighbours: &Neighbours,
+    kernel: &Kernel<D>,
+    scales: Option<&[f64]>,
+) -> Result<PairKernels<D>, KernelError> {
+    Ok(match scales {
+        None => PairKernels::new(points, neighbours, kernel),
+        Some(scales) => {
+            let supports: Vec<f64> = scales.iter().map(|s| kernel.support() * s).collect();
+            PairKernels::variable(points, neighbours, kernel, &supports)?
+        }
+    })
+}
+
+/// `gradient` (defects `c`, pair kernel values `w`) corrected as `choice` asks, by the
+/// correction of the boundary model (terms at nodes or boundary points), and what it cost.
+#[allow(clippy::too_many_arguments)]
+fn correct<const D: usize>(
+    choice: CorrectionChoice,
+    boundary: &BoundaryModel<D>,
+    points: &[Point<D>],
+    neighbours: &Neighbours,
+    w: &[f64],
+    volumes: &[f64],
+    gradient: Gradient<D>,
+    c: &[Point<D>],
+) -> Result<(Gradient<D>, Option<CorrectionReport>), CorrectionError> {
+    let start = Instant::now();
+    let matrix_volumes = match boundary {
+        BoundaryModel::Nodes(_) => None,
+        BoundaryModel::Points { matrix_volumes, .. } => Some(matrix_volumes),
+    };
+    let r = match (choice, matrix_volumes) {
+        (CorrectionChoice::None, _) => return Ok((gradient, None)),
+        (CorrectionChoice::Exact, None) => {
+            correct_exact(points, neighbours, w, volumes, &gradient, c)?
+        }
+        (CorrectionChoice::Exact, Some(m)) => {
+            correct_exact_embedded(points, neighbours, w, m, &gradient, c)?
+        }
+        (CorrectionChoice::Approximate { tolerance }, None) => correct_approximate(
+            points,
+            neighbours,
+            w,
+            volumes,
+            &gradient,
+            c,
+            tolerance,
+            APPROXIMATE_MAX_ITERATIONS,
+        )?,
+        (CorrectionChoice::Approximate { tolerance }, Some(m)) => correct_approximate_embedded(
+            points,
+            neighbours,
+            w,
+            m,
+            volumes,
+            &gradient,
+            c,
+            tolerance,
+            APPROXIMATE_MAX_ITERATIONS,
+            Solver::default(),
+        )?,
+    };
+    let report = CorrectionReport {
+        seconds: start.elapsed().as_secs_f64(),
+        nonzeros: r.matrix_nonzeros,
+        iterations: r.iterations,
+        converged: r.iterations.map(|_| r.converged),
+    };
+    Ok((r.gradient, Some(report)))
+}
+
 /// Builds the operators of `cloud` (`spec` of its lattice, needed for the boundary points of an
 /// embedded cloud) and corrects the gradient as `spec` asks.
 ///
@@ -283,17 +389,7 @@ where
         clock = Instant::now();
     };
     let points = &cloud.points;
-    let embedded_points = lattice.is_some() && cloud.boundary_count() == 0;
-    let integrated_volumes = matches!(spec.volumes, VolumeChoice::Integrated(_));
-    if !spec.cracks.is_empty()
-        && embedded_points
-        && spec.boundary == BoundaryChoice::Points
-        && !integrated_volumes
-    {
-        return Err(DiscretiseError::Unsupported(
-            "cracks need boundary terms at nodes: embedded boundary points do not see crack faces",
-        ));
-    }
+    check_supported(cloud, lattice, spec)?;
     let scales: Option<Vec<f64>> = cloud
         .node_spacing
         .as_ref()
@@ -303,11 +399,6 @@ where
         VolumeChoice::Integrated(grid) => Some(grid),
         _ => None,
     };
-    if integrated.is_some() && scales.is_some() {
-        return Err(DiscretiseError::Unsupported(
-            "partition-of-unity volumes need one support: the cloud is graded",
-        ));
-    }
     // Partition-of-unity volumes couple every pair of nodes whose supports overlap.
     let reach = match integrated {
         Some(_) => 2.0 * kernel.support() * (1.0 + 1e-9),
@@ -319,13 +410,7 @@ where
         Some(_) => geometric.clone(),
         None => visible(points, &geometric, &spec.cracks)?,
     };
-    let kernels = match scales {
-        None => PairKernels::new(points, &neighbours, kernel),
-        Some(scales) => {
-            let supports: Vec<f64> = scales.iter().map(|s| kernel.support() * s).collect();
-            PairKernels::variable(points, &neighbours, kernel, &supports)?
-        }
-    };
+    let kernels = pair_kernels(points, &neighbours, kernel, scales)?;
     let bodies = Bodies::new(&neighbours);
     lap(&mut timings, "neighbours");
     let cells = voronoi_cells(cloud, &geometric, kernel.support(), scales, domain, spec)?;
@@ -357,11 +442,6 @@ where
     };
     lap(&mut timings, "volumes");
     let gradient = if spec.gradient == GradientKind::Volume {
-        if spec.correction != CorrectionChoice::None {
-            return Err(DiscretiseError::Unsupported(
-                "the volume gradient is compatible by construction: no correction applies",
-            ));
-        }
         let derivatives = match integrated_derivatives {
             Some(d) => d,
             None => {
@@ -381,60 +461,16 @@ where
     let c = boundary.compatibility_vectors(&gradient, &neighbours, &reverse, &volumes);
     let initial_compatibility = compatibility(&c, &volumes);
     lap(&mut timings, "gradient");
-    let start = Instant::now();
-    let w = &kernels.value;
-    let cost = |nonzeros, iterations, converged| CorrectionReport {
-        seconds: start.elapsed().as_secs_f64(),
-        nonzeros,
-        iterations,
-        converged,
-    };
-    let (gradient, correction) = match (spec.correction, &boundary) {
-        (CorrectionChoice::None, _) => (gradient, None),
-        (CorrectionChoice::Exact, BoundaryModel::Nodes(_)) => {
-            let r = correct_exact(points, &neighbours, w, &volumes, &gradient, &c)?;
-            let report = cost(Some(r.matrix_nonzeros), None, None);
-            (r.gradient, Some(report))
-        }
-        (CorrectionChoice::Exact, BoundaryModel::Points { matrix_volumes, .. }) => {
-            let r = correct_exact_embedded(points, &neighbours, w, matrix_volumes, &gradient, &c)?;
-            let report = cost(Some(r.matrix_nonzeros), None, None);
-            (r.gradient, Some(report))
-        }
-        (CorrectionChoice::Approximate { tolerance }, BoundaryModel::Nodes(_)) => {
-            let r = correct_approximate(
-                points,
-                &neighbours,
-                w,
-                &volumes,
-                &gradient,
-                &c,
-                tolerance,
-                APPROXIMATE_MAX_ITERATIONS,
-            )?;
-            let report = cost(None, Some(r.iterations), Some(r.converged));
-            (r.gradient, Some(report))
-        }
-        (
-            CorrectionChoice::Approximate { tolerance },
-            BoundaryModel::Points { matrix_volumes, .. },
-        ) => {
-            let r = correct_approximate_embedded(
-                points,
-                &neighbours,
-                w,
-                matrix_volumes,
-                &volumes,
-                &gradient,
-                &c,
-                tolerance,
-                APPROXIMATE_MAX_ITERATIONS,
-                Solver::default(),
-            )?;
-            let report = cost(None, Some(r.iterations), Some(r.converged));
-            (r.gradient, Some(report))
-        }
-    };
+    let (gradient, correction) = correct(
+        spec.correction,
+        &boundary,
+        points,
+        &neighbours,
+        &kernels.value,
+        &volumes,
+        gradient,
+        &c,
+    )?;
     let compatibility_vectors = if correction.is_some() {
         boundary.compatibility_vectors(&gradient, &neighbours, &reverse, &volumes)
     } else {

@@ -1,12 +1,12 @@
-//! [`EmbeddedError`]: why boundary points, their weights or the embedded correction failed.
+//! [`EmbeddedError`]: why boundary points or their weights failed.
 
 use crate::cloud::CloudError;
 use crate::geometry::GeometryError;
 use crate::neighbours::NeighbourError;
-use crate::operator::CorrectionError;
 use crate::volume::VolumeError;
 
-/// Why boundary points, their weights or the embedded correction could not be made.
+/// Why boundary points, their weights or their compatibility vectors could not be made (the
+/// embedded corrections fail with a [`CorrectionError`](crate::correction::CorrectionError)).
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]
 #[non_exhaustive]
 pub enum EmbeddedError {
@@ -35,14 +35,6 @@ pub enum EmbeddedError {
     /// The pair radius must be positive and finite.
     #[error("pair radius must be positive and finite, got {0}")]
     InvalidRadius(f64),
-    /// A matrix volume `M_i` is singular (`M_i M_iᵀ` must be positive definite).
-    #[error("matrix volume of node {node} is singular (condition {condition:e})")]
-    SingularMatrixVolume {
-        /// The node.
-        node: usize,
-        /// Frobenius condition number `‖M_i‖_F ‖M_i⁻¹‖_F` (`inf` if not invertible).
-        condition: f64,
-    },
     /// Outside sites can only be regenerated for lattice layouts.
     #[error("outside sites can only be regenerated for lattice and jittered layouts")]
     NotALattice,
@@ -58,7 +50,4 @@ pub enum EmbeddedError {
     /// The minimal-norm fix of the weights failed.
     #[error(transparent)]
     Volume(#[from] VolumeError),
-    /// The correction's input checks or its factorisation failed.
-    #[error(transparent)]
-    Correction(#[from] CorrectionError),
 }

@@ -14,26 +14,21 @@
 //! 3. [`matrix_volumes`] `M_i = V_i I − Σ_{b∈B(i)} Γ_b ⊗ (x_b − x_i)` and
 //!    [`embedded_compatibility_vectors`], the defects `C_j = Σ_i M_i A_ij − G_j` of the embedded
 //!    Stokes identity `Σ_i M_i ∇_i u = Σ_b Γ_b u_{i(b)}`;
-//! 4. [`correct_exact_embedded`]: the least-change correction `λ_ij = W_ij M_iᵀ r_ij(μ)` with
-//!    one coupled `DN × DN` solve.
+//! 4. [`correct_exact_embedded`](crate::correction::correct_exact_embedded): the least-change
+//!    correction `λ_ij = W_ij M_iᵀ r_ij(μ)` with one coupled `DN × DN` solve, or
+//!    [`correct_approximate_embedded`](crate::correction::correct_approximate_embedded), its
+//!    iteration to a target defect (both in [`correction`](crate::correction)).
 
-mod approximate;
 mod compat;
-mod correction;
 mod error;
 mod points;
 mod sites;
 mod weights;
 
 #[cfg(test)]
-mod tests;
+pub(crate) mod tests;
 
-pub use approximate::{correct_approximate_embedded, EmbeddedApproximate};
 pub use compat::{embedded_compatibility_vectors, matrix_volumes, stokes_residual};
-pub use correction::{
-    correct_exact_embedded, embedded_corrected_coefficients, EmbeddedCompatibilityMatrix,
-    EmbeddedCorrected, MAX_MATRIX_VOLUME_CONDITION,
-};
 pub use error::EmbeddedError;
 pub use points::BoundaryPoints;
 pub use sites::lattice_outside_sites;

@@ -21,7 +21,8 @@ use crate::Point;
 /// [`OperatorError::LengthMismatch`] if `points`, `volumes` (one per node) or `kernels` (one per
 /// pair) do not match `neighbours`; [`OperatorError::InvalidVolume`] for a volume that is not
 /// positive and finite; [`OperatorError::SingularMoment`] (lowest failing node) if a moment
-/// matrix of RSPH1 or MLS is singular or ill-conditioned (see [`MAX_MOMENT_CONDITION`](crate::kernel::MAX_MOMENT_CONDITION)).
+/// matrix of RSPH1 or MLS is singular or ill-conditioned (see
+/// [`MAX_MOMENT_CONDITION`](crate::kernel::MAX_MOMENT_CONDITION)).
 pub fn build_gradient<const D: usize>(
     kind: GradientKind,
     points: &[Point<D>],

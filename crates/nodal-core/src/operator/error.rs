@@ -23,8 +23,8 @@ pub enum OperatorError {
         volume: f64,
     },
     /// The moment matrix of a node (RSPH1 `B_i⁻¹`, MLS `M_i`) is singular or its condition
-    /// number exceeds [`MAX_MOMENT_CONDITION`](crate::kernel::MAX_MOMENT_CONDITION): the stencil has
-    /// too few weighted neighbours, or they are (nearly) collinear / coplanar.
+    /// number exceeds [`MAX_MOMENT_CONDITION`](crate::kernel::MAX_MOMENT_CONDITION): the stencil
+    /// has too few weighted neighbours, or they are (nearly) collinear / coplanar.
     #[error(
         "moment matrix of node {node} is singular or ill-conditioned (condition {condition:e})"
     )]

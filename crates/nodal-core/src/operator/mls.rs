@@ -18,9 +18,9 @@ use crate::Point;
 ///
 /// # Errors
 /// [`OperatorError::SingularMoment`] if `S_i` is singular or its condition exceeds
-/// [`MAX_MOMENT_CONDITION`](crate::kernel::MAX_MOMENT_CONDITION) (fewer than `D` weighted neighbours in
-/// general position). `κ(S_i)` is the scale-free part of `κ(M_i)`, whose value also depends on
-/// the unit of length.
+/// [`MAX_MOMENT_CONDITION`](crate::kernel::MAX_MOMENT_CONDITION) (fewer than `D` weighted
+/// neighbours in general position). `κ(S_i)` is the scale-free part of `κ(M_i)`, whose value also
+/// depends on the unit of length.
 ///
 /// # Panics
 /// If `out` is shorter than the stencil.

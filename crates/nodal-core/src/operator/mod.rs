@@ -12,12 +12,11 @@
 //!   discrete integration by parts and the compatibility defect `‖∇*1‖` (`docs/theory.md` §1).
 //! - [`volume_gradient`] and [`volume_divergence`] derive the dual gradient and the primal
 //!   divergence from nodal volumes and their derivatives (`docs/theory.md` §5).
-//! - [`correct_exact`] makes a linearly consistent gradient compatible (`docs/theory.md` §3);
-//!   [`correct_approximate`] makes it compatible up to a target `‖∇̃*1‖_L2`, iteratively.
+//!
+//! The corrections that make a linearly consistent gradient compatible are in
+//! [`correction`](crate::correction).
 
-mod approximate;
 mod build;
-mod correction;
 mod dual;
 mod error;
 mod gradient;
@@ -29,16 +28,7 @@ mod sph;
 mod stencil;
 mod volume;
 
-pub use approximate::{
-    correct_approximate, correct_approximate_with, ApproximateCorrection, Krylov, Preconditioner,
-    Solver,
-};
-pub(crate) use approximate::{iterate, CompatibilityOperator, MatrixVolumeProducts};
 pub use build::build_gradient;
-pub use correction::{
-    correct_exact, corrected_coefficients, CompatibilityMatrix, Corrected, CorrectionError,
-};
-pub(crate) use correction::{local_residual_matrix, reduced_numbering};
 pub use dual::{
     compatibility, compatibility_over, compatibility_vectors, divergence, dual_gradient,
     reverse_pairs, Compatibility,
@@ -57,4 +47,4 @@ pub use stencil::Stencil;
 pub use volume::{volume_divergence, volume_gradient};
 
 #[cfg(test)]
-mod tests;
+pub(crate) mod tests;

@@ -13,8 +13,8 @@ use crate::Point;
 ///
 /// # Errors
 /// [`OperatorError::SingularMoment`] if `B_i⁻¹` is singular or its condition exceeds
-/// [`MAX_MOMENT_CONDITION`](crate::kernel::MAX_MOMENT_CONDITION) (fewer than `D` weighted neighbours in
-/// general position).
+/// [`MAX_MOMENT_CONDITION`](crate::kernel::MAX_MOMENT_CONDITION) (fewer than `D` weighted
+/// neighbours in general position).
 ///
 /// # Panics
 /// If `out` is shorter than the stencil.

@@ -146,7 +146,7 @@ pub fn body_precondition_gap<const D: usize>(
 /// `Σ_{b∈k} s'_b n_b = 0` and `Σ_{b∈k} s'_b n_b ⊗ x_b = V_k I` for every body `k`
 /// (`point_bodies[b]` the body of point `b`, `body_volumes[k] = V_k`). No stencil joins two
 /// bodies, so the compatibility correction needs the precondition on each
-/// ([`correct_exact`](crate::operator::correct_exact)); the global one is their sum. The
+/// ([`correct_exact`](crate::correction::correct_exact)); the global one is their sum. The
 /// constraints of different bodies involve disjoint weights, so the minimal-norm change is the
 /// one of each body. With one body it is [`fix_boundary_weights`] exactly.
 ///

@@ -1,8 +1,7 @@
-//! Tests of the embedded boundary: sites, boundary measures, the precondition, the correction.
+//! Tests of the embedded boundary: sites, boundary measures, the precondition. The fixtures
+//! ([`Setup`], the domains) also serve the tests of the embedded corrections.
 
-mod approximate;
 mod boundary;
-mod correction;
 
 use nalgebra::SMatrix;
 
@@ -17,18 +16,18 @@ use crate::volume::{voronoi_cells_2d, voronoi_cells_3d, VoronoiCells};
 use crate::Point;
 
 /// `±20 %` jittered lattice (`docs/theory.md` §4 prototype).
-fn jittered(seed: u64) -> Layout {
+pub(crate) fn jittered(seed: u64) -> Layout {
     Layout::Jittered { jitter: 0.2, seed }
 }
 
 /// The disk of radius 0.38 centred at `(0.5, 0.5)`.
-fn disk() -> Ball<2> {
+pub(crate) fn disk() -> Ball<2> {
     Ball::new(Point::from([0.5, 0.5]), 0.38).unwrap()
 }
 
 /// `[0, 2] × [0, 1]` minus the disk of radius 0.25 at `(1, 0.5)`: area `2 − π/16`,
 /// perimeter `6 + π/2`.
-fn plate() -> Difference<2> {
+pub(crate) fn plate() -> Difference<2> {
     Difference::new(
         Box::new(Cuboid::new(Point::from([0.0, 0.0]), Point::from([2.0, 1.0])).unwrap())
             as Shape<2>,
@@ -38,32 +37,32 @@ fn plate() -> Difference<2> {
 }
 
 /// The ball of radius 0.5 centred at `(0.5, 0.5, 0.5)`.
-fn ball() -> Ball<3> {
+pub(crate) fn ball() -> Ball<3> {
     Ball::new(Point::<3>::repeat(0.5), 0.5).unwrap()
 }
 
 /// Support ratio: `H = 3h`, what the 2D Voronoi cells of jittered embedded clouds need.
-const SUPPORT_RATIO: f64 = 3.0;
+pub(crate) const SUPPORT_RATIO: f64 = 3.0;
 /// Pair radius `1.5 h`.
-const PAIR_RATIO: f64 = 1.5;
+pub(crate) const PAIR_RATIO: f64 = 1.5;
 
 /// An embedded cloud with stencils, kernels, Voronoi cells and fixed boundary points.
-struct Setup<const D: usize> {
-    cloud: PointCloud<D>,
-    neighbours: Neighbours,
+pub(crate) struct Setup<const D: usize> {
+    pub(crate) cloud: PointCloud<D>,
+    pub(crate) neighbours: Neighbours,
     /// The connected parts of the stencil graph.
-    bodies: Bodies,
-    kernels: PairKernels<D>,
-    cells: VoronoiCells<D>,
+    pub(crate) bodies: Bodies,
+    pub(crate) kernels: PairKernels<D>,
+    pub(crate) cells: VoronoiCells<D>,
     /// Boundary points before the fix of the precondition.
-    raw: BoundaryPoints<D>,
+    pub(crate) raw: BoundaryPoints<D>,
     /// After the fix.
-    boundary: BoundaryPoints<D>,
-    matrix_volumes: Vec<SMatrix<f64, D, D>>,
+    pub(crate) boundary: BoundaryPoints<D>,
+    pub(crate) matrix_volumes: Vec<SMatrix<f64, D, D>>,
 }
 
 impl<const D: usize> Setup<D> {
-    fn new(
+    pub(crate) fn new(
         domain: &dyn Sdf<D>,
         h: f64,
         layout: Layout,
@@ -110,7 +109,7 @@ impl<const D: usize> Setup<D> {
         }
     }
 
-    fn gradient(&self, kind: GradientKind) -> Gradient<D> {
+    pub(crate) fn gradient(&self, kind: GradientKind) -> Gradient<D> {
         build_gradient(
             kind,
             &self.cloud.points,
@@ -122,13 +121,13 @@ impl<const D: usize> Setup<D> {
     }
 }
 
-fn setup_2d(domain: &dyn Sdf<2>, h: f64, seed: u64) -> Setup<2> {
+pub(crate) fn setup_2d(domain: &dyn Sdf<2>, h: f64, seed: u64) -> Setup<2> {
     Setup::new(domain, h, jittered(seed), |p, nb| {
         voronoi_cells_2d(p, nb, domain).unwrap()
     })
 }
 
-fn setup_3d(domain: &dyn Sdf<3>, h: f64, seed: u64, samples: usize) -> Setup<3> {
+pub(crate) fn setup_3d(domain: &dyn Sdf<3>, h: f64, seed: u64, samples: usize) -> Setup<3> {
     Setup::new(domain, h, jittered(seed), |p, nb| {
         voronoi_cells_3d(p, nb, domain, samples).unwrap()
     })

@@ -1,9 +1,7 @@
 //! Tests of the operators on generated clouds: consistency, integration by parts, compatibility.
+//! The fixtures ([`Setup`] and the layouts) also serve the tests of the corrections.
 
-mod approximate;
-mod approximate_table;
 mod consistency;
-mod correction;
 mod dual;
 mod errors;
 mod scaling;
@@ -20,11 +18,11 @@ use crate::neighbours::{find_neighbours, Neighbours, SearchMethod};
 use crate::Point;
 
 /// Support ratio `H/h` of every test (Wendland C2, `docs/theory.md`).
-const SUPPORT_RATIO: f64 = 2.6;
+pub(crate) const SUPPORT_RATIO: f64 = 2.6;
 
 /// How the nodal volumes are chosen.
 #[derive(Clone, Copy, Debug)]
-enum Volumes {
+pub(crate) enum Volumes {
     /// `V_i = h^D`.
     Lattice,
     /// Shepard volumes `V_i = 1 / (W(0) + Σ_j W_ij)`.
@@ -32,16 +30,21 @@ enum Volumes {
 }
 
 /// A cloud with its stencils, kernels and volumes.
-struct Setup<const D: usize> {
-    cloud: PointCloud<D>,
-    neighbours: Neighbours,
-    kernels: PairKernels<D>,
-    volumes: Vec<f64>,
+pub(crate) struct Setup<const D: usize> {
+    pub(crate) cloud: PointCloud<D>,
+    pub(crate) neighbours: Neighbours,
+    pub(crate) kernels: PairKernels<D>,
+    pub(crate) volumes: Vec<f64>,
 }
 
 impl<const D: usize> Setup<D> {
     /// The unit box `[0, 1]^D` filled at spacing `h`.
-    fn unit_box(h: f64, layout: Layout, boundary: BoundaryMode, volumes: Volumes) -> Self {
+    pub(crate) fn unit_box(
+        h: f64,
+        layout: Layout,
+        boundary: BoundaryMode,
+        volumes: Volumes,
+    ) -> Self {
         let domain = Cuboid::new(Point::<D>::zeros(), Point::<D>::repeat(1.0)).unwrap();
         let spec = CloudSpec {
             spacing: h,
@@ -52,7 +55,7 @@ impl<const D: usize> Setup<D> {
         Self::from_cloud(generate(&domain, &spec).unwrap(), volumes)
     }
 
-    fn from_cloud(cloud: PointCloud<D>, volumes: Volumes) -> Self {
+    pub(crate) fn from_cloud(cloud: PointCloud<D>, volumes: Volumes) -> Self {
         let h = cloud.spacing;
         let kernel = Kernel::<D>::new(KernelKind::WendlandC2, SUPPORT_RATIO * h).unwrap();
         let neighbours = find_neighbours(
@@ -80,7 +83,7 @@ impl<const D: usize> Setup<D> {
         }
     }
 
-    fn gradient(&self, kind: GradientKind) -> Gradient<D> {
+    pub(crate) fn gradient(&self, kind: GradientKind) -> Gradient<D> {
         build_gradient(
             kind,
             &self.cloud.points,
@@ -93,7 +96,7 @@ impl<const D: usize> Setup<D> {
 
     /// `Γ_j ≈ h^{D−1} n_j` at the boundary nodes of the fitted unit box (a node on `m` faces
     /// owns `2^{1−m}` of an `h^{D−1}` patch of each), zero elsewhere.
-    fn box_boundary_weights(&self) -> Vec<Point<D>> {
+    pub(crate) fn box_boundary_weights(&self) -> Vec<Point<D>> {
         let h = self.cloud.spacing;
         let tolerance = 1e-9 * h;
         self.cloud
@@ -121,18 +124,18 @@ impl<const D: usize> Setup<D> {
 }
 
 /// `±25 %` jittered lattice with `seed`.
-fn jittered(seed: u64) -> Layout {
+pub(crate) fn jittered(seed: u64) -> Layout {
     Layout::Jittered { jitter: 0.25, seed }
 }
 
 /// Uniform random numbers in `[−1, 1]`, one per node.
-fn random_scalars(n: usize, seed: u64) -> Vec<f64> {
+pub(crate) fn random_scalars(n: usize, seed: u64) -> Vec<f64> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     (0..n).map(|_| rng.random_range(-1.0..=1.0)).collect()
 }
 
 /// Uniform random vectors in `[−1, 1]^D`, one per node.
-fn random_vectors<const D: usize>(n: usize, seed: u64) -> Vec<Point<D>> {
+pub(crate) fn random_vectors<const D: usize>(n: usize, seed: u64) -> Vec<Point<D>> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     (0..n)
         .map(|_| Point::<D>::from_fn(|_, _| rng.random_range(-1.0..=1.0)))

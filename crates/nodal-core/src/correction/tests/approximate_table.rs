@@ -12,7 +12,7 @@ fn cell<const D: usize>(case: &Case<D>, tolerance: f64, solver: Solver) -> Strin
     let r = case.correct(tolerance, 20_000, solver);
     let seconds = start.elapsed().as_secs_f64();
     let reached = if r.converged { "" } else { ", not reached" };
-    format!("{seconds:.3} ({}{reached})", r.iterations)
+    format!("{seconds:.3} ({}{reached})", r.iterations.unwrap())
 }
 
 /// Rows of the table for one cloud; the `1e-6 × before` column only if `deep`.

@@ -50,15 +50,16 @@
 //! (multigrid, additive Schwarz on stencil patches).
 //!
 //! The same iteration serves embedded clouds with boundary points
-//! ([`correct_approximate_embedded`](crate::embedded::correct_approximate_embedded)): there the
+//! ([`correct_approximate_embedded`](super::correct_approximate_embedded)): there the
 //! node metric `V_i² I` of `S` becomes `M_i M_iᵀ` ([`NodeMetric`]), which couples the components.
 
 mod cg;
 pub(crate) mod operator;
 
-use super::correction::reduced_numbering;
-use super::{corrected_coefficients, reverse_pairs, CorrectionError, Gradient};
+use super::pinned::reduced_numbering;
+use super::{corrected_coefficients, Correction, CorrectionError};
 use crate::neighbours::Neighbours;
+use crate::operator::{reverse_pairs, Gradient};
 use crate::Point;
 pub use cg::Krylov;
 pub(crate) use cg::Solution;
@@ -86,21 +87,6 @@ pub enum Preconditioner {
     Jacobi,
 }
 
-/// An approximately compatible gradient and what it cost.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ApproximateCorrection<const D: usize> {
-    /// The corrected gradient `∇̃` (linearly consistent, same sparsity as the input).
-    pub gradient: Gradient<D>,
-    /// Multipliers `μ^c`, one field per component (pinned nodes hold 0).
-    pub multipliers: Vec<Vec<f64>>,
-    /// Krylov iterations (one product by `S` each, not counting set-up and the final check).
-    pub iterations: usize,
-    /// `‖∇̃*1‖_L2 = sqrt(Σ_j |C̃_j|² / V_j)` of the result, from the true residual `C + S μ`.
-    pub compat_error_l2: f64,
-    /// Whether `compat_error_l2 ≤ tolerance` (false: `max_iterations` was reached first).
-    pub converged: bool,
-}
-
 /// [`correct_approximate_with`] and the default [`Solver`] (conjugate residuals, Jacobi).
 ///
 /// # Errors
@@ -118,7 +104,7 @@ pub fn correct_approximate<const D: usize>(
     c: &[Point<D>],
     tolerance: f64,
     max_iterations: usize,
-) -> Result<ApproximateCorrection<D>, CorrectionError> {
+) -> Result<Correction<D>, CorrectionError> {
     correct_approximate_with(
         points,
         neighbours,
@@ -134,8 +120,9 @@ pub fn correct_approximate<const D: usize>(
 
 /// Corrects a linearly consistent `gradient` until `‖∇̃*1‖_L2 ≤ tolerance` (or
 /// `max_iterations` Krylov steps): `c` holds the uncorrected compatibility vectors
-/// `C_j = Σ_i V_i A_ij − Γ_j` of [`compatibility_vectors`](super::compatibility_vectors) (the
-/// boundary weights `Γ_j` enter only through them) and `w` the pair kernel values `W_ij`.
+/// `C_j = Σ_i V_i A_ij − Γ_j` of
+/// [`compatibility_vectors`](crate::operator::compatibility_vectors) (the boundary weights `Γ_j`
+/// enter only through them) and `w` the pair kernel values `W_ij`.
 /// Non-convergence is not an error: the result says `converged: false` and carries the defect
 /// reached. The tolerance is reachable for every value only if the geometric precondition holds.
 ///
@@ -156,7 +143,7 @@ pub fn correct_approximate_with<const D: usize>(
     tolerance: f64,
     max_iterations: usize,
     solver: Solver,
-) -> Result<ApproximateCorrection<D>, CorrectionError> {
+) -> Result<Correction<D>, CorrectionError> {
     let n = points.len();
     assert_eq!(w.len(), neighbours.pair_count(), "pair kernel values");
     assert_eq!(volumes.len(), n, "volumes");
@@ -179,13 +166,7 @@ pub fn correct_approximate_with<const D: usize>(
         .map(|comp| solution.mu.iter().map(|m| m[comp]).collect())
         .collect();
     let gradient = corrected_coefficients(points, neighbours, w, volumes, gradient, &multipliers);
-    Ok(ApproximateCorrection {
-        gradient,
-        multipliers,
-        iterations: solution.iterations,
-        compat_error_l2: solution.defect,
-        converged: solution.defect <= tolerance,
-    })
+    Ok(Correction::approximate(gradient, solution, tolerance))
 }
 
 /// `solver` on `S μ = −C` with `μ = 0` on the `pinned` nodes until `‖∇̃*1‖_L2 ≤ tolerance` or

@@ -7,36 +7,20 @@
 //! defect is affine in them, `C̃ = C + S μ` with `S = Σ_i (R_iᵀ diag_j(W_ij) R_i) ⊗ (M_i M_iᵀ)`:
 //! the residual of `S μ = −C` is `−C̃`, so `‖∇̃*1‖_L2² = Σ_j |C̃_j|² / V_j` (over every node,
 //! the pinned ones included) is read off the iteration. The iteration is the fitted one
-//! ([`operator::correct_approximate_with`](crate::operator::correct_approximate_with)) with the
+//! ([`correct_approximate_with`](super::correct_approximate_with)) with the
 //! node metric `M_i M_iᵀ` in place of `V_i² I`: `S` is applied matrix-free (two gathers over
 //! the pairs, nothing assembled), and since `M_i M_iᵀ` couples the components the `D` fields of
 //! `μ` form one system of `D N` unknowns with shared Krylov scalars.
 
 use nalgebra::SMatrix;
 
-use super::correction::{check_lengths, check_matrix_volumes, embedded_corrected_coefficients};
-use super::EmbeddedError;
+use super::approximate::{iterate, CompatibilityOperator, MatrixVolumeProducts, Solver};
+use super::embedded_exact::{check_lengths, check_matrix_volumes, embedded_corrected_coefficients};
+use super::pinned::reduced_numbering;
+use super::{Correction, CorrectionError};
 use crate::neighbours::Neighbours;
-use crate::operator::{
-    iterate, reduced_numbering, reverse_pairs, CompatibilityOperator, Gradient,
-    MatrixVolumeProducts, Solver,
-};
+use crate::operator::{reverse_pairs, Gradient};
 use crate::Point;
-
-/// An approximately compatible gradient of an embedded cloud and what it cost.
-#[derive(Clone, Debug, PartialEq)]
-pub struct EmbeddedApproximate<const D: usize> {
-    /// The corrected gradient (linearly consistent, same sparsity as the input).
-    pub gradient: Gradient<D>,
-    /// Multipliers `μ_j` (pinned nodes hold 0).
-    pub multipliers: Vec<Point<D>>,
-    /// Krylov iterations (one product by `S` each, not counting set-up and the final check).
-    pub iterations: usize,
-    /// `‖∇̃*1‖_L2 = sqrt(Σ_j |C̃_j|² / V_j)` of the result, from the true residual `C + S μ`.
-    pub compat_error_l2: f64,
-    /// Whether `compat_error_l2 ≤ tolerance` (false: `max_iterations` was reached first).
-    pub converged: bool,
-}
 
 /// Corrects a linearly consistent `gradient` of an embedded cloud until
 /// `‖∇̃*1‖_L2 ≤ tolerance` (or `max_iterations` Krylov steps of `solver`): `c` holds the
@@ -44,9 +28,8 @@ pub struct EmbeddedApproximate<const D: usize> {
 /// `volumes` the `V_i` of the norm. Non-convergence is not an error (`converged: false`).
 ///
 /// # Errors
-/// [`EmbeddedError::LengthMismatch`], [`EmbeddedError::SingularMatrixVolume`], and the
-/// [`CorrectionError`](crate::operator::CorrectionError)s of a gradient that is not linearly
-/// consistent or a body that cannot be pinned.
+/// [`CorrectionError::LengthMismatch`], [`CorrectionError::SingularMatrixVolume`], and those of
+/// a gradient that is not linearly consistent or a body that cannot be pinned.
 #[allow(clippy::too_many_arguments)]
 pub fn correct_approximate_embedded<const D: usize>(
     points: &[Point<D>],
@@ -59,7 +42,7 @@ pub fn correct_approximate_embedded<const D: usize>(
     tolerance: f64,
     max_iterations: usize,
     solver: Solver,
-) -> Result<EmbeddedApproximate<D>, EmbeddedError> {
+) -> Result<Correction<D>, CorrectionError> {
     let extra = [
         ("volumes", volumes.len()),
         ("compatibility vectors", c.len()),
@@ -95,11 +78,5 @@ pub fn correct_approximate_embedded<const D: usize>(
         gradient,
         &solution.mu,
     );
-    Ok(EmbeddedApproximate {
-        gradient,
-        multipliers: solution.mu,
-        iterations: solution.iterations,
-        compat_error_l2: solution.defect,
-        converged: solution.defect <= tolerance,
-    })
+    Ok(Correction::approximate(gradient, solution, tolerance))
 }

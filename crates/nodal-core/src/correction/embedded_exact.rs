@@ -1,9 +1,9 @@
 //! The exact compatibility correction with extension (`docs/theory.md` §4; Fougeron & Aubry, CMAME
-//! 343, 2019), derived as the fitted one of [`operator::correct_exact`](crate::operator::correct_exact).
+//! 343, 2019), derived as the fitted one of [`correct_exact`](super::correct_exact).
 //!
 //! **Unknowns.** Every linearly consistent gradient on the same stencils is
 //! `∇̃_i u = ∇_i u + Σ_{j∈N(i)} λ_ij r_ij(u)`, `r_ij(u) = u_j − u_i − ∇_i u·(x_j − x_i)`,
-//! `λ_ij ∈ R^D`. The embedded defect (see [`embedded_compatibility_vectors`](super::embedded_compatibility_vectors))
+//! `λ_ij ∈ R^D`. The embedded defect (see [`embedded_compatibility_vectors`])
 //! of `∇̃`, as a linear map of `u`, is `C̃·u = C·u + Σ_i M_i Σ_j λ_ij r_ij(u)`, `C·u = Σ_j C_j u_j`.
 //!
 //! **Optimality.** Minimise `½ Σ_ij |λ_ij|²/W_ij` subject to `C̃·u = 0` for all `u`, that is
@@ -30,6 +30,8 @@
 //! **Difference form.** `∇̃_i u = (I − Λ_i) ∇_i u + Σ_j λ_ij (u_j − u_i)`,
 //! `Λ_i = Σ_j λ_ij ⊗ (x_j − x_i)`, so `ã_ik = (I − Λ_i) a_ik + λ_ik`. Linear consistency is kept:
 //! `Σ_k ã_ik ⊗ (x_k − x_i) = (I − Λ_i) I + Λ_i = I`, and zero order by the difference form.
+//!
+//! [`embedded_compatibility_vectors`]: crate::embedded::embedded_compatibility_vectors
 
 use faer::linalg::solvers::Solve;
 use faer::sparse::{SparseColMat, Triplet};
@@ -37,24 +39,15 @@ use faer::{Mat, Side};
 use nalgebra::SMatrix;
 use rayon::prelude::*;
 
-use super::EmbeddedError;
+use super::exact::local_residual_matrix;
+use super::pinned::reduced_numbering;
+use super::{Correction, CorrectionError};
 use crate::neighbours::Neighbours;
-use crate::operator::{local_residual_matrix, reduced_numbering, CorrectionError, Gradient};
+use crate::operator::Gradient;
 use crate::Point;
 
 /// Largest accepted Frobenius condition number of a matrix volume `M_i`.
 pub const MAX_MATRIX_VOLUME_CONDITION: f64 = 1e10;
-
-/// The result of the embedded correction: the compatible operator and what it cost.
-#[derive(Clone, Debug, PartialEq)]
-pub struct EmbeddedCorrected<const D: usize> {
-    /// The corrected gradient `∇̃`.
-    pub gradient: Gradient<D>,
-    /// Multipliers `μ_j ∈ R^D` (pinned nodes hold 0).
-    pub multipliers: Vec<Point<D>>,
-    /// Non-zeros of the factored (reduced, lower) matrix `S`.
-    pub matrix_nonzeros: usize,
-}
 
 /// The reduced coupled matrix `S` of the embedded correction (module notes), lower triangle,
 /// with all `D` components of `D + 1` pinned nodes per body removed.
@@ -72,15 +65,15 @@ impl EmbeddedCompatibilityMatrix {
     ///
     /// # Errors
     /// [`CorrectionError::NotLinearlyConsistent`] (tolerance 1e-8), [`CorrectionError::Degenerate`],
-    /// [`EmbeddedError::SingularMatrixVolume`] if some `M_i` is singular or
-    /// `κ_F(M_i) > MAX_MATRIX_VOLUME_CONDITION`, [`EmbeddedError::LengthMismatch`].
+    /// [`CorrectionError::SingularMatrixVolume`] if some `M_i` is singular or
+    /// `κ_F(M_i) > MAX_MATRIX_VOLUME_CONDITION`, [`CorrectionError::LengthMismatch`].
     pub fn assemble<const D: usize>(
         points: &[Point<D>],
         neighbours: &Neighbours,
         w: &[f64],
         matrix_volumes: &[SMatrix<f64, D, D>],
         gradient: &Gradient<D>,
-    ) -> Result<Self, EmbeddedError> {
+    ) -> Result<Self, CorrectionError> {
         check_lengths(points.len(), neighbours, w, matrix_volumes, gradient, &[])?;
         let n = points.len();
         let reduced = reduced_numbering(points, neighbours, gradient)?;
@@ -132,7 +125,7 @@ pub(super) fn check_lengths<const D: usize>(
     matrix_volumes: &[SMatrix<f64, D, D>],
     gradient: &Gradient<D>,
     extra: &[(&'static str, usize)],
-) -> Result<(), EmbeddedError> {
+) -> Result<(), CorrectionError> {
     let pairs = neighbours.pair_count();
     let per_pair = [
         ("kernel values", w.len(), pairs),
@@ -148,7 +141,7 @@ pub(super) fn check_lengths<const D: usize>(
         .map(|&(what, len)| (what, len, n));
     for (what, len, expected) in per_node.chain(per_pair) {
         if len != expected {
-            return Err(EmbeddedError::LengthMismatch {
+            return Err(CorrectionError::LengthMismatch {
                 what,
                 len,
                 expected,
@@ -161,13 +154,13 @@ pub(super) fn check_lengths<const D: usize>(
 /// Every `M_i` invertible with `κ_F(M_i) ≤ MAX_MATRIX_VOLUME_CONDITION` (lowest failing node).
 pub(super) fn check_matrix_volumes<const D: usize>(
     matrix_volumes: &[SMatrix<f64, D, D>],
-) -> Result<(), EmbeddedError> {
+) -> Result<(), CorrectionError> {
     for (node, m) in matrix_volumes.iter().enumerate() {
         let condition = m
             .try_inverse()
             .map_or(f64::INFINITY, |inv| m.norm() * inv.norm());
         if !(condition.is_finite() && condition <= MAX_MATRIX_VOLUME_CONDITION) {
-            return Err(EmbeddedError::SingularMatrixVolume { node, condition });
+            return Err(CorrectionError::SingularMatrixVolume { node, condition });
         }
     }
     Ok(())
@@ -219,13 +212,14 @@ fn local_triplets<const D: usize>(
 
 /// Corrects a linearly consistent `gradient` so that the embedded defects vanish,
 /// `C̃_j = Σ_i M_i Ã_ij − G_j = 0`: `c` holds the uncorrected `C_j` of
-/// [`embedded_compatibility_vectors`](super::embedded_compatibility_vectors), `w` the `W_ij`,
-/// `matrix_volumes` the `M_i`. The cloud may hold several bodies; the geometric precondition
-/// must hold at the boundary points of each (see
-/// [`BoundaryPoints::fixed`](super::BoundaryPoints::fixed)).
+/// [`embedded_compatibility_vectors`], `w` the `W_ij`, `matrix_volumes` the `M_i`. The cloud
+/// may hold several bodies; the geometric precondition must hold at the boundary points of each
+/// (see [`BoundaryPoints::fixed`](crate::embedded::BoundaryPoints::fixed)).
 ///
 /// # Errors
 /// As [`EmbeddedCompatibilityMatrix::assemble`], and [`CorrectionError::Factorisation`].
+///
+/// [`embedded_compatibility_vectors`]: crate::embedded::embedded_compatibility_vectors
 pub fn correct_exact_embedded<const D: usize>(
     points: &[Point<D>],
     neighbours: &Neighbours,
@@ -233,7 +227,7 @@ pub fn correct_exact_embedded<const D: usize>(
     matrix_volumes: &[SMatrix<f64, D, D>],
     gradient: &Gradient<D>,
     c: &[Point<D>],
-) -> Result<EmbeddedCorrected<D>, EmbeddedError> {
+) -> Result<Correction<D>, CorrectionError> {
     let extra = [("compatibility vectors", c.len())];
     check_lengths(
         points.len(),
@@ -259,11 +253,7 @@ pub fn correct_exact_embedded<const D: usize>(
         gradient,
         &multipliers,
     );
-    Ok(EmbeddedCorrected {
-        gradient,
-        multipliers,
-        matrix_nonzeros,
-    })
+    Ok(Correction::exact(gradient, multipliers, matrix_nonzeros))
 }
 
 /// `ã_ik = (I − Λ_i) a_ik + λ_ik`, `λ_ij = W_ij M_iᵀ r_ij(μ)`, `Λ_i = Σ_j λ_ij ⊗ (x_j − x_i)`,

@@ -69,7 +69,13 @@ fn check<const D: usize>(label: &str, s: &Setup<D>, kind: GradientKind) {
     eprintln!(
         "{label} {kind}: ‖∇*1‖ {:.3e} → {:.3e}, max {:.3e} → {:.3e} (rel {relative:.1e}), \
          consistency {consistency:.1e}, patch {:.1e} → {:.1e}, nnz(S) {}",
-        before.l2, after.l2, before.max, after.max, patch_before, patch, corrected.matrix_nonzeros
+        before.l2,
+        after.l2,
+        before.max,
+        after.max,
+        patch_before,
+        patch,
+        corrected.matrix_nonzeros.unwrap()
     );
     assert!(before.l2 > 1.0, "{label} {kind}: defect before {before:?}");
     assert!(relative <= 1e-10, "{label} {kind}: {relative:e}");
@@ -144,7 +150,7 @@ fn fitted_limit_matches_the_decoupled_correction() {
     let coupled =
         correct_exact_embedded(&s.cloud.points, nb, &s.kernels.value, &m, &base, &c).unwrap();
     let fitted =
-        crate::operator::correct_exact(&s.cloud.points, nb, &s.kernels.value, v, &base, &c)
+        crate::correction::correct_exact(&s.cloud.points, nb, &s.kernels.value, v, &base, &c)
             .unwrap();
     let scale = max_norm(&fitted.gradient.coefficients);
     let diff = coupled
@@ -197,7 +203,7 @@ fn embedded_timings() {
          {defect:.2?}, correction {correction:.2?} (nnz S {}), rel defect after {:.1e}, gap before {:?}",
         s.cloud.len(),
         s.boundary.len(),
-        corrected.matrix_nonzeros,
+        corrected.matrix_nonzeros.unwrap(),
         max_norm(&c_after) / max_norm(&c),
         s.raw.precondition_gap(&s.bodies, &s.cells.volumes),
     );

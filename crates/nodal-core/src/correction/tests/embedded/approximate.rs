@@ -5,9 +5,8 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::*;
-use crate::operator::{
-    compatibility, reverse_pairs, CompatibilityOperator, MatrixVolumeProducts, Solver,
-};
+use crate::correction::approximate::{CompatibilityOperator, MatrixVolumeProducts};
+use crate::operator::{compatibility, reverse_pairs};
 
 /// The setup's uncorrected gradient of `kind` and its embedded compatibility vectors.
 fn defect_of<const D: usize>(s: &Setup<D>, g: &Gradient<D>) -> Vec<Point<D>> {
@@ -157,16 +156,16 @@ fn check_target<const D: usize>(label: &str, s: &Setup<D>, kind: GradientKind) {
         eprintln!(
             "{label} {kind}: ‖∇*1‖ {before:.3e} → {after:.3e} (target {tolerance:.1e}) in {} \
              iterations, consistency {consistency:.1e}",
-            r.iterations
+            r.iterations.unwrap()
         );
         assert!(
             r.converged && after <= tolerance,
             "{label} {kind}: {after:e}"
         );
+        let reported = r.compat_error_l2.unwrap();
         assert!(
-            (after - r.compat_error_l2).abs() <= 1e-8 * before,
-            "{label} {kind}: reported {:e}, measured {after:e}",
-            r.compat_error_l2
+            (after - reported).abs() <= 1e-8 * before,
+            "{label} {kind}: reported {reported:e}, measured {after:e}",
         );
         assert!(consistency <= 1e-10, "{label} {kind}: {consistency:e}");
     }
@@ -211,6 +210,6 @@ fn approximate_embedded_correction_is_independent_of_the_thread_count() {
             })
     };
     let (one, three) = (run(1), run(3));
-    assert!(one.iterations > 1);
+    assert!(one.iterations.unwrap() > 1);
     assert_eq!(one, three);
 }

@@ -1,9 +1,9 @@
 //! The approximate correction: the defect is affine in `μ` with the matrix `S`, the target is
 //! reached, the reported defect is the true one, and linear consistency is kept.
 
-use super::correction::box_volumes;
+use super::exact::box_volumes;
 use super::*;
-use crate::operator::approximate::operator::{CompatibilityOperator, SquaredVolumes};
+use crate::correction::approximate::operator::{CompatibilityOperator, SquaredVolumes};
 
 /// A fitted jittered unit box with the exact boundary weights and volumes of the geometric
 /// precondition, a base gradient and its compatibility vectors.
@@ -50,7 +50,7 @@ impl<const D: usize> Case<D> {
         tolerance: f64,
         max_iterations: usize,
         solver: Solver,
-    ) -> ApproximateCorrection<D> {
+    ) -> Correction<D> {
         correct_approximate_with(
             &self.setup.cloud.points,
             &self.setup.neighbours,
@@ -200,18 +200,17 @@ fn check_target<const D: usize>(
     let before = compatibility(&case.c, &s.volumes).l2;
     for solver in solvers() {
         let result = case.correct(tolerance, max_iterations, solver);
+        let (reached, iterations) = (result.compat_error_l2.unwrap(), result.iterations.unwrap());
         assert!(
-            result.converged && result.compat_error_l2 <= tolerance,
-            "{kind} {solver:?}: ‖∇̃*1‖ {:.3e} > {tolerance:.1e} after {} iterations",
-            result.compat_error_l2,
-            result.iterations
+            result.converged && reached <= tolerance,
+            "{kind} {solver:?}: ‖∇̃*1‖ {reached:.3e} > {tolerance:.1e} after {iterations} \
+             iterations",
         );
-        assert!(result.iterations > 0 || before <= tolerance);
+        assert!(iterations > 0 || before <= tolerance);
         let recomputed = compatibility(&case.defect(&result.gradient), &s.volumes).l2;
         assert!(
-            (recomputed - result.compat_error_l2).abs() <= 1e-9 * before,
-            "{kind}: reported {:.6e}, recomputed {recomputed:.6e}",
-            result.compat_error_l2
+            (recomputed - reached).abs() <= 1e-9 * before,
+            "{kind}: reported {reached:.6e}, recomputed {recomputed:.6e}",
         );
         let consistency = result
             .gradient
@@ -252,7 +251,7 @@ fn approximate_correction_reaches_round_off_relative_targets() {
         assert!(
             result.converged,
             "{solver:?}: {:.3e}",
-            result.compat_error_l2 / before
+            result.compat_error_l2.unwrap() / before
         );
     }
 }
@@ -262,9 +261,9 @@ fn iteration_stops_at_the_limit_and_says_so() {
     let case = Case::<2>::new(0.05, 1, GradientKind::Rsph1);
     let result = case.correct(1e-12, 5, Solver::default());
     assert!(!result.converged);
-    assert_eq!(result.iterations, 5);
+    assert_eq!(result.iterations, Some(5));
     let before = compatibility(&case.c, &case.setup.volumes).l2;
-    assert!(result.compat_error_l2 < before);
+    assert!(result.compat_error_l2.unwrap() < before);
 }
 
 #[test]

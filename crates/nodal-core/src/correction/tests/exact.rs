@@ -23,7 +23,7 @@ fn correct_on<const D: usize>(
     setup: &Setup<D>,
     gamma: &[Point<D>],
     kind: GradientKind,
-) -> (Vec<usize>, Vec<Point<D>>, Corrected<D>) {
+) -> (Vec<usize>, Vec<Point<D>>, Correction<D>) {
     let base = setup.gradient(kind);
     let reverse = reverse_pairs(&setup.neighbours);
     let c = compatibility_vectors(&base, &setup.neighbours, &reverse, &setup.volumes, gamma);
@@ -158,10 +158,7 @@ fn check_two_bodies<const D: usize>(h: f64, kind: GradientKind) {
     assert_eq!(crate::neighbours::Bodies::new(&setup.neighbours).count, 2);
     let (reverse, c, corrected) = correct_on(&setup, &gamma, kind);
     let g = &corrected.gradient;
-    let pinned = corrected.multipliers[0]
-        .iter()
-        .filter(|m| **m == 0.0)
-        .count();
+    let pinned = corrected.multipliers.iter().filter(|m| m[0] == 0.0).count();
     assert_eq!(pinned, 2 * (D + 1), "D + 1 pinned nodes per body");
     let c_after = compatibility_vectors(g, &setup.neighbours, &reverse, &setup.volumes, &gamma);
     for range in [0..first, first..n] {
@@ -223,7 +220,7 @@ fn a_body_without_d_plus_one_nodes_in_general_position_is_refused() {
     let setup = Setup::from_cloud(cloud, Volumes::Lattice);
     let bodies = crate::neighbours::Bodies::new(&setup.neighbours);
     assert_eq!(bodies.count, 2);
-    let e = super::super::correction::pinned_nodes(&setup.cloud.points, &bodies);
+    let e = crate::correction::pinned::pinned_nodes(&setup.cloud.points, &bodies);
     assert_eq!(
         e,
         Err(CorrectionError::Degenerate {

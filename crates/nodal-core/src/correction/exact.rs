@@ -22,6 +22,8 @@
 //!
 //! In difference form the corrected coefficients are `ã_ik = (I − Λ_i) a_ik + λ_ik` with
 //! `Λ_i = Σ_j λ_ij ⊗ (x_j − x_i)`.
+//!
+//! [`Bodies`]: crate::neighbours::Bodies
 
 use faer::linalg::solvers::Solve;
 use faer::sparse::{SparseColMat, Triplet};
@@ -29,48 +31,11 @@ use faer::{Mat, Side};
 use nalgebra::{DMatrix, SMatrix};
 use rayon::prelude::*;
 
-use super::Gradient;
-use crate::neighbours::{Bodies, Neighbours};
+use super::pinned::reduced_numbering;
+use super::{Correction, CorrectionError};
+use crate::neighbours::Neighbours;
+use crate::operator::Gradient;
 use crate::Point;
-
-/// Why the correction failed.
-#[derive(Debug, thiserror::Error, Clone, PartialEq)]
-#[non_exhaustive]
-pub enum CorrectionError {
-    /// The base gradient must be linearly consistent (RSPH1, MLS).
-    #[error("the correction needs a linearly consistent gradient; node {node} has consistency error {error:.3e}")]
-    NotLinearlyConsistent {
-        /// First offending node.
-        node: usize,
-        /// `‖Σ_j a_ij ⊗ (x_j − x_i) − I‖`.
-        error: f64,
-    },
-    /// A body (a connected component of the stencil graph, [`Bodies`]) has fewer than `D + 1`
-    /// nodes, or all its nodes on a line / plane: its affine null space of `S` cannot be pinned.
-    #[error("body {body} ({nodes} nodes) has no {needed} nodes in general position to pin the affine null space of the correction")]
-    Degenerate {
-        /// The body, numbered as [`Bodies`].
-        body: usize,
-        /// Its node count.
-        nodes: usize,
-        /// `D + 1`.
-        needed: usize,
-    },
-    /// The sparse Cholesky factorisation of the reduced `S` failed.
-    #[error("the sparse Cholesky factorisation of S failed: {0}")]
-    Factorisation(String),
-}
-
-/// The result of a correction: the compatible operator and what it cost.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Corrected<const D: usize> {
-    /// The corrected gradient `∇̃`.
-    pub gradient: Gradient<D>,
-    /// Multipliers `μ^c`, one field per component (pinned nodes hold 0).
-    pub multipliers: Vec<Vec<f64>>,
-    /// Non-zeros of the factored (reduced, lower) matrix `S`.
-    pub matrix_nonzeros: usize,
-}
 
 /// Local node list `[i, N(i)…]` and the dense `|N(i)| × (|N(i)| + 1)` matrix `R_i` with
 /// `(R_i u)_p = u_{j_p} − u_i − ∇_i u·(x_{j_p} − x_i)` on local values.
@@ -95,114 +60,6 @@ pub(crate) fn local_residual_matrix<const D: usize>(
         r[(p, p + 1)] += 1.0;
     }
     r
-}
-
-/// `D + 1` nodes in general position in every body ([`Bodies`]): in each, its lowest node, the
-/// node of the body farthest from it, then repeatedly the node of the body farthest from the
-/// affine hull of those chosen. Bodies in ascending order, so a connected cloud pins the same
-/// nodes, in the same order, as a choice over the whole cloud.
-///
-/// # Errors
-/// [`CorrectionError::Degenerate`] naming the first body with fewer than `D + 1` nodes, or
-/// with all its nodes on one line / plane (also for an empty cloud, as body 0 of 0 nodes).
-pub(crate) fn pinned_nodes<const D: usize>(
-    points: &[Point<D>],
-    bodies: &Bodies,
-) -> Result<Vec<usize>, CorrectionError> {
-    if points.is_empty() {
-        return Err(CorrectionError::Degenerate {
-            body: 0,
-            nodes: 0,
-            needed: D + 1,
-        });
-    }
-    let mut pinned = Vec::with_capacity(bodies.count * (D + 1));
-    for (body, members) in bodies.members().iter().enumerate() {
-        let degenerate = CorrectionError::Degenerate {
-            body,
-            nodes: members.len(),
-            needed: D + 1,
-        };
-        pinned.extend(body_pinned_nodes(points, members).ok_or(degenerate)?);
-    }
-    Ok(pinned)
-}
-
-/// `D + 1` nodes of `members` (ascending, not empty) in general position, or `None` if the
-/// farthest node from the affine hull of those chosen is within `1e-8 ×` the body's extent.
-fn body_pinned_nodes<const D: usize>(points: &[Point<D>], members: &[usize]) -> Option<Vec<usize>> {
-    let mut chosen = vec![members[0]];
-    let origin = points[members[0]];
-    let scale = members
-        .iter()
-        .map(|&k| (points[k] - origin).norm())
-        .fold(0.0, f64::max);
-    while chosen.len() < D + 1 {
-        let basis: Vec<Point<D>> = {
-            let mut b: Vec<Point<D>> = Vec::new();
-            for &c in &chosen[1..] {
-                let mut v = points[c] - origin;
-                for e in &b {
-                    v -= e * e.dot(&v);
-                }
-                b.push(v.normalize());
-            }
-            b
-        };
-        let distance = |p: &Point<D>| {
-            let mut v = p - origin;
-            for e in &basis {
-                v -= e * e.dot(&v);
-            }
-            v.norm()
-        };
-        let (best, far) =
-            members
-                .iter()
-                .map(|&k| (k, distance(&points[k])))
-                .fold(
-                    (members[0], 0.0),
-                    |acc, x| if x.1 > acc.1 { x } else { acc },
-                );
-        if far.is_nan() || far <= 1e-8 * scale {
-            return None;
-        }
-        chosen.push(best);
-    }
-    Some(chosen)
-}
-
-/// Checks that `gradient` is linearly consistent (`consistency_errors ≤ 1e-8`), then numbers the
-/// nodes with the `D + 1` pinned nodes per body of [`pinned_nodes`] removed (`None` for a pinned
-/// node): the common first step of every solve of `S μ = −C`, fitted or embedded, exact or
-/// approximate.
-pub(crate) fn reduced_numbering<const D: usize>(
-    points: &[Point<D>],
-    neighbours: &Neighbours,
-    gradient: &Gradient<D>,
-) -> Result<Vec<Option<usize>>, CorrectionError> {
-    if let Some((node, error)) = gradient
-        .consistency_errors(neighbours, points)
-        .into_iter()
-        .enumerate()
-        .find(|(_, e)| e.is_nan() || *e > 1e-8)
-    {
-        return Err(CorrectionError::NotLinearlyConsistent { node, error });
-    }
-    let mut is_pinned = vec![false; points.len()];
-    for k in pinned_nodes(points, &Bodies::new(neighbours))? {
-        is_pinned[k] = true;
-    }
-    let mut next = 0;
-    Ok(is_pinned
-        .iter()
-        .map(|&pinned| {
-            (!pinned).then(|| {
-                next += 1;
-                next - 1
-            })
-        })
-        .collect())
 }
 
 /// The reduced compatibility matrix: `S` with the rows and columns of `D + 1` pinned nodes per
@@ -312,7 +169,7 @@ pub fn correct_exact<const D: usize>(
     volumes: &[f64],
     gradient: &Gradient<D>,
     c: &[Point<D>],
-) -> Result<Corrected<D>, CorrectionError> {
+) -> Result<Correction<D>, CorrectionError> {
     let s = CompatibilityMatrix::assemble(points, neighbours, w, volumes, gradient)?;
     let matrix_nonzeros = s.lower.compute_nnz();
     let llt = s
@@ -322,11 +179,19 @@ pub fn correct_exact<const D: usize>(
     let solution = llt.solve(&s.right_hand_sides(c));
     let multipliers = s.expand(&solution);
     let gradient = corrected_coefficients(points, neighbours, w, volumes, gradient, &multipliers);
-    Ok(Corrected {
+    Ok(Correction::exact(
         gradient,
-        multipliers,
+        by_node(&multipliers),
         matrix_nonzeros,
-    })
+    ))
+}
+
+/// Multiplier fields `μ^c` (one per component) as one `μ_j ∈ R^D` per node.
+fn by_node<const D: usize>(fields: &[Vec<f64>]) -> Vec<Point<D>> {
+    let n = fields.first().map_or(0, Vec::len);
+    (0..n)
+        .map(|j| Point::<D>::from_fn(|comp, _| fields[comp][j]))
+        .collect()
 }
 
 /// `ã_ik = (I − Λ_i) a_ik + λ_ik`, `λ^c_ij = W_ij V_i r_ij(μ^c)`, `Λ_i = Σ_j λ_ij ⊗ (x_j − x_i)`.
