@@ -296,6 +296,42 @@ fn pair_kernels<const D: usize>(
     })
 }
 
+/// The gradient `spec.gradient` before any correction: built from the kernels, or the volume
+/// gradient from the derivatives of the volumes (`integrated` for partition-of-unity volumes,
+/// computed here otherwise).
+fn base_gradient<const D: usize>(
+    cloud: &PointCloud<D>,
+    neighbours: &Neighbours,
+    kernels: &PairKernels<D>,
+    volumes: &[f64],
+    integrated: Option<VolumeDerivatives<D>>,
+    domain: &dyn Sdf<D>,
+    spec: &DiscretisationSpec,
+) -> Result<Gradient<D>, DiscretiseError>
+where
+    Dim<D>: VoronoiCellsIn<D>,
+{
+    if spec.gradient != GradientKind::Volume {
+        return Ok(build_gradient(
+            spec.gradient,
+            &cloud.points,
+            neighbours,
+            kernels,
+            volumes,
+        )?);
+    }
+    let derivatives = match integrated {
+        Some(d) => d,
+        None => classical_volume_derivatives(cloud, neighbours, kernels, volumes, domain, spec)?,
+    };
+    Ok(volume_gradient(
+        neighbours,
+        &reverse_pairs(neighbours),
+        volumes,
+        &derivatives,
+    ))
+}
+
 /// `gradient` (defects `c`, pair kernel values `w`) corrected as `choice` asks, by the
 /// correction of the boundary model (terms at nodes or boundary points), and what it cost.
 #[allow(clippy::too_many_arguments)]
@@ -441,22 +477,15 @@ where
         )?,
     };
     lap(&mut timings, "volumes");
-    let gradient = if spec.gradient == GradientKind::Volume {
-        let derivatives = match integrated_derivatives {
-            Some(d) => d,
-            None => {
-                classical_volume_derivatives(cloud, &neighbours, &kernels, &volumes, domain, spec)?
-            }
-        };
-        volume_gradient(
-            &neighbours,
-            &reverse_pairs(&neighbours),
-            &volumes,
-            &derivatives,
-        )
-    } else {
-        build_gradient(spec.gradient, points, &neighbours, &kernels, &volumes)?
-    };
+    let gradient = base_gradient(
+        cloud,
+        &neighbours,
+        &kernels,
+        &volumes,
+        integrated_derivatives,
+        domain,
+        spec,
+    )?;
     let reverse = reverse_pairs(&neighbours);
     let c = boundary.compatibility_vectors(&gradient, &neighbours, &reverse, &volumes);
     let initial_compatibility = compatibility(&c, &volumes);

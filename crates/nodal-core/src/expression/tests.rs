@@ -382,7 +382,7 @@ fn tree_strategy() -> impl Strategy<Value = Tree> {
 }
 
 #[test]
-fn errors_name_column_and_token() {
+fn character_and_number_errors_name_column_and_token() {
     let (e, m) = error("");
     assert_eq!(e, ExpressionError::Empty);
     assert_eq!(m, "empty expression");
@@ -416,7 +416,10 @@ fn errors_name_column_and_token() {
     assert_eq!(error("1e999").1, "invalid number '1e999' at column 1");
     assert_eq!(error("3e+").1, "invalid number '3e+' at column 1");
     assert_eq!(error("x + .").1, "invalid number '.' at column 5");
+}
 
+#[test]
+fn name_errors_list_what_is_known() {
     let (e, m) = error("x + q");
     assert!(matches!(
         e,
@@ -439,7 +442,10 @@ fn errors_name_column_and_token() {
     );
     assert!(m.contains("log (natural)") && m.contains("hypot"), "{m}");
     assert!(error("x*foo(1)").1.contains("'foo' at column 3"));
+}
 
+#[test]
+fn syntax_and_arity_errors_say_what_was_expected() {
     let (e, m) = error("(x + y * 2");
     assert!(matches!(e, ExpressionError::Expected { column: 11, .. }));
     assert_eq!(m, "expected ')' at column 11, found end of input");
@@ -495,7 +501,10 @@ fn errors_name_column_and_token() {
         error("pow(1,2,3)").1,
         "'pow' takes 2 arguments, got 3 at column 1"
     );
+}
 
+#[test]
+fn nesting_and_stack_limits_are_errors_at_their_bound() {
     let deep = format!("{}x{}", "(".repeat(200), ")".repeat(200));
     let (e, m) = error(&deep);
     assert_eq!(
