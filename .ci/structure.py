@@ -51,14 +51,17 @@ EVIDENCE = 3
 
 # Files kept over MAX_FILE_LINES: path (from the repository root) -> why.
 ALLOWED_FILES: dict[str, str] = {
-    "crates/nodal-cli/src/problems/dynamics.rs": "being split (issue 13)",
-    "crates/nodal-cli/src/io/plot.rs": "being split (issue 13)",
+    "tests/dynamics.rs": "end-to-end dynamics tests through the binary; the physics validations "
+    "move to the crates' tests/ (issue 13 point 6)",
 }
 
 # Functions kept over MAX_FN_LINES: "path::name" -> why.
 ALLOWED_FUNCTIONS: dict[str, str] = {
-    "crates/nodal-cli/src/problems/dynamics.rs::run": "being split (issue 13)",
-    "crates/nodal-cli/src/run.rs::execute_in": "being split (issue 13)",
+    "crates/nodal-cli/src/case/settings.rs::from_case": "validates the case keys one after "
+    "another; the case mapping is being restructured (issue 13 point 3)",
+    "crates/nodal-cli/src/case/settings_dynamics.rs::from_case": "validates the dynamics keys one "
+    "after another; the case mapping is being restructured (issue 13 point 3)",
+    "crates/nodal-cli/src/run/statics.rs::run": "being split (issue 13)",
 }
 
 
