@@ -34,7 +34,11 @@ fn the_plate_cases_are_the_library_reference_plate() {
         run.run_until(end_time, &mut Quiet).unwrap();
         let report = run.report();
         assert_eq!(m["steps"].as_f64(), Some(report.steps as f64), "{case}");
-        assert_eq!(m["probe_tip_max"].as_f64(), Some(report.probes[0].max), "{case}");
+        assert_eq!(
+            m["probe_tip_max"].as_f64(),
+            Some(report.probes[0].max),
+            "{case}"
+        );
         assert_eq!(
             m["energy_kinetic"].as_f64(),
             Some(report.energies.kinetic),
@@ -680,4 +684,36 @@ fn the_updated_lagrangian_formulation_takes_sph_or_rsph1() {
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("operators.gradient"), "{}", stderr(&o));
     assert!(!dir.exists());
+}
+
+#[test]
+fn the_updated_lagrangian_formulation_refuses_a_reference_correction() {
+    // It rebuilds its gradient on the current positions: a correction of the reference one would
+    // be computed and thrown away (it used to be silently switched off).
+    let out = tempfile::tempdir().unwrap();
+    let dir = out.path().join("o");
+    for correction in ["exact", "approximate"] {
+        let o = nodal(&[
+            "check",
+            "cases/tension_bar_stabilised.toml",
+            "--set",
+            &format!("operators.correction={correction:?}"),
+        ]);
+        assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+        let message = stderr(&o);
+        assert!(message.contains("operators.correction"), "{message}");
+        assert!(message.contains(correction), "{message}");
+    }
+    let o = nodal(&[
+        "run",
+        "cases/tension_bar_stabilised.toml",
+        "--out",
+        dir.to_str().unwrap(),
+        "-q",
+        "--set",
+        "operators.correction=\"none\"",
+        "--set",
+        "dynamics.end_time=1e-4",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
 }

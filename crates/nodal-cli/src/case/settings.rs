@@ -249,7 +249,7 @@ impl Settings {
         let operators = operator_settings(case)?;
         let statics = StaticSettings::from_case(case, dimension)?;
         let adapt = super::settings_adapt::adapt_settings(case)?;
-        let dynamics = DynamicsSettings::from_case(case, dimension)?;
+        let dynamics = DynamicsSettings::from_case(case, dimension, operators.gradient)?;
         if dynamics.is_some() && is_study {
             return Err(InputError::key(
                 "study",

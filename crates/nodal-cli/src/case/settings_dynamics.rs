@@ -2,13 +2,15 @@
 //! conditions and probes. Every error names its key.
 
 use nodal_core::expression::Expression;
+use nodal_core::operator::GradientKind;
 use nodal_dynamics::{
-    InitialVelocity, Material, MaterialModel, TimeFunction, ViscosityCoefficients,
+    FormulationChoice, InitialVelocity, Material, MaterialModel, TimeFunction,
+    ViscosityCoefficients,
 };
 
 use super::schema::{
-    CaseFile, ConditionKind, DynamicsSection, FormulationName, GradientName, MaterialName,
-    ModeName, ProbeQuantity, Problem, ValueSpec, ValuesSpec,
+    CaseFile, ConditionKind, DynamicsSection, FormulationName, MaterialName, ModeName,
+    ProbeQuantity, Problem, ValueSpec, ValuesSpec,
 };
 use super::settings_solve::{condition_region, positive};
 use crate::error::InputError;
@@ -49,14 +51,9 @@ pub struct DynamicsSettings {
     pub cfl: f64,
     /// `dynamics.time_step`.
     pub time_step: Option<f64>,
-    /// `dynamics.formulation`.
-    pub formulation: FormulationName,
-    /// `dynamics.uniform_pressure`.
-    pub uniform_pressure: f64,
-    /// `dynamics.skin`.
-    pub skin: f64,
-    /// `dynamics.artificial_stress`: `(ε, n)`.
-    pub artificial_stress: Option<(f64, f64)>,
+    /// `dynamics.formulation` with `operators.gradient`, `dynamics.skin`,
+    /// `dynamics.uniform_pressure` and `dynamics.artificial_stress` (`(ε, n)`).
+    pub formulation: FormulationChoice,
     /// `dynamics.artificial_viscosity`: `(α, β)`.
     pub artificial_viscosity: Option<ViscosityCoefficients>,
     /// `dynamics.hourglass`.
@@ -93,7 +90,11 @@ fn vector(key: &str, v: &[f64], dimension: usize) -> Result<Vec<f64>, InputError
 
 impl DynamicsSettings {
     /// Validates the dynamics keys of `case`; `None` for other problems.
-    pub fn from_case(case: &CaseFile, dimension: usize) -> Result<Option<Self>, InputError> {
+    pub fn from_case(
+        case: &CaseFile,
+        dimension: usize,
+        gradient: GradientKind,
+    ) -> Result<Option<Self>, InputError> {
         if case.case.problem != Problem::Dynamics {
             if !case.probes.is_empty() {
                 return Err(InputError::key(
@@ -107,17 +108,6 @@ impl DynamicsSettings {
             .dynamics
             .as_ref()
             .ok_or_else(|| InputError::key("dynamics", "is required by problem \"dynamics\""))?;
-        if s.formulation == FormulationName::UpdatedLagrangian
-            && !matches!(
-                case.operators.gradient,
-                GradientName::Sph | GradientName::Rsph1
-            )
-        {
-            return Err(InputError::key(
-                "operators.gradient",
-                "the updated-Lagrangian formulation uses \"sph\" or \"rsph1\"",
-            ));
-        }
         if s.formulation == FormulationName::TotalLagrangian && s.artificial_stress.is_some() {
             return Err(InputError::key(
                 "dynamics.artificial_stress",
@@ -185,6 +175,27 @@ impl DynamicsSettings {
                 Ok((min, max))
             })
             .transpose()?;
+        let formulation = match s.formulation {
+            FormulationName::TotalLagrangian => FormulationChoice::TotalLagrangian,
+            FormulationName::UpdatedLagrangian => FormulationChoice::UpdatedLagrangian {
+                gradient,
+                uniform_pressure: non_negative("dynamics.uniform_pressure", s.uniform_pressure)?,
+                skin: positive("dynamics.skin", s.skin)?,
+                artificial_stress: s
+                    .artificial_stress
+                    .as_ref()
+                    .map(|a| {
+                        Ok::<_, InputError>((
+                            positive("dynamics.artificial_stress.epsilon", a.epsilon)?,
+                            positive("dynamics.artificial_stress.exponent", a.exponent)?,
+                        ))
+                    })
+                    .transpose()?,
+            },
+        };
+        formulation
+            .check()
+            .map_err(|e| InputError::key("operators.gradient", e))?;
         Ok(Some(Self {
             material,
             end_time: positive("dynamics.end_time", s.end_time)?,
@@ -193,19 +204,7 @@ impl DynamicsSettings {
                 .time_step
                 .map(|dt| positive("dynamics.time_step", dt))
                 .transpose()?,
-            formulation: s.formulation,
-            uniform_pressure: non_negative("dynamics.uniform_pressure", s.uniform_pressure)?,
-            skin: positive("dynamics.skin", s.skin)?,
-            artificial_stress: s
-                .artificial_stress
-                .as_ref()
-                .map(|a| {
-                    Ok::<_, InputError>((
-                        positive("dynamics.artificial_stress.epsilon", a.epsilon)?,
-                        positive("dynamics.artificial_stress.exponent", a.exponent)?,
-                    ))
-                })
-                .transpose()?,
+            formulation,
             artificial_viscosity: s
                 .artificial_viscosity
                 .as_ref()

@@ -7,7 +7,10 @@ use std::time::Instant;
 use anyhow::Context;
 use nodal_core::volume::{Dim, VoronoiCellsIn};
 
-use super::prepare::{select_regions, Prepared};
+use nodal_core::cloud::PointCloud;
+use nodal_core::kernel::Kernel;
+
+use super::prepare::{select_regions, Geometry, Prepared};
 use super::{lap, Job, Outcome};
 use crate::case::schema::Problem;
 use crate::io::plot::write_convergence_png;
@@ -15,7 +18,8 @@ use crate::io::resolved::write_resolved_case;
 use crate::io::series::Series;
 use crate::io::summary::{Metrics, Study};
 use crate::io::vtk::{coordinates, write_frame, Field};
-use crate::problems::{adaptation, cloud, diffusion, elasticity, operators};
+use crate::problems::adaptation::AdaptedCloud;
+use crate::problems::{adaptation, cloud, diffusion, elasticity, operators, Evaluation};
 
 /// Runs every run of `job` and writes their output.
 pub fn run<const D: usize>(job: &Job<'_>, prepared: &Prepared<D>) -> anyhow::Result<Outcome>
@@ -72,109 +76,25 @@ where
             k + 1,
             settings.problem.name()
         ));
-        let evaluation = match settings.problem {
-            Problem::Cloud => cloud::evaluate(cloud, kernel, settings.search)?,
-            Problem::Operators => {
-                let domain = geometry.domain.as_deref().expect("checked by Settings");
-                let spec = settings.cloud_spec(cloud.spacing);
-                operators::evaluate(
-                    cloud,
-                    spec.as_ref(),
-                    kernel,
-                    domain,
-                    &settings.operators,
-                    settings.search,
-                )?
-            }
-            Problem::Diffusion => {
-                let domain = geometry.domain.as_deref().expect("checked by Settings");
-                let spec = settings.cloud_spec(cloud.spacing);
-                diffusion::evaluate(
-                    cloud,
-                    spec.as_ref(),
-                    kernel,
-                    domain,
-                    &geometry.regions,
-                    settings,
-                )?
-            }
-            Problem::Elasticity => {
-                let domain = geometry.domain.as_deref().expect("checked by Settings");
-                let spec = settings.cloud_spec(cloud.spacing);
-                elasticity::evaluate(
-                    cloud,
-                    spec.as_ref(),
-                    kernel,
-                    domain,
-                    &geometry.regions,
-                    regions,
-                    settings,
-                )?
-            }
-            other => unreachable!("problem {other:?} is rejected by Settings"),
-        };
+        let evaluation = evaluate(job, geometry, cloud, regions, kernel)?;
         for (stage, seconds) in &evaluation.timings {
             *timings.entry(stage.clone()).or_insert(0.0) += seconds;
         }
-        let mut metrics = evaluation.metrics;
-        let mut fields = evaluation.fields;
-        if let Some(a) = &adapted {
-            a.report_into(&mut metrics);
-        }
-        metrics.insert("spacing".into(), cloud.spacing);
-        if let Some(spacings) = &cloud.node_spacing {
-            let finest = spacings.iter().copied().fold(f64::INFINITY, f64::min);
-            metrics.insert("spacing_min".into(), finest);
-        }
-        if let Some(m) = domain_measure {
-            metrics.insert("domain_measure".into(), m);
-        }
-        for (name, flags) in regions {
-            metrics.insert(
-                format!("region_{name}_nodes"),
-                flags.iter().filter(|f| **f > 0).count() as f64,
-            );
-            fields.push(Field::flag(&format!("region_{name}"), flags.clone()));
-        }
+        let (metrics, fields) =
+            with_run_figures(evaluation, adapted.as_ref(), cloud, regions, domain_measure);
         progress.advance();
         progress.advance();
         let mut clock = Instant::now();
         progress.stage(&format!("run {}/{runs}: output", k + 1));
-        let run_dir = if settings.is_study {
-            directory.join(format!("run_{k}"))
-        } else {
-            directory.clone()
-        };
-        std::fs::create_dir_all(&run_dir)
-            .with_context(|| format!("cannot create {}", run_dir.display()))?;
-        if let Some(a) = &adapted {
-            a.write(&run_dir)?;
-        }
-        let frame = format!("{}_0000.vtp", settings.name);
-        write_frame(
-            &run_dir.join(&frame),
-            &settings.name,
-            coordinates(&cloud.points),
+        write_run(
+            job,
+            k,
+            cloud,
+            adapted.as_ref(),
+            &metrics,
             fields,
+            &mut top_series,
         )?;
-        if settings.is_study {
-            let mut series = Series::new(&run_dir, &settings.name);
-            series
-                .push(0.0, &frame)
-                .with_context(|| format!("cannot write {}", series.path().display()))?;
-            let s = job.summary(
-                cloud.len(),
-                cloud.spacing,
-                metrics.clone(),
-                None,
-                Metrics::new(),
-            );
-            s.write(&run_dir.join("summary.json"))?;
-            top_series.push(k as f64, &format!("run_{k}/{frame}"))
-        } else {
-            top_series.push(0.0, &frame)
-        }
-        .with_context(|| format!("cannot write {}", top_series.path().display()))?;
         progress.advance();
         lap(&mut timings, "output", &mut clock);
         progress.advance();
@@ -220,4 +140,143 @@ where
         summary,
         directory: Some(directory),
     })
+}
+
+/// The evaluation of `job`'s static problem on one run's `cloud` with its region flags and
+/// kernel.
+fn evaluate<const D: usize>(
+    job: &Job<'_>,
+    geometry: &Geometry<D>,
+    cloud: &PointCloud<D>,
+    regions: &[(String, Vec<u8>)],
+    kernel: &Kernel<D>,
+) -> anyhow::Result<Evaluation>
+where
+    Dim<D>: VoronoiCellsIn<D>,
+{
+    let settings = job.settings;
+    Ok(match settings.problem {
+        Problem::Cloud => cloud::evaluate(cloud, kernel, settings.search)?,
+        Problem::Operators => {
+            let domain = geometry.domain.as_deref().expect("checked by Settings");
+            let spec = settings.cloud_spec(cloud.spacing);
+            operators::evaluate(
+                cloud,
+                spec.as_ref(),
+                kernel,
+                domain,
+                &settings.operators,
+                settings.search,
+            )?
+        }
+        Problem::Diffusion => {
+            let domain = geometry.domain.as_deref().expect("checked by Settings");
+            let spec = settings.cloud_spec(cloud.spacing);
+            diffusion::evaluate(
+                cloud,
+                spec.as_ref(),
+                kernel,
+                domain,
+                &geometry.regions,
+                settings,
+            )?
+        }
+        Problem::Elasticity => {
+            let domain = geometry.domain.as_deref().expect("checked by Settings");
+            let spec = settings.cloud_spec(cloud.spacing);
+            elasticity::evaluate(
+                cloud,
+                spec.as_ref(),
+                kernel,
+                domain,
+                &geometry.regions,
+                regions,
+                settings,
+            )?
+        }
+        other => unreachable!("problem {other:?} is rejected by Settings"),
+    })
+}
+
+/// Writes run `k`'s frame (and, with adaptation, its history) into its folder — `run_k/` of a
+/// study, with a series and a summary of its own — and lists it in the top series.
+fn write_run<const D: usize>(
+    job: &Job<'_>,
+    k: usize,
+    cloud: &PointCloud<D>,
+    adapted: Option<&AdaptedCloud<D>>,
+    metrics: &Metrics,
+    fields: Vec<Field>,
+    top_series: &mut Series,
+) -> anyhow::Result<()> {
+    let settings = job.settings;
+    let run_dir = if settings.is_study {
+        settings.output.join(format!("run_{k}"))
+    } else {
+        settings.output.clone()
+    };
+    std::fs::create_dir_all(&run_dir)
+        .with_context(|| format!("cannot create {}", run_dir.display()))?;
+    if let Some(a) = adapted {
+        a.write(&run_dir)?;
+    }
+    let frame = format!("{}_0000.vtp", settings.name);
+    write_frame(
+        &run_dir.join(&frame),
+        &settings.name,
+        coordinates(&cloud.points),
+        fields,
+    )?;
+    if settings.is_study {
+        let mut series = Series::new(&run_dir, &settings.name);
+        series
+            .push(0.0, &frame)
+            .with_context(|| format!("cannot write {}", series.path().display()))?;
+        let s = job.summary(
+            cloud.len(),
+            cloud.spacing,
+            metrics.clone(),
+            None,
+            Metrics::new(),
+        );
+        s.write(&run_dir.join("summary.json"))?;
+        top_series.push(k as f64, &format!("run_{k}/{frame}"))
+    } else {
+        top_series.push(0.0, &frame)
+    }
+    .with_context(|| format!("cannot write {}", top_series.path().display()))?;
+    Ok(())
+}
+
+/// The metrics and fields of an evaluation with the run's own: the adaptation's, `spacing`,
+/// `spacing_min` (graded clouds), `domain_measure`, and per region `region_<name>_nodes` and its
+/// flags.
+fn with_run_figures<const D: usize>(
+    evaluation: Evaluation,
+    adapted: Option<&AdaptedCloud<D>>,
+    cloud: &PointCloud<D>,
+    regions: &[(String, Vec<u8>)],
+    domain_measure: Option<f64>,
+) -> (Metrics, Vec<Field>) {
+    let mut metrics = evaluation.metrics;
+    let mut fields = evaluation.fields;
+    if let Some(a) = adapted {
+        a.report_into(&mut metrics);
+    }
+    metrics.insert("spacing".into(), cloud.spacing);
+    if let Some(spacings) = &cloud.node_spacing {
+        let finest = spacings.iter().copied().fold(f64::INFINITY, f64::min);
+        metrics.insert("spacing_min".into(), finest);
+    }
+    if let Some(m) = domain_measure {
+        metrics.insert("domain_measure".into(), m);
+    }
+    for (name, flags) in regions {
+        metrics.insert(
+            format!("region_{name}_nodes"),
+            flags.iter().filter(|f| **f > 0).count() as f64,
+        );
+        fields.push(Field::flag(&format!("region_{name}"), flags.clone()));
+    }
+    (metrics, fields)
 }

@@ -51,6 +51,24 @@ pub enum FormulationChoice {
     },
 }
 
+impl FormulationChoice {
+    /// Checks the choice: the updated Lagrangian rebuilds `"sph"` or `"rsph1"` on the current
+    /// positions and no other gradient.
+    ///
+    /// # Errors
+    /// [`SetupError::Gradient`] otherwise.
+    pub fn check(&self) -> Result<(), SetupError> {
+        match self {
+            Self::UpdatedLagrangian { gradient, .. }
+                if !matches!(gradient, GradientKind::Sph | GradientKind::Rsph1) =>
+            {
+                Err(SetupError::Gradient(*gradient))
+            }
+            _ => Ok(()),
+        }
+    }
+}
+
 /// The contact penalty between bodies, relative to the cloud: distance `d = d_r h`, stiffness
 /// `k = k_r E h^{d−2}` (`h` the finest spacing, `E` Young's modulus).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -155,7 +173,8 @@ impl<const D: usize> Problem<D> {
     /// its history holding the first row.
     ///
     /// # Errors
-    /// [`SetupError`] when a condition selects nothing or a probe lies in an empty cloud.
+    /// [`SetupError`] when the formulation is not usable ([`FormulationChoice::check`]), a
+    /// condition selects nothing or a probe lies in an empty cloud.
     pub fn start(
         &self,
         cloud: &PointCloud<D>,
@@ -404,6 +423,9 @@ pub enum SetupError {
         "dynamics needs boundary terms at nodes; the discretisation has embedded boundary points"
     )]
     BoundaryPoints,
+    /// The updated Lagrangian takes `Sph` or `Rsph1` only.
+    #[error("the updated-Lagrangian formulation uses \"sph\" or \"rsph1\", not {:?}", .0.name())]
+    Gradient(GradientKind),
     /// A saved run does not fit the problem.
     #[error("the saved run does not fit: {0}")]
     Mismatch(String),

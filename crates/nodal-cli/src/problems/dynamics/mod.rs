@@ -75,8 +75,7 @@ where
         .iter()
         .map(|(s, t)| (s.to_string(), *t))
         .collect();
-    let problem =
-        problem::problem::<D>(dynamics, operators.gradient, input.flags, input.cloud.len());
+    let problem = problem::problem::<D>(dynamics, input.flags, input.cloud.len());
     let setup_error = |e| problem::setup_error(e, input.cloud.spacing, directory);
     let mut files = Files {
         directory,

@@ -3,16 +3,15 @@
 
 use std::path::Path;
 
-use nodal_core::operator::GradientKind;
 use nodal_core::Point;
 use nodal_dynamics::{
-    Action, Condition, ContactScale, FormulationChoice, NodeSet, Numerics, ProbeSpec, Problem,
-    Quantity, Schedule, SetupError, Tensor,
+    Action, Condition, ContactScale, NodeSet, Numerics, ProbeSpec, Problem, Quantity, Schedule,
+    SetupError, Tensor,
 };
 use nodal_elliptic::voigt_pairs;
 
 use super::CHECKPOINT;
-use crate::case::schema::{ConditionKind, FormulationName, ProbeQuantity};
+use crate::case::schema::{ConditionKind, ProbeQuantity};
 use crate::case::settings_dynamics::DynamicsSettings;
 use crate::error::InputError;
 
@@ -30,23 +29,12 @@ fn voigt_tensor<const D: usize>(v: &[f64]) -> Tensor<D> {
     t
 }
 
-/// The problem of `dynamics` on a cloud of `n` nodes with region `flags`; `gradient` is the
-/// one an updated-Lagrangian formulation rebuilds on the current positions.
+/// The problem of `dynamics` on a cloud of `n` nodes with region `flags`.
 pub fn problem<const D: usize>(
     dynamics: &DynamicsSettings,
-    gradient: GradientKind,
     flags: &[(String, Vec<u8>)],
     n: usize,
 ) -> Problem<D> {
-    let formulation = match dynamics.formulation {
-        FormulationName::TotalLagrangian => FormulationChoice::TotalLagrangian,
-        FormulationName::UpdatedLagrangian => FormulationChoice::UpdatedLagrangian {
-            gradient,
-            skin: dynamics.skin,
-            uniform_pressure: dynamics.uniform_pressure,
-            artificial_stress: dynamics.artificial_stress,
-        },
-    };
     let nodes = |region: &Option<String>| match region {
         None => NodeSet::all(n),
         Some(name) => flags.iter().find(|(f, _)| f == name).map_or_else(
@@ -104,7 +92,7 @@ pub fn problem<const D: usize>(
         .collect();
     Problem {
         material: dynamics.material,
-        formulation,
+        formulation: dynamics.formulation,
         hourglass: dynamics.hourglass,
         gravity: point(&dynamics.gravity),
         conditions,

@@ -8,26 +8,15 @@
 //! Cauchy stress `σ_i`: `f_k = V_k σ_k Σ_j a_kj − Σ_j V_j σ_j a_jk`, so that
 //! `−Σ_k f_k·v_k = Σ_i V_i σ_i : L_i`, the rate of the stored energy `Σ_i V⁰_i ψ(F_i)`.
 //!
-//! Hourglass control, as in the total-Lagrangian formulation and on its fixed pairs (those of
-//! the reference configuration): the stored energy has the extra term
-//! `½ G Σ_i Σ_j w_ij |r_ij|²`, `r_ij = (x_j − x_i) − F_i ΔX_ij` (what the integrated `F_i`
-//! misses of the pair; zero for every affine motion), `ΔX_ij = X_j − X_i`,
-//! `w_ij = V⁰_i V⁰_j W(|ΔX_ij|) / (σ⁰_i |ΔX_ij|²)`, `σ⁰_i = Σ_k V⁰_k W(|ΔX_ik|)` (with `k = i`).
-//! Its `F`-derivative adds `−G Σ_j w_ij r_ij ⊗ ΔX_ij Fᵀ_i` to `V_i σ_i` in the forces above,
-//! its position derivative adds `G Σ_j [w_kj r_kj − w_jk r_jk]` to `f_k`, so the power balance
-//! still holds exactly. Without it the cloud has zero-energy (pairing) modes in which it
-//! stretches while `F` does not, which the tension instability feeds.
-//!
-//! The uniform pressure `P_u` is a stress `−P_u I` added in the momentum balance, minus the same
-//! pressure acting from outside on the current boundary:
-//! `f_k += −P_u (g_k − cof(F_k) g⁰_k)`, with `g_k = V_k Σ_j a_kj − Σ_j V_j a_jk`, the force of a
-//! unit pressure through the negative adjoint (`g_k = −V_k (∇*1)_k` away from the boundary, so
-//! zero inside a compatible cloud), and `g⁰_k` its value in the reference configuration,
-//! carried to the current one by Nanson's formula (`cof F = J F⁻ᵀ` maps reference area vectors
-//! to current ones). A stress-free body at rest feels no force and does not inflate; in the
-//! particle interactions the stress becomes `σ − P_u I`, which a large enough `P_u` keeps
-//! compressive — the classical cure of the tension instability (Swegle et al. 1995) — and an
-//! incompatible arrangement feels a net push toward compatibility.
+//! The stabilisations are separate force terms, one file each: the hourglass control on the
+//! reference pairs ([`hourglass`]), the uniform pressure ([`uniform_pressure`]) and, to compare
+//! with, the Monaghan–Gray artificial stress ([`artificial_stress`]).
+
+mod artificial_stress;
+mod hourglass;
+mod uniform_pressure;
+
+pub use artificial_stress::tensile_part;
 
 use rayon::prelude::*;
 
@@ -38,8 +27,10 @@ use nodal_core::Point;
 
 use crate::formulation::Formulation;
 use crate::material::{Material, Tensor};
-use crate::stability::hourglass_frequency;
 use crate::tensor::{cofactor, determinant};
+use artificial_stress::ArtificialStress;
+use hourglass::HourglassControl;
+use uniform_pressure::{pressure_vectors, UniformPressure};
 
 /// Options of [`UpdatedLagrangian`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -64,31 +55,6 @@ pub struct UpdatedOptions {
     pub spacing: f64,
 }
 
-/// The tensile part `⟨σ⟩₊ = Σ_a max(s_a, 0) e_a ⊗ e_a` of a symmetric tensor.
-pub fn tensile_part<const D: usize>(sigma: &Tensor<D>) -> Tensor<D> {
-    let mut full = nalgebra::Matrix3::<f64>::zeros();
-    for a in 0..D {
-        for b in 0..D {
-            full[(a, b)] = 0.5 * (sigma[(a, b)] + sigma[(b, a)]);
-        }
-    }
-    let eigen = full.symmetric_eigen();
-    let mut positive = nalgebra::Matrix3::<f64>::zeros();
-    for (k, value) in eigen.eigenvalues.iter().enumerate() {
-        if *value > 0.0 {
-            let e = eigen.eigenvectors.column(k);
-            positive += e * e.transpose() * *value;
-        }
-    }
-    let mut out = Tensor::<D>::zeros();
-    for a in 0..D {
-        for b in 0..D {
-            out[(a, b)] = positive[(a, b)];
-        }
-    }
-    out
-}
-
 /// The updated-Lagrangian formulation of a cloud.
 #[derive(Clone, Debug)]
 pub struct UpdatedLagrangian<const D: usize> {
@@ -102,11 +68,10 @@ pub struct UpdatedLagrangian<const D: usize> {
     deformation: Vec<Tensor<D>>,
     /// `F_i` before it, whose `J_i V⁰_i` are the volumes of the last gradient.
     previous_deformation: Vec<Tensor<D>>,
-    reference_drive: Vec<Point<D>>,
-    /// The pairs of the reference configuration (the hourglass control's).
-    reference_pairs: Neighbours,
-    /// `w_ij` on `reference_pairs`, and `w_ji` at the same place.
-    hourglass_weights: Vec<(f64, f64)>,
+    /// The uniform pressure and its reference vectors `g⁰_k`.
+    uniform_pressure: UniformPressure<D>,
+    /// The hourglass control on the pairs of the reference configuration.
+    hourglass: HourglassControl,
     neighbours: Neighbours,
     reverse: Vec<usize>,
     searched_at: Vec<Point<D>>,
@@ -126,31 +91,6 @@ pub struct UpdatedLagrangian<const D: usize> {
     energy: Vec<f64>,
     /// Neighbour searches so far.
     pub searches: usize,
-    /// `ω_hg` of [`Formulation::hourglass_frequency`], on the reference pairs and gradient.
-    hourglass_frequency: f64,
-    /// The hourglass modulus `G = c_hg μ`.
-    hourglass_modulus: f64,
-}
-
-/// `g_k = V_k Σ_j a_kj − Σ_j V_j a_jk`: the force of a unit uniform pressure through the negative
-/// adjoint of the gradient `a` on `neighbours` (`reverse` pairs, volumes `V`), into `g`.
-fn pressure_vectors<const D: usize>(
-    neighbours: &Neighbours,
-    reverse: &[usize],
-    a: &[Point<D>],
-    volumes: &[f64],
-    g: &mut [Point<D>],
-) {
-    let offsets = neighbours.offsets();
-    g.par_iter_mut().enumerate().for_each(|(k, g)| {
-        let range = offsets[k]..offsets[k + 1];
-        let own: Point<D> = a[range.clone()].iter().sum::<Point<D>>() * volumes[k];
-        *g = neighbours
-            .neighbours(k)
-            .iter()
-            .zip(&reverse[range])
-            .fold(own, |g, (&j, &p)| g - a[p] * volumes[j as usize]);
-    });
 }
 
 /// The gradient rows `a_ij` at positions `x` on `neighbours` with `kernels` and `volumes`, into
@@ -213,9 +153,11 @@ impl<const D: usize> UpdatedLagrangian<D> {
             options,
             deformation: vec![Tensor::<D>::identity(); n],
             previous_deformation: vec![Tensor::<D>::identity(); n],
-            reference_drive: Vec::new(),
-            reference_pairs: neighbours.clone(),
-            hourglass_weights: Vec::new(),
+            uniform_pressure: UniformPressure {
+                pressure: options.uniform_pressure,
+                reference_drive: Vec::new(),
+            },
+            hourglass: HourglassControl::placeholder(options.hourglass * material.mu),
             neighbours,
             reverse,
             kernels: PairKernels {
@@ -231,8 +173,6 @@ impl<const D: usize> UpdatedLagrangian<D> {
             stabilisation_force: vec![Point::<D>::zeros(); n],
             energy: vec![0.0; n],
             searches: 1,
-            hourglass_frequency: 0.0,
-            hourglass_modulus: options.hourglass * material.mu,
         };
         let kernels = PairKernels::new(&formulation.reference, &formulation.neighbours, &kernel);
         let mut a = Vec::new();
@@ -244,57 +184,24 @@ impl<const D: usize> UpdatedLagrangian<D> {
             &formulation.reference_volumes,
             &mut a,
         );
-        formulation.reference_drive = vec![Point::<D>::zeros(); n];
+        formulation.uniform_pressure.reference_drive = vec![Point::<D>::zeros(); n];
         pressure_vectors(
             &formulation.neighbours,
             &formulation.reverse,
             &a,
             &formulation.reference_volumes,
-            &mut formulation.reference_drive,
+            &mut formulation.uniform_pressure.reference_drive,
         );
-        let nb = &formulation.reference_pairs;
-        let (reference, volumes) = (&formulation.reference, &formulation.reference_volumes);
-        let range = |i: usize| nb.offsets()[i]..nb.offsets()[i + 1];
-        let sums: Vec<f64> = (0..n)
-            .map(|i| {
-                nb.neighbours(i)
-                    .iter()
-                    .zip(&kernels.value[range(i)])
-                    .fold(kernels.self_value[i] * volumes[i], |sum, (&j, w)| {
-                        sum + w * volumes[j as usize]
-                    })
-            })
-            .collect();
-        let weights: Vec<f64> = (0..n)
-            .flat_map(|i| {
-                nb.neighbours(i)
-                    .iter()
-                    .zip(&kernels.value[range(i)])
-                    .map(|(&j, w)| {
-                        let j = j as usize;
-                        let distance_squared = (reference[j] - reference[i]).norm_squared();
-                        volumes[i] * volumes[j] * w / (sums[i] * distance_squared)
-                    })
-                    .collect::<Vec<_>>()
-            })
-            .collect();
-        formulation.hourglass_weights = weights
-            .iter()
-            .zip(&formulation.reverse)
-            .map(|(w, &p)| (*w, weights[p]))
-            .collect();
-        if formulation.hourglass_modulus != 0.0 {
-            let nb = &formulation.reference_pairs;
-            formulation.hourglass_frequency = hourglass_frequency(
-                &formulation.reference,
-                &formulation.masses,
-                nb.offsets(),
-                nb.indices(),
-                &a,
-                &weights,
-                formulation.hourglass_modulus,
-            );
-        }
+        formulation.hourglass = HourglassControl::new(
+            formulation.neighbours.clone(),
+            &formulation.reverse,
+            &formulation.reference,
+            &formulation.reference_volumes,
+            &formulation.masses,
+            &kernels,
+            &a,
+            formulation.hourglass.modulus,
+        );
         formulation
     }
 
@@ -354,12 +261,7 @@ impl<const D: usize> Formulation<D> for UpdatedLagrangian<D> {
         let offsets = nb.offsets();
         let material = self.material;
         let (current, reference_volumes) = (&self.deformation, &self.reference_volumes);
-        let (hourglass, pairs, weights, reference) = (
-            self.hourglass_modulus,
-            &self.reference_pairs,
-            &self.hourglass_weights,
-            &self.reference,
-        );
+        let (hourglass, reference) = (&self.hourglass, &self.reference);
         self.updated
             .par_iter_mut()
             .enumerate()
@@ -380,19 +282,8 @@ impl<const D: usize> Formulation<D> for UpdatedLagrangian<D> {
                 }
                 let (density, stress) = material.energy_and_stress(&f);
                 // V_i σ_i = J V⁰ P Fᵀ / J, with the hourglass term −G Σ_j w_ij r_ij ⊗ ΔX_ij Fᵀ.
-                let mut hourglass_conjugate = Tensor::<D>::zeros();
-                let mut hourglass_energy = 0.0;
-                if hourglass != 0.0 {
-                    let range = pairs.offsets()[i]..pairs.offsets()[i + 1];
-                    for (&j, (w, _)) in pairs.neighbours(i).iter().zip(&weights[range]) {
-                        let j = j as usize;
-                        let offset = reference[j] - reference[i];
-                        let r = x[j] - x[i] - f * offset;
-                        let gw = hourglass * w;
-                        hourglass_conjugate += (r * gw) * offset.transpose();
-                        hourglass_energy += gw * r.norm_squared();
-                    }
-                }
+                let (hourglass_conjugate, hourglass_energy) =
+                    hourglass.stress_term(i, x, reference, &f);
                 let conjugate = stress * f.transpose() * reference_volumes[i]
                     - hourglass_conjugate * f.transpose();
                 *updated = (
@@ -402,44 +293,25 @@ impl<const D: usize> Formulation<D> for UpdatedLagrangian<D> {
                 );
             });
         let updated = &self.updated;
-        let pressure = self.options.uniform_pressure;
         pressure_vectors(nb, &self.reverse, a, volumes, &mut self.unit_pressure_force);
-        let drive = (pressure != 0.0).then_some(&self.unit_pressure_force);
-        let (reverse, reference_drive) = (&self.reverse, &self.reference_drive);
-        let artificial = self.options.artificial_stress.map(|(epsilon, n)| {
-            let r: Vec<Tensor<D>> = updated
-                .par_iter()
-                .zip(reference_volumes.par_iter())
-                .map(|((f, conjugate, _), v0)| {
-                    let sigma = conjugate / (determinant(f) * v0);
-                    tensile_part(&sigma) * (-epsilon)
-                })
-                .collect();
-            (r, n, self.kernel.value(self.options.spacing))
+        let reverse = &self.reverse;
+        let (pressure, g) = (&self.uniform_pressure, &self.unit_pressure_force);
+        let pressure = (pressure.pressure != 0.0).then_some(pressure);
+        let artificial = self.options.artificial_stress.map(|coefficients| {
+            let w_h = self.kernel.value(self.options.spacing);
+            ArtificialStress::new(coefficients, updated, reference_volumes, w_h)
         });
-        let stabilised = drive.is_some() || artificial.is_some();
+        let stabilised = pressure.is_some() || artificial.is_some();
         self.stabilisation_force
             .par_iter_mut()
             .enumerate()
             .for_each(|(k, f)| {
                 let mut total = Point::<D>::zeros();
-                if let Some(drive) = drive {
-                    total += (cofactor(&updated[k].0) * reference_drive[k] - drive[k]) * pressure;
+                if let Some(pressure) = pressure {
+                    pressure.add_force(k, &mut total, &updated[k].0, &g[k]);
                 }
-                if let Some((r, n, w_h)) = &artificial {
-                    let volume_k = determinant(&updated[k].0) * reference_volumes[k];
-                    let range = offsets[k]..offsets[k + 1];
-                    for ((&j, w), g) in nb
-                        .neighbours(k)
-                        .iter()
-                        .zip(&kernels.value[range.clone()])
-                        .zip(&kernels.gradient[range])
-                    {
-                        let j = j as usize;
-                        let volume_j = determinant(&updated[j].0) * reference_volumes[j];
-                        let weight = volume_k * volume_j * (w / w_h).powf(*n);
-                        total += (r[k] + r[j]) * g * weight;
-                    }
+                if let Some(artificial) = &artificial {
+                    artificial.add_force(k, &mut total, nb, kernels, updated, reference_volumes);
                 }
                 *f = total;
             });
@@ -454,16 +326,7 @@ impl<const D: usize> Formulation<D> for UpdatedLagrangian<D> {
                 for (&j, &p) in nb.neighbours(k).iter().zip(&reverse[range]) {
                     total -= updated[j as usize].1 * a[p];
                 }
-                if hourglass != 0.0 {
-                    let range = pairs.offsets()[k]..pairs.offsets()[k + 1];
-                    for (&j, (w, w_reverse)) in pairs.neighbours(k).iter().zip(&weights[range]) {
-                        let j = j as usize;
-                        let (dx, offset) = (x[j] - x[k], reference[j] - reference[k]);
-                        total += ((dx - updated[k].0 * offset) * *w
-                            + (dx - updated[j].0 * offset) * *w_reverse)
-                            * hourglass;
-                    }
-                }
+                hourglass.add_force(k, &mut total, x, reference, updated);
                 if stabilised {
                     total += stabilisation_force[k];
                 }
@@ -505,7 +368,7 @@ impl<const D: usize> Formulation<D> for UpdatedLagrangian<D> {
     }
 
     fn hourglass_frequency(&self) -> f64 {
-        self.hourglass_frequency
+        self.hourglass.frequency
     }
 
     fn nonconservative_forces(&self) -> Option<&[Point<D>]> {
@@ -553,26 +416,5 @@ impl<const D: usize> Formulation<D> for UpdatedLagrangian<D> {
         if values.len() < 2 * D * D * self.deformation.len() {
             self.previous_deformation.copy_from_slice(&self.deformation);
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_tensile_part_keeps_the_positive_principal_stresses() {
-        // σ = R diag(3, −2) Rᵀ with R a rotation by 0.3.
-        let (c, s) = (0.3f64.cos(), 0.3f64.sin());
-        let r = Tensor::<2>::new(c, -s, s, c);
-        let sigma = r * Tensor::<2>::new(3.0, 0.0, 0.0, -2.0) * r.transpose();
-        let expected = r * Tensor::<2>::new(3.0, 0.0, 0.0, 0.0) * r.transpose();
-        assert!((tensile_part(&sigma) - expected).norm() < 1e-12);
-        assert_eq!(
-            tensile_part(&(-Tensor::<3>::identity())),
-            Tensor::<3>::zeros()
-        );
-        let tension = Tensor::<3>::identity() * 2.0;
-        assert!((tensile_part(&tension) - tension).norm() < 1e-12);
     }
 }

@@ -1,0 +1,156 @@
+//! Hourglass control, as in the total-Lagrangian formulation and on its fixed pairs (those of
+//! the reference configuration): the stored energy has the extra term
+//! `½ G Σ_i Σ_j w_ij |r_ij|²`, `r_ij = (x_j − x_i) − F_i ΔX_ij` (what the integrated `F_i`
+//! misses of the pair; zero for every affine motion), `ΔX_ij = X_j − X_i`,
+//! `w_ij = V⁰_i V⁰_j W(|ΔX_ij|) / (σ⁰_i |ΔX_ij|²)`, `σ⁰_i = Σ_k V⁰_k W(|ΔX_ik|)` (with `k = i`).
+//! Its `F`-derivative adds `−G Σ_j w_ij r_ij ⊗ ΔX_ij Fᵀ_i` to `V_i σ_i` in the forces above,
+//! its position derivative adds `G Σ_j [w_kj r_kj − w_jk r_jk]` to `f_k`, so the power balance
+//! still holds exactly. Without it the cloud has zero-energy (pairing) modes in which it
+//! stretches while `F` does not, which the tension instability feeds.
+//!
+
+use nodal_core::kernel::PairKernels;
+use nodal_core::neighbours::Neighbours;
+use nodal_core::Point;
+
+use crate::stability::hourglass_frequency;
+use crate::Tensor;
+
+/// The hourglass control of an updated-Lagrangian body.
+#[derive(Clone, Debug)]
+pub(super) struct HourglassControl {
+    /// The pairs of the reference configuration.
+    pairs: Neighbours,
+    /// `w_ij` on `pairs`, and `w_ji` at the same place.
+    weights: Vec<(f64, f64)>,
+    /// `G = c_hg μ` (0: no control).
+    pub modulus: f64,
+    /// `ω_hg` of [`Formulation::hourglass_frequency`](crate::Formulation::hourglass_frequency),
+    /// on the reference pairs and gradient (0 without the control).
+    pub frequency: f64,
+}
+
+impl HourglassControl {
+    /// A control of modulus `G` with no pairs yet ([`new`](Self::new) gives them).
+    pub fn placeholder(modulus: f64) -> Self {
+        Self {
+            pairs: Neighbours::default(),
+            weights: Vec::new(),
+            modulus,
+            frequency: 0.0,
+        }
+    }
+
+    /// The control of modulus `G` on the reference `pairs` (their `reverse` pairs) of particles
+    /// at `reference` with volumes `V⁰_i`, masses, the pair kernels and the gradient `a` of the
+    /// reference configuration.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new<const D: usize>(
+        pairs: Neighbours,
+        reverse: &[usize],
+        reference: &[Point<D>],
+        volumes: &[f64],
+        masses: &[f64],
+        kernels: &PairKernels<D>,
+        a: &[Point<D>],
+        modulus: f64,
+    ) -> Self {
+        let n = reference.len();
+        let nb = &pairs;
+        let range = |i: usize| nb.offsets()[i]..nb.offsets()[i + 1];
+        let sums: Vec<f64> = (0..n)
+            .map(|i| {
+                nb.neighbours(i)
+                    .iter()
+                    .zip(&kernels.value[range(i)])
+                    .fold(kernels.self_value[i] * volumes[i], |sum, (&j, w)| {
+                        sum + w * volumes[j as usize]
+                    })
+            })
+            .collect();
+        let weights: Vec<f64> = (0..n)
+            .flat_map(|i| {
+                nb.neighbours(i)
+                    .iter()
+                    .zip(&kernels.value[range(i)])
+                    .map(|(&j, w)| {
+                        let j = j as usize;
+                        let distance_squared = (reference[j] - reference[i]).norm_squared();
+                        volumes[i] * volumes[j] * w / (sums[i] * distance_squared)
+                    })
+                    .collect::<Vec<_>>()
+            })
+            .collect();
+        let frequency = if modulus != 0.0 {
+            hourglass_frequency(
+                reference,
+                masses,
+                pairs.offsets(),
+                pairs.indices(),
+                a,
+                &weights,
+                modulus,
+            )
+        } else {
+            0.0
+        };
+        Self {
+            weights: weights
+                .iter()
+                .zip(reverse)
+                .map(|(w, &p)| (*w, weights[p]))
+                .collect(),
+            pairs,
+            modulus,
+            frequency,
+        }
+    }
+
+    /// `(−G Σ_j w_ij r_ij ⊗ ΔX_ij, G Σ_j w_ij |r_ij|²)` of particle `i` at positions `x` with
+    /// `F_i = f`: the term added to `V_i σ_i` (before `Fᵀ_i`) and twice its stored energy.
+    pub fn stress_term<const D: usize>(
+        &self,
+        i: usize,
+        x: &[Point<D>],
+        reference: &[Point<D>],
+        f: &Tensor<D>,
+    ) -> (Tensor<D>, f64) {
+        let mut conjugate = Tensor::<D>::zeros();
+        let mut energy = 0.0;
+        if self.modulus != 0.0 {
+            let range = self.pairs.offsets()[i]..self.pairs.offsets()[i + 1];
+            for (&j, (w, _)) in self.pairs.neighbours(i).iter().zip(&self.weights[range]) {
+                let j = j as usize;
+                let offset = reference[j] - reference[i];
+                let r = x[j] - x[i] - f * offset;
+                let gw = self.modulus * w;
+                conjugate += (r * gw) * offset.transpose();
+                energy += gw * r.norm_squared();
+            }
+        }
+        (conjugate, energy)
+    }
+
+    /// Adds `G Σ_j [w_kj r_kj − w_jk r_jk]` to `total`, the force on particle `k` at positions
+    /// `x` with the updated `F_j` in `updated`.
+    pub fn add_force<const D: usize>(
+        &self,
+        k: usize,
+        total: &mut Point<D>,
+        x: &[Point<D>],
+        reference: &[Point<D>],
+        updated: &[(Tensor<D>, Tensor<D>, f64)],
+    ) {
+        if self.modulus == 0.0 {
+            return;
+        }
+        let range = self.pairs.offsets()[k]..self.pairs.offsets()[k + 1];
+        for (&j, (w, w_reverse)) in self.pairs.neighbours(k).iter().zip(&self.weights[range]) {
+            let j = j as usize;
+            let (dx, offset) = (x[j] - x[k], reference[j] - reference[k]);
+            *total += ((dx - updated[k].0 * offset) * *w
+                + (dx - updated[j].0 * offset) * *w_reverse)
+                * self.modulus;
+        }
+    }
+}
