@@ -4,6 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use nodal_core::cloud::{BoundaryMode, CloudError, CloudSpec, Layout};
+use nodal_core::discretise::SpecConflict;
 use nodal_core::expression::Expression;
 use nodal_core::geometry::Crack;
 use nodal_core::kernel::KernelKind;
@@ -347,27 +348,6 @@ fn operator_settings(case: &CaseFile) -> Result<OperatorSettings, InputError> {
         GradientName::Mls => GradientKind::Mls,
         GradientName::Volume => GradientKind::Volume,
     };
-    if gradient == GradientKind::Volume && correction != CorrectionName::None {
-        return Err(InputError::key(
-            "operators.correction",
-            "the volume gradient is compatible by construction: use \"none\"",
-        ));
-    }
-    if o.volumes == VolumesName::Integrated && case.cloud.grading.is_some() {
-        return Err(InputError::key(
-            "operators.volumes",
-            "\"integrated\" volumes need one kernel support: remove cloud.grading",
-        ));
-    }
-    if correction != CorrectionName::None && !gradient.is_linearly_consistent() {
-        return Err(InputError::key(
-            "operators.correction",
-            format!(
-                "the correction makes a linearly consistent gradient compatible; operators.gradient = {:?} is not linearly consistent (use \"rsph1\" or \"mls\")",
-                gradient.name()
-            ),
-        ));
-    }
     if !(o.correction_tolerance.is_finite() && o.correction_tolerance > 0.0) {
         return Err(InputError::key(
             "operators.correction_tolerance",
@@ -379,7 +359,7 @@ fn operator_settings(case: &CaseFile) -> Result<OperatorSettings, InputError> {
         cells_per_spacing: bounded("operators.integration_cells", o.integration_cells, 1, 32)?,
         order: bounded("operators.integration_order", o.integration_order, 1, 12)?,
     };
-    Ok(OperatorSettings {
+    let settings = OperatorSettings {
         gradient,
         volumes: o.volumes,
         integration,
@@ -388,7 +368,19 @@ fn operator_settings(case: &CaseFile) -> Result<OperatorSettings, InputError> {
         voronoi_samples,
         embedded_boundary: o.embedded_boundary,
         cracks: super::settings_crack::cracks(case)?,
-    })
+    };
+    // The library's own rules, named by the key that chose them.
+    settings
+        .spec(SearchMethod::default())
+        .check(case.cloud.grading.is_some())
+        .map_err(|conflict| {
+            let key = match conflict {
+                SpecConflict::IntegratedVolumesGraded => "operators.volumes",
+                _ => "operators.correction",
+            };
+            InputError::key(key, conflict)
+        })?;
+    Ok(settings)
 }
 
 /// `value` of `key` as a count in `[low, high]`.

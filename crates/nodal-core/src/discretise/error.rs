@@ -38,4 +38,8 @@ pub enum DiscretiseError {
     /// A combination this version does not offer.
     #[error("{0}")]
     Unsupported(&'static str),
+    /// A combination of choices refused whatever the cloud
+    /// ([`DiscretisationSpec::check`](super::DiscretisationSpec::check)).
+    #[error("{0}")]
+    Conflict(#[from] super::SpecConflict),
 }

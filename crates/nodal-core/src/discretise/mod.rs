@@ -85,6 +85,46 @@ pub struct DiscretisationSpec {
     pub cracks: Vec<Crack>,
 }
 
+/// A combination of choices that [`discretise`] refuses whatever the cloud.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum SpecConflict {
+    /// A correction of the volume gradient.
+    #[error("the volume gradient is compatible by construction: no correction applies")]
+    CorrectedVolumeGradient,
+    /// A correction of a gradient that is not linearly consistent.
+    #[error(
+        "the correction makes a linearly consistent gradient compatible: use \"rsph1\" or \"mls\""
+    )]
+    CorrectionNeedsLinearConsistency,
+    /// Partition-of-unity volumes on a graded cloud.
+    #[error("partition-of-unity volumes need one support: the cloud is graded")]
+    IntegratedVolumesGraded,
+}
+
+impl DiscretisationSpec {
+    /// The combinations refused whatever the cloud (`graded`: the cloud has per-node spacings):
+    /// a correction of the volume gradient (compatible by construction), a correction of a
+    /// gradient that is not linearly consistent, and partition-of-unity volumes on a graded
+    /// cloud (they need one support). [`discretise`] checks them too; a front end may call this
+    /// first, before any cloud is built.
+    ///
+    /// # Errors
+    /// The [`SpecConflict`] (which [`discretise`] reports as [`DiscretiseError::Conflict`]).
+    pub fn check(&self, graded: bool) -> Result<(), SpecConflict> {
+        if self.gradient == GradientKind::Volume && self.correction != CorrectionChoice::None {
+            return Err(SpecConflict::CorrectedVolumeGradient);
+        }
+        if self.correction != CorrectionChoice::None && !self.gradient.is_linearly_consistent() {
+            return Err(SpecConflict::CorrectionNeedsLinearConsistency);
+        }
+        if matches!(self.volumes, VolumeChoice::Integrated(_)) && graded {
+            return Err(SpecConflict::IntegratedVolumesGraded);
+        }
+        Ok(())
+    }
+}
+
 /// What a correction cost.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CorrectionReport {
@@ -267,17 +307,7 @@ fn check_supported<const D: usize>(
             "cracks need boundary terms at nodes: embedded boundary points do not see crack faces",
         ));
     }
-    if integrated_volumes && cloud.node_spacing.is_some() {
-        return Err(DiscretiseError::Unsupported(
-            "partition-of-unity volumes need one support: the cloud is graded",
-        ));
-    }
-    if spec.gradient == GradientKind::Volume && spec.correction != CorrectionChoice::None {
-        return Err(DiscretiseError::Unsupported(
-            "the volume gradient is compatible by construction: no correction applies",
-        ));
-    }
-    Ok(())
+    Ok(spec.check(cloud.node_spacing.is_some())?)
 }
 
 /// `W_ij`, `∇W_ij` of `kernel` on `neighbours`: one support, or `H_i = H scales[i]`.
