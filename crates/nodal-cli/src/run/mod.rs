@@ -93,15 +93,21 @@ impl Job<'_> {
         study: Option<Study>,
         timings: Metrics,
     ) -> Summary {
-        summary(
-            self.case,
-            self.settings,
+        let (case, settings) = (self.case, self.settings);
+        Summary {
+            program: "nodal",
+            version: env!("CARGO_PKG_VERSION"),
+            case: settings.name.clone(),
+            description: case.case.description.clone(),
+            problem: settings.problem.name().to_string(),
+            dimension: settings.dimension,
             nodes,
             spacing,
+            threads: rayon::current_num_threads(),
             metrics,
             study,
             timings,
-        )
+        }
     }
 }
 
@@ -142,31 +148,6 @@ where
 fn lap(timings: &mut Metrics, stage: &str, clock: &mut Instant) {
     *timings.entry(stage.to_string()).or_insert(0.0) += clock.elapsed().as_secs_f64();
     *clock = Instant::now();
-}
-
-fn summary(
-    case: &CaseFile,
-    settings: &Settings,
-    nodes: usize,
-    spacing: f64,
-    metrics: Metrics,
-    study: Option<Study>,
-    timings: Metrics,
-) -> Summary {
-    Summary {
-        program: "nodal",
-        version: env!("CARGO_PKG_VERSION"),
-        case: settings.name.clone(),
-        description: case.case.description.clone(),
-        problem: settings.problem.name().to_string(),
-        dimension: settings.dimension,
-        nodes,
-        spacing,
-        threads: rayon::current_num_threads(),
-        metrics,
-        study,
-        timings,
-    }
 }
 
 /// Path helper for tests and tools: the `summary.json` of an output directory.

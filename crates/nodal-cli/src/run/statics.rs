@@ -155,45 +155,35 @@ where
     Dim<D>: VoronoiCellsIn<D>,
 {
     let settings = job.settings;
+    let domain = || geometry.domain.as_deref().expect("checked by Settings");
+    let spec = settings.cloud_spec(cloud.spacing);
     Ok(match settings.problem {
         Problem::Cloud => cloud::evaluate(cloud, kernel, settings.search)?,
-        Problem::Operators => {
-            let domain = geometry.domain.as_deref().expect("checked by Settings");
-            let spec = settings.cloud_spec(cloud.spacing);
-            operators::evaluate(
-                cloud,
-                spec.as_ref(),
-                kernel,
-                domain,
-                &settings.operators,
-                settings.search,
-            )?
-        }
-        Problem::Diffusion => {
-            let domain = geometry.domain.as_deref().expect("checked by Settings");
-            let spec = settings.cloud_spec(cloud.spacing);
-            diffusion::evaluate(
-                cloud,
-                spec.as_ref(),
-                kernel,
-                domain,
-                &geometry.regions,
-                settings,
-            )?
-        }
-        Problem::Elasticity => {
-            let domain = geometry.domain.as_deref().expect("checked by Settings");
-            let spec = settings.cloud_spec(cloud.spacing);
-            elasticity::evaluate(
-                cloud,
-                spec.as_ref(),
-                kernel,
-                domain,
-                &geometry.regions,
-                regions,
-                settings,
-            )?
-        }
+        Problem::Operators => operators::evaluate(
+            cloud,
+            spec.as_ref(),
+            kernel,
+            domain(),
+            &settings.operators,
+            settings.search,
+        )?,
+        Problem::Diffusion => diffusion::evaluate(
+            cloud,
+            spec.as_ref(),
+            kernel,
+            domain(),
+            &geometry.regions,
+            settings,
+        )?,
+        Problem::Elasticity => elasticity::evaluate(
+            cloud,
+            spec.as_ref(),
+            kernel,
+            domain(),
+            &geometry.regions,
+            regions,
+            settings,
+        )?,
         other => unreachable!("problem {other:?} is rejected by Settings"),
     })
 }
