@@ -4,16 +4,15 @@
 #![allow(dead_code)]
 
 use nodal_core::cloud::{generate, BoundaryMode, CloudSpec, Layout};
+use nodal_core::correction::{correct_exact, correct_exact_embedded};
 use nodal_core::embedded::{
-    correct_exact_embedded, embedded_compatibility_vectors, lattice_outside_sites, matrix_volumes,
-    BoundaryPoints,
+    embedded_compatibility_vectors, lattice_outside_sites, matrix_volumes, BoundaryPoints,
 };
 use nodal_core::geometry::{Ball, Cuboid, Sdf, Shape, Union};
 use nodal_core::kernel::{Kernel, KernelKind};
 use nodal_core::neighbours::{find_neighbours, Bodies, Neighbours, SearchMethod};
 use nodal_core::operator::{
-    build_gradient, compatibility_vectors, correct_exact, reverse_pairs, Gradient, GradientKind,
-    PairKernels,
+    build_gradient, compatibility_vectors, reverse_pairs, Gradient, GradientKind, PairKernels,
 };
 use nodal_core::volume::{node_boundary_terms, Dim, VolumeError, VoronoiCells, VoronoiCellsIn};
 use nodal_core::Point;
