@@ -5,6 +5,7 @@ use std::path::PathBuf;
 use clap::{Args, Parser, Subcommand};
 
 use crate::case::Override;
+use crate::io::plot::{FrameChoice, PlotOptions};
 use crate::run::DEFAULT_MAX_NODES;
 
 const EXAMPLES: &str = "\
@@ -15,6 +16,7 @@ Examples:
   nodal check cases/cloud_box_3d.toml --set cloud.layout=poisson_disk
   nodal run cases/cloud_box_3d.toml --threads 1 -q
   nodal run --restart out/oscillating_plate --set dynamics.end_time=2.0
+  nodal plot out/oscillating_plate --frame peak --out plate.png
 
 Results go to output.directory (default out/<case.name>): <name>.pvd (open it in ParaView),
 one .vtp frame per run (dynamics: per output time, with energy.csv, probes.csv and
@@ -41,14 +43,33 @@ pub struct Cli {
     pub threads: Option<u16>,
 }
 
-/// `nodal run` or `nodal check`.
+/// `nodal run`, `nodal check` or `nodal plot`.
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Run a case and write its results.
     Run(CaseArgs),
     /// Validate a case (and build its clouds) without writing anything.
     Check(CaseArgs),
+    /// Draw a frame of an output directory as a PNG (and the energies of a dynamics run).
+    #[command(alias = "render", after_help = PLOT_HELP)]
+    Plot(PlotArgs),
 }
+
+const PLOT_HELP: &str = "\
+The frame's particles are drawn at their positions (2D: x-y; 3D: the two axes of largest extent,
+nearer particles over farther ones) on axes of equal scale, coloured by the field (viridis),
+with a colour bar spanning the field's range over the frame. With DIR/energy.csv (a dynamics
+run) a second panel shows the kinetic, stored and total energy and the external work against
+time, with the time of the frame marked.
+
+Examples:
+  nodal plot out/oscillating_plate
+  nodal plot out/oscillating_plate --frame peak --out plate.png
+  nodal plot out/oscillating_plate --field displacement.y --frame 10 --no-energy
+  nodal plot out/cloud_square --field shepard_sum
+
+Exit status: 0 success, 2 bad input (a missing DIR, no .pvd in it, an unknown field or frame;
+the message names it), 1 any other failure.";
 
 /// Arguments shared by `run` and `check`.
 #[derive(Debug, Args)]
@@ -71,4 +92,39 @@ pub struct CaseArgs {
     /// Refuse a run whose node count (estimated before anything is allocated) exceeds N.
     #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_NODES)]
     pub max_nodes: usize,
+}
+
+/// Arguments of `plot`.
+#[derive(Debug, Args)]
+pub struct PlotArgs {
+    /// Output directory of `nodal run` (with its .pvd series).
+    #[arg(value_name = "DIR")]
+    pub directory: PathBuf,
+    /// The PNG to write [default: DIR/<case>.png]; its folder is created.
+    #[arg(long, value_name = "FILE.png")]
+    pub out: Option<PathBuf>,
+    /// Point field to colour by: a name (a vector gives its magnitude) or NAME.x, .y, .z
+    /// [default: von_mises, else displacement, else the first scalar].
+    #[arg(long, value_name = "NAME")]
+    pub field: Option<String>,
+    /// Frame to draw: K (from 0, as the frame files are numbered), last, or peak (the frame
+    /// of largest displacement).
+    #[arg(long, value_name = "K|last|peak", default_value_t = FrameChoice::Last)]
+    pub frame: FrameChoice,
+    /// Leave out the energy panel of a dynamics run.
+    #[arg(long)]
+    pub no_energy: bool,
+}
+
+impl PlotArgs {
+    /// The options of [`crate::io::plot::plot`].
+    pub fn options(&self) -> PlotOptions {
+        PlotOptions {
+            directory: self.directory.clone(),
+            out: self.out.clone(),
+            field: self.field.clone(),
+            frame: self.frame,
+            energy: !self.no_energy,
+        }
+    }
 }

@@ -48,6 +48,7 @@ pub fn main() -> ExitCode {
     let (args, write) = match cli.command {
         Command::Run(args) => (args, true),
         Command::Check(args) => (args, false),
+        Command::Plot(args) => return plot(&args.options(), verbosity),
     };
     let case = match (&args.case, &args.restart) {
         (Some(case), _) => case.clone(),
@@ -71,6 +72,22 @@ pub fn main() -> ExitCode {
                     options.case.display(),
                     outcome.summary.nodes
                 );
+            }
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("nodal: error: {e:#}");
+            ExitCode::from(error::exit_status(&e))
+        }
+    }
+}
+
+/// `nodal plot`: draws, says what was written, maps an error to its exit status.
+fn plot(options: &io::plot::PlotOptions, verbosity: Verbosity) -> ExitCode {
+    match io::plot::plot(options) {
+        Ok(report) => {
+            if verbosity > Verbosity::Quiet {
+                eprintln!("nodal: {report}");
             }
             ExitCode::SUCCESS
         }

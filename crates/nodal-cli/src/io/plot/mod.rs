@@ -4,9 +4,15 @@
 //! the system is needed.
 //!
 //! - [`convergence`]: `convergence.png` of a study, error measures against the spacing;
-//! - [`ticks`]: axis ticks and labels.
+//! - [`command`]: `nodal plot`, a frame of an output directory as coloured particles, with the
+//!   energy history of a dynamics run ([`frame`], [`energy`], read back by [`read`]).
 
+pub mod colour;
+pub mod command;
 pub mod convergence;
+pub mod energy;
+pub mod frame;
+pub mod read;
 pub mod ticks;
 
 use std::sync::OnceLock;
@@ -14,6 +20,7 @@ use std::sync::OnceLock;
 use anyhow::anyhow;
 use plotters::style::{register_font, FontStyle, RGBColor};
 
+pub use command::{plot, FrameChoice, PlotOptions, PlotReport};
 pub use convergence::{write_convergence_png, ConvergenceSeries, HEIGHT, WIDTH};
 
 /// The family the embedded font is registered under: plotters' default, so every text uses it.

@@ -1,4 +1,7 @@
-//! Axis ticks and their labels: log axes (decades, 1-2-5, …) for the convergence plot.
+//! Axis ticks and their labels: log axes (decades, 1-2-5, …) for the convergence plot and linear
+//! axes with a common power of ten (`×10⁻³` in the axis name) for frames and energies.
+
+use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint, Ranged};
 
 /// Whether `v` is finite and above zero.
 pub(crate) fn positive(v: f64) -> bool {
@@ -126,6 +129,111 @@ pub(crate) fn tick_label(v: f64, decimal: bool) -> String {
     }
 }
 
+/// Labelled ticks of a linear axis over `[lo, hi]`: multiples of a step of 1, 2 or 5 times a
+/// power of ten, about `target` of them (at least two on a non-empty range), with the step.
+pub(crate) fn linear_ticks(lo: f64, hi: f64, target: usize) -> (Vec<f64>, f64) {
+    let span = hi - lo;
+    if !(span.is_finite() && span > 0.0) {
+        return (vec![lo], 1.0);
+    }
+    let rough = span / target.max(1) as f64;
+    let power = 10f64.powf((rough.log10() + 1e-9).floor());
+    let step = [1.0, 2.0, 5.0, 10.0]
+        .into_iter()
+        .map(|m| m * power)
+        .find(|&s| s >= rough)
+        .unwrap_or(10.0 * power);
+    let first = (lo / step - 1e-9).ceil() as i64;
+    let last = (hi / step + 1e-9).floor() as i64;
+    let ticks = (first..=last)
+        .map(|k| {
+            let v = k as f64 * step;
+            if v.abs() < 1e-12 * step {
+                0.0
+            } else {
+                v
+            }
+        })
+        .collect();
+    (ticks, step)
+}
+
+/// The power of ten an axis reaching `max_abs` is labelled in: 0 for values from 0.01 to
+/// 10 000, else the exponent of `max_abs` (so the labels read 0 … 9.9).
+pub(crate) fn axis_exponent(max_abs: f64) -> i32 {
+    if !(max_abs.is_finite() && max_abs > 0.0) || (1e-2..1e4).contains(&max_abs) {
+        0
+    } else {
+        max_abs.log10().floor() as i32
+    }
+}
+
+/// ` (×10⁻³)` for the name of an axis labelled in units of `10^exponent`, empty for 0.
+pub(crate) fn exponent_suffix(exponent: i32) -> String {
+    if exponent == 0 {
+        String::new()
+    } else {
+        format!(" (×10{})", superscript(exponent))
+    }
+}
+
+/// Label of the linear tick `v` on an axis of tick `step` labelled in units of
+/// `10^exponent`: as many decimals as the step needs, a minus sign (not a hyphen), `-0` shown
+/// as `0`.
+pub(crate) fn linear_label(v: f64, step: f64, exponent: i32) -> String {
+    let scale = 10f64.powi(-exponent);
+    let decimals = (-((step * scale).log10() + 1e-9).floor()).max(0.0) as usize;
+    let text = format!("{:.decimals$}", v * scale);
+    match text.strip_prefix('-') {
+        Some(digits) if digits.chars().all(|c| c == '0' || c == '.') => digits.to_string(),
+        Some(digits) => format!("−{digits}"),
+        None => text,
+    }
+}
+
+/// A linear axis over `[lo, hi]` labelled at `ticks` (no light lines), for charts that format
+/// their own labels.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct LinearAxis {
+    lo: f64,
+    hi: f64,
+    ticks: Vec<f64>,
+}
+
+impl LinearAxis {
+    /// The axis over `[lo, hi]` with about `target` round ticks; also their step.
+    pub(crate) fn new(lo: f64, hi: f64, target: usize) -> (Self, f64) {
+        let (ticks, step) = linear_ticks(lo, hi, target);
+        (Self { lo, hi, ticks }, step)
+    }
+}
+
+impl Ranged for LinearAxis {
+    type FormatOption = DefaultFormatting;
+    type ValueType = f64;
+
+    fn map(&self, v: &f64, limit: (i32, i32)) -> i32 {
+        let span = self.hi - self.lo;
+        if span == 0.0 || !span.is_finite() {
+            return (limit.0 + limit.1) / 2;
+        }
+        let t = ((v - self.lo) / span).clamp(-1e3, 1e3);
+        limit.0 + (f64::from(limit.1 - limit.0) * t).round() as i32
+    }
+
+    fn key_points<Hint: KeyPointHint>(&self, hint: Hint) -> Vec<f64> {
+        if hint.weight().allow_light_points() {
+            Vec::new()
+        } else {
+            self.ticks.clone()
+        }
+    }
+
+    fn range(&self) -> std::ops::Range<f64> {
+        self.lo..self.hi
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -172,5 +280,37 @@ mod tests {
         let (lo, hi) = log_range([0.5].into_iter());
         assert!(lo < 0.5 && hi > 0.5);
         assert_eq!(log_range(std::iter::empty()), (0.1, 1.0));
+    }
+
+    #[test]
+    fn linear_ticks_are_round_and_inside() {
+        let (ticks, step) = linear_ticks(-0.013, 0.118, 6);
+        assert_eq!(step, 0.05);
+        assert_eq!(ticks.len(), 3);
+        for (t, want) in ticks.iter().zip([0.0, 0.05, 0.1]) {
+            assert!((t - want).abs() < 1e-15, "{ticks:?}");
+        }
+        let (ticks, step) = linear_ticks(-0.013, 0.118, 14);
+        assert_eq!(step, 0.01);
+        assert_eq!(ticks.len(), 13);
+        assert!(ticks.iter().all(|&t| (-0.013..=0.118).contains(&t)));
+        let (ticks, step) = linear_ticks(0.0, 41_234.0, 5);
+        assert_eq!(step, 10_000.0);
+        assert_eq!(ticks, vec![0.0, 1e4, 2e4, 3e4, 4e4]);
+        assert_eq!(linear_ticks(1.0, 1.0, 5).0, vec![1.0]);
+    }
+
+    #[test]
+    fn linear_labels_share_a_power_of_ten() {
+        assert_eq!(axis_exponent(0.5), 0);
+        assert_eq!(axis_exponent(41_234.0), 4);
+        assert_eq!(axis_exponent(3.2e-3), -3);
+        assert_eq!(exponent_suffix(4), " (×10⁴)");
+        assert_eq!(exponent_suffix(0), "");
+        assert_eq!(linear_label(2e4, 1e4, 4), "2");
+        assert_eq!(linear_label(2.5e4, 5e3, 4), "2.5");
+        assert_eq!(linear_label(0.06, 0.02, 0), "0.06");
+        assert_eq!(linear_label(-1e-17, 0.02, 0), "0.00");
+        assert_eq!(linear_label(-0.04, 0.02, 0), "−0.04");
     }
 }
