@@ -1,6 +1,6 @@
 //! Explicit dynamics through the library alone (no case file): the oscillating plate of Gray,
 //! Monaghan & Swift (2001) at small amplitude, clamped at `x < 0` and released in its first
-//! bending mode, stepped to `t = 0.6 s` with a VTK frame every 0.02 s. The period read by a probe
+//! bending mode, stepped to `t = 1 s` (almost four periods) with a VTK frame every 0.02 s. The period read by a probe
 //! at the tip is checked against linear thin-plate theory, `T = 2π/ω`,
 //! `ω² = E H² k⁴ / (12 ρ (1 − ν²))`, `kL = 1.875`.
 //!
@@ -54,9 +54,9 @@ fn main() -> ExitCode {
         ..OscillatingPlate::default()
     };
     let (cloud, disc, kernel) = plate.discretise().expect("the plate's cloud");
-    let end_time = 0.6;
+    let end_time = 1.0;
     let mut problem = plate.problem(&cloud, end_time);
-    problem.schedule.frames = 30;
+    problem.schedule.frames = 50;
     let mut run = problem.start(&cloud, &disc, &kernel).expect("a run");
     if let Err(e) = std::fs::create_dir_all(&directory) {
         eprintln!("cannot create {}: {e}", directory.display());
