@@ -7,14 +7,14 @@ use std::f64::consts::PI;
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
-use nodal::core::cloud::{generate, BoundaryMode, CloudSpec, Layout};
+use nodal::core::cloud::{generate, BoundaryMode, CloudSpec, Layout, PointCloud};
 use nodal::core::discretise::{
-    discretise, BoundaryChoice, BoundaryModel, CorrectionChoice, DiscretisationSpec, VolumeChoice,
+    discretise, BoundaryChoice, CorrectionChoice, DiscretisationSpec, VolumeChoice,
 };
 use nodal::core::geometry::Cuboid;
 use nodal::core::kernel::{Kernel, KernelKind};
-use nodal::core::neighbours::{Neighbours, SearchMethod};
-use nodal::core::operator::{Gradient, GradientKind};
+use nodal::core::neighbours::SearchMethod;
+use nodal::core::operator::GradientKind;
 use nodal::core::Point;
 use nodal::elliptic::{
     solve_system, BoundarySamples, Diffusion, DirichletMethod, Discretisation, LinearSolver,
@@ -23,12 +23,9 @@ use nodal::elliptic::{
 
 /// The operators of one cloud.
 struct Setup {
-    points: Vec<Point<2>>,
-    neighbours: Neighbours,
-    volumes: Vec<f64>,
-    gradient: Gradient<2>,
+    cloud: PointCloud<2>,
+    operators: nodal::core::discretise::Discretisation<2>,
     boundary: BoundarySamples<2>,
-    spacing: f64,
     conditions: Vec<ScalarCondition>,
     source: Vec<f64>,
 }
@@ -58,11 +55,8 @@ impl Setup {
             cracks: Vec::new(),
         };
         let d = discretise(&cloud, Some(&spec), &kernel, &domain, &operators).unwrap();
-        let BoundaryModel::Nodes(terms) = &d.boundary else {
-            unreachable!("a fitted cloud carries its boundary terms at nodes")
-        };
-        let boundary = BoundarySamples::at_nodes(&cloud.points, &terms.terms);
-        let points = cloud.points;
+        let boundary =
+            BoundarySamples::from_core(&cloud, &d, &kernel, &domain, &operators).unwrap();
         let conditions = boundary
             .position
             .iter()
@@ -74,29 +68,18 @@ impl Setup {
                 }
             })
             .collect();
-        let source = points.iter().map(|x| (PI * x[0]).sin()).collect();
+        let source = cloud.points.iter().map(|x| (PI * x[0]).sin()).collect();
         Self {
-            points,
-            neighbours: d.neighbours,
-            volumes: d.volumes,
-            gradient: d.gradient,
+            cloud,
+            operators: d,
             boundary,
-            spacing: h,
             conditions,
             source,
         }
     }
 
     fn disc(&self) -> Discretisation<'_, 2> {
-        Discretisation {
-            points: &self.points,
-            neighbours: &self.neighbours,
-            volumes: &self.volumes,
-            gradient: &self.gradient,
-            boundary: &self.boundary,
-            spacing: self.spacing,
-            node_spacing: None,
-        }
+        Discretisation::from_core(&self.cloud, &self.operators, &self.boundary)
     }
 
     fn problem(&self) -> Diffusion<'_> {
@@ -117,14 +100,14 @@ fn bench(c: &mut Criterion) {
         .measurement_time(Duration::from_secs(10));
     for nodes in [1e4, 1e5] {
         let setup = Setup::new(nodes);
-        let n = setup.points.len();
+        let n = setup.cloud.len();
         group.throughput(Throughput::Elements(n as u64));
         let disc = setup.disc();
         let problem = setup.problem();
         group.bench_with_input(BenchmarkId::new("pattern", n), &n, |b, _| {
-            b.iter(|| Pattern::two_ring(&setup.neighbours))
+            b.iter(|| Pattern::two_ring(disc.neighbours))
         });
-        let pattern = Pattern::two_ring(&setup.neighbours);
+        let pattern = Pattern::two_ring(disc.neighbours);
         group.bench_with_input(BenchmarkId::new("assembly", n), &n, |b, _| {
             b.iter(|| problem.assemble(&disc, &pattern).unwrap())
         });

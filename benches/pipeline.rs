@@ -1,7 +1,7 @@
 //! The whole static pipeline of the 2D Poisson benchmark (`cases/bench/poisson_2d.toml`): cloud
 //! generation (fitted, ±25 % jittered unit square) → `discretise` (neighbours, Wendland C2
-//! `H = 2.6 h`, Voronoi volumes, RSPH1, exact correction) → `Diffusion::solve` (2-ring pattern,
-//! assembly, sparse Cholesky) for `u = sin(πx)eʸ + xy`, Dirichlet on x = 0, Neumann elsewhere,
+//! `H = 2.6 h`, Voronoi volumes, RSPH1, exact correction) → `nodal_elliptic::solve` of
+//! `Diffusion` (2-ring pattern, assembly, sparse Cholesky) for `u = sin(πx)eʸ + xy`, Dirichlet on x = 0, Neumann elsewhere,
 //! at about 1e4 and 1e5 nodes. Run with `cargo bench --bench pipeline` (~5 min: one 1e5
 //! iteration takes about 10 s on 2 cores). The relative L2 error of one run per size is printed
 //! first, so that a faster pipeline that became less accurate shows.
@@ -12,7 +12,7 @@ use std::time::Duration;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use nodal::core::cloud::{generate, BoundaryMode, CloudSpec, Layout};
 use nodal::core::discretise::{
-    discretise, BoundaryChoice, BoundaryModel, CorrectionChoice, DiscretisationSpec, VolumeChoice,
+    discretise, BoundaryChoice, CorrectionChoice, DiscretisationSpec, VolumeChoice,
 };
 use nodal::core::geometry::Cuboid;
 use nodal::core::kernel::{Kernel, KernelKind};
@@ -21,7 +21,8 @@ use nodal::core::operator::GradientKind;
 use nodal::core::Point;
 use nodal::elliptic::norms::relative_l2;
 use nodal::elliptic::{
-    BoundarySamples, Diffusion, DirichletMethod, Discretisation, LinearSolver, ScalarCondition,
+    solve, BoundarySamples, Diffusion, DirichletMethod, Discretisation, LinearSolver,
+    ScalarCondition,
 };
 
 fn exact(x: &Point<2>) -> f64 {
@@ -59,10 +60,7 @@ fn pipeline(h: f64) -> f64 {
         cracks: Vec::new(),
     };
     let d = discretise(&cloud, Some(&lattice), &kernel, &domain, &spec).unwrap();
-    let BoundaryModel::Nodes(terms) = &d.boundary else {
-        unreachable!("a fitted cloud carries its boundary terms at nodes")
-    };
-    let samples = BoundarySamples::at_nodes(&cloud.points, &terms.terms);
+    let samples = BoundarySamples::from_core(&cloud, &d, &kernel, &domain, &spec).unwrap();
     let conditions: Vec<ScalarCondition> = samples
         .position
         .iter()
@@ -80,22 +78,14 @@ fn pipeline(h: f64) -> f64 {
         .iter()
         .map(|x| (PI * PI - 1.0) * (PI * x[0]).sin() * x[1].exp())
         .collect();
-    let disc = Discretisation {
-        points: &cloud.points,
-        neighbours: &d.neighbours,
-        volumes: &d.volumes,
-        gradient: &d.gradient,
-        boundary: &samples,
-        spacing: h,
-        node_spacing: None,
-    };
+    let disc = Discretisation::from_core(&cloud, &d, &samples);
     let problem = Diffusion {
         conductivity: 1.0,
         source: &source,
         conditions: &conditions,
         dirichlet: DirichletMethod::Strong,
     };
-    let solution = problem.solve(&disc, LinearSolver::Cholesky).unwrap();
+    let solution = solve(&problem, &disc, LinearSolver::Cholesky).unwrap();
     let u_exact: Vec<f64> = cloud.points.iter().map(exact).collect();
     relative_l2(&d.volumes, &solution.u, &u_exact)
 }

@@ -6,10 +6,7 @@ use rayon::prelude::*;
 
 use crate::assembly::{assemble, LocalBuilder, LocalForm};
 use crate::dirichlet::Constraints;
-use crate::{
-    solve_system, DirichletMethod, Discretisation, EllipticError, LinearSolver, LinearSystem,
-    Pattern, SolveReport,
-};
+use crate::{DirichletMethod, Discretisation, EllipticError, LinearSystem, Pattern, SolveReport};
 
 /// The boundary condition at one sample.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -194,20 +191,5 @@ impl Diffusion<'_> {
             }
         }
         form.finish()
-    }
-
-    /// Builds the 2-ring pattern, assembles and solves.
-    ///
-    /// # Errors
-    /// Those of [`assemble`](Self::assemble) and [`solve_system`].
-    pub fn solve<const D: usize>(
-        &self,
-        disc: &Discretisation<'_, D>,
-        solver: LinearSolver,
-    ) -> Result<DiffusionSolution<D>, EllipticError> {
-        let pattern = Pattern::two_ring(disc.neighbours);
-        let system = self.assemble(disc, &pattern)?;
-        let (u, report) = solve_system(&system, solver)?;
-        Ok(DiffusionSolution::new(disc, &system, u, report))
     }
 }

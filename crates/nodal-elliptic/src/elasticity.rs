@@ -9,8 +9,7 @@ use crate::dirichlet::Constraints;
 use crate::material::voigt_pairs;
 use crate::rigid::free_rigid_modes;
 use crate::{
-    solve_system, DirichletMethod, Discretisation, EllipticError, LinearSolver, LinearSystem,
-    Material, Pattern, SolveReport,
+    DirichletMethod, Discretisation, EllipticError, LinearSystem, Material, Pattern, SolveReport,
 };
 
 /// The boundary condition at one sample, per component: a prescribed displacement where
@@ -149,6 +148,37 @@ impl<const D: usize> ElasticitySolution<D> {
             }
         }
         force
+    }
+
+    /// The stress at the boundary samples `samples` of `disc`, recovered by linear
+    /// extrapolation from their node `i = i(b)`, `σ_b = σ_i + ∇_i σ·(x_b − x_i)` (`∇_i σ` by the
+    /// discretisation's gradient, applied to each component). At fitted samples `x_b = x_i` and
+    /// `σ_b = σ_i`; at the boundary points of an embedded cloud this reads the stress on `∂Ω`,
+    /// where a concentration peaks, rather than inside.
+    pub fn boundary_stress(
+        &self,
+        disc: &Discretisation<'_, D>,
+        samples: &[usize],
+    ) -> Vec<SMatrix<f64, D, D>> {
+        if samples.is_empty() {
+            return Vec::new();
+        }
+        let gradients: Vec<Vec<Point<D>>> = (0..D * D)
+            .map(|k| {
+                let component: Vec<f64> = self.stress.iter().map(|s| s[(k / D, k % D)]).collect();
+                disc.gradient.apply(disc.neighbours, &component)
+            })
+            .collect();
+        samples
+            .iter()
+            .map(|&b| {
+                let i = disc.boundary.node[b] as usize;
+                let offset = disc.boundary.offset(b, disc.points);
+                SMatrix::<f64, D, D>::from_fn(|r, c| {
+                    self.stress[i][(r, c)] + gradients[r * D + c][i].dot(&offset)
+                })
+            })
+            .collect()
     }
 }
 
@@ -303,26 +333,5 @@ impl<const D: usize> LinearElasticity<'_, D> {
             }
         }
         form.finish()
-    }
-
-    /// Builds the 2-ring pattern, assembles and solves.
-    ///
-    /// # Errors
-    /// Those of [`assemble`](Self::assemble) and [`solve_system`].
-    pub fn solve(
-        &self,
-        disc: &Discretisation<'_, D>,
-        solver: LinearSolver,
-    ) -> Result<ElasticitySolution<D>, EllipticError> {
-        let pattern = Pattern::two_ring(disc.neighbours);
-        let system = self.assemble(disc, &pattern)?;
-        let (u, report) = solve_system(&system, solver)?;
-        Ok(ElasticitySolution::new(
-            disc,
-            &self.material,
-            &system,
-            u,
-            report,
-        ))
     }
 }

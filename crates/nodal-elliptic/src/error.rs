@@ -95,6 +95,13 @@ pub enum EllipticError {
     /// The conjugate gradient stopped without reaching its tolerance, or met an indefinite matrix.
     #[error("conjugate gradient failed: {0}")]
     ConjugateGradient(String),
+    /// Partition-of-unity volumes integrate the boundary data on a quadrature of `∂Ω`, which
+    /// the domain does not have.
+    #[error("partition-of-unity volumes integrate the boundary data on a quadrature of ∂Ω, which this domain does not have (boxes, and disks in 2D, have one)")]
+    NoBoundaryQuadrature,
+    /// The boundary samples on the shape functions of partition-of-unity volumes.
+    #[error("boundary samples on the shape functions: {0}")]
+    BoundarySamples(nodal_core::volume::VolumeError),
 }
 
 /// `" on body k of n (…)"` when the cloud has several bodies, nothing for one.

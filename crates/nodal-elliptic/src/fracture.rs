@@ -1,9 +1,9 @@
 //! Mode-I stress-intensity factor by the θ method (energy release rate, `docs/theory.md` §7).
 
-use nalgebra::Matrix2;
+use nalgebra::{Matrix2, SMatrix};
 use nodal_core::Point;
 
-use crate::{Elasticity, EllipticError, Material};
+use crate::{Discretisation, Elasticity, ElasticitySolution, EllipticError, Material};
 
 /// The virtual crack advance `θ(x) = q(|x − x_tip|) e` of the θ method (Destuynder &
 /// Djaoua 1981): `e` the unit crack direction at the tip (pointing ahead of the crack),
@@ -123,6 +123,51 @@ pub fn effective_modulus(material: &Material) -> Result<f64, EllipticError> {
 /// NaN) when the computed `G` is negative, so a wrong crack direction shows.
 pub fn stress_intensity(modulus: f64, energy_release_rate: f64) -> f64 {
     energy_release_rate.signum() * (modulus * energy_release_rate.abs()).sqrt()
+}
+
+/// What the θ method gives at one crack tip.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CrackTip {
+    /// `G` by [`energy_release_rate`].
+    pub energy_release_rate: f64,
+    /// `K_I` by [`stress_intensity`] with the modulus `E'` of [`effective_modulus`].
+    pub stress_intensity: f64,
+}
+
+/// `G` and `K_I = sign(G) sqrt(E' |G|)` of the tip of `theta` from a solved 2D elasticity
+/// problem of `material` on `disc`: [`energy_release_rate`] over the nodes and volumes of
+/// `disc` with the solution's displacement gradients and stresses (`docs/theory.md` §7).
+///
+/// # Errors
+/// [`EllipticError::InvalidParameter`] for the 3D model ([`effective_modulus`]),
+/// [`EllipticError::ModelDimension`] for a discretisation that is not 2D.
+pub fn crack_tip<const D: usize>(
+    disc: &Discretisation<'_, D>,
+    material: &Material,
+    solution: &ElasticitySolution<D>,
+    theta: &ThetaField,
+) -> Result<CrackTip, EllipticError> {
+    let modulus = effective_modulus(material)?;
+    if D != 2 {
+        return Err(EllipticError::ModelDimension {
+            model: "stress-intensity",
+            needed: 2,
+            dimension: D,
+        });
+    }
+    let planar = |m: &SMatrix<f64, D, D>| Matrix2::from_fn(|r, c| m[(r, c)]);
+    let points: Vec<Point<2>> = disc
+        .points
+        .iter()
+        .map(|p| Point::from([p[0], p[1]]))
+        .collect();
+    let grads: Vec<Matrix2<f64>> = solution.displacement_gradient.iter().map(planar).collect();
+    let stress: Vec<Matrix2<f64>> = solution.stress.iter().map(planar).collect();
+    let g = energy_release_rate(&points, disc.volumes, &grads, &stress, theta);
+    Ok(CrackTip {
+        energy_release_rate: g,
+        stress_intensity: stress_intensity(modulus, g),
+    })
 }
 
 #[cfg(test)]

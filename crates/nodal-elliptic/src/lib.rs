@@ -2,13 +2,16 @@
 //! assembled symmetrically and solved with faer (`docs/theory.md` §1, §4).
 //!
 //! A [`Discretisation`] gathers nodes, stencils, volumes `V_i`, a gradient in difference form and
-//! [`BoundarySamples`]. Problems ([`Diffusion`], [`LinearElasticity`]) build one local form per
-//! integration node `i` (its gradient or strain rows over `[i, N(i)…]` and, for Nitsche, the rows
-//! of its boundary samples) and assemble `K = Σ_i L_iᵀ C_i L_i` gather-style on the symbolic
-//! 2-ring [`Pattern`] (no triplet list; one rayon task per row, so parallel equals serial bit for
-//! bit). [`solve_system`] eliminates strong Dirichlet values and runs sparse Cholesky, LU or
-//! preconditioned CG; [`norms`] measures errors against exact fields; [`energy_release_rate`]
-//! and [`stress_intensity`] give `G` and `K_I` of a crack tip by the θ method.
+//! [`BoundarySamples`]; [`Discretisation::from_core`] and [`BoundarySamples::from_core`] take
+//! them from the operators of `nodal_core::discretise`, and [`DirichletMethod::default_for`]
+//! picks strong or Nitsche Dirichlet values to suit the samples. Problems ([`Diffusion`],
+//! [`LinearElasticity`]) build one local form per integration node `i` (its gradient or strain
+//! rows over `[i, N(i)…]` and, for Nitsche, the rows of its boundary samples) and assemble
+//! `K = Σ_i L_iᵀ C_i L_i` gather-style on the symbolic 2-ring [`Pattern`] (no triplet list; one
+//! rayon task per row, so parallel equals serial bit for bit). [`solve`] is the one static solve
+//! of a [`StaticProblem`]: pattern, assembly, then [`solve_system`], which eliminates strong
+//! Dirichlet values and runs sparse Cholesky, LU or preconditioned CG; [`norms`] measures errors
+//! against exact fields; [`crack_tip`] gives `G` and `K_I` of a crack tip by the θ method.
 
 #![warn(missing_docs)]
 
@@ -20,9 +23,11 @@ mod discretisation;
 mod elasticity;
 mod error;
 mod fracture;
+mod from_core;
 mod material;
 mod matrix;
 mod pattern;
+mod problem;
 mod rigid;
 mod solve;
 
@@ -34,8 +39,11 @@ pub use dirichlet::{DirichletMethod, ON_NODE_TOLERANCE};
 pub use discretisation::Discretisation;
 pub use elasticity::{ElasticitySolution, LinearElasticity, VectorCondition};
 pub use error::EllipticError;
-pub use fracture::{effective_modulus, energy_release_rate, stress_intensity, ThetaField};
-pub use material::{voigt_pairs, Elasticity, Material};
+pub use fracture::{
+    crack_tip, effective_modulus, energy_release_rate, stress_intensity, CrackTip, ThetaField,
+};
+pub use material::{largest_principal_stress, voigt_pairs, Elasticity, Material};
 pub use matrix::SymmetricMatrix;
 pub use pattern::Pattern;
+pub use problem::{solve, StaticProblem};
 pub use solve::{solve_system, LinearSolver, LinearSystem, SolveReport, SolverUsed};

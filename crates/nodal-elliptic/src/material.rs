@@ -120,6 +120,15 @@ impl Material {
         SMatrix::<f64, D, D>::identity() * (lambda * strain.trace()) + strain * (2.0 * mu)
     }
 
+    /// `σ = C : sym(∇u)` of a displacement gradient `(∇u)_cd = ∂u_c/∂x_d`, i.e.
+    /// [`stress`](Self::stress) of `ε = (∇u + ∇uᵀ)/2`.
+    pub fn stress_of_gradient<const D: usize>(
+        &self,
+        gradient: &SMatrix<f64, D, D>,
+    ) -> SMatrix<f64, D, D> {
+        self.stress(&((gradient + gradient.transpose()) * 0.5))
+    }
+
     /// The out-of-plane stress: `ν(σ_xx + σ_yy)` in plane strain, 0 otherwise (in 3D it is part
     /// of `σ`).
     pub fn out_of_plane_stress<const D: usize>(&self, stress: &SMatrix<f64, D, D>) -> f64 {
@@ -146,4 +155,12 @@ impl Material {
         let shear = s[0][1].powi(2) + s[1][2].powi(2) + s[0][2].powi(2);
         (0.5 * normal + 3.0 * shear).sqrt()
     }
+}
+
+/// The largest principal stress `σ₁`, the largest eigenvalue of the symmetric in-plane (2D) or
+/// 3D tensor `stress`.
+pub fn largest_principal_stress<const D: usize>(stress: &SMatrix<f64, D, D>) -> f64 {
+    DMatrix::from_fn(D, D, |r, c| stress[(r, c)])
+        .symmetric_eigenvalues()
+        .max()
 }

@@ -3,7 +3,8 @@
 //! Relative L2: `‖u − u*‖ / ‖u*‖` with `‖u‖² = Σ_i V_i |u_i|²`. Relative H1 *seminorm*:
 //! `sqrt(Σ_i V_i |∇_i u − ∇u*(x_i)|²) / sqrt(Σ_i V_i |∇u*(x_i)|²)`, where `∇_i u` is the computed
 //! solution's gradient by the discretisation's own operator (as in the `docs/theory.md` prototype)
-//! and `∇u*` the exact gradient at the nodes.
+//! and `∇u*` the exact gradient at the nodes. Relative maximum: `max_i |u_i − u*_i| / max_i |u*_i|`
+//! (Euclidean norm `|·|` of vectors).
 
 use nalgebra::SMatrix;
 use nodal_core::Point;
@@ -62,4 +63,22 @@ pub fn relative_h1_seminorm_vector<const D: usize>(
             .zip(exact)
             .map(|(a, b)| ((a - b).norm_squared(), b.norm_squared())),
     )
+}
+
+/// `max_i |u_i − u*_i| / max_i |u*_i|` of a scalar field.
+pub fn max_relative(u: &[f64], exact: &[f64]) -> f64 {
+    let largest = u
+        .iter()
+        .zip(exact)
+        .fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
+    largest / exact.iter().fold(0.0_f64, |m, v| m.max(v.abs()))
+}
+
+/// `max_i |u_i − u*_i| / max_i |u*_i|` of a vector field (Euclidean norms).
+pub fn max_relative_vector<const D: usize>(u: &[Point<D>], exact: &[Point<D>]) -> f64 {
+    let largest = u
+        .iter()
+        .zip(exact)
+        .fold(0.0_f64, |m, (a, b)| m.max((a - b).norm()));
+    largest / exact.iter().fold(0.0_f64, |m, v| m.max(v.norm()))
 }

@@ -82,6 +82,9 @@ pub struct SolveReport {
     pub residual_rel: f64,
     /// Wall-clock seconds of the solve (factorisation or iterations, and the residual).
     pub seconds: f64,
+    /// Wall-clock seconds of the 2-ring pattern and the assembly of `K`, `f` when
+    /// [`solve`](crate::solve) assembled the system; 0 from [`solve_system`] alone.
+    pub assembly_seconds: f64,
     /// Iterations (conjugate gradient only).
     pub iterations: Option<usize>,
     /// Number of unknowns.
@@ -135,6 +138,7 @@ pub fn solve_system(
         method,
         residual_rel: if f > 0.0 { r / f } else { r },
         seconds: start.elapsed().as_secs_f64(),
+        assembly_seconds: 0.0,
         iterations,
         unknowns: rhs.len(),
         nonzeros: reduced.nonzeros(),

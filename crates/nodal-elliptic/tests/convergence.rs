@@ -10,7 +10,7 @@ use common::fitted_box;
 use nodal_core::operator::GradientKind;
 use nodal_core::Point;
 use nodal_elliptic::norms::{relative_h1_seminorm, relative_l2};
-use nodal_elliptic::{Diffusion, DirichletMethod, LinearSolver, ScalarCondition};
+use nodal_elliptic::{solve, Diffusion, DirichletMethod, LinearSolver, ScalarCondition};
 
 fn exact(x: &Point<2>) -> f64 {
     (PI * x[0]).sin() * x[1].exp() + x[0] * x[1]
@@ -38,6 +38,7 @@ fn errors(h: f64, kind: GradientKind, corrected: bool) -> (f64, f64) {
         })
         .collect();
     let source: Vec<f64> = f
+        .cloud
         .points
         .iter()
         .map(|x| (PI * PI - 1.0) * (PI * x[0]).sin() * x[1].exp())
@@ -48,12 +49,12 @@ fn errors(h: f64, kind: GradientKind, corrected: bool) -> (f64, f64) {
         conditions: &conditions,
         dirichlet: DirichletMethod::Strong,
     };
-    let solution = problem.solve(&f.disc(), LinearSolver::Cholesky).unwrap();
-    let u: Vec<f64> = f.points.iter().map(exact).collect();
-    let g: Vec<Point<2>> = f.points.iter().map(exact_gradient).collect();
+    let solution = solve(&problem, &f.disc(), LinearSolver::Cholesky).unwrap();
+    let u: Vec<f64> = f.cloud.points.iter().map(exact).collect();
+    let g: Vec<Point<2>> = f.cloud.points.iter().map(exact_gradient).collect();
     (
-        relative_l2(&f.volumes, &solution.u, &u),
-        relative_h1_seminorm(&f.volumes, &solution.gradient, &g),
+        relative_l2(&f.operators.volumes, &solution.u, &u),
+        relative_h1_seminorm(&f.operators.volumes, &solution.gradient, &g),
     )
 }
 

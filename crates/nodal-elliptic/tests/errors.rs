@@ -6,7 +6,7 @@ use common::{embedded_disk, fitted_box};
 use nodal_core::operator::GradientKind;
 use nodal_core::Point;
 use nodal_elliptic::{
-    Diffusion, DirichletMethod, Elasticity, EllipticError, LinearElasticity, LinearSolver,
+    solve, Diffusion, DirichletMethod, Elasticity, EllipticError, LinearElasticity, LinearSolver,
     Material, ScalarCondition, VectorCondition,
 };
 
@@ -20,14 +20,14 @@ const MATERIAL: Material = Material {
 fn diffusion_without_dirichlet_is_rejected() {
     let f = fitted_box::<2>(0.2, 1, GradientKind::Mls, false);
     let conditions = vec![ScalarCondition::Neumann(0.0); f.boundary.len()];
-    let source = vec![1.0; f.points.len()];
+    let source = vec![1.0; f.cloud.points.len()];
     let problem = Diffusion {
         conductivity: 1.0,
         source: &source,
         conditions: &conditions,
         dirichlet: DirichletMethod::Strong,
     };
-    let e = problem.solve(&f.disc(), LinearSolver::Auto).unwrap_err();
+    let e = solve(&problem, &f.disc(), LinearSolver::Auto).unwrap_err();
     assert_eq!(e, EllipticError::NoDirichlet { body: 0, bodies: 1 });
     assert!(e.to_string().contains("up to a constant"), "{e}");
 }
@@ -41,14 +41,14 @@ fn elasticity_error(fix: impl Fn(usize, &Point<2>) -> [Option<f64>; 2]) -> Ellip
             traction: Point::<2>::zeros(),
         })
         .collect();
-    let body = vec![Point::<2>::from([0.0, -1.0]); f.points.len()];
+    let body = vec![Point::<2>::from([0.0, -1.0]); f.cloud.points.len()];
     let problem = LinearElasticity {
         material: MATERIAL,
         body_force: &body,
         conditions: &conditions,
         dirichlet: DirichletMethod::Strong,
     };
-    problem.solve(&f.disc(), LinearSolver::Auto).unwrap_err()
+    solve(&problem, &f.disc(), LinearSolver::Auto).unwrap_err()
 }
 
 /// The error for `free` rigid modes left on a cloud of one body in 2D.
@@ -97,14 +97,14 @@ fn model_must_fit_the_dimension() {
     let f = fitted_box::<3>(0.34, 3, GradientKind::Mls, false);
     let conditions =
         vec![VectorCondition::<3>::displacement(Point::<3>::zeros()); f.boundary.len()];
-    let body = vec![Point::<3>::zeros(); f.points.len()];
+    let body = vec![Point::<3>::zeros(); f.cloud.points.len()];
     let problem = LinearElasticity {
         material: MATERIAL,
         body_force: &body,
         conditions: &conditions,
         dirichlet: DirichletMethod::Strong,
     };
-    let e = problem.solve(&f.disc(), LinearSolver::Auto).unwrap_err();
+    let e = solve(&problem, &f.disc(), LinearSolver::Auto).unwrap_err();
     assert!(
         matches!(
             e,
@@ -122,14 +122,14 @@ fn model_must_fit_the_dimension() {
 fn strong_dirichlet_off_the_nodes_is_rejected() {
     let f = embedded_disk(0.1, 4, GradientKind::Mls, false);
     let conditions = vec![ScalarCondition::Dirichlet(0.0); f.boundary.len()];
-    let source = vec![1.0; f.points.len()];
+    let source = vec![1.0; f.cloud.points.len()];
     let problem = Diffusion {
         conductivity: 1.0,
         source: &source,
         conditions: &conditions,
         dirichlet: DirichletMethod::Strong,
     };
-    let e = problem.solve(&f.disc(), LinearSolver::Auto).unwrap_err();
+    let e = solve(&problem, &f.disc(), LinearSolver::Auto).unwrap_err();
     assert!(
         matches!(e, EllipticError::StrongDirichletOffNode { sample: 0, .. }),
         "{e}"
@@ -149,14 +149,14 @@ fn conflicting_strong_values_are_rejected() {
     let mut conditions = vec![ScalarCondition::Natural; b.len()];
     conditions[0] = ScalarCondition::Dirichlet(1.0);
     *conditions.last_mut().unwrap() = ScalarCondition::Dirichlet(2.0);
-    let source = vec![0.0; f.points.len()];
+    let source = vec![0.0; f.cloud.points.len()];
     let problem = Diffusion {
         conductivity: 1.0,
         source: &source,
         conditions: &conditions,
         dirichlet: DirichletMethod::Strong,
     };
-    let e = problem.solve(&f.disc(), LinearSolver::Auto).unwrap_err();
+    let e = solve(&problem, &f.disc(), LinearSolver::Auto).unwrap_err();
     assert!(
         matches!(e, EllipticError::ConflictingDirichlet { first: 0, .. }),
         "{e}"
@@ -167,7 +167,7 @@ fn conflicting_strong_values_are_rejected() {
 fn bad_parameters_are_rejected() {
     let f = fitted_box::<2>(0.2, 6, GradientKind::Mls, false);
     let conditions = vec![ScalarCondition::Dirichlet(0.0); f.boundary.len()];
-    let source = vec![0.0; f.points.len()];
+    let source = vec![0.0; f.cloud.points.len()];
     let mut problem = Diffusion {
         conductivity: -1.0,
         source: &source,
@@ -175,20 +175,20 @@ fn bad_parameters_are_rejected() {
         dirichlet: DirichletMethod::Strong,
     };
     assert!(matches!(
-        problem.solve(&f.disc(), LinearSolver::Auto),
+        solve(&problem, &f.disc(), LinearSolver::Auto),
         Err(EllipticError::InvalidParameter { .. })
     ));
     problem.conductivity = 1.0;
     problem.dirichlet = DirichletMethod::Nitsche { penalty: 0.0 };
     assert!(matches!(
-        problem.solve(&f.disc(), LinearSolver::Auto),
+        solve(&problem, &f.disc(), LinearSolver::Auto),
         Err(EllipticError::InvalidParameter { .. })
     ));
     problem.dirichlet = DirichletMethod::Strong;
     let short = &source[1..];
     problem.source = short;
     assert!(matches!(
-        problem.solve(&f.disc(), LinearSolver::Auto),
+        solve(&problem, &f.disc(), LinearSolver::Auto),
         Err(EllipticError::LengthMismatch { what: "source", .. })
     ));
 }
@@ -198,8 +198,8 @@ fn bad_parameters_are_rejected() {
 #[test]
 fn every_body_needs_its_own_dirichlet_conditions() {
     let f = common::fitted_boxes::<2>(0.2, 1, GradientKind::Mls, true, 2);
-    let source = vec![1.0; f.points.len()];
-    let body_force = vec![Point::<2>::from([0.0, -1.0]); f.points.len()];
+    let source = vec![1.0; f.cloud.points.len()];
+    let body_force = vec![Point::<2>::from([0.0, -1.0]); f.cloud.points.len()];
     let on_left_edge =
         |x: &Point<2>, of_both: bool| x[0] < 1e-9 || (of_both && x[0] < 2.0 + 1e-9 && x[0] > 1.5);
     for of_both in [false, true] {
@@ -240,8 +240,8 @@ fn every_body_needs_its_own_dirichlet_conditions() {
             conditions: &vector,
             dirichlet: DirichletMethod::Strong,
         };
-        let scalar_result = diffusion.solve(&f.disc(), LinearSolver::Auto);
-        let vector_result = elasticity.solve(&f.disc(), LinearSolver::Auto);
+        let scalar_result = solve(&diffusion, &f.disc(), LinearSolver::Auto);
+        let vector_result = solve(&elasticity, &f.disc(), LinearSolver::Auto);
         if of_both {
             // The two bodies carry the same load with the same support: the same solution.
             let u = scalar_result.unwrap().u;

@@ -45,7 +45,7 @@ fn diffusion_assembly_is_thread_count_independent() {
             }
         })
         .collect();
-    let source: Vec<f64> = f.points.iter().map(|x| x[0].sin()).collect();
+    let source: Vec<f64> = f.cloud.points.iter().map(|x| x[0].sin()).collect();
     let problem = Diffusion {
         conductivity: 2.0,
         source: &source,
@@ -75,7 +75,7 @@ fn elasticity_assembly_is_thread_count_independent() {
             }
         })
         .collect();
-    let body = vec![Point::<2>::from([0.1, 0.0]); f.points.len()];
+    let body = vec![Point::<2>::from([0.1, 0.0]); f.cloud.points.len()];
     let material = Material {
         young: 3.0,
         poisson: 0.2,

@@ -18,7 +18,9 @@ use nodal_core::operator::GradientKind;
 use nodal_core::volume::IntegrationGrid;
 use nodal_core::Point;
 use nodal_elliptic::norms::{relative_h1_seminorm, relative_l2};
-use nodal_elliptic::{BoundarySamples, Diffusion, DirichletMethod, LinearSolver, ScalarCondition};
+use nodal_elliptic::{
+    solve, BoundarySamples, Diffusion, DirichletMethod, LinearSolver, ScalarCondition,
+};
 
 /// Support over spacing.
 const SUPPORT_RATIO: f64 = 2.6;
@@ -63,7 +65,7 @@ fn setup(h: f64, grid: IntegrationGrid) -> Setup {
 /// Solves `−Δu = source` with the conditions `condition(y, n)` on the points of an 8-point
 /// Gauss–Legendre quadrature of `∂Ω` on pieces of length `h/8`, sampled by the shape
 /// functions of the volumes; Dirichlet by Nitsche. Returns `u_i`.
-fn solve(
+fn solve_with(
     s: &Setup,
     source: &[f64],
     condition: impl Fn(&Point<2>, &Point<2>) -> ScalarCondition,
@@ -79,22 +81,14 @@ fn solve(
     let conditions: Vec<ScalarCondition> = (0..samples.len())
         .map(|b| condition(&samples.position[b], &samples.normal[b]))
         .collect();
-    let disc = nodal_elliptic::Discretisation {
-        points: &s.cloud.points,
-        neighbours,
-        volumes: &s.operators.volumes,
-        gradient: &s.operators.gradient,
-        boundary: &samples,
-        spacing: s.cloud.spacing,
-        node_spacing: None,
-    };
+    let disc = nodal_elliptic::Discretisation::from_core(&s.cloud, &s.operators, &samples);
     let problem = Diffusion {
         conductivity: 1.0,
         source,
         conditions: &conditions,
         dirichlet: DirichletMethod::Nitsche { penalty: 20.0 },
     };
-    problem.solve(&disc, LinearSolver::Cholesky).unwrap().u
+    solve(&problem, &disc, LinearSolver::Cholesky).unwrap().u
 }
 
 /// `max |u_i − u(x_i)| / max |u(x_i)|` of the linear field `u = 1 + 2x − 3y`, Dirichlet on all
@@ -104,7 +98,7 @@ fn patch_error(h: f64, grid: IntegrationGrid) -> f64 {
     let slope = Point::<2>::from([2.0, -3.0]);
     let exact = |x: &Point<2>| 1.0 + slope.dot(x);
     let source = vec![0.0; s.cloud.len()];
-    let u = solve(&s, &source, |y, _| ScalarCondition::Dirichlet(exact(y)));
+    let u = solve_with(&s, &source, |y, _| ScalarCondition::Dirichlet(exact(y)));
     let scale = s
         .cloud
         .points
@@ -164,7 +158,7 @@ fn poisson_errors(h: f64, grid: IntegrationGrid) -> (f64, f64) {
         .iter()
         .map(|x| (PI * PI - 1.0) * (PI * x[0]).sin() * x[1].exp())
         .collect();
-    let u = solve(&s, &source, |y, n| {
+    let u = solve_with(&s, &source, |y, n| {
         if y[0] < 1e-12 {
             ScalarCondition::Dirichlet(poisson_exact(y))
         } else {

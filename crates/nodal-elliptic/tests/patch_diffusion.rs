@@ -3,10 +3,11 @@
 
 mod common;
 
-use common::{embedded_disk, fitted_box, max_relative, Fixture};
+use common::{embedded_disk, fitted_box, Fixture};
 use nodal_core::operator::GradientKind;
 use nodal_core::Point;
-use nodal_elliptic::{Diffusion, DirichletMethod, LinearSolver, ScalarCondition};
+use nodal_elliptic::norms::max_relative;
+use nodal_elliptic::{solve, Diffusion, DirichletMethod, LinearSolver, ScalarCondition};
 
 const K: f64 = 1.7;
 
@@ -36,20 +37,20 @@ fn patch<const D: usize>(
             }
         })
         .collect();
-    let source = vec![0.0; f.points.len()];
+    let source = vec![0.0; f.cloud.points.len()];
     let problem = Diffusion {
         conductivity: K,
         source: &source,
         conditions: &conditions,
         dirichlet: method,
     };
-    let solution = problem.solve(&f.disc(), solver).unwrap();
+    let solution = solve(&problem, &f.disc(), solver).unwrap();
     assert!(
         solution.report.residual_rel < 1e-10,
         "{:?}",
         solution.report
     );
-    let u_exact: Vec<f64> = f.points.iter().map(exact).collect();
+    let u_exact: Vec<f64> = f.cloud.points.iter().map(exact).collect();
     max_relative(&solution.u, &u_exact)
 }
 
@@ -142,14 +143,14 @@ fn reaction_balances_the_neumann_loads() {
             }
         })
         .collect();
-    let source = vec![0.0; f.points.len()];
+    let source = vec![0.0; f.cloud.points.len()];
     let problem = Diffusion {
         conductivity: K,
         source: &source,
         conditions: &conditions,
         dirichlet: DirichletMethod::Strong,
     };
-    let solution = problem.solve(&f.disc(), LinearSolver::Auto).unwrap();
+    let solution = solve(&problem, &f.disc(), LinearSolver::Auto).unwrap();
     let nodes: Vec<usize> = left.iter().map(|&s| b.node[s] as usize).collect();
     let expected: f64 = left
         .iter()

@@ -8,7 +8,7 @@ use nalgebra::SMatrix;
 use nodal_core::operator::GradientKind;
 use nodal_core::Point;
 use nodal_elliptic::{
-    DirichletMethod, Elasticity, LinearElasticity, LinearSolver, Material, VectorCondition,
+    solve, DirichletMethod, Elasticity, LinearElasticity, LinearSolver, Material, VectorCondition,
 };
 
 /// `∇u`: 2D `u = (0.01x + 0.002y, −0.003x + 0.004y)`, 3D an arbitrary constant matrix.
@@ -42,7 +42,7 @@ fn patch<const D: usize>(
     dirichlet: impl Fn(&Point<D>) -> bool,
 ) -> f64 {
     let g = displacement_gradient::<D>();
-    let stress = material.stress(&((g + g.transpose()) * 0.5));
+    let stress = material.stress_of_gradient(&g);
     let b = &f.boundary;
     let conditions: Vec<VectorCondition<D>> = (0..b.len())
         .map(|s| {
@@ -53,21 +53,27 @@ fn patch<const D: usize>(
             }
         })
         .collect();
-    let body = vec![Point::<D>::zeros(); f.points.len()];
+    let body = vec![Point::<D>::zeros(); f.cloud.points.len()];
     let problem = LinearElasticity {
         material,
         body_force: &body,
         conditions: &conditions,
         dirichlet: method,
     };
-    let solution = problem.solve(&f.disc(), LinearSolver::Auto).unwrap();
+    let solution = solve(&problem, &f.disc(), LinearSolver::Auto).unwrap();
     assert!(
         solution.report.residual_rel < 1e-10,
         "{:?}",
         solution.report
     );
-    let scale = f.points.iter().map(|x| exact(x).norm()).fold(0.0, f64::max);
+    let scale = f
+        .cloud
+        .points
+        .iter()
+        .map(|x| exact(x).norm())
+        .fold(0.0, f64::max);
     let error = f
+        .cloud
         .points
         .iter()
         .zip(&solution.u)

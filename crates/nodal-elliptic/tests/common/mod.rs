@@ -1,59 +1,72 @@
-//! Clouds and operators for the tests, built with nodal-core's public API the way the CLI's
-//! `problems/operators.rs` builds them.
+//! Clouds and operators for the tests: nodal-core's `discretise` and the library's link from it
+//! (`BoundarySamples::from_core`, `Discretisation::from_core`), as a user of both crates would
+//! build them.
 
 #![allow(dead_code)]
 
-use nodal_core::cloud::{generate, BoundaryMode, CloudSpec, Layout};
-use nodal_core::correction::{correct_exact, correct_exact_embedded};
-use nodal_core::embedded::{
-    embedded_compatibility_vectors, lattice_outside_sites, matrix_volumes, BoundaryPoints,
+use nodal_core::cloud::{generate, BoundaryMode, CloudSpec, Layout, PointCloud};
+use nodal_core::discretise::{
+    discretise, BoundaryChoice, CorrectionChoice, DiscretisationSpec, VolumeChoice,
 };
 use nodal_core::geometry::{Ball, Cuboid, Sdf, Shape, Union};
 use nodal_core::kernel::{Kernel, KernelKind};
-use nodal_core::neighbours::{find_neighbours, Bodies, Neighbours, SearchMethod};
-use nodal_core::operator::{
-    build_gradient, compatibility_vectors, reverse_pairs, Gradient, GradientKind, PairKernels,
-};
-use nodal_core::volume::{node_boundary_terms, Dim, VolumeError, VoronoiCells, VoronoiCellsIn};
+use nodal_core::neighbours::SearchMethod;
+use nodal_core::operator::GradientKind;
+use nodal_core::volume::{Dim, VoronoiCellsIn};
 use nodal_core::Point;
 use nodal_elliptic::{BoundarySamples, Discretisation};
 
 /// A cloud with everything a problem needs.
 pub struct Fixture<const D: usize> {
-    pub points: Vec<Point<D>>,
-    pub neighbours: Neighbours,
-    pub volumes: Vec<f64>,
-    pub gradient: Gradient<D>,
+    /// The nodes and their spacing.
+    pub cloud: PointCloud<D>,
+    /// The operators `discretise` built on them.
+    pub operators: nodal_core::discretise::Discretisation<D>,
+    /// The boundary samples of the operators.
     pub boundary: BoundarySamples<D>,
-    pub spacing: f64,
 }
 
 impl<const D: usize> Fixture<D> {
     pub fn disc(&self) -> Discretisation<'_, D> {
-        Discretisation {
-            points: &self.points,
-            neighbours: &self.neighbours,
-            volumes: &self.volumes,
-            gradient: &self.gradient,
-            boundary: &self.boundary,
-            spacing: self.spacing,
-            node_spacing: None,
-        }
+        Discretisation::from_core(&self.cloud, &self.operators, &self.boundary)
     }
 }
 
-/// Voronoi cells, widening the stencils until every cell is certified.
-fn cells<const D: usize>(points: &[Point<D>], h: f64, domain: &dyn Sdf<D>) -> VoronoiCells<D>
+/// Voronoi volumes, `kind` at the kernel's support, exactly corrected or not.
+fn spec(kind: GradientKind, corrected: bool) -> DiscretisationSpec {
+    DiscretisationSpec {
+        gradient: kind,
+        volumes: VolumeChoice::Voronoi,
+        correction: if corrected {
+            CorrectionChoice::Exact
+        } else {
+            CorrectionChoice::None
+        },
+        boundary: BoundaryChoice::Points,
+        voronoi_samples: 8,
+        search: SearchMethod::CellList,
+        cracks: Vec::new(),
+    }
+}
+
+/// `discretise` and the boundary samples of `cloud` (`lattice`: its lattice, for the
+/// boundary points of an embedded cloud).
+fn fixture<const D: usize>(
+    cloud: PointCloud<D>,
+    lattice: Option<&CloudSpec>,
+    kernel: &Kernel<D>,
+    domain: &dyn Sdf<D>,
+    spec: &DiscretisationSpec,
+) -> Fixture<D>
 where
     Dim<D>: VoronoiCellsIn<D>,
 {
-    let mut radius = 3.2 * h;
-    loop {
-        let nb = find_neighbours(points, radius, SearchMethod::CellList, true).unwrap();
-        match Dim::<D>::voronoi_cells(points, &nb, domain, 8, &[], None) {
-            Err(VolumeError::UncertifiedCell { .. }) => radius *= 1.5,
-            other => return other.unwrap(),
-        }
+    let operators = discretise(&cloud, lattice, kernel, domain, spec).unwrap();
+    let boundary = BoundarySamples::from_core(&cloud, &operators, kernel, domain, spec).unwrap();
+    Fixture {
+        cloud,
+        operators,
+        boundary,
     }
 }
 
@@ -88,66 +101,32 @@ where
         let shift = Point::<D>::from_fn(|c, _| if c == 0 { 2.0 * k as f64 } else { 0.0 });
         Cuboid::new(shift, shift + Point::<D>::repeat(1.0)).unwrap()
     };
-    let spec = CloudSpec {
+    let lattice = CloudSpec {
         spacing: h,
         layout: Layout::Jittered { jitter: 0.25, seed },
         boundary: BoundaryMode::Fitted,
         grading: None,
     };
-    let one = generate(&cuboid(0), &spec).unwrap().points;
+    let one = generate(&cuboid(0), &lattice).unwrap();
     let points: Vec<Point<D>> = (0..copies)
         .flat_map(|k| {
             let shift = cuboid(k).min();
-            one.iter().map(move |x| x + shift)
+            one.points.iter().map(move |x| x + shift)
         })
         .collect();
+    let kinds = (0..copies)
+        .flat_map(|_| one.kinds.iter().copied())
+        .collect();
+    let cloud = PointCloud::from_points(points, Some(kinds), h).unwrap();
     let domain: Box<dyn Sdf<D>> = if copies == 1 {
         Box::new(cuboid(0))
     } else {
-        Box::new(
-            Union::new(
-                (0..copies)
-                    .map(|k| Box::new(cuboid(k)) as Shape<D>)
-                    .collect(),
-            )
-            .unwrap(),
-        )
+        let parts = (0..copies).map(|k| Box::new(cuboid(k)) as Shape<D>);
+        Box::new(Union::new(parts.collect()).unwrap())
     };
-    let domain = domain.as_ref();
     let kernel = Kernel::<D>::new(KernelKind::WendlandC2, 2.6 * h).unwrap();
-    let neighbours =
-        find_neighbours(&points, kernel.support(), SearchMethod::CellList, true).unwrap();
-    let kernels = PairKernels::new(&points, &neighbours, &kernel);
-    let cells = cells(&points, h, domain);
-    let volumes = cells.volumes.clone();
-    let bodies = Bodies::new(&neighbours);
-    let terms = node_boundary_terms(&points, &cells.boundary, &bodies, &volumes)
-        .unwrap()
-        .terms;
-    let mut gradient = build_gradient(kind, &points, &neighbours, &kernels, &volumes).unwrap();
-    if corrected {
-        let reverse = reverse_pairs(&neighbours);
-        let c = compatibility_vectors(&gradient, &neighbours, &reverse, &volumes, &terms);
-        gradient = correct_exact(
-            &points,
-            &neighbours,
-            &kernels.value,
-            &volumes,
-            &gradient,
-            &c,
-        )
-        .unwrap()
-        .gradient;
-    }
-    let boundary = BoundarySamples::at_nodes(&points, &terms);
-    Fixture {
-        points,
-        neighbours,
-        volumes,
-        gradient,
-        boundary,
-        spacing: h,
-    }
+    let spec = spec(kind, corrected);
+    fixture(cloud, None, &kernel, domain.as_ref(), &spec)
 }
 
 /// The disk `r = 0.38` at `(0.5, 0.5)` in a ±20 % jittered lattice (embedded), boundary points
@@ -155,52 +134,14 @@ where
 /// extension or not.
 pub fn embedded_disk(h: f64, seed: u64, kind: GradientKind, corrected: bool) -> Fixture<2> {
     let domain = Ball::new(Point::<2>::from([0.5, 0.5]), 0.38).unwrap();
-    let spec = CloudSpec {
+    let lattice = CloudSpec {
         spacing: h,
         layout: Layout::Jittered { jitter: 0.2, seed },
         boundary: BoundaryMode::Embedded,
         grading: None,
     };
-    let points = generate(&domain, &spec).unwrap().points;
+    let cloud = generate(&domain, &lattice).unwrap();
     let kernel = Kernel::<2>::new(KernelKind::WendlandC2, 3.0 * h).unwrap();
-    let neighbours =
-        find_neighbours(&points, kernel.support(), SearchMethod::CellList, true).unwrap();
-    let kernels = PairKernels::new(&points, &neighbours, &kernel);
-    let cells = cells(&points, h, &domain);
-    let volumes = cells.volumes.clone();
-    let radius = 1.5 * h;
-    let outside = lattice_outside_sites(&domain, &spec, radius).unwrap();
-    let raw =
-        BoundaryPoints::pair(&domain, &points, &cells.boundary_measure, &outside, radius).unwrap();
-    let fixed = raw.fixed(&Bodies::new(&neighbours), &volumes).unwrap();
-    let mut gradient = build_gradient(kind, &points, &neighbours, &kernels, &volumes).unwrap();
-    if corrected {
-        let mv = matrix_volumes(&points, &volumes, &fixed).unwrap();
-        let reverse = reverse_pairs(&neighbours);
-        let node_vectors = fixed.node_boundary_vectors(points.len());
-        let c =
-            embedded_compatibility_vectors(&gradient, &neighbours, &reverse, &mv, &node_vectors);
-        gradient = correct_exact_embedded(&points, &neighbours, &kernels.value, &mv, &gradient, &c)
-            .unwrap()
-            .gradient;
-    }
-    let boundary = BoundarySamples::from_points(&fixed);
-    Fixture {
-        points,
-        neighbours,
-        volumes,
-        gradient,
-        boundary,
-        spacing: h,
-    }
-}
-
-/// `max_i |u_i − u*_i| / max_i |u*_i|`.
-pub fn max_relative(u: &[f64], exact: &[f64]) -> f64 {
-    let e = u
-        .iter()
-        .zip(exact)
-        .map(|(a, b)| (a - b).abs())
-        .fold(0.0, f64::max);
-    e / exact.iter().map(|b| b.abs()).fold(0.0, f64::max)
+    let spec = spec(kind, corrected);
+    fixture(cloud, Some(&lattice), &kernel, &domain, &spec)
 }
