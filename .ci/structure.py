@@ -61,8 +61,6 @@ ALLOWED_FUNCTIONS: dict[str, str] = {
     "another; the case mapping is being restructured (issue 13 point 3)",
     "crates/nodal-cli/src/case/settings_dynamics.rs::from_case": "validates the dynamics keys one "
     "after another; the case mapping is being restructured (issue 13 point 3)",
-    "crates/nodal-cli/src/problems/elasticity.rs::evaluate": "the static set-up and solve still "
-    "live here; moving them into nodal-elliptic (issue 13 point 2) is not finished",
 }
 
 

@@ -6,13 +6,12 @@ use nodal_core::geometry::{Sdf, Shape};
 use nodal_core::kernel::Kernel;
 use nodal_core::volume::{Dim, VoronoiCellsIn};
 use nodal_core::Point;
-use nodal_elliptic::norms::{relative_h1_seminorm, relative_l2};
-use nodal_elliptic::{Diffusion, DiffusionSolution, ScalarCondition};
+use nodal_elliptic::norms::{max_relative, relative_h1_seminorm, relative_l2};
+use nodal_elliptic::{Diffusion, ScalarCondition};
 
 use super::operators::{discretisation_fields, discretisation_metrics};
 use super::statics::{
-    assemble_and_solve, dirichlet_method, evaluate_at, forms, gradient_at, linear_solver, prepare,
-    solve_metrics, stage_timings,
+    dirichlet_method, evaluate_at, gradient_at, prepare, solve, solve_metrics, stage_timings,
 };
 use super::Evaluation;
 use crate::case::schema::ConditionKind;
@@ -64,19 +63,14 @@ where
         })
         .collect();
     let source = evaluate_at(&problem.source, &cloud.points);
-    let disc = forms(cloud, &d, &samples);
+    let disc = nodal_elliptic::Discretisation::from_core(cloud, &d, &samples);
     let diffusion = Diffusion {
         conductivity: k,
         source: &source,
         conditions: &conditions,
         dirichlet: dirichlet_method(&statics.solver, &d, &samples),
     };
-    let (solution, assembly_seconds) = assemble_and_solve(
-        &d.neighbours,
-        |pattern| diffusion.assemble(&disc, pattern),
-        linear_solver(&statics.solver),
-        |system, u, report| DiffusionSolution::new(&disc, system, u, report),
-    )?;
+    let solution = solve(&diffusion, &disc, &statics.solver)?;
     let mut metrics = discretisation_metrics(cloud, &d);
     solve_metrics(&mut metrics, &solution.report);
     metrics.insert("energy".into(), solution.energy);
@@ -93,21 +87,19 @@ where
             "error_h1_rel".into(),
             relative_h1_seminorm(&d.volumes, &solution.gradient, &grad_exact),
         );
+        metrics.insert("error_max_rel".into(), max_relative(&solution.u, &u_exact));
         let error: Vec<f64> = solution
             .u
             .iter()
             .zip(&u_exact)
             .map(|(a, b)| a - b)
             .collect();
-        let scale = u_exact.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-        let largest = error.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-        metrics.insert("error_max_rel".into(), largest / scale);
         fields.push(Field::scalar("u_exact", u_exact));
         fields.push(Field::scalar("error", error));
     }
     fields.push(Field::scalar("u", solution.u));
     fields.push(Field::vector("grad_u", &solution.gradient));
-    let timings = stage_timings(&d, assembly_seconds, &solution.report);
+    let timings = stage_timings(&d, &solution.report);
     Ok(Evaluation {
         metrics,
         fields,

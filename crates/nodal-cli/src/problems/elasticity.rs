@@ -3,28 +3,28 @@
 //! concentration on a region, the stress-intensity factor of a crack tip, and errors against
 //! `elasticity.exact` when it is given.
 
-use nalgebra::{DMatrix, SMatrix};
+use nalgebra::SMatrix;
 use nodal_core::cloud::{CloudSpec, PointCloud};
 use nodal_core::expression::Expression;
 use nodal_core::geometry::{Sdf, Shape};
 use nodal_core::kernel::Kernel;
 use nodal_core::volume::{Dim, VoronoiCellsIn};
 use nodal_core::Point;
-use nodal_elliptic::norms::{relative_h1_seminorm_vector, relative_l2_vector};
+use nodal_elliptic::norms::{max_relative_vector, relative_h1_seminorm_vector, relative_l2_vector};
 use nodal_elliptic::{
-    voigt_pairs, DirichletMethod, Elasticity, ElasticitySolution, LinearElasticity, Material,
-    VectorCondition,
+    largest_principal_stress, voigt_pairs, BoundarySamples, DirichletMethod, Elasticity,
+    ElasticitySolution, LinearElasticity, Material, VectorCondition,
 };
 
 use super::operators::{discretisation_fields, discretisation_metrics};
 use super::statics::{
-    assemble_and_solve, coordinates, dirichlet_method, forms, linear_solver, prepare,
-    solve_metrics, stage_timings,
+    coordinates, dirichlet_method, prepare, solve, solve_metrics, stage_timings, REGION_TOLERANCE,
 };
 use super::Evaluation;
 use crate::case::schema::{ConditionKind, ElasticityModel};
 use crate::case::settings_solve::{Condition, ElasticitySettings, StaticSettings, Value};
 use crate::case::Settings;
+use crate::io::summary::Metrics;
 use crate::io::vtk::Field;
 
 const AXES: [&str; 3] = ["x", "y", "z"];
@@ -38,56 +38,14 @@ fn exact_at<const D: usize>(exact: &[Expression], x: &Point<D>) -> (Point<D>, SM
     )
 }
 
-/// `σ = C : sym(∇u)`.
-fn stress_of<const D: usize>(
-    material: &Material,
-    gradient: &SMatrix<f64, D, D>,
-) -> SMatrix<f64, D, D> {
-    material.stress(&((gradient + gradient.transpose()) * 0.5))
-}
-
-/// The largest principal stress `σ₁` (largest eigenvalue of the in-plane or 3D tensor).
-fn principal<const D: usize>(stress: &SMatrix<f64, D, D>) -> f64 {
-    DMatrix::from_fn(D, D, |r, c| stress[(r, c)])
-        .symmetric_eigenvalues()
-        .max()
-}
-
-/// The stress at the boundary samples inside `region`, recovered by linear extrapolation from
-/// their node, `σ_b = σ_i + ∇_i σ·(x_b − x_i)` (`∇_i σ` by the same gradient, applied to each
-/// component). On a fitted cloud the samples sit on their nodes and `σ_b = σ_i`; on an embedded
-/// cloud this reads the stress on `∂Ω`, where a concentration peaks, rather than `h/2` inside.
-fn boundary_stresses<const D: usize>(
-    d: &nodal_core::discretise::Discretisation<D>,
-    points: &[Point<D>],
-    samples: &nodal_elliptic::BoundarySamples<D>,
-    stress: &[SMatrix<f64, D, D>],
+/// The samples of `samples` inside `region` (`φ_region(x_b) ≤ REGION_TOLERANCE h`).
+fn samples_in<const D: usize>(
+    samples: &BoundarySamples<D>,
     region: &Shape<D>,
     spacing: f64,
-) -> Vec<SMatrix<f64, D, D>> {
-    let inside: Vec<usize> = (0..samples.len())
-        .filter(|&b| {
-            region.distance(&samples.position[b]) <= super::statics::REGION_TOLERANCE * spacing
-        })
-        .collect();
-    if inside.is_empty() {
-        return Vec::new();
-    }
-    let gradients: Vec<Vec<Point<D>>> = (0..D * D)
-        .map(|k| {
-            let component: Vec<f64> = stress.iter().map(|s| s[(k / D, k % D)]).collect();
-            d.gradient.apply(&d.neighbours, &component)
-        })
-        .collect();
-    inside
-        .iter()
-        .map(|&b| {
-            let i = samples.node[b] as usize;
-            let offset = samples.offset(b, points);
-            SMatrix::<f64, D, D>::from_fn(|r, c| {
-                stress[i][(r, c)] + gradients[r * D + c][i].dot(&offset)
-            })
-        })
+) -> Vec<usize> {
+    (0..samples.len())
+        .filter(|&b| region.distance(&samples.position[b]) <= REGION_TOLERANCE * spacing)
         .collect()
 }
 
@@ -118,26 +76,17 @@ fn material(settings: &ElasticitySettings) -> Material {
     }
 }
 
-/// Solves one run; `region_nodes` are the node flags of each region.
-#[allow(clippy::too_many_arguments)]
-pub fn evaluate<const D: usize>(
-    cloud: &PointCloud<D>,
-    spec: Option<&CloudSpec>,
-    kernel: &Kernel<D>,
-    domain: &dyn Sdf<D>,
-    regions: &[(String, Shape<D>)],
-    region_nodes: &[(String, Vec<u8>)],
-    settings: &Settings,
-) -> anyhow::Result<Evaluation>
-where
-    Dim<D>: VoronoiCellsIn<D>,
-{
-    let statics: &StaticSettings = settings.statics.as_ref().expect("checked by Settings");
-    let problem = statics.elasticity.as_ref().expect("checked by Settings");
-    let material = material(problem);
-    let (d, samples, assigned) = prepare(cloud, spec, kernel, domain, regions, settings)?;
-    let exact = problem.exact.as_deref();
-    let conditions: Vec<VectorCondition<D>> = assigned
+/// The condition of every boundary sample from the case's conditions that hold it
+/// (`assigned`): per component, the first displacement that fixes it, else the first traction
+/// or stress; `"exact"` values from `exact` (displacement, or its traction `σ(u*) n_b`).
+fn sample_conditions<const D: usize>(
+    statics: &StaticSettings,
+    material: &Material,
+    exact: Option<&[Expression]>,
+    samples: &BoundarySamples<D>,
+    assigned: &[Vec<usize>],
+) -> Vec<VectorCondition<D>> {
+    assigned
         .iter()
         .enumerate()
         .map(|(b, held)| {
@@ -145,7 +94,7 @@ where
             let (u_exact, traction_exact) = match exact {
                 Some(e) => {
                     let (u, g) = exact_at(e, x);
-                    (u, stress_of(&material, &g) * samples.normal[b])
+                    (u, material.stress_of_gradient(&g) * samples.normal[b])
                 }
                 None => (Point::<D>::zeros(), Point::<D>::zeros()),
             };
@@ -156,7 +105,6 @@ where
             };
             let mut condition = VectorCondition::free();
             let mut traction_set = [false; D];
-            // Per component, the first displacement that fixes it, else the first traction.
             for c in held.iter().map(|&k| &statics.conditions[k]) {
                 for (k, set) in traction_set.iter_mut().enumerate() {
                     match c.kind {
@@ -178,37 +126,20 @@ where
             }
             condition
         })
-        .collect();
-    let body_force: Vec<Point<D>> = cloud
-        .points
-        .iter()
-        .map(|x| Point::<D>::from_fn(|k, _| problem.body_force[k].eval(coordinates(x))))
-        .collect();
-    let disc = forms(cloud, &d, &samples);
-    let dirichlet = dirichlet_method(&statics.solver, &d, &samples);
-    let elasticity = LinearElasticity {
-        material,
-        body_force: &body_force,
-        conditions: &conditions,
-        dirichlet,
-    };
-    let (solution, assembly_seconds) = assemble_and_solve(
-        &d.neighbours,
-        |pattern| elasticity.assemble(&disc, pattern),
-        linear_solver(&statics.solver),
-        |system, u, report| ElasticitySolution::new(&disc, &material, system, u, report),
-    )?;
-    let mut metrics = discretisation_metrics(cloud, &d);
-    solve_metrics(&mut metrics, &solution.report);
-    metrics.insert("strain_energy".into(), solution.energy);
-    metrics.insert("boundary_samples".into(), samples.len() as f64);
-    metrics.insert(
-        "von_mises_max".into(),
-        solution.von_mises.iter().copied().fold(0.0, f64::max),
-    );
-    // Reactions are the residual on eliminated values: strong Dirichlet only.
+        .collect()
+}
+
+/// `reaction_<region>_<axis>` of every displacement condition: the residual on its eliminated
+/// values, so strong Dirichlet only.
+fn insert_reactions<const D: usize>(
+    metrics: &mut Metrics,
+    statics: &StaticSettings,
+    samples: &BoundarySamples<D>,
+    assigned: &[Vec<usize>],
+    solution: &ElasticitySolution<D>,
+) {
     for (k, c) in statics.conditions.iter().enumerate() {
-        if c.kind != ConditionKind::Displacement || dirichlet != DirichletMethod::Strong {
+        if c.kind != ConditionKind::Displacement {
             continue;
         }
         let mut nodes: Vec<usize> = (0..samples.len())
@@ -223,75 +154,78 @@ where
             metrics.insert(format!("reaction_{name}_{}", AXES[a]), force[a]);
         }
     }
-    if let Some((region, nominal)) = &problem.concentration {
-        let shape = &regions
-            .iter()
-            .find(|(n, _)| n == region)
-            .expect("region names are checked by Settings")
-            .1;
-        let flags = &region_nodes
-            .iter()
-            .find(|(n, _)| n == region)
-            .expect("region names are checked by Settings")
-            .1;
-        let recovered = boundary_stresses(
-            &d,
-            &cloud.points,
-            &samples,
-            &solution.stress,
-            shape,
-            cloud.spacing,
-        );
-        let nodal = (0..cloud.len())
+}
+
+/// `max σ₁` on `region` over `nominal`: the stress recovered at the boundary samples in the
+/// region ([`ElasticitySolution::boundary_stress`]), or at its nodes (`flags`) if it holds no
+/// sample.
+fn stress_concentration<const D: usize>(
+    disc: &nodal_elliptic::Discretisation<'_, D>,
+    solution: &ElasticitySolution<D>,
+    region: &Shape<D>,
+    flags: &[u8],
+    nominal: f64,
+) -> f64 {
+    let inside = samples_in(disc.boundary, region, disc.spacing);
+    let recovered = solution.boundary_stress(disc, &inside);
+    let largest = if recovered.is_empty() {
+        (0..disc.node_count())
             .filter(|&i| flags[i] > 0)
-            .map(|i| solution.stress[i]);
-        let largest = if recovered.is_empty() {
-            nodal
-                .map(|s| principal(&s))
-                .fold(f64::NEG_INFINITY, f64::max)
-        } else {
-            recovered
-                .iter()
-                .map(principal)
-                .fold(f64::NEG_INFINITY, f64::max)
-        };
-        metrics.insert("stress_concentration".into(), largest / nominal);
-    }
-    if let Some(sif) = &problem.sif {
-        super::fracture::insert_sif_metrics(
-            &mut metrics,
-            sif,
-            &material,
-            &cloud.points,
-            &d.volumes,
-            &solution.displacement_gradient,
-            &solution.stress,
-        )?;
-    }
-    let mut fields = discretisation_fields(cloud, &d);
-    if let Some(e) = exact {
-        let (u_exact, g_exact): (Vec<Point<D>>, Vec<SMatrix<f64, D, D>>) =
-            cloud.points.iter().map(|x| exact_at(e, x)).unzip();
-        metrics.insert(
-            "error_l2_rel".into(),
-            relative_l2_vector(&d.volumes, &solution.u, &u_exact),
-        );
-        metrics.insert(
-            "error_h1_rel".into(),
-            relative_h1_seminorm_vector(&d.volumes, &solution.displacement_gradient, &g_exact),
-        );
-        let error: Vec<Point<D>> = solution
-            .u
+            .map(|i| largest_principal_stress(&solution.stress[i]))
+            .fold(f64::NEG_INFINITY, f64::max)
+    } else {
+        recovered
             .iter()
-            .zip(&u_exact)
-            .map(|(a, b)| a - b)
-            .collect();
-        let scale = u_exact.iter().fold(0.0_f64, |m, v| m.max(v.norm()));
-        let largest = error.iter().fold(0.0_f64, |m, v| m.max(v.norm()));
-        metrics.insert("error_max_rel".into(), largest / scale);
-        fields.push(Field::vector("displacement_exact", &u_exact));
-        fields.push(Field::vector("error", &error));
-    }
+            .map(largest_principal_stress)
+            .fold(f64::NEG_INFINITY, f64::max)
+    };
+    largest / nominal
+}
+
+/// The entry `name` of a list of named regions or node flags.
+fn named<'a, T>(list: &'a [(String, T)], name: &str) -> &'a T {
+    &list
+        .iter()
+        .find(|(n, _)| n == name)
+        .expect("region names are checked by Settings")
+        .1
+}
+
+/// The errors against `exact` (`error_l2_rel`, `error_h1_rel`, `error_max_rel`) and the fields
+/// `displacement_exact`, `error`.
+fn insert_errors<const D: usize>(
+    metrics: &mut Metrics,
+    fields: &mut Vec<Field>,
+    exact: &[Expression],
+    disc: &nodal_elliptic::Discretisation<'_, D>,
+    solution: &ElasticitySolution<D>,
+) {
+    let (u_exact, g_exact): (Vec<Point<D>>, Vec<SMatrix<f64, D, D>>) =
+        disc.points.iter().map(|x| exact_at(exact, x)).unzip();
+    metrics.insert(
+        "error_l2_rel".into(),
+        relative_l2_vector(disc.volumes, &solution.u, &u_exact),
+    );
+    metrics.insert(
+        "error_h1_rel".into(),
+        relative_h1_seminorm_vector(disc.volumes, &solution.displacement_gradient, &g_exact),
+    );
+    metrics.insert(
+        "error_max_rel".into(),
+        max_relative_vector(&solution.u, &u_exact),
+    );
+    let error: Vec<Point<D>> = solution
+        .u
+        .iter()
+        .zip(&u_exact)
+        .map(|(a, b)| a - b)
+        .collect();
+    fields.push(Field::vector("displacement_exact", &u_exact));
+    fields.push(Field::vector("error", &error));
+}
+
+/// `displacement`, the stress components `stress_<r><c>` (`r ≤ c`) and `von_mises`.
+fn solution_fields<const D: usize>(fields: &mut Vec<Field>, solution: ElasticitySolution<D>) {
     fields.push(Field::vector("displacement", &solution.u));
     for r in 0..D {
         for c in r..D {
@@ -303,7 +237,67 @@ where
         }
     }
     fields.push(Field::scalar("von_mises", solution.von_mises));
-    let timings = stage_timings(&d, assembly_seconds, &solution.report);
+}
+
+/// Solves one run; `region_nodes` are the node flags of each region.
+#[allow(clippy::too_many_arguments)]
+pub fn evaluate<const D: usize>(
+    cloud: &PointCloud<D>,
+    spec: Option<&CloudSpec>,
+    kernel: &Kernel<D>,
+    domain: &dyn Sdf<D>,
+    regions: &[(String, Shape<D>)],
+    region_nodes: &[(String, Vec<u8>)],
+    settings: &Settings,
+) -> anyhow::Result<Evaluation>
+where
+    Dim<D>: VoronoiCellsIn<D>,
+{
+    let statics: &StaticSettings = settings.statics.as_ref().expect("checked by Settings");
+    let problem = statics.elasticity.as_ref().expect("checked by Settings");
+    let material = material(problem);
+    let (d, samples, assigned) = prepare(cloud, spec, kernel, domain, regions, settings)?;
+    let exact = problem.exact.as_deref();
+    let conditions = sample_conditions(statics, &material, exact, &samples, &assigned);
+    let body_force: Vec<Point<D>> = cloud
+        .points
+        .iter()
+        .map(|x| Point::<D>::from_fn(|k, _| problem.body_force[k].eval(coordinates(x))))
+        .collect();
+    let disc = nodal_elliptic::Discretisation::from_core(cloud, &d, &samples);
+    let dirichlet = dirichlet_method(&statics.solver, &d, &samples);
+    let elasticity = LinearElasticity {
+        material,
+        body_force: &body_force,
+        conditions: &conditions,
+        dirichlet,
+    };
+    let solution = solve(&elasticity, &disc, &statics.solver)?;
+    let mut metrics = discretisation_metrics(cloud, &d);
+    solve_metrics(&mut metrics, &solution.report);
+    metrics.insert("strain_energy".into(), solution.energy);
+    metrics.insert("boundary_samples".into(), samples.len() as f64);
+    metrics.insert(
+        "von_mises_max".into(),
+        solution.von_mises.iter().copied().fold(0.0, f64::max),
+    );
+    if dirichlet == DirichletMethod::Strong {
+        insert_reactions(&mut metrics, statics, &samples, &assigned, &solution);
+    }
+    if let Some((region, nominal)) = &problem.concentration {
+        let (shape, flags) = (named(regions, region), named(region_nodes, region));
+        let concentration = stress_concentration(&disc, &solution, shape, flags, *nominal);
+        metrics.insert("stress_concentration".into(), concentration);
+    }
+    if let Some(sif) = &problem.sif {
+        super::fracture::insert_sif_metrics(&mut metrics, sif, &material, &disc, &solution)?;
+    }
+    let mut fields = discretisation_fields(cloud, &d);
+    if let Some(e) = exact {
+        insert_errors(&mut metrics, &mut fields, e, &disc, &solution);
+    }
+    let timings = stage_timings(&d, &solution.report);
+    solution_fields(&mut fields, solution);
     Ok(Evaluation {
         metrics,
         fields,

@@ -1,15 +1,13 @@
-//! What the static problems share: boundary samples from the boundary model, the condition of
-//! each sample from the regions, expression evaluation at points, the solver options.
+//! What the static problems share, as translation of the case into `nodal-elliptic`: the
+//! operators and boundary samples of the case, the condition of each sample from the regions,
+//! expression evaluation at points, the solver options and errors, the solve's figures.
 
 use nodal_core::cloud::PointCloud;
-use nodal_core::discretise::{BoundaryModel, Discretisation, VolumeChoice};
+use nodal_core::discretise::Discretisation;
 use nodal_core::expression::Expression;
-use nodal_core::geometry::{BoundaryQuadraturePoint, Shape};
-use nodal_core::volume::IntegrationGrid;
+use nodal_core::geometry::Shape;
 use nodal_core::Point;
-use nodal_elliptic::{
-    solve_system, BoundarySamples, DirichletMethod, LinearSolver, LinearSystem, Pattern,
-};
+use nodal_elliptic::{BoundarySamples, DirichletMethod, LinearSolver, StaticProblem};
 
 use crate::case::schema::{DirichletName, SolverName};
 use crate::case::settings_solve::{Condition, SolverSettings};
@@ -19,18 +17,6 @@ use crate::io::summary::Metrics;
 /// Distance over `h` within which a boundary sample belongs to a region (`φ_region(x_b) ≤ tol`):
 /// embedded samples lie on `∂Ω` to the root-finding tolerance, not exactly.
 pub const REGION_TOLERANCE: f64 = 1e-6;
-
-/// The boundary samples of a discretisation with a classical boundary model: its boundary nodes
-/// (fitted clouds, or terms at nodes) or its boundary points (embedded clouds).
-pub fn samples<const D: usize>(
-    cloud: &PointCloud<D>,
-    discretisation: &Discretisation<D>,
-) -> BoundarySamples<D> {
-    match &discretisation.boundary {
-        BoundaryModel::Nodes(b) => BoundarySamples::at_nodes(&cloud.points, &b.terms),
-        BoundaryModel::Points { points, .. } => BoundarySamples::from_points(points),
-    }
-}
 
 /// For each sample, the indices of the conditions whose region holds it, in the order of the
 /// case (empty: natural). A condition that holds no sample is an error naming it: its region
@@ -108,21 +94,18 @@ pub fn linear_solver(settings: &SolverSettings) -> LinearSolver {
     }
 }
 
-/// The Dirichlet method of `settings`: as asked, or strong where the samples sit on nodes
-/// (fitted clouds) and Nitsche on embedded clouds and on interpolated samples.
+/// The Dirichlet method of `settings`: as asked, or the one that suits the samples
+/// ([`DirichletMethod::default_for`]: strong on fitted clouds, Nitsche otherwise).
 pub fn dirichlet_method<const D: usize>(
     settings: &SolverSettings,
     discretisation: &Discretisation<D>,
     samples: &BoundarySamples<D>,
 ) -> DirichletMethod {
-    let nitsche = DirichletMethod::Nitsche {
-        penalty: settings.penalty,
-    };
-    match (settings.dirichlet, &discretisation.boundary) {
-        (Some(DirichletName::Strong), _) => DirichletMethod::Strong,
-        (Some(DirichletName::Nitsche), _) | (None, BoundaryModel::Points { .. }) => nitsche,
-        (None, BoundaryModel::Nodes(_)) if samples.rows.is_some() => nitsche,
-        (None, BoundaryModel::Nodes(_)) => DirichletMethod::Strong,
+    let penalty = settings.penalty;
+    match settings.dirichlet {
+        Some(DirichletName::Strong) => DirichletMethod::Strong,
+        Some(DirichletName::Nitsche) => DirichletMethod::Nitsche { penalty },
+        None => DirichletMethod::default_for(discretisation, samples, penalty),
     }
 }
 
@@ -156,21 +139,14 @@ pub fn solve_error(e: nodal_elliptic::EllipticError) -> anyhow::Error {
     }
 }
 
-/// Builds the 2-ring pattern of `neighbours`, assembles with `assemble`, solves with `solver`
-/// and hands the system and its solution to `finish`; also returns the seconds of the assembly
-/// (pattern and `K`, `f`), which `summary.json` reports apart from the solve.
-pub fn assemble_and_solve<S>(
-    neighbours: &nodal_core::neighbours::Neighbours,
-    assemble: impl FnOnce(&Pattern) -> Result<LinearSystem, nodal_elliptic::EllipticError>,
-    solver: LinearSolver,
-    finish: impl FnOnce(&LinearSystem, Vec<f64>, nodal_elliptic::SolveReport) -> S,
-) -> anyhow::Result<(S, f64)> {
-    let start = std::time::Instant::now();
-    let pattern = Pattern::two_ring(neighbours);
-    let system = assemble(&pattern).map_err(solve_error)?;
-    let assembly_seconds = start.elapsed().as_secs_f64();
-    let (u, report) = solve_system(&system, solver).map_err(solve_error)?;
-    Ok((finish(&system, u, report), assembly_seconds))
+/// Solves `problem` on `disc` with the solver of `settings` ([`nodal_elliptic::solve`]), its
+/// errors as the user sees them ([`solve_error`]).
+pub fn solve<const D: usize, P: StaticProblem<D>>(
+    problem: &P,
+    disc: &nodal_elliptic::Discretisation<'_, D>,
+    settings: &SolverSettings,
+) -> anyhow::Result<P::Solution> {
+    nodal_elliptic::solve(problem, disc, linear_solver(settings)).map_err(solve_error)
 }
 
 /// The start of every static run: the operators of the case on `cloud`, its boundary samples,
@@ -188,67 +164,36 @@ where
 {
     let statics = settings.statics.as_ref().expect("checked by Settings");
     let operators = settings.operators.spec(settings.search);
-    let quadrature = match operators.volumes {
-        VolumeChoice::Integrated(grid) => Some(boundary_quadrature(cloud, domain, grid)?),
-        _ => None,
-    };
     let d = nodal_core::discretise::discretise(cloud, spec, kernel, domain, &operators)?;
-    let samples = match quadrature {
-        Some(q) => {
-            let cracks = &settings.operators.cracks;
-            BoundarySamples::interpolated(&cloud.points, &d.neighbours, kernel, &q, cracks)?
-        }
-        None => samples(cloud, &d),
-    };
+    let samples =
+        BoundarySamples::from_core(cloud, &d, kernel, domain, &operators).map_err(samples_error)?;
     let assigned = assign_conditions(&samples, &statics.conditions, regions, cloud.spacing)?;
     Ok((d, samples, assigned))
 }
 
-/// The boundary quadrature of partition-of-unity volumes: Gauss points on pieces of
-/// `h / cells_per_spacing` of `∂Ω`, two more per piece than the volumes' rule. The samples on it
-/// take the values of the shape functions, so boundary data meet the same `φ_k` as the volumes.
-fn boundary_quadrature<const D: usize>(
-    cloud: &PointCloud<D>,
-    domain: &dyn nodal_core::geometry::Sdf<D>,
-    grid: IntegrationGrid,
-) -> Result<Vec<BoundaryQuadraturePoint<D>>, InputError> {
-    let length = cloud.spacing / grid.cells_per_spacing as f64;
-    domain.boundary_quadrature(length, grid.order + 2).ok_or_else(|| {
-        InputError::key(
+/// A failure of the boundary samples: a domain without the boundary quadrature that
+/// `"integrated"` volumes need is a fault of the case (`operators.volumes`, exit status 2).
+fn samples_error(e: nodal_elliptic::EllipticError) -> anyhow::Error {
+    match e {
+        nodal_elliptic::EllipticError::NoBoundaryQuadrature => InputError::key(
             "operators.volumes",
             "\"integrated\" volumes integrate the boundary data on a quadrature of ∂Ω, which this domain does not have: use a box, or a disk in 2D",
         )
-    })
-}
-
-/// The borrowed view `nodal-elliptic` assembles from.
-pub fn forms<'a, const D: usize>(
-    cloud: &'a PointCloud<D>,
-    d: &'a Discretisation<D>,
-    samples: &'a BoundarySamples<D>,
-) -> nodal_elliptic::Discretisation<'a, D> {
-    nodal_elliptic::Discretisation {
-        points: &cloud.points,
-        neighbours: &d.neighbours,
-        volumes: &d.volumes,
-        gradient: &d.gradient,
-        boundary: samples,
-        spacing: cloud.spacing,
-        node_spacing: cloud.node_spacing.as_deref(),
+        .into(),
+        other => anyhow::Error::new(other),
     }
 }
 
 /// The stages of the discretisation, then `assembly` and `solve`.
 pub fn stage_timings<const D: usize>(
     d: &Discretisation<D>,
-    assembly_seconds: f64,
     report: &nodal_elliptic::SolveReport,
 ) -> Vec<(String, f64)> {
     d.timings
         .iter()
         .map(|(stage, t)| (stage.to_string(), *t))
         .chain([
-            ("assembly".to_string(), assembly_seconds),
+            ("assembly".to_string(), report.assembly_seconds),
             ("solve".to_string(), report.seconds),
         ])
         .collect()
