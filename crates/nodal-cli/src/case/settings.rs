@@ -374,11 +374,13 @@ fn operator_settings(case: &CaseFile) -> Result<OperatorSettings, InputError> {
         .spec(SearchMethod::default())
         .check(case.cloud.grading.is_some())
         .map_err(|conflict| {
-            let key = match conflict {
-                SpecConflict::IntegratedVolumesGraded => "operators.volumes",
-                _ => "operators.correction",
+            let (key, hint) = match conflict {
+                SpecConflict::IntegratedVolumesGraded => {
+                    ("operators.volumes", " (remove cloud.grading)")
+                }
+                _ => ("operators.correction", ""),
             };
-            InputError::key(key, conflict)
+            InputError::key(key, format!("{conflict}{hint}"))
         })?;
     Ok(settings)
 }
