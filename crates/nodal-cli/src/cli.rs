@@ -100,7 +100,7 @@ pub struct PlotArgs {
     /// Output directory of `nodal run` (with its .pvd series).
     #[arg(value_name = "DIR")]
     pub directory: PathBuf,
-    /// The PNG to write [default: DIR/<case>.png]; its folder is created.
+    /// The PNG to write [default: DIR/CASE.png]; its folder is created.
     #[arg(long, value_name = "FILE.png")]
     pub out: Option<PathBuf>,
     /// Point field to colour by: a name (a vector gives its magnitude) or NAME.x, .y, .z

@@ -116,7 +116,7 @@ const PLOTTED: [(&str, &str); 3] = [
 pub struct ConvergencePlot {
     /// `"relative error"` or `"compatibility defect"`.
     pub y_label: &'static str,
-    /// The curves, in the order of [`PLOTTED`].
+    /// The curves, in the order of `PLOTTED`.
     pub series: Vec<crate::io::plot::ConvergenceSeries>,
 }
 

@@ -1,8 +1,8 @@
 //! The driver: case file → geometry → cloud → neighbours → problem → output, in three stages
-//! every problem goes through: [`prepare`] (everything the user supplied is checked and every
+//! every problem goes through: `prepare` (everything the user supplied is checked and every
 //! run's cloud is built before the first file is written, so bad input never leaves a partial
-//! output), then the problem's run — a series of static runs ([`statics`]) or a dynamics run
-//! ([`dynamics`]) — and its output.
+//! output), then the problem's run — a series of static runs (`statics`) or a dynamics run
+//! (`dynamics`) — and its output.
 
 mod dynamics;
 mod prepare;

@@ -9,8 +9,8 @@
 //! `−Σ_k f_k·v_k = Σ_i V_i σ_i : L_i`, the rate of the stored energy `Σ_i V⁰_i ψ(F_i)`.
 //!
 //! The stabilisations are separate force terms, one file each: the hourglass control on the
-//! reference pairs ([`hourglass`]), the uniform pressure ([`uniform_pressure`]) and, to compare
-//! with, the Monaghan–Gray artificial stress ([`artificial_stress`]).
+//! reference pairs (`hourglass.rs`), the uniform pressure (`uniform_pressure.rs`) and, to compare
+//! with, the Monaghan–Gray artificial stress (`artificial_stress.rs`).
 
 mod artificial_stress;
 mod hourglass;
