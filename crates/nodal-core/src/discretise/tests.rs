@@ -27,12 +27,8 @@ fn graded_plate() -> (Difference<2>, CloudSpec, PointCloud<2>) {
 fn spec(boundary: BoundaryChoice) -> DiscretisationSpec {
     DiscretisationSpec {
         gradient: GradientKind::Mls,
-        volumes: VolumeChoice::Voronoi,
-        correction: CorrectionChoice::Exact,
         boundary,
-        voronoi_samples: 4,
-        search: SearchMethod::CellList,
-        cracks: Vec::new(),
+        ..DiscretisationSpec::default()
     }
 }
 
@@ -133,7 +129,9 @@ fn partition_volumes_give_consistent_compatible_operators_without_correction() {
     let kernel = Kernel::<2>::new(KernelKind::WendlandC4, 2.6 * cloud.spacing).unwrap();
     assert!(matches!(
         discretise(&cloud, None, &kernel, &square, &corrected),
-        Err(DiscretiseError::Unsupported(_))
+        Err(DiscretiseError::Conflict(
+            SpecConflict::CorrectedVolumeGradient
+        ))
     ));
 }
 
