@@ -8,12 +8,9 @@ use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use nodal::core::cloud::{generate, BoundaryMode, CloudSpec, Layout, PointCloud};
-use nodal::core::discretise::{
-    discretise, BoundaryChoice, CorrectionChoice, DiscretisationSpec, VolumeChoice,
-};
+use nodal::core::discretise::{discretise, BoundaryChoice, CorrectionChoice, DiscretisationSpec};
 use nodal::core::geometry::Cuboid;
 use nodal::core::kernel::{Kernel, KernelKind};
-use nodal::core::neighbours::SearchMethod;
 use nodal::core::operator::GradientKind;
 use nodal::core::Point;
 use nodal::elliptic::{
@@ -34,25 +31,21 @@ impl Setup {
     fn new(nodes: f64) -> Self {
         let h = 1.0 / nodes.sqrt();
         let domain = Cuboid::new(Point::<2>::zeros(), Point::<2>::repeat(1.0)).unwrap();
-        let spec = CloudSpec {
-            spacing: h,
-            layout: Layout::Jittered {
+        let spec = CloudSpec::uniform(
+            h,
+            Layout::Jittered {
                 jitter: 0.25,
                 seed: 1,
             },
-            boundary: BoundaryMode::Fitted,
-            grading: None,
-        };
+            BoundaryMode::Fitted,
+        );
         let cloud = generate(&domain, &spec).unwrap();
         let kernel = Kernel::<2>::new(KernelKind::WendlandC2, 2.6 * h).unwrap();
         let operators = DiscretisationSpec {
             gradient: GradientKind::Mls,
-            volumes: VolumeChoice::Voronoi,
             correction: CorrectionChoice::None,
             boundary: BoundaryChoice::Nodes,
-            voronoi_samples: 4,
-            search: SearchMethod::CellList,
-            cracks: Vec::new(),
+            ..DiscretisationSpec::default()
         };
         let d = discretise(&cloud, Some(&spec), &kernel, &domain, &operators).unwrap();
         let boundary =

@@ -13,8 +13,7 @@ use nodal::core::correction::{
     Solver,
 };
 use nodal::core::discretise::{
-    discretise, BoundaryChoice, BoundaryModel, CorrectionChoice, Discretisation,
-    DiscretisationSpec, VolumeChoice,
+    discretise, BoundaryModel, CorrectionChoice, Discretisation, DiscretisationSpec,
 };
 use nodal::core::geometry::{Ball, Cuboid, Sdf};
 use nodal::core::kernel::{Kernel, KernelKind, PairKernels};
@@ -159,12 +158,8 @@ where
     let kernel = Kernel::<D>::new(KernelKind::WendlandC2, 2.6 * cloud.spacing).unwrap();
     let spec = DiscretisationSpec {
         gradient: GradientKind::Mls,
-        volumes: VolumeChoice::Voronoi,
         correction: CorrectionChoice::None,
-        boundary: BoundaryChoice::Points,
-        voronoi_samples: 4,
-        search: SearchMethod::CellList,
-        cracks: Vec::new(),
+        ..DiscretisationSpec::default()
     };
     let d = discretise(&cloud, Some(&lattice), &kernel, &domain, &spec).unwrap();
     (d, cloud)

@@ -11,13 +11,9 @@ use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use nodal::core::cloud::{generate, BoundaryMode, CloudSpec, Layout};
-use nodal::core::discretise::{
-    discretise, BoundaryChoice, CorrectionChoice, DiscretisationSpec, VolumeChoice,
-};
+use nodal::core::discretise::{discretise, DiscretisationSpec};
 use nodal::core::geometry::Cuboid;
 use nodal::core::kernel::{Kernel, KernelKind};
-use nodal::core::neighbours::SearchMethod;
-use nodal::core::operator::GradientKind;
 use nodal::core::Point;
 use nodal::elliptic::norms::relative_l2;
 use nodal::elliptic::{
@@ -39,26 +35,17 @@ fn exact_gradient(x: &Point<2>) -> Point<2> {
 /// One run of the pipeline at spacing `h`: the solution's relative L2 error.
 fn pipeline(h: f64) -> f64 {
     let domain = Cuboid::new(Point::<2>::zeros(), Point::<2>::repeat(1.0)).unwrap();
-    let lattice = CloudSpec {
-        spacing: h,
-        layout: Layout::Jittered {
+    let lattice = CloudSpec::uniform(
+        h,
+        Layout::Jittered {
             jitter: 0.25,
             seed: 1,
         },
-        boundary: BoundaryMode::Fitted,
-        grading: None,
-    };
+        BoundaryMode::Fitted,
+    );
     let cloud = generate(&domain, &lattice).unwrap();
     let kernel = Kernel::<2>::new(KernelKind::WendlandC2, 2.6 * h).unwrap();
-    let spec = DiscretisationSpec {
-        gradient: GradientKind::Rsph1,
-        volumes: VolumeChoice::Voronoi,
-        correction: CorrectionChoice::Exact,
-        boundary: BoundaryChoice::Points,
-        voronoi_samples: 4,
-        search: SearchMethod::CellList,
-        cracks: Vec::new(),
-    };
+    let spec = DiscretisationSpec::default();
     let d = discretise(&cloud, Some(&lattice), &kernel, &domain, &spec).unwrap();
     let samples = BoundarySamples::from_core(&cloud, &d, &kernel, &domain, &spec).unwrap();
     let conditions: Vec<ScalarCondition> = samples

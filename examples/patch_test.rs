@@ -10,13 +10,9 @@
 use std::error::Error;
 
 use nodal::core::cloud::{generate, BoundaryMode, CloudSpec, Layout};
-use nodal::core::discretise::{
-    discretise, BoundaryChoice, CorrectionChoice, DiscretisationSpec, VolumeChoice,
-};
+use nodal::core::discretise::{discretise, DiscretisationSpec};
 use nodal::core::geometry::Cuboid;
 use nodal::core::kernel::{Kernel, KernelKind};
-use nodal::core::neighbours::SearchMethod;
-use nodal::core::operator::GradientKind;
 use nodal::core::Point;
 use nodal::elliptic::norms::max_relative_vector;
 use nodal::elliptic::{
@@ -51,15 +47,7 @@ fn main() -> Result<(), Box<dyn Error>> {
 
     // The operators: Wendland C2 at H = 2.6 h, Voronoi volumes, RSPH1, exactly corrected.
     let kernel = Kernel::<2>::new(KernelKind::WendlandC2, 2.6 * h)?;
-    let spec = DiscretisationSpec {
-        gradient: GradientKind::Rsph1,
-        volumes: VolumeChoice::Voronoi,
-        correction: CorrectionChoice::Exact,
-        boundary: BoundaryChoice::Points,
-        voronoi_samples: 4,
-        search: SearchMethod::CellList,
-        cracks: Vec::new(),
-    };
+    let spec = DiscretisationSpec::default();
     let operators = discretise(&cloud, Some(&lattice), &kernel, &square, &spec)?;
 
     // The static problem on them: u = u* on every boundary sample.

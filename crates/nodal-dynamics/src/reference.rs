@@ -3,13 +3,10 @@
 
 use nodal_core::cloud::{generate, BoundaryMode, CloudError, CloudSpec, Layout, PointCloud};
 use nodal_core::discretise::{
-    discretise, BoundaryChoice, CorrectionChoice, Discretisation, DiscretisationSpec,
-    DiscretiseError, VolumeChoice,
+    discretise, BoundaryChoice, Discretisation, DiscretisationSpec, DiscretiseError,
 };
 use nodal_core::geometry::{Cuboid, GeometryError};
 use nodal_core::kernel::{Kernel, KernelError, KernelKind};
-use nodal_core::neighbours::SearchMethod;
-use nodal_core::operator::GradientKind;
 use nodal_core::Point;
 use thiserror::Error;
 
@@ -115,13 +112,8 @@ impl OscillatingPlate {
         let cloud = generate(&domain, &spec)?;
         let kernel = Kernel::<2>::new(KernelKind::WendlandC2, 2.6 * self.spacing)?;
         let operators = DiscretisationSpec {
-            gradient: GradientKind::Rsph1,
-            volumes: VolumeChoice::Voronoi,
-            correction: CorrectionChoice::Exact,
             boundary: BoundaryChoice::Nodes,
-            voronoi_samples: 4,
-            search: SearchMethod::CellList,
-            cracks: Vec::new(),
+            ..DiscretisationSpec::default()
         };
         let disc = discretise(&cloud, Some(&spec), &kernel, &domain, &operators)?;
         Ok((cloud, disc, kernel))

@@ -13,7 +13,6 @@ use nodal_core::discretise::{
 };
 use nodal_core::geometry::{Cuboid, Sdf};
 use nodal_core::kernel::{Kernel, KernelKind};
-use nodal_core::neighbours::SearchMethod;
 use nodal_core::operator::GradientKind;
 use nodal_core::volume::IntegrationGrid;
 use nodal_core::Point;
@@ -49,9 +48,7 @@ fn setup(h: f64, grid: IntegrationGrid) -> Setup {
         volumes: VolumeChoice::Integrated(grid),
         correction: CorrectionChoice::None,
         boundary: BoundaryChoice::Nodes,
-        voronoi_samples: 4,
-        search: SearchMethod::CellList,
-        cracks: Vec::new(),
+        ..DiscretisationSpec::default()
     };
     let operators = discretise(&cloud, None, &kernel, &square, &spec).unwrap();
     Setup {

@@ -4,10 +4,9 @@
 
 use super::*;
 use crate::cloud::{generate, BoundaryMode, Layout, NodeKind};
-use crate::discretise::{BoundaryChoice, VolumeChoice};
+use crate::discretise::VolumeChoice;
 use crate::geometry::{Ball, Cuboid};
 use crate::kernel::KernelKind;
-use crate::neighbours::SearchMethod;
 use crate::operator::GradientKind;
 use crate::Point;
 
@@ -15,11 +14,7 @@ fn operators(gradient: GradientKind) -> DiscretisationSpec {
     DiscretisationSpec {
         gradient,
         volumes: VolumeChoice::Shepard,
-        correction: CorrectionChoice::Exact,
-        boundary: BoundaryChoice::Points,
-        voronoi_samples: 4,
-        search: SearchMethod::CellList,
-        cracks: Vec::new(),
+        ..DiscretisationSpec::default()
     }
 }
 

@@ -85,6 +85,23 @@ pub struct DiscretisationSpec {
     pub cracks: Vec<Crack>,
 }
 
+impl Default for DiscretisationSpec {
+    /// Consistency and compatibility: the linearly consistent RSPH1 gradient on Voronoi volumes,
+    /// corrected exactly so that `∇̃*1 = 0`; embedded boundaries as boundary points; 4 sub-cells
+    /// per spacing for 3D cells; the cell-list search; no cracks. The defaults of a case file.
+    fn default() -> Self {
+        Self {
+            gradient: GradientKind::Rsph1,
+            volumes: VolumeChoice::Voronoi,
+            correction: CorrectionChoice::Exact,
+            boundary: BoundaryChoice::Points,
+            voronoi_samples: 4,
+            search: SearchMethod::CellList,
+            cracks: Vec::new(),
+        }
+    }
+}
+
 /// A combination of choices that [`discretise`] refuses whatever the cloud.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
 #[non_exhaustive]

@@ -4,12 +4,10 @@
 
 use nodal_core::cloud::{generate, BoundaryMode, CloudSpec, Layout};
 use nodal_core::discretise::{
-    discretise, BoundaryChoice, CorrectionChoice, Discretisation, DiscretisationSpec, VolumeChoice,
+    discretise, BoundaryChoice, CorrectionChoice, Discretisation, DiscretisationSpec,
 };
 use nodal_core::geometry::Cuboid;
 use nodal_core::kernel::{Kernel, KernelKind};
-use nodal_core::neighbours::SearchMethod;
-use nodal_core::operator::GradientKind;
 use nodal_core::volume::{Dim, VoronoiCellsIn};
 use nodal_core::Point;
 use nodal_dynamics::Body;
@@ -36,8 +34,6 @@ where
     let cloud = generate(&domain, &spec).unwrap();
     let kernel = Kernel::<D>::new(KernelKind::WendlandC2, 2.6 * h).unwrap();
     let operators = DiscretisationSpec {
-        gradient: GradientKind::Rsph1,
-        volumes: VolumeChoice::Voronoi,
         correction: if corrected {
             CorrectionChoice::Exact
         } else {
@@ -45,8 +41,7 @@ where
         },
         boundary: BoundaryChoice::Nodes,
         voronoi_samples: 8,
-        search: SearchMethod::CellList,
-        cracks: Vec::new(),
+        ..DiscretisationSpec::default()
     };
     let disc = discretise(&cloud, Some(&spec), &kernel, &domain, &operators).unwrap();
     (

@@ -5,12 +5,9 @@
 #![allow(dead_code)]
 
 use nodal_core::cloud::{generate, BoundaryMode, CloudSpec, Layout, PointCloud};
-use nodal_core::discretise::{
-    discretise, BoundaryChoice, CorrectionChoice, DiscretisationSpec, VolumeChoice,
-};
+use nodal_core::discretise::{discretise, CorrectionChoice, DiscretisationSpec};
 use nodal_core::geometry::{Ball, Cuboid, Sdf, Shape, Union};
 use nodal_core::kernel::{Kernel, KernelKind};
-use nodal_core::neighbours::SearchMethod;
 use nodal_core::operator::GradientKind;
 use nodal_core::volume::{Dim, VoronoiCellsIn};
 use nodal_core::Point;
@@ -36,16 +33,13 @@ impl<const D: usize> Fixture<D> {
 fn spec(kind: GradientKind, corrected: bool) -> DiscretisationSpec {
     DiscretisationSpec {
         gradient: kind,
-        volumes: VolumeChoice::Voronoi,
         correction: if corrected {
             CorrectionChoice::Exact
         } else {
             CorrectionChoice::None
         },
-        boundary: BoundaryChoice::Points,
         voronoi_samples: 8,
-        search: SearchMethod::CellList,
-        cracks: Vec::new(),
+        ..DiscretisationSpec::default()
     }
 }
 
