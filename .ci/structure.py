@@ -56,12 +56,7 @@ ALLOWED_FILES: dict[str, str] = {
 }
 
 # Functions kept over MAX_FN_LINES: "path::name" -> why.
-ALLOWED_FUNCTIONS: dict[str, str] = {
-    "crates/nodal-cli/src/case/settings.rs::from_case": "validates the case keys one after "
-    "another; the case mapping is being restructured (issue 13 point 3)",
-    "crates/nodal-cli/src/case/settings_dynamics.rs::from_case": "validates the dynamics keys one "
-    "after another; the case mapping is being restructured (issue 13 point 3)",
-}
+ALLOWED_FUNCTIONS: dict[str, str] = {}
 
 
 # ---------------------------------------------------------------------------------------------

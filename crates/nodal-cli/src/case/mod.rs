@@ -14,4 +14,4 @@ pub mod shapes;
 
 pub use load::{load_case, parse_case, Override};
 pub use schema::CaseFile;
-pub use settings::{CloudSource, Settings};
+pub use settings::{CloudSource, ProblemSettings, Settings};

@@ -17,7 +17,9 @@ use super::schema::{
     KernelName, LayoutName, Problem, SearchName, VolumesName,
 };
 use super::settings_dynamics::DynamicsSettings;
-use super::settings_solve::StaticSettings;
+use super::settings_solve::{
+    diffusion_settings, elasticity_settings, DiffusionSettings, ElasticitySettings, StaticSettings,
+};
 use crate::error::InputError;
 
 /// Largest accepted support ratio `H/h`: beyond it stencils hold hundreds of nodes in 2D and
@@ -61,13 +63,85 @@ pub struct OperatorSettings {
     pub cracks: Vec<Crack>,
 }
 
+/// The problem of a case with its validated keys: each problem holds exactly what it needs.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ProblemSettings {
+    /// `"cloud"`: the point cloud and its neighbours.
+    Cloud,
+    /// `"operators"`: the operators and their consistency and compatibility errors.
+    Operators,
+    /// `"diffusion"`: `[diffusion]`, conditions and solver.
+    Diffusion(DiffusionSettings, StaticSettings),
+    /// `"elasticity"`: `[elasticity]`, conditions and solver.
+    Elasticity(ElasticitySettings, StaticSettings),
+    /// `"dynamics"`: `[dynamics]`, conditions and probes.
+    Dynamics(Box<DynamicsSettings>),
+}
+
+impl ProblemSettings {
+    /// Validates the keys of the problem `case.problem` names (dimension `dimension`, operators
+    /// `gradient`).
+    fn from_case(
+        case: &CaseFile,
+        dimension: usize,
+        gradient: GradientKind,
+    ) -> Result<Self, InputError> {
+        let problem = case.case.problem;
+        if problem != Problem::Dynamics && !case.probes.is_empty() {
+            return Err(InputError::key(
+                "probes",
+                "only problem \"dynamics\" has probes",
+            ));
+        }
+        Ok(match problem {
+            Problem::Cloud => Self::Cloud,
+            Problem::Operators => Self::Operators,
+            Problem::Diffusion => {
+                let diffusion = diffusion_settings(case)?;
+                let has_exact = diffusion.exact.is_some();
+                Self::Diffusion(
+                    diffusion,
+                    StaticSettings::from_case(case, problem, dimension, has_exact)?,
+                )
+            }
+            Problem::Elasticity => {
+                let elasticity = elasticity_settings(case, dimension)?;
+                let has_exact = elasticity.exact.is_some();
+                Self::Elasticity(
+                    elasticity,
+                    StaticSettings::from_case(case, problem, dimension, has_exact)?,
+                )
+            }
+            Problem::Dynamics => Self::Dynamics(Box::new(DynamicsSettings::from_case(
+                case, dimension, gradient,
+            )?)),
+        })
+    }
+
+    /// The problem's name, as `case.problem` spells it.
+    pub fn name(&self) -> &'static str {
+        self.kind().name()
+    }
+
+    /// Which problem this is.
+    pub fn kind(&self) -> Problem {
+        match self {
+            Self::Cloud => Problem::Cloud,
+            Self::Operators => Problem::Operators,
+            Self::Diffusion(..) => Problem::Diffusion,
+            Self::Elasticity(..) => Problem::Elasticity,
+            Self::Dynamics(_) => Problem::Dynamics,
+        }
+    }
+}
+
 /// Everything about a case that does not depend on the dimension.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Settings {
     /// `case.name`.
     pub name: String,
-    /// `case.problem`.
-    pub problem: Problem,
+    /// `case.problem` and its keys.
+    pub problem: ProblemSettings,
     /// `case.dimension`.
     pub dimension: usize,
     /// Node source.
@@ -84,10 +158,6 @@ pub struct Settings {
     pub search: SearchMethod,
     /// `[operators]` keys of problem `"operators"`.
     pub operators: OperatorSettings,
-    /// Keys of the static problems (`"diffusion"`, `"elasticity"`).
-    pub statics: Option<StaticSettings>,
-    /// Keys of problem `"dynamics"`.
-    pub dynamics: Option<DynamicsSettings>,
     /// `[adapt]`: the uniform-pressure flow run on every cloud before the problem.
     pub adapt: Option<nodal_core::adapt::AdaptSpec>,
     /// Output directory.
@@ -99,17 +169,7 @@ pub struct Settings {
 impl Settings {
     /// Validates the scalar keys of `case`, read from `case_path`.
     pub fn from_case(case: &CaseFile, case_path: &Path) -> Result<Self, InputError> {
-        let name = case.case.name.trim().to_string();
-        if name.is_empty()
-            || !name
-                .chars()
-                .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c))
-        {
-            return Err(InputError::key(
-                "case.name",
-                format!("{:?} must be non-empty and use only letters, digits, '-', '_' and '.' (it names files)", case.case.name),
-            ));
-        }
+        let name = case_name(case)?;
         let dimension = match case.case.dimension {
             2 => 2,
             3 => 3,
@@ -121,137 +181,18 @@ impl Settings {
             }
         };
         let mut warnings = Vec::new();
-        let cloud = &case.cloud;
-        let seed = cloud.seed;
-        let layout = match cloud.layout {
-            LayoutName::Lattice => Layout::Lattice,
-            LayoutName::Jittered => Layout::Jittered {
-                jitter: cloud.jitter.unwrap_or(0.25),
-                seed,
-            },
-            LayoutName::PoissonDisk => Layout::PoissonDisk { seed },
-            LayoutName::File => Layout::Lattice,
-        };
-        if cloud.jitter.is_some() && cloud.layout != LayoutName::Jittered {
-            warnings.push("cloud.jitter has no effect unless cloud.layout = \"jittered\"".into());
-        }
-        let boundary = match cloud.boundary {
-            BoundaryName::Embedded => BoundaryMode::Embedded,
-            BoundaryName::Fitted => BoundaryMode::Fitted,
-        };
-        let source = match (cloud.layout, &cloud.file) {
-            (LayoutName::File, Some(file)) => {
-                let base = case_path.parent().unwrap_or(Path::new("."));
-                CloudSource::File(base.join(file))
-            }
-            (LayoutName::File, None) => {
-                return Err(InputError::key(
-                    "cloud.file",
-                    "is required with cloud.layout = \"file\" (a .csv, .vtk, .vtu or .vtp file)",
-                ))
-            }
-            (_, file) => {
-                if file.is_some() {
-                    warnings.push("cloud.file has no effect unless cloud.layout = \"file\"".into());
-                }
-                if case.domain.is_none() {
-                    return Err(InputError::key(
-                        "domain",
-                        "is required to generate a cloud (or set cloud.layout = \"file\")",
-                    ));
-                }
-                CloudSource::Generate {
-                    layout,
-                    boundary,
-                    grading: grading(cloud)?,
-                }
-            }
-        };
-        if case.case.problem != Problem::Cloud
-            && cloud.boundary == BoundaryName::Embedded
-            && cloud.layout == LayoutName::PoissonDisk
-            && case.operators.embedded_boundary == EmbeddedBoundaryName::Points
-        {
-            return Err(InputError::key(
-                "operators.embedded_boundary",
-                "\"points\" pairs inside nodes with removed lattice sites, which a Poisson-disk cloud has not; use \"nodes\" or a lattice layout",
-            ));
-        }
-        if case.case.problem != Problem::Cloud && case.domain.is_none() {
-            return Err(InputError::key(
-                "domain",
-                format!(
-                    "is required by problem {:?} (cells and boundary terms are clipped by it)",
-                    case.case.problem.name()
-                ),
-            ));
-        }
-        if !(cloud.spacing.is_finite() && cloud.spacing > 0.0) {
-            return Err(InputError::key(
-                "cloud.spacing",
-                format!("must be positive and finite, got {}", cloud.spacing),
-            ));
-        }
-        let (spacings, is_study) = match &case.study {
-            Some(study) => {
-                if study.spacings.is_empty() {
-                    return Err(InputError::key(
-                        "study.spacings",
-                        "is empty; list at least one spacing",
-                    ));
-                }
-                (study.spacings.clone(), true)
-            }
-            None => (vec![cloud.spacing], false),
-        };
-        let spacing_key = if is_study {
-            "study.spacings"
-        } else {
-            "cloud.spacing"
-        };
-        for &h in &spacings {
-            if !(h.is_finite() && h > 0.0) {
-                return Err(InputError::key(
-                    spacing_key,
-                    format!("must be positive, got {h}"),
-                ));
-            }
-        }
-        if let CloudSource::Generate { grading, .. } = &source {
-            for &spacing in &spacings {
-                CloudSpec {
-                    spacing,
-                    layout,
-                    boundary,
-                    grading: grading.clone(),
-                }
-                .validate()
-                .map_err(cloud_error)?;
-            }
-        }
-        let kernel = kernel_kind(case.operators.kernel);
-        let support_ratio = case.operators.support;
-        let min_ratio = kernel.min_support_ratio();
-        if !(support_ratio.is_finite() && (min_ratio..=MAX_SUPPORT_RATIO).contains(&support_ratio))
-        {
-            return Err(InputError::key(
-                "operators.support",
-                format!(
-                    "{support_ratio} is outside [{min_ratio}, {MAX_SUPPORT_RATIO}] for kernel {:?} (support radius over spacing)",
-                    kernel.name()
-                ),
-            ));
-        }
+        let source = cloud_source(case, case_path, &mut warnings)?;
+        let (spacings, is_study) = spacings(case, &source)?;
+        let (kernel, support_ratio) = kernel_and_support(case)?;
         let search = match case.neighbours.search {
             SearchName::CellList => SearchMethod::CellList,
             SearchName::KdTree => SearchMethod::KdTree,
             SearchName::BruteForce => SearchMethod::BruteForce,
         };
         let operators = operator_settings(case)?;
-        let statics = StaticSettings::from_case(case, dimension)?;
+        let problem = ProblemSettings::from_case(case, dimension, operators.gradient)?;
         let adapt = super::settings_adapt::adapt_settings(case)?;
-        let dynamics = DynamicsSettings::from_case(case, dimension, operators.gradient)?;
-        if dynamics.is_some() && is_study {
+        if matches!(problem, ProblemSettings::Dynamics(_)) && is_study {
             return Err(InputError::key(
                 "study",
                 "is not available for problem \"dynamics\" (one run per case)",
@@ -264,7 +205,7 @@ impl Settings {
             .unwrap_or_else(|| PathBuf::from("out").join(&name));
         Ok(Self {
             name,
-            problem: case.case.problem,
+            problem,
             dimension,
             source,
             spacings,
@@ -273,8 +214,6 @@ impl Settings {
             support_ratio,
             search,
             operators,
-            statics,
-            dynamics,
             adapt,
             output,
             warnings,
@@ -297,6 +236,169 @@ impl Settings {
             CloudSource::File(_) => None,
         }
     }
+}
+
+/// `case.name`, trimmed: it names files, so letters, digits, `-`, `_` and `.` only.
+fn case_name(case: &CaseFile) -> Result<String, InputError> {
+    let name = case.case.name.trim().to_string();
+    if name.is_empty()
+        || !name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c))
+    {
+        return Err(InputError::key(
+        "case.name",
+        format!("{:?} must be non-empty and use only letters, digits, '-', '_' and '.' (it names files)", case.case.name),
+        ));
+    }
+    Ok(name)
+}
+
+/// Where the nodes come from (`cloud.layout`, `cloud.file`, `[domain]`); warns in `warnings`
+/// about keys the layout ignores.
+fn cloud_source(
+    case: &CaseFile,
+    case_path: &Path,
+    warnings: &mut Vec<String>,
+) -> Result<CloudSource, InputError> {
+    let cloud = &case.cloud;
+    let seed = cloud.seed;
+    let layout = match cloud.layout {
+        LayoutName::Lattice => Layout::Lattice,
+        LayoutName::Jittered => Layout::Jittered {
+            jitter: cloud.jitter.unwrap_or(0.25),
+            seed,
+        },
+        LayoutName::PoissonDisk => Layout::PoissonDisk { seed },
+        LayoutName::File => Layout::Lattice,
+    };
+    if cloud.jitter.is_some() && cloud.layout != LayoutName::Jittered {
+        warnings.push("cloud.jitter has no effect unless cloud.layout = \"jittered\"".into());
+    }
+    let boundary = match cloud.boundary {
+        BoundaryName::Embedded => BoundaryMode::Embedded,
+        BoundaryName::Fitted => BoundaryMode::Fitted,
+    };
+    let source = match (cloud.layout, &cloud.file) {
+        (LayoutName::File, Some(file)) => {
+            let base = case_path.parent().unwrap_or(Path::new("."));
+            CloudSource::File(base.join(file))
+        }
+        (LayoutName::File, None) => {
+            return Err(InputError::key(
+                "cloud.file",
+                "is required with cloud.layout = \"file\" (a .csv, .vtk, .vtu or .vtp file)",
+            ))
+        }
+        (_, file) => {
+            if file.is_some() {
+                warnings.push("cloud.file has no effect unless cloud.layout = \"file\"".into());
+            }
+            if case.domain.is_none() {
+                return Err(InputError::key(
+                    "domain",
+                    "is required to generate a cloud (or set cloud.layout = \"file\")",
+                ));
+            }
+            CloudSource::Generate {
+                layout,
+                boundary,
+                grading: grading(cloud)?,
+            }
+        }
+    };
+    if case.case.problem != Problem::Cloud
+        && cloud.boundary == BoundaryName::Embedded
+        && cloud.layout == LayoutName::PoissonDisk
+        && case.operators.embedded_boundary == EmbeddedBoundaryName::Points
+    {
+        return Err(InputError::key(
+                "operators.embedded_boundary",
+                "\"points\" pairs inside nodes with removed lattice sites, which a Poisson-disk cloud has not; use \"nodes\" or a lattice layout",
+            ));
+    }
+    if case.case.problem != Problem::Cloud && case.domain.is_none() {
+        return Err(InputError::key(
+            "domain",
+            format!(
+                "is required by problem {:?} (cells and boundary terms are clipped by it)",
+                case.case.problem.name()
+            ),
+        ));
+    }
+    Ok(source)
+}
+
+/// One spacing per run, checked against the cloud spec, and whether `[study]` asks for several.
+fn spacings(case: &CaseFile, source: &CloudSource) -> Result<(Vec<f64>, bool), InputError> {
+    let cloud = &case.cloud;
+    if !(cloud.spacing.is_finite() && cloud.spacing > 0.0) {
+        return Err(InputError::key(
+            "cloud.spacing",
+            format!("must be positive and finite, got {}", cloud.spacing),
+        ));
+    }
+    let (spacings, is_study) = match &case.study {
+        Some(study) => {
+            if study.spacings.is_empty() {
+                return Err(InputError::key(
+                    "study.spacings",
+                    "is empty; list at least one spacing",
+                ));
+            }
+            (study.spacings.clone(), true)
+        }
+        None => (vec![cloud.spacing], false),
+    };
+    let spacing_key = if is_study {
+        "study.spacings"
+    } else {
+        "cloud.spacing"
+    };
+    for &h in &spacings {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(InputError::key(
+                spacing_key,
+                format!("must be positive, got {h}"),
+            ));
+        }
+    }
+    if let CloudSource::Generate {
+        layout,
+        boundary,
+        grading,
+    } = source
+    {
+        for &spacing in &spacings {
+            CloudSpec {
+                spacing,
+                layout: *layout,
+                boundary: *boundary,
+                grading: grading.clone(),
+            }
+            .validate()
+            .map_err(cloud_error)?;
+        }
+    }
+    Ok((spacings, is_study))
+}
+
+/// `operators.kernel` and `operators.support`, the support radius over the spacing, in range
+/// for the kernel.
+fn kernel_and_support(case: &CaseFile) -> Result<(KernelKind, f64), InputError> {
+    let kernel = kernel_kind(case.operators.kernel);
+    let support_ratio = case.operators.support;
+    let min_ratio = kernel.min_support_ratio();
+    if !(support_ratio.is_finite() && (min_ratio..=MAX_SUPPORT_RATIO).contains(&support_ratio)) {
+        return Err(InputError::key(
+                "operators.support",
+                format!(
+                    "{support_ratio} is outside [{min_ratio}, {MAX_SUPPORT_RATIO}] for kernel {:?} (support radius over spacing)",
+                    kernel.name()
+                ),
+            ));
+    }
+    Ok((kernel, support_ratio))
 }
 
 /// `cloud.grading`, parsed: an expression of `x, y, z` (not `t`: a cloud does not move).

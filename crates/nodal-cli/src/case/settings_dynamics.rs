@@ -10,9 +10,9 @@ use nodal_dynamics::{
 
 use super::schema::{
     CaseFile, ConditionKind, DynamicsSection, FormulationName, MaterialName, ModeName,
-    ProbeQuantity, Problem, ValueSpec, ValuesSpec,
+    ProbeQuantity, ValueSpec,
 };
-use super::settings_solve::{condition_region, positive};
+use super::settings_solve::{condition_region, per_component, positive};
 use crate::error::InputError;
 
 /// One `[[boundary_conditions]]` entry of a dynamics case.
@@ -40,6 +40,9 @@ pub struct ProbeSettings {
     pub component: usize,
 }
 
+/// `dynamics.bounds`: the least and the largest coordinate on every axis.
+pub type Bounds = (Vec<f64>, Vec<f64>);
+
 /// Validated keys of problem `"dynamics"`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DynamicsSettings {
@@ -65,7 +68,7 @@ pub struct DynamicsSettings {
     /// `dynamics.gravity`, one entry per axis.
     pub gravity: Vec<f64>,
     /// `dynamics.bounds`.
-    pub bounds: Option<(Vec<f64>, Vec<f64>)>,
+    pub bounds: Option<Bounds>,
     /// `dynamics.frames`.
     pub frames: usize,
     /// `dynamics.contact`: distance over `h`, stiffness over `E h^{d−2}`.
@@ -89,37 +92,16 @@ fn vector(key: &str, v: &[f64], dimension: usize) -> Result<Vec<f64>, InputError
 }
 
 impl DynamicsSettings {
-    /// Validates the dynamics keys of `case`; `None` for other problems.
+    /// Validates the keys of problem `"dynamics"` in `case`.
     pub fn from_case(
         case: &CaseFile,
         dimension: usize,
         gradient: GradientKind,
-    ) -> Result<Option<Self>, InputError> {
-        if case.case.problem != Problem::Dynamics {
-            if !case.probes.is_empty() {
-                return Err(InputError::key(
-                    "probes",
-                    "only problem \"dynamics\" has probes",
-                ));
-            }
-            return Ok(None);
-        }
+    ) -> Result<Self, InputError> {
         let s: &DynamicsSection = case
             .dynamics
             .as_ref()
             .ok_or_else(|| InputError::key("dynamics", "is required by problem \"dynamics\""))?;
-        if s.formulation == FormulationName::TotalLagrangian && s.artificial_stress.is_some() {
-            return Err(InputError::key(
-                "dynamics.artificial_stress",
-                "acts in the updated-Lagrangian formulation only (set dynamics.formulation = \"updated_lagrangian\")",
-            ));
-        }
-        if s.formulation == FormulationName::TotalLagrangian && s.uniform_pressure != 0.0 {
-            return Err(InputError::key(
-                "dynamics.uniform_pressure",
-                "acts in the updated-Lagrangian formulation only (set dynamics.formulation = \"updated_lagrangian\")",
-            ));
-        }
         let young = positive("dynamics.young", s.young)?;
         if !(s.poisson.is_finite() && s.poisson > -1.0 && s.poisson < 0.5) {
             return Err(InputError::key(
@@ -141,16 +123,6 @@ impl DynamicsSettings {
                 format!("must be at most 1 (explicit stability), got {cfl}"),
             ));
         }
-        let non_negative = |key: &str, v: f64| {
-            if v.is_finite() && v >= 0.0 {
-                Ok(v)
-            } else {
-                Err(InputError::key(
-                    key,
-                    format!("must be zero or positive, got {v}"),
-                ))
-            }
-        };
         let frames = match s.frames {
             n @ 1..=100_000 => n as usize,
             n => {
@@ -160,43 +132,7 @@ impl DynamicsSettings {
                 ))
             }
         };
-        let bounds = s
-            .bounds
-            .as_ref()
-            .map(|b| {
-                let min = vector("dynamics.bounds.min", &b.min, dimension)?;
-                let max = vector("dynamics.bounds.max", &b.max, dimension)?;
-                if min.iter().zip(&max).any(|(a, b)| a >= b) {
-                    return Err(InputError::key(
-                        "dynamics.bounds",
-                        format!("min {min:?} must be below max {max:?} on every axis"),
-                    ));
-                }
-                Ok((min, max))
-            })
-            .transpose()?;
-        let formulation = match s.formulation {
-            FormulationName::TotalLagrangian => FormulationChoice::TotalLagrangian,
-            FormulationName::UpdatedLagrangian => FormulationChoice::UpdatedLagrangian {
-                gradient,
-                uniform_pressure: non_negative("dynamics.uniform_pressure", s.uniform_pressure)?,
-                skin: positive("dynamics.skin", s.skin)?,
-                artificial_stress: s
-                    .artificial_stress
-                    .as_ref()
-                    .map(|a| {
-                        Ok::<_, InputError>((
-                            positive("dynamics.artificial_stress.epsilon", a.epsilon)?,
-                            positive("dynamics.artificial_stress.exponent", a.exponent)?,
-                        ))
-                    })
-                    .transpose()?,
-            },
-        };
-        formulation
-            .check()
-            .map_err(|e| InputError::key("operators.gradient", e))?;
-        Ok(Some(Self {
+        Ok(Self {
             material,
             end_time: positive("dynamics.end_time", s.end_time)?,
             cfl,
@@ -204,7 +140,7 @@ impl DynamicsSettings {
                 .time_step
                 .map(|dt| positive("dynamics.time_step", dt))
                 .transpose()?,
-            formulation,
+            formulation: formulation(s, gradient)?,
             artificial_viscosity: s
                 .artificial_viscosity
                 .as_ref()
@@ -222,7 +158,7 @@ impl DynamicsSettings {
                 Some(g) => vector("dynamics.gravity", g, dimension)?,
                 None => vec![0.0; dimension],
             },
-            bounds,
+            bounds: bounds(s, dimension)?,
             frames,
             contact: s
                 .contact
@@ -237,8 +173,79 @@ impl DynamicsSettings {
             initial_velocity: initial_velocity(s, &material, dimension)?,
             conditions: conditions(case, dimension)?,
             probes: probes(case, dimension)?,
-        }))
+        })
     }
+}
+
+/// `v` if zero or positive and finite, else an error naming `key`.
+fn non_negative(key: &str, v: f64) -> Result<f64, InputError> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(InputError::key(
+            key,
+            format!("must be zero or positive, got {v}"),
+        ))
+    }
+}
+
+/// `dynamics.formulation` and the keys of the updated Lagrangian, with operators `gradient`.
+fn formulation(
+    s: &DynamicsSection,
+    gradient: GradientKind,
+) -> Result<FormulationChoice, InputError> {
+    if s.formulation == FormulationName::TotalLagrangian && s.artificial_stress.is_some() {
+        return Err(InputError::key(
+                "dynamics.artificial_stress",
+                "acts in the updated-Lagrangian formulation only (set dynamics.formulation = \"updated_lagrangian\")",
+            ));
+    }
+    if s.formulation == FormulationName::TotalLagrangian && s.uniform_pressure != 0.0 {
+        return Err(InputError::key(
+                "dynamics.uniform_pressure",
+                "acts in the updated-Lagrangian formulation only (set dynamics.formulation = \"updated_lagrangian\")",
+            ));
+    }
+    let formulation = match s.formulation {
+        FormulationName::TotalLagrangian => FormulationChoice::TotalLagrangian,
+        FormulationName::UpdatedLagrangian => FormulationChoice::UpdatedLagrangian {
+            gradient,
+            uniform_pressure: non_negative("dynamics.uniform_pressure", s.uniform_pressure)?,
+            skin: positive("dynamics.skin", s.skin)?,
+            artificial_stress: s
+                .artificial_stress
+                .as_ref()
+                .map(|a| {
+                    Ok::<_, InputError>((
+                        positive("dynamics.artificial_stress.epsilon", a.epsilon)?,
+                        positive("dynamics.artificial_stress.exponent", a.exponent)?,
+                    ))
+                })
+                .transpose()?,
+        },
+    };
+    formulation
+        .check()
+        .map_err(|e| InputError::key("operators.gradient", e))?;
+    Ok(formulation)
+}
+
+/// `dynamics.bounds`: the box outside which the run stops.
+fn bounds(s: &DynamicsSection, dimension: usize) -> Result<Option<Bounds>, InputError> {
+    s.bounds
+        .as_ref()
+        .map(|b| {
+            let min = vector("dynamics.bounds.min", &b.min, dimension)?;
+            let max = vector("dynamics.bounds.max", &b.max, dimension)?;
+            if min.iter().zip(&max).any(|(a, b)| a >= b) {
+                return Err(InputError::key(
+                    "dynamics.bounds",
+                    format!("min {min:?} must be below max {max:?} on every axis"),
+                ));
+            }
+            Ok((min, max))
+        })
+        .transpose()
 }
 
 fn initial_velocity(
@@ -338,16 +345,7 @@ fn conditions(case: &CaseFile, dimension: usize) -> Result<Vec<DynamicCondition>
             dimension
         };
         let value_key = format!("{key}.value");
-        let specs: Vec<ValueSpec> = match &c.value {
-            ValuesSpec::One(v) => vec![v.clone(); components],
-            ValuesSpec::PerComponent(v) if v.len() == components => v.clone(),
-            ValuesSpec::PerComponent(v) => {
-                return Err(InputError::key(
-                    &value_key,
-                    format!("has {} entries, expected {components}", v.len()),
-                ))
-            }
-        };
+        let specs = per_component(&value_key, &c.value, components)?;
         let velocity = c.kind == ConditionKind::Velocity;
         let values = specs
             .iter()

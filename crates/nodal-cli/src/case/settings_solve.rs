@@ -4,8 +4,8 @@
 use nodal_core::expression::Expression;
 
 use super::schema::{
-    CaseFile, ConditionKind, DirichletName, ElasticityModel, Problem, SolverName, ValueSpec,
-    ValuesSpec,
+    CaseFile, ConditionKind, ConditionSpec, DirichletName, ElasticityModel, Problem, SolverName,
+    ValueSpec, ValuesSpec,
 };
 use super::settings_crack::{sif_settings, SifSettings};
 use crate::error::InputError;
@@ -87,13 +87,9 @@ pub struct SolverSettings {
     pub penalty: f64,
 }
 
-/// Validated keys of a static problem.
+/// Validated keys that every static problem has.
 #[derive(Clone, Debug, PartialEq)]
 pub struct StaticSettings {
-    /// `[diffusion]` (problem `"diffusion"`).
-    pub diffusion: Option<DiffusionSettings>,
-    /// `[elasticity]` (problem `"elasticity"`).
-    pub elasticity: Option<ElasticitySettings>,
     /// `[[boundary_conditions]]`, in priority order.
     pub conditions: Vec<Condition>,
     /// `[solver]`.
@@ -114,6 +110,22 @@ fn value(key: &str, spec: &ValueSpec, allow_free: bool) -> Result<Value, InputEr
             "\"free\" is only meaningful for a displacement component",
         )),
         _ => Ok(Value::Expr(expression(key, &text)?)),
+    }
+}
+
+/// The `components` values of `key`: one value repeated, or one per component.
+pub(crate) fn per_component(
+    key: &str,
+    values: &ValuesSpec,
+    components: usize,
+) -> Result<Vec<ValueSpec>, InputError> {
+    match values {
+        ValuesSpec::One(v) => Ok(vec![v.clone(); components]),
+        ValuesSpec::PerComponent(v) if v.len() == components => Ok(v.clone()),
+        ValuesSpec::PerComponent(v) => Err(InputError::key(
+            key,
+            format!("has {} entries, expected {components}", v.len()),
+        )),
     }
 }
 
@@ -148,104 +160,50 @@ pub(crate) fn positive(key: &str, v: f64) -> Result<f64, InputError> {
     }
 }
 
+/// `[diffusion]`, required by problem `"diffusion"`.
+pub fn diffusion_settings(case: &CaseFile) -> Result<DiffusionSettings, InputError> {
+    let section = case
+        .diffusion
+        .as_ref()
+        .ok_or_else(|| InputError::key("diffusion", "is required by problem \"diffusion\""))?;
+    Ok(DiffusionSettings {
+        conductivity: positive("diffusion.conductivity", section.conductivity)?,
+        source: expression("diffusion.source", &section.source.text())?,
+        exact: section
+            .exact
+            .as_deref()
+            .map(|e| expression("diffusion.exact", e))
+            .transpose()?,
+    })
+}
+
+/// `[elasticity]`, required by problem `"elasticity"`.
+pub fn elasticity_settings(
+    case: &CaseFile,
+    dimension: usize,
+) -> Result<ElasticitySettings, InputError> {
+    let section = case
+        .elasticity
+        .as_ref()
+        .ok_or_else(|| InputError::key("elasticity", "is required by problem \"elasticity\""))?;
+    elasticity_section(section, dimension, case)
+}
+
 impl StaticSettings {
-    /// Validates the static-problem keys of `case` (dimension `dimension`); `None` for other
-    /// problems.
-    pub fn from_case(case: &CaseFile, dimension: usize) -> Result<Option<Self>, InputError> {
-        let problem = case.case.problem;
-        if !matches!(problem, Problem::Diffusion | Problem::Elasticity) {
-            return Ok(None);
-        }
-        let diffusion = match (problem, &case.diffusion) {
-            (Problem::Diffusion, section) => {
-                let section = section.clone().ok_or_else(|| {
-                    InputError::key("diffusion", "is required by problem \"diffusion\"")
-                })?;
-                Some(DiffusionSettings {
-                    conductivity: positive("diffusion.conductivity", section.conductivity)?,
-                    source: expression("diffusion.source", &section.source.text())?,
-                    exact: section
-                        .exact
-                        .as_deref()
-                        .map(|e| expression("diffusion.exact", e))
-                        .transpose()?,
-                })
-            }
-            _ => None,
-        };
-        let elasticity = match (problem, &case.elasticity) {
-            (Problem::Elasticity, section) => {
-                let s = section.clone().ok_or_else(|| {
-                    InputError::key("elasticity", "is required by problem \"elasticity\"")
-                })?;
-                Some(elasticity_settings(&s, dimension, case)?)
-            }
-            _ => None,
-        };
-        let mut conditions = Vec::with_capacity(case.boundary_conditions.len());
-        for (k, c) in case.boundary_conditions.iter().enumerate() {
-            let key = format!("boundary_conditions[{k}]");
-            let region = condition_region(case, &key, &c.region)?;
-            let allowed: &[ConditionKind] = match problem {
-                Problem::Diffusion => &[ConditionKind::Dirichlet, ConditionKind::Neumann],
-                _ => &[
-                    ConditionKind::Displacement,
-                    ConditionKind::Traction,
-                    ConditionKind::Stress,
-                ],
-            };
-            if !allowed.contains(&c.kind) {
-                return Err(InputError::key(
-                    &format!("{key}.type"),
-                    format!(
-                        "{:?} does not apply to problem {:?}; use one of {allowed:?}",
-                        c.kind,
-                        problem.name()
-                    ),
-                ));
-            }
-            let components = match (problem, c.kind) {
-                (Problem::Diffusion, _) => 1,
-                (_, ConditionKind::Stress) => dimension * (dimension + 1) / 2,
-                _ => dimension,
-            };
-            let value_key = format!("{key}.value");
-            let specs: Vec<ValueSpec> = match &c.value {
-                ValuesSpec::One(v) => vec![v.clone(); components],
-                ValuesSpec::PerComponent(v) if v.len() == components => v.clone(),
-                ValuesSpec::PerComponent(v) => {
-                    return Err(InputError::key(
-                        &value_key,
-                        format!("has {} entries, expected {components}", v.len()),
-                    ))
-                }
-            };
-            let allow_free = c.kind == ConditionKind::Displacement;
-            let values = specs
-                .iter()
-                .map(|v| value(&value_key, v, allow_free))
-                .collect::<Result<Vec<_>, _>>()?;
-            if c.kind == ConditionKind::Stress && values.contains(&Value::Exact) {
-                return Err(InputError::key(
-                    &value_key,
-                    "a \"stress\" condition takes the stress components; for the exact solution's traction use type = \"traction\", value = \"exact\"",
-                ));
-            }
-            let has_exact = diffusion.as_ref().is_some_and(|d| d.exact.is_some())
-                || elasticity.as_ref().is_some_and(|e| e.exact.is_some());
-            if values.contains(&Value::Exact) && !has_exact {
-                let section = problem.name();
-                return Err(InputError::key(
-                    &value_key,
-                    format!("\"exact\" needs {section}.exact, the exact solution"),
-                ));
-            }
-            conditions.push(Condition {
-                region,
-                kind: c.kind,
-                values,
-            });
-        }
+    /// Validates the conditions and solver keys of static problem `problem` (dimension
+    /// `dimension`); `has_exact` tells whether the problem section gives an exact solution.
+    pub fn from_case(
+        case: &CaseFile,
+        problem: Problem,
+        dimension: usize,
+        has_exact: bool,
+    ) -> Result<Self, InputError> {
+        let conditions = case
+            .boundary_conditions
+            .iter()
+            .enumerate()
+            .map(|(k, c)| condition(case, problem, dimension, has_exact, k, c))
+            .collect::<Result<_, _>>()?;
         let s = &case.solver;
         let solver = SolverSettings {
             method: s.method,
@@ -262,16 +220,74 @@ impl StaticSettings {
             dirichlet: s.dirichlet,
             penalty: positive("solver.nitsche_penalty", s.nitsche_penalty)?,
         };
-        Ok(Some(Self {
-            diffusion,
-            elasticity,
-            conditions,
-            solver,
-        }))
+        Ok(Self { conditions, solver })
     }
 }
 
-fn elasticity_settings(
+/// Entry `k` of `[[boundary_conditions]]` of static problem `problem`.
+fn condition(
+    case: &CaseFile,
+    problem: Problem,
+    dimension: usize,
+    has_exact: bool,
+    k: usize,
+    c: &ConditionSpec,
+) -> Result<Condition, InputError> {
+    let key = format!("boundary_conditions[{k}]");
+    let region = condition_region(case, &key, &c.region)?;
+    let allowed: &[ConditionKind] = match problem {
+        Problem::Diffusion => &[ConditionKind::Dirichlet, ConditionKind::Neumann],
+        _ => &[
+            ConditionKind::Displacement,
+            ConditionKind::Traction,
+            ConditionKind::Stress,
+        ],
+    };
+    if !allowed.contains(&c.kind) {
+        return Err(InputError::key(
+            &format!("{key}.type"),
+            format!(
+                "{:?} does not apply to problem {:?}; use one of {allowed:?}",
+                c.kind,
+                problem.name()
+            ),
+        ));
+    }
+    let components = match (problem, c.kind) {
+        (Problem::Diffusion, _) => 1,
+        (_, ConditionKind::Stress) => dimension * (dimension + 1) / 2,
+        _ => dimension,
+    };
+    let value_key = format!("{key}.value");
+    let specs = per_component(&value_key, &c.value, components)?;
+    let allow_free = c.kind == ConditionKind::Displacement;
+    let values = specs
+        .iter()
+        .map(|v| value(&value_key, v, allow_free))
+        .collect::<Result<Vec<_>, _>>()?;
+    if c.kind == ConditionKind::Stress && values.contains(&Value::Exact) {
+        return Err(InputError::key(
+            &value_key,
+            "a \"stress\" condition takes the stress components; for the exact solution's traction use type = \"traction\", value = \"exact\"",
+        ));
+    }
+    if values.contains(&Value::Exact) && !has_exact {
+        return Err(InputError::key(
+            &value_key,
+            format!(
+                "\"exact\" needs {}.exact, the exact solution",
+                problem.name()
+            ),
+        ));
+    }
+    Ok(Condition {
+        region,
+        kind: c.kind,
+        values,
+    })
+}
+
+fn elasticity_section(
     s: &super::schema::ElasticitySection,
     dimension: usize,
     case: &CaseFile,
@@ -296,19 +312,10 @@ fn elasticity_settings(
     }
     let body_force = match &s.body_force {
         None => vec![Expression::parse("0").expect("constant"); dimension],
-        Some(ValuesSpec::One(v)) => {
-            vec![expression("elasticity.body_force", &v.text())?; dimension]
-        }
-        Some(ValuesSpec::PerComponent(v)) if v.len() == dimension => v
+        Some(values) => per_component("elasticity.body_force", values, dimension)?
             .iter()
             .map(|v| expression("elasticity.body_force", &v.text()))
             .collect::<Result<_, _>>()?,
-        Some(ValuesSpec::PerComponent(v)) => {
-            return Err(InputError::key(
-                "elasticity.body_force",
-                format!("has {} entries, expected {dimension}", v.len()),
-            ))
-        }
     };
     let exact = match &s.exact {
         None => None,

@@ -36,6 +36,8 @@ pub struct AdaptedCloud<const D: usize> {
     /// `adapt_iterations`, `adapt_trials`, `adapt_compat_error_l2` (the classical operators on
     /// the adapted cloud), `adapt_move_max` (`max_i |x_i − x_i⁰| / h_i`), `adapt_seconds`.
     pub metrics: Metrics,
+    /// Wall-clock seconds of the flow.
+    pub seconds: f64,
 }
 
 impl<const D: usize> AdaptedCloud<D> {
@@ -147,5 +149,6 @@ where
         cloud: a.cloud,
         history: a.history,
         metrics,
+        seconds,
     })
 }

@@ -37,6 +37,7 @@ pub fn evaluate<const D: usize>(
             ("neighbours".into(), search_seconds),
             ("kernel_sums".into(), start.elapsed().as_secs_f64()),
         ],
+        pairs: neighbours.pair_count(),
     })
 }
 

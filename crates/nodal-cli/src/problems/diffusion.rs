@@ -1,9 +1,6 @@
 //! `problem = "diffusion"`: `−∇·(k∇u) = s` solved with nodal integration on the operators of
 //! the case (`docs/theory.md` §1, §4), errors against `diffusion.exact` when it is given.
 
-use nodal_core::cloud::{CloudSpec, PointCloud};
-use nodal_core::geometry::{Sdf, Shape};
-use nodal_core::kernel::Kernel;
 use nodal_core::volume::{Dim, VoronoiCellsIn};
 use nodal_core::Point;
 use nodal_elliptic::norms::{max_relative, relative_h1_seminorm, relative_l2};
@@ -11,30 +8,25 @@ use nodal_elliptic::{Diffusion, ScalarCondition};
 
 use super::operators::{discretisation_fields, discretisation_metrics};
 use super::statics::{
-    dirichlet_method, evaluate_at, gradient_at, prepare, solve, solve_metrics, stage_timings,
+    dirichlet_method, evaluate_at, gradient_at, solve, solve_metrics, stage_timings, StaticRun,
 };
 use super::Evaluation;
 use crate::case::schema::ConditionKind;
-use crate::case::settings_solve::{StaticSettings, Value};
-use crate::case::Settings;
+use crate::case::settings_solve::{DiffusionSettings, StaticSettings, Value};
 use crate::io::vtk::Field;
 
 /// Solves one run.
 pub fn evaluate<const D: usize>(
-    cloud: &PointCloud<D>,
-    spec: Option<&CloudSpec>,
-    kernel: &Kernel<D>,
-    domain: &dyn Sdf<D>,
-    regions: &[(String, Shape<D>)],
-    settings: &Settings,
+    run: &StaticRun<'_, D>,
+    problem: &DiffusionSettings,
+    statics: &StaticSettings,
 ) -> anyhow::Result<Evaluation>
 where
     Dim<D>: VoronoiCellsIn<D>,
 {
-    let statics: &StaticSettings = settings.statics.as_ref().expect("checked by Settings");
-    let problem = statics.diffusion.as_ref().expect("checked by Settings");
+    let cloud = run.cloud;
     let k = problem.conductivity;
-    let (d, samples, assigned) = prepare(cloud, spec, kernel, domain, regions, settings)?;
+    let (d, samples, assigned) = run.prepare(&statics.conditions)?;
     let exact = problem.exact.as_ref();
     let conditions: Vec<ScalarCondition> = assigned
         .iter()
@@ -100,9 +92,11 @@ where
     fields.push(Field::scalar("u", solution.u));
     fields.push(Field::vector("grad_u", &solution.gradient));
     let timings = stage_timings(&d, &solution.report);
+    let pairs = d.neighbours.pair_count();
     Ok(Evaluation {
         metrics,
         fields,
         timings,
+        pairs,
     })
 }

@@ -4,10 +4,8 @@
 //! `elasticity.exact` when it is given.
 
 use nalgebra::SMatrix;
-use nodal_core::cloud::{CloudSpec, PointCloud};
 use nodal_core::expression::Expression;
-use nodal_core::geometry::{Sdf, Shape};
-use nodal_core::kernel::Kernel;
+use nodal_core::geometry::Shape;
 use nodal_core::volume::{Dim, VoronoiCellsIn};
 use nodal_core::Point;
 use nodal_elliptic::norms::{max_relative_vector, relative_h1_seminorm_vector, relative_l2_vector};
@@ -18,12 +16,11 @@ use nodal_elliptic::{
 
 use super::operators::{discretisation_fields, discretisation_metrics};
 use super::statics::{
-    coordinates, dirichlet_method, prepare, solve, solve_metrics, stage_timings, REGION_TOLERANCE,
+    coordinates, dirichlet_method, solve, solve_metrics, stage_timings, StaticRun, REGION_TOLERANCE,
 };
 use super::Evaluation;
 use crate::case::schema::{ConditionKind, ElasticityModel};
 use crate::case::settings_solve::{Condition, ElasticitySettings, StaticSettings, Value};
-use crate::case::Settings;
 use crate::io::summary::Metrics;
 use crate::io::vtk::Field;
 
@@ -239,24 +236,18 @@ fn solution_fields<const D: usize>(fields: &mut Vec<Field>, solution: Elasticity
     fields.push(Field::scalar("von_mises", solution.von_mises));
 }
 
-/// Solves one run; `region_nodes` are the node flags of each region.
-#[allow(clippy::too_many_arguments)]
+/// Solves one run.
 pub fn evaluate<const D: usize>(
-    cloud: &PointCloud<D>,
-    spec: Option<&CloudSpec>,
-    kernel: &Kernel<D>,
-    domain: &dyn Sdf<D>,
-    regions: &[(String, Shape<D>)],
-    region_nodes: &[(String, Vec<u8>)],
-    settings: &Settings,
+    run: &StaticRun<'_, D>,
+    problem: &ElasticitySettings,
+    statics: &StaticSettings,
 ) -> anyhow::Result<Evaluation>
 where
     Dim<D>: VoronoiCellsIn<D>,
 {
-    let statics: &StaticSettings = settings.statics.as_ref().expect("checked by Settings");
-    let problem = statics.elasticity.as_ref().expect("checked by Settings");
+    let (cloud, region_nodes) = (run.cloud, run.region_nodes);
     let material = material(problem);
-    let (d, samples, assigned) = prepare(cloud, spec, kernel, domain, regions, settings)?;
+    let (d, samples, assigned) = run.prepare(&statics.conditions)?;
     let exact = problem.exact.as_deref();
     let conditions = sample_conditions(statics, &material, exact, &samples, &assigned);
     let body_force: Vec<Point<D>> = cloud
@@ -285,7 +276,7 @@ where
         insert_reactions(&mut metrics, statics, &samples, &assigned, &solution);
     }
     if let Some((region, nominal)) = &problem.concentration {
-        let (shape, flags) = (named(regions, region), named(region_nodes, region));
+        let (shape, flags) = (named(run.regions, region), named(region_nodes, region));
         let concentration = stress_concentration(&disc, &solution, shape, flags, *nominal);
         metrics.insert("stress_concentration".into(), concentration);
     }
@@ -297,10 +288,12 @@ where
         insert_errors(&mut metrics, &mut fields, e, &disc, &solution);
     }
     let timings = stage_timings(&d, &solution.report);
+    let pairs = d.neighbours.pair_count();
     solution_fields(&mut fields, solution);
     Ok(Evaluation {
         metrics,
         fields,
         timings,
+        pairs,
     })
 }

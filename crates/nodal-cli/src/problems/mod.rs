@@ -48,4 +48,6 @@ pub struct Evaluation {
     pub fields: Vec<Field>,
     /// Wall-clock seconds per stage, in order.
     pub timings: Vec<(String, f64)>,
+    /// Neighbour pairs of the cloud (for the progress line).
+    pub pairs: usize,
 }

@@ -203,5 +203,6 @@ where
             .iter()
             .map(|(stage, s)| (stage.to_string(), *s))
             .collect(),
+        pairs: d.neighbours.pair_count(),
     })
 }

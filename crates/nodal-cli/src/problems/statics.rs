@@ -2,10 +2,12 @@
 //! operators and boundary samples of the case, the condition of each sample from the regions,
 //! expression evaluation at points, the solver options and errors, the solve's figures.
 
-use nodal_core::cloud::PointCloud;
-use nodal_core::discretise::Discretisation;
+use nodal_core::cloud::{CloudSpec, PointCloud};
+use nodal_core::discretise::{discretise, Discretisation, DiscretisationSpec};
 use nodal_core::expression::Expression;
-use nodal_core::geometry::Shape;
+use nodal_core::geometry::{Sdf, Shape};
+use nodal_core::kernel::Kernel;
+use nodal_core::volume::{Dim, VoronoiCellsIn};
 use nodal_core::Point;
 use nodal_elliptic::{BoundarySamples, DirichletMethod, LinearSolver, StaticProblem};
 
@@ -149,26 +151,42 @@ pub fn solve<const D: usize, P: StaticProblem<D>>(
     nodal_elliptic::solve(problem, disc, linear_solver(settings)).map_err(solve_error)
 }
 
-/// The start of every static run: the operators of the case on `cloud`, its boundary samples,
-/// and for each sample the conditions that hold it ([`assign_conditions`]).
-pub fn prepare<const D: usize>(
-    cloud: &PointCloud<D>,
-    spec: Option<&nodal_core::cloud::CloudSpec>,
-    kernel: &nodal_core::kernel::Kernel<D>,
-    domain: &dyn nodal_core::geometry::Sdf<D>,
-    regions: &[(String, Shape<D>)],
-    settings: &crate::case::Settings,
-) -> anyhow::Result<(Discretisation<D>, BoundarySamples<D>, Vec<Vec<usize>>)>
+/// One static run's input: the cloud with its lattice spec, kernel, domain, regions (shapes
+/// and node flags) and the operators of the case.
+pub struct StaticRun<'a, const D: usize> {
+    /// The cloud.
+    pub cloud: &'a PointCloud<D>,
+    /// Its lattice spec, if generated.
+    pub spec: Option<&'a CloudSpec>,
+    /// The kernel.
+    pub kernel: &'a Kernel<D>,
+    /// The body's domain.
+    pub domain: &'a dyn Sdf<D>,
+    /// The regions of the case, as shapes.
+    pub regions: &'a [(String, Shape<D>)],
+    /// The node flags of each region.
+    pub region_nodes: &'a [(String, Vec<u8>)],
+    /// The operators of the case.
+    pub operators: DiscretisationSpec,
+}
+
+impl<const D: usize> StaticRun<'_, D>
 where
-    nodal_core::volume::Dim<D>: nodal_core::volume::VoronoiCellsIn<D>,
+    Dim<D>: VoronoiCellsIn<D>,
 {
-    let statics = settings.statics.as_ref().expect("checked by Settings");
-    let operators = settings.operators.spec(settings.search);
-    let d = nodal_core::discretise::discretise(cloud, spec, kernel, domain, &operators)?;
-    let samples =
-        BoundarySamples::from_core(cloud, &d, kernel, domain, &operators).map_err(samples_error)?;
-    let assigned = assign_conditions(&samples, &statics.conditions, regions, cloud.spacing)?;
-    Ok((d, samples, assigned))
+    /// The start of every static run: the operators on the cloud, its boundary samples, and
+    /// for each sample the `conditions` that hold it ([`assign_conditions`]).
+    pub fn prepare(
+        &self,
+        conditions: &[Condition],
+    ) -> anyhow::Result<(Discretisation<D>, BoundarySamples<D>, Vec<Vec<usize>>)> {
+        let (cloud, kernel, domain) = (self.cloud, self.kernel, self.domain);
+        let d = discretise(cloud, self.spec, kernel, domain, &self.operators)?;
+        let samples = BoundarySamples::from_core(cloud, &d, kernel, domain, &self.operators)
+            .map_err(samples_error)?;
+        let assigned = assign_conditions(&samples, conditions, self.regions, cloud.spacing)?;
+        Ok((d, samples, assigned))
+    }
 }
 
 /// A failure of the boundary samples: a domain without the boundary quadrature that

@@ -1,16 +1,21 @@
-//! The dynamics run: one cloud, the library's run driven by [`problems::dynamics`], and the
+//! The dynamics run: one cloud, the library's run driven by [`crate::problems::dynamics`], and the
 //! summary.
 
 use nodal_core::volume::{Dim, VoronoiCellsIn};
 
 use super::prepare::Prepared;
 use super::{Job, Outcome};
+use crate::case::settings_dynamics::DynamicsSettings;
 use crate::io::resolved::write_resolved_case;
-use crate::problems::dynamics;
+use crate::problems;
 use crate::progress::Progress;
 
-/// Runs (or restarts) the dynamics case of `job` on its prepared cloud.
-pub fn run<const D: usize>(job: &Job<'_>, prepared: Prepared<D>) -> anyhow::Result<Outcome>
+/// Runs (or restarts) the dynamics case of `job`, with keys `dynamics`, on its prepared cloud.
+pub fn run<const D: usize>(
+    job: &Job<'_>,
+    dynamics: &DynamicsSettings,
+    prepared: Prepared<D>,
+) -> anyhow::Result<Outcome>
 where
     Dim<D>: VoronoiCellsIn<D>,
 {
@@ -27,9 +32,9 @@ where
     let domain = geometry.domain.as_deref().expect("checked by Settings");
     let cloud = &clouds[0];
     job.progress.finish();
-    let progress = Progress::new(dynamics::PROGRESS_TICKS, options.verbosity);
+    let progress = Progress::new(problems::dynamics::PROGRESS_TICKS, options.verbosity);
     let spec = settings.cloud_spec(cloud.spacing);
-    let input = dynamics::Input {
+    let input = problems::dynamics::Input {
         cloud,
         spec: spec.as_ref(),
         kernel: &kernels[0],
@@ -38,7 +43,7 @@ where
         case,
         restart: options.restart.is_some(),
     };
-    let evaluation = dynamics::run(&input, settings, &directory, &progress)?;
+    let evaluation = problems::dynamics::run(&input, dynamics, settings, &directory, &progress)?;
     progress.finish();
     for (stage, seconds) in &evaluation.timings {
         *timings.entry(stage.clone()).or_insert(0.0) += seconds;

@@ -13,7 +13,7 @@ use std::time::Instant;
 
 use nodal_core::volume::{Dim, VoronoiCellsIn};
 
-use crate::case::schema::Problem;
+use crate::case::ProblemSettings;
 use crate::case::{load_case, CaseFile, Override, Settings};
 use crate::error::InputError;
 use crate::io::summary::{Metrics, Study, Summary};
@@ -59,7 +59,7 @@ pub fn execute(options: &RunOptions) -> anyhow::Result<Outcome> {
         settings.output = out.clone();
     }
     if let Some(directory) = &options.restart {
-        if settings.problem != Problem::Dynamics {
+        if !matches!(settings.problem, ProblemSettings::Dynamics(_)) {
             return Err(InputError::file(
                 &options.case,
                 "--restart continues a \"dynamics\" run; this case is not one",
@@ -137,10 +137,9 @@ where
     if !options.write {
         return Ok(prepared.check(&job));
     }
-    if settings.problem == Problem::Dynamics {
-        dynamics::run(&job, prepared)
-    } else {
-        statics::run(&job, &prepared)
+    match &settings.problem {
+        ProblemSettings::Dynamics(dynamics) => dynamics::run(&job, dynamics, prepared),
+        _ => statics::run(&job, &prepared),
     }
 }
 

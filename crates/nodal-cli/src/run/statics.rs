@@ -12,13 +12,14 @@ use nodal_core::kernel::Kernel;
 
 use super::prepare::{select_regions, Geometry, Prepared};
 use super::{lap, Job, Outcome};
-use crate::case::schema::Problem;
+use crate::case::ProblemSettings;
 use crate::io::plot::write_convergence_png;
 use crate::io::resolved::write_resolved_case;
 use crate::io::series::Series;
 use crate::io::summary::{Metrics, Study};
 use crate::io::vtk::{coordinates, write_frame, Field};
 use crate::problems::adaptation::AdaptedCloud;
+use crate::problems::statics::StaticRun;
 use crate::problems::{adaptation, cloud, diffusion, elasticity, operators, Evaluation};
 
 /// Runs every run of `job` and writes their output.
@@ -57,7 +58,7 @@ where
                     progress,
                     &label,
                 )?;
-                *timings.entry("adapt".into()).or_insert(0.0) += a.metrics["adapt_seconds"];
+                *timings.entry("adapt".into()).or_insert(0.0) += a.seconds;
                 Some(a)
             }
             None => None,
@@ -80,6 +81,7 @@ where
         for (stage, seconds) in &evaluation.timings {
             *timings.entry(stage.clone()).or_insert(0.0) += seconds;
         }
+        let pairs = evaluation.pairs;
         let (metrics, fields) =
             with_run_figures(evaluation, adapted.as_ref(), cloud, regions, domain_measure);
         progress.advance();
@@ -103,7 +105,7 @@ where
             k + 1,
             cloud.spacing,
             cloud.len(),
-            metrics["neighbours_mean"],
+            pairs as f64 / cloud.len() as f64,
             run_start.elapsed().as_secs_f64()
         ));
         run_metrics.push(metrics);
@@ -157,9 +159,18 @@ where
     let settings = job.settings;
     let domain = || geometry.domain.as_deref().expect("checked by Settings");
     let spec = settings.cloud_spec(cloud.spacing);
-    Ok(match settings.problem {
-        Problem::Cloud => cloud::evaluate(cloud, kernel, settings.search)?,
-        Problem::Operators => operators::evaluate(
+    let run = || StaticRun {
+        cloud,
+        spec: spec.as_ref(),
+        kernel,
+        domain: domain(),
+        regions: &geometry.regions,
+        region_nodes: regions,
+        operators: settings.operators.spec(settings.search),
+    };
+    Ok(match &settings.problem {
+        ProblemSettings::Cloud => cloud::evaluate(cloud, kernel, settings.search)?,
+        ProblemSettings::Operators => operators::evaluate(
             cloud,
             spec.as_ref(),
             kernel,
@@ -167,24 +178,13 @@ where
             &settings.operators,
             settings.search,
         )?,
-        Problem::Diffusion => diffusion::evaluate(
-            cloud,
-            spec.as_ref(),
-            kernel,
-            domain(),
-            &geometry.regions,
-            settings,
-        )?,
-        Problem::Elasticity => elasticity::evaluate(
-            cloud,
-            spec.as_ref(),
-            kernel,
-            domain(),
-            &geometry.regions,
-            regions,
-            settings,
-        )?,
-        other => unreachable!("problem {other:?} is rejected by Settings"),
+        ProblemSettings::Diffusion(problem, statics) => {
+            diffusion::evaluate(&run(), problem, statics)?
+        }
+        ProblemSettings::Elasticity(problem, statics) => {
+            elasticity::evaluate(&run(), problem, statics)?
+        }
+        ProblemSettings::Dynamics(_) => unreachable!("a dynamics case is run by run::dynamics"),
     })
 }
 

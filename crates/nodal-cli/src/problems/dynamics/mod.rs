@@ -22,6 +22,7 @@ use nodal_core::volume::{Dim, VoronoiCellsIn};
 use nodal_dynamics::{Ending, Report, Run, RunError};
 
 use super::Evaluation;
+use crate::case::settings_dynamics::DynamicsSettings;
 use crate::case::{CaseFile, Settings};
 use crate::error::{InputError, Interrupted};
 use crate::io::resolved::write_resolved_case;
@@ -52,6 +53,7 @@ pub struct Input<'a, const D: usize> {
 /// the checkpoint in `directory`.
 pub fn run<const D: usize>(
     input: &Input<'_, D>,
+    dynamics: &DynamicsSettings,
     settings: &Settings,
     directory: &Path,
     progress: &Progress,
@@ -60,7 +62,6 @@ where
     Dim<D>: VoronoiCellsIn<D>,
 {
     let start = Instant::now();
-    let dynamics = settings.dynamics.as_ref().expect("checked by Settings");
     let mut operators = settings.operators.spec(settings.search);
     operators.boundary = BoundaryChoice::Nodes;
     let disc = discretise(
@@ -163,6 +164,7 @@ where
         metrics,
         fields: Vec::new(),
         timings,
+        pairs: disc.neighbours.pair_count(),
     })
 }
 
