@@ -40,6 +40,12 @@ pub trait Formulation<const D: usize>: Send + Sync + std::fmt::Debug {
     fn current_dual_one(&self) -> Option<Vec<Point<D>>> {
         None
     }
+    /// `max_i |J_i / J^geo_i − 1|` at positions `x`: how far the volume change of the
+    /// formulation's `F_i` is from that of the cloud, `F^geo_i = Σ_j (x_j − x_i) ⊗ a⁰_ij` on the
+    /// reference stencils; `None` when `F_i` is that measure itself (total Lagrangian).
+    fn geometry_mismatch(&self, _x: &[Point<D>]) -> Option<f64> {
+        None
+    }
     /// A bound on the highest frequency `ω_hg` of the hourglass control
     /// ([`stability::hourglass_frequency`](crate::stability::hourglass_frequency)), which the
     /// CFL condition adds to the elastic waves; 0 without the control.

@@ -44,7 +44,10 @@ pub use problem::{
     Action, Condition, ContactScale, FormulationChoice, InitialVelocity, NodeSet, Numerics,
     ProbeSpec, Problem, Resumed, SetupError,
 };
-pub use run::{Control, Ending, History, Observer, Quiet, Report, Run, RunError, Schedule};
+pub use run::{
+    Control, Ending, History, Observer, Quiet, Report, Run, RunError, Schedule,
+    GEOMETRY_MISMATCH_LIMIT,
+};
 pub use simulation::{Energies, Saved, Settings, Simulation, State};
 pub use updated::{UpdatedLagrangian, UpdatedOptions};
 pub use viscosity::{ArtificialViscosity, ViscosityCoefficients};

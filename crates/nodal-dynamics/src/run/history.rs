@@ -24,6 +24,10 @@ pub struct History {
     pub scale: f64,
     /// A table row every `stride` steps.
     pub stride: u64,
+    /// The largest [`Formulation::geometry_mismatch`](crate::Formulation::geometry_mismatch)
+    /// at the table rows so far (`None` for a formulation whose `F` is measured on the cloud).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub geometry_mismatch: Option<f64>,
 }
 
 impl History {
@@ -78,6 +82,12 @@ impl History {
             }
         }
         if let Some(probe_row) = probe_row {
+            let mismatch = simulation
+                .formulation
+                .geometry_mismatch(&simulation.state.positions);
+            if let Some(m) = mismatch {
+                self.geometry_mismatch = Some(self.geometry_mismatch.map_or(m, |g| g.max(m)));
+            }
             self.energy_rows.push(vec![
                 simulation.state.step as f64,
                 t,

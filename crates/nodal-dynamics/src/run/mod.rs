@@ -8,7 +8,7 @@ mod history;
 mod report;
 
 pub use history::{energy_header, probe_header, reaction_header, History, TABLE_ROWS};
-pub use report::{BodyMotion, ProbeFigures, Report};
+pub use report::{BodyMotion, ProbeFigures, Report, GEOMETRY_MISMATCH_LIMIT};
 
 use nodal_core::Point;
 use thiserror::Error;

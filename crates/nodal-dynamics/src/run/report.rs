@@ -31,6 +31,11 @@ pub struct BodyMotion<const D: usize> {
     pub centre: Point<D>,
 }
 
+/// The largest `|J_i / J^geo_i − 1|` ([`Report::geometry_mismatch_max`]) of a run whose
+/// stresses can be trusted: beyond it the integrated `F` has left the deformation of the cloud,
+/// and forces computed from it are wrong by about as much.
+pub const GEOMETRY_MISMATCH_LIMIT: f64 = 0.05;
+
 /// The figures of a run at its current state.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Report<const D: usize> {
@@ -48,10 +53,29 @@ pub struct Report<const D: usize> {
     pub wave_speed: f64,
     /// The smallest distance between interacting particles over the finest spacing `h`.
     pub min_spacing_ratio: f64,
+    /// The largest `max_i |J_i / J^geo_i − 1|` over the table rows
+    /// ([`Formulation::geometry_mismatch`](crate::Formulation::geometry_mismatch)); `None` in
+    /// the total-Lagrangian formulation.
+    pub geometry_mismatch_max: Option<f64>,
     /// The probes.
     pub probes: Vec<ProbeFigures>,
     /// The total reaction of each reaction set, by name.
     pub reactions: Vec<(String, Point<D>)>,
+}
+
+impl<const D: usize> Report<D> {
+    /// The warning of a run whose integrated `F` has left the cloud's deformation
+    /// ([`GEOMETRY_MISMATCH_LIMIT`]), `None` when it follows it.
+    pub fn geometry_warning(&self) -> Option<String> {
+        let m = self.geometry_mismatch_max?;
+        (m > GEOMETRY_MISMATCH_LIMIT).then(|| {
+            format!(
+                "the integrated F has left the deformation of the cloud: max |J/J_geo − 1| = {m:.3} \
+                 (above {GEOMETRY_MISMATCH_LIMIT}); stresses and reactions are wrong by about as \
+                 much — the stabilisation does not hold this run"
+            )
+        })
+    }
 }
 
 impl<const D: usize> Run<D> {
@@ -67,6 +91,7 @@ impl<const D: usize> Run<D> {
             time: simulation.state.time,
             wave_speed: simulation.wave_speed(),
             min_spacing_ratio: simulation.min_pair_distance() / self.spacing,
+            geometry_mismatch_max: self.history.geometry_mismatch,
             probes: self
                 .probes
                 .iter()

@@ -31,16 +31,6 @@ pub(super) struct HourglassControl {
 }
 
 impl HourglassControl {
-    /// A control of modulus `G` with no pairs yet ([`new`](Self::new) gives them).
-    pub fn placeholder(modulus: f64) -> Self {
-        Self {
-            pairs: Neighbours::default(),
-            weights: Vec::new(),
-            modulus,
-            frequency: 0.0,
-        }
-    }
-
     /// The control of modulus `G` on the reference `pairs` (their `reverse` pairs) of particles
     /// at `reference` with volumes `V⁰_i`, masses, the pair kernels and the gradient `a` of the
     /// reference configuration.

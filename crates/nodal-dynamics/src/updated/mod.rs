@@ -13,6 +13,7 @@
 //! with, the Monaghan–Gray artificial stress (`artificial_stress.rs`).
 
 mod artificial_stress;
+mod geometry;
 mod hourglass;
 mod uniform_pressure;
 
@@ -29,6 +30,7 @@ use crate::formulation::Formulation;
 use crate::material::{Material, Tensor};
 use crate::tensor::{cofactor, determinant};
 use artificial_stress::ArtificialStress;
+use geometry::ReferenceStencils;
 use hourglass::HourglassControl;
 use uniform_pressure::{pressure_vectors, UniformPressure};
 
@@ -72,6 +74,8 @@ pub struct UpdatedLagrangian<const D: usize> {
     uniform_pressure: UniformPressure<D>,
     /// The hourglass control on the pairs of the reference configuration.
     hourglass: HourglassControl,
+    /// The reference pairs and gradient, which measure the deformation of the cloud.
+    reference_stencils: ReferenceStencils<D>,
     neighbours: Neighbours,
     reverse: Vec<usize>,
     searched_at: Vec<Point<D>>,
@@ -135,7 +139,7 @@ impl<const D: usize> UpdatedLagrangian<D> {
         options: UpdatedOptions,
     ) -> Self {
         let n = reference.len();
-        let masses = reference_volumes
+        let masses: Vec<f64> = reference_volumes
             .iter()
             .map(|v| material.density * v)
             .collect();
@@ -143,8 +147,37 @@ impl<const D: usize> UpdatedLagrangian<D> {
         let neighbours = find_neighbours(&reference, radius, SearchMethod::CellList, true)
             .expect("finite reference positions");
         let reverse = reverse_pairs(&neighbours);
-        let mut formulation = Self {
+        let kernels = PairKernels::new(&reference, &neighbours, &kernel);
+        let mut a = Vec::new();
+        gradient_rows(
+            options.gradient,
+            &reference,
+            &neighbours,
+            &kernels,
+            &reference_volumes,
+            &mut a,
+        );
+        let mut reference_drive = vec![Point::<D>::zeros(); n];
+        pressure_vectors(
+            &neighbours,
+            &reverse,
+            &a,
+            &reference_volumes,
+            &mut reference_drive,
+        );
+        let hourglass = HourglassControl::new(
+            neighbours.clone(),
+            &reverse,
+            &reference,
+            &reference_volumes,
+            &masses,
+            &kernels,
+            &a,
+            options.hourglass * material.mu,
+        );
+        Self {
             searched_at: reference.clone(),
+            reference_stencils: ReferenceStencils::new(neighbours.clone(), a),
             reference,
             masses,
             reference_volumes,
@@ -155,16 +188,12 @@ impl<const D: usize> UpdatedLagrangian<D> {
             previous_deformation: vec![Tensor::<D>::identity(); n],
             uniform_pressure: UniformPressure {
                 pressure: options.uniform_pressure,
-                reference_drive: Vec::new(),
+                reference_drive,
             },
-            hourglass: HourglassControl::placeholder(options.hourglass * material.mu),
+            hourglass,
             neighbours,
             reverse,
-            kernels: PairKernels {
-                value: Vec::new(),
-                gradient: Vec::new(),
-                self_value: Vec::new(),
-            },
+            kernels,
             coefficients: Vec::new(),
             volumes: Vec::new(),
             updated: vec![(Tensor::<D>::identity(), Tensor::<D>::zeros(), 0.0); n],
@@ -173,36 +202,7 @@ impl<const D: usize> UpdatedLagrangian<D> {
             stabilisation_force: vec![Point::<D>::zeros(); n],
             energy: vec![0.0; n],
             searches: 1,
-        };
-        let kernels = PairKernels::new(&formulation.reference, &formulation.neighbours, &kernel);
-        let mut a = Vec::new();
-        gradient_rows(
-            options.gradient,
-            &formulation.reference,
-            &formulation.neighbours,
-            &kernels,
-            &formulation.reference_volumes,
-            &mut a,
-        );
-        formulation.uniform_pressure.reference_drive = vec![Point::<D>::zeros(); n];
-        pressure_vectors(
-            &formulation.neighbours,
-            &formulation.reverse,
-            &a,
-            &formulation.reference_volumes,
-            &mut formulation.uniform_pressure.reference_drive,
-        );
-        formulation.hourglass = HourglassControl::new(
-            formulation.neighbours.clone(),
-            &formulation.reverse,
-            &formulation.reference,
-            &formulation.reference_volumes,
-            &formulation.masses,
-            &kernels,
-            &a,
-            formulation.hourglass.modulus,
-        );
-        formulation
+        }
     }
 
     fn refresh_neighbours(&mut self, x: &[Point<D>]) {
@@ -369,6 +369,13 @@ impl<const D: usize> Formulation<D> for UpdatedLagrangian<D> {
 
     fn hourglass_frequency(&self) -> f64 {
         self.hourglass.frequency
+    }
+
+    fn geometry_mismatch(&self, x: &[Point<D>]) -> Option<f64> {
+        Some(
+            self.reference_stencils
+                .volume_mismatch(x, &self.deformation),
+        )
     }
 
     fn nonconservative_forces(&self) -> Option<&[Point<D>]> {
