@@ -80,6 +80,37 @@ pub fn load_case(path: &Path, overrides: &[Override]) -> Result<CaseFile, InputE
     parse_case(&text, overrides).map_err(|message| InputError::file(path, message))
 }
 
+/// One run of a parameter study: `path` with `overrides`, without its `[study]`, and with
+/// `set` (the study's key at one of its values) applied last.
+pub fn load_study_run(
+    path: &Path,
+    overrides: &[Override],
+    set: &Override,
+) -> Result<CaseFile, InputError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| InputError::file(path, format!("cannot read the case file: {e}")))?;
+    let mut table: toml::Table = toml::from_str(&text).map_err(|e| InputError::file(path, e))?;
+    for o in overrides {
+        apply_override(&mut table, o)?;
+    }
+    table.remove("study");
+    apply_override(&mut table, set)?;
+    from_table(table).map_err(|message| InputError::file(path, message))
+}
+
+/// The case of an override-edited `table`; the error names the key path.
+fn from_table(table: toml::Table) -> Result<CaseFile, String> {
+    serde_path_to_error::deserialize::<_, CaseFile>(toml::Value::Table(table)).map_err(|e| {
+        let path = e.path().to_string();
+        let inner = e.into_inner().to_string();
+        let message: Vec<&str> = inner
+            .lines()
+            .filter(|l| !l.starts_with("in `") && !l.trim().is_empty())
+            .collect();
+        format!("after --set overrides, key {path}: {}", message.join(" "))
+    })
+}
+
 /// [`load_case`] on a string; the error is a message without the file name.
 pub fn parse_case(text: &str, overrides: &[Override]) -> Result<CaseFile, String> {
     if overrides.is_empty() {
@@ -89,16 +120,7 @@ pub fn parse_case(text: &str, overrides: &[Override]) -> Result<CaseFile, String
     for o in overrides {
         apply_override(&mut table, o).map_err(|e| e.message)?;
     }
-    let value = toml::Value::Table(table);
-    serde_path_to_error::deserialize::<_, CaseFile>(value).map_err(|e| {
-        let path = e.path().to_string();
-        let inner = e.into_inner().to_string();
-        let message: Vec<&str> = inner
-            .lines()
-            .filter(|l| !l.starts_with("in `") && !l.trim().is_empty())
-            .collect();
-        format!("after --set overrides, key {path}: {}", message.join(" "))
-    })
+    from_table(table)
 }
 
 #[cfg(test)]
@@ -140,7 +162,7 @@ spacing = 0.1
         ];
         let case = parse_case(MINIMAL, &o).unwrap();
         assert_eq!(case.cloud.spacing, 0.05);
-        assert_eq!(case.study.unwrap().spacings, vec![0.1, 0.05]);
+        assert_eq!(case.study.unwrap().spacings, Some(vec![0.1, 0.05]));
     }
 
     #[test]

@@ -12,6 +12,6 @@ pub mod settings_dynamics;
 pub mod settings_solve;
 pub mod shapes;
 
-pub use load::{load_case, parse_case, Override};
+pub use load::{load_case, load_study_run, parse_case, Override};
 pub use schema::CaseFile;
 pub use settings::{CloudSource, ProblemSettings, Settings};

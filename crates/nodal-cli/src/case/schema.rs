@@ -438,12 +438,23 @@ fn default_adapt_margin() -> f64 {
     nodal_core::adapt::AdaptSpec::default().margin
 }
 
-/// `[study]`.
-#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+/// `[study]`: a spatial study (`spacings`) or a parameter study (`key` and `values`).
+#[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct StudySection {
     /// `study.spacings`: one run per spacing, overriding `cloud.spacing`.
-    pub spacings: Vec<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spacings: Option<Vec<f64>>,
+    /// `study.key`: the dotted key a parameter study sets, e.g. `dynamics.uniform_pressure`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub key: Option<String>,
+    /// `study.values`: one run per value of `study.key`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub values: Option<Vec<toml::Value>>,
+    /// `[study.reference]`: reference values of metrics; each run of a parameter study reports
+    /// `error_<metric> = metric / reference − 1`.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub reference: BTreeMap<String, f64>,
 }
 
 /// `[output]`.

@@ -338,15 +338,15 @@ fn spacings(case: &CaseFile, source: &CloudSource) -> Result<(Vec<f64>, bool), I
             format!("must be positive and finite, got {}", cloud.spacing),
         ));
     }
-    let (spacings, is_study) = match &case.study {
-        Some(study) => {
-            if study.spacings.is_empty() {
+    let (spacings, is_study) = match case.study.as_ref().and_then(|s| s.spacings.as_ref()) {
+        Some(spacings) => {
+            if spacings.is_empty() {
                 return Err(InputError::key(
                     "study.spacings",
                     "is empty; list at least one spacing",
                 ));
             }
-            (study.spacings.clone(), true)
+            (spacings.clone(), true)
         }
         None => (vec![cloud.spacing], false),
     };

@@ -5,6 +5,7 @@
 //! (`dynamics`) — and its output.
 
 mod dynamics;
+mod parameter;
 mod prepare;
 mod statics;
 
@@ -54,6 +55,9 @@ pub struct Outcome {
 /// Runs (or checks) a case.
 pub fn execute(options: &RunOptions) -> anyhow::Result<Outcome> {
     let case = load_case(&options.case, &options.overrides)?;
+    if let Some(outcome) = parameter::execute(options, &case) {
+        return outcome;
+    }
     let mut settings = Settings::from_case(&case, &options.case)?;
     if let Some(out) = &options.out {
         settings.output = out.clone();
@@ -68,9 +72,18 @@ pub fn execute(options: &RunOptions) -> anyhow::Result<Outcome> {
         }
         settings.output = directory.clone();
     }
+    execute_case(&case, &settings, options)
+}
+
+/// Runs (or checks) `case`, validated as `settings`.
+fn execute_case(
+    case: &CaseFile,
+    settings: &Settings,
+    options: &RunOptions,
+) -> anyhow::Result<Outcome> {
     match settings.dimension {
-        2 => execute_in::<2>(&case, &settings, options),
-        _ => execute_in::<3>(&case, &settings, options),
+        2 => execute_in::<2>(case, settings, options),
+        _ => execute_in::<3>(case, settings, options),
     }
 }
 

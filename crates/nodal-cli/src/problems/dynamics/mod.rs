@@ -144,7 +144,11 @@ where
             ));
         }
     }
-    let mut metrics = metrics(&run.report());
+    let report = run.report();
+    if let Some(warning) = report.geometry_warning() {
+        progress.warn(&warning);
+    }
+    let mut metrics = metrics(&report);
     let steps = run.simulation.state.step;
     metrics.insert(
         "particle_steps_per_second".into(),
@@ -219,6 +223,9 @@ fn metrics<const D: usize>(report: &Report<D>) -> Metrics {
     metrics.insert("time_step_mean".into(), report.time / steps);
     metrics.insert("wave_speed".into(), report.wave_speed);
     metrics.insert("min_spacing_ratio".into(), report.min_spacing_ratio);
+    if let Some(m) = report.geometry_mismatch_max {
+        metrics.insert("geometry_mismatch_max".into(), m);
+    }
     for (name, total) in &report.reactions {
         for (axis, r) in axes.iter().zip(total.iter()) {
             metrics.insert(format!("reaction_{name}_{axis}"), *r);
