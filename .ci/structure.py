@@ -50,10 +50,7 @@ MAX_FN_LINES = 120
 EVIDENCE = 3
 
 # Files kept over MAX_FILE_LINES: path (from the repository root) -> why.
-ALLOWED_FILES: dict[str, str] = {
-    "tests/dynamics.rs": "end-to-end dynamics tests through the binary; the physics validations "
-    "move to the crates' tests/ (issue 13 point 6)",
-}
+ALLOWED_FILES: dict[str, str] = {}
 
 # Functions kept over MAX_FN_LINES: "path::name" -> why.
 ALLOWED_FUNCTIONS: dict[str, str] = {}

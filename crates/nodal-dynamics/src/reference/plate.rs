@@ -1,14 +1,12 @@
-//! Reference problems with published answers, set up through the library alone: what the
-//! examples, the benches and the validation tests of this crate run.
+//! The oscillating plate of Gray, Monaghan & Swift (2001).
 
-use nodal_core::cloud::{generate, BoundaryMode, CloudError, CloudSpec, Layout, PointCloud};
-use nodal_core::discretise::{
-    discretise, BoundaryChoice, Discretisation, DiscretisationSpec, DiscretiseError,
-};
-use nodal_core::geometry::{Cuboid, GeometryError};
-use nodal_core::kernel::{Kernel, KernelError, KernelKind};
+use nodal_core::cloud::{generate, BoundaryMode, CloudSpec, Layout, PointCloud};
+use nodal_core::discretise::{discretise, BoundaryChoice, Discretisation, DiscretisationSpec};
+use nodal_core::geometry::Cuboid;
+use nodal_core::kernel::{Kernel, KernelKind};
 use nodal_core::Point;
-use thiserror::Error;
+
+use super::ReferenceError;
 
 use crate::loads::TimeFunction;
 use crate::material::{Material, MaterialModel};
@@ -39,24 +37,6 @@ pub struct OscillatingPlate {
     pub wave_fraction: f64,
     /// `h`.
     pub spacing: f64,
-}
-
-/// Why a reference problem could not be set up.
-#[derive(Debug, Error)]
-#[non_exhaustive]
-pub enum ReferenceError {
-    /// The cloud could not be generated.
-    #[error(transparent)]
-    Cloud(#[from] CloudError),
-    /// The cloud could not be discretised.
-    #[error(transparent)]
-    Discretise(#[from] DiscretiseError),
-    /// The plate's dimensions are not a box.
-    #[error(transparent)]
-    Geometry(#[from] GeometryError),
-    /// The kernel's support is not usable.
-    #[error(transparent)]
-    Kernel(#[from] KernelError),
 }
 
 impl Default for OscillatingPlate {
