@@ -24,7 +24,7 @@ pub fn evaluate<const D: usize>(
 where
     Dim<D>: VoronoiCellsIn<D>,
 {
-    let cloud = run.cloud;
+    let cloud = run.on.cloud;
     let k = problem.conductivity;
     let (d, samples, assigned) = run.prepare(&statics.conditions)?;
     let exact = problem.exact.as_ref();

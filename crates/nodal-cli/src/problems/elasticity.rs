@@ -245,7 +245,7 @@ pub fn evaluate<const D: usize>(
 where
     Dim<D>: VoronoiCellsIn<D>,
 {
-    let (cloud, region_nodes) = (run.cloud, run.region_nodes);
+    let (cloud, region_nodes) = (run.on.cloud, run.on.region_nodes);
     let material = material(problem);
     let (d, samples, assigned) = run.prepare(&statics.conditions)?;
     let exact = problem.exact.as_deref();

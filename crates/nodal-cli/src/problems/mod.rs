@@ -9,11 +9,28 @@ pub mod fracture;
 pub mod operators;
 pub mod statics;
 
-use nodal_core::cloud::{NodeKind, PointCloud};
+use nodal_core::cloud::{CloudSpec, NodeKind, PointCloud};
+use nodal_core::geometry::Sdf;
+use nodal_core::kernel::Kernel;
 use nodal_core::neighbours::Neighbours;
 
 use crate::io::summary::Metrics;
 use crate::io::vtk::Field;
+
+/// One run's cloud and what its operators are built from: the lattice spec, the kernel, the
+/// body's domain and the node flags of each region.
+pub struct RunCloud<'a, const D: usize> {
+    /// The cloud.
+    pub cloud: &'a PointCloud<D>,
+    /// Its lattice spec, if generated.
+    pub spec: Option<&'a CloudSpec>,
+    /// The kernel.
+    pub kernel: &'a Kernel<D>,
+    /// The body's domain.
+    pub domain: &'a dyn Sdf<D>,
+    /// The node flags of each region.
+    pub region_nodes: &'a [(String, Vec<u8>)],
+}
 
 /// The arrays every frame carries: `node_id`, `volume`, `neighbour_count`, `boundary` (0/1).
 pub fn node_fields<const D: usize>(

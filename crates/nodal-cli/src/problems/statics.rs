@@ -2,15 +2,14 @@
 //! operators and boundary samples of the case, the condition of each sample from the regions,
 //! expression evaluation at points, the solver options and errors, the solve's figures.
 
-use nodal_core::cloud::{CloudSpec, PointCloud};
 use nodal_core::discretise::{discretise, Discretisation, DiscretisationSpec};
 use nodal_core::expression::Expression;
-use nodal_core::geometry::{Sdf, Shape};
-use nodal_core::kernel::Kernel;
+use nodal_core::geometry::Shape;
 use nodal_core::volume::{Dim, VoronoiCellsIn};
 use nodal_core::Point;
 use nodal_elliptic::{BoundarySamples, DirichletMethod, LinearSolver, StaticProblem};
 
+use super::RunCloud;
 use crate::case::schema::{DirichletName, SolverName};
 use crate::case::settings_solve::{Condition, SolverSettings};
 use crate::error::InputError;
@@ -151,21 +150,12 @@ pub fn solve<const D: usize, P: StaticProblem<D>>(
     nodal_elliptic::solve(problem, disc, linear_solver(settings)).map_err(solve_error)
 }
 
-/// One static run's input: the cloud with its lattice spec, kernel, domain, regions (shapes
-/// and node flags) and the operators of the case.
+/// One static run's input: its cloud, the regions of the case as shapes and the operators.
 pub struct StaticRun<'a, const D: usize> {
-    /// The cloud.
-    pub cloud: &'a PointCloud<D>,
-    /// Its lattice spec, if generated.
-    pub spec: Option<&'a CloudSpec>,
-    /// The kernel.
-    pub kernel: &'a Kernel<D>,
-    /// The body's domain.
-    pub domain: &'a dyn Sdf<D>,
+    /// The cloud and what its operators are built from.
+    pub on: RunCloud<'a, D>,
     /// The regions of the case, as shapes.
     pub regions: &'a [(String, Shape<D>)],
-    /// The node flags of each region.
-    pub region_nodes: &'a [(String, Vec<u8>)],
     /// The operators of the case.
     pub operators: DiscretisationSpec,
 }
@@ -180,8 +170,14 @@ where
         &self,
         conditions: &[Condition],
     ) -> anyhow::Result<(Discretisation<D>, BoundarySamples<D>, Vec<Vec<usize>>)> {
-        let (cloud, kernel, domain) = (self.cloud, self.kernel, self.domain);
-        let d = discretise(cloud, self.spec, kernel, domain, &self.operators)?;
+        let RunCloud {
+            cloud,
+            spec,
+            kernel,
+            domain,
+            ..
+        } = self.on;
+        let d = discretise(cloud, spec, kernel, domain, &self.operators)?;
         let samples = BoundarySamples::from_core(cloud, &d, kernel, domain, &self.operators)
             .map_err(samples_error)?;
         let assigned = assign_conditions(&samples, conditions, self.regions, cloud.spacing)?;

@@ -35,11 +35,13 @@ where
     let progress = Progress::new(problems::dynamics::PROGRESS_TICKS, options.verbosity);
     let spec = settings.cloud_spec(cloud.spacing);
     let input = problems::dynamics::Input {
-        cloud,
-        spec: spec.as_ref(),
-        kernel: &kernels[0],
-        domain,
-        flags: &regions[0],
+        on: problems::RunCloud {
+            cloud,
+            spec: spec.as_ref(),
+            kernel: &kernels[0],
+            domain,
+            region_nodes: &regions[0],
+        },
         case,
         restart: options.restart.is_some(),
     };

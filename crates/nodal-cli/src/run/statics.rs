@@ -20,7 +20,7 @@ use crate::io::summary::{Metrics, Study};
 use crate::io::vtk::{coordinates, write_frame, Field};
 use crate::problems::adaptation::AdaptedCloud;
 use crate::problems::statics::StaticRun;
-use crate::problems::{adaptation, cloud, diffusion, elasticity, operators, Evaluation};
+use crate::problems::{adaptation, cloud, diffusion, elasticity, operators, Evaluation, RunCloud};
 
 /// Runs every run of `job` and writes their output.
 pub fn run<const D: usize>(job: &Job<'_>, prepared: &Prepared<D>) -> anyhow::Result<Outcome>
@@ -160,12 +160,14 @@ where
     let domain = || geometry.domain.as_deref().expect("checked by Settings");
     let spec = settings.cloud_spec(cloud.spacing);
     let run = || StaticRun {
-        cloud,
-        spec: spec.as_ref(),
-        kernel,
-        domain: domain(),
+        on: RunCloud {
+            cloud,
+            spec: spec.as_ref(),
+            kernel,
+            domain: domain(),
+            region_nodes: regions,
+        },
         regions: &geometry.regions,
-        region_nodes: regions,
         operators: settings.operators.spec(settings.search),
     };
     Ok(match &settings.problem {

@@ -14,14 +14,11 @@ use std::path::Path;
 use std::time::Instant;
 
 use anyhow::Context;
-use nodal_core::cloud::{CloudSpec, PointCloud};
 use nodal_core::discretise::{discretise, BoundaryChoice};
-use nodal_core::geometry::Sdf;
-use nodal_core::kernel::Kernel;
 use nodal_core::volume::{Dim, VoronoiCellsIn};
 use nodal_dynamics::{Ending, Report, Run, RunError};
 
-use super::Evaluation;
+use super::{Evaluation, RunCloud};
 use crate::case::settings_dynamics::DynamicsSettings;
 use crate::case::{CaseFile, Settings};
 use crate::error::{InputError, Interrupted};
@@ -33,16 +30,8 @@ use output::{install_interrupt_handler, Files};
 
 /// What a dynamics run starts from: the reference cloud and how to discretise it.
 pub struct Input<'a, const D: usize> {
-    /// The reference cloud.
-    pub cloud: &'a PointCloud<D>,
-    /// Its lattice spec, if generated.
-    pub spec: Option<&'a CloudSpec>,
-    /// The kernel.
-    pub kernel: &'a Kernel<D>,
-    /// The body's domain.
-    pub domain: &'a dyn Sdf<D>,
-    /// Region flags per node.
-    pub flags: &'a [(String, Vec<u8>)],
+    /// The reference cloud and what its operators are built from.
+    pub on: RunCloud<'a, D>,
     /// The case (written to `case.resolved.toml` when the output directory is created).
     pub case: &'a CaseFile,
     /// Continue from `checkpoint.json` in the output directory.
@@ -65,10 +54,10 @@ where
     let mut operators = settings.operators.spec(settings.search);
     operators.boundary = BoundaryChoice::Nodes;
     let disc = discretise(
-        input.cloud,
-        input.spec,
-        input.kernel,
-        input.domain,
+        input.on.cloud,
+        input.on.spec,
+        input.on.kernel,
+        input.on.domain,
         &operators,
     )?;
     let mut timings: Vec<(String, f64)> = disc
@@ -76,14 +65,14 @@ where
         .iter()
         .map(|(s, t)| (s.to_string(), *t))
         .collect();
-    let problem = problem::problem::<D>(dynamics, input.flags, input.cloud.len());
-    let setup_error = |e| problem::setup_error(e, input.cloud.spacing, directory);
+    let problem = problem::problem::<D>(dynamics, input.on.region_nodes, input.on.cloud.len());
+    let setup_error = |e| problem::setup_error(e, input.on.cloud.spacing, directory);
     let mut files = Files {
         directory,
         name: &settings.name,
-        cloud: input.cloud,
+        cloud: input.on.cloud,
         disc: &disc,
-        flags: input.flags,
+        flags: input.on.region_nodes,
         series: Series::new(directory, &settings.name),
         seconds: 0.0,
         progress,
@@ -91,14 +80,14 @@ where
     };
     let mut run = if input.restart {
         let saved = Checkpoint::read(directory)?;
-        if saved.dimension != D || saved.positions.len() != D * input.cloud.len() {
+        if saved.dimension != D || saved.positions.len() != D * input.on.cloud.len() {
             return Err(InputError::file(
                 &directory.join(CHECKPOINT),
                 format!(
                     "holds {} particles in {}D; the case has {} in {D}D",
                     saved.positions.len() / saved.dimension.max(1),
                     saved.dimension,
-                    input.cloud.len()
+                    input.on.cloud.len()
                 ),
             )
             .into());
@@ -114,11 +103,11 @@ where
         }
         files.series = Series::resume(directory, &settings.name, saved.series.clone());
         problem
-            .resume(input.cloud, &disc, input.kernel, saved.resumed())
+            .resume(input.on.cloud, &disc, input.on.kernel, saved.resumed())
             .map_err(setup_error)?
     } else {
         let run = problem
-            .start(input.cloud, &disc, input.kernel)
+            .start(input.on.cloud, &disc, input.on.kernel)
             .map_err(setup_error)?;
         std::fs::create_dir_all(directory)
             .with_context(|| format!("cannot create {}", directory.display()))?;
@@ -156,10 +145,10 @@ where
     );
     metrics.insert("compat_error_l2".into(), disc.compatibility.l2);
     body_metrics(&mut metrics, &run, &disc.bodies.of, disc.bodies.count);
-    metrics.insert("nodes".into(), input.cloud.len() as f64);
+    metrics.insert("nodes".into(), input.on.cloud.len() as f64);
     metrics.insert(
         "neighbours_mean".into(),
-        disc.neighbours.pair_count() as f64 / input.cloud.len() as f64,
+        disc.neighbours.pair_count() as f64 / input.on.cloud.len() as f64,
     );
     metrics.insert("wall_seconds".into(), start.elapsed().as_secs_f64());
     timings.push(("stepping".into(), stepping_seconds));
