@@ -5,7 +5,7 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use common::{nodal, read_json, run_summary, stderr};
+use common::{nodal, read_json, run_case, run_summary, run_text, stderr};
 
 fn cases() -> Vec<PathBuf> {
     let mut cases: Vec<PathBuf> =
@@ -120,21 +120,17 @@ fn every_case_runs_and_its_frames_match_the_summary() {
 
 #[test]
 fn overrides_reach_the_run_and_the_resolved_case() {
-    let out = tempfile::tempdir().unwrap();
-    let dir = out.path().join("o");
-    let o = nodal(&[
-        "run",
+    let (o, _out, dir) = run_case(
         "cases/cloud_square.toml",
-        "--out",
-        dir.to_str().unwrap(),
-        "-q",
-        "--set",
-        "cloud.spacing=0.05",
-        "--set",
-        "operators.kernel=cubic_spline",
-        "--set",
-        "cloud.layout=\"lattice\"",
-    ]);
+        &[
+            "--set",
+            "cloud.spacing=0.05",
+            "--set",
+            "operators.kernel=cubic_spline",
+            "--set",
+            "cloud.layout=\"lattice\"",
+        ],
+    );
     assert!(o.status.success(), "{}", stderr(&o));
     let summary = read_json(&dir.join("summary.json"));
     // Fitted vertex lattice of the unit square at h = 0.05: 21 × 21 nodes.
@@ -152,17 +148,10 @@ fn overrides_reach_the_run_and_the_resolved_case() {
 
 #[test]
 fn a_study_reports_runs_and_rates() {
-    let out = tempfile::tempdir().unwrap();
-    let dir = out.path().join("o");
-    let o = nodal(&[
-        "run",
+    let (o, _out, dir) = run_case(
         "cases/cloud_disk_embedded.toml",
-        "--out",
-        dir.to_str().unwrap(),
-        "-q",
-        "--set",
-        "study.spacings=[0.04, 0.02, 0.01]",
-    ]);
+        &["--set", "study.spacings=[0.04, 0.02, 0.01]"],
+    );
     assert!(o.status.success(), "{}", stderr(&o));
     let summary = read_json(&dir.join("summary.json"));
     let study = &summary["study"];
@@ -180,20 +169,8 @@ fn a_study_reports_runs_and_rates() {
 
 /// Runs `check` on `case_text` and returns (exit code, stderr).
 fn check_text(case_text: &str, extra: &[&str]) -> (i32, String) {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("case.toml");
-    std::fs::write(&path, case_text).unwrap();
-    let out = dir.path().join("out");
-    let mut args = vec![
-        "run",
-        path.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "-q",
-    ];
-    args.extend_from_slice(extra);
-    let o = nodal(&args);
-    assert!(!out.exists(), "a failed run wrote {}", out.display());
+    let (o, _out, dir) = run_text(case_text, extra);
+    assert!(!dir.exists(), "a failed run wrote {}", dir.display());
     (o.status.code().unwrap_or(-1), stderr(&o))
 }
 

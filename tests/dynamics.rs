@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{nodal, read_json, run_summary, stderr};
+use common::{nodal, read_json, run_case, run_summary, stderr};
 
 /// The plate's validations (thin-plate period, SPHinXsys) run through the library, on
 /// `nodal_dynamics::reference::OscillatingPlate` (`crates/nodal-dynamics/tests/plate.rs`); this
@@ -111,19 +111,15 @@ fn dynamics_does_not_depend_on_the_thread_count() {
 
 #[test]
 fn an_unstable_run_stops_with_a_diagnosis_and_keeps_its_output() {
-    let out = tempfile::tempdir().unwrap();
-    let dir = out.path().join("o");
-    let o = nodal(&[
-        "run",
+    let (o, _out, dir) = run_case(
         "cases/oscillating_plate.toml",
-        "--out",
-        dir.to_str().unwrap(),
-        "-q",
-        "--set",
-        "dynamics.time_step=2e-4",
-        "--set",
-        "dynamics.end_time=0.2",
-    ]);
+        &[
+            "--set",
+            "dynamics.time_step=2e-4",
+            "--set",
+            "dynamics.end_time=0.2",
+        ],
+    );
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     let message = stderr(&o);
     assert!(message.contains("particle"), "{message}");
@@ -202,17 +198,13 @@ fn bad_dynamics_input_is_named() {
         ),
         ("study.spacings=[0.004, 0.002]", "study"),
     ] {
-        let out = tempfile::tempdir().unwrap();
-        let dir = out.path().join("o");
-        let o = nodal(&[
-            "run",
+        let (o, _out, dir) = run_case(
             "cases/oscillating_plate.toml",
-            "--out",
-            dir.to_str().unwrap(),
-            "-q",
-            "--set",
-            set,
-        ]);
+            &[
+                "--set",
+                set,
+            ],
+        );
         assert_eq!(o.status.code(), Some(2), "{set}: {}", stderr(&o));
         assert!(stderr(&o).contains(key), "{set}: {}", stderr(&o));
         assert!(!dir.exists(), "{set}: wrote output");
@@ -221,17 +213,10 @@ fn bad_dynamics_input_is_named() {
 
 #[test]
 fn the_summary_of_a_dynamics_run_is_complete() {
-    let out = tempfile::tempdir().unwrap();
-    let dir = out.path().join("o");
-    let o = nodal(&[
-        "run",
+    let (o, _out, dir) = run_case(
         "cases/oscillating_plate_linear.toml",
-        "--out",
-        dir.to_str().unwrap(),
-        "-q",
-        "--set",
-        "dynamics.end_time=0.002",
-    ]);
+        &["--set", "dynamics.end_time=0.002"],
+    );
     assert!(o.status.success(), "{}", stderr(&o));
     let s = read_json(&dir.join("summary.json"));
     assert_eq!(s["problem"].as_str(), Some("dynamics"));
@@ -539,17 +524,10 @@ fn rubber_rings_bounce_and_separate_without_fragmenting() {
 
 #[test]
 fn the_updated_lagrangian_formulation_takes_sph_or_rsph1() {
-    let out = tempfile::tempdir().unwrap();
-    let dir = out.path().join("o");
-    let o = nodal(&[
-        "run",
+    let (o, _out, dir) = run_case(
         "cases/tension_bar.toml",
-        "--out",
-        dir.to_str().unwrap(),
-        "-q",
-        "--set",
-        "operators.gradient=mls",
-    ]);
+        &["--set", "operators.gradient=mls"],
+    );
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("operators.gradient"), "{}", stderr(&o));
     assert!(!dir.exists());

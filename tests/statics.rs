@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{nodal, run_summary, stderr};
+use common::{nodal, run_case, run_summary, stderr};
 
 const PATCH_CASES: [&str; 6] = [
     "cases/patch_diffusion_2d.toml",
@@ -175,17 +175,7 @@ fn ill_posed_conditions_are_refused_with_exit_2() {
             r#"boundary_conditions=[{region="left", type="displacement", value=["exact", "free"]}, {region="all", type="traction", value="exact"}]"#,
         ),
     ] {
-        let out = tempfile::tempdir().unwrap();
-        let dir = out.path().join("o");
-        let o = nodal(&[
-            "run",
-            case,
-            "--out",
-            dir.to_str().unwrap(),
-            "-q",
-            "--set",
-            set,
-        ]);
+        let (o, _out, dir) = run_case(case, &["--set", set]);
         assert_eq!(o.status.code(), Some(2), "{case}: {}", stderr(&o));
         assert!(stderr(&o).contains("boundary_conditions"), "{}", stderr(&o));
         assert!(!dir.exists(), "{case}: output written");

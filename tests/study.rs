@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{nodal, read_json, stderr};
+use common::{read_json, run_text, stderr};
 
 /// `cases/cloud_square.toml` with a parameter study over `operators.support`.
 fn support_study(values: &str, extra: &str) -> String {
@@ -15,28 +15,18 @@ fn support_study(values: &str, extra: &str) -> String {
     format!("{case}\n[study]\nkey = \"operators.support\"\nvalues = {values}\n{extra}\n")
 }
 
-/// Runs `case_text` into a temporary folder: (exit code, stderr, the output folder).
-fn run_text(case_text: &str) -> (i32, String, tempfile::TempDir) {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("case.toml");
-    std::fs::write(&path, case_text).unwrap();
-    let out = dir.path().join("out");
-    let o = nodal(&[
-        "run",
-        path.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "-q",
-    ]);
-    (o.status.code().unwrap_or(-1), stderr(&o), dir)
+/// Runs `case_text`: (exit code, stderr, the temporary folder holding the output `o/`).
+fn run_study(case_text: &str) -> (i32, String, tempfile::TempDir) {
+    let (o, out, _) = run_text(case_text, &[]);
+    (o.status.code().unwrap_or(-1), stderr(&o), out)
 }
 
 #[test]
 fn a_parameter_study_runs_once_per_value_and_tabulates_the_runs() {
     let reference = "[study.reference]\nneighbours_mean = 20.0";
-    let (code, err, dir) = run_text(&support_study("[2.0, 3.0]", reference));
+    let (code, err, dir) = run_study(&support_study("[2.0, 3.0]", reference));
     assert_eq!(code, 0, "{err}");
-    let out = dir.path().join("out");
+    let out = dir.path().join("o");
     let s = read_json(&out.join("summary.json"));
     assert_eq!(s["key"], "operators.support");
     let runs = s["runs"].as_array().unwrap();
@@ -64,14 +54,14 @@ fn a_parameter_study_runs_once_per_value_and_tabulates_the_runs() {
 
 #[test]
 fn a_bad_value_of_a_parameter_study_exits_2_and_writes_nothing() {
-    let (code, err, dir) = run_text(&support_study("[2.0, -1.0]", ""));
+    let (code, err, dir) = run_study(&support_study("[2.0, -1.0]", ""));
     assert_eq!(code, 2, "{err}");
     assert!(
         err.contains("study.values[1]") && err.contains("operators.support"),
         "{err}"
     );
     assert!(
-        !dir.path().join("out").exists(),
+        !dir.path().join("o").exists(),
         "a refused study wrote its folder"
     );
 }
@@ -81,11 +71,11 @@ fn a_study_takes_spacings_or_a_key_not_both() {
     let text = support_study("[2.0]", "spacings = [0.1]")
         .replace("\nspacings = [0.1]", "")
         .replace("[study]\n", "[study]\nspacings = [0.1]\n");
-    let (code, err, dir) = run_text(&text);
+    let (code, err, dir) = run_study(&text);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("study") && err.contains("not both"), "{err}");
-    assert!(!dir.path().join("out").exists());
-    let (code, err, _) = run_text(&support_study("[]", ""));
+    assert!(!dir.path().join("o").exists());
+    let (code, err, _) = run_study(&support_study("[]", ""));
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("study.values"), "{err}");
 }

@@ -2,8 +2,10 @@
 
 #![allow(dead_code)]
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
+
+use tempfile::TempDir;
 
 /// Runs `nodal ARGS` from the repository root.
 pub fn nodal(args: &[&str]) -> Output {
@@ -24,13 +26,36 @@ pub fn read_json(path: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
 
-/// Runs `case` quietly into a temporary folder with `extra` options; its `summary.json`.
-pub fn run_summary(case: &str, extra: &[&str]) -> serde_json::Value {
+/// Runs `nodal run case --out DIR -q extra…` into `DIR`, a folder (not yet created) inside a
+/// new temporary one: the output, the temporary folder (removed when dropped) and `DIR`.
+pub fn run_case(case: &str, extra: &[&str]) -> (Output, TempDir, PathBuf) {
     let out = tempfile::tempdir().unwrap();
     let dir = out.path().join("o");
     let mut args = vec!["run", case, "--out", dir.to_str().unwrap(), "-q"];
     args.extend_from_slice(extra);
-    let o = nodal(&args);
+    (nodal(&args), out, dir)
+}
+
+/// [`run_case`] on a case given as text (written to `case.toml` in the temporary folder).
+pub fn run_text(case_text: &str, extra: &[&str]) -> (Output, TempDir, PathBuf) {
+    let out = tempfile::tempdir().unwrap();
+    let path = out.path().join("case.toml");
+    std::fs::write(&path, case_text).unwrap();
+    let dir = out.path().join("o");
+    let mut args = vec![
+        "run",
+        path.to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+        "-q",
+    ];
+    args.extend_from_slice(extra);
+    (nodal(&args), out, dir)
+}
+
+/// Runs `case` quietly into a temporary folder with `extra` options; its `summary.json`.
+pub fn run_summary(case: &str, extra: &[&str]) -> serde_json::Value {
+    let (o, _out, dir) = run_case(case, extra);
     assert!(o.status.success(), "{case}: {}", stderr(&o));
     read_json(&dir.join("summary.json"))
 }
