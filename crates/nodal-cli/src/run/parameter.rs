@@ -15,6 +15,7 @@ use crate::error::{exit_status, InputError};
 use crate::io::atomic::write_atomic;
 use crate::io::summary::Metrics;
 use crate::io::table::write_table;
+use crate::progress::Progress;
 
 /// The smallest distance between interacting particles over `h` below which a dynamics run
 /// counts as clumped.
@@ -151,7 +152,10 @@ fn run_study(
         .collect::<Result<Vec<_>, InputError>>()?;
     let mut rows = Vec::with_capacity(runs.len());
     let mut first = None;
+    let progress = Progress::new(0, options.verbosity);
+    let count = runs.len();
     for (k, ((run_case, mut settings), value)) in runs.into_iter().zip(values).enumerate() {
+        progress.info(&format!("study run {}/{count}: {key} = {value}", k + 1));
         let folder = format!("run_{k}");
         settings.output = directory.join(&folder);
         let run_options = RunOptions {
@@ -190,6 +194,13 @@ fn run_study(
         return first.ok_or_else(|| anyhow::anyhow!("the study has no run"));
     }
     write_study(&directory, &top, key, study, &rows)?;
+    for row in &rows {
+        progress.info(&row_line(key, row));
+    }
+    progress.info(&format!(
+        "wrote {} (summary.json and study.csv: one entry per run)",
+        directory.display()
+    ));
     let first = first.ok_or_else(|| {
         anyhow::anyhow!(
             "no run of the study completed; {} lists why",
@@ -200,6 +211,26 @@ fn run_study(
         summary: first.summary,
         directory: Some(directory),
     })
+}
+
+/// One line of the table printed at the end: the value, whether the run held, and why.
+fn row_line(key: &str, row: &StudyRun) -> String {
+    let figure = |name: &str| {
+        row.metrics
+            .get(name)
+            .map_or_else(|| "-".to_string(), |v| format!("{name} {v:.3e}"))
+    };
+    match &row.error {
+        Some(error) => format!("{key} = {}: stopped: {error}", row.value),
+        None => format!(
+            "{key} = {}: {}; {}, {}, {}",
+            row.value,
+            if row.held { "held" } else { "did not hold" },
+            figure("min_spacing_ratio"),
+            figure("energy_drift_rel"),
+            figure("geometry_mismatch_max"),
+        ),
+    }
 }
 
 /// `metrics` with `error_<metric> = metric / reference − 1` for every reference it has.
