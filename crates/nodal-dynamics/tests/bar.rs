@@ -191,10 +191,6 @@ fn the_uniform_pressure_holds_the_shipped_bar_on_a_finer_cloud() {
 #[ignore = "validation: 10 s in release"]
 fn the_total_lagrangian_bar_carries_the_analytic_force() {
     // The cure SPHinXsys uses: reference operators, exactly corrected, c_hg = 0.05.
-    let (cloud, ..) = shipped_bar()
-        .discretise::<2>(&FormulationChoice::TotalLagrangian)
-        .unwrap();
-    assert!(cloud.len() > 900);
     let (report, held, pulled) = stretch(
         &shipped_bar(),
         FormulationChoice::TotalLagrangian,

@@ -25,6 +25,11 @@ impl<const D: usize> ReferenceStencils<D> {
         Self { pairs, gradient }
     }
 
+    /// The pairs of the reference configuration (those of the hourglass control too).
+    pub fn pairs(&self) -> &Neighbours {
+        &self.pairs
+    }
+
     /// `F^geo_i = Σ_j (x_j − x_i) ⊗ a⁰_ij` at positions `x`.
     pub fn deformation(&self, i: usize, x: &[Point<D>]) -> Tensor<D> {
         let range = self.pairs.offsets()[i]..self.pairs.offsets()[i + 1];

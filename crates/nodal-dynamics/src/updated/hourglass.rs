@@ -19,9 +19,7 @@ use crate::Tensor;
 /// The hourglass control of an updated-Lagrangian body.
 #[derive(Clone, Debug)]
 pub(super) struct HourglassControl {
-    /// The pairs of the reference configuration.
-    pairs: Neighbours,
-    /// `w_ij` on `pairs`, and `w_ji` at the same place.
+    /// `w_ij` on the reference pairs, and `w_ji` at the same place.
     weights: Vec<(f64, f64)>,
     /// `G = c_hg μ` (0: no control).
     pub modulus: f64,
@@ -36,7 +34,7 @@ impl HourglassControl {
     /// reference configuration.
     #[allow(clippy::too_many_arguments)]
     pub fn new<const D: usize>(
-        pairs: Neighbours,
+        pairs: &Neighbours,
         reverse: &[usize],
         reference: &[Point<D>],
         volumes: &[f64],
@@ -46,7 +44,7 @@ impl HourglassControl {
         modulus: f64,
     ) -> Self {
         let n = reference.len();
-        let nb = &pairs;
+        let nb = pairs;
         let range = |i: usize| nb.offsets()[i]..nb.offsets()[i + 1];
         let sums: Vec<f64> = (0..n)
             .map(|i| {
@@ -90,16 +88,16 @@ impl HourglassControl {
                 .zip(reverse)
                 .map(|(w, &p)| (*w, weights[p]))
                 .collect(),
-            pairs,
             modulus,
             frequency,
         }
     }
 
-    /// `(−G Σ_j w_ij r_ij ⊗ ΔX_ij, G Σ_j w_ij |r_ij|²)` of particle `i` at positions `x` with
+    /// `(−G Σ_j w_ij r_ij ⊗ ΔX_ij, G Σ_j w_ij |r_ij|²)` of particle `i` on the reference `pairs` at positions `x` with
     /// `F_i = f`: the term added to `V_i σ_i` (before `Fᵀ_i`) and twice its stored energy.
     pub fn stress_term<const D: usize>(
         &self,
+        pairs: &Neighbours,
         i: usize,
         x: &[Point<D>],
         reference: &[Point<D>],
@@ -108,8 +106,8 @@ impl HourglassControl {
         let mut conjugate = Tensor::<D>::zeros();
         let mut energy = 0.0;
         if self.modulus != 0.0 {
-            let range = self.pairs.offsets()[i]..self.pairs.offsets()[i + 1];
-            for (&j, (w, _)) in self.pairs.neighbours(i).iter().zip(&self.weights[range]) {
+            let range = pairs.offsets()[i]..pairs.offsets()[i + 1];
+            for (&j, (w, _)) in pairs.neighbours(i).iter().zip(&self.weights[range]) {
                 let j = j as usize;
                 let offset = reference[j] - reference[i];
                 let r = x[j] - x[i] - f * offset;
@@ -121,10 +119,11 @@ impl HourglassControl {
         (conjugate, energy)
     }
 
-    /// Adds `G Σ_j [w_kj r_kj − w_jk r_jk]` to `total`, the force on particle `k` at positions
+    /// Adds `G Σ_j [w_kj r_kj − w_jk r_jk]` (reference `pairs`) to `total`, the force on particle `k` at positions
     /// `x` with the updated `F_j` in `updated`.
     pub fn add_force<const D: usize>(
         &self,
+        pairs: &Neighbours,
         k: usize,
         total: &mut Point<D>,
         x: &[Point<D>],
@@ -134,8 +133,8 @@ impl HourglassControl {
         if self.modulus == 0.0 {
             return;
         }
-        let range = self.pairs.offsets()[k]..self.pairs.offsets()[k + 1];
-        for (&j, (w, w_reverse)) in self.pairs.neighbours(k).iter().zip(&self.weights[range]) {
+        let range = pairs.offsets()[k]..pairs.offsets()[k + 1];
+        for (&j, (w, w_reverse)) in pairs.neighbours(k).iter().zip(&self.weights[range]) {
             let j = j as usize;
             let (dx, offset) = (x[j] - x[k], reference[j] - reference[k]);
             *total += ((dx - updated[k].0 * offset) * *w

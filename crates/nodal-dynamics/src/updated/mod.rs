@@ -166,7 +166,7 @@ impl<const D: usize> UpdatedLagrangian<D> {
             &mut reference_drive,
         );
         let hourglass = HourglassControl::new(
-            neighbours.clone(),
+            &neighbours,
             &reverse,
             &reference,
             &reference_volumes,
@@ -262,6 +262,7 @@ impl<const D: usize> Formulation<D> for UpdatedLagrangian<D> {
         let material = self.material;
         let (current, reference_volumes) = (&self.deformation, &self.reference_volumes);
         let (hourglass, reference) = (&self.hourglass, &self.reference);
+        let pairs = self.reference_stencils.pairs();
         self.updated
             .par_iter_mut()
             .enumerate()
@@ -283,7 +284,7 @@ impl<const D: usize> Formulation<D> for UpdatedLagrangian<D> {
                 let (density, stress) = material.energy_and_stress(&f);
                 // V_i σ_i = J V⁰ P Fᵀ / J, with the hourglass term −G Σ_j w_ij r_ij ⊗ ΔX_ij Fᵀ.
                 let (hourglass_conjugate, hourglass_energy) =
-                    hourglass.stress_term(i, x, reference, &f);
+                    hourglass.stress_term(pairs, i, x, reference, &f);
                 let conjugate = stress * f.transpose() * reference_volumes[i]
                     - hourglass_conjugate * f.transpose();
                 *updated = (
@@ -326,7 +327,7 @@ impl<const D: usize> Formulation<D> for UpdatedLagrangian<D> {
                 for (&j, &p) in nb.neighbours(k).iter().zip(&reverse[range]) {
                     total -= updated[j as usize].1 * a[p];
                 }
-                hourglass.add_force(k, &mut total, x, reference, updated);
+                hourglass.add_force(pairs, k, &mut total, x, reference, updated);
                 if stabilised {
                     total += stabilisation_force[k];
                 }
