@@ -32,8 +32,10 @@ pub struct BodyMotion<const D: usize> {
 }
 
 /// The largest `|J_i / J^geo_i − 1|` ([`Report::geometry_mismatch_max`]) of a run whose
-/// stresses can be trusted: beyond it the integrated `F` has left the deformation of the cloud,
-/// and forces computed from it are wrong by about as much.
+/// stresses can be trusted: beyond it the integrated `F` has left the deformation of the cloud.
+/// Set from the tension-bar scans (docs/validation.md): runs that held read 0.011–0.024, runs
+/// that lost 19–40 % of the force 0.08–0.45. Below it a run is not proven right: a bar at
+/// ν = 0.45 that loses 16 % reads 0.049 (its energy drift shows the failure).
 pub const GEOMETRY_MISMATCH_LIMIT: f64 = 0.05;
 
 /// The figures of a run at its current state.
@@ -71,8 +73,8 @@ impl<const D: usize> Report<D> {
         (m > GEOMETRY_MISMATCH_LIMIT).then(|| {
             format!(
                 "the integrated F has left the deformation of the cloud: max |J/J_geo − 1| = {m:.3} \
-                 (above {GEOMETRY_MISMATCH_LIMIT}); stresses and reactions are wrong by about as \
-                 much — the stabilisation does not hold this run"
+                 (above {GEOMETRY_MISMATCH_LIMIT}); its stresses and reactions are not to be trusted \
+                 — the stabilisation does not hold this run"
             )
         })
     }
