@@ -8,10 +8,7 @@ use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use nodal::core::cloud::{generate, BoundaryMode, CloudSpec, Layout, PointCloud};
-use nodal::core::correction::{
-    correct_approximate, correct_approximate_embedded, correct_exact, correct_exact_embedded,
-    Solver,
-};
+use nodal::core::correction::{correct_approximate, correct_exact, CorrectionInput, Solver};
 use nodal::core::discretise::{
     discretise, BoundaryModel, CorrectionChoice, Discretisation, DiscretisationSpec,
 };
@@ -32,6 +29,20 @@ struct Operators<const D: usize> {
     volumes: Vec<f64>,
     gradient: Gradient<D>,
     c: Vec<Point<D>>,
+}
+
+impl<const D: usize> Operators<D> {
+    fn input(&self) -> CorrectionInput<'_, D> {
+        let (points, w) = (&self.cloud.points, &self.kernels.value);
+        CorrectionInput::new(
+            points,
+            &self.neighbours,
+            w,
+            &self.volumes,
+            &self.gradient,
+            &self.c,
+        )
+    }
 }
 
 /// Neighbours, kernels, Voronoi volumes, boundary terms, RSPH1 and its compatibility vectors.
@@ -110,23 +121,14 @@ where
             group.bench_with_input(
                 BenchmarkId::new("exact_correction", &label),
                 &ops,
-                |b, o| {
-                    b.iter(|| {
-                        let (p, nb, w) = (&o.cloud.points, &o.neighbours, &o.kernels.value);
-                        correct_exact(p, nb, w, &o.volumes, &o.gradient, &o.c).unwrap()
-                    })
-                },
+                |b, o| b.iter(|| correct_exact(&o.input()).unwrap()),
             );
         }
         group.bench_with_input(
             BenchmarkId::new("approximate_correction_1", &label),
             &ops,
             |b, o| {
-                b.iter(|| {
-                    let (p, nb, w) = (&o.cloud.points, &o.neighbours, &o.kernels.value);
-                    correct_approximate(p, nb, w, &o.volumes, &o.gradient, &o.c, 1.0, 20_000)
-                        .unwrap()
-                })
+                b.iter(|| correct_approximate(&o.input(), 1.0, 20_000, Solver::default()).unwrap())
             },
         );
     }
@@ -177,33 +179,21 @@ where
         .measurement_time(Duration::from_secs(5));
     for &n in nodes {
         let (d, cloud) = embedded::<D>(n);
-        let BoundaryModel::Points { matrix_volumes, .. } = &d.boundary else {
-            unreachable!("boundary points were asked for")
-        };
-        let (p, nb, w) = (&cloud.points, &d.neighbours, &d.kernels.value);
-        let (g, cv) = (&d.gradient, &d.compatibility_vectors);
+        assert!(
+            matches!(d.boundary, BoundaryModel::Points { .. }),
+            "boundary points were asked for"
+        );
+        let input = d.correction_input(&cloud.points);
         group.throughput(Throughput::Elements(cloud.len() as u64));
         let label = format!("{n:.0e}");
         if n <= exact_up_to {
             group.bench_function(BenchmarkId::new("exact_correction", &label), |b| {
-                b.iter(|| correct_exact_embedded(p, nb, w, matrix_volumes, g, cv).unwrap())
+                b.iter(|| correct_exact(&input).unwrap())
             });
         }
         group.bench_function(BenchmarkId::new("approximate_correction_1", &label), |b| {
             b.iter(|| {
-                let r = correct_approximate_embedded(
-                    p,
-                    nb,
-                    w,
-                    matrix_volumes,
-                    &d.volumes,
-                    g,
-                    cv,
-                    1.0,
-                    20_000,
-                    Solver::default(),
-                )
-                .unwrap();
+                let r = correct_approximate(&input, 1.0, 20_000, Solver::default()).unwrap();
                 assert!(r.converged);
                 r
             })

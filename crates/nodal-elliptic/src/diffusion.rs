@@ -99,18 +99,10 @@ impl Diffusion<'_> {
                 value: self.conductivity,
             });
         }
-        for (what, len, expected) in [
+        EllipticError::check_lengths([
             ("source", self.source.len(), disc.node_count()),
             ("conditions", self.conditions.len(), disc.boundary.len()),
-        ] {
-            if len != expected {
-                return Err(EllipticError::LengthMismatch {
-                    what,
-                    len,
-                    expected,
-                });
-            }
-        }
+        ])?;
         let (bodies, body_of) = disc.sample_bodies();
         let mut held = vec![false; bodies];
         for (condition, &body) in self.conditions.iter().zip(&body_of) {

@@ -83,15 +83,7 @@ impl<const D: usize> Discretisation<'_, D> {
                 self.boundary.len(),
             ),
         ];
-        for (what, len, expected) in lengths {
-            if len != expected {
-                return Err(EllipticError::LengthMismatch {
-                    what,
-                    len,
-                    expected,
-                });
-            }
-        }
+        EllipticError::check_lengths(lengths)?;
         if let Some(&i) = self.boundary.node.iter().find(|&&i| i as usize >= n) {
             return Err(EllipticError::LengthMismatch {
                 what: "boundary sample node index (as a node count)",

@@ -187,18 +187,10 @@ impl<const D: usize> LinearElasticity<'_, D> {
         disc.check()?;
         self.dirichlet.check()?;
         self.material.check::<D>()?;
-        for (what, len, expected) in [
+        EllipticError::check_lengths([
             ("body force", self.body_force.len(), disc.node_count()),
             ("conditions", self.conditions.len(), disc.boundary.len()),
-        ] {
-            if len != expected {
-                return Err(EllipticError::LengthMismatch {
-                    what,
-                    len,
-                    expected,
-                });
-            }
-        }
+        ])?;
         let (bodies, body_of) = disc.sample_bodies();
         let mut fixed: Vec<Vec<(Point<D>, usize)>> = vec![Vec::new(); bodies];
         for (b, (condition, &body)) in self.conditions.iter().zip(&body_of).enumerate() {

@@ -121,3 +121,25 @@ fn of_each(bodies: usize) -> &'static str {
         ""
     }
 }
+
+impl EllipticError {
+    /// The first `(what, len, expected)` whose length differs, as [`EllipticError::LengthMismatch`].
+    ///
+    /// # Errors
+    /// That mismatch.
+    pub(crate) fn check_lengths(
+        lengths: impl IntoIterator<Item = (&'static str, usize, usize)>,
+    ) -> Result<(), EllipticError> {
+        match lengths
+            .into_iter()
+            .find(|(_, len, expected)| len != expected)
+        {
+            Some((what, len, expected)) => Err(EllipticError::LengthMismatch {
+                what,
+                len,
+                expected,
+            }),
+            None => Ok(()),
+        }
+    }
+}

@@ -27,8 +27,7 @@ pub enum CorrectionError {
     /// The sparse Cholesky factorisation of the reduced `S` failed.
     #[error("the sparse Cholesky factorisation of S failed: {0}")]
     Factorisation(String),
-    /// Two inputs that must describe the same nodes (or pairs) differ in length (the embedded
-    /// corrections check their inputs; the fitted ones panic).
+    /// Two inputs that must describe the same nodes (or pairs) differ in length.
     #[error("{what} has {len} entries, expected {expected}")]
     LengthMismatch {
         /// Which input.

@@ -1,4 +1,5 @@
-//! The exact compatibility correction (Pierrot & Fougeron 2015; `docs/theory.md` §3).
+//! The exact compatibility correction (Pierrot & Fougeron 2015; `docs/theory.md` §3–4), on fitted
+//! and embedded clouds.
 //!
 //! Every linearly consistent gradient on the same stencils reads
 //! `∇̃_i u = ∇_i u + Σ_{j∈N(i)} λ_ij r_ij(u)` with `r_ij(u) = u_j − u_i − ∇_i u·(x_j − x_i)`
@@ -20,8 +21,22 @@
 //! the reduced matrix, symmetric positive definite, is factored once by faer's sparse Cholesky.
 //! A connected cloud is one body, and the pinned nodes are then those of a single-body choice.
 //!
+//! **Embedded clouds** (boundary points, Fougeron & Aubry, CMAME 343, 2019; `docs/theory.md` §4).
+//! The defect of `∇̃` is `C̃ = C + Σ_i M_i Σ_j λ_ij r_ij(·)` with the matrix volumes `M_i`; the
+//! least change is `λ_ij = W_ij M_iᵀ r_ij(μ)`, `r_ij(μ) = (r_ij(μ^c))_c ∈ R^D`, and the
+//! multipliers solve one `DN × DN` system `S μ = −C`,
+//! `S = Σ_i (R_iᵀ diag_j(W_ij) R_i) ⊗ (M_i M_iᵀ)` (dof `(j, c)` numbered `D j + c`), which couples
+//! the components; for `M_i = V_i I` it splits into the `D` fitted systems. When every `M_i` is
+//! invertible its null space is the fields affine in each component on each body, `−C` is
+//! orthogonal to it iff the embedded geometric precondition holds on every body
+//! (`Σ_{j∈B_k} C_j = −Σ_{b∈B_k} Γ_b`, `Σ_{j∈B_k} C_j ⊗ x_j = V_k I − Σ_{b∈B_k} Γ_b ⊗ x_b`, `b ∈ B_k`
+//! when `i(b) ∈ B_k`, `V_k = Σ_{i∈B_k} V_i`), and all `D` components of the same `D + 1` nodes
+//! per body are pinned. Both cases are one assembly with the node metric `P_i` (`V_i² I` or
+//! `M_i M_iᵀ`, [`NodeMetric`]).
+//!
 //! In difference form the corrected coefficients are `ã_ik = (I − Λ_i) a_ik + λ_ik` with
-//! `Λ_i = Σ_j λ_ij ⊗ (x_j − x_i)`.
+//! `Λ_i = Σ_j λ_ij ⊗ (x_j − x_i)`: linear consistency is kept,
+//! `Σ_k ã_ik ⊗ (x_k − x_i) = (I − Λ_i) I + Λ_i = I`, and zero order by the difference form.
 //!
 //! [`Bodies`]: crate::neighbours::Bodies
 
@@ -31,8 +46,8 @@ use faer::{Mat, Side};
 use nalgebra::{DMatrix, SMatrix};
 use rayon::prelude::*;
 
-use super::pinned::reduced_numbering;
-use super::{Correction, CorrectionError};
+use super::metric::{MatrixVolumeProducts, NodeMetric, SquaredVolumes};
+use super::{Correction, CorrectionError, CorrectionInput};
 use crate::neighbours::Neighbours;
 use crate::operator::Gradient;
 use crate::Point;
@@ -62,167 +77,209 @@ pub(crate) fn local_residual_matrix<const D: usize>(
     r
 }
 
-/// The reduced compatibility matrix: `S` with the rows and columns of `D + 1` pinned nodes per
-/// body removed (lower triangle, faer CSC), which is symmetric positive definite.
+/// The reduced compatibility matrix: `S` with the rows and columns of the pinned nodes (all their
+/// dofs) removed (lower triangle, faer CSC), which is symmetric positive definite. A fitted
+/// cloud has one dof per node and `D` right-hand sides; an embedded cloud `D` dofs per node
+/// (dof `(j, c)` at `D · reduced[j] + c`) and one right-hand side.
 #[derive(Clone, Debug)]
 pub struct CompatibilityMatrix {
     /// Lower triangle of the reduced `S`.
     pub lower: SparseColMat<usize, f64>,
     /// Reduced index of each node, `None` for a pinned node.
     pub reduced: Vec<Option<usize>>,
+    /// Unknowns per node: 1 (fitted, the components decouple) or `D` (embedded).
+    pub dofs_per_node: usize,
 }
 
 impl CompatibilityMatrix {
-    /// Assembles `S = Σ_i V_i² R_iᵀ diag_j(W_ij) R_i` from the local matrices `R_i`, in parallel
-    /// (each node's local block is computed independently; faer sums the duplicates).
+    /// Assembles `S = Σ_i (R_iᵀ diag_j(W_ij) R_i) ⊗ P_i` from the local matrices `R_i`, node by
+    /// node in parallel (faer sums the duplicates), with `P_i = V_i²` (fitted) or `M_i M_iᵀ`
+    /// (embedded).
     ///
     /// # Errors
-    /// [`CorrectionError`] for a gradient that is not linearly consistent (tolerance 1e-8) or a
-    /// body that cannot be pinned ([`CorrectionError::Degenerate`]).
+    /// As [`CorrectionInput`]'s checks ([`CorrectionError`]), and
+    /// [`CorrectionError::Factorisation`] if the triplets do not form a matrix.
     pub fn assemble<const D: usize>(
-        points: &[Point<D>],
-        neighbours: &Neighbours,
-        w: &[f64],
-        volumes: &[f64],
-        gradient: &Gradient<D>,
+        input: &CorrectionInput<'_, D>,
     ) -> Result<Self, CorrectionError> {
-        let n = points.len();
-        let reduced = reduced_numbering(points, neighbours, gradient)?;
-        let size = reduced.iter().flatten().count();
-        let triplets: Vec<Triplet<usize, usize, f64>> = (0..n)
+        match input.matrix_volumes {
+            None => Self::assemble_with(input, &SquaredVolumes(input.volumes)),
+            Some(m) => Self::assemble_with(input, &MatrixVolumeProducts::new(m)),
+        }
+    }
+
+    fn assemble_with<const D: usize, P: NodeMetric<D>>(
+        input: &CorrectionInput<'_, D>,
+        metric: &P,
+    ) -> Result<Self, CorrectionError> {
+        let reduced = input.reduced_numbering()?;
+        let dofs_per_node = if P::COUPLED { D } else { 1 };
+        let size = reduced.iter().flatten().count() * dofs_per_node;
+        let triplets: Vec<Triplet<usize, usize, f64>> = (0..input.points.len())
             .into_par_iter()
-            .flat_map_iter(|i| {
-                let r = local_residual_matrix(i, points, neighbours, gradient);
-                let row = neighbours.neighbours(i);
-                let start = neighbours.offsets()[i];
-                let weights = &w[start..start + row.len()];
-                let scale = volumes[i] * volumes[i];
-                // S_local = V_i² R_iᵀ diag(W) R_i.
-                let mut wr = r.clone();
-                for (p, wp) in weights.iter().enumerate() {
-                    wr.row_mut(p).scale_mut(*wp * scale);
-                }
-                let local = r.transpose() * wr;
-                let global = |q: usize| if q == 0 { i } else { row[q - 1] as usize };
-                let m = row.len() + 1;
-                let mut out = Vec::with_capacity(m * (m + 1) / 2);
-                for q in 0..m {
-                    let Some(gq) = reduced[global(q)] else {
-                        continue;
-                    };
-                    for s in 0..m {
-                        if let Some(gs) = reduced[global(s)] {
-                            if gs >= gq {
-                                out.push(Triplet::new(gs, gq, local[(s, q)]));
-                            }
-                        }
-                    }
-                }
-                out
-            })
+            .flat_map_iter(|i| local_triplets(i, input, metric, &reduced))
             .collect();
         let lower = SparseColMat::<usize, f64>::try_new_from_triplets(size, size, &triplets)
             .map_err(|e| CorrectionError::Factorisation(format!("{e:?}")))?;
-        Ok(Self { lower, reduced })
+        Ok(Self {
+            lower,
+            reduced,
+            dofs_per_node,
+        })
     }
 
-    /// The right-hand sides `−C^c` on the reduced numbering, one column per component.
+    /// The reduced row and the column of component `comp` of node slot `k`.
+    fn dof(&self, k: usize, comp: usize) -> (usize, usize) {
+        let dofs = self.dofs_per_node;
+        (dofs * k + comp % dofs, comp / dofs)
+    }
+
+    /// The right-hand sides `−C` on the reduced numbering: `D` columns (fitted) or one
+    /// (embedded).
     pub fn right_hand_sides<const D: usize>(&self, c: &[Point<D>]) -> Mat<f64> {
-        let size = self.lower.nrows();
-        let mut rhs = Mat::<f64>::zeros(size, D);
+        let mut rhs = Mat::<f64>::zeros(self.lower.nrows(), D / self.dofs_per_node);
         for (cj, slot) in c.iter().zip(&self.reduced) {
             if let Some(k) = slot {
                 for comp in 0..D {
-                    rhs[(*k, comp)] = -cj[comp];
+                    rhs[self.dof(*k, comp)] = -cj[comp];
                 }
             }
         }
         rhs
     }
 
-    /// Multiplier fields `μ^c` on all nodes from a reduced solution (pinned nodes hold 0).
-    pub fn expand(&self, solution: &Mat<f64>) -> Vec<Vec<f64>> {
-        (0..solution.ncols())
-            .map(|comp| {
-                self.reduced
-                    .iter()
-                    .map(|slot| slot.map_or(0.0, |k| solution[(k, comp)]))
-                    .collect()
+    /// Multipliers `μ_j` on all nodes from a reduced solution (pinned nodes hold 0).
+    pub fn expand<const D: usize>(&self, solution: &Mat<f64>) -> Vec<Point<D>> {
+        self.reduced
+            .iter()
+            .map(|slot| {
+                slot.map_or(Point::<D>::zeros(), |k| {
+                    Point::<D>::from_fn(|comp, _| solution[self.dof(k, comp)])
+                })
             })
             .collect()
     }
 }
 
-/// Corrects a linearly consistent `gradient` so that `C̃_j = Σ_i V_i Ã_ij − Γ_j = 0` (boundary
-/// terms `Γ_j` at nodes: fitted clouds). `c` holds the uncorrected compatibility vectors `C_j`
-/// and `w` the pair kernel values `W_ij`. The cloud may hold several bodies (module notes); the
-/// geometric precondition must hold on each of them for the result to be compatible (otherwise
-/// the residual `C̃` is what remains orthogonal to the pinning).
+/// Lower-triangle triplets of node `i`'s block `(R_iᵀ diag(W) R_i) ⊗ P_i` on the reduced
+/// numbering (`P_i` scalar when the metric does not couple the components).
+fn local_triplets<const D: usize, P: NodeMetric<D>>(
+    i: usize,
+    input: &CorrectionInput<'_, D>,
+    metric: &P,
+    reduced: &[Option<usize>],
+) -> Vec<Triplet<usize, usize, f64>> {
+    let r = local_residual_matrix(i, input.points, input.neighbours, input.gradient);
+    let row = input.neighbours.neighbours(i);
+    let start = input.neighbours.offsets()[i];
+    let scale = metric.block_scale(i);
+    let mut wr = r.clone();
+    for (p, wp) in input.w[start..start + row.len()].iter().enumerate() {
+        wr.row_mut(p).scale_mut(*wp * scale);
+    }
+    let k = r.transpose() * wr;
+    let coupling = metric.coupling(i);
+    let dofs = if P::COUPLED { D } else { 1 };
+    let value = |s: usize, q: usize, c2: usize, c1: usize| {
+        if P::COUPLED {
+            k[(s, q)] * coupling[(c2, c1)]
+        } else {
+            k[(s, q)]
+        }
+    };
+    let global = |q: usize| if q == 0 { i } else { row[q - 1] as usize };
+    let m = row.len() + 1;
+    let mut out = Vec::with_capacity((m * dofs) * (m * dofs + 1) / 2);
+    for q in 0..m {
+        let Some(gq) = reduced[global(q)] else {
+            continue;
+        };
+        for s in 0..m {
+            let Some(gs) = reduced[global(s)] else {
+                continue;
+            };
+            for c1 in 0..dofs {
+                let col = dofs * gq + c1;
+                for c2 in 0..dofs {
+                    let row_index = dofs * gs + c2;
+                    if row_index >= col {
+                        out.push(Triplet::new(row_index, col, value(s, q, c2, c1)));
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Corrects a linearly consistent gradient so that its defects vanish: `C̃_j = Σ_i V_i Ã_ij − Γ_j
+/// = 0` on a fitted cloud, `C̃_j = Σ_i M_i Ã_ij − G_j = 0` on an embedded one. The cloud may hold
+/// several bodies (module notes); the geometric precondition must hold on each of them for the
+/// result to be compatible (otherwise the residual `C̃` is what remains orthogonal to the
+/// pinning; for boundary points see
+/// [`BoundaryPoints::fixed`](crate::embedded::BoundaryPoints::fixed)).
 ///
 /// # Errors
-/// [`CorrectionError`] for a gradient that is not linearly consistent (tolerance 1e-8), a body
-/// that cannot be pinned ([`CorrectionError::Degenerate`]), or a failed factorisation.
+/// As [`CompatibilityMatrix::assemble`], and [`CorrectionError::Factorisation`].
 pub fn correct_exact<const D: usize>(
-    points: &[Point<D>],
-    neighbours: &Neighbours,
-    w: &[f64],
-    volumes: &[f64],
-    gradient: &Gradient<D>,
-    c: &[Point<D>],
+    input: &CorrectionInput<'_, D>,
 ) -> Result<Correction<D>, CorrectionError> {
-    let s = CompatibilityMatrix::assemble(points, neighbours, w, volumes, gradient)?;
+    let s = CompatibilityMatrix::assemble(input)?;
     let matrix_nonzeros = s.lower.compute_nnz();
     let llt = s
         .lower
         .sp_cholesky(Side::Lower)
         .map_err(|e| CorrectionError::Factorisation(format!("{e:?}")))?;
-    let solution = llt.solve(&s.right_hand_sides(c));
-    let multipliers = s.expand(&solution);
-    let gradient = corrected_coefficients(points, neighbours, w, volumes, gradient, &multipliers);
-    Ok(Correction::exact(
-        gradient,
-        by_node(&multipliers),
-        matrix_nonzeros,
-    ))
+    let solution = llt.solve(&s.right_hand_sides(input.c));
+    let multipliers = s.expand::<D>(&solution);
+    let gradient = corrected_coefficients(input, &multipliers);
+    Ok(Correction::exact(gradient, multipliers, matrix_nonzeros))
 }
 
-/// Multiplier fields `μ^c` (one per component) as one `μ_j ∈ R^D` per node.
-fn by_node<const D: usize>(fields: &[Vec<f64>]) -> Vec<Point<D>> {
-    let n = fields.first().map_or(0, Vec::len);
-    (0..n)
-        .map(|j| Point::<D>::from_fn(|comp, _| fields[comp][j]))
-        .collect()
-}
-
-/// `ã_ik = (I − Λ_i) a_ik + λ_ik`, `λ^c_ij = W_ij V_i r_ij(μ^c)`, `Λ_i = Σ_j λ_ij ⊗ (x_j − x_i)`.
+/// `ã_ik = (I − Λ_i) a_ik + λ_ik`, `λ_ij = W_ij H_iᵀ r_ij(μ)` (`H_i = V_i I` fitted, `M_i`
+/// embedded), `Λ_i = Σ_j λ_ij ⊗ (x_j − x_i)`, `r_ij(μ) = μ_j − μ_i − (∇_i μ)(x_j − x_i)` with
+/// `(∇_i μ)_{c·} = ∇_i μ^c` (row per component), for any multipliers `μ`. Rows in parallel, each
+/// node writing its own: parallel equals serial.
+///
+/// # Panics
+/// If the lengths do not match `neighbours`.
 pub fn corrected_coefficients<const D: usize>(
-    points: &[Point<D>],
-    neighbours: &Neighbours,
-    w: &[f64],
-    volumes: &[f64],
-    gradient: &Gradient<D>,
-    multipliers: &[Vec<f64>],
+    input: &CorrectionInput<'_, D>,
+    multipliers: &[Point<D>],
 ) -> Gradient<D> {
+    match input.matrix_volumes {
+        None => corrected_with(input, &SquaredVolumes(input.volumes), multipliers),
+        Some(m) => corrected_with(input, &MatrixVolumeProducts::new(m), multipliers),
+    }
+}
+
+fn corrected_with<const D: usize, P: NodeMetric<D>>(
+    input: &CorrectionInput<'_, D>,
+    metric: &P,
+    multipliers: &[Point<D>],
+) -> Gradient<D> {
+    let (points, neighbours, gradient) = (input.points, input.neighbours, input.gradient);
     let rows: Vec<Vec<Point<D>>> = (0..points.len())
         .into_par_iter()
         .map(|i| {
             let row = neighbours.neighbours(i);
             let start = neighbours.offsets()[i];
             let a = &gradient.coefficients[start..start + row.len()];
-            let grad_mu: Vec<Point<D>> = multipliers
+            // (∇_i μ) = Σ_j (μ_j − μ_i) ⊗ a_ij: row c is ∇_i μ^c.
+            let grad_mu = row
                 .iter()
-                .map(|mu| gradient.apply_at(neighbours, mu, i))
-                .collect();
+                .zip(a)
+                .fold(SMatrix::<f64, D, D>::zeros(), |g, (&j, aj)| {
+                    g + (multipliers[j as usize] - multipliers[i]) * aj.transpose()
+                });
             let lambda: Vec<Point<D>> = row
                 .iter()
                 .enumerate()
                 .map(|(p, &j)| {
                     let j = j as usize;
                     let d = points[j] - points[i];
-                    Point::<D>::from_fn(|comp, _| {
-                        let mu = &multipliers[comp];
-                        w[start + p] * volumes[i] * (mu[j] - mu[i] - grad_mu[comp].dot(&d))
-                    })
+                    let r = multipliers[j] - multipliers[i] - grad_mu * d;
+                    metric.lambda(i, input.w[start + p], r)
                 })
                 .collect();
             let big_lambda = row

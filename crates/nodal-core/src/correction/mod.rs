@@ -4,33 +4,27 @@
 //! Every correction writes the corrected gradient as `∇̃_i u = ∇_i u + Σ_j λ_ij r_ij(u)` with
 //! `r_ij(u) = u_j − u_i − ∇_i u·(x_j − x_i)`, so linear consistency and the sparsity pattern are
 //! kept, and finds the multipliers `μ` of `S μ = −C`, with `D + 1` nodes pinned per body
-//! (`pinned`, shared by all four):
+//! (`pinned`). Both read a [`CorrectionInput`] and return a [`Correction`] or a
+//! [`CorrectionError`]:
 //!
-//! | | boundary terms at nodes (fitted clouds) | boundary points (embedded clouds) |
-//! |---|---|---|
-//! | exact: sparse Cholesky of the reduced `S` | [`correct_exact`] | [`correct_exact_embedded`] |
-//! | approximate: Krylov iterations until `‖∇̃*1‖_L2 ≤ tolerance` | [`correct_approximate`], [`correct_approximate_with`] | [`correct_approximate_embedded`] |
+//! - [`correct_exact`]: sparse Cholesky of the reduced `S` ([`CompatibilityMatrix`]);
+//! - [`correct_approximate`]: Krylov iterations until `‖∇̃*1‖_L2 ≤ tolerance`, matrix-free.
 //!
-//! With boundary points the node metric `V_i² I` of `S` becomes `M_i M_iᵀ` (matrix volumes),
-//! which couples the components. All four return a [`Correction`] or a [`CorrectionError`].
+//! The cloud is fitted (boundary terms at nodes, node metric `V_i² I` in `S`) or embedded
+//! (boundary points, `input.matrix_volumes` given, node metric `M_i M_iᵀ`, which couples the
+//! components): the metric (`metric`) is the only difference.
 
 mod approximate;
-mod embedded_approximate;
-mod embedded_exact;
 mod error;
 mod exact;
+mod input;
+mod metric;
 mod pinned;
 
-pub use approximate::{
-    correct_approximate, correct_approximate_with, Krylov, Preconditioner, Solver,
-};
-pub use embedded_approximate::correct_approximate_embedded;
-pub use embedded_exact::{
-    correct_exact_embedded, embedded_corrected_coefficients, EmbeddedCompatibilityMatrix,
-    MAX_MATRIX_VOLUME_CONDITION,
-};
+pub use approximate::{correct_approximate, Krylov, Preconditioner, Solver};
 pub use error::CorrectionError;
 pub use exact::{correct_exact, corrected_coefficients, CompatibilityMatrix};
+pub use input::{CorrectionInput, MAX_MATRIX_VOLUME_CONDITION};
 
 use crate::operator::Gradient;
 use crate::Point;

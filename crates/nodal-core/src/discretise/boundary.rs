@@ -112,6 +112,14 @@ impl<const D: usize> BoundaryModel<D> {
         }
     }
 
+    /// The matrix volumes `M_i` of boundary points; `None` for terms at nodes.
+    pub fn matrix_volumes(&self) -> Option<&[SMatrix<f64, D, D>]> {
+        match self {
+            Self::Nodes(_) => None,
+            Self::Points { matrix_volumes, .. } => Some(matrix_volumes),
+        }
+    }
+
     /// The compatibility vectors `C_j` of `gradient`.
     pub fn compatibility_vectors(
         &self,

@@ -18,8 +18,7 @@ pub use error::DiscretiseError;
 
 use crate::cloud::{CloudSpec, PointCloud};
 use crate::correction::{
-    correct_approximate, correct_approximate_embedded, correct_exact, correct_exact_embedded,
-    CorrectionError, Solver,
+    correct_approximate, correct_exact, CorrectionError, CorrectionInput, Solver,
 };
 use crate::geometry::{Crack, Sdf};
 use crate::kernel::{Kernel, KernelError, PairKernels};
@@ -188,6 +187,23 @@ pub struct Discretisation<const D: usize> {
 }
 
 impl<const D: usize> Discretisation<D> {
+    /// The input of a compatibility correction of this discretisation's gradient (its current
+    /// defects, its boundary model's metric) on the nodes `points` it was built on.
+    pub fn correction_input<'a>(&'a self, points: &'a [Point<D>]) -> CorrectionInput<'a, D> {
+        let (w, c) = (&self.kernels.value, &self.compatibility_vectors);
+        CorrectionInput {
+            matrix_volumes: self.boundary.matrix_volumes(),
+            ..CorrectionInput::new(
+                points,
+                &self.neighbours,
+                w,
+                &self.volumes,
+                &self.gradient,
+                c,
+            )
+        }
+    }
+
     /// `∇*1_j = −C_j / V_j` per node.
     pub fn dual_one(&self) -> Vec<Point<D>> {
         self.compatibility_vectors
@@ -379,50 +395,17 @@ where
     ))
 }
 
-/// `gradient` (defects `c`, pair kernel values `w`) corrected as `choice` asks, by the
-/// correction of the boundary model (terms at nodes or boundary points), and what it cost.
-#[allow(clippy::too_many_arguments)]
+/// `input.gradient` corrected as `choice` asks (`None`: no correction), and what it cost.
 fn correct<const D: usize>(
     choice: CorrectionChoice,
-    boundary: &BoundaryModel<D>,
-    points: &[Point<D>],
-    neighbours: &Neighbours,
-    w: &[f64],
-    volumes: &[f64],
-    gradient: Gradient<D>,
-    c: &[Point<D>],
-) -> Result<(Gradient<D>, Option<CorrectionReport>), CorrectionError> {
+    input: &CorrectionInput<'_, D>,
+) -> Result<Option<(Gradient<D>, CorrectionReport)>, CorrectionError> {
     let start = Instant::now();
-    let matrix_volumes = match boundary {
-        BoundaryModel::Nodes(_) => None,
-        BoundaryModel::Points { matrix_volumes, .. } => Some(matrix_volumes),
-    };
-    let r = match (choice, matrix_volumes) {
-        (CorrectionChoice::None, _) => return Ok((gradient, None)),
-        (CorrectionChoice::Exact, None) => {
-            correct_exact(points, neighbours, w, volumes, &gradient, c)?
-        }
-        (CorrectionChoice::Exact, Some(m)) => {
-            correct_exact_embedded(points, neighbours, w, m, &gradient, c)?
-        }
-        (CorrectionChoice::Approximate { tolerance }, None) => correct_approximate(
-            points,
-            neighbours,
-            w,
-            volumes,
-            &gradient,
-            c,
-            tolerance,
-            APPROXIMATE_MAX_ITERATIONS,
-        )?,
-        (CorrectionChoice::Approximate { tolerance }, Some(m)) => correct_approximate_embedded(
-            points,
-            neighbours,
-            w,
-            m,
-            volumes,
-            &gradient,
-            c,
+    let r = match choice {
+        CorrectionChoice::None => return Ok(None),
+        CorrectionChoice::Exact => correct_exact(input)?,
+        CorrectionChoice::Approximate { tolerance } => correct_approximate(
+            input,
             tolerance,
             APPROXIMATE_MAX_ITERATIONS,
             Solver::default(),
@@ -434,7 +417,7 @@ fn correct<const D: usize>(
         iterations: r.iterations,
         converged: r.iterations.map(|_| r.converged),
     };
-    Ok((r.gradient, Some(report)))
+    Ok(Some((r.gradient, report)))
 }
 
 /// Builds the operators of `cloud` (`spec` of its lattice, needed for the boundary points of an
@@ -537,20 +520,16 @@ where
     let c = boundary.compatibility_vectors(&gradient, &neighbours, &reverse, &volumes);
     let initial_compatibility = compatibility(&c, &volumes);
     lap(&mut timings, "gradient");
-    let (gradient, correction) = correct(
-        spec.correction,
-        &boundary,
-        points,
-        &neighbours,
-        &kernels.value,
-        &volumes,
-        gradient,
-        &c,
-    )?;
-    let compatibility_vectors = if correction.is_some() {
-        boundary.compatibility_vectors(&gradient, &neighbours, &reverse, &volumes)
-    } else {
-        c
+    let input = CorrectionInput {
+        matrix_volumes: boundary.matrix_volumes(),
+        ..CorrectionInput::new(points, &neighbours, &kernels.value, &volumes, &gradient, &c)
+    };
+    let (gradient, compatibility_vectors, correction) = match correct(spec.correction, &input)? {
+        None => (gradient, c, None),
+        Some((corrected, report)) => {
+            let c = boundary.compatibility_vectors(&corrected, &neighbours, &reverse, &volumes);
+            (corrected, c, Some(report))
+        }
     };
     let measure = compatibility(&compatibility_vectors, &volumes);
     lap(&mut timings, "correction");

@@ -14,10 +14,10 @@
 //! 3. [`matrix_volumes`] `M_i = V_i I − Σ_{b∈B(i)} Γ_b ⊗ (x_b − x_i)` and
 //!    [`embedded_compatibility_vectors`], the defects `C_j = Σ_i M_i A_ij − G_j` of the embedded
 //!    Stokes identity `Σ_i M_i ∇_i u = Σ_b Γ_b u_{i(b)}`;
-//! 4. [`correct_exact_embedded`](crate::correction::correct_exact_embedded): the least-change
+//! 4. [`correct_exact`](crate::correction::correct_exact) with matrix volumes: the least-change
 //!    correction `λ_ij = W_ij M_iᵀ r_ij(μ)` with one coupled `DN × DN` solve, or
-//!    [`correct_approximate_embedded`](crate::correction::correct_approximate_embedded), its
-//!    iteration to a target defect (both in [`correction`](crate::correction)).
+//!    [`correct_approximate`](crate::correction::correct_approximate), its iteration to a
+//!    target defect (both in [`correction`](crate::correction)).
 
 mod compat;
 mod error;

@@ -14,7 +14,8 @@
 
 use rayon::prelude::*;
 
-use super::operator::{CompatibilityOperator, NodeMetric};
+use super::super::metric::NodeMetric;
+use super::operator::CompatibilityOperator;
 use crate::Point;
 
 /// Nodes per partial sum of a deterministic reduction.

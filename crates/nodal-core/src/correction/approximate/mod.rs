@@ -21,7 +21,7 @@
 //!
 //! Fitted ±25 % jittered unit box, seed 1, exact boundary weights and volumes; "exact" is
 //! [`correct_exact`](super::correct_exact) (assembly + sparse Cholesky + solve + `∇̃`), the
-//! other columns the whole [`correct_approximate_with`] call, seconds (iterations). CG = conjugate
+//! other columns the whole [`correct_approximate`] call, seconds (iterations). CG = conjugate
 //! gradients, CR = conjugate residuals. Timings on a shared machine vary by about ±30 %.
 //!
 //! | cloud | h | N | ‖∇*1‖ | exact s | CG Jacobi ≤ 1 | CG Jacobi ≤ 0.1 | CR Jacobi ≤ 1 | CR Jacobi ≤ 0.1 |
@@ -49,25 +49,22 @@
 //! correction only for MLS. Open: a preconditioner that fixes the `h^-4` conditioning
 //! (multigrid, additive Schwarz on stencil patches).
 //!
-//! The same iteration serves embedded clouds with boundary points
-//! ([`correct_approximate_embedded`](super::correct_approximate_embedded)): there the
-//! node metric `V_i² I` of `S` becomes `M_i M_iᵀ` ([`NodeMetric`]), which couples the components.
+//! The same iteration serves embedded clouds with boundary points (`matrix_volumes` given): there
+//! the node metric `V_i² I` of `S` becomes `M_i M_iᵀ` ([`NodeMetric`]), which couples the
+//! components, so the `D` fields of `μ` form one system of `D N` unknowns with shared Krylov
+//! scalars (`λ_ij = W_ij M_iᵀ r_ij(μ)`, `C̃ = C + S μ` as in the fitted case).
 
 mod cg;
 pub(crate) mod operator;
 
-use super::pinned::reduced_numbering;
-use super::{corrected_coefficients, Correction, CorrectionError};
-use crate::neighbours::Neighbours;
-use crate::operator::{reverse_pairs, Gradient};
+use super::metric::{MatrixVolumeProducts, NodeMetric, SquaredVolumes};
+use super::{corrected_coefficients, Correction, CorrectionError, CorrectionInput};
 use crate::Point;
 pub use cg::Krylov;
 pub(crate) use cg::Solution;
-pub(crate) use operator::{
-    CompatibilityOperator, MatrixVolumeProducts, NodeMetric, SquaredVolumes,
-};
+pub(crate) use operator::CompatibilityOperator;
 
-/// How [`correct_approximate_with`] solves `S μ = −C`.
+/// How [`correct_approximate`] solves `S μ = −C`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Solver {
     /// The Krylov method.
@@ -87,85 +84,40 @@ pub enum Preconditioner {
     Jacobi,
 }
 
-/// [`correct_approximate_with`] and the default [`Solver`] (conjugate residuals, Jacobi).
+/// Corrects a linearly consistent gradient until `‖∇̃*1‖_L2 ≤ tolerance` (or `max_iterations`
+/// Krylov steps of `solver`), on a fitted or an embedded cloud (the boundary weights enter only
+/// through the defects `input.c`). Non-convergence is not an error: the result says
+/// `converged: false` and carries the defect reached. The tolerance is reachable for every
+/// value only if the geometric precondition holds.
 ///
 /// # Errors
-/// As [`correct_approximate_with`].
+/// As [`CorrectionInput`]'s checks: lengths, a gradient that is not linearly consistent
+/// (tolerance 1e-8), a body that cannot be pinned, a singular matrix volume.
 ///
 /// # Panics
-/// As [`correct_approximate_with`].
-#[allow(clippy::too_many_arguments)]
+/// If the stencils are not symmetric.
 pub fn correct_approximate<const D: usize>(
-    points: &[Point<D>],
-    neighbours: &Neighbours,
-    w: &[f64],
-    volumes: &[f64],
-    gradient: &Gradient<D>,
-    c: &[Point<D>],
-    tolerance: f64,
-    max_iterations: usize,
-) -> Result<Correction<D>, CorrectionError> {
-    correct_approximate_with(
-        points,
-        neighbours,
-        w,
-        volumes,
-        gradient,
-        c,
-        tolerance,
-        max_iterations,
-        Solver::default(),
-    )
-}
-
-/// Corrects a linearly consistent `gradient` until `‖∇̃*1‖_L2 ≤ tolerance` (or
-/// `max_iterations` Krylov steps): `c` holds the uncorrected compatibility vectors
-/// `C_j = Σ_i V_i A_ij − Γ_j` of
-/// [`compatibility_vectors`](crate::operator::compatibility_vectors) (the boundary weights `Γ_j`
-/// enter only through them) and `w` the pair kernel values `W_ij`.
-/// Non-convergence is not an error: the result says `converged: false` and carries the defect
-/// reached. The tolerance is reachable for every value only if the geometric precondition holds.
-///
-/// # Errors
-/// [`CorrectionError`] for a gradient that is not linearly consistent (tolerance 1e-8) or a
-/// body that cannot be pinned ([`CorrectionError::Degenerate`]).
-///
-/// # Panics
-/// If the stencils are not symmetric, or `w`, `volumes`, `c` do not match the cloud.
-#[allow(clippy::too_many_arguments)]
-pub fn correct_approximate_with<const D: usize>(
-    points: &[Point<D>],
-    neighbours: &Neighbours,
-    w: &[f64],
-    volumes: &[f64],
-    gradient: &Gradient<D>,
-    c: &[Point<D>],
+    input: &CorrectionInput<'_, D>,
     tolerance: f64,
     max_iterations: usize,
     solver: Solver,
 ) -> Result<Correction<D>, CorrectionError> {
-    let n = points.len();
-    assert_eq!(w.len(), neighbours.pair_count(), "pair kernel values");
-    assert_eq!(volumes.len(), n, "volumes");
-    assert_eq!(c.len(), n, "compatibility vectors");
-    let pinned: Vec<bool> = reduced_numbering(points, neighbours, gradient)?
+    let pinned: Vec<bool> = input
+        .reduced_numbering()?
         .iter()
         .map(Option::is_none)
         .collect();
-    let s = CompatibilityOperator {
-        points,
-        neighbours,
-        w,
-        volumes,
-        metric: SquaredVolumes(volumes),
-        gradient,
-        reverse: reverse_pairs(neighbours),
+    let solution = match input.matrix_volumes {
+        None => {
+            let s = CompatibilityOperator::new(input, SquaredVolumes(input.volumes));
+            iterate(&s, input.c, &pinned, solver, tolerance, max_iterations)
+        }
+        Some(m) => {
+            let s = CompatibilityOperator::new(input, MatrixVolumeProducts::new(m));
+            iterate(&s, input.c, &pinned, solver, tolerance, max_iterations)
+        }
     };
-    let solution = iterate(&s, c, &pinned, solver, tolerance, max_iterations);
-    let multipliers: Vec<Vec<f64>> = (0..D)
-        .map(|comp| solution.mu.iter().map(|m| m[comp]).collect())
-        .collect();
-    let gradient = corrected_coefficients(points, neighbours, w, volumes, gradient, &multipliers);
+    let gradient = corrected_coefficients(input, &solution.mu);
     Ok(Correction::approximate(gradient, solution, tolerance))
 }
 

@@ -16,70 +16,42 @@
 use nalgebra::SMatrix;
 use rayon::prelude::*;
 
+use super::super::metric::NodeMetric;
+use super::super::CorrectionInput;
 use crate::neighbours::Neighbours;
-use crate::operator::Gradient;
+use crate::operator::{reverse_pairs, Gradient};
 use crate::Point;
-
-/// The node metric `P_i` of `S = Σ_i (R_iᵀ diag(W) R_i) ⊗ P_i`.
-pub(crate) trait NodeMetric<const D: usize>: Sync {
-    /// Whether `P_i` couples the components: then the `D` fields are one system and the Krylov
-    /// scalars are shared; otherwise they are `D` independent systems with their own scalars.
-    const COUPLED: bool;
-    /// `w P_i v`.
-    fn weighted(&self, i: usize, w: f64, v: Point<D>) -> Point<D>;
-    /// The diagonal of `P_i`.
-    fn diagonal(&self, i: usize) -> Point<D>;
-}
-
-/// `P_i = V_i² I`: the fitted correction.
-pub(crate) struct SquaredVolumes<'a>(pub(crate) &'a [f64]);
-
-impl<const D: usize> NodeMetric<D> for SquaredVolumes<'_> {
-    const COUPLED: bool = false;
-    fn weighted(&self, i: usize, w: f64, v: Point<D>) -> Point<D> {
-        v * (w * self.0[i] * self.0[i])
-    }
-    fn diagonal(&self, i: usize) -> Point<D> {
-        Point::<D>::repeat(self.0[i].powi(2))
-    }
-}
-
-/// `P_i = M_i M_iᵀ` with the matrix volumes `M_i`: the embedded correction.
-pub(crate) struct MatrixVolumeProducts<const D: usize>(pub(crate) Vec<SMatrix<f64, D, D>>);
-
-impl<const D: usize> MatrixVolumeProducts<D> {
-    pub(crate) fn new(matrix_volumes: &[SMatrix<f64, D, D>]) -> Self {
-        Self(matrix_volumes.iter().map(|m| m * m.transpose()).collect())
-    }
-}
-
-impl<const D: usize> NodeMetric<D> for MatrixVolumeProducts<D> {
-    const COUPLED: bool = true;
-    fn weighted(&self, i: usize, w: f64, v: Point<D>) -> Point<D> {
-        self.0[i] * v * w
-    }
-    fn diagonal(&self, i: usize) -> Point<D> {
-        self.0[i].diagonal()
-    }
-}
 
 /// The compatibility matrix `S` with the node metric `P`, matrix-free.
 pub(crate) struct CompatibilityOperator<'a, const D: usize, P> {
-    pub(crate) points: &'a [Point<D>],
-    pub(crate) neighbours: &'a Neighbours,
-    pub(crate) w: &'a [f64],
+    pub(super) points: &'a [Point<D>],
+    pub(super) neighbours: &'a Neighbours,
+    pub(super) w: &'a [f64],
     /// The `V_i` of the stopping norm `Σ_j |C̃_j|² / V_j`.
-    pub(crate) volumes: &'a [f64],
-    pub(crate) metric: P,
-    pub(crate) gradient: &'a Gradient<D>,
+    pub(super) volumes: &'a [f64],
+    pub(super) metric: P,
+    pub(super) gradient: &'a Gradient<D>,
     /// For pair `(i, j)`, the index of pair `(j, i)`.
-    pub(crate) reverse: Vec<usize>,
+    pub(super) reverse: Vec<usize>,
 }
 
 /// Per-node quantities of one product: `G_i = ∇_i μ`, `σ_i`, `Λ_i`.
 type NodeTerms<const D: usize> = (SMatrix<f64, D, D>, Point<D>, SMatrix<f64, D, D>);
 
-impl<const D: usize, P: NodeMetric<D>> CompatibilityOperator<'_, D, P> {
+impl<'a, const D: usize, P: NodeMetric<D>> CompatibilityOperator<'a, D, P> {
+    /// `S` of `input` with the node metric `metric`.
+    pub(crate) fn new(input: &CorrectionInput<'a, D>, metric: P) -> Self {
+        Self {
+            points: input.points,
+            neighbours: input.neighbours,
+            w: input.w,
+            volumes: input.volumes,
+            metric,
+            gradient: input.gradient,
+            reverse: reverse_pairs(input.neighbours),
+        }
+    }
+
     /// The pair range of node `i`.
     fn range(&self, i: usize) -> std::ops::Range<usize> {
         self.neighbours.offsets()[i]..self.neighbours.offsets()[i + 1]

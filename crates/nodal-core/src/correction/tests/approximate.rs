@@ -3,7 +3,8 @@
 
 use super::exact::box_volumes;
 use super::*;
-use crate::correction::approximate::operator::{CompatibilityOperator, SquaredVolumes};
+use crate::correction::approximate::operator::CompatibilityOperator;
+use crate::correction::metric::SquaredVolumes;
 
 /// A fitted jittered unit box with the exact boundary weights and volumes of the geometric
 /// precondition, a base gradient and its compatibility vectors.
@@ -33,16 +34,13 @@ impl<const D: usize> Case<D> {
         }
     }
 
+    /// The input of the corrections: the fitted box and its base gradient.
+    pub(super) fn input(&self) -> CorrectionInput<'_, D> {
+        fitted(&self.setup, &self.base, &self.c)
+    }
+
     fn operator(&self) -> CompatibilityOperator<'_, D, SquaredVolumes<'_>> {
-        CompatibilityOperator {
-            points: &self.setup.cloud.points,
-            neighbours: &self.setup.neighbours,
-            w: &self.setup.kernels.value,
-            volumes: &self.setup.volumes,
-            metric: SquaredVolumes(&self.setup.volumes),
-            gradient: &self.base,
-            reverse: self.reverse.clone(),
-        }
+        CompatibilityOperator::new(&self.input(), SquaredVolumes(&self.setup.volumes))
     }
 
     pub(super) fn correct(
@@ -51,18 +49,7 @@ impl<const D: usize> Case<D> {
         max_iterations: usize,
         solver: Solver,
     ) -> Correction<D> {
-        correct_approximate_with(
-            &self.setup.cloud.points,
-            &self.setup.neighbours,
-            &self.setup.kernels.value,
-            &self.setup.volumes,
-            &self.base,
-            &self.c,
-            tolerance,
-            max_iterations,
-            solver,
-        )
-        .unwrap()
+        correct_approximate(&self.input(), tolerance, max_iterations, solver).unwrap()
     }
 
     /// `C̃` of a gradient, recomputed from scratch.
@@ -72,23 +59,11 @@ impl<const D: usize> Case<D> {
     }
 }
 
-/// `μ` as `D` fields.
-fn fields<const D: usize>(mu: &[Point<D>]) -> Vec<Vec<f64>> {
-    (0..D).map(|c| mu.iter().map(|m| m[c]).collect()).collect()
-}
-
 fn check_affine_defect<const D: usize>(h: f64, kind: GradientKind) {
     let case = Case::<D>::new(h, 7, kind);
     let s = &case.setup;
     let mu = random_vectors::<D>(s.cloud.len(), 11);
-    let corrected = corrected_coefficients(
-        &s.cloud.points,
-        &s.neighbours,
-        &s.kernels.value,
-        &s.volumes,
-        &case.base,
-        &fields(&mu),
-    );
+    let corrected = corrected_coefficients(&case.input(), &mu);
     let s_mu = case.operator().apply(&mu);
     let c_tilde = case.defect(&corrected);
     let scale = s_mu.iter().map(|v| v.norm()).fold(0.0, f64::max);
@@ -113,14 +88,7 @@ fn corrected_defect_is_c_plus_s_mu() {
 fn matrix_free_product_and_diagonal_equal_the_assembled_matrix() {
     let case = Case::<2>::new(0.1, 3, GradientKind::Mls);
     let s = &case.setup;
-    let assembled = CompatibilityMatrix::assemble(
-        &s.cloud.points,
-        &s.neighbours,
-        &s.kernels.value,
-        &s.volumes,
-        &case.base,
-    )
-    .unwrap();
+    let assembled = CompatibilityMatrix::assemble(&case.input()).unwrap();
     let n = s.cloud.len();
     let x = random_scalars(n, 5);
     // μ = 0 on the pinned nodes, whose rows and columns the assembled matrix lacks.
@@ -284,17 +252,7 @@ fn approximate_correction_is_independent_of_the_thread_count() {
 #[test]
 fn approximate_correction_rejects_a_gradient_that_is_not_linearly_consistent() {
     let case = Case::<2>::new(0.1, 1, GradientKind::Sph);
-    let s = &case.setup;
-    let e = correct_approximate(
-        &s.cloud.points,
-        &s.neighbours,
-        &s.kernels.value,
-        &s.volumes,
-        &case.base,
-        &case.c,
-        1.0,
-        10,
-    );
+    let e = correct_approximate(&case.input(), 1.0, 10, Solver::default());
     assert!(
         matches!(e, Err(CorrectionError::NotLinearlyConsistent { .. })),
         "{e:?}"

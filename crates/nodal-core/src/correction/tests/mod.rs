@@ -13,3 +13,13 @@ use crate::operator::{
     compatibility, compatibility_vectors, reverse_pairs, Gradient, GradientKind,
 };
 use crate::Point;
+
+/// The correction input of the fitted cloud of `setup` for `gradient` and its defects `c`.
+fn fitted<'a, const D: usize>(
+    setup: &'a Setup<D>,
+    gradient: &'a Gradient<D>,
+    c: &'a [Point<D>],
+) -> CorrectionInput<'a, D> {
+    let (points, w) = (&setup.cloud.points, &setup.kernels.value);
+    CorrectionInput::new(points, &setup.neighbours, w, &setup.volumes, gradient, c)
+}

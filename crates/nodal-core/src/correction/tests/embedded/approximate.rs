@@ -5,7 +5,8 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::*;
-use crate::correction::approximate::{CompatibilityOperator, MatrixVolumeProducts};
+use crate::correction::approximate::CompatibilityOperator;
+use crate::correction::metric::MatrixVolumeProducts;
 use crate::operator::{compatibility, reverse_pairs};
 
 /// The setup's uncorrected gradient of `kind` and its embedded compatibility vectors.
@@ -18,16 +19,11 @@ fn defect_of<const D: usize>(s: &Setup<D>, g: &Gradient<D>) -> Vec<Point<D>> {
 fn operator<'a, const D: usize>(
     s: &'a Setup<D>,
     g: &'a Gradient<D>,
-) -> CompatibilityOperator<'a, D, MatrixVolumeProducts<D>> {
-    CompatibilityOperator {
-        points: &s.cloud.points,
-        neighbours: &s.neighbours,
-        w: &s.kernels.value,
-        volumes: &s.cells.volumes,
-        metric: MatrixVolumeProducts::new(&s.matrix_volumes),
-        gradient: g,
-        reverse: reverse_pairs(&s.neighbours),
-    }
+) -> CompatibilityOperator<'a, D, MatrixVolumeProducts<'a, D>> {
+    CompatibilityOperator::new(
+        &embedded(s, g, &[]),
+        MatrixVolumeProducts::new(&s.matrix_volumes),
+    )
 }
 
 fn random_field<const D: usize>(n: usize, seed: u64) -> Vec<Point<D>> {
@@ -45,14 +41,8 @@ fn max_norm<const D: usize>(v: &[Point<D>]) -> f64 {
 fn matrix_free_coupled_product_and_diagonal_equal_the_assembled_matrix() {
     let s = setup_2d(&disk(), 0.1, 4);
     let g = s.gradient(GradientKind::Mls);
-    let assembled = EmbeddedCompatibilityMatrix::assemble(
-        &s.cloud.points,
-        &s.neighbours,
-        &s.kernels.value,
-        &s.matrix_volumes,
-        &g,
-    )
-    .unwrap();
+    let c = defect_of(&s, &g);
+    let assembled = CompatibilityMatrix::assemble(&embedded(&s, &g, &c)).unwrap();
     let n = s.cloud.len();
     // μ = 0 on the pinned nodes, whose rows and columns the assembled matrix lacks.
     let mu: Vec<Point<2>> = random_field::<2>(n, 7)
@@ -100,14 +90,7 @@ fn check_affine_defect<const D: usize>(label: &str, s: &Setup<D>) {
     let g = s.gradient(GradientKind::Rsph1);
     let c = defect_of(s, &g);
     let mu = random_field::<D>(s.cloud.len(), 9);
-    let corrected = embedded_corrected_coefficients(
-        &s.cloud.points,
-        &s.neighbours,
-        &s.kernels.value,
-        &s.matrix_volumes,
-        &g,
-        &mu,
-    );
+    let corrected = corrected_coefficients(&embedded(s, &g, &c), &mu);
     let direct = defect_of(s, &corrected);
     let s_mu = operator(s, &g).apply(&mu);
     let affine: Vec<Point<D>> = c.iter().zip(&s_mu).map(|(c, s)| c + s).collect();
@@ -134,19 +117,8 @@ fn check_target<const D: usize>(label: &str, s: &Setup<D>, kind: GradientKind) {
     let v = &s.cells.volumes;
     let before = compatibility(&c, v).l2;
     for tolerance in [1.0, 1e-3 * before] {
-        let r = correct_approximate_embedded(
-            &s.cloud.points,
-            &s.neighbours,
-            &s.kernels.value,
-            &s.matrix_volumes,
-            v,
-            &g,
-            &c,
-            tolerance,
-            10_000,
-            Solver::default(),
-        )
-        .unwrap();
+        let r = correct_approximate(&embedded(s, &g, &c), tolerance, 10_000, Solver::default())
+            .unwrap();
         let after = compatibility(&defect_of(s, &r.gradient), v).l2;
         let consistency = r
             .gradient
@@ -194,19 +166,7 @@ fn approximate_embedded_correction_is_independent_of_the_thread_count() {
             .build()
             .unwrap()
             .install(|| {
-                correct_approximate_embedded(
-                    &s.cloud.points,
-                    &s.neighbours,
-                    &s.kernels.value,
-                    &s.matrix_volumes,
-                    &s.cells.volumes,
-                    &g,
-                    &c,
-                    0.3,
-                    10_000,
-                    Solver::default(),
-                )
-                .unwrap()
+                correct_approximate(&embedded(&s, &g, &c), 0.3, 10_000, Solver::default()).unwrap()
             })
     };
     let (one, three) = (run(1), run(3));

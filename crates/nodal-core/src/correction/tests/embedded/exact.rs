@@ -38,8 +38,7 @@ fn check<const D: usize>(label: &str, s: &Setup<D>, kind: GradientKind) {
     let scale = max_norm(&c) * (n as f64).sqrt();
     assert!((direct - from_c).norm() <= 1e-12 * scale, "{label} {kind}");
 
-    let corrected =
-        correct_exact_embedded(points, nb, &s.kernels.value, &s.matrix_volumes, &base, &c).unwrap();
+    let corrected = correct_exact(&embedded(s, &base, &c)).unwrap();
     let g = &corrected.gradient;
     let c_after = embedded_compatibility_vectors(g, nb, &reverse, &s.matrix_volumes, &g_nodes);
     let after = compatibility(&c_after, &s.cells.volumes);
@@ -147,11 +146,13 @@ fn fitted_limit_matches_the_decoupled_correction() {
     let gamma = &s.cells.boundary;
     let c = crate::operator::compatibility_vectors(&base, nb, &reverse, v, gamma);
     let m: Vec<SMatrix<f64, 2, 2>> = v.iter().map(|v| SMatrix::identity() * *v).collect();
-    let coupled =
-        correct_exact_embedded(&s.cloud.points, nb, &s.kernels.value, &m, &base, &c).unwrap();
-    let fitted =
-        crate::correction::correct_exact(&s.cloud.points, nb, &s.kernels.value, v, &base, &c)
-            .unwrap();
+    let fitted_input = CorrectionInput {
+        matrix_volumes: None,
+        ..embedded(&s, &base, &c)
+    };
+    let coupled_input = fitted_input.with_matrix_volumes(&m);
+    let coupled = correct_exact(&coupled_input).unwrap();
+    let fitted = correct_exact(&fitted_input).unwrap();
     let scale = max_norm(&fitted.gradient.coefficients);
     let diff = coupled
         .gradient
@@ -181,15 +182,7 @@ fn embedded_timings() {
         embedded_compatibility_vectors(&base, &s.neighbours, &reverse, &s.matrix_volumes, &g_nodes);
     let defect = t.elapsed();
     let t = Instant::now();
-    let corrected = correct_exact_embedded(
-        &s.cloud.points,
-        &s.neighbours,
-        &s.kernels.value,
-        &s.matrix_volumes,
-        &base,
-        &c,
-    )
-    .unwrap();
+    let corrected = correct_exact(&embedded(&s, &base, &c)).unwrap();
     let correction = t.elapsed();
     let c_after = embedded_compatibility_vectors(
         &corrected.gradient,
