@@ -21,15 +21,11 @@ const SUPPORT: f64 = 2.6;
 fn jittered_lattice<const D: usize>(n: usize) -> (Vec<Point<D>>, f64) {
     let h = (n as f64).powf(-1.0 / D as f64);
     let domain = Cuboid::new(Point::<D>::zeros(), Point::<D>::repeat(1.0)).expect("unit box");
-    let spec = CloudSpec {
-        spacing: h,
-        layout: Layout::Jittered {
-            jitter: 0.25,
-            seed: 1,
-        },
-        boundary: BoundaryMode::Embedded,
-        grading: None,
+    let layout = Layout::Jittered {
+        jitter: 0.25,
+        seed: 1,
     };
+    let spec = CloudSpec::uniform(h, layout, BoundaryMode::Embedded);
     (generate(&domain, &spec).expect("valid spec").points, h)
 }
 

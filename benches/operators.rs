@@ -14,7 +14,7 @@ use nodal::core::discretise::{
 };
 use nodal::core::geometry::{Ball, Cuboid, Sdf};
 use nodal::core::kernel::{Kernel, KernelKind, PairKernels};
-use nodal::core::neighbours::{find_neighbours, Bodies, Neighbours, SearchMethod};
+use nodal::core::neighbours::{cloud_stencils, find_neighbours, Bodies, Neighbours, SearchMethod};
 use nodal::core::operator::{
     build_gradient, compatibility_vectors, reverse_pairs, Gradient, GradientKind,
 };
@@ -52,13 +52,7 @@ where
 {
     let h = cloud.spacing;
     let kernel = Kernel::<D>::new(KernelKind::WendlandC2, 2.6 * h).unwrap();
-    let neighbours = find_neighbours(
-        &cloud.points,
-        kernel.support(),
-        SearchMethod::CellList,
-        true,
-    )
-    .unwrap();
+    let neighbours = cloud_stencils(&cloud, kernel.support(), SearchMethod::CellList).unwrap();
     let kernels = PairKernels::new(&cloud.points, &neighbours, &kernel);
     let wide = find_neighbours(&cloud.points, 3.2 * h, SearchMethod::CellList, true).unwrap();
     let cells = Dim::<D>::voronoi_cells(&cloud.points, &wide, domain, 4, &[], None).unwrap();

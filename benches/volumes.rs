@@ -9,7 +9,7 @@ use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Through
 use nodal::core::cloud::{generate, BoundaryMode, CloudSpec, Layout, PointCloud};
 use nodal::core::geometry::Cuboid;
 use nodal::core::kernel::{Kernel, KernelKind, PairKernels};
-use nodal::core::neighbours::{find_neighbours, SearchMethod};
+use nodal::core::neighbours::{cloud_stencils, find_neighbours, SearchMethod};
 use nodal::core::volume::{
     partition_volumes, shepard_derivatives, shepard_volumes, voronoi_derivatives_2d,
     IntegrationGrid,
@@ -35,13 +35,7 @@ fn volumes(c: &mut Criterion) {
         .measurement_time(Duration::from_secs(5));
     let (square, cloud) = square_cloud(1e4);
     let kernel = Kernel::<2>::new(KernelKind::WendlandC4, 2.6 * cloud.spacing).unwrap();
-    let nb = find_neighbours(
-        &cloud.points,
-        kernel.support(),
-        SearchMethod::CellList,
-        true,
-    )
-    .unwrap();
+    let nb = cloud_stencils(&cloud, kernel.support(), SearchMethod::CellList).unwrap();
     group.throughput(Throughput::Elements(cloud.len() as u64));
     group.bench_function(BenchmarkId::new("shepard", "1e4"), |b| {
         b.iter(|| {

@@ -1,37 +1,22 @@
-//! Using nodal from Rust on your own points: build a cloud, search neighbours, evaluate kernel
+//! Using nodal from Rust on your own points: build a cloud, search its stencils, evaluate Shepard
 //! sums, and compare with a generated cloud of the same domain.
 //!
 //! Run with `cargo run --release --example own_points`.
 
 use nodal::core::cloud::{generate, BoundaryMode, CloudSpec, Layout, PointCloud};
 use nodal::core::geometry::{Ball, Sdf};
-use nodal::core::kernel::{Kernel, KernelKind};
-use nodal::core::neighbours::{find_neighbours, SearchMethod};
+use nodal::core::kernel::{lattice_shepard_sums, Kernel, KernelKind};
+use nodal::core::neighbours::{cloud_stencils, SearchMethod};
 use nodal::core::Point;
 
-/// Shepard sums `σ_i = Σ_{j ∈ N(i) ∪ {i}} V W_ij` with the volume `V = h²`.
+/// Shepard sums `σ_i = Σ_{j ∈ N(i) ∪ {i}} V W_ij` with the volume `V = h²` on the stencils of
+/// support `support_ratio · h`.
 fn shepard_sums(cloud: &PointCloud<2>, support_ratio: f64) -> Vec<f64> {
     let kernel = Kernel::<2>::new(KernelKind::WendlandC2, support_ratio * cloud.spacing)
         .expect("positive support");
-    let neighbours = find_neighbours(
-        &cloud.points,
-        kernel.support(),
-        SearchMethod::CellList,
-        true,
-    )
-    .expect("finite points");
-    let volume = cloud.spacing * cloud.spacing;
-    (0..cloud.len())
-        .map(|i| {
-            let xi = cloud.points[i];
-            let sum: f64 = neighbours
-                .neighbours(i)
-                .iter()
-                .map(|&j| kernel.value((cloud.points[j as usize] - xi).norm()))
-                .sum();
-            volume * (kernel.value(0.0) + sum)
-        })
-        .collect()
+    let neighbours =
+        cloud_stencils(cloud, kernel.support(), SearchMethod::CellList).expect("finite points");
+    lattice_shepard_sums(cloud, &neighbours, &kernel).expect("a uniform cloud")
 }
 
 fn main() {
@@ -50,15 +35,11 @@ fn main() {
 
     // A generated cloud of the same disk, for comparison.
     let disk = Ball::new(Point::<2>::zeros(), 1.0).expect("positive radius");
-    let spec = CloudSpec {
-        spacing: h,
-        layout: Layout::Jittered {
-            jitter: 0.25,
-            seed: 1,
-        },
-        boundary: BoundaryMode::Embedded,
-        grading: None,
+    let layout = Layout::Jittered {
+        jitter: 0.25,
+        seed: 1,
     };
+    let spec = CloudSpec::uniform(h, layout, BoundaryMode::Embedded);
     let jittered = generate(&disk, &spec).expect("valid spec");
 
     for (name, cloud) in [("sunflower", &spiral), ("jittered lattice", &jittered)] {

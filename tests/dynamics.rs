@@ -254,19 +254,23 @@ fn an_interrupted_run_restarts_bit_for_bit() {
     restarts_bit_for_bit(&[]);
 }
 
+/// The overrides that run a total-Lagrangian case in the updated-Lagrangian formulation: no
+/// reference correction (which it refuses) and the hourglass control it needs.
+const UPDATED_LAGRANGIAN: &[&str] = &[
+    "--set",
+    "dynamics.formulation=\"updated_lagrangian\"",
+    "--set",
+    "operators.correction=\"none\"",
+    "--set",
+    "dynamics.hourglass=1.0",
+];
+
 /// The same in the updated-Lagrangian formulation, whose checkpoint carries `F_i` and the
 /// `F_i` of the step before (the volumes of the last gradient), with its hourglass control.
 #[cfg(unix)]
 #[test]
 fn an_interrupted_updated_lagrangian_run_restarts_bit_for_bit() {
-    restarts_bit_for_bit(&[
-        "--set",
-        "dynamics.formulation=\"updated_lagrangian\"",
-        "--set",
-        "operators.correction=\"none\"",
-        "--set",
-        "dynamics.hourglass=1.0",
-    ]);
+    restarts_bit_for_bit(UPDATED_LAGRANGIAN);
 }
 
 /// The same with the artificial viscosity, whose forces (computed with half-step velocities)
@@ -421,16 +425,7 @@ fn updated_lagrangian_plate_with_hourglass_control_is_stable() {
     // peak ≈ 0.113 (docs/validation.md).
     let s = run_summary(
         "cases/oscillating_plate.toml",
-        &[
-            "--set",
-            "dynamics.formulation=\"updated_lagrangian\"",
-            "--set",
-            "operators.correction=\"none\"",
-            "--set",
-            "dynamics.hourglass=1.0",
-            "--set",
-            "dynamics.end_time=0.3",
-        ],
+        &[UPDATED_LAGRANGIAN, &["--set", "dynamics.end_time=0.3"]].concat(),
     );
     let m = &s["metrics"];
     assert!(m["end_time"].as_f64().unwrap() >= 0.3);

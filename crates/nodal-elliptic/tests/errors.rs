@@ -16,17 +16,22 @@ const MATERIAL: Material = Material {
     model: Elasticity::PlaneStrain,
 };
 
+/// Unit-conductivity diffusion with the Dirichlet values imposed strongly.
+fn strong_diffusion<'a>(source: &'a [f64], conditions: &'a [ScalarCondition]) -> Diffusion<'a> {
+    Diffusion {
+        conductivity: 1.0,
+        source,
+        conditions,
+        dirichlet: DirichletMethod::Strong,
+    }
+}
+
 #[test]
 fn diffusion_without_dirichlet_is_rejected() {
     let f = fitted_box::<2>(0.2, 1, GradientKind::Mls, false);
     let conditions = vec![ScalarCondition::Neumann(0.0); f.boundary.len()];
     let source = vec![1.0; f.cloud.points.len()];
-    let problem = Diffusion {
-        conductivity: 1.0,
-        source: &source,
-        conditions: &conditions,
-        dirichlet: DirichletMethod::Strong,
-    };
+    let problem = strong_diffusion(&source, &conditions);
     let e = solve(&problem, &f.disc(), LinearSolver::Auto).unwrap_err();
     assert_eq!(e, EllipticError::NoDirichlet { body: 0, bodies: 1 });
     assert!(e.to_string().contains("up to a constant"), "{e}");
@@ -123,12 +128,7 @@ fn strong_dirichlet_off_the_nodes_is_rejected() {
     let f = embedded_disk(0.1, 4, GradientKind::Mls, false);
     let conditions = vec![ScalarCondition::Dirichlet(0.0); f.boundary.len()];
     let source = vec![1.0; f.cloud.points.len()];
-    let problem = Diffusion {
-        conductivity: 1.0,
-        source: &source,
-        conditions: &conditions,
-        dirichlet: DirichletMethod::Strong,
-    };
+    let problem = strong_diffusion(&source, &conditions);
     let e = solve(&problem, &f.disc(), LinearSolver::Auto).unwrap_err();
     assert!(
         matches!(e, EllipticError::StrongDirichletOffNode { sample: 0, .. }),
@@ -150,12 +150,7 @@ fn conflicting_strong_values_are_rejected() {
     conditions[0] = ScalarCondition::Dirichlet(1.0);
     *conditions.last_mut().unwrap() = ScalarCondition::Dirichlet(2.0);
     let source = vec![0.0; f.cloud.points.len()];
-    let problem = Diffusion {
-        conductivity: 1.0,
-        source: &source,
-        conditions: &conditions,
-        dirichlet: DirichletMethod::Strong,
-    };
+    let problem = strong_diffusion(&source, &conditions);
     let e = solve(&problem, &f.disc(), LinearSolver::Auto).unwrap_err();
     assert!(
         matches!(e, EllipticError::ConflictingDirichlet { first: 0, .. }),

@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{embedded_disk, fitted_box, Fixture};
+use common::{embedded_disk, fitted_box, only_the_corrected_passes, Fixture};
 use nodal_core::operator::GradientKind;
 use nodal_core::Point;
 use nodal_elliptic::norms::max_relative;
@@ -61,24 +61,14 @@ fn on_left<const D: usize>(x: &Point<D>) -> bool {
 #[test]
 fn fitted_square_patch_test_strong() {
     for kind in [GradientKind::Rsph1, GradientKind::Mls] {
-        let corrected = fitted_box::<2>(0.1, 1, kind, true);
-        let e = patch(
-            &corrected,
-            DirichletMethod::Strong,
-            LinearSolver::Cholesky,
-            on_left,
-        );
-        println!("{kind:?} corrected: {e:.3e}");
-        assert!(e <= 1e-9, "{kind:?} corrected: {e:.3e}");
-        let raw = fitted_box::<2>(0.1, 1, kind, false);
-        let e = patch(
-            &raw,
-            DirichletMethod::Strong,
-            LinearSolver::Cholesky,
-            on_left,
-        );
-        println!("{kind:?} uncorrected: {e:.3e}");
-        assert!(e >= 1e-4, "{kind:?} uncorrected: {e:.3e}");
+        only_the_corrected_passes(&format!("{kind:?}"), |corrected| {
+            patch(
+                &fitted_box::<2>(0.1, 1, kind, corrected),
+                DirichletMethod::Strong,
+                LinearSolver::Cholesky,
+                on_left,
+            )
+        });
     }
 }
 
@@ -98,33 +88,28 @@ fn fitted_square_patch_test_nitsche_lu_and_cg() {
 
 #[test]
 fn fitted_cube_patch_test() {
-    let corrected = fitted_box::<3>(0.25, 3, GradientKind::Rsph1, true);
-    let e = patch(
-        &corrected,
-        DirichletMethod::Strong,
-        LinearSolver::Auto,
-        on_left,
-    );
-    println!("3D corrected: {e:.3e}");
-    assert!(e <= 1e-9, "3D corrected: {e:.3e}");
-    let raw = fitted_box::<3>(0.25, 3, GradientKind::Rsph1, false);
-    let e = patch(&raw, DirichletMethod::Strong, LinearSolver::Auto, on_left);
-    println!("3D uncorrected: {e:.3e}");
-    assert!(e >= 1e-4, "3D uncorrected: {e:.3e}");
+    only_the_corrected_passes("3D", |corrected| {
+        patch(
+            &fitted_box::<3>(0.25, 3, GradientKind::Rsph1, corrected),
+            DirichletMethod::Strong,
+            LinearSolver::Auto,
+            on_left,
+        )
+    });
 }
 
 #[test]
 fn embedded_disk_patch_test_nitsche() {
     let nitsche = DirichletMethod::Nitsche { penalty: 20.0 };
     let right = |x: &Point<2>| x[0] >= 0.5;
-    let corrected = embedded_disk(0.05, 4, GradientKind::Mls, true);
-    let e = patch(&corrected, nitsche, LinearSolver::Auto, right);
-    println!("embedded corrected: {e:.3e}");
-    assert!(e <= 1e-9, "embedded corrected: {e:.3e}");
-    let raw = embedded_disk(0.05, 4, GradientKind::Mls, false);
-    let e = patch(&raw, nitsche, LinearSolver::Auto, right);
-    println!("embedded uncorrected: {e:.3e}");
-    assert!(e >= 1e-4, "embedded uncorrected: {e:.3e}");
+    only_the_corrected_passes("embedded", |corrected| {
+        patch(
+            &embedded_disk(0.05, 4, GradientKind::Mls, corrected),
+            nitsche,
+            LinearSolver::Auto,
+            right,
+        )
+    });
 }
 
 /// Strong Dirichlet on `x = 0`: the reaction `Σ (K u − f)` on the constrained nodes balances the

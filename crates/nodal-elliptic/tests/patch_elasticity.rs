@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{embedded_disk, fitted_box, Fixture};
+use common::{embedded_disk, fitted_box, only_the_corrected_passes, Fixture};
 use nalgebra::SMatrix;
 use nodal_core::operator::GradientKind;
 use nodal_core::Point;
@@ -89,19 +89,14 @@ fn on_left<const D: usize>(x: &Point<D>) -> bool {
 #[test]
 fn fitted_square_patch_test() {
     for model in [Elasticity::PlaneStrain, Elasticity::PlaneStress] {
-        let corrected = fitted_box::<2>(0.1, 5, GradientKind::Rsph1, true);
-        let e = patch(
-            &corrected,
-            material(model),
-            DirichletMethod::Strong,
-            on_left,
-        );
-        println!("{model:?} corrected: {e:.3e}");
-        assert!(e <= 1e-9, "{model:?} corrected: {e:.3e}");
-        let raw = fitted_box::<2>(0.1, 5, GradientKind::Rsph1, false);
-        let e = patch(&raw, material(model), DirichletMethod::Strong, on_left);
-        println!("{model:?} uncorrected: {e:.3e}");
-        assert!(e >= 1e-4, "{model:?} uncorrected: {e:.3e}");
+        only_the_corrected_passes(&format!("{model:?}"), |corrected| {
+            patch(
+                &fitted_box::<2>(0.1, 5, GradientKind::Rsph1, corrected),
+                material(model),
+                DirichletMethod::Strong,
+                on_left,
+            )
+        });
     }
     let corrected = fitted_box::<2>(0.1, 6, GradientKind::Mls, true);
     let nitsche = DirichletMethod::Nitsche { penalty: 20.0 };
@@ -117,14 +112,14 @@ fn fitted_square_patch_test() {
 #[test]
 fn fitted_cube_patch_test() {
     let m = material(Elasticity::ThreeD);
-    let corrected = fitted_box::<3>(0.25, 7, GradientKind::Mls, true);
-    let e = patch(&corrected, m, DirichletMethod::Strong, on_left);
-    println!("3D corrected: {e:.3e}");
-    assert!(e <= 1e-9, "3D corrected: {e:.3e}");
-    let raw = fitted_box::<3>(0.25, 7, GradientKind::Mls, false);
-    let e = patch(&raw, m, DirichletMethod::Strong, on_left);
-    println!("3D uncorrected: {e:.3e}");
-    assert!(e >= 1e-4, "3D uncorrected: {e:.3e}");
+    only_the_corrected_passes("3D", |corrected| {
+        patch(
+            &fitted_box::<3>(0.25, 7, GradientKind::Mls, corrected),
+            m,
+            DirichletMethod::Strong,
+            on_left,
+        )
+    });
 }
 
 #[test]
@@ -132,12 +127,12 @@ fn embedded_disk_patch_test_nitsche() {
     let nitsche = DirichletMethod::Nitsche { penalty: 20.0 };
     let right = |x: &Point<2>| x[0] >= 0.5;
     let m = material(Elasticity::PlaneStress);
-    let corrected = embedded_disk(0.05, 8, GradientKind::Mls, true);
-    let e = patch(&corrected, m, nitsche, right);
-    println!("embedded corrected: {e:.3e}");
-    assert!(e <= 1e-9, "embedded corrected: {e:.3e}");
-    let raw = embedded_disk(0.05, 8, GradientKind::Mls, false);
-    let e = patch(&raw, m, nitsche, right);
-    println!("embedded uncorrected: {e:.3e}");
-    assert!(e >= 1e-4, "embedded uncorrected: {e:.3e}");
+    only_the_corrected_passes("embedded", |corrected| {
+        patch(
+            &embedded_disk(0.05, 8, GradientKind::Mls, corrected),
+            m,
+            nitsche,
+            right,
+        )
+    });
 }

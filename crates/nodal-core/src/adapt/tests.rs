@@ -33,6 +33,28 @@ fn kernel(h: f64) -> Kernel<2> {
     Kernel::new(KernelKind::WendlandC2, 2.6 * h).unwrap()
 }
 
+/// [`adapt`] of `cloud`, generated on `lattice` over `domain`, with the kernel of the lattice
+/// spacing.
+fn adapted(
+    domain: &dyn Sdf<2>,
+    lattice: &CloudSpec,
+    cloud: &PointCloud<2>,
+    spec: &DiscretisationSpec,
+    parameters: &AdaptSpec,
+    report: impl FnMut(&AdaptRecord),
+) -> Result<Adapted<2>, AdaptError> {
+    let kernel = kernel(lattice.spacing);
+    adapt(
+        cloud,
+        Some(lattice),
+        &kernel,
+        domain,
+        spec,
+        parameters,
+        report,
+    )
+}
+
 fn unit_square() -> Cuboid<2> {
     Cuboid::new(Point::zeros(), Point::repeat(1.0)).unwrap()
 }
@@ -53,16 +75,7 @@ fn flow_lowers_the_defect_and_keeps_the_fitted_square() {
     };
     let mut seen = 0;
     let spec = operators(GradientKind::Sph);
-    let a = adapt(
-        &cloud,
-        Some(&lattice),
-        &kernel(h),
-        &domain,
-        &spec,
-        &parameters,
-        |_| seen += 1,
-    )
-    .unwrap();
+    let a = adapted(&domain, &lattice, &cloud, &spec, &parameters, |_| seen += 1).unwrap();
     assert_eq!(seen, a.history.len());
     let l2: Vec<f64> = a.history.iter().map(|r| r.compatibility.l2).collect();
     assert!(l2.windows(2).all(|w| w[1] <= w[0]), "{l2:?}");
@@ -108,16 +121,7 @@ fn embedded_nodes_stay_inside_the_disk() {
         ..AdaptSpec::default()
     };
     let spec = operators(GradientKind::Rsph1);
-    let a = adapt(
-        &cloud,
-        Some(&lattice),
-        &kernel(h),
-        &domain,
-        &spec,
-        &parameters,
-        |_| {},
-    )
-    .unwrap();
+    let a = adapted(&domain, &lattice, &cloud, &spec, &parameters, |_| {}).unwrap();
     let first = a.history[0].compatibility.l2;
     assert!(a.discretisation.compatibility.l2 < first, "{:?}", a.history);
     for (x, x0) in a.cloud.points.iter().zip(&cloud.points) {
@@ -167,18 +171,7 @@ fn parallel_equals_serial() {
             .num_threads(threads)
             .build()
             .unwrap();
-        pool.install(|| {
-            adapt(
-                &cloud,
-                Some(&lattice),
-                &kernel(h),
-                &domain,
-                &spec,
-                &parameters,
-                |_| {},
-            )
-            .unwrap()
-        })
+        pool.install(|| adapted(&domain, &lattice, &cloud, &spec, &parameters, |_| {}).unwrap())
     };
     let (one, four) = (run(1), run(4));
     assert_eq!(one.cloud.points, four.cloud.points);
@@ -197,16 +190,7 @@ fn target_and_parameter_checks() {
         target: Some(1e9),
         ..AdaptSpec::default()
     };
-    let a = adapt(
-        &cloud,
-        Some(&lattice),
-        &kernel(h),
-        &domain,
-        &spec,
-        &parameters,
-        |_| {},
-    )
-    .unwrap();
+    let a = adapted(&domain, &lattice, &cloud, &spec, &parameters, |_| {}).unwrap();
     assert_eq!(
         (a.iterations(), a.trials, a.stop),
         (0, 0, StopReason::Target)
@@ -280,16 +264,7 @@ fn defect_history_and_where_it_remains() {
                 ..AdaptSpec::default()
             };
             let spec = operators(gradient);
-            let a = adapt(
-                &cloud,
-                Some(&lattice),
-                &kernel(h),
-                &domain,
-                &spec,
-                &parameters,
-                |_| {},
-            )
-            .unwrap();
+            let a = adapted(&domain, &lattice, &cloud, &spec, &parameters, |_| {}).unwrap();
             let l2: Vec<String> = a
                 .history
                 .iter()

@@ -301,9 +301,7 @@ fn every_correction_handles_a_cloud_of_two_bodies() {
         for d in [&exact, &approximate] {
             let consistency = d
                 .gradient
-                .consistency_errors(&d.neighbours, &cloud.points)
-                .into_iter()
-                .fold(0.0, f64::max);
+                .max_consistency_error(&d.neighbours, &cloud.points);
             assert!(consistency <= 1e-10, "{boundary:?}: {consistency:e}");
         }
     }

@@ -103,14 +103,14 @@ impl Expression {
 
     /// Value `f(x, y, z, t)` at `x = [x, y, z, t]`; allocation-free.
     pub fn eval(&self, x: [f64; 4]) -> f64 {
-        program::eval(&self.ops, self.depth, x)
+        program::eval::<f64>(&self.ops, self.depth, x)
     }
 
     /// Value `f`, gradient `∇f` and Hessian `∇²f` w.r.t. `(x, y, z)` at `x = [x, y, z, t]`,
     /// exact (forward mode, second order); allocation-free. `value` is bitwise
     /// [`eval`](Self::eval).
     pub fn eval_jet(&self, x: [f64; 4]) -> Jet {
-        program::eval_jet(&self.ops, self.depth, x)
+        program::eval::<Jet>(&self.ops, self.depth, x)
     }
 
     /// Whether the expression uses variable `name` (`"x"`, `"y"`, `"z"`, `"t"`); `false` for

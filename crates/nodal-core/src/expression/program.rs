@@ -1,6 +1,8 @@
 //! The compiled postfix program: emission with constant folding, stack depth, and
 //! allocation-free evaluation on fixed-size stacks (plain `f64` and [`Jet`]).
 
+use std::ops::{Add, Div, Mul, Neg, Sub};
+
 use super::function::{Binary, Unary};
 use super::{Jet, MAX_STACK};
 
@@ -129,25 +131,95 @@ pub(super) fn stack_depth(ops: &[Op]) -> usize {
     max
 }
 
-/// Runs `ops` on a stack of `N ≥ stack_depth(ops)` values.
+/// A number the program runs on: `f64` (values) or [`Jet`] (values with first and second
+/// derivatives in `x, y, z`; `t` is a parameter).
+pub(super) trait Number:
+    Copy
+    + Neg<Output = Self>
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+{
+    /// The constant `c`.
+    fn constant(c: f64) -> Self;
+    /// Coordinate `i` (`x, y, z, t`) of the point `x`.
+    fn coordinate(x: [f64; 4], i: usize) -> Self;
+    /// `aⁿ` (`f64::powi`).
+    fn powi(self, n: i32) -> Self;
+    /// `a^c` (`f64::powf`).
+    fn powf(self, c: f64) -> Self;
+    /// `h(a)`.
+    fn unary(self, h: Unary) -> Self;
+    /// `h(a, b)`.
+    fn binary(self, h: Binary, b: Self) -> Self;
+}
+
+impl Number for f64 {
+    fn constant(c: f64) -> Self {
+        c
+    }
+    fn coordinate(x: [f64; 4], i: usize) -> Self {
+        x[i]
+    }
+    fn powi(self, n: i32) -> Self {
+        f64::powi(self, n)
+    }
+    fn powf(self, c: f64) -> Self {
+        f64::powf(self, c)
+    }
+    fn unary(self, h: Unary) -> Self {
+        h.value(self)
+    }
+    fn binary(self, h: Binary, b: Self) -> Self {
+        h.value(self, b)
+    }
+}
+
+impl Number for Jet {
+    fn constant(c: f64) -> Self {
+        Jet::constant(c)
+    }
+    fn coordinate(x: [f64; 4], i: usize) -> Self {
+        if i < 3 {
+            Jet::variable(x[i], i)
+        } else {
+            Jet::constant(x[i])
+        }
+    }
+    fn powi(self, n: i32) -> Self {
+        Jet::powi(self, n)
+    }
+    fn powf(self, c: f64) -> Self {
+        Jet::powf(self, c)
+    }
+    fn unary(self, h: Unary) -> Self {
+        self.chain(h.derivatives(self.value))
+    }
+    fn binary(self, h: Binary, b: Self) -> Self {
+        Jet::chain2(self, b, h.derivatives(self.value, b.value))
+    }
+}
+
+/// Runs `ops` on a stack of `N ≥ stack_depth(ops)` numbers.
 #[inline]
-fn run<const N: usize>(ops: &[Op], x: [f64; 4]) -> f64 {
-    let mut stack = [0.0f64; N];
+fn run<T: Number, const N: usize>(ops: &[Op], x: [f64; 4]) -> T {
+    let mut stack = [T::constant(0.0); N];
     let mut sp = 0usize;
     for op in ops {
         match *op {
             Op::Const(c) => {
-                stack[sp] = c;
+                stack[sp] = T::constant(c);
                 sp += 1;
             }
             Op::Var(i) => {
-                stack[sp] = x[i as usize];
+                stack[sp] = T::coordinate(x, i as usize);
                 sp += 1;
             }
             Op::Neg => stack[sp - 1] = -stack[sp - 1],
             Op::Powi(n) => stack[sp - 1] = stack[sp - 1].powi(n),
             Op::Powf(c) => stack[sp - 1] = stack[sp - 1].powf(c),
-            Op::Unary(f) => stack[sp - 1] = f.value(stack[sp - 1]),
+            Op::Unary(h) => stack[sp - 1] = stack[sp - 1].unary(h),
             Op::Add | Op::Sub | Op::Mul | Op::Div | Op::Binary(_) => {
                 sp -= 1;
                 let (a, b) = (stack[sp - 1], stack[sp]);
@@ -156,7 +228,7 @@ fn run<const N: usize>(ops: &[Op], x: [f64; 4]) -> f64 {
                     Op::Sub => a - b,
                     Op::Mul => a * b,
                     Op::Div => a / b,
-                    Op::Binary(f) => f.value(a, b),
+                    Op::Binary(h) => a.binary(h, b),
                     _ => unreachable!(),
                 };
             }
@@ -165,64 +237,12 @@ fn run<const N: usize>(ops: &[Op], x: [f64; 4]) -> f64 {
     stack[0]
 }
 
-/// Runs `ops` on [`Jet`]s, on a stack of `N ≥ stack_depth(ops)` values.
-#[inline]
-fn run_jet<const N: usize>(ops: &[Op], x: [f64; 4]) -> Jet {
-    let mut stack = [Jet::constant(0.0); N];
-    let mut sp = 0usize;
-    for op in ops {
-        match *op {
-            Op::Const(c) => {
-                stack[sp] = Jet::constant(c);
-                sp += 1;
-            }
-            Op::Var(i) => {
-                let i = i as usize;
-                stack[sp] = if i < 3 {
-                    Jet::variable(x[i], i)
-                } else {
-                    Jet::constant(x[i])
-                };
-                sp += 1;
-            }
-            Op::Neg => stack[sp - 1] = -stack[sp - 1],
-            Op::Powi(n) => stack[sp - 1] = stack[sp - 1].powi(n),
-            Op::Powf(c) => stack[sp - 1] = stack[sp - 1].powf(c),
-            Op::Unary(f) => {
-                let a = stack[sp - 1];
-                stack[sp - 1] = a.chain(f.derivatives(a.value));
-            }
-            Op::Add | Op::Sub | Op::Mul | Op::Div | Op::Binary(_) => {
-                sp -= 1;
-                let (a, b) = (stack[sp - 1], stack[sp]);
-                stack[sp - 1] = match *op {
-                    Op::Add => a + b,
-                    Op::Sub => a - b,
-                    Op::Mul => a * b,
-                    Op::Div => a / b,
-                    Op::Binary(f) => Jet::chain2(a, b, f.derivatives(a.value, b.value)),
-                    _ => unreachable!(),
-                };
-            }
-        }
-    }
-    stack[0]
-}
-
-/// Value of `ops` at `x`, on the smallest of the stacks 8, 16, [`MAX_STACK`] that fits `depth`.
-pub(super) fn eval(ops: &[Op], depth: usize, x: [f64; 4]) -> f64 {
+/// `ops` at `x` on the numbers `T`, on the smallest of the stacks 8, 16, [`MAX_STACK`] that
+/// fits `depth`.
+pub(super) fn eval<T: Number>(ops: &[Op], depth: usize, x: [f64; 4]) -> T {
     match depth {
-        0..=8 => run::<8>(ops, x),
-        9..=16 => run::<16>(ops, x),
-        _ => run::<MAX_STACK>(ops, x),
-    }
-}
-
-/// Jet of `ops` at `x`, on the smallest of the stacks 8, 16, [`MAX_STACK`] that fits `depth`.
-pub(super) fn eval_jet(ops: &[Op], depth: usize, x: [f64; 4]) -> Jet {
-    match depth {
-        0..=8 => run_jet::<8>(ops, x),
-        9..=16 => run_jet::<16>(ops, x),
-        _ => run_jet::<MAX_STACK>(ops, x),
+        0..=8 => run::<T, 8>(ops, x),
+        9..=16 => run::<T, 16>(ops, x),
+        _ => run::<T, MAX_STACK>(ops, x),
     }
 }

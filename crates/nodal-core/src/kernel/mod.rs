@@ -13,6 +13,7 @@ mod kind;
 mod moment;
 mod pairs;
 mod radial;
+mod shepard_sums;
 
 pub use error::KernelError;
 pub use kind::KernelKind;
@@ -20,6 +21,7 @@ pub(crate) use moment::conditioned_inverse;
 pub use moment::MAX_MOMENT_CONDITION;
 pub use pairs::PairKernels;
 pub use radial::Kernel;
+pub use shepard_sums::lattice_shepard_sums;
 
 #[cfg(test)]
 mod tests;

@@ -22,6 +22,7 @@ mod gather;
 mod grid;
 mod kdtree;
 mod nearest;
+mod of_cloud;
 mod predicate;
 mod search;
 #[cfg(test)]
@@ -35,5 +36,6 @@ pub use csr::Neighbours;
 pub use error::NeighbourError;
 pub use kdtree::KdTreeSearch;
 pub use nearest::NearestNode;
+pub use of_cloud::{cloud_stencils, graded_supports, min_spacing_ratio};
 pub use search::{find_neighbours, find_neighbours_variable, SearchMethod};
 pub use visibility::remove_hidden_pairs;

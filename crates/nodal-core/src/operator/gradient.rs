@@ -58,4 +58,18 @@ impl<const D: usize> Gradient<D> {
             })
             .collect()
     }
+
+    /// The largest of the [`consistency_errors`](Self::consistency_errors) (0 for an empty
+    /// cloud; NaN propagates, so a NaN coefficient is never reported as consistent).
+    pub fn max_consistency_error(&self, neighbours: &Neighbours, points: &[Point<D>]) -> f64 {
+        self.consistency_errors(neighbours, points)
+            .into_iter()
+            .fold(0.0, |m, e| {
+                if e.is_nan() || m.is_nan() {
+                    f64::NAN
+                } else {
+                    m.max(e)
+                }
+            })
+    }
 }

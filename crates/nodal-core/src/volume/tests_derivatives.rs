@@ -6,7 +6,7 @@ use crate::cloud::{generate, BoundaryMode, CloudSpec, Layout, PointCloud};
 use crate::geometry::{Cuboid, Sdf};
 use crate::kernel::PairKernels;
 use crate::kernel::{Kernel, KernelKind};
-use crate::neighbours::{find_neighbours, Neighbours, SearchMethod};
+use crate::neighbours::{cloud_stencils, find_neighbours, Neighbours, SearchMethod};
 use crate::operator::reverse_pairs;
 
 /// Support over spacing of these tests.
@@ -86,13 +86,7 @@ fn shepard_derivatives_match_finite_differences() {
     let domain = unit_box::<2>();
     let cloud = jittered(&domain, h, 3);
     let kernel = Kernel::new(KernelKind::WendlandC2, SUPPORT_RATIO * h).unwrap();
-    let nb = find_neighbours(
-        &cloud.points,
-        kernel.support(),
-        SearchMethod::CellList,
-        true,
-    )
-    .unwrap();
+    let nb = cloud_stencils(&cloud, kernel.support(), SearchMethod::CellList).unwrap();
     let pk = PairKernels::new(&cloud.points, &nb, &kernel);
     let v = shepard_volumes(&nb, &pk);
     let dv = shepard_derivatives(&nb, &pk, &v);

@@ -139,3 +139,13 @@ pub fn embedded_disk(h: f64, seed: u64, kind: GradientKind, corrected: bool) -> 
     let spec = spec(kind, corrected);
     fixture(cloud, Some(&lattice), &kernel, &domain, &spec)
 }
+
+/// The verdict of a patch test on one cloud, whose error `error(corrected)` is computed with the
+/// corrected gradient and without: exact to 1e-9 with it, wrong by at least 1e-4 without it (so
+/// the test can fail both ways).
+pub fn only_the_corrected_passes(label: &str, error: impl Fn(bool) -> f64) {
+    let (corrected, raw) = (error(true), error(false));
+    println!("{label} corrected: {corrected:.3e}, uncorrected: {raw:.3e}");
+    assert!(corrected <= 1e-9, "{label} corrected: {corrected:.3e}");
+    assert!(raw >= 1e-4, "{label} uncorrected: {raw:.3e}");
+}

@@ -57,6 +57,17 @@ impl<'a, const D: usize, P: NodeMetric<D>> CompatibilityOperator<'a, D, P> {
         self.neighbours.offsets()[i]..self.neighbours.offsets()[i + 1]
     }
 
+    /// The pairs `(i, j)` that end at `j`: each neighbour `i ∈ N(j)` with the index `k` of the
+    /// stored pair `(i, j)`.
+    fn incoming(&self, j: usize) -> impl Iterator<Item = (usize, usize)> + '_ {
+        let range = self.range(j);
+        self.neighbours
+            .neighbours(j)
+            .iter()
+            .zip(&self.reverse[range])
+            .map(|(&i, &k)| (i as usize, k))
+    }
+
     /// `G_i = Σ_k a_ik ⊗ (μ_k − μ_i)` (column `c` is `∇_i μ^c`).
     fn gradient_at(&self, mu: &[Point<D>], i: usize) -> SMatrix<f64, D, D> {
         let range = self.range(i);
@@ -110,20 +121,14 @@ impl<'a, const D: usize, P: NodeMetric<D>> CompatibilityOperator<'a, D, P> {
         (0..n)
             .into_par_iter()
             .map(|j| {
-                let range = self.range(j);
                 let (_, sigma_j, lambda_j) = &terms[j];
                 let a_jj = self.gradient.diagonal(self.neighbours, j);
                 let own = -sigma_j - lambda_j.transpose() * a_jj;
-                self.neighbours
-                    .neighbours(j)
-                    .iter()
-                    .zip(&self.reverse[range])
-                    .fold(own, |acc, (&i, &k)| {
-                        let i = i as usize;
-                        let (g_i, _, lambda_i) = &terms[i];
-                        acc + self.rho(mu, g_i, i, j, k)
-                            - lambda_i.transpose() * self.gradient.coefficients[k]
-                    })
+                self.incoming(j).fold(own, |acc, (i, k)| {
+                    let (g_i, _, lambda_i) = &terms[i];
+                    acc + self.rho(mu, g_i, i, j, k)
+                        - lambda_i.transpose() * self.gradient.coefficients[k]
+                })
             })
             .collect()
     }
@@ -158,20 +163,14 @@ impl<'a, const D: usize, P: NodeMetric<D>> CompatibilityOperator<'a, D, P> {
                 let a_jj = self.gradient.diagonal(self.neighbours, j);
                 let own = self.metric.diagonal(j)
                     * (omega + 2.0 * a_jj.dot(m) + (a_jj.transpose() * big * a_jj)[0]);
-                let range = self.range(j);
-                self.neighbours
-                    .neighbours(j)
-                    .iter()
-                    .zip(&self.reverse[range])
-                    .fold(own, |acc, (&i, &k)| {
-                        let i = i as usize;
-                        let a = self.gradient.coefficients[k];
-                        let d = self.points[j] - self.points[i];
-                        let wk = self.w[k];
-                        let big_i = &moments[i].2;
-                        acc + self.metric.diagonal(i)
-                            * ((a.transpose() * big_i * a)[0] - 2.0 * wk * a.dot(&d) + wk)
-                    })
+                self.incoming(j).fold(own, |acc, (i, k)| {
+                    let a = self.gradient.coefficients[k];
+                    let d = self.points[j] - self.points[i];
+                    let wk = self.w[k];
+                    let big_i = &moments[i].2;
+                    acc + self.metric.diagonal(i)
+                        * ((a.transpose() * big_i * a)[0] - 2.0 * wk * a.dot(&d) + wk)
+                })
             })
             .collect()
     }

@@ -182,9 +182,7 @@ fn check_target<const D: usize>(
         );
         let consistency = result
             .gradient
-            .consistency_errors(&s.neighbours, &s.cloud.points)
-            .into_iter()
-            .fold(0.0, f64::max);
+            .max_consistency_error(&s.neighbours, &s.cloud.points);
         assert!(
             consistency <= 1e-10,
             "{kind}: consistency {consistency:.3e}"

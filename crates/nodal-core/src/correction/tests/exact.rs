@@ -56,10 +56,7 @@ fn check_correction<const D: usize>(h: f64, seed: u64, kind: GradientKind) {
         after.max,
         before.max
     );
-    let consistency = g
-        .consistency_errors(&setup.neighbours, &setup.cloud.points)
-        .into_iter()
-        .fold(0.0, f64::max);
+    let consistency = g.max_consistency_error(&setup.neighbours, &setup.cloud.points);
     assert!(
         consistency <= 1e-10,
         "{kind}: consistency error {consistency:.3e}"
@@ -154,10 +151,7 @@ fn check_two_bodies<const D: usize>(h: f64, kind: GradientKind) {
             "{kind}, nodes {range:?}: max |∇̃*1| {after:.3e} (before {before:.3e})"
         );
     }
-    let consistency = g
-        .consistency_errors(&setup.neighbours, &setup.cloud.points)
-        .into_iter()
-        .fold(0.0, f64::max);
+    let consistency = g.max_consistency_error(&setup.neighbours, &setup.cloud.points);
     assert!(
         consistency <= 1e-10,
         "{kind}: consistency error {consistency:.3e}"

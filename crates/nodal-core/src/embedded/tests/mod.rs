@@ -10,7 +10,7 @@ use crate::cloud::{generate, BoundaryMode, CloudSpec, Layout, PointCloud};
 use crate::geometry::{Ball, Cuboid, Difference, Sdf, Shape};
 use crate::kernel::PairKernels;
 use crate::kernel::{Kernel, KernelKind};
-use crate::neighbours::{find_neighbours, Bodies, Neighbours, SearchMethod};
+use crate::neighbours::{cloud_stencils, Bodies, Neighbours, SearchMethod};
 use crate::operator::{build_gradient, Gradient, GradientKind};
 use crate::volume::{voronoi_cells_2d, voronoi_cells_3d, VoronoiCells};
 use crate::Point;
@@ -76,13 +76,7 @@ impl<const D: usize> Setup<D> {
         };
         let cloud = generate(domain, &spec).unwrap();
         let kernel = Kernel::<D>::new(KernelKind::WendlandC2, SUPPORT_RATIO * h).unwrap();
-        let neighbours = find_neighbours(
-            &cloud.points,
-            kernel.support(),
-            SearchMethod::CellList,
-            true,
-        )
-        .unwrap();
+        let neighbours = cloud_stencils(&cloud, kernel.support(), SearchMethod::CellList).unwrap();
         let kernels = PairKernels::new(&cloud.points, &neighbours, &kernel);
         let cells = cells(&cloud.points, &neighbours);
         let outside = lattice_outside_sites(domain, &spec, PAIR_RATIO * h).unwrap();

@@ -159,9 +159,7 @@ proptest::proptest! {
             proptest::prop_assert!(constant.iter().all(|c| c.norm() == 0.0), "{kind}");
             if kind.is_linearly_consistent() {
                 let worst = g
-                    .consistency_errors(&s.neighbours, &s.cloud.points)
-                    .into_iter()
-                    .fold(0.0, f64::max);
+                    .max_consistency_error(&s.neighbours, &s.cloud.points);
                 proptest::prop_assert!(worst <= 1e-10, "{kind}: {worst:e}");
             }
         }

@@ -14,7 +14,7 @@ use super::*;
 use crate::cloud::{generate, BoundaryMode, CloudSpec, Layout, NodeKind, PointCloud};
 use crate::geometry::Cuboid;
 use crate::kernel::{Kernel, KernelKind, MAX_MOMENT_CONDITION};
-use crate::neighbours::{find_neighbours, Neighbours, SearchMethod};
+use crate::neighbours::{cloud_stencils, find_neighbours, Neighbours, SearchMethod};
 use crate::Point;
 
 /// Support ratio `H/h` of every test (Wendland C2, `docs/theory.md`).
@@ -58,13 +58,7 @@ impl<const D: usize> Setup<D> {
     pub(crate) fn from_cloud(cloud: PointCloud<D>, volumes: Volumes) -> Self {
         let h = cloud.spacing;
         let kernel = Kernel::<D>::new(KernelKind::WendlandC2, SUPPORT_RATIO * h).unwrap();
-        let neighbours = find_neighbours(
-            &cloud.points,
-            kernel.support(),
-            SearchMethod::CellList,
-            true,
-        )
-        .unwrap();
+        let neighbours = cloud_stencils(&cloud, kernel.support(), SearchMethod::CellList).unwrap();
         let kernels = PairKernels::new(&cloud.points, &neighbours, &kernel);
         let volumes = match volumes {
             Volumes::Lattice => vec![h.powi(D as i32); cloud.len()],

@@ -122,9 +122,7 @@ fn check_target<const D: usize>(label: &str, s: &Setup<D>, kind: GradientKind) {
         let after = compatibility(&defect_of(s, &r.gradient), v).l2;
         let consistency = r
             .gradient
-            .consistency_errors(&s.neighbours, &s.cloud.points)
-            .into_iter()
-            .fold(0.0, f64::max);
+            .max_consistency_error(&s.neighbours, &s.cloud.points);
         eprintln!(
             "{label} {kind}: ‖∇*1‖ {before:.3e} → {after:.3e} (target {tolerance:.1e}) in {} \
              iterations, consistency {consistency:.1e}",

@@ -43,10 +43,7 @@ fn check<const D: usize>(label: &str, s: &Setup<D>, kind: GradientKind) {
     let c_after = embedded_compatibility_vectors(g, nb, &reverse, &s.matrix_volumes, &g_nodes);
     let after = compatibility(&c_after, &s.cells.volumes);
     let relative = max_norm(&c_after) / max_norm(&c);
-    let consistency = g
-        .consistency_errors(nb, points)
-        .into_iter()
-        .fold(0.0, f64::max);
+    let consistency = g.max_consistency_error(nb, points);
     // Patch test of the Neumann weak form: for affine u (∇̃u = a exactly, flux g_b = a·n_b) and
     // any test field v, Σ_i V_i ∇̃_i u·∇̃_i v − Σ_b s_b g_b v_b = a·Σ_j C̃_j v_j with the
     // extrapolated v_b = v_i + ∇̃_i v·(x_b − x_i): zero for every v iff compatible.
