@@ -7,7 +7,9 @@ use common::{embedded_disk, fitted_box, only_the_corrected_passes, Fixture};
 use nodal_core::operator::GradientKind;
 use nodal_core::Point;
 use nodal_elliptic::norms::max_relative;
-use nodal_elliptic::{solve, Diffusion, DirichletMethod, LinearSolver, ScalarCondition};
+use nodal_elliptic::{
+    solve, BoundarySamples, Diffusion, DirichletMethod, LinearSolver, ScalarCondition,
+};
 
 const K: f64 = 1.7;
 
@@ -20,15 +22,13 @@ fn exact<const D: usize>(x: &Point<D>) -> f64 {
     1.0 + slope::<D>().dot(x)
 }
 
-/// Dirichlet where `dirichlet(x_b)`, Neumann `g = k ∇u·n_b` elsewhere; max relative error.
-fn patch<const D: usize>(
-    f: &Fixture<D>,
-    method: DirichletMethod,
-    solver: LinearSolver,
+/// The conditions of the affine patch: the exact value where `dirichlet(x)`, its flux
+/// `k ∇u·n` elsewhere.
+fn affine_conditions<const D: usize>(
+    b: &BoundarySamples<D>,
     dirichlet: impl Fn(&Point<D>) -> bool,
-) -> f64 {
-    let b = &f.boundary;
-    let conditions: Vec<ScalarCondition> = (0..b.len())
+) -> Vec<ScalarCondition> {
+    (0..b.len())
         .map(|s| {
             if dirichlet(&b.position[s]) {
                 ScalarCondition::Dirichlet(exact(&b.position[s]))
@@ -36,7 +36,17 @@ fn patch<const D: usize>(
                 ScalarCondition::Neumann(K * slope::<D>().dot(&b.normal[s]))
             }
         })
-        .collect();
+        .collect()
+}
+
+/// Dirichlet where `dirichlet(x_b)`, Neumann `g = k ∇u·n_b` elsewhere; max relative error.
+fn patch<const D: usize>(
+    f: &Fixture<D>,
+    method: DirichletMethod,
+    solver: LinearSolver,
+    dirichlet: impl Fn(&Point<D>) -> bool,
+) -> f64 {
+    let conditions = affine_conditions(&f.boundary, dirichlet);
     let source = vec![0.0; f.cloud.points.len()];
     let problem = Diffusion {
         conductivity: K,
@@ -119,15 +129,7 @@ fn reaction_balances_the_neumann_loads() {
     let f = fitted_box::<2>(0.1, 9, GradientKind::Mls, true);
     let b = &f.boundary;
     let left: Vec<usize> = (0..b.len()).filter(|&s| on_left(&b.position[s])).collect();
-    let conditions: Vec<ScalarCondition> = (0..b.len())
-        .map(|s| {
-            if left.contains(&s) {
-                ScalarCondition::Dirichlet(exact(&b.position[s]))
-            } else {
-                ScalarCondition::Neumann(K * slope::<2>().dot(&b.normal[s]))
-            }
-        })
-        .collect();
+    let conditions = affine_conditions(b, on_left);
     let source = vec![0.0; f.cloud.points.len()];
     let problem = Diffusion {
         conductivity: K,

@@ -104,14 +104,8 @@ impl<const D: usize> Setup<D> {
     }
 
     pub(crate) fn gradient(&self, kind: GradientKind) -> Gradient<D> {
-        build_gradient(
-            kind,
-            &self.cloud.points,
-            &self.neighbours,
-            &self.kernels,
-            &self.cells.volumes,
-        )
-        .unwrap()
+        let (points, volumes) = (&self.cloud.points, &self.cells.volumes);
+        build_gradient(kind, points, &self.neighbours, &self.kernels, volumes).unwrap()
     }
 }
 

@@ -78,14 +78,8 @@ impl<const D: usize> Setup<D> {
     }
 
     pub(crate) fn gradient(&self, kind: GradientKind) -> Gradient<D> {
-        build_gradient(
-            kind,
-            &self.cloud.points,
-            &self.neighbours,
-            &self.kernels,
-            &self.volumes,
-        )
-        .unwrap()
+        let (points, volumes) = (&self.cloud.points, &self.volumes);
+        build_gradient(kind, points, &self.neighbours, &self.kernels, volumes).unwrap()
     }
 
     /// `Γ_j ≈ h^{D−1} n_j` at the boundary nodes of the fitted unit box (a node on `m` faces
