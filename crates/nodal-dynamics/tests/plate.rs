@@ -75,6 +75,22 @@ impl Observer<2> for Recorder {
     }
 }
 
+/// What a checkpoint of `run` holds (no viscosity).
+fn saved(run: &Run<2>) -> Resumed<2> {
+    let simulation = &run.simulation;
+    Resumed {
+        state: Saved {
+            state: simulation.state.clone(),
+            variables: simulation.formulation.state_variables(),
+            energies: simulation.energies,
+            initial_energy: simulation.initial_energy,
+        },
+        history: run.history.clone(),
+        probes: run.probes.clone(),
+        viscous_forces: None,
+    }
+}
+
 #[test]
 fn a_run_stopped_and_resumed_equals_the_whole_run() {
     let plate = OscillatingPlate {
@@ -110,20 +126,9 @@ fn a_run_stopped_and_resumed_equals_the_whole_run() {
         first.run_until(end_time, &mut half).unwrap(),
         Ending::Stopped
     );
-    let simulation = &first.simulation;
-    let saved = Resumed {
-        state: Saved {
-            state: simulation.state.clone(),
-            variables: simulation.formulation.state_variables(),
-            energies: simulation.energies,
-            initial_energy: simulation.initial_energy,
-        },
-        history: first.history.clone(),
-        probes: first.probes.clone(),
-        frame: first.frame(),
-        viscous_forces: None,
-    };
-    let mut second = problem.resume(&cloud, &disc, &kernel, saved).unwrap();
+    let mut second = problem
+        .resume(&cloud, &disc, &kernel, saved(&first))
+        .unwrap();
     let mut rest = Recorder {
         frames: Vec::new(),
         steps: 0,
@@ -140,4 +145,56 @@ fn a_run_stopped_and_resumed_equals_the_whole_run() {
     assert_eq!(second.simulation.state, whole.simulation.state);
     assert_eq!(second.history, whole.history);
     assert_eq!(second.report(), whole.report());
+}
+
+/// A finished run resumed with a later end time goes on to the new end: the frames of the new
+/// schedule after the old end are told, in order (the same number of frames over twice the time:
+/// frames 3 and 4), and the state is the one of a run made to the new end at once. A restart
+/// with an end before the saved time is refused.
+#[test]
+fn a_finished_run_resumed_with_a_later_end_goes_on_to_it() {
+    let plate = OscillatingPlate {
+        spacing: 0.004,
+        ..OscillatingPlate::default()
+    };
+    let (cloud, disc, kernel) = plate.discretise().unwrap();
+    let end_time = 0.002;
+    let mut short = plate.problem(&cloud, end_time);
+    short.schedule.frames = 4;
+    let mut first = short.start(&cloud, &disc, &kernel).unwrap();
+    assert_eq!(
+        first.run_until(end_time, &mut Quiet).unwrap(),
+        Ending::Reached
+    );
+    let mut long = plate.problem(&cloud, 2.0 * end_time);
+    long.schedule.frames = 4;
+    let mut whole = long.start(&cloud, &disc, &kernel).unwrap();
+    let mut all = Recorder {
+        frames: Vec::new(),
+        steps: 0,
+        stop_after: u64::MAX,
+    };
+    whole.run_until(2.0 * end_time, &mut all).unwrap();
+    let mut extended = long.resume(&cloud, &disc, &kernel, saved(&first)).unwrap();
+    let mut rest = Recorder {
+        frames: Vec::new(),
+        steps: 0,
+        stop_after: u64::MAX,
+    };
+    assert_eq!(
+        extended.run_until(2.0 * end_time, &mut rest).unwrap(),
+        Ending::Reached
+    );
+    let told: Vec<usize> = rest.frames.iter().map(|f| f.0).collect();
+    assert_eq!(told, [3, 4]);
+    assert_eq!(rest.frames[..], all.frames[3..]);
+    assert_eq!(extended.simulation.state, whole.simulation.state);
+
+    let mut shorter = plate.problem(&cloud, 0.5 * end_time);
+    shorter.schedule.frames = 4;
+    let refused = shorter.resume(&cloud, &disc, &kernel, saved(&first));
+    assert!(
+        matches!(refused, Err(nodal_dynamics::SetupError::PastTheEnd { .. })),
+        "{refused:?}"
+    );
 }

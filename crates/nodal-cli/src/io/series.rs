@@ -44,6 +44,11 @@ impl Series {
     /// index `time`, and rewrites the `.pvd`.
     pub fn push(&mut self, time: f64, file: &str) -> std::io::Result<()> {
         self.frames.push((time, file.to_string()));
+        self.write()
+    }
+
+    /// Rewrites the `.pvd` with the frames so far.
+    pub fn write(&self) -> std::io::Result<()> {
         write_atomic(&self.pvd, self.xml().as_bytes())
     }
 

@@ -214,8 +214,9 @@ impl<const D: usize> Problem<D> {
     /// saved velocities, which does not continue bit for bit).
     ///
     /// # Errors
-    /// [`SetupError`] as [`start`](Self::start), and [`SetupError::Mismatch`] when the saved
-    /// state does not fit the cloud or the probes.
+    /// [`SetupError`] as [`start`](Self::start), [`SetupError::PastTheEnd`] when the saved run
+    /// is past this problem's end time (a later end time extends the run), and
+    /// [`SetupError::Mismatch`] when the saved state does not fit the cloud or the probes.
     pub fn resume(
         &self,
         cloud: &PointCloud<D>,
@@ -257,6 +258,15 @@ impl<const D: usize> Problem<D> {
             kernel,
             parts.spacing,
         );
+        // A run ends within a step past its end time: only a saved time a whole step or more
+        // past this end cannot be this problem's run.
+        let time = simulation.state.time;
+        if time >= self.schedule.end_time + simulation.time_step() {
+            return Err(SetupError::PastTheEnd {
+                time,
+                end_time: self.schedule.end_time,
+            });
+        }
         if let Some(forces) = saved.viscous_forces {
             if forces.len() != n {
                 return Err(SetupError::Mismatch(format!(
@@ -273,7 +283,6 @@ impl<const D: usize> Problem<D> {
             self.schedule,
             parts.spacing,
             saved.history,
-            saved.frame,
         ))
     }
 
@@ -390,8 +399,6 @@ pub struct Resumed<const D: usize> {
     pub history: History,
     /// The probes' state.
     pub probes: Vec<Probe>,
-    /// The last scheduled frame written.
-    pub frame: usize,
     /// The artificial viscosity's forces at the saved step, if saved.
     pub viscous_forces: Option<Vec<Point<D>>>,
 }
@@ -409,7 +416,7 @@ struct Parts<const D: usize> {
 #[non_exhaustive]
 pub enum SetupError {
     /// A condition selects no node (a traction or stress: no node with a boundary term).
-    #[error("condition {index} ({region:?}) holds no particle{}", if *on_boundary { " on the boundary" } else { "" })]
+    #[error("condition {index} ({}) holds no particle{}", region.as_deref().unwrap_or("the whole body"), if *on_boundary { " on the boundary" } else { "" })]
     EmptyCondition {
         /// The condition's index.
         index: usize,
@@ -426,6 +433,14 @@ pub enum SetupError {
     /// The updated Lagrangian takes `Sph` or `Rsph1` only.
     #[error("the updated-Lagrangian formulation uses \"sph\" or \"rsph1\", not {:?}", .0.name())]
     Gradient(GradientKind),
+    /// A saved run is past the problem's end time (a restart can only go on).
+    #[error("the saved run is at t = {time}, past the end time {end_time}")]
+    PastTheEnd {
+        /// The saved run's time.
+        time: f64,
+        /// The problem's end time.
+        end_time: f64,
+    },
     /// A saved run does not fit the problem.
     #[error("the saved run does not fit: {0}")]
     Mismatch(String),

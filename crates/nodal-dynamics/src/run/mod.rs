@@ -134,7 +134,10 @@ impl<const D: usize> Run<D> {
         run
     }
 
-    /// A run continued from its saved history, probes and last frame.
+    /// A run continued from its saved history and probes under `schedule`, which may end later
+    /// than the saved run's: the frames it makes due up to the saved time count as told, so the
+    /// next frame is the first one after the restart (with the saved schedule, the one an
+    /// uninterrupted run would write next).
     pub fn resumed(
         simulation: Simulation<D>,
         probes: Vec<Probe>,
@@ -142,8 +145,8 @@ impl<const D: usize> Run<D> {
         schedule: Schedule,
         spacing: f64,
         history: History,
-        frame: usize,
     ) -> Self {
+        let frame = schedule.due(simulation.state.time);
         Self {
             simulation,
             probes,

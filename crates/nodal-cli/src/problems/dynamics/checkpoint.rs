@@ -1,5 +1,5 @@
 //! `checkpoint.json`: everything a dynamics run needs to go on bit for bit — the state, the
-//! energy accounts, the frame schedule and the run's [`History`] and [`Probe`]s (the library's
+//! energy accounts, the frames written and the run's [`History`] and [`Probe`]s (the library's
 //! types, serialised as they are). Written atomically with every frame; `nodal run --restart
 //! DIR` reads it. Floats round-trip exactly (serde_json's `float_roundtrip`).
 
@@ -39,9 +39,8 @@ pub struct Checkpoint {
     pub dissipated: f64,
     /// `E(0)`.
     pub initial_energy: f64,
-    /// Index of the last scheduled frame written.
-    pub frame: usize,
-    /// The frames of the `.pvd`, `(time, file)`.
+    /// The scheduled frames written so far, `(time, file)` (not the frame of an interruption):
+    /// the `.pvd` a restart continues.
     pub series: Vec<(f64, String)>,
     /// Tables and balances.
     pub history: History,
@@ -79,7 +78,6 @@ impl Checkpoint {
             external_work: simulation.energies.external_work,
             dissipated: simulation.energies.dissipated,
             initial_energy: simulation.initial_energy,
-            frame: run.frame(),
             series: series.to_vec(),
             history: run.history.clone(),
             probes: run.probes.clone(),
@@ -113,7 +111,6 @@ impl Checkpoint {
             },
             history: self.history.clone(),
             probes: self.probes.clone(),
-            frame: self.frame,
             viscous_forces: self
                 .has_viscous_forces()
                 .then(|| points(&self.viscous_forces)),

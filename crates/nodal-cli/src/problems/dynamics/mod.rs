@@ -101,7 +101,7 @@ where
                 directory.join(CHECKPOINT).display()
             ));
         }
-        files.series = Series::resume(directory, &settings.name, saved.series.clone());
+        files.resume_series(saved.series.clone())?;
         problem
             .resume(input.on.cloud, &disc, input.on.kernel, saved.resumed())
             .map_err(setup_error)?
@@ -126,9 +126,9 @@ where
         Err(RunError::Observer(e)) => return Err(e),
         Err(RunError::Dynamics(e)) => {
             files.write_tables(&run)?;
+            let last = files.series.frames().last().map_or("", |(_, f)| f.as_str());
             return Err(anyhow::anyhow!(
-                "the run stopped: {e}. The last good frame is frame {} in {}; energy.csv and probes.csv hold the history up to the failure",
-                run.frame(),
+                "the run stopped: {e}. The last good frame is {last} in {}; energy.csv and probes.csv hold the history up to the failure",
                 files.series.path().display()
             ));
         }
@@ -165,10 +165,11 @@ where
 /// that says how to continue (or why saving failed).
 fn interrupted<const D: usize>(files: &mut Files<'_, D>, run: &Run<D>) -> anyhow::Error {
     let state = &run.simulation.state;
-    let file = format!("{}_step{}.vtp", files.name, state.step);
+    let file = files.interruption_file(state.step);
+    let scheduled = files.series.frames().to_vec();
     let saved = files
         .write_frame(run, &file)
-        .and_then(|()| files.write_checkpoint(run))
+        .and_then(|()| files.write_checkpoint(run, &scheduled))
         .and_then(|()| files.write_tables(run));
     match saved {
         Err(e) => e,

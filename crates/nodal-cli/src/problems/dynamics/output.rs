@@ -59,9 +59,40 @@ pub struct Files<'a, const D: usize> {
 }
 
 impl<const D: usize> Files<'_, D> {
-    /// The file of scheduled frame `k`.
-    pub fn frame_file(&self, k: usize) -> String {
-        format!("{}_{k:04}.vtp", self.name)
+    /// The file of the next scheduled frame: numbered by its place in the series, so that a
+    /// restart with another schedule goes on after the frames already written.
+    pub fn next_frame_file(&self) -> String {
+        format!("{}_{:04}.vtp", self.name, self.series.frames().len())
+    }
+
+    /// The file of the frame of an interruption at `step` (in the `.pvd` until the run goes on).
+    pub fn interruption_file(&self, step: u64) -> String {
+        format!("{}_step{step}.vtp", self.name)
+    }
+
+    /// Continues the scheduled frames `saved` of a checkpoint: the `.pvd` lists exactly them
+    /// again, and the frames of earlier interruptions, which it no longer lists, are removed.
+    ///
+    /// # Errors
+    /// When the `.pvd` cannot be written or an interruption frame cannot be removed.
+    pub fn resume_series(&mut self, saved: Vec<(f64, String)>) -> anyhow::Result<()> {
+        self.series = Series::resume(self.directory, self.name, saved);
+        self.series
+            .write()
+            .with_context(|| format!("cannot write {}", self.series.path().display()))?;
+        let prefix = format!("{}_step", self.name);
+        for entry in std::fs::read_dir(self.directory)
+            .with_context(|| format!("cannot read {}", self.directory.display()))?
+        {
+            let path = entry?.path();
+            let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("");
+            let listed = self.series.frames().iter().any(|(_, f)| f == name);
+            if name.starts_with(&prefix) && name.ends_with(".vtp") && !listed {
+                std::fs::remove_file(&path)
+                    .with_context(|| format!("cannot remove {}", path.display()))?;
+            }
+        }
+        Ok(())
     }
 
     /// Writes the frame of `run` now as `file` and adds it to the series.
@@ -80,9 +111,13 @@ impl<const D: usize> Files<'_, D> {
         Ok(())
     }
 
-    /// Writes `checkpoint.json` for `run` now.
-    pub fn write_checkpoint(&self, run: &Run<D>) -> anyhow::Result<()> {
-        Checkpoint::of(run, self.series.frames()).write(self.directory)
+    /// Writes `checkpoint.json` for `run` now, whose scheduled frames are `scheduled`.
+    pub fn write_checkpoint(
+        &self,
+        run: &Run<D>,
+        scheduled: &[(f64, String)],
+    ) -> anyhow::Result<()> {
+        Checkpoint::of(run, scheduled).write(self.directory)
     }
 
     /// `energy.csv`, `probes.csv` (with probes) and `reactions.csv` (with reaction sets).
@@ -114,10 +149,10 @@ impl<const D: usize> Files<'_, D> {
 impl<const D: usize> Observer<D> for Files<'_, D> {
     type Error = anyhow::Error;
 
-    fn frame(&mut self, run: &Run<D>, frame: usize) -> anyhow::Result<()> {
-        let file = self.frame_file(frame);
+    fn frame(&mut self, run: &Run<D>, _frame: usize) -> anyhow::Result<()> {
+        let file = self.next_frame_file();
         self.write_frame(run, &file)?;
-        self.write_checkpoint(run)
+        self.write_checkpoint(run, self.series.frames())
     }
 
     fn step(&mut self, run: &Run<D>) -> anyhow::Result<Control> {

@@ -127,11 +127,19 @@ pub fn setup_error(e: SetupError, spacing: f64, directory: &Path) -> InputError 
         } => InputError::key(
             &format!("boundary_conditions[{index}].region"),
             format!(
-                "{region:?} holds no particle{} at spacing {spacing}",
+                "{} holds no particle{} at spacing {spacing}",
+                region.map_or("the whole body".to_string(), |r| format!("region \"{r}\"")),
                 if on_boundary { " on the boundary" } else { "" }
             ),
         ),
         SetupError::Mismatch(message) => InputError::file(&directory.join(CHECKPOINT), message),
+        SetupError::PastTheEnd { time, end_time } => InputError::key(
+            "dynamics.end_time",
+            format!(
+                "is {end_time}, but {} is at t = {time}: a restart goes on to a later end time",
+                directory.join(CHECKPOINT).display()
+            ),
+        ),
         other => InputError::new(other),
     }
 }
