@@ -6,7 +6,7 @@ use clap::{Args, Parser, Subcommand};
 
 use crate::case::Override;
 use crate::io::plot::{FrameChoice, PlotOptions};
-use crate::run::DEFAULT_MAX_NODES;
+use crate::run::{DEFAULT_MAX_NODES, DEFAULT_MAX_STEPS};
 
 const EXAMPLES: &str = "\
 Examples:
@@ -92,6 +92,10 @@ pub struct CaseArgs {
     /// Refuse a run whose node count (estimated before anything is allocated) exceeds N.
     #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_NODES)]
     pub max_nodes: usize,
+    /// Refuse a dynamics run that needs more than N steps (counted from its time step before
+    /// the first one).
+    #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_STEPS)]
+    pub max_steps: u64,
 }
 
 /// Arguments of `plot`.

@@ -2,6 +2,7 @@
 //! plot, point-cloud import.
 
 pub mod atomic;
+pub mod finite;
 pub mod import;
 pub mod plot;
 pub mod resolved;

@@ -6,6 +6,7 @@ use std::path::Path;
 use serde::Serialize;
 
 use super::atomic::write_atomic;
+use super::finite::first_non_finite;
 
 /// Named numbers, sorted by name.
 pub type Metrics = BTreeMap<String, f64>;
@@ -54,7 +55,13 @@ pub struct Summary {
 
 impl Summary {
     /// Writes `summary.json` atomically.
+    ///
+    /// # Errors
+    /// A metric that is not finite (nothing is written), or the write's.
     pub fn write(&self, path: &Path) -> anyhow::Result<()> {
+        if let Some(what) = first_non_finite(&[], &self.metrics) {
+            anyhow::bail!("{}: not written: {what}", path.display());
+        }
         let text = serde_json::to_string_pretty(self)?;
         write_atomic(path, text.as_bytes())
             .map_err(|e| anyhow::anyhow!("{}: cannot write: {e}", path.display()))

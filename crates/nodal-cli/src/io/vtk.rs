@@ -9,6 +9,8 @@ use vtkio::model::{
 };
 
 use super::atomic::write_atomic;
+use super::finite::first_non_finite;
+use super::summary::Metrics;
 
 /// Values of a point-data array.
 #[derive(Clone, Debug, PartialEq)]
@@ -140,6 +142,17 @@ pub fn write_frame(
     xyz: Vec<f64>,
     fields: Vec<Field>,
 ) -> anyhow::Result<()> {
+    if let Some(k) = xyz.iter().position(|v| !v.is_finite()) {
+        anyhow::bail!(
+            "{}: not written: the position is {} at node {}",
+            path.display(),
+            xyz[k],
+            k / 3
+        );
+    }
+    if let Some(what) = first_non_finite(&fields, &Metrics::new()) {
+        anyhow::bail!("{}: not written: {what}", path.display());
+    }
     let bytes = encode_frame(title, xyz, fields)
         .map_err(|e| anyhow::anyhow!("{}: cannot encode the VTK frame: {e}", path.display()))?;
     write_atomic(path, &bytes).map_err(|e| anyhow::anyhow!("{}: cannot write: {e}", path.display()))

@@ -44,6 +44,7 @@ where
         },
         case,
         restart: options.restart.is_some(),
+        max_steps: options.max_steps,
     };
     let evaluation = problems::dynamics::run(&input, dynamics, settings, &directory, &progress)?;
     progress.finish();

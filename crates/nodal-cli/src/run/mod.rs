@@ -23,6 +23,10 @@ use crate::progress::{Progress, Verbosity};
 /// Default of `--max-nodes`.
 pub const DEFAULT_MAX_NODES: usize = 20_000_000;
 
+/// Default of `--max-steps`: about a day at the rates of docs/performance.md for the smallest
+/// clouds, far beyond any shipped case.
+pub const DEFAULT_MAX_STEPS: u64 = 1_000_000_000;
+
 /// What to run and how.
 #[derive(Clone, Debug)]
 pub struct RunOptions {
@@ -34,6 +38,9 @@ pub struct RunOptions {
     pub out: Option<PathBuf>,
     /// `--max-nodes`: refuse runs whose estimated node count exceeds it.
     pub max_nodes: usize,
+    /// `--max-steps`: refuse a dynamics run whose step count (estimated from its time step
+    /// before the first step) exceeds it.
+    pub max_steps: u64,
     /// `false` for `nodal check`: validate, build the clouds, write nothing.
     pub write: bool,
     /// `--restart DIR`: continue the dynamics run saved in `DIR` (the case is

@@ -13,6 +13,7 @@ use nodal_core::kernel::Kernel;
 use super::prepare::{select_regions, Geometry, Prepared};
 use super::{lap, Job, Outcome};
 use crate::case::ProblemSettings;
+use crate::io::finite::first_non_finite;
 use crate::io::plot::write_convergence_png;
 use crate::io::resolved::write_resolved_case;
 use crate::io::series::Series;
@@ -84,6 +85,16 @@ where
         let pairs = evaluation.pairs;
         let (metrics, fields) =
             with_run_figures(evaluation, adapted.as_ref(), cloud, regions, domain_measure);
+        if let Some(what) = first_non_finite(&fields, &metrics) {
+            anyhow::bail!(
+                "run {}/{runs} ({}): the result is not finite: {what}; nothing of this run was \
+                 written. An expression may divide by zero or overflow (a source, a condition, \
+                 an exact solution), or a parameter may be out of the floating-point range (a \
+                 modulus or a conductivity near 1e308)",
+                k + 1,
+                settings.problem.name()
+            );
+        }
         progress.advance();
         progress.advance();
         let mut clock = Instant::now();

@@ -36,6 +36,8 @@ pub struct Input<'a, const D: usize> {
     pub case: &'a CaseFile,
     /// Continue from `checkpoint.json` in the output directory.
     pub restart: bool,
+    /// Refuse a run that needs more steps than this.
+    pub max_steps: u64,
 }
 
 /// Runs the case from `input`, writing into `directory` (created here), or continues it from
@@ -101,14 +103,17 @@ where
                 directory.join(CHECKPOINT).display()
             ));
         }
-        files.resume_series(saved.series.clone())?;
-        problem
+        let run = problem
             .resume(input.on.cloud, &disc, input.on.kernel, saved.resumed())
-            .map_err(setup_error)?
+            .map_err(setup_error)?;
+        announce_steps(&run, dynamics.end_time, input.max_steps, progress)?;
+        files.resume_series(saved.series)?;
+        run
     } else {
         let run = problem
             .start(input.on.cloud, &disc, input.on.kernel)
             .map_err(setup_error)?;
+        announce_steps(&run, dynamics.end_time, input.max_steps, progress)?;
         std::fs::create_dir_all(directory)
             .with_context(|| format!("cannot create {}", directory.display()))?;
         write_resolved_case(input.case, directory)?;
@@ -183,6 +188,34 @@ fn interrupted<const D: usize>(files: &mut Files<'_, D>, run: &Run<D>) -> anyhow
         }
         .into(),
     }
+}
+
+/// Says how many steps of which time step `run` needs to reach `end_time`, or refuses it (exit
+/// 2, before anything is written) when that is more than `max_steps`.
+fn announce_steps<const D: usize>(
+    run: &Run<D>,
+    end_time: f64,
+    max_steps: u64,
+    progress: &Progress,
+) -> Result<(), InputError> {
+    let dt = run.simulation.time_step();
+    let steps = ((end_time - run.simulation.state.time) / dt)
+        .ceil()
+        .max(0.0);
+    if steps.is_nan() || steps > max_steps as f64 {
+        return Err(InputError::key(
+            "dynamics.end_time",
+            format!(
+                "is {end_time}: at the time step {dt:.3e} s (from dynamics.cfl, the spacing and \
+                 the material's wave speed) the run needs about {steps:.3e} steps, more than \
+                 --max-steps {max_steps}"
+            ),
+        ));
+    }
+    progress.info(&format!(
+        "about {steps:.0} steps of {dt:.3e} s to t = {end_time}"
+    ));
+    Ok(())
 }
 
 /// The metrics of a run's [`Report`].

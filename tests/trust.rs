@@ -1,0 +1,66 @@
+//! A run that can be trusted (issue 15): a result that is not finite is never reported as a
+//! success, and a run that could never finish is refused before it starts.
+
+mod common;
+
+use common::{run_case, stderr};
+
+/// Sources and parameters whose solution is not finite stop the run with exit 1 and say which
+/// field is not finite; no summary is written.
+#[test]
+fn a_result_that_is_not_finite_is_not_a_success() {
+    let diffusion = [
+        "diffusion.source=\"0/0\"",
+        "diffusion.source=\"sqrt(-1)\"",
+        "diffusion.source=\"exp(exp(exp(x+10)))\"",
+        "diffusion.conductivity=1e308",
+    ];
+    let runs = diffusion
+        .iter()
+        .map(|set| ("cases/poisson_square.toml", *set))
+        .chain([("cases/patch_elasticity_2d.toml", "elasticity.young=1e300")]);
+    for (case, set) in runs {
+        let (o, _out, dir) = run_case(case, &["--set", set]);
+        let message = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{set}: {message}");
+        assert!(message.contains("is not finite"), "{set}: {message}");
+        assert!(message.contains("field `"), "{set}: {message}");
+        assert!(!dir.join("summary.json").exists(), "{set}: a summary was written");
+    }
+}
+
+/// An end time, a CFL number or a modulus that asks for more steps than `--max-steps` is
+/// refused at once (exit 2, naming `dynamics.end_time` and the step count), before any file is
+/// written; the estimate is said for a run that goes ahead.
+#[test]
+fn a_run_that_could_never_finish_is_refused() {
+    for set in [
+        "dynamics.end_time=1e9",
+        "dynamics.cfl=1e-300",
+        "dynamics.young=1e300",
+    ] {
+        let (o, _out, dir) = run_case("cases/oscillating_plate.toml", &["--set", set]);
+        let message = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{set}: {message}");
+        assert!(message.contains("dynamics.end_time"), "{set}: {message}");
+        assert!(message.contains("--max-steps"), "{set}: {message}");
+        assert!(!dir.exists(), "{set}: wrote {}", dir.display());
+    }
+    let (o, _out, _dir) = run_case(
+        "cases/oscillating_plate.toml",
+        &["--set", "dynamics.end_time=0.001", "--max-steps", "10"],
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let out = tempfile::tempdir().unwrap();
+    let dir = out.path().join("o");
+    let o = common::nodal(&[
+        "run",
+        "cases/oscillating_plate.toml",
+        "--out",
+        dir.to_str().unwrap(),
+        "--set",
+        "dynamics.end_time=0.001",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("steps of"), "{}", stderr(&o));
+}
