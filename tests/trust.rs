@@ -25,7 +25,10 @@ fn a_result_that_is_not_finite_is_not_a_success() {
         assert_eq!(o.status.code(), Some(1), "{set}: {message}");
         assert!(message.contains("is not finite"), "{set}: {message}");
         assert!(message.contains("field `"), "{set}: {message}");
-        assert!(!dir.join("summary.json").exists(), "{set}: a summary was written");
+        assert!(
+            !dir.join("summary.json").exists(),
+            "{set}: a summary was written"
+        );
     }
 }
 
@@ -63,4 +66,28 @@ fn a_run_that_could_never_finish_is_refused() {
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stderr(&o).contains("steps of"), "{}", stderr(&o));
+}
+
+/// A point file with two copies of a point is refused (exit 2, naming `cloud.file`, the points
+/// and the file), where it gave each copy a full volume before.
+#[test]
+fn coincident_points_in_a_point_file_are_refused() {
+    let out = tempfile::tempdir().unwrap();
+    let points = out.path().join("points.csv");
+    std::fs::write(
+        &points,
+        "x,y\n0.1,0.1\n0.5,0.5\n0.9,0.2\n0.5,0.5\n0.3,0.8\n",
+    )
+    .unwrap();
+    let case = format!(
+        "[case]\nname = \"twice\"\nproblem = \"cloud\"\ndimension = 2\n\
+         [cloud]\nspacing = 0.2\nlayout = \"file\"\nfile = {:?}\n",
+        points.to_str().unwrap()
+    );
+    let (o, _out, dir) = common::run_text(&case, &[]);
+    let message = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{message}");
+    assert!(message.contains("cloud.file"), "{message}");
+    assert!(message.contains("points 1 and 3 coincide"), "{message}");
+    assert!(!dir.exists());
 }

@@ -519,7 +519,7 @@ pub fn cloud_error(e: CloudError) -> InputError {
         | CloudError::GradingTooFine { .. }
         | CloudError::GradingUnsupported(_) => "cloud.grading",
         CloudError::UnboundedDomain | CloudError::EmptyDomain { .. } => "domain",
-        CloudError::NonFinitePoint { .. } => "cloud.file",
+        CloudError::NonFinitePoint { .. } | CloudError::CoincidentPoints { .. } => "cloud.file",
         _ => "domain",
     };
     InputError::key(key, e)

@@ -27,18 +27,24 @@ impl<const D: usize> SpatialHash<D> {
 
     /// `true` if no stored point lies strictly within `r` of `x`.
     pub(crate) fn is_clear(&self, x: &Point<D>) -> bool {
+        self.within(x).is_none()
+    }
+
+    /// A stored point strictly within `r` of `x` (the first found), if any.
+    pub(crate) fn within(&self, x: &Point<D>) -> Option<usize> {
         let centre = self.cell_of(x);
         let r2 = self.radius * self.radius;
-        (0..3usize.pow(D as u32)).all(|offset| {
+        (0..3usize.pow(D as u32)).find_map(|offset| {
             let mut key = centre;
             let mut o = offset;
             for k in key.iter_mut() {
                 *k += (o % 3) as i64 - 1;
                 o /= 3;
             }
-            self.cells.get(&key).is_none_or(|ids| {
+            self.cells.get(&key).and_then(|ids| {
                 ids.iter()
-                    .all(|&j| (self.points[j] - x).norm_squared() >= r2)
+                    .copied()
+                    .find(|&j| (self.points[j] - x).norm_squared() < r2)
             })
         })
     }

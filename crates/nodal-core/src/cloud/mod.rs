@@ -20,6 +20,9 @@ use crate::Point;
 
 pub(crate) use boundary::project_to_level;
 pub use boundary::sample_boundary;
+
+/// Two points of a cloud closer than this fraction of `h` coincide.
+pub const COINCIDENCE_RATIO: f64 = 1e-9;
 pub use graded::{graded_lattice_cloud, SpacingField};
 pub use lattice::{lattice_cloud, Lattice};
 pub use poisson::{poisson_disk_cloud, POISSON_RADIUS_FACTOR};
@@ -135,6 +138,14 @@ pub enum CloudError {
     TooManySites {
         /// Number of lattice sites.
         sites: f64,
+    },
+    /// Two points coincide (within [`COINCIDENCE_RATIO`] `× h`): each would get a full volume.
+    #[error("points {first} and {second} coincide (closer than {COINCIDENCE_RATIO:e} h)")]
+    CoincidentPoints {
+        /// The first point.
+        first: usize,
+        /// A later point at the same place.
+        second: usize,
     },
     /// The relative spacing `g(x)` is not positive and finite somewhere.
     #[error("the grading must be positive and finite, got {value} at {point:?}")]
@@ -313,7 +324,8 @@ impl<const D: usize> PointCloud<D> {
     /// A cloud of user-supplied points, all [`NodeKind::Interior`] unless `kinds` says otherwise.
     ///
     /// # Errors
-    /// Non-finite coordinates (naming the node), invalid spacing, no point.
+    /// Non-finite coordinates (naming the node), invalid spacing, no point, two points closer
+    /// than [`COINCIDENCE_RATIO`] `× h` ([`CloudError::CoincidentPoints`]).
     pub fn from_points(
         points: Vec<Point<D>>,
         kinds: Option<Vec<NodeKind>>,
@@ -327,6 +339,13 @@ impl<const D: usize> PointCloud<D> {
         }
         if points.is_empty() {
             return Err(CloudError::EmptyDomain { spacing });
+        }
+        let mut seen = hash::SpatialHash::new(COINCIDENCE_RATIO * spacing);
+        for (second, x) in points.iter().enumerate() {
+            if let Some(first) = seen.within(x) {
+                return Err(CloudError::CoincidentPoints { first, second });
+            }
+            seen.insert(*x);
         }
         let kinds = kinds.unwrap_or_else(|| vec![NodeKind::Interior; points.len()]);
         Ok(Self {

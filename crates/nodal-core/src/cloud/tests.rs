@@ -269,3 +269,22 @@ fn node_count_estimate_is_close() {
         );
     }
 }
+
+/// Points closer than `COINCIDENCE_RATIO · h` are refused, naming both; points just farther
+/// apart are kept.
+#[test]
+fn coincident_points_are_refused() {
+    let h = 0.1;
+    let near = Point::<2>::new(0.5, 0.5 + 0.5 * COINCIDENCE_RATIO * h);
+    let points = vec![Point::<2>::new(0.2, 0.2), Point::<2>::new(0.5, 0.5), near];
+    assert_eq!(
+        PointCloud::from_points(points, None, h).unwrap_err(),
+        CloudError::CoincidentPoints {
+            first: 1,
+            second: 2
+        }
+    );
+    let apart = Point::<2>::new(0.5, 0.5 + 2.0 * COINCIDENCE_RATIO * h);
+    let points = vec![Point::<2>::new(0.5, 0.5), apart];
+    assert_eq!(PointCloud::from_points(points, None, h).unwrap().len(), 2);
+}
