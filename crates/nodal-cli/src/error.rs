@@ -60,3 +60,36 @@ pub fn exit_status(error: &anyhow::Error) -> u8 {
         1
     }
 }
+
+/// The message of `e` and its causes, joined by `: `, leaving out a cause whose text the
+/// message already holds (errors that print their source as well as chaining it).
+pub fn message(e: &anyhow::Error) -> String {
+    let mut out = String::new();
+    for cause in e.chain() {
+        let text = cause.to_string();
+        if !out.contains(&text) {
+            if !out.is_empty() {
+                out.push_str(": ");
+            }
+            out.push_str(&text);
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod message_tests {
+    use super::message;
+
+    #[test]
+    fn a_cause_already_in_the_message_is_said_once() {
+        let inner = std::io::Error::other("disk full");
+        let e = anyhow::Error::new(inner).context("cannot write x.vtp");
+        assert_eq!(message(&e), "cannot write x.vtp: disk full");
+        #[derive(Debug, thiserror::Error)]
+        #[error("nodal volumes: {0}")]
+        struct Wrapped(#[source] std::io::Error);
+        let e = anyhow::Error::new(Wrapped(std::io::Error::other("jump")));
+        assert_eq!(message(&e), "nodal volumes: jump");
+    }
+}

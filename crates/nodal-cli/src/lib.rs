@@ -77,7 +77,7 @@ pub fn main() -> ExitCode {
             ExitCode::SUCCESS
         }
         Err(e) => {
-            eprintln!("nodal: error: {e:#}");
+            eprintln!("nodal: error: {}", error::message(&e));
             ExitCode::from(error::exit_status(&e))
         }
     }
@@ -93,7 +93,7 @@ fn plot(options: &io::plot::PlotOptions, verbosity: Verbosity) -> ExitCode {
             ExitCode::SUCCESS
         }
         Err(e) => {
-            eprintln!("nodal: error: {e:#}");
+            eprintln!("nodal: error: {}", error::message(&e));
             ExitCode::from(error::exit_status(&e))
         }
     }

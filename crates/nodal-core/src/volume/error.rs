@@ -48,6 +48,17 @@ pub enum VolumeError {
     /// The nearest-node search over the cloud could not be built.
     #[error("cannot search the nearest nodes of the cloud: {0}")]
     NearestNodes(String),
+    /// The signed distance of the domain jumps between two neighbouring sub-cells of the
+    /// background grid, from inside the boundary layer to beyond it: it is not a distance there
+    /// (a shape whose coordinates lose precision, for example), so the cells cannot be clipped.
+    #[error(
+        "the signed distance of the domain jumps near {point:?}: it is not a distance at the \
+         scale of the grid there (check the coordinates of the shapes)"
+    )]
+    DistanceJump {
+        /// The centre of the sub-cell inside the layer.
+        point: Vec<f64>,
+    },
     /// The domain's bounding box is not finite.
     #[error("the domain is unbounded; intersect it with a box")]
     UnboundedDomain,

@@ -119,3 +119,36 @@ fn invalid_samples_are_rejected() {
         Err(VolumeError::InvalidSamples(0))
     );
 }
+
+/// The unit cube whose signed distance jumps to "far outside" on the slab `0.4 < x < 0.45`
+/// inside it: not a distance (not 1-Lipschitz), as a shape whose coordinates lose precision.
+#[derive(Debug)]
+struct JumpingCube(Cuboid<3>);
+
+impl Sdf<3> for JumpingCube {
+    fn distance(&self, x: &Point<3>) -> f64 {
+        if x[0] > 0.4 && x[0] < 0.45 {
+            1.0
+        } else {
+            self.0.distance(x)
+        }
+    }
+    fn bounding_box(&self) -> crate::geometry::Aabb<3> {
+        self.0.bounding_box()
+    }
+}
+
+/// A signed distance that jumps across the boundary layer is refused with the place, where it
+/// indexed past the nodes before (a panic).
+#[test]
+fn a_signed_distance_that_jumps_is_refused() {
+    let h = 0.125;
+    let spec = CloudSpec::uniform(h, Layout::Lattice, BoundaryMode::Fitted);
+    let cloud = generate(&cube(), &spec).unwrap();
+    let nb = find_neighbours(&cloud.points, 2.6 * h, SearchMethod::CellList, true).unwrap();
+    let e = voronoi_cells_3d(&cloud.points, &nb, &JumpingCube(cube()), 2).unwrap_err();
+    let VolumeError::DistanceJump { point } = e else {
+        panic!("{e:?}")
+    };
+    assert!(point[0] > 0.3 && point[0] < 0.5, "{point:?}");
+}

@@ -49,7 +49,9 @@ const MAX_SUBCELLS: f64 = 4.0e9;
 /// # Errors
 /// [`VolumeError::InvalidSamples`] for `samples_per_spacing = 0`, [`VolumeError::NoNeighbours`]
 /// if no node has a neighbour, [`VolumeError::UnboundedDomain`], [`VolumeError::TooManySubcells`]
-/// beyond `4e9` sub-cells, and the input checks of [`voronoi_cells_2d`](super::voronoi_cells_2d).
+/// beyond `4e9` sub-cells, [`VolumeError::DistanceJump`] where the domain's signed distance is
+/// not one at the scale of the grid, and the input checks of
+/// [`voronoi_cells_2d`](super::voronoi_cells_2d).
 pub fn voronoi_cells_3d(
     points: &[Point<3>],
     neighbours: &Neighbours,
@@ -110,7 +112,9 @@ pub fn voronoi_cells_3d(
         .flat_map(|s| s.fraction.iter().copied().zip(s.owner.iter().copied()))
         .unzip();
     let area = [d[1] * d[2], d[0] * d[2], d[0] * d[1]];
-    let fluxes: Vec<Vec<(u32, usize, f64)>> = (0..grid.counts[2])
+    // A face with a fraction on one side and no owner on the other (more than 2δ outside) means
+    // that φ jumped across the layer: the first such face in grid order is reported.
+    let fluxes: Vec<Result<Vec<(u32, usize, f64)>, [usize; 3]>> = (0..grid.counts[2])
         .into_par_iter()
         .map(|iz| {
             let mut out = Vec::new();
@@ -124,14 +128,23 @@ pub fn voronoi_cells_3d(
                     let b = a + [1, grid.counts[0], layer][k];
                     let face = 0.5 * (fraction[a] + fraction[b]);
                     if owner[a] != owner[b] && face > 0.0 {
+                        if owner[a] == NONE || owner[b] == NONE {
+                            return Err(idx);
+                        }
                         out.push((owner[a], k, -face * area[k]));
                         out.push((owner[b], k, face * area[k]));
                     }
                 }
             }
-            out
+            Ok(out)
         })
         .collect();
+    let fluxes: Vec<Vec<(u32, usize, f64)>> = fluxes
+        .into_iter()
+        .collect::<Result<_, _>>()
+        .map_err(|idx| VolumeError::DistanceJump {
+            point: grid.centre(idx).as_slice().to_vec(),
+        })?;
     let mut out = VoronoiCells {
         volumes: vec![0.0; points.len()],
         boundary: vec![Point::zeros(); points.len()],
