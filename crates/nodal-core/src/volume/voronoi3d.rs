@@ -114,7 +114,7 @@ pub fn voronoi_cells_3d(
     let area = [d[1] * d[2], d[0] * d[2], d[0] * d[1]];
     // A face with a fraction on one side and no owner on the other (more than 2δ outside) means
     // that φ jumped across the layer: the first such face in grid order is reported.
-    let fluxes: Vec<Result<Vec<(u32, usize, f64)>, [usize; 3]>> = (0..grid.counts[2])
+    let fluxes: Vec<Result<Fluxes, [usize; 3]>> = (0..grid.counts[2])
         .into_par_iter()
         .map(|iz| {
             let mut out = Vec::new();
@@ -139,7 +139,7 @@ pub fn voronoi_cells_3d(
             Ok(out)
         })
         .collect();
-    let fluxes: Vec<Vec<(u32, usize, f64)>> = fluxes
+    let fluxes: Vec<Fluxes> = fluxes
         .into_iter()
         .collect::<Result<_, _>>()
         .map_err(|idx| VolumeError::DistanceJump {
@@ -163,6 +163,9 @@ pub fn voronoi_cells_3d(
     }
     Ok(out)
 }
+
+/// The boundary fluxes `(owner, axis, F_f n_f A_f)` of one slab's faces.
+type Fluxes = Vec<(u32, usize, f64)>;
 
 /// Owner of a sub-cell too far outside to matter.
 const NONE: u32 = u32::MAX;
