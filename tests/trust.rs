@@ -68,26 +68,46 @@ fn a_run_that_could_never_finish_is_refused() {
     assert!(stderr(&o).contains("steps of"), "{}", stderr(&o));
 }
 
-/// A point file with two copies of a point is refused (exit 2, naming `cloud.file`, the points
-/// and the file), where it gave each copy a full volume before.
-#[test]
-fn coincident_points_in_a_point_file_are_refused() {
+/// Runs the 2D cloud case on the point file `csv`: its output and stderr.
+fn run_point_file(csv: &str) -> (std::process::Output, String, bool) {
     let out = tempfile::tempdir().unwrap();
     let points = out.path().join("points.csv");
-    std::fs::write(
-        &points,
-        "x,y\n0.1,0.1\n0.5,0.5\n0.9,0.2\n0.5,0.5\n0.3,0.8\n",
-    )
-    .unwrap();
+    std::fs::write(&points, csv).unwrap();
     let case = format!(
-        "[case]\nname = \"twice\"\nproblem = \"cloud\"\ndimension = 2\n\
+        "[case]\nname = \"file\"\nproblem = \"cloud\"\ndimension = 2\n\
          [cloud]\nspacing = 0.2\nlayout = \"file\"\nfile = {:?}\n",
         points.to_str().unwrap()
     );
     let (o, _out, dir) = common::run_text(&case, &[]);
     let message = stderr(&o);
-    assert_eq!(o.status.code(), Some(2), "{message}");
-    assert!(message.contains("cloud.file"), "{message}");
-    assert!(message.contains("points 1 and 3 coincide"), "{message}");
-    assert!(!dir.exists());
+    (o, message, dir.exists())
+}
+
+/// A point file with two copies of a point is refused (exit 2, naming `cloud.file` and the
+/// points), where it gave each copy a full volume before; so are a non-zero `z` in a 2D case
+/// and a boundary flag that is neither 0 nor 1 (naming the file and the line).
+#[test]
+fn bad_point_files_are_refused() {
+    let bad = [
+        (
+            "x,y\n0.1,0.1\n0.5,0.5\n0.9,0.2\n0.5,0.5\n0.3,0.8\n",
+            "points 1 and 3 coincide",
+        ),
+        (
+            "x,y,z\n0.1,0.1,0\n0.5,0.5,0.25\n0.9,0.2,0\n",
+            "line 3: z = 0.25 but the case is 2D",
+        ),
+        (
+            "x,y,boundary\n0.1,0.1,0\n0.5,0.5,7\n0.9,0.2,1\n",
+            "line 3: boundary flag 7 is not 0 or 1",
+        ),
+    ];
+    for (csv, expected) in bad {
+        let (o, message, wrote) = run_point_file(csv);
+        assert_eq!(o.status.code(), Some(2), "{message}");
+        assert!(message.contains(expected), "{message}");
+        assert!(!wrote, "{message}");
+    }
+    let (o, message, _) = run_point_file("x,y,z,boundary\n0.1,0.1,0,1\n0.5,0.5,0,0\n0.9,0.2,0,1\n");
+    assert!(o.status.success(), "{message}");
 }

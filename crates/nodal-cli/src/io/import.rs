@@ -43,11 +43,12 @@ pub fn read_points<const D: usize>(path: &Path) -> Result<Imported<D>, InputErro
     Ok(imported)
 }
 
-fn kind(flag: f64) -> NodeKind {
-    if flag != 0.0 {
-        NodeKind::Boundary
-    } else {
-        NodeKind::Interior
+/// The node kind of a `boundary` flag: 0 interior, 1 boundary, anything else `None`.
+fn kind(flag: f64) -> Option<NodeKind> {
+    match flag {
+        0.0 => Some(NodeKind::Interior),
+        1.0 => Some(NodeKind::Boundary),
+        _ => None,
     }
 }
 
@@ -61,6 +62,7 @@ fn read_csv<const D: usize>(path: &Path) -> Result<Imported<D>, InputError> {
         .map_err(|e| InputError::file(path, format!("cannot read: {e}")))?;
     let mut columns: Vec<usize> = (0..D).collect();
     let mut boundary_column = None;
+    let mut z_column = None;
     let mut points = Vec::new();
     let mut kinds = Vec::new();
     for (row, record) in reader.records().enumerate() {
@@ -84,6 +86,7 @@ fn read_csv<const D: usize>(path: &Path) -> Result<Imported<D>, InputError> {
                 })
                 .collect::<Result<_, _>>()?;
             boundary_column = find("boundary");
+            z_column = if D == 2 { find("z") } else { None };
             continue;
         }
         let number = |c: usize, what: &str| -> Result<f64, InputError> {
@@ -108,9 +111,24 @@ fn read_csv<const D: usize>(path: &Path) -> Result<Imported<D>, InputError> {
         for (a, &c) in columns.iter().enumerate() {
             p[a] = number(c, ["x", "y", "z"][a])?;
         }
+        if let Some(c) = z_column {
+            let z = number(c, "z")?;
+            if z != 0.0 {
+                return Err(InputError::file(
+                    path,
+                    format!("line {line}: z = {z} but the case is 2D"),
+                ));
+            }
+        }
         points.push(p);
         if let Some(c) = boundary_column {
-            kinds.push(kind(number(c, "boundary")?));
+            let flag = number(c, "boundary")?;
+            kinds.push(kind(flag).ok_or_else(|| {
+                InputError::file(
+                    path,
+                    format!("line {line}: boundary flag {flag} is not 0 or 1"),
+                )
+            })?);
         }
     }
     Ok((points, boundary_column.map(|_| kinds)))
@@ -158,7 +176,20 @@ fn read_vtk<const D: usize>(path: &Path) -> Result<Imported<D>, InputError> {
         _ => None,
     });
     let kinds = match kinds {
-        Some(flags) if flags.len() == points.len() => Some(flags.into_iter().map(kind).collect()),
+        Some(flags) if flags.len() == points.len() => Some(
+            flags
+                .iter()
+                .enumerate()
+                .map(|(i, &flag)| {
+                    kind(flag).ok_or_else(|| {
+                        InputError::file(
+                            path,
+                            format!("point {i}: boundary flag {flag} is not 0 or 1"),
+                        )
+                    })
+                })
+                .collect::<Result<_, _>>()?,
+        ),
         Some(flags) => {
             return Err(InputError::file(
                 path,
