@@ -111,3 +111,35 @@ fn bad_point_files_are_refused() {
     let (o, message, _) = run_point_file("x,y,z,boundary\n0.1,0.1,0,1\n0.5,0.5,0,0\n0.9,0.2,0,1\n");
     assert!(o.status.success(), "{message}");
 }
+
+/// A folder locked by a running nodal is refused at once (exit 2, naming the process) and left
+/// as it was; a lock left by a process that no longer runs is taken over, and a finished run
+/// leaves no lock.
+#[test]
+fn a_locked_output_folder_is_refused_and_a_stale_lock_taken_over() {
+    let out = tempfile::tempdir().unwrap();
+    let dir = out.path().join("o");
+    std::fs::create_dir_all(&dir).unwrap();
+    let lock = dir.join(".nodal.lock");
+    let run = || {
+        common::nodal(&[
+            "run",
+            "cases/cloud_square.toml",
+            "--out",
+            dir.to_str().unwrap(),
+            "-q",
+        ])
+    };
+    let holder = std::process::id().to_string();
+    std::fs::write(&lock, &holder).unwrap();
+    let o = run();
+    let message = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{message}");
+    assert!(message.contains(&format!("process {holder}")), "{message}");
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1, "wrote beside the lock");
+    std::fs::write(&lock, "4194303").unwrap();
+    let o = run();
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(dir.join("summary.json").exists());
+    assert!(!lock.exists(), "the lock stayed");
+}

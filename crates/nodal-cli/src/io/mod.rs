@@ -4,6 +4,7 @@
 pub mod atomic;
 pub mod finite;
 pub mod import;
+pub mod lock;
 pub mod plot;
 pub mod resolved;
 pub mod series;

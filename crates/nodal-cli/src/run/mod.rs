@@ -17,6 +17,7 @@ use nodal_core::volume::{Dim, VoronoiCellsIn};
 use crate::case::ProblemSettings;
 use crate::case::{load_case, CaseFile, Override, Settings};
 use crate::error::InputError;
+use crate::io::lock::OutputLock;
 use crate::io::summary::{Metrics, Study, Summary};
 use crate::progress::{Progress, Verbosity};
 
@@ -157,6 +158,7 @@ where
     if !options.write {
         return Ok(prepared.check(&job));
     }
+    let _lock = OutputLock::acquire(&settings.output)?;
     match &settings.problem {
         ProblemSettings::Dynamics(dynamics) => dynamics::run(&job, dynamics, prepared),
         _ => statics::run(&job, &prepared),

@@ -13,6 +13,7 @@ use crate::case::schema::StudySection;
 use crate::case::{load_study_run, CaseFile, Override, ProblemSettings, Settings};
 use crate::error::{exit_status, InputError};
 use crate::io::atomic::write_atomic;
+use crate::io::lock::OutputLock;
 use crate::io::summary::Metrics;
 use crate::io::table::write_table;
 use crate::progress::Progress;
@@ -150,6 +151,10 @@ fn run_study(
             Ok((run_case, settings))
         })
         .collect::<Result<Vec<_>, InputError>>()?;
+    let _lock = options
+        .write
+        .then(|| OutputLock::acquire(&directory))
+        .transpose()?;
     let mut rows = Vec::with_capacity(runs.len());
     let mut first = None;
     let progress = Progress::new(0, options.verbosity);
