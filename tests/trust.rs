@@ -136,7 +136,11 @@ fn a_locked_output_folder_is_refused_and_a_stale_lock_taken_over() {
     let message = stderr(&o);
     assert_eq!(o.status.code(), Some(2), "{message}");
     assert!(message.contains(&format!("process {holder}")), "{message}");
-    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1, "wrote beside the lock");
+    assert_eq!(
+        std::fs::read_dir(&dir).unwrap().count(),
+        1,
+        "wrote beside the lock"
+    );
     std::fs::write(&lock, "4194303").unwrap();
     let o = run();
     assert!(o.status.success(), "{}", stderr(&o));

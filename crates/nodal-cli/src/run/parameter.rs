@@ -259,6 +259,7 @@ fn held(settings: &Settings, metrics: &Metrics) -> bool {
     get("min_spacing_ratio").is_some_and(|r| r >= HELD_MIN_SPACING_RATIO)
         && get("energy_drift_rel").is_some_and(|d| d <= HELD_ENERGY_DRIFT)
         && get("geometry_mismatch_max").is_none_or(|m| m <= nodal_dynamics::GEOMETRY_MISMATCH_LIMIT)
+        && get("stencil_inverted").is_none()
 }
 
 /// The columns of `study.csv` besides the value: what says whether a run held.

@@ -246,8 +246,16 @@ fn metrics<const D: usize>(report: &Report<D>) -> Metrics {
     metrics.insert("time_step_mean".into(), report.time / steps);
     metrics.insert("wave_speed".into(), report.wave_speed);
     metrics.insert("min_spacing_ratio".into(), report.min_spacing_ratio);
-    if let Some(m) = report.geometry_mismatch_max {
-        metrics.insert("geometry_mismatch_max".into(), m);
+    // An inverted stencil makes the mismatch infinite, which no JSON number holds: it is said
+    // as `stencil_inverted = 1` instead.
+    match report.geometry_mismatch_max {
+        Some(m) if m.is_finite() => {
+            metrics.insert("geometry_mismatch_max".into(), m);
+        }
+        Some(_) => {
+            metrics.insert("stencil_inverted".into(), 1.0);
+        }
+        None => {}
     }
     for (name, total) in &report.reactions {
         for (axis, r) in axes.iter().zip(total.iter()) {
