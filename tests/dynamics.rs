@@ -7,7 +7,6 @@
 mod common;
 
 use common::{nodal, read_json, run_case, run_summary, stderr};
-use std::path::Path;
 
 /// The plate's validations (thin-plate period, SPHinXsys) run through the library, on
 /// `nodal_dynamics::reference::OscillatingPlate` (`crates/nodal-dynamics/tests/plate.rs`); this
@@ -380,61 +379,6 @@ fn restarts_bit_for_bit(extra: &[&str]) {
     ] {
         assert_eq!(a["metrics"][key], b["metrics"][key], "metrics.{key}");
     }
-}
-
-/// `--restart` with a later `dynamics.end_time` goes on to it: the frames of the new schedule
-/// after the old end are written after the old ones and listed in the `.pvd`, the checkpoint
-/// and the summary are at the new end, and the last frame is the one of a run made to the new
-/// end at once. An end time before the checkpoint's is refused (exit 2, nothing written).
-#[test]
-fn a_restart_with_a_later_end_time_extends_the_run() {
-    let out = tempfile::tempdir().unwrap();
-    let (whole, cut) = (out.path().join("whole"), out.path().join("cut"));
-    let run = |dir: &Path, extra: &[&str]| {
-        let mut args = vec!["run", "cases/oscillating_plate.toml", "--out"];
-        args.extend([dir.to_str().unwrap(), "-q", "--set", "dynamics.frames=4"]);
-        args.extend(extra);
-        nodal(&args)
-    };
-    let o = run(&whole, &["--set", "dynamics.end_time=0.004"]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let o = run(&cut, &["--set", "dynamics.end_time=0.002"]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let restart = |end: &str| {
-        let end_time = format!("dynamics.end_time={end}");
-        nodal(&[
-            "run",
-            "--restart",
-            cut.to_str().unwrap(),
-            "-q",
-            "--set",
-            &end_time,
-        ])
-    };
-    let o = restart("0.001");
-    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    assert!(stderr(&o).contains("dynamics.end_time"), "{}", stderr(&o));
-    let o = restart("0.004");
-    assert!(o.status.success(), "{}", stderr(&o));
-    // Frames 0–4 of the first run, then frames 3 and 4 of the new schedule (4 over 0.004 s).
-    let pvd = std::fs::read_to_string(cut.join("oscillating_plate.pvd")).unwrap();
-    assert_eq!(pvd.matches("<DataSet").count(), 7, "{pvd}");
-    assert!(pvd.contains("oscillating_plate_0006.vtp"), "{pvd}");
-    let a = std::fs::read(whole.join("oscillating_plate_0004.vtp")).unwrap();
-    let b = std::fs::read(cut.join("oscillating_plate_0006.vtp")).unwrap();
-    assert!(
-        a == b,
-        "the last frame differs from the uninterrupted run's"
-    );
-    let (a, b) = (
-        read_json(&whole.join("checkpoint.json")),
-        read_json(&cut.join("checkpoint.json")),
-    );
-    assert_eq!(a["time"], b["time"]);
-    assert_eq!(
-        read_json(&whole.join("summary.json"))["metrics"]["steps"],
-        read_json(&cut.join("summary.json"))["metrics"]["steps"]
-    );
 }
 
 /// A checkpoint without the viscous forces (an older nodal's, or a run that had no viscosity)

@@ -1,9 +1,12 @@
 //! A run that can be trusted (issue 15): a result that is not finite is never reported as a
-//! success, and a run that could never finish is refused before it starts.
+//! success, a run that could never finish is refused before it starts, bad point files are
+//! refused, one run at a time writes a folder, and a restart can extend a run.
 
 mod common;
 
-use common::{run_case, stderr};
+use std::path::Path;
+
+use common::{nodal, read_json, run_case, stderr};
 
 /// Sources and parameters whose solution is not finite stop the run with exit 1 and say which
 /// field is not finite; no summary is written.
@@ -146,4 +149,59 @@ fn a_locked_output_folder_is_refused_and_a_stale_lock_taken_over() {
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(dir.join("summary.json").exists());
     assert!(!lock.exists(), "the lock stayed");
+}
+
+/// `--restart` with a later `dynamics.end_time` goes on to it: the frames of the new schedule
+/// after the old end are written after the old ones and listed in the `.pvd`, the checkpoint
+/// and the summary are at the new end, and the last frame is the one of a run made to the new
+/// end at once. An end time before the checkpoint's is refused (exit 2, nothing written).
+#[test]
+fn a_restart_with_a_later_end_time_extends_the_run() {
+    let out = tempfile::tempdir().unwrap();
+    let (whole, cut) = (out.path().join("whole"), out.path().join("cut"));
+    let run = |dir: &Path, extra: &[&str]| {
+        let mut args = vec!["run", "cases/oscillating_plate.toml", "--out"];
+        args.extend([dir.to_str().unwrap(), "-q", "--set", "dynamics.frames=4"]);
+        args.extend(extra);
+        nodal(&args)
+    };
+    let o = run(&whole, &["--set", "dynamics.end_time=0.004"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = run(&cut, &["--set", "dynamics.end_time=0.002"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let restart = |end: &str| {
+        let end_time = format!("dynamics.end_time={end}");
+        nodal(&[
+            "run",
+            "--restart",
+            cut.to_str().unwrap(),
+            "-q",
+            "--set",
+            &end_time,
+        ])
+    };
+    let o = restart("0.001");
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("dynamics.end_time"), "{}", stderr(&o));
+    let o = restart("0.004");
+    assert!(o.status.success(), "{}", stderr(&o));
+    // Frames 0–4 of the first run, then frames 3 and 4 of the new schedule (4 over 0.004 s).
+    let pvd = std::fs::read_to_string(cut.join("oscillating_plate.pvd")).unwrap();
+    assert_eq!(pvd.matches("<DataSet").count(), 7, "{pvd}");
+    assert!(pvd.contains("oscillating_plate_0006.vtp"), "{pvd}");
+    let a = std::fs::read(whole.join("oscillating_plate_0004.vtp")).unwrap();
+    let b = std::fs::read(cut.join("oscillating_plate_0006.vtp")).unwrap();
+    assert!(
+        a == b,
+        "the last frame differs from the uninterrupted run's"
+    );
+    let (a, b) = (
+        read_json(&whole.join("checkpoint.json")),
+        read_json(&cut.join("checkpoint.json")),
+    );
+    assert_eq!(a["time"], b["time"]);
+    assert_eq!(
+        read_json(&whole.join("summary.json"))["metrics"]["steps"],
+        read_json(&cut.join("summary.json"))["metrics"]["steps"]
+    );
 }

@@ -2,7 +2,6 @@
 //! plot, point-cloud import.
 
 pub mod atomic;
-pub mod finite;
 pub mod import;
 pub mod lock;
 pub mod plot;

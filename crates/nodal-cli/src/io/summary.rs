@@ -6,7 +6,6 @@ use std::path::Path;
 use serde::Serialize;
 
 use super::atomic::write_atomic;
-use super::finite::first_non_finite;
 
 /// Named numbers, sorted by name.
 pub type Metrics = BTreeMap<String, f64>;
@@ -20,6 +19,14 @@ pub struct Study {
     /// `<metric>: [value per run]` and `rate_<metric>: slope`.
     #[serde(flatten)]
     pub columns: BTreeMap<String, serde_json::Value>,
+}
+
+/// The first metric that is not finite, said as "metric `error_max_rel` is NaN".
+pub fn first_non_finite_metric(metrics: &Metrics) -> Option<String> {
+    metrics
+        .iter()
+        .find(|(_, v)| !v.is_finite())
+        .map(|(name, v)| format!("metric `{name}` is {v}"))
 }
 
 /// The content of `summary.json`.
@@ -59,7 +66,7 @@ impl Summary {
     /// # Errors
     /// A metric that is not finite (nothing is written), or the write's.
     pub fn write(&self, path: &Path) -> anyhow::Result<()> {
-        if let Some(what) = first_non_finite(&[], &self.metrics) {
+        if let Some(what) = first_non_finite_metric(&self.metrics) {
             anyhow::bail!("{}: not written: {what}", path.display());
         }
         let text = serde_json::to_string_pretty(self)?;

@@ -9,8 +9,6 @@ use vtkio::model::{
 };
 
 use super::atomic::write_atomic;
-use super::finite::first_non_finite;
-use super::summary::Metrics;
 
 /// Values of a point-data array.
 #[derive(Clone, Debug, PartialEq)]
@@ -21,6 +19,22 @@ pub enum Values {
     U32(Vec<u32>),
     /// Flags (0 or 1).
     U8(Vec<u8>),
+}
+
+/// The first value of `fields` (node-major) that is not finite, said as "field `u` is NaN at
+/// node 17"; `None` if all are finite.
+pub fn first_non_finite_field(fields: &[Field]) -> Option<String> {
+    fields.iter().find_map(|field| {
+        let Values::F64(values) = &field.values else {
+            return None;
+        };
+        let k = values.iter().position(|v| !v.is_finite())?;
+        let node = k / field.components.max(1) as usize;
+        Some(format!(
+            "field `{}` is {} at node {node}",
+            field.name, values[k]
+        ))
+    })
 }
 
 /// A named point-data array.
@@ -150,7 +164,7 @@ pub fn write_frame(
             k / 3
         );
     }
-    if let Some(what) = first_non_finite(&fields, &Metrics::new()) {
+    if let Some(what) = first_non_finite_field(&fields) {
         anyhow::bail!("{}: not written: {what}", path.display());
     }
     let bytes = encode_frame(title, xyz, fields)

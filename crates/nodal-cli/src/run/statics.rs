@@ -13,12 +13,11 @@ use nodal_core::kernel::Kernel;
 use super::prepare::{select_regions, Geometry, Prepared};
 use super::{lap, Job, Outcome};
 use crate::case::ProblemSettings;
-use crate::io::finite::first_non_finite;
 use crate::io::plot::write_convergence_png;
 use crate::io::resolved::write_resolved_case;
 use crate::io::series::Series;
-use crate::io::summary::{Metrics, Study};
-use crate::io::vtk::{coordinates, write_frame, Field};
+use crate::io::summary::{first_non_finite_metric, Metrics, Study};
+use crate::io::vtk::{coordinates, first_non_finite_field, write_frame, Field};
 use crate::problems::adaptation::AdaptedCloud;
 use crate::problems::statics::StaticRun;
 use crate::problems::{adaptation, cloud, diffusion, elasticity, operators, Evaluation, RunCloud};
@@ -85,16 +84,7 @@ where
         let pairs = evaluation.pairs;
         let (metrics, fields) =
             with_run_figures(evaluation, adapted.as_ref(), cloud, regions, domain_measure);
-        if let Some(what) = first_non_finite(&fields, &metrics) {
-            anyhow::bail!(
-                "run {}/{runs} ({}): the result is not finite: {what}; nothing of this run was \
-                 written. An expression may divide by zero or overflow (a source, a condition, \
-                 an exact solution), or a parameter may be out of the floating-point range (a \
-                 modulus or a conductivity near 1e308)",
-                k + 1,
-                settings.problem.name()
-            );
-        }
+        check_finite(&fields, &metrics, &format!("run {}/{runs}", k + 1))?;
         progress.advance();
         progress.advance();
         let mut clock = Instant::now();
@@ -111,13 +101,12 @@ where
         progress.advance();
         lap(&mut timings, "output", &mut clock);
         progress.advance();
-        progress.info(&format!(
-            "run {}/{runs}: h = {}: {} nodes, {:.1} neighbours per node ({:.2} s)",
-            k + 1,
-            cloud.spacing,
-            cloud.len(),
-            pairs as f64 / cloud.len() as f64,
-            run_start.elapsed().as_secs_f64()
+        let seconds = run_start.elapsed().as_secs_f64();
+        progress.info(&run_line(
+            &format!("run {}/{runs}", k + 1),
+            cloud,
+            pairs,
+            seconds,
         ));
         run_metrics.push(metrics);
     }
@@ -282,4 +271,32 @@ fn with_run_figures<const D: usize>(
         fields.push(Field::flag(&format!("region_{name}"), flags.clone()));
     }
     (metrics, fields)
+}
+
+/// Stops `run` (exit 1) when a field or a metric of its result is not finite, naming it.
+fn check_finite(fields: &[Field], metrics: &Metrics, run: &str) -> anyhow::Result<()> {
+    match first_non_finite_field(fields).or_else(|| first_non_finite_metric(metrics)) {
+        None => Ok(()),
+        Some(what) => anyhow::bail!(
+            "{run}: the result is not finite: {what}; nothing of this run was written. An \
+             expression may divide by zero or overflow (a source, a condition, an exact \
+             solution), or a parameter may be out of the floating-point range (a modulus or a \
+             conductivity near 1e308)"
+        ),
+    }
+}
+
+/// The progress line of a finished run: its spacing, nodes, neighbours per node and seconds.
+fn run_line<const D: usize>(
+    run: &str,
+    cloud: &PointCloud<D>,
+    pairs: usize,
+    seconds: f64,
+) -> String {
+    let per_node = pairs as f64 / cloud.len() as f64;
+    format!(
+        "{run}: h = {}: {} nodes, {per_node:.1} neighbours per node ({seconds:.2} s)",
+        cloud.spacing,
+        cloud.len()
+    )
 }

@@ -81,19 +81,7 @@ where
         ticks: 0,
     };
     let mut run = if input.restart {
-        let saved = Checkpoint::read(directory)?;
-        if saved.dimension != D || saved.positions.len() != D * input.on.cloud.len() {
-            return Err(InputError::file(
-                &directory.join(CHECKPOINT),
-                format!(
-                    "holds {} particles in {}D; the case has {} in {D}D",
-                    saved.positions.len() / saved.dimension.max(1),
-                    saved.dimension,
-                    input.on.cloud.len()
-                ),
-            )
-            .into());
-        }
+        let saved = read_checkpoint::<D>(directory, input.on.cloud.len())?;
         if problem.artificial_viscosity.is_some() && !saved.has_viscous_forces() {
             progress.warn(&format!(
                 "{} holds no artificial-viscosity forces (its run had no \
@@ -188,6 +176,23 @@ fn interrupted<const D: usize>(files: &mut Files<'_, D>, run: &Run<D>) -> anyhow
         }
         .into(),
     }
+}
+
+/// The checkpoint in `directory`, refused (exit 2) unless it holds `nodes` particles in `D`D.
+fn read_checkpoint<const D: usize>(directory: &Path, nodes: usize) -> anyhow::Result<Checkpoint> {
+    let saved = Checkpoint::read(directory)?;
+    if saved.dimension != D || saved.positions.len() != D * nodes {
+        return Err(InputError::file(
+            &directory.join(CHECKPOINT),
+            format!(
+                "holds {} particles in {}D; the case has {nodes} in {D}D",
+                saved.positions.len() / saved.dimension.max(1),
+                saved.dimension,
+            ),
+        )
+        .into());
+    }
+    Ok(saved)
 }
 
 /// Says how many steps of which time step `run` needs to reach `end_time`, or refuses it (exit
