@@ -94,15 +94,15 @@ fn bad_point_files_are_refused() {
     let bad = [
         (
             "x,y\n0.1,0.1\n0.5,0.5\n0.9,0.2\n0.5,0.5\n0.3,0.8\n",
-            "points 1 and 3 coincide",
+            "cloud.file: points 1 and 3 coincide",
         ),
         (
             "x,y,z\n0.1,0.1,0\n0.5,0.5,0.25\n0.9,0.2,0\n",
-            "line 3: z = 0.25 but the case is 2D",
+            "points.csv: line 3: z = 0.25 but the case is 2D",
         ),
         (
             "x,y,boundary\n0.1,0.1,0\n0.5,0.5,7\n0.9,0.2,1\n",
-            "line 3: boundary flag 7 is not 0 or 1",
+            "points.csv: line 3: boundary flag 7 is not 0 or 1",
         ),
     ];
     for (csv, expected) in bad {

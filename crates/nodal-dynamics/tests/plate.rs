@@ -59,6 +59,17 @@ struct Recorder {
     stop_after: u64,
 }
 
+impl Recorder {
+    /// A recorder that stops the run after `stop_after` steps.
+    fn until(stop_after: u64) -> Self {
+        Self {
+            frames: Vec::new(),
+            steps: 0,
+            stop_after,
+        }
+    }
+}
+
 impl Observer<2> for Recorder {
     type Error = ();
     fn frame(&mut self, run: &Run<2>, frame: usize) -> Result<(), ()> {
@@ -102,11 +113,7 @@ fn a_run_stopped_and_resumed_equals_the_whole_run() {
     let mut problem = plate.problem(&cloud, end_time);
     problem.schedule.frames = 4;
     let mut whole = problem.start(&cloud, &disc, &kernel).unwrap();
-    let mut all = Recorder {
-        frames: Vec::new(),
-        steps: 0,
-        stop_after: u64::MAX,
-    };
+    let mut all = Recorder::until(u64::MAX);
     assert_eq!(
         whole.run_until(end_time, &mut all).unwrap(),
         Ending::Reached
@@ -117,11 +124,7 @@ fn a_run_stopped_and_resumed_equals_the_whole_run() {
     assert!(all.steps > 20, "{}", all.steps);
 
     let mut first = problem.start(&cloud, &disc, &kernel).unwrap();
-    let mut half = Recorder {
-        frames: Vec::new(),
-        steps: 0,
-        stop_after: all.steps / 2,
-    };
+    let mut half = Recorder::until(all.steps / 2);
     assert_eq!(
         first.run_until(end_time, &mut half).unwrap(),
         Ending::Stopped
@@ -129,11 +132,7 @@ fn a_run_stopped_and_resumed_equals_the_whole_run() {
     let mut second = problem
         .resume(&cloud, &disc, &kernel, saved(&first))
         .unwrap();
-    let mut rest = Recorder {
-        frames: Vec::new(),
-        steps: 0,
-        stop_after: u64::MAX,
-    };
+    let mut rest = Recorder::until(u64::MAX);
     assert_eq!(
         second.run_until(end_time, &mut rest).unwrap(),
         Ending::Reached
@@ -169,18 +168,10 @@ fn a_finished_run_resumed_with_a_later_end_goes_on_to_it() {
     let mut long = plate.problem(&cloud, 2.0 * end_time);
     long.schedule.frames = 4;
     let mut whole = long.start(&cloud, &disc, &kernel).unwrap();
-    let mut all = Recorder {
-        frames: Vec::new(),
-        steps: 0,
-        stop_after: u64::MAX,
-    };
+    let mut all = Recorder::until(u64::MAX);
     whole.run_until(2.0 * end_time, &mut all).unwrap();
     let mut extended = long.resume(&cloud, &disc, &kernel, saved(&first)).unwrap();
-    let mut rest = Recorder {
-        frames: Vec::new(),
-        steps: 0,
-        stop_after: u64::MAX,
-    };
+    let mut rest = Recorder::until(u64::MAX);
     assert_eq!(
         extended.run_until(2.0 * end_time, &mut rest).unwrap(),
         Ending::Reached

@@ -24,8 +24,9 @@ use crate::progress::{Progress, Verbosity};
 /// Default of `--max-nodes`.
 pub const DEFAULT_MAX_NODES: usize = 20_000_000;
 
-/// Default of `--max-steps`: about a day at the rates of docs/performance.md for the smallest
-/// clouds, far beyond any shipped case.
+/// Default of `--max-steps`: the shipped plate (1300 particles) steps about 4 000 times a second
+/// on two cores (83 000 steps in 21 s, README), so this is about three days of it; the longest
+/// shipped case takes about 1e5 steps.
 pub const DEFAULT_MAX_STEPS: u64 = 1_000_000_000;
 
 /// What to run and how.
