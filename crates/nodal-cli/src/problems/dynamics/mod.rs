@@ -13,7 +13,6 @@ pub use output::PROGRESS_TICKS;
 use std::path::Path;
 use std::time::Instant;
 
-use anyhow::Context;
 use nodal_core::discretise::{discretise, BoundaryChoice};
 use nodal_core::volume::{Dim, VoronoiCellsIn};
 use nodal_dynamics::{Ending, Report, Run, RunError};
@@ -40,7 +39,8 @@ pub struct Input<'a, const D: usize> {
     pub max_steps: u64,
 }
 
-/// Runs the case from `input`, writing into `directory` (created here), or continues it from
+/// Runs the case from `input`, writing into `directory` (created with the run's output lock,
+/// [`OutputLock`](crate::io::lock::OutputLock)), or continues it from
 /// the checkpoint in `directory`.
 pub fn run<const D: usize>(
     input: &Input<'_, D>,
@@ -102,8 +102,6 @@ where
             .start(input.on.cloud, &disc, input.on.kernel)
             .map_err(setup_error)?;
         announce_steps(&run, dynamics.end_time, input.max_steps, progress)?;
-        std::fs::create_dir_all(directory)
-            .with_context(|| format!("cannot create {}", directory.display()))?;
         write_resolved_case(input.case, directory)?;
         run
     };
