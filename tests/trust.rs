@@ -205,3 +205,110 @@ fn a_restart_with_a_later_end_time_extends_the_run() {
         read_json(&cut.join("summary.json"))["metrics"]["steps"]
     );
 }
+
+/// Spawns `nodal run cases/oscillating_plate.toml` into `dir` with `sets`.
+#[cfg(unix)]
+fn spawn_plate(dir: &Path, sets: &[&str]) -> std::process::Child {
+    std::process::Command::new(env!("CARGO_BIN_EXE_nodal"))
+        .args(["run", "cases/oscillating_plate.toml", "-q", "--out"])
+        .arg(dir)
+        .args(sets)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap()
+}
+
+/// The step of `dir/checkpoint.json` once it exists.
+#[cfg(unix)]
+fn checkpoint_step(dir: &Path) -> Option<u64> {
+    let text = std::fs::read_to_string(dir.join("checkpoint.json")).ok()?;
+    let json: serde_json::Value = serde_json::from_str(&text).ok()?;
+    json["step"].as_u64()
+}
+
+#[cfg(unix)]
+fn signal(child: &std::process::Child, name: &str) {
+    let status = std::process::Command::new("kill")
+        .args([name, &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+}
+
+/// SIGTERM (what `timeout` and batch schedulers send) stops a dynamics run as Ctrl-C does: the
+/// step finishes, a frame and a checkpoint are written, exit status 130.
+#[cfg(unix)]
+#[test]
+fn sigterm_saves_a_checkpoint_like_ctrl_c() {
+    let out = tempfile::tempdir().unwrap();
+    let dir = out.path().join("o");
+    let child = spawn_plate(&dir, &["--set", "dynamics.end_time=0.05"]);
+    while checkpoint_step(&dir).is_none() {
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    signal(&child, "-TERM");
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--restart"), "{}", stderr(&o));
+    assert!(checkpoint_step(&dir).unwrap() > 0);
+    assert!(!dir.join("summary.json").exists());
+}
+
+/// `dynamics.checkpoint_every` writes checkpoints between the frames: a run killed (SIGKILL,
+/// nothing saved on the way out) between two frames goes on from the last one, and ends as the
+/// uninterrupted run does, bit for bit. A bad interval is refused, naming the key.
+#[cfg(unix)]
+#[test]
+fn checkpoints_between_frames_survive_a_kill() {
+    let out = tempfile::tempdir().unwrap();
+    let (whole, cut) = (out.path().join("whole"), out.path().join("cut"));
+    let sets = [
+        "--set",
+        "dynamics.end_time=0.02",
+        "--set",
+        "dynamics.frames=1",
+        "--set",
+        "dynamics.checkpoint_every=20",
+    ];
+    let mut args = vec!["run", "cases/oscillating_plate.toml", "-q", "--out"];
+    args.push(whole.to_str().unwrap());
+    args.extend(sets);
+    let o = nodal(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+
+    let mut child = spawn_plate(&cut, &sets);
+    while checkpoint_step(&cut).is_none_or(|step| step < 40) {
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!(!cut.join("summary.json").exists(), "the run ended first");
+    let saved = checkpoint_step(&cut).unwrap();
+    assert_eq!(saved % 20, 0, "checkpoint at step {saved}");
+
+    let o = nodal(&["run", "--restart", cut.to_str().unwrap(), "-q"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for file in [
+        "oscillating_plate.pvd",
+        "oscillating_plate_0001.vtp",
+        "energy.csv",
+        "probes.csv",
+    ] {
+        let a = std::fs::read(whole.join(file)).unwrap();
+        let b = std::fs::read(cut.join(file)).unwrap();
+        assert!(a == b, "{file} differs after the restart");
+    }
+
+    for bad in ["0", "-3", "\"ten minutes\"", "\"10 days\"", "1.5"] {
+        let set = format!("dynamics.checkpoint_every={bad}");
+        let (o, _out, dir) = run_case("cases/oscillating_plate.toml", &["--set", &set]);
+        assert_eq!(o.status.code(), Some(2), "{bad}: {}", stderr(&o));
+        assert!(
+            stderr(&o).contains("dynamics.checkpoint_every"),
+            "{bad}: {}",
+            stderr(&o)
+        );
+        assert!(!dir.exists(), "{bad}: wrote {}", dir.display());
+    }
+}

@@ -21,8 +21,8 @@ Examples:
 Results go to output.directory (default out/<case.name>): <name>.pvd (open it in ParaView),
 one .vtp frame per run (dynamics: per output time, with energy.csv, probes.csv and
 checkpoint.json), summary.json and case.resolved.toml. Exit status: 0 success,
-2 bad input (the message names the key or file), 130 interrupted by Ctrl-C (a dynamics run
-saves a frame and a checkpoint first), 1 any other failure.
+2 bad input (the message names the key or file), 130 interrupted by Ctrl-C or SIGTERM (a
+dynamics run saves a frame and a checkpoint first), 1 any other failure.
 Every key is documented in docs/case-format.md.";
 
 /// Meshless discretisation with nodal integration: TOML cases in, VTK series and summary.json out.
@@ -77,9 +77,9 @@ pub struct CaseArgs {
     /// The case file (TOML); with --restart, DIR/case.resolved.toml.
     #[arg(value_name = "CASE.toml", required_unless_present = "restart")]
     pub case: Option<PathBuf>,
-    /// Continue the dynamics run saved in DIR (its checkpoint.json, written with every frame
-    /// and on Ctrl-C); the output goes on in DIR. Overrides still apply (e.g. a later
-    /// dynamics.end_time).
+    /// Continue the dynamics run saved in DIR (its checkpoint.json, written with every frame,
+    /// every dynamics.checkpoint_every and on Ctrl-C or SIGTERM); the output goes on in DIR.
+    /// Overrides still apply (e.g. a later dynamics.end_time).
     #[arg(long, value_name = "DIR", conflicts_with_all = ["case", "out"])]
     pub restart: Option<PathBuf>,
     /// Override a key by its dotted path; the value is TOML, or a plain string

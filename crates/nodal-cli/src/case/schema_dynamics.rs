@@ -59,6 +59,10 @@ pub struct DynamicsSection {
     /// Frames written over the run, besides the initial one.
     #[serde(default = "default_frames")]
     pub frames: i64,
+    /// Checkpoints between frames: a step count (an integer) or a wall-clock interval (a
+    /// string such as `"10 min"`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub checkpoint_every: Option<toml::Value>,
     /// Initial velocity.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub initial_velocity: Option<InitialVelocitySpec>,

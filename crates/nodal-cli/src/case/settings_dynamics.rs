@@ -40,6 +40,52 @@ pub struct ProbeSettings {
     pub component: usize,
 }
 
+/// `dynamics.checkpoint_every`: how often a checkpoint is written between the frames.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum CheckpointEvery {
+    /// Every this many steps.
+    Steps(u64),
+    /// Every this many seconds of wall-clock time.
+    Seconds(f64),
+}
+
+impl CheckpointEvery {
+    const KEY: &'static str = "dynamics.checkpoint_every";
+
+    /// A positive integer (steps) or a string `"<number> s|min|h"` (wall-clock time).
+    fn from_value(value: &toml::Value) -> Result<Self, InputError> {
+        let refuse = |got: String| {
+            InputError::key(
+                Self::KEY,
+                format!(
+                    "must be a number of steps (a positive integer such as 1000) or a wall-clock \
+                     interval (a string such as \"30 s\", \"10 min\" or \"2 h\"), got {got}"
+                ),
+            )
+        };
+        match value {
+            toml::Value::Integer(n) if *n >= 1 => Ok(Self::Steps(*n as u64)),
+            toml::Value::String(text) => {
+                let (number, unit) = text
+                    .trim()
+                    .split_once(char::is_whitespace)
+                    .ok_or_else(|| refuse(format!("{text:?}")))?;
+                let scale = match unit.trim() {
+                    "s" => 1.0,
+                    "min" => 60.0,
+                    "h" => 3600.0,
+                    _ => return Err(refuse(format!("{text:?}"))),
+                };
+                match number.parse::<f64>() {
+                    Ok(x) if x.is_finite() && x > 0.0 => Ok(Self::Seconds(x * scale)),
+                    _ => Err(refuse(format!("{text:?}"))),
+                }
+            }
+            other => Err(refuse(other.to_string())),
+        }
+    }
+}
+
 /// `dynamics.bounds`: the least and the largest coordinate on every axis.
 pub type Bounds = (Vec<f64>, Vec<f64>);
 
@@ -71,6 +117,8 @@ pub struct DynamicsSettings {
     pub bounds: Option<Bounds>,
     /// `dynamics.frames`.
     pub frames: usize,
+    /// `dynamics.checkpoint_every`.
+    pub checkpoint_every: Option<CheckpointEvery>,
     /// `dynamics.contact`: distance over `h`, stiffness over `E h^{d−2}`.
     pub contact: Option<(f64, f64)>,
     /// `[dynamics.initial_velocity]`.
@@ -160,6 +208,11 @@ impl DynamicsSettings {
             },
             bounds: bounds(s, dimension)?,
             frames,
+            checkpoint_every: s
+                .checkpoint_every
+                .as_ref()
+                .map(CheckpointEvery::from_value)
+                .transpose()?,
             contact: s
                 .contact
                 .as_ref()

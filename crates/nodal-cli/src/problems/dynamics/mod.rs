@@ -3,6 +3,7 @@
 //! it (frames, checkpoints, tables) and turns its [`Report`] into the metrics of
 //! `summary.json`.
 
+mod cadence;
 mod checkpoint;
 mod output;
 mod problem;
@@ -25,6 +26,7 @@ use crate::io::resolved::write_resolved_case;
 use crate::io::series::Series;
 use crate::io::summary::Metrics;
 use crate::progress::Progress;
+use cadence::Cadence;
 use output::{install_interrupt_handler, Files};
 
 /// What a dynamics run starts from: the reference cloud and how to discretise it.
@@ -79,6 +81,7 @@ where
         seconds: 0.0,
         progress,
         ticks: 0,
+        cadence: Cadence::new(dynamics.checkpoint_every),
     };
     let mut run = if input.restart {
         let saved = read_checkpoint::<D>(directory, input.on.cloud.len())?;
@@ -108,6 +111,7 @@ where
     timings.push(("setup".into(), start.elapsed().as_secs_f64()));
     install_interrupt_handler(progress);
     let first_step = run.simulation.state.step;
+    files.cadence.begin(first_step);
     let stepping = Instant::now();
     let ending = run.run_until(dynamics.end_time, &mut files);
     let stepping_seconds = stepping.elapsed().as_secs_f64() - files.seconds;
@@ -152,7 +156,7 @@ where
     })
 }
 
-/// After Ctrl-C: a frame of the step reached, the checkpoint and the tables, and the error
+/// After Ctrl-C or SIGTERM: a frame of the step reached, the checkpoint and the tables, and the error
 /// that says how to continue (or why saving failed).
 fn interrupted<const D: usize>(files: &mut Files<'_, D>, run: &Run<D>) -> anyhow::Error {
     let state = &run.simulation.state;

@@ -1,6 +1,7 @@
 //! What a dynamics run writes: [`Files`], the [`Observer`] that writes a VTK frame and
-//! `checkpoint.json` for every scheduled frame, advances the progress bar and stops on Ctrl-C,
-//! and the tables `energy.csv`, `probes.csv`, `reactions.csv`.
+//! `checkpoint.json` for every scheduled frame (and a checkpoint with the tables every
+//! `dynamics.checkpoint_every`), advances the progress bar and stops on Ctrl-C or SIGTERM, and
+//! the tables `energy.csv`, `probes.csv`, `reactions.csv`.
 
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -14,6 +15,7 @@ use nodal_dynamics::run::{energy_header, probe_header, reaction_header};
 use nodal_dynamics::stress::{cauchy_stresses, jacobians, von_mises};
 use nodal_dynamics::{Control, Observer, Run};
 
+use super::cadence::Cadence;
 use super::checkpoint::Checkpoint;
 use crate::io::series::Series;
 use crate::io::table::write_table;
@@ -23,15 +25,18 @@ use crate::progress::Progress;
 /// Ticks of the progress bar over the simulated time.
 pub const PROGRESS_TICKS: u64 = 200;
 
-/// Set by Ctrl-C: the run finishes its step, writes a frame and a checkpoint, and stops.
+/// Set by Ctrl-C (SIGINT), SIGTERM or SIGHUP: the run finishes its step, writes a frame and a
+/// checkpoint, and stops.
 static INTERRUPTED: AtomicBool = AtomicBool::new(false);
 
-/// Installs the Ctrl-C handler once per process.
+/// Installs the handler of SIGINT, SIGTERM and SIGHUP once per process.
 pub fn install_interrupt_handler(progress: &Progress) {
     static INSTALL: Once = Once::new();
     INSTALL.call_once(|| {
         if let Err(e) = ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::SeqCst)) {
-            progress.warn(&format!("Ctrl-C will not save a checkpoint: {e}"));
+            progress.warn(&format!(
+                "Ctrl-C and SIGTERM will not save a checkpoint: {e}"
+            ));
         }
     });
 }
@@ -56,6 +61,8 @@ pub struct Files<'a, const D: usize> {
     pub progress: &'a Progress,
     /// Ticks shown.
     pub ticks: u64,
+    /// The checkpoints between frames and the wall-time estimate.
+    pub cadence: Cadence,
 }
 
 impl<const D: usize> Files<'_, D> {
@@ -152,14 +159,27 @@ impl<const D: usize> Observer<D> for Files<'_, D> {
     fn frame(&mut self, run: &Run<D>, _frame: usize) -> anyhow::Result<()> {
         let file = self.next_frame_file();
         self.write_frame(run, &file)?;
-        self.write_checkpoint(run, self.series.frames())
+        self.write_checkpoint(run, self.series.frames())?;
+        self.cadence.checkpoint_written(run.simulation.state.step);
+        Ok(())
     }
 
     fn step(&mut self, run: &Run<D>) -> anyhow::Result<Control> {
         if INTERRUPTED.load(Ordering::SeqCst) {
             return Ok(Control::Stop);
         }
-        let fraction = run.simulation.state.time / run.schedule.end_time;
+        let state = &run.simulation.state;
+        if self.cadence.checkpoint_due(state.step) {
+            let clock = Instant::now();
+            self.write_checkpoint(run, self.series.frames())?;
+            self.write_tables(run)?;
+            self.seconds += clock.elapsed().as_secs_f64();
+        }
+        let remaining = (run.schedule.end_time - state.time) / run.simulation.time_step();
+        if let Some(estimate) = self.cadence.estimate(state.step, remaining) {
+            self.progress.info(&estimate);
+        }
+        let fraction = state.time / run.schedule.end_time;
         let tick = (fraction * PROGRESS_TICKS as f64) as u64;
         while self.ticks < tick.min(PROGRESS_TICKS) {
             self.progress.advance();
