@@ -104,6 +104,15 @@ fn bad_point_files_are_refused() {
             "x,y,boundary\n0.1,0.1,0\n0.5,0.5,7\n0.9,0.2,1\n",
             "points.csv: line 3: boundary flag 7 is not 0 or 1",
         ),
+        (
+            "x,y\n0.5,0.5\n",
+            "cloud.file: the 1 point(s) do not span 2D space",
+        ),
+        ("x,y\n0.1,0.1\n0.9,0.2\n", "they lie on a line"),
+        (
+            "x,y\n0,0\n0.2,0.1\n0.4,0.2\n0.8,0.4\n",
+            "they lie on a line",
+        ),
     ];
     for (csv, expected) in bad {
         let (o, message, wrote) = run_point_file(csv);
@@ -113,6 +122,52 @@ fn bad_point_files_are_refused() {
     }
     let (o, message, _) = run_point_file("x,y,z,boundary\n0.1,0.1,0,1\n0.5,0.5,0,0\n0.9,0.2,0,1\n");
     assert!(o.status.success(), "{message}");
+}
+
+/// A cloud too coarse for its domain or for the spacing it declares is bad input naming the
+/// key (it was exit 1 with "Voronoi cells are not certified"), and so is an `--out` that is a
+/// file; nothing is written.
+#[test]
+fn a_cloud_too_coarse_and_an_unusable_out_are_named() {
+    let (o, _out, dir) = run_case(
+        "cases/patch_diffusion_2d.toml",
+        &["--set", "cloud.spacing=0.99"],
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("cloud.spacing: spacing 0.99 leaves fewer than three nodes"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!dir.exists());
+    let out = tempfile::tempdir().unwrap();
+    let corners = out.path().join("corners.csv");
+    std::fs::write(&corners, "x,y,boundary\n0,0,1\n1,0,1\n0,1,1\n1,1,1\n").unwrap();
+    let file = format!("cloud.file={:?}", corners.to_str().unwrap());
+    let (o, _out, dir) = run_case(
+        "cases/patch_diffusion_2d.toml",
+        &["--set", "cloud.layout=\"file\"", "--set", &file],
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("cloud.file: no stencil up to radius"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!dir.exists());
+    let o = nodal(&[
+        "run",
+        "cases/poisson_square.toml",
+        "-q",
+        "--out",
+        corners.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("is a file, not a folder"),
+        "{}",
+        stderr(&o)
+    );
 }
 
 /// A folder locked by a running nodal is refused at once (exit 2, naming the process) and left

@@ -54,7 +54,18 @@ pub fn run_text(case_text: &str, extra: &[&str]) -> (Output, TempDir, PathBuf) {
 }
 
 /// Runs `case` quietly into a temporary folder with `extra` options; its `summary.json`.
+///
+/// A shipped case run as it is (no `extra`) goes to `$NODAL_CASE_OUTPUTS/<case stem>` instead
+/// when that variable is set, and stays there: `.ci/run` reads those frames with VTK and does
+/// not run the case a second time.
 pub fn run_summary(case: &str, extra: &[&str]) -> serde_json::Value {
+    if let (Some(keep), true) = (std::env::var_os("NODAL_CASE_OUTPUTS"), extra.is_empty()) {
+        let stem = Path::new(case).file_stem().unwrap();
+        let dir = Path::new(&keep).join(stem);
+        let o = nodal(&["run", case, "--out", dir.to_str().unwrap(), "-q"]);
+        assert!(o.status.success(), "{case}: {}", stderr(&o));
+        return read_json(&dir.join("summary.json"));
+    }
     let (o, _out, dir) = run_case(case, extra);
     assert!(o.status.success(), "{case}: {}", stderr(&o));
     read_json(&dir.join("summary.json"))

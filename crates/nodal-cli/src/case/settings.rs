@@ -519,7 +519,9 @@ pub fn cloud_error(e: CloudError) -> InputError {
         | CloudError::GradingTooFine { .. }
         | CloudError::GradingUnsupported(_) => "cloud.grading",
         CloudError::UnboundedDomain | CloudError::EmptyDomain { .. } => "domain",
-        CloudError::NonFinitePoint { .. } | CloudError::CoincidentPoints { .. } => "cloud.file",
+        CloudError::NonFinitePoint { .. }
+        | CloudError::CoincidentPoints { .. }
+        | CloudError::Degenerate { .. } => "cloud.file",
         _ => "domain",
     };
     InputError::key(key, e)

@@ -29,6 +29,12 @@ impl OutputLock {
     /// [`InputError`] (exit 2) naming the folder and the process that holds it, or when the
     /// folder cannot be created or the lock written.
     pub fn acquire(directory: &Path) -> Result<Self, InputError> {
+        if directory.exists() && !directory.is_dir() {
+            return Err(InputError::file(
+                directory,
+                "is a file, not a folder: choose another --out (or output.directory)",
+            ));
+        }
         let created = (!directory.exists()).then(|| directory.to_path_buf());
         std::fs::create_dir_all(directory)
             .map_err(|e| InputError::file(directory, format!("cannot create the folder: {e}")))?;

@@ -6,7 +6,7 @@
 use std::path::Path;
 use std::time::Instant;
 
-use nodal_core::adapt::{adapt, AdaptRecord, StopReason};
+use nodal_core::adapt::{adapt, AdaptError, AdaptRecord, StopReason};
 use nodal_core::cloud::{CloudSpec, NodeKind, PointCloud};
 use nodal_core::geometry::Sdf;
 use nodal_core::kernel::Kernel;
@@ -121,6 +121,15 @@ where
                 r.iteration, r.compatibility.l2
             ));
         }
+    })
+    .map_err(|e| match &e {
+        // The case's own cloud, before any move: its faults are the case's.
+        AdaptError::Discretise {
+            iteration: 0,
+            source,
+        } => super::input_fault(source, cloud, lattice.is_some())
+            .map_or_else(|| e.into(), Into::into),
+        _ => anyhow::Error::from(e),
     })?;
     let seconds = start.elapsed().as_secs_f64();
     let last = a.history[a.history.len() - 1].compatibility;

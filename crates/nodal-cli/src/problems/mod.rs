@@ -10,10 +10,13 @@ pub mod operators;
 pub mod statics;
 
 use nodal_core::cloud::{CloudSpec, NodeKind, PointCloud};
+use nodal_core::discretise::{discretise, Discretisation, DiscretisationSpec, DiscretiseError};
 use nodal_core::geometry::Sdf;
 use nodal_core::kernel::Kernel;
 use nodal_core::neighbours::Neighbours;
+use nodal_core::volume::{Dim, VolumeError, VoronoiCellsIn};
 
+use crate::error::InputError;
 use crate::io::summary::Metrics;
 use crate::io::vtk::Field;
 
@@ -30,6 +33,70 @@ pub struct RunCloud<'a, const D: usize> {
     pub domain: &'a dyn Sdf<D>,
     /// The node flags of each region.
     pub region_nodes: &'a [(String, Vec<u8>)],
+}
+
+impl<const D: usize> RunCloud<'_, D> {
+    /// The operators of this cloud by `spec`; a failure its input causes is bad input (exit
+    /// 2, see [`input_fault`]).
+    ///
+    /// # Errors
+    /// Those of [`discretise`].
+    pub fn discretise(&self, spec: &DiscretisationSpec) -> anyhow::Result<Discretisation<D>>
+    where
+        Dim<D>: VoronoiCellsIn<D>,
+    {
+        discretise(self.cloud, self.spec, self.kernel, self.domain, spec)
+            .map_err(|e| discretise_error(e, self.cloud, self.spec.is_some()))
+    }
+}
+
+/// `e` as bad input when the case caused it ([`input_fault`]), else as it is.
+pub fn discretise_error<const D: usize>(
+    e: DiscretiseError,
+    cloud: &PointCloud<D>,
+    generated: bool,
+) -> anyhow::Error {
+    match input_fault(&e, cloud, generated) {
+        Some(input) => input.into(),
+        None => e.into(),
+    }
+}
+
+/// The input key behind a discretisation failure, if the case caused it: Voronoi cells that no
+/// stencil certifies (a cloud too coarse for its domain or very irregular: `cloud.spacing` for
+/// a generated cloud, `cloud.file` for one read from a file), and a signed distance that jumps
+/// (a shape whose coordinates lose precision: `domain`).
+pub fn input_fault<const D: usize>(
+    e: &DiscretiseError,
+    cloud: &PointCloud<D>,
+    generated: bool,
+) -> Option<InputError> {
+    let h = cloud.spacing;
+    match e {
+        DiscretiseError::UncertifiedCells { radius } if generated => Some(InputError::key(
+            "cloud.spacing",
+            format!(
+                "no stencil up to radius {radius:.4} ({:.1} h) certifies the Voronoi cells of \
+                 the cloud of spacing {h}: it is too coarse for its domain (a few nodes across) \
+                 or very irregular; refine it",
+                radius / h
+            ),
+        )),
+        DiscretiseError::UncertifiedCells { radius } => Some(InputError::key(
+            "cloud.file",
+            format!(
+                "no stencil up to radius {radius:.4} ({:.1} × cloud.spacing = {h}) certifies the \
+                 Voronoi cells of its {} points: they are farther apart than cloud.spacing says, \
+                 too few across the domain, or very irregular",
+                radius / h,
+                cloud.len()
+            ),
+        )),
+        DiscretiseError::Volumes(v @ VolumeError::DistanceJump { .. }) => {
+            Some(InputError::key("domain", v))
+        }
+        _ => None,
+    }
 }
 
 /// The arrays every frame carries: `node_id`, `volume`, `neighbour_count`, `boundary` (0/1).

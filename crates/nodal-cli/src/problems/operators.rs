@@ -192,7 +192,8 @@ pub fn evaluate<const D: usize>(
 where
     Dim<D>: VoronoiCellsIn<D>,
 {
-    let d = discretise(cloud, spec, kernel, domain, &settings.spec(search))?;
+    let d = discretise(cloud, spec, kernel, domain, &settings.spec(search))
+        .map_err(|e| super::discretise_error(e, cloud, spec.is_some()))?;
     let mut metrics = discretisation_metrics(cloud, &d);
     interior_metrics(&mut metrics, cloud, &d, domain, kernel.support());
     Ok(Evaluation {

@@ -2,7 +2,7 @@
 //! operators and boundary samples of the case, the condition of each sample from the regions,
 //! expression evaluation at points, the solver options and errors, the solve's figures.
 
-use nodal_core::discretise::{discretise, Discretisation, DiscretisationSpec};
+use nodal_core::discretise::{Discretisation, DiscretisationSpec};
 use nodal_core::expression::Expression;
 use nodal_core::geometry::Shape;
 use nodal_core::volume::{Dim, VoronoiCellsIn};
@@ -172,12 +172,11 @@ where
     ) -> anyhow::Result<(Discretisation<D>, BoundarySamples<D>, Vec<Vec<usize>>)> {
         let RunCloud {
             cloud,
-            spec,
             kernel,
             domain,
             ..
         } = self.on;
-        let d = discretise(cloud, spec, kernel, domain, &self.operators)?;
+        let d = self.on.discretise(&self.operators)?;
         let samples = BoundarySamples::from_core(cloud, &d, kernel, domain, &self.operators)
             .map_err(samples_error)?;
         let assigned = assign_conditions(&samples, conditions, self.regions, cloud.spacing)?;

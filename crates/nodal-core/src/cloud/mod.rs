@@ -111,8 +111,12 @@ pub enum CloudError {
     /// The domain's bounding box is unbounded.
     #[error("the domain is unbounded (its bounding box is infinite); intersect it with a box")]
     UnboundedDomain,
-    /// The spacing is not smaller than the domain.
-    #[error("spacing {spacing} is not smaller than the domain's smallest extent {extent}")]
+    /// The spacing leaves fewer than three nodes across the domain: `h > e/2`, `e` the
+    /// smallest extent of its bounding box.
+    #[error(
+        "spacing {spacing} leaves fewer than three nodes across the domain's smallest extent \
+         {extent} (the spacing must be at most half of it)"
+    )]
     SpacingTooLarge {
         /// Requested `h`.
         spacing: f64,
@@ -138,6 +142,22 @@ pub enum CloudError {
     TooManySites {
         /// Number of lattice sites.
         sites: f64,
+    },
+    /// The points do not span the space: fewer than `D + 1`, or all on one line (a plane in
+    /// 3D), within [`COINCIDENCE_RATIO`] `× h`. No gradient is consistent on such a cloud.
+    #[error(
+        "the {points} point(s) do not span {dimension}D space: they {span}; a cloud needs at \
+         least {} points not all on one line{}",
+        dimension + 1,
+        if *dimension == 3 { " or plane" } else { "" }
+    )]
+    Degenerate {
+        /// The number of points.
+        points: usize,
+        /// The space dimension `D`.
+        dimension: usize,
+        /// Where they are: `"are one point"`, `"lie on a line"` or `"lie on a plane"`.
+        span: &'static str,
     },
     /// Two points coincide (within [`COINCIDENCE_RATIO`] `× h`): each would get a full volume.
     #[error("points {first} and {second} coincide (closer than {COINCIDENCE_RATIO:e} h)")]
@@ -216,7 +236,7 @@ impl CloudSpec {
     }
 }
 
-/// Checks the spec against the domain (bounded, `h` smaller than the smallest extent).
+/// Checks the spec against the domain (bounded, `h` at most half of the smallest extent).
 fn check_domain<const D: usize>(domain: &dyn Sdf<D>, spec: &CloudSpec) -> Result<(), CloudError> {
     spec.validate()?;
     let bbox = domain.bounding_box();
@@ -229,7 +249,7 @@ fn check_domain<const D: usize>(domain: &dyn Sdf<D>, spec: &CloudSpec) -> Result
             spacing: spec.spacing,
         });
     }
-    if spec.spacing >= extent {
+    if spec.spacing > 0.5 * extent {
         return Err(CloudError::SpacingTooLarge {
             spacing: spec.spacing,
             extent,
@@ -310,6 +330,35 @@ pub fn generate<const D: usize>(
     Ok(cloud)
 }
 
+/// Refuses points that do not span `D`-space: the rank of their spread is the number of
+/// principal axes along which the points' standard deviation `√λ_k` (`λ_k` the eigenvalues of
+/// the covariance `C = (1/N) Σ (x − x̄)(x − x̄)ᵀ`) exceeds [`COINCIDENCE_RATIO`] `× h`.
+fn check_span<const D: usize>(points: &[Point<D>], spacing: f64) -> Result<(), CloudError> {
+    let n = points.len() as f64;
+    let mean = points.iter().fold(Point::<D>::zeros(), |s, p| s + p) / n;
+    let covariance = points
+        .iter()
+        .fold(nalgebra::SMatrix::<f64, D, D>::zeros(), |c, p| {
+            let d = p - mean;
+            c + d * d.transpose()
+        })
+        / n;
+    let threshold = (COINCIDENCE_RATIO * spacing).powi(2);
+    let rank = nalgebra::DMatrix::from_column_slice(D, D, covariance.as_slice())
+        .symmetric_eigenvalues()
+        .iter()
+        .filter(|&&l| l > threshold)
+        .count();
+    if points.len() > D && rank == D {
+        return Ok(());
+    }
+    Err(CloudError::Degenerate {
+        points: points.len(),
+        dimension: D,
+        span: ["are one point", "lie on a line", "lie on a plane"][rank.min(D - 1).min(2)],
+    })
+}
+
 impl<const D: usize> PointCloud<D> {
     fn with_kinds(points: Vec<Point<D>>, kind: NodeKind, spacing: f64) -> Self {
         let kinds = vec![kind; points.len()];
@@ -325,7 +374,8 @@ impl<const D: usize> PointCloud<D> {
     ///
     /// # Errors
     /// Non-finite coordinates (naming the node), invalid spacing, no point, two points closer
-    /// than [`COINCIDENCE_RATIO`] `× h` ([`CloudError::CoincidentPoints`]).
+    /// than [`COINCIDENCE_RATIO`] `× h` ([`CloudError::CoincidentPoints`]), points that do not
+    /// span the space ([`CloudError::Degenerate`]).
     pub fn from_points(
         points: Vec<Point<D>>,
         kinds: Option<Vec<NodeKind>>,
@@ -347,6 +397,7 @@ impl<const D: usize> PointCloud<D> {
             }
             seen.insert(*x);
         }
+        check_span(&points, spacing)?;
         let kinds = kinds.unwrap_or_else(|| vec![NodeKind::Interior; points.len()]);
         Ok(Self {
             points,

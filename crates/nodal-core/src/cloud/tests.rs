@@ -285,6 +285,63 @@ fn coincident_points_are_refused() {
         }
     );
     let apart = Point::<2>::new(0.5, 0.5 + 2.0 * COINCIDENCE_RATIO * h);
-    let points = vec![Point::<2>::new(0.5, 0.5), apart];
-    assert_eq!(PointCloud::from_points(points, None, h).unwrap().len(), 2);
+    let points = vec![
+        Point::<2>::new(0.5, 0.5),
+        apart,
+        Point::<2>::new(0.2, 0.8),
+        Point::<2>::new(0.9, 0.7),
+    ];
+    assert_eq!(PointCloud::from_points(points, None, h).unwrap().len(), 4);
+}
+
+#[test]
+fn points_that_do_not_span_the_space_are_refused() {
+    let h = 0.1;
+    let p2 = |x: f64, y: f64| Point::<2>::new(x, y);
+    let degenerate = |points: Vec<Point<2>>| PointCloud::from_points(points, None, h).unwrap_err();
+    let span = |e: CloudError| match e {
+        CloudError::Degenerate { span, .. } => span,
+        other => panic!("{other:?}"),
+    };
+    assert_eq!(span(degenerate(vec![p2(0.5, 0.5)])), "are one point");
+    assert_eq!(
+        span(degenerate(vec![p2(0.0, 0.0), p2(1.0, 0.0)])),
+        "lie on a line"
+    );
+    // Collinear along a diagonal, and within 1e-9 h of a line: still a line.
+    let line: Vec<_> = (0..5)
+        .map(|k| p2(0.1 * k as f64, 0.2 * k as f64 + 1e-12 * (k % 2) as f64))
+        .collect();
+    assert_eq!(span(degenerate(line)), "lie on a line");
+    let p3 = |x: f64, y: f64, z: f64| Point::<3>::new(x, y, z);
+    let plane = vec![
+        p3(0., 0., 0.),
+        p3(1., 0., 0.),
+        p3(0., 1., 0.),
+        p3(1., 1., 0.),
+    ];
+    let e = PointCloud::from_points(plane, None, h).unwrap_err();
+    assert!(e.to_string().contains("lie on a plane"), "{e}");
+    let tetrahedron = vec![
+        p3(0., 0., 0.),
+        p3(1., 0., 0.),
+        p3(0., 1., 0.),
+        p3(0., 0., 1.),
+    ];
+    assert_eq!(
+        PointCloud::from_points(tetrahedron, None, h).unwrap().len(),
+        4
+    );
+}
+
+#[test]
+fn a_spacing_above_half_the_smallest_extent_is_refused() {
+    let square = Cuboid::new(Point::<2>::zeros(), Point::<2>::repeat(1.0)).unwrap();
+    let fitted = |h| spec(h, Layout::Lattice, BoundaryMode::Fitted);
+    assert!(generate(&square, &fitted(0.5)).is_ok());
+    let e = generate(&square, &fitted(0.6)).unwrap_err();
+    assert!(
+        matches!(e, CloudError::SpacingTooLarge { extent, .. } if extent == 1.0),
+        "{e}"
+    );
 }

@@ -14,7 +14,7 @@ pub use output::PROGRESS_TICKS;
 use std::path::Path;
 use std::time::Instant;
 
-use nodal_core::discretise::{discretise, BoundaryChoice};
+use nodal_core::discretise::BoundaryChoice;
 use nodal_core::volume::{Dim, VoronoiCellsIn};
 use nodal_dynamics::{Ending, Report, Run, RunError};
 
@@ -57,13 +57,7 @@ where
     let start = Instant::now();
     let mut operators = settings.operators.spec(settings.search);
     operators.boundary = BoundaryChoice::Nodes;
-    let disc = discretise(
-        input.on.cloud,
-        input.on.spec,
-        input.on.kernel,
-        input.on.domain,
-        &operators,
-    )?;
+    let disc = input.on.discretise(&operators)?;
     let mut timings: Vec<(String, f64)> = disc
         .timings
         .iter()

@@ -4,9 +4,11 @@ use super::*;
 
 #[test]
 fn collinear_stencils_are_singular_for_rsph1_and_mls_only() {
-    // Five nodes on a line in 2D: every moment matrix is rank one.
+    // Five nodes on a line in 2D (and one far from them, so that the cloud spans the plane):
+    // every moment matrix of the line is rank one.
     let points: Vec<Point<2>> = (0..5)
         .map(|k| Point::<2>::new(0.1 * k as f64, 0.0))
+        .chain([Point::<2>::new(0.2, 10.0)])
         .collect();
     let cloud = PointCloud::from_points(points, None, 0.1).unwrap();
     let s = Setup::from_cloud(cloud, Volumes::Lattice);
