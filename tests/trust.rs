@@ -367,3 +367,77 @@ fn checkpoints_between_frames_survive_a_kill() {
         assert!(!dir.exists(), "{bad}: wrote {}", dir.display());
     }
 }
+
+/// Bad input found when the operators are built (a condition region that holds no boundary
+/// sample, no Dirichlet condition, free rigid modes, a signed distance that is not one) is
+/// refused by `nodal check` as by `nodal run`, with the same message; a study whose second run
+/// finds it writes nothing, not even the first run.
+#[test]
+fn check_refuses_what_run_refuses_and_a_study_writes_nothing_first() {
+    let thin_left = r#"regions.left={shape="box", min=[-1.0, 0.42], max=[0.01, 0.46]}"#;
+    let refused: [(&str, &[&str], &str); 4] = [
+        (
+            "cases/patch_diffusion_2d.toml",
+            &["--set", "study.spacings=[0.05, 0.25]", "--set", thin_left],
+            "boundary_conditions[0].region: \"left\" holds no boundary sample at spacing 0.25",
+        ),
+        (
+            "cases/poisson_square.toml",
+            &[
+                "--set",
+                r#"boundary_conditions=[{region="all", type="neumann", value="exact"}]"#,
+            ],
+            "boundary_conditions: no Dirichlet condition",
+        ),
+        (
+            "cases/patch_elasticity_2d.toml",
+            &[
+                "--set",
+                r#"boundary_conditions=[{region="left", type="displacement", value=[0.0, "free"]}]"#,
+            ],
+            "leave 1 of the 3 rigid-body modes free",
+        ),
+        (
+            "cases/notched_bar_3d.toml",
+            &[
+                "--set",
+                "domain.minus=[{ shape = \"cylinder\", start = [0.0, 0.0, 1.45], end = [0.0, \
+                 9007199254740993, 1.55], radius = 1.0 }]",
+            ],
+            "domain: the signed distance of the domain jumps",
+        ),
+    ];
+    for (case, sets, expected) in refused {
+        let mut args = vec!["check", case, "-q"];
+        args.extend(sets);
+        let o = nodal(&args);
+        assert_eq!(o.status.code(), Some(2), "check {case}: {}", stderr(&o));
+        assert!(
+            stderr(&o).contains(expected),
+            "check {case}: {}",
+            stderr(&o)
+        );
+        let (o, _out, dir) = run_case(case, sets);
+        assert_eq!(o.status.code(), Some(2), "run {case}: {}", stderr(&o));
+        assert!(stderr(&o).contains(expected), "run {case}: {}", stderr(&o));
+        assert!(!dir.exists(), "run {case} wrote {}", dir.display());
+    }
+}
+
+/// `nodal check` of a dynamics case builds its operators and starts its run, so a condition
+/// whose region holds no particle and a run too long for `--max-steps` are refused by `check`
+/// as by `run`.
+#[test]
+fn check_of_a_dynamics_case_starts_the_run() {
+    for (sets, expected) in [
+        (
+            r#"regions.clamp={shape="box", min=[5.0, 5.0], max=[6.0, 6.0]}"#,
+            "boundary_conditions[0].region",
+        ),
+        ("dynamics.end_time=1e9", "--max-steps"),
+    ] {
+        let o = nodal(&["check", "cases/oscillating_plate.toml", "-q", "--set", sets]);
+        assert_eq!(o.status.code(), Some(2), "{sets}: {}", stderr(&o));
+        assert!(stderr(&o).contains(expected), "{sets}: {}", stderr(&o));
+    }
+}

@@ -89,7 +89,13 @@ impl<const D: usize> DiffusionSolution<D> {
 }
 
 impl Diffusion<'_> {
-    fn check<const D: usize>(&self, disc: &Discretisation<'_, D>) -> Result<(), EllipticError> {
+    /// Checks the inputs against `disc` and that every body holds a Dirichlet condition (what
+    /// [`Diffusion::assemble`] checks first), without assembling.
+    ///
+    /// # Errors
+    /// Inconsistent inputs, a conductivity that is not positive and finite,
+    /// [`EllipticError::NoDirichlet`].
+    pub fn check<const D: usize>(&self, disc: &Discretisation<'_, D>) -> Result<(), EllipticError> {
         disc.check()?;
         self.dirichlet.check()?;
         if !(self.conductivity.is_finite() && self.conductivity > 0.0) {

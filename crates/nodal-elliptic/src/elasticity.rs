@@ -183,7 +183,13 @@ impl<const D: usize> ElasticitySolution<D> {
 }
 
 impl<const D: usize> LinearElasticity<'_, D> {
-    fn check(&self, disc: &Discretisation<'_, D>) -> Result<(), EllipticError> {
+    /// Checks the inputs and the material against `disc` and that the conditions hold every
+    /// rigid mode of every body (what [`LinearElasticity::assemble`] checks first), without
+    /// assembling.
+    ///
+    /// # Errors
+    /// Inconsistent inputs or material, [`EllipticError::RigidModesFree`].
+    pub fn check(&self, disc: &Discretisation<'_, D>) -> Result<(), EllipticError> {
         disc.check()?;
         self.dirichlet.check()?;
         self.material.check::<D>()?;

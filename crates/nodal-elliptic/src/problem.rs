@@ -14,6 +14,13 @@ pub trait StaticProblem<const D: usize> {
     /// The solved fields and their post-processing.
     type Solution;
 
+    /// Checks the inputs against `disc` and that the conditions make the problem well posed,
+    /// without assembling: what [`StaticProblem::assemble`] checks first.
+    ///
+    /// # Errors
+    /// Inconsistent inputs, ill-posed conditions.
+    fn check(&self, disc: &Discretisation<'_, D>) -> Result<(), EllipticError>;
+
     /// Assembles `K = Σ_i L_iᵀ C_i L_i`, `f` and the strong constraints on `pattern` (the
     /// 2-ring of `disc.neighbours`, `docs/theory.md` §1).
     ///
@@ -61,6 +68,10 @@ pub fn solve<const D: usize, P: StaticProblem<D> + ?Sized>(
 impl<const D: usize> StaticProblem<D> for Diffusion<'_> {
     type Solution = DiffusionSolution<D>;
 
+    fn check(&self, disc: &Discretisation<'_, D>) -> Result<(), EllipticError> {
+        Diffusion::check(self, disc)
+    }
+
     fn assemble(
         &self,
         disc: &Discretisation<'_, D>,
@@ -82,6 +93,10 @@ impl<const D: usize> StaticProblem<D> for Diffusion<'_> {
 
 impl<const D: usize> StaticProblem<D> for LinearElasticity<'_, D> {
     type Solution = ElasticitySolution<D>;
+
+    fn check(&self, disc: &Discretisation<'_, D>) -> Result<(), EllipticError> {
+        LinearElasticity::check(self, disc)
+    }
 
     fn assemble(
         &self,

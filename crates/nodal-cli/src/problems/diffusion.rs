@@ -62,7 +62,9 @@ where
         conditions: &conditions,
         dirichlet: dirichlet_method(&statics.solver, &d, &samples),
     };
-    let solution = solve(&diffusion, &disc, &statics.solver)?;
+    let Some(solution) = solve(run, &diffusion, &disc, &statics.solver)? else {
+        return Ok(Evaluation::checked(&d));
+    };
     let mut metrics = discretisation_metrics(cloud, &d);
     solve_metrics(&mut metrics, &solution.report);
     metrics.insert("energy".into(), solution.energy);

@@ -263,7 +263,9 @@ where
         conditions: &conditions,
         dirichlet,
     };
-    let solution = solve(&elasticity, &disc, &statics.solver)?;
+    let Some(solution) = solve(run, &elasticity, &disc, &statics.solver)? else {
+        return Ok(Evaluation::checked(&d));
+    };
     let mut metrics = discretisation_metrics(cloud, &d);
     solve_metrics(&mut metrics, &solution.report);
     metrics.insert("strain_energy".into(), solution.energy);

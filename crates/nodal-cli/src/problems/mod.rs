@@ -135,3 +135,16 @@ pub struct Evaluation {
     /// Neighbour pairs of the cloud (for the progress line).
     pub pairs: usize,
 }
+
+impl Evaluation {
+    /// What `nodal check` keeps of a run whose operators `d` were built and whose problem
+    /// passed its checks: the stages' timings and the pairs, no figure.
+    pub fn checked<const D: usize>(d: &Discretisation<D>) -> Self {
+        Self {
+            metrics: Metrics::new(),
+            fields: Vec::new(),
+            timings: d.timings.iter().map(|(s, t)| (s.to_string(), *t)).collect(),
+            pairs: d.neighbours.pair_count(),
+        }
+    }
+}

@@ -141,13 +141,20 @@ pub fn solve_error(e: nodal_elliptic::EllipticError) -> anyhow::Error {
 }
 
 /// Solves `problem` on `disc` with the solver of `settings` ([`nodal_elliptic::solve`]), its
-/// errors as the user sees them ([`solve_error`]).
+/// errors as the user sees them ([`solve_error`]); for `nodal check` (`run.check_only`) only
+/// checks it ([`StaticProblem::check`]) and gives `None`.
 pub fn solve<const D: usize, P: StaticProblem<D>>(
+    run: &StaticRun<'_, D>,
     problem: &P,
     disc: &nodal_elliptic::Discretisation<'_, D>,
     settings: &SolverSettings,
-) -> anyhow::Result<P::Solution> {
-    nodal_elliptic::solve(problem, disc, linear_solver(settings)).map_err(solve_error)
+) -> anyhow::Result<Option<P::Solution>> {
+    if run.check_only {
+        return problem.check(disc).map(|()| None).map_err(solve_error);
+    }
+    nodal_elliptic::solve(problem, disc, linear_solver(settings))
+        .map(Some)
+        .map_err(solve_error)
 }
 
 /// One static run's input: its cloud, the regions of the case as shapes and the operators.
@@ -158,6 +165,8 @@ pub struct StaticRun<'a, const D: usize> {
     pub regions: &'a [(String, Shape<D>)],
     /// The operators of the case.
     pub operators: DiscretisationSpec,
+    /// `nodal check`: build the operators and check the problem, solve nothing.
+    pub check_only: bool,
 }
 
 impl<const D: usize> StaticRun<'_, D>

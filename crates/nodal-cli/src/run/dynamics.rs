@@ -3,6 +3,8 @@
 
 use nodal_core::volume::{Dim, VoronoiCellsIn};
 
+use nodal_core::cloud::CloudSpec;
+
 use super::prepare::Prepared;
 use super::{Job, Outcome};
 use crate::case::settings_dynamics::DynamicsSettings;
@@ -10,42 +12,63 @@ use crate::io::resolved::write_resolved_case;
 use crate::problems;
 use crate::progress::Progress;
 
+/// `nodal check` of the dynamics case of `job`: what the run checks before its first step
+/// ([`problems::dynamics::check`]), on its prepared cloud.
+pub fn check<const D: usize>(
+    job: &Job<'_>,
+    dynamics: &DynamicsSettings,
+    prepared: &Prepared<D>,
+) -> anyhow::Result<()>
+where
+    Dim<D>: VoronoiCellsIn<D>,
+{
+    let settings = job.settings;
+    let spec = settings.cloud_spec(prepared.clouds[0].spacing);
+    let input = input(job, prepared, spec.as_ref());
+    problems::dynamics::check(&input, dynamics, settings, &settings.output, &job.progress)
+}
+
+/// The run's input: the one cloud of `prepared`, its lattice `spec`, and the options of `job`.
+fn input<'a, const D: usize>(
+    job: &'a Job<'_>,
+    prepared: &'a Prepared<D>,
+    spec: Option<&'a CloudSpec>,
+) -> problems::dynamics::Input<'a, D> {
+    problems::dynamics::Input {
+        on: problems::RunCloud {
+            cloud: &prepared.clouds[0],
+            spec,
+            kernel: &prepared.kernels[0],
+            domain: prepared
+                .geometry
+                .domain
+                .as_deref()
+                .expect("checked by Settings"),
+            region_nodes: &prepared.regions[0],
+        },
+        case: job.case,
+        restart: job.options.restart.is_some(),
+        max_steps: job.options.max_steps,
+    }
+}
+
 /// Runs (or restarts) the dynamics case of `job`, with keys `dynamics`, on its prepared cloud.
 pub fn run<const D: usize>(
     job: &Job<'_>,
     dynamics: &DynamicsSettings,
-    prepared: Prepared<D>,
+    prepared: &Prepared<D>,
 ) -> anyhow::Result<Outcome>
 where
     Dim<D>: VoronoiCellsIn<D>,
 {
     let (case, settings, options) = (job.case, job.settings, job.options);
-    let Prepared {
-        geometry,
-        clouds,
-        regions,
-        kernels,
-        mut timings,
-        ..
-    } = prepared;
     let directory = settings.output.clone();
-    let domain = geometry.domain.as_deref().expect("checked by Settings");
-    let cloud = &clouds[0];
+    let cloud = &prepared.clouds[0];
     job.progress.finish();
     let progress = Progress::new(problems::dynamics::PROGRESS_TICKS, options.verbosity);
     let spec = settings.cloud_spec(cloud.spacing);
-    let input = problems::dynamics::Input {
-        on: problems::RunCloud {
-            cloud,
-            spec: spec.as_ref(),
-            kernel: &kernels[0],
-            domain,
-            region_nodes: &regions[0],
-        },
-        case,
-        restart: options.restart.is_some(),
-        max_steps: options.max_steps,
-    };
+    let input = input(job, prepared, spec.as_ref());
+    let mut timings = prepared.timings.clone();
     let evaluation = problems::dynamics::run(&input, dynamics, settings, &directory, &progress)?;
     progress.finish();
     for (stage, seconds) in &evaluation.timings {

@@ -157,11 +157,15 @@ where
     }
     let prepared = prepare::prepare::<D>(&job)?;
     if !options.write {
+        match &settings.problem {
+            ProblemSettings::Dynamics(dynamics) => dynamics::check(&job, dynamics, &prepared)?,
+            _ => statics::check(&job, &prepared)?,
+        }
         return Ok(prepared.check(&job));
     }
     let _lock = OutputLock::acquire(&settings.output)?;
     match &settings.problem {
-        ProblemSettings::Dynamics(dynamics) => dynamics::run(&job, dynamics, prepared),
+        ProblemSettings::Dynamics(dynamics) => dynamics::run(&job, dynamics, &prepared),
         _ => statics::run(&job, &prepared),
     }
 }

@@ -13,6 +13,7 @@ use nodal_core::kernel::Kernel;
 use super::prepare::{select_regions, Geometry, Prepared};
 use super::{lap, Job, Outcome};
 use crate::case::ProblemSettings;
+use crate::error::exit_status;
 use crate::io::plot::write_convergence_png;
 use crate::io::resolved::write_resolved_case;
 use crate::io::series::Series;
@@ -22,93 +23,61 @@ use crate::problems::adaptation::AdaptedCloud;
 use crate::problems::statics::StaticRun;
 use crate::problems::{adaptation, cloud, diffusion, elasticity, operators, Evaluation, RunCloud};
 
-/// Runs every run of `job` and writes their output.
+/// One run computed, not yet written.
+struct Computed<const D: usize> {
+    adapted: Option<AdaptedCloud<D>>,
+    metrics: Metrics,
+    fields: Vec<Field>,
+    pairs: usize,
+    seconds: f64,
+}
+
+/// Runs every run of `job`, then writes their output. Every run is computed before the first
+/// file is written, so a run that finds bad input (exit 2) leaves nothing behind; a run that
+/// fails otherwise (exit 1) leaves the output of the runs before it.
 pub fn run<const D: usize>(job: &Job<'_>, prepared: &Prepared<D>) -> anyhow::Result<Outcome>
 where
     Dim<D>: VoronoiCellsIn<D>,
 {
     let (case, settings, progress) = (job.case, job.settings, &job.progress);
-    let Prepared {
-        geometry,
-        domain_measure,
-        clouds,
-        regions,
-        kernels,
-        ..
-    } = prepared;
-    let domain_measure = *domain_measure;
     let mut timings = prepared.timings.clone();
-    let runs = settings.spacings.len();
     let directory = settings.output.clone();
-    let mut top_series = Series::new(&directory, &settings.name);
-    let mut run_metrics = Vec::with_capacity(runs);
-    for (k, ((cloud, regions), kernel)) in clouds.iter().zip(regions).zip(kernels).enumerate() {
-        let run_start = Instant::now();
-        let adapted = match &settings.adapt {
-            Some(_) => {
-                let domain = geometry.domain.as_deref().expect("checked by Settings");
-                let spec = settings.cloud_spec(cloud.spacing);
-                let label = format!("run {}/{runs}", k + 1);
-                let a = adaptation::adapt_cloud(
-                    cloud,
-                    spec.as_ref(),
-                    kernel,
-                    domain,
-                    settings,
-                    progress,
-                    &label,
-                )?;
-                *timings.entry("adapt".into()).or_insert(0.0) += a.seconds;
-                Some(a)
+    let mut computed = Vec::with_capacity(settings.spacings.len());
+    let mut failure = None;
+    for k in 0..settings.spacings.len() {
+        match compute(job, prepared, k, &mut timings) {
+            Ok(c) => computed.push(c),
+            Err(e) if exit_status(&e) == 2 => return Err(e),
+            Err(e) => {
+                failure = Some(e);
+                break;
             }
-            None => None,
-        };
-        // The problem runs on the adapted cloud, its regions selected anew.
-        let adapted_regions;
-        let (cloud, regions) = match &adapted {
-            Some(a) => {
-                adapted_regions = select_regions(geometry, &a.cloud, case)?;
-                (&a.cloud, &adapted_regions)
-            }
-            None => (cloud, regions),
-        };
-        progress.stage(&format!(
-            "run {}/{runs}: {}",
-            k + 1,
-            settings.problem.name()
-        ));
-        let evaluation = evaluate(job, geometry, cloud, regions, kernel)?;
-        for (stage, seconds) in &evaluation.timings {
-            *timings.entry(stage.clone()).or_insert(0.0) += seconds;
         }
-        let pairs = evaluation.pairs;
-        let (metrics, fields) =
-            with_run_figures(evaluation, adapted.as_ref(), cloud, regions, domain_measure);
-        check_finite(&fields, &metrics, &format!("run {}/{runs}", k + 1))?;
-        progress.advance();
-        progress.advance();
+    }
+    let mut top_series = Series::new(&directory, &settings.name);
+    let mut run_metrics = Vec::with_capacity(computed.len());
+    for (k, c) in computed.into_iter().enumerate() {
         let mut clock = Instant::now();
-        progress.stage(&format!("run {}/{runs}: output", k + 1));
+        let label = format!("run {}/{}", k + 1, settings.spacings.len());
+        progress.stage(&format!("{label}: output"));
+        let cloud = c.adapted.as_ref().map_or(&prepared.clouds[k], |a| &a.cloud);
         write_run(
             job,
             k,
             cloud,
-            adapted.as_ref(),
-            &metrics,
-            fields,
+            c.adapted.as_ref(),
+            &c.metrics,
+            c.fields,
             &mut top_series,
         )?;
         progress.advance();
         lap(&mut timings, "output", &mut clock);
         progress.advance();
-        let seconds = run_start.elapsed().as_secs_f64();
-        progress.info(&run_line(
-            &format!("run {}/{runs}", k + 1),
-            cloud,
-            pairs,
-            seconds,
-        ));
-        run_metrics.push(metrics);
+        progress.info(&run_line(&label, cloud, c.pairs, c.seconds));
+        run_metrics.push(c.metrics);
+    }
+    if let Some(e) = failure {
+        return Err(e);
     }
     let study = settings
         .is_study
@@ -121,7 +90,7 @@ where
             &plot.series,
         )?;
     }
-    let last = clouds.last().expect("at least one run");
+    let last = prepared.clouds.last().expect("at least one run");
     write_resolved_case(case, &directory)?;
     timings.insert("total".into(), job.start.elapsed().as_secs_f64());
     let summary = job.summary(
@@ -144,14 +113,109 @@ where
     })
 }
 
+/// `nodal check`: every run's operators built and its problem checked, as `run` does before it
+/// solves (on the clouds before any `[adapt]`), nothing solved or written.
+pub fn check<const D: usize>(job: &Job<'_>, prepared: &Prepared<D>) -> anyhow::Result<()>
+where
+    Dim<D>: VoronoiCellsIn<D>,
+{
+    let Prepared {
+        geometry,
+        clouds,
+        regions,
+        kernels,
+        ..
+    } = prepared;
+    for (k, ((cloud, regions), kernel)) in clouds.iter().zip(regions).zip(kernels).enumerate() {
+        let label = format!("run {}/{}", k + 1, clouds.len());
+        job.progress.stage(&format!("{label}: check"));
+        evaluate(job, geometry, cloud, regions, kernel, true)?;
+    }
+    Ok(())
+}
+
+/// Run `k` of `job`: the optional adaptation, then the problem on the (adapted) cloud, its
+/// result checked finite.
+fn compute<const D: usize>(
+    job: &Job<'_>,
+    prepared: &Prepared<D>,
+    k: usize,
+    timings: &mut Metrics,
+) -> anyhow::Result<Computed<D>>
+where
+    Dim<D>: VoronoiCellsIn<D>,
+{
+    let (case, settings, progress) = (job.case, job.settings, &job.progress);
+    let geometry = &prepared.geometry;
+    let (cloud, regions, kernel) = (
+        &prepared.clouds[k],
+        &prepared.regions[k],
+        &prepared.kernels[k],
+    );
+    let run_start = Instant::now();
+    let label = format!("run {}/{}", k + 1, settings.spacings.len());
+    let adapted = match &settings.adapt {
+        Some(_) => {
+            let domain = geometry.domain.as_deref().expect("checked by Settings");
+            let spec = settings.cloud_spec(cloud.spacing);
+            let a = adaptation::adapt_cloud(
+                cloud,
+                spec.as_ref(),
+                kernel,
+                domain,
+                settings,
+                progress,
+                &label,
+            )?;
+            *timings.entry("adapt".into()).or_insert(0.0) += a.seconds;
+            Some(a)
+        }
+        None => None,
+    };
+    // The problem runs on the adapted cloud, its regions selected anew.
+    let adapted_regions;
+    let (cloud, regions) = match &adapted {
+        Some(a) => {
+            adapted_regions = select_regions(geometry, &a.cloud, case)?;
+            (&a.cloud, &adapted_regions)
+        }
+        None => (cloud, regions),
+    };
+    progress.stage(&format!("{label}: {}", settings.problem.name()));
+    let evaluation = evaluate(job, geometry, cloud, regions, kernel, false)?;
+    for (stage, seconds) in &evaluation.timings {
+        *timings.entry(stage.clone()).or_insert(0.0) += seconds;
+    }
+    let pairs = evaluation.pairs;
+    let (metrics, fields) = with_run_figures(
+        evaluation,
+        adapted.as_ref(),
+        cloud,
+        regions,
+        prepared.domain_measure,
+    );
+    check_finite(&fields, &metrics, &label)?;
+    progress.advance();
+    progress.advance();
+    Ok(Computed {
+        adapted,
+        metrics,
+        fields,
+        pairs,
+        seconds: run_start.elapsed().as_secs_f64(),
+    })
+}
+
 /// The evaluation of `job`'s static problem on one run's `cloud` with its region flags and
-/// kernel.
+/// kernel; with `check_only`, the operators and the problem's checks only
+/// ([`StaticRun::check_only`]).
 fn evaluate<const D: usize>(
     job: &Job<'_>,
     geometry: &Geometry<D>,
     cloud: &PointCloud<D>,
     regions: &[(String, Vec<u8>)],
     kernel: &Kernel<D>,
+    check_only: bool,
 ) -> anyhow::Result<Evaluation>
 where
     Dim<D>: VoronoiCellsIn<D>,
@@ -169,6 +233,7 @@ where
         },
         regions: &geometry.regions,
         operators: settings.operators.spec(settings.search),
+        check_only,
     };
     Ok(match &settings.problem {
         ProblemSettings::Cloud => cloud::evaluate(cloud, kernel, settings.search)?,

@@ -14,7 +14,7 @@ pub use output::PROGRESS_TICKS;
 use std::path::Path;
 use std::time::Instant;
 
-use nodal_core::discretise::BoundaryChoice;
+use nodal_core::discretise::{BoundaryChoice, Discretisation};
 use nodal_core::volume::{Dim, VoronoiCellsIn};
 use nodal_dynamics::{Ending, Report, Run, RunError};
 
@@ -55,16 +55,16 @@ where
     Dim<D>: VoronoiCellsIn<D>,
 {
     let start = Instant::now();
-    let mut operators = settings.operators.spec(settings.search);
-    operators.boundary = BoundaryChoice::Nodes;
-    let disc = input.on.discretise(&operators)?;
+    let SetUp {
+        disc,
+        mut run,
+        saved_series,
+    } = set_up(input, dynamics, settings, directory, progress)?;
     let mut timings: Vec<(String, f64)> = disc
         .timings
         .iter()
         .map(|(s, t)| (s.to_string(), *t))
         .collect();
-    let problem = problem::problem::<D>(dynamics, input.on.region_nodes, input.on.cloud.len());
-    let setup_error = |e| problem::setup_error(e, input.on.cloud.spacing, directory);
     let mut files = Files {
         directory,
         name: &settings.name,
@@ -77,31 +77,10 @@ where
         ticks: 0,
         cadence: Cadence::new(dynamics.checkpoint_every),
     };
-    let mut run = if input.restart {
-        let saved = read_checkpoint::<D>(directory, input.on.cloud.len())?;
-        if problem.artificial_viscosity.is_some() && !saved.has_viscous_forces() {
-            progress.warn(&format!(
-                "{} holds no artificial-viscosity forces (its run had no \
-                 dynamics.artificial_viscosity, or an older nodal wrote it): they are recomputed \
-                 with the saved velocities, so the run will not equal an uninterrupted one bit \
-                 for bit",
-                directory.join(CHECKPOINT).display()
-            ));
-        }
-        let run = problem
-            .resume(input.on.cloud, &disc, input.on.kernel, saved.resumed())
-            .map_err(setup_error)?;
-        announce_steps(&run, dynamics.end_time, input.max_steps, progress)?;
-        files.resume_series(saved.series)?;
-        run
-    } else {
-        let run = problem
-            .start(input.on.cloud, &disc, input.on.kernel)
-            .map_err(setup_error)?;
-        announce_steps(&run, dynamics.end_time, input.max_steps, progress)?;
-        write_resolved_case(input.case, directory)?;
-        run
-    };
+    match saved_series {
+        Some(series) => files.resume_series(series)?,
+        None => write_resolved_case(input.case, directory)?,
+    }
     timings.push(("setup".into(), start.elapsed().as_secs_f64()));
     install_interrupt_handler(progress);
     let first_step = run.simulation.state.step;
@@ -148,6 +127,80 @@ where
         timings,
         pairs: disc.neighbours.pair_count(),
     })
+}
+
+/// A dynamics run set up, before its first step and before anything is written.
+struct SetUp<const D: usize> {
+    /// The reference operators.
+    disc: Discretisation<D>,
+    /// The run, at its start or at its checkpoint.
+    run: Run<D>,
+    /// With `--restart`, the frames the checkpoint lists.
+    saved_series: Option<Vec<(f64, String)>>,
+}
+
+/// Builds the operators and starts the run of `input` (or resumes it from the checkpoint in
+/// `directory`), and refuses a run of more than `input.max_steps` steps: everything `run` checks
+/// before its first step, writing nothing.
+fn set_up<const D: usize>(
+    input: &Input<'_, D>,
+    dynamics: &DynamicsSettings,
+    settings: &Settings,
+    directory: &Path,
+    progress: &Progress,
+) -> anyhow::Result<SetUp<D>>
+where
+    Dim<D>: VoronoiCellsIn<D>,
+{
+    let mut operators = settings.operators.spec(settings.search);
+    operators.boundary = BoundaryChoice::Nodes;
+    let disc = input.on.discretise(&operators)?;
+    let (cloud, kernel) = (input.on.cloud, input.on.kernel);
+    let problem = problem::problem::<D>(dynamics, input.on.region_nodes, cloud.len());
+    let setup_error = |e| problem::setup_error(e, cloud.spacing, directory);
+    let (run, saved_series) = if input.restart {
+        let saved = read_checkpoint::<D>(directory, cloud.len())?;
+        if problem.artificial_viscosity.is_some() && !saved.has_viscous_forces() {
+            progress.warn(&format!(
+                "{} holds no artificial-viscosity forces (its run had no \
+                 dynamics.artificial_viscosity, or an older nodal wrote it): they are recomputed \
+                 with the saved velocities, so the run will not equal an uninterrupted one bit \
+                 for bit",
+                directory.join(CHECKPOINT).display()
+            ));
+        }
+        let run = problem
+            .resume(cloud, &disc, kernel, saved.resumed())
+            .map_err(setup_error)?;
+        (run, Some(saved.series))
+    } else {
+        let run = problem.start(cloud, &disc, kernel).map_err(setup_error)?;
+        (run, None)
+    };
+    announce_steps(&run, dynamics.end_time, input.max_steps, progress)?;
+    Ok(SetUp {
+        disc,
+        run,
+        saved_series,
+    })
+}
+
+/// `nodal check` of a dynamics case: [`set_up`] (the operators, the conditions, the probes,
+/// the step count), nothing stepped or written.
+///
+/// # Errors
+/// Those of [`set_up`].
+pub fn check<const D: usize>(
+    input: &Input<'_, D>,
+    dynamics: &DynamicsSettings,
+    settings: &Settings,
+    directory: &Path,
+    progress: &Progress,
+) -> anyhow::Result<()>
+where
+    Dim<D>: VoronoiCellsIn<D>,
+{
+    set_up(input, dynamics, settings, directory, progress).map(|_| ())
 }
 
 /// After Ctrl-C or SIGTERM: a frame of the step reached, the checkpoint and the tables, and the error
