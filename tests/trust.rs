@@ -441,3 +441,57 @@ fn check_of_a_dynamics_case_starts_the_run() {
         assert!(stderr(&o).contains(expected), "{sets}: {}", stderr(&o));
     }
 }
+
+/// A run into a folder that holds an earlier run's output removes that output (listed in the
+/// folder's `.nodal.manifest`) before it writes, and nothing else: a 5-frame run after a
+/// 10-frame one leaves frames 0–5, a 2-run study after a 3-run one leaves `run_0/`, `run_1/`,
+/// and a file of the user's stays.
+#[test]
+fn a_new_run_removes_the_earlier_outputs_and_nothing_else() {
+    let out = tempfile::tempdir().unwrap();
+    let dir = out.path().join("o");
+    let plate = |frames: &str| {
+        let frames = format!("dynamics.frames={frames}");
+        let args = ["run", "cases/oscillating_plate.toml", "-q", "--out"];
+        let mut args = args.to_vec();
+        args.extend([dir.to_str().unwrap(), "--set", "dynamics.end_time=0.001"]);
+        args.extend(["--set", &frames]);
+        let o = nodal(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+    };
+    plate("10");
+    std::fs::write(dir.join("notes.txt"), "mine").unwrap();
+    plate("5");
+    let frames = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter(|e| e.as_ref().unwrap().path().extension() == Some("vtp".as_ref()))
+        .count();
+    assert_eq!(frames, 6, "frames of the earlier run stayed");
+    assert_eq!(
+        std::fs::read_to_string(dir.join("notes.txt")).unwrap(),
+        "mine"
+    );
+
+    let study = out.path().join("s");
+    let run_study = |spacings: &str| {
+        let set = format!("study.spacings={spacings}");
+        let o = nodal(&[
+            "run",
+            "cases/cloud_disk_embedded.toml",
+            "-q",
+            "--out",
+            study.to_str().unwrap(),
+            "--set",
+            &set,
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+    };
+    run_study("[0.2, 0.1, 0.05]");
+    assert!(study.join("run_2").is_dir());
+    run_study("[0.2, 0.1]");
+    assert!(study.join("run_1").is_dir());
+    assert!(
+        !study.join("run_2").exists(),
+        "the earlier study's run_2 stayed"
+    );
+}

@@ -62,7 +62,8 @@ pub fn exit_status(error: &anyhow::Error) -> u8 {
 }
 
 /// The message of `e` and its causes, joined by `: `, leaving out a cause whose text the
-/// message already holds (errors that print their source as well as chaining it).
+/// message already holds (errors that print their source as well as chaining it), in
+/// [`readable`] form.
 pub fn message(e: &anyhow::Error) -> String {
     let mut out = String::new();
     for cause in e.chain() {
@@ -74,12 +75,87 @@ pub fn message(e: &anyhow::Error) -> String {
             out.push_str(&text);
         }
     }
+    readable(&out)
+}
+
+/// Significant digits above which a number in a message is written in scientific form.
+const MAX_DIGITS: usize = 17;
+
+/// Characters of a message line above which its middle is left out.
+const MAX_LINE: usize = 600;
+
+/// `text` with every decimal number of more than [`MAX_DIGITS`] digits (how Rust prints
+/// `1e300` or `1e-300` in full) in the shortest scientific form that reads back to the same
+/// value (`1e300`), and every line longer than [`MAX_LINE`] characters (a huge value echoed
+/// back) cut in the middle, saying how much was left out.
+pub fn readable(text: &str) -> String {
+    text.lines()
+        .map(|line| shorten_line(&shorten_numbers(line)))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+fn shorten_numbers(line: &str) -> String {
+    let chars: Vec<char> = line.chars().collect();
+    let mut out = String::with_capacity(line.len());
+    let mut i = 0;
+    while i < chars.len() {
+        let starts_number = chars[i].is_ascii_digit() && (i == 0 || !is_word(chars[i - 1]));
+        if !starts_number {
+            out.push(chars[i]);
+            i += 1;
+            continue;
+        }
+        let start = i;
+        while i < chars.len() && (chars[i].is_ascii_digit() || chars[i] == '.') {
+            i += 1;
+        }
+        let token: String = chars[start..i].iter().collect();
+        let digits = token.chars().filter(char::is_ascii_digit).count();
+        match token.parse::<f64>() {
+            Ok(x) if digits > MAX_DIGITS && x.is_finite() => out.push_str(&format!("{x:e}")),
+            _ => out.push_str(&token),
+        }
+    }
     out
+}
+
+fn is_word(c: char) -> bool {
+    c.is_alphanumeric() || c == '_' || c == '.'
+}
+
+fn shorten_line(line: &str) -> String {
+    let count = line.chars().count();
+    if count <= MAX_LINE {
+        return line.to_string();
+    }
+    let head: String = line.chars().take(MAX_LINE / 2).collect();
+    let tail: String = line.chars().skip(count - MAX_LINE / 4).collect();
+    format!(
+        "{head} … [{} characters left out] … {tail}",
+        count - MAX_LINE / 2 - MAX_LINE / 4
+    )
 }
 
 #[cfg(test)]
 mod message_tests {
-    use super::message;
+    use super::{message, readable};
+
+    #[test]
+    fn long_numbers_read_in_scientific_form_and_long_lines_are_cut() {
+        let big = format!("got {}", 1e300);
+        assert_eq!(readable(&big), "got 1e300");
+        assert_eq!(readable(&format!("got -{}", 1e-300)), "got -1e-300");
+        assert_eq!(readable(&format!("[{}, 2.5]", 1.0e40)), "[1e40, 2.5]");
+        assert_eq!(
+            readable("step 123, t = 0.012345678901234567, node_12345678901234567890"),
+            "step 123, t = 1.2345678901234567e-2, node_12345678901234567890"
+        );
+        let long = format!("value {}", "x".repeat(100_000));
+        let cut = readable(&long);
+        assert!(cut.len() < 1000, "{}", cut.len());
+        assert!(cut.contains("characters left out"), "{cut}");
+    }
 
     #[test]
     fn a_cause_already_in_the_message_is_said_once() {

@@ -20,7 +20,7 @@ pub use super::schema_solve::{
 
 /// A whole case file.
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, expecting = "a table")]
 pub struct CaseFile {
     /// `[case]`: what is solved.
     pub case: CaseSection,
@@ -72,7 +72,7 @@ pub struct CaseFile {
 
 /// One `[[cracks]]` entry: the segment from `start` to `end` (2D), traction-free on both faces.
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, expecting = "a table")]
 pub struct CrackSpec {
     /// `cracks[k].start = [x, y]`.
     pub start: Vec<f64>,
@@ -82,7 +82,7 @@ pub struct CrackSpec {
 
 /// `[case]`.
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, expecting = "a table")]
 pub struct CaseSection {
     /// `case.name`: names the output files.
     pub name: String,
@@ -126,7 +126,12 @@ impl Problem {
 
 /// A shape of the domain or of a region: a primitive or a CSG combination, tagged by `shape`.
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
-#[serde(tag = "shape", rename_all = "snake_case", deny_unknown_fields)]
+#[serde(
+    tag = "shape",
+    rename_all = "snake_case",
+    deny_unknown_fields,
+    expecting = "a shape table (shape = \"box\", \"disk\", \"polygon\", …)"
+)]
 pub enum ShapeSpec {
     /// Axis-aligned box `[min, max]`.
     Box {
@@ -185,7 +190,7 @@ pub enum ShapeSpec {
 
 /// `[cloud]`.
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, expecting = "a table")]
 pub struct CloudSection {
     /// `cloud.spacing`: nominal node spacing `h` (length).
     pub spacing: f64,
@@ -238,7 +243,7 @@ pub enum BoundaryName {
 
 /// `[operators]`.
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, expecting = "a table")]
 pub struct OperatorsSection {
     /// `operators.kernel`.
     #[serde(default)]
@@ -381,7 +386,7 @@ pub enum KernelName {
 
 /// `[neighbours]`.
 #[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, expecting = "a table")]
 pub struct NeighboursSection {
     /// `neighbours.search`.
     #[serde(default)]
@@ -403,7 +408,7 @@ pub enum SearchName {
 
 /// `[adapt]`: cloud adaptation by the uniform-pressure flow `δx_i = −α h_i² (∇*1)_i`.
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, expecting = "a table")]
 pub struct AdaptSection {
     /// `adapt.step`: `α`.
     #[serde(default = "default_adapt_step")]
@@ -440,7 +445,7 @@ fn default_adapt_margin() -> f64 {
 
 /// `[study]`: a spatial study (`spacings`) or a parameter study (`key` and `values`).
 #[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, expecting = "a table")]
 pub struct StudySection {
     /// `study.spacings`: one run per spacing, overriding `cloud.spacing`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -459,7 +464,7 @@ pub struct StudySection {
 
 /// `[output]`.
 #[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, expecting = "a table")]
 pub struct OutputSection {
     /// `output.directory` (default `out/<case.name>`, relative to the working directory).
     #[serde(default, skip_serializing_if = "Option::is_none")]

@@ -8,7 +8,7 @@ use super::schema_solve::ValueSpec;
 
 /// `[dynamics]`.
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, expecting = "a table")]
 pub struct DynamicsSection {
     /// `"total_lagrangian"` (default) or `"updated_lagrangian"`.
     #[serde(default)]
@@ -73,7 +73,7 @@ pub struct DynamicsSection {
 
 /// `dynamics.artificial_stress`.
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, expecting = "a table")]
 pub struct ArtificialStressSpec {
     /// `ε`.
     #[serde(default = "default_epsilon")]
@@ -85,7 +85,7 @@ pub struct ArtificialStressSpec {
 
 /// `dynamics.artificial_viscosity`.
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, expecting = "a table")]
 pub struct ArtificialViscositySpec {
     /// `α`.
     #[serde(default = "one")]
@@ -109,7 +109,7 @@ fn default_exponent() -> f64 {
 
 /// `dynamics.contact`.
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, expecting = "a table")]
 pub struct ContactSpec {
     /// Contact distance over the finest spacing `h`.
     #[serde(default = "one")]
@@ -169,7 +169,7 @@ pub enum MaterialName {
 
 /// `dynamics.bounds`.
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, expecting = "a table")]
 pub struct BoundsSpec {
     /// Lower corner.
     pub min: Vec<f64>,
@@ -180,7 +180,7 @@ pub struct BoundsSpec {
 /// `[dynamics.initial_velocity]`: either `value` (one expression of `x, y, z` per axis) or a
 /// named `mode` with its parameters.
 #[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, expecting = "a table")]
 pub struct InitialVelocitySpec {
     /// One number or expression per axis.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -213,7 +213,7 @@ pub enum ModeName {
 
 /// `[[probes]]`.
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, expecting = "a table")]
 pub struct ProbeSpec {
     /// Name (metrics `probe_<name>_*`).
     pub name: String,

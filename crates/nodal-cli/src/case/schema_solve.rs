@@ -6,7 +6,10 @@ use serde::{Deserialize, Serialize};
 /// A number or an expression of `x, y, z` (e.g. `"sin(pi*x)*exp(y)"`), or `"exact"` where the
 /// exact solution supplies the value.
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
-#[serde(untagged)]
+#[serde(
+    untagged,
+    expecting = "expected a number, or a string: an expression of x, y, z (and t), \"exact\" or \"free\""
+)]
 pub enum ValueSpec {
     /// A constant.
     Number(f64),
@@ -26,7 +29,10 @@ impl ValueSpec {
 
 /// One value or one per component.
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
-#[serde(untagged)]
+#[serde(
+    untagged,
+    expecting = "expected a value (a number, or a string: an expression, \"exact\" or \"free\") or a list of one value per component"
+)]
 pub enum ValuesSpec {
     /// The same value for every component (or the scalar of a diffusion condition).
     One(ValueSpec),
@@ -44,7 +50,7 @@ fn one() -> f64 {
 
 /// `[diffusion]`: `−∇·(k∇u) = s`.
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, expecting = "a table")]
 pub struct DiffusionSection {
     /// `diffusion.conductivity`: `k > 0`.
     #[serde(default = "one")]
@@ -73,7 +79,7 @@ pub enum ElasticityModel {
 
 /// `[elasticity]`: small-strain linear elasticity.
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, expecting = "a table")]
 pub struct ElasticitySection {
     /// `elasticity.model` (2D: plane strain or plane stress; 3D: `"3d"`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -102,7 +108,7 @@ pub struct ElasticitySection {
 
 /// `[elasticity.sif]`: `K_I` of a crack tip by the θ method (`docs/theory.md` §7).
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, expecting = "a table")]
 pub struct SifSection {
     /// `elasticity.sif.tip = [x, y]`: the crack tip.
     pub tip: Vec<f64>,
@@ -137,7 +143,7 @@ pub enum ConditionKind {
 /// One `[[boundary_conditions]]` entry: the boundary samples inside `region` take this
 /// condition, unless an earlier entry already took them.
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, expecting = "a table")]
 pub struct ConditionSpec {
     /// A name of `[regions]`, or `"all"`.
     pub region: String,
@@ -187,7 +193,7 @@ fn default_penalty() -> f64 {
 
 /// `[solver]`.
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, expecting = "a table")]
 pub struct SolverSection {
     /// `solver.method`.
     #[serde(default)]

@@ -64,7 +64,7 @@ pub fn cracks(case: &CaseFile) -> Result<Vec<Crack>, InputError> {
             if crack.is_degenerate() {
                 return Err(InputError::key(
                     &format!("cracks[{k}].end"),
-                    "must differ from cracks[k].start",
+                    format!("must differ from cracks[{k}].start"),
                 ));
             }
             Ok(crack)

@@ -201,7 +201,7 @@ impl DynamicsSettings {
                 .transpose()?,
             hourglass: non_negative("dynamics.hourglass", s.hourglass)?,
             damping: non_negative("dynamics.damping", s.damping)?,
-            energy_limit: positive("dynamics.energy_limit", s.energy_limit)?,
+            energy_limit: energy_limit(s.energy_limit)?,
             gravity: match &s.gravity {
                 Some(g) => vector("dynamics.gravity", g, dimension)?,
                 None => vec![0.0; dimension],
@@ -227,6 +227,23 @@ impl DynamicsSettings {
             conditions: conditions(case, dimension)?,
             probes: probes(case, dimension)?,
         })
+    }
+}
+
+/// `dynamics.energy_limit`, a factor above 1: the run stops when the energy exceeds it times
+/// `|E(0)| + |W_ext| + …`, so a factor of 1 or less would stop a run that conserves its energy.
+fn energy_limit(v: f64) -> Result<f64, InputError> {
+    if v.is_finite() && v > 1.0 {
+        Ok(v)
+    } else {
+        Err(InputError::key(
+            "dynamics.energy_limit",
+            format!(
+                "must be a finite factor above 1 (the run stops when kinetic + stored energy \
+                 exceeds it times the initial energy and the external work, so a factor of 1 \
+                 or less stops a run that conserves its energy), got {v}"
+            ),
+        ))
     }
 }
 

@@ -134,9 +134,21 @@ fn read_csv<const D: usize>(path: &Path) -> Result<Imported<D>, InputError> {
     Ok((points, boundary_column.map(|_| kinds)))
 }
 
+/// What a VTK reading error means to the user (vtkio's own text names parser internals).
+fn vtk_error(e: &vtkio::Error) -> String {
+    match e {
+        vtkio::Error::Parse(_) => "is not a legacy VTK file nodal can read: it needs the header \
+             `# vtk DataFile Version x.y`, a title line, ASCII or BINARY, and a POLYDATA or \
+             UNSTRUCTURED_GRID data set whose POINTS list every coordinate"
+            .to_string(),
+        vtkio::Error::XML(e) => format!("is not a VTK XML file nodal can read ({e})"),
+        vtkio::Error::IO(e) => format!("cannot be read: {e}"),
+        other => format!("cannot be read as VTK: {other}"),
+    }
+}
+
 fn read_vtk<const D: usize>(path: &Path) -> Result<Imported<D>, InputError> {
-    let vtk = vtkio::Vtk::import(path)
-        .map_err(|e| InputError::file(path, format!("cannot read VTK: {e}")))?;
+    let vtk = vtkio::Vtk::import(path).map_err(|e| InputError::file(path, vtk_error(&e)))?;
     let (xyz, attributes) = match vtk.data {
         DataSet::PolyData { pieces, .. } => {
             let p = first_piece(pieces, path)?;

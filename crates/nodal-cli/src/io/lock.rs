@@ -9,6 +9,7 @@ use std::fs::OpenOptions;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
+use super::manifest;
 use crate::error::InputError;
 
 /// The lock file's name in the output folder.
@@ -23,12 +24,14 @@ pub struct OutputLock {
 }
 
 impl OutputLock {
-    /// Locks `directory`, creating it if needed.
+    /// Locks `directory`, creating it if needed, and records what the run writes there
+    /// ([`manifest::open`]): with `replace_earlier` (a new run, not a restart), the outputs of
+    /// the run before are removed just before the first write.
     ///
     /// # Errors
     /// [`InputError`] (exit 2) naming the folder and the process that holds it, or when the
     /// folder cannot be created or the lock written.
-    pub fn acquire(directory: &Path) -> Result<Self, InputError> {
+    pub fn acquire(directory: &Path, replace_earlier: bool) -> Result<Self, InputError> {
         if directory.exists() && !directory.is_dir() {
             return Err(InputError::file(
                 directory,
@@ -45,7 +48,11 @@ impl OutputLock {
                     write!(file, "{}", std::process::id()).map_err(|e| {
                         InputError::file(&path, format!("cannot write the lock: {e}"))
                     })?;
-                    return Ok(Self { path, created });
+                    let lock = Self { path, created };
+                    manifest::open(directory, replace_earlier).map_err(|e| {
+                        InputError::file(directory, format!("cannot record its outputs: {e}"))
+                    })?;
+                    return Ok(lock);
                 }
                 Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
                     let holder = std::fs::read_to_string(&path).unwrap_or_default();
@@ -79,6 +86,9 @@ impl OutputLock {
 
 impl Drop for OutputLock {
     fn drop(&mut self) {
+        if let Some(directory) = self.path.parent() {
+            manifest::close(directory);
+        }
         let _ = std::fs::remove_file(&self.path);
         if let Some(directory) = &self.created {
             // Only if empty: remove_dir refuses a folder with files.

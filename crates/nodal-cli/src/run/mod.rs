@@ -163,7 +163,7 @@ where
         }
         return Ok(prepared.check(&job));
     }
-    let _lock = OutputLock::acquire(&settings.output)?;
+    let _lock = OutputLock::acquire(&settings.output, options.restart.is_none())?;
     match &settings.problem {
         ProblemSettings::Dynamics(dynamics) => dynamics::run(&job, dynamics, &prepared),
         _ => statics::run(&job, &prepared),

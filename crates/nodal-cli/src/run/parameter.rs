@@ -153,7 +153,7 @@ fn run_study(
         .collect::<Result<Vec<_>, InputError>>()?;
     let _lock = options
         .write
-        .then(|| OutputLock::acquire(&directory))
+        .then(|| OutputLock::acquire(&directory, true))
         .transpose()?;
     let mut rows = Vec::with_capacity(runs.len());
     let mut first = None;

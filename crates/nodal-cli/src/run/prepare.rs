@@ -4,8 +4,9 @@
 use std::time::Instant;
 
 use nodal_core::cloud::{estimate_node_count, generate, PointCloud};
-use nodal_core::geometry::{estimate_measure, Shape};
+use nodal_core::geometry::{estimate_measure, Sdf, Shape};
 use nodal_core::kernel::Kernel;
+use nodal_core::Point;
 
 use super::{lap, Job, Outcome};
 use crate::case::settings::cloud_error;
@@ -38,6 +39,9 @@ pub fn prepare<const D: usize>(job: &Job<'_>) -> anyhow::Result<Prepared<D>> {
     let mut clock = Instant::now();
     progress.stage("geometry");
     let geometry = build_geometry::<D>(case)?;
+    if let Some(domain) = &geometry.domain {
+        check_cracks(case, &**domain)?;
+    }
     let domain_measure = match &geometry.domain {
         Some(d) if d.bounding_box().is_finite() => {
             Some(estimate_measure(&**d, if D == 2 { 512 } else { 96 })?)
@@ -134,6 +138,36 @@ fn build_geometry<const D: usize>(case: &CaseFile) -> Result<Geometry<D>, InputE
         })
         .collect::<Result<_, _>>()?;
     Ok(Geometry { domain, regions })
+}
+
+/// Points along a crack at which it must lie in the domain.
+const CRACK_SAMPLES: usize = 64;
+
+/// Refuses a crack that leaves the domain: `φ(x) ≤ 1e-9 ℓ` (`ℓ` its length) at
+/// [`CRACK_SAMPLES`] + 1 points along it; an edge crack may end on the boundary.
+fn check_cracks<const D: usize>(case: &CaseFile, domain: &dyn Sdf<D>) -> Result<(), InputError> {
+    for (k, crack) in case.cracks.iter().enumerate() {
+        if crack.start.len() != D || crack.end.len() != D {
+            continue; // the settings name a crack of the wrong dimension
+        }
+        let a = Point::<D>::from_column_slice(&crack.start);
+        let b = Point::<D>::from_column_slice(&crack.end);
+        let tolerance = 1e-9 * (b - a).norm();
+        let outside = (0..=CRACK_SAMPLES)
+            .map(|s| a + (b - a) * (s as f64 / CRACK_SAMPLES as f64))
+            .find(|x| domain.distance(x) > tolerance);
+        if let Some(x) = outside {
+            return Err(InputError::key(
+                &format!("cracks[{k}]"),
+                format!(
+                    "leaves the domain at {:?}: a crack lies inside [domain] (it may end on its \
+                     boundary)",
+                    x.as_slice()
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Builds the cloud of every run, checking node counts before allocating.
