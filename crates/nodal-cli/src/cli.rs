@@ -92,6 +92,10 @@ pub struct CaseArgs {
     /// Refuse a run whose node count (estimated before anything is allocated) exceeds N.
     #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_NODES)]
     pub max_nodes: usize,
+    /// Refuse a case that needs more memory than SIZE (8G, 512M; bounded from below by its
+    /// neighbour pairs before anything is allocated) [default: the memory available].
+    #[arg(long, value_name = "SIZE", value_parser = crate::run::memory::parse_size)]
+    pub max_memory: Option<u64>,
     /// Refuse a dynamics run that needs more than N steps (counted from its time step before
     /// the first one).
     #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_STEPS)]

@@ -61,6 +61,7 @@ pub fn main() -> ExitCode {
         overrides: args.overrides,
         out: args.out,
         max_nodes: args.max_nodes,
+        max_memory: args.max_memory,
         max_steps: args.max_steps,
         write,
         verbosity,

@@ -18,13 +18,25 @@ use crate::error::InputError;
 /// Points read from a file, with the node kinds when the file gives them.
 pub type Imported<const D: usize> = (Vec<Point<D>>, Option<Vec<NodeKind>>);
 
-/// Reads the points of `path` (format from its extension).
-pub fn read_points<const D: usize>(path: &Path) -> Result<Imported<D>, InputError> {
+/// Reads the points of `path` (format from its extension), refusing a VTK file that declares
+/// more than `max_nodes` points before its data is read.
+pub fn read_points<const D: usize>(
+    path: &Path,
+    max_nodes: usize,
+) -> Result<Imported<D>, InputError> {
     let ext = path
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase)
         .unwrap_or_default();
+    if matches!(ext.as_str(), "vtk" | "vtu" | "vtp") {
+        if let Some(n) = declared_points(path).filter(|&n| n > max_nodes as u64) {
+            return Err(InputError::file(
+                path,
+                format!("declares {n} points, more than --max-nodes {max_nodes}"),
+            ));
+        }
+    }
     let imported = match ext.as_str() {
         "csv" | "txt" => read_csv(path)?,
         "vtk" | "vtu" | "vtp" => read_vtk(path)?,
@@ -147,8 +159,52 @@ fn vtk_error(e: &vtkio::Error) -> String {
     }
 }
 
+/// Reads a VTK file with vtkio, whose XML reader panics on some malformed files (a data array
+/// shorter than its declaration is indexed): such a panic is the file's fault, said as bad
+/// input.
+fn import_vtk(path: &Path) -> Result<vtkio::Vtk, InputError> {
+    let hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(|_| {}));
+    let result = std::panic::catch_unwind(|| vtkio::Vtk::import(path));
+    std::panic::set_hook(hook);
+    match result {
+        Ok(read) => read.map_err(|e| InputError::file(path, vtk_error(&e))),
+        Err(_) => Err(InputError::file(
+            path,
+            "is not a VTK file nodal can read: its data arrays do not hold what it declares",
+        )),
+    }
+}
+
+/// Bytes read from the start of a VTK file to find the declared number of points.
+const HEADER_BYTES: u64 = 1 << 20;
+
+/// The number of points a VTK file declares before its data (`POINTS n` of a legacy file,
+/// `NumberOfPoints="n"` of an XML one), read from its first [`HEADER_BYTES`].
+fn declared_points(path: &Path) -> Option<u64> {
+    use std::io::Read;
+    let mut head = Vec::new();
+    std::fs::File::open(path)
+        .ok()?
+        .take(HEADER_BYTES)
+        .read_to_end(&mut head)
+        .ok()?;
+    let text = String::from_utf8_lossy(&head);
+    let after = |marker: &str| {
+        text.find(marker).and_then(|at| {
+            let digits: String = text[at + marker.len()..]
+                .trim_start()
+                .chars()
+                .take_while(char::is_ascii_digit)
+                .collect();
+            digits.parse().ok()
+        })
+    };
+    after("NumberOfPoints=\"").or_else(|| after("\nPOINTS "))
+}
+
 fn read_vtk<const D: usize>(path: &Path) -> Result<Imported<D>, InputError> {
-    let vtk = vtkio::Vtk::import(path).map_err(|e| InputError::file(path, vtk_error(&e)))?;
+    let vtk = import_vtk(path)?;
     let (xyz, attributes) = match vtk.data {
         DataSet::PolyData { pieces, .. } => {
             let p = first_piece(pieces, path)?;
@@ -246,12 +302,12 @@ mod tests {
     fn csv_with_and_without_header() {
         let dir = tempfile::tempdir().unwrap();
         let p = write(dir.path(), "a.csv", "# comment\n0,0\n1, 0.5\n");
-        let (pts, kinds) = read_points::<2>(&p).unwrap();
+        let (pts, kinds) = read_points::<2>(&p, usize::MAX).unwrap();
         assert_eq!(pts.len(), 2);
         assert_eq!(pts[1], Point::<2>::new(1.0, 0.5));
         assert!(kinds.is_none());
         let p = write(dir.path(), "b.csv", "id,y,x,boundary\n0,2,1,1\n1,4,3,0\n");
-        let (pts, kinds) = read_points::<2>(&p).unwrap();
+        let (pts, kinds) = read_points::<2>(&p, usize::MAX).unwrap();
         assert_eq!(pts[0], Point::<2>::new(1.0, 2.0));
         assert_eq!(kinds.unwrap(), vec![NodeKind::Boundary, NodeKind::Interior]);
     }
@@ -260,24 +316,27 @@ mod tests {
     fn malformed_csv_names_the_line() {
         let dir = tempfile::tempdir().unwrap();
         let p = write(dir.path(), "a.csv", "0,0\n1,abc\n");
-        let e = read_points::<2>(&p).unwrap_err().message;
+        let e = read_points::<2>(&p, usize::MAX).unwrap_err().message;
         assert!(e.contains("line 2") && e.contains("abc"), "{e}");
         let p = write(dir.path(), "b.csv", "0,0,0\n1\n");
-        let e = read_points::<3>(&p).unwrap_err().message;
+        let e = read_points::<3>(&p, usize::MAX).unwrap_err().message;
         assert!(e.contains("line 2") && e.contains("missing"), "{e}");
         let p = write(dir.path(), "c.csv", "a,b\n1,2\n");
-        assert!(read_points::<2>(&p).unwrap_err().message.contains("\"x\""));
+        assert!(read_points::<2>(&p, usize::MAX)
+            .unwrap_err()
+            .message
+            .contains("\"x\""));
         let p = write(dir.path(), "d.csv", "");
-        assert!(read_points::<2>(&p)
+        assert!(read_points::<2>(&p, usize::MAX)
             .unwrap_err()
             .message
             .contains("no point"));
-        let e = read_points::<2>(&dir.path().join("missing.csv"))
+        let e = read_points::<2>(&dir.path().join("missing.csv"), usize::MAX)
             .unwrap_err()
             .message;
         assert!(e.contains("missing.csv"), "{e}");
         let p = write(dir.path(), "e.xyz", "");
-        assert!(read_points::<2>(&p)
+        assert!(read_points::<2>(&p, usize::MAX)
             .unwrap_err()
             .message
             .contains("extension"));
@@ -298,12 +357,12 @@ mod tests {
         .unwrap();
         let p = dir.path().join("a.vtp");
         std::fs::write(&p, bytes).unwrap();
-        let (back, kinds) = read_points::<3>(&p).unwrap();
+        let (back, kinds) = read_points::<3>(&p, usize::MAX).unwrap();
         assert_eq!(back, pts);
         assert_eq!(kinds.unwrap(), vec![NodeKind::Interior, NodeKind::Boundary]);
-        let e = read_points::<2>(&p).unwrap_err().message;
+        let e = read_points::<2>(&p, usize::MAX).unwrap_err().message;
         assert!(e.contains("z = 2"), "{e}");
         let bad = write(dir.path(), "bad.vtp", "<VTKFile>garbage");
-        assert!(read_points::<3>(&bad).is_err());
+        assert!(read_points::<3>(&bad, usize::MAX).is_err());
     }
 }

@@ -5,6 +5,7 @@
 //! (`dynamics`) — and its output.
 
 mod dynamics;
+pub mod memory;
 mod parameter;
 mod prepare;
 mod statics;
@@ -40,6 +41,9 @@ pub struct RunOptions {
     pub out: Option<PathBuf>,
     /// `--max-nodes`: refuse runs whose estimated node count exceeds it.
     pub max_nodes: usize,
+    /// `--max-memory`: refuse a case whose memory (bounded from below before its clouds are
+    /// built, [`memory`]) exceeds it; `None`: the machine's available memory.
+    pub max_memory: Option<u64>,
     /// `--max-steps`: refuse a dynamics run whose step count (estimated from its time step
     /// before the first step) exceeds it.
     pub max_steps: u64,

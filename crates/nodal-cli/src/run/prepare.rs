@@ -8,7 +8,7 @@ use nodal_core::geometry::{estimate_measure, Sdf, Shape};
 use nodal_core::kernel::Kernel;
 use nodal_core::Point;
 
-use super::{lap, Job, Outcome};
+use super::{lap, memory, Job, Outcome};
 use crate::case::settings::cloud_error;
 use crate::case::shapes::build_shape;
 use crate::case::{CaseFile, CloudSource, Settings};
@@ -50,7 +50,12 @@ pub fn prepare<const D: usize>(job: &Job<'_>) -> anyhow::Result<Prepared<D>> {
     };
     lap(&mut timings, "geometry", &mut clock);
     progress.stage("cloud");
-    let clouds = build_clouds(settings, &geometry, job.options.max_nodes)?;
+    let clouds = build_clouds(
+        settings,
+        &geometry,
+        job.options.max_nodes,
+        job.options.max_memory,
+    )?;
     let regions: Vec<_> = clouds
         .iter()
         .map(|c| select_regions(&geometry, c, case))
@@ -170,11 +175,13 @@ fn check_cracks<const D: usize>(case: &CaseFile, domain: &dyn Sdf<D>) -> Result<
     Ok(())
 }
 
-/// Builds the cloud of every run, checking node counts before allocating.
+/// Builds the cloud of every run, checking node counts (per run and in total) and the memory
+/// they need ([`memory`]) before allocating.
 fn build_clouds<const D: usize>(
     settings: &Settings,
     geometry: &Geometry<D>,
     max_nodes: usize,
+    max_memory: Option<u64>,
 ) -> Result<Vec<PointCloud<D>>, InputError> {
     match &settings.source {
         CloudSource::File(path) => {
@@ -184,7 +191,7 @@ fn build_clouds<const D: usize>(
                     "a study needs a generated cloud; it cannot vary the spacing of cloud.file",
                 ));
             }
-            let (points, kinds) = read_points::<D>(path)?;
+            let (points, kinds) = read_points::<D>(path, max_nodes)?;
             if points.len() > max_nodes {
                 return Err(InputError::file(
                     path,
@@ -205,6 +212,8 @@ fn build_clouds<const D: usize>(
                     ));
                 }
             }
+            let needed = memory::lower_bound::<D>(settings, &[points.len() as f64]);
+            memory::check(needed, max_memory, "cloud.file")?;
             let cloud = PointCloud::from_points(points, kinds, settings.spacings[0])
                 .map_err(cloud_error)?;
             Ok(vec![cloud])
@@ -221,6 +230,7 @@ fn build_clouds<const D: usize>(
                 .iter()
                 .map(|&h| settings.cloud_spec(h).expect("generated source"))
                 .collect();
+            let mut estimates = Vec::with_capacity(specs.len());
             for spec in &specs {
                 let estimate = estimate_node_count(domain, spec).map_err(cloud_error)?;
                 if estimate > max_nodes as f64 {
@@ -236,7 +246,24 @@ fn build_clouds<const D: usize>(
                         ),
                     ));
                 }
+                estimates.push(estimate);
             }
+            // Every run's cloud is built before the first run: the guard is on their total.
+            let total: f64 = estimates.iter().sum();
+            if total > max_nodes as f64 {
+                return Err(InputError::key(
+                    key,
+                    format!(
+                        "the runs give about {total:.3e} nodes together (every cloud is built \
+                         before the first run), more than --max-nodes {max_nodes}"
+                    ),
+                ));
+            }
+            memory::check(
+                memory::lower_bound::<D>(settings, &estimates),
+                max_memory,
+                key,
+            )?;
             specs
                 .iter()
                 .map(|spec| generate(domain, spec).map_err(cloud_error))
