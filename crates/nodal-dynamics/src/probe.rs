@@ -91,19 +91,14 @@ impl Probe {
         component: usize,
     ) -> Self {
         assert!(component < D, "component {component} in {D}D");
+        // `|x − p|`, not its square, which overflows for a probe far away (all would tie at ∞).
         let particle = reference
             .iter()
             .enumerate()
-            .map(|(i, x)| (i, (x - position).norm_squared()))
-            .fold((usize::MAX, f64::INFINITY), |best, c| {
-                if c.1 < best.1 {
-                    c
-                } else {
-                    best
-                }
-            })
+            .map(|(i, x)| (i, (x - position).norm()))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .expect("a probe needs particles")
             .0;
-        assert!(particle != usize::MAX, "a probe needs particles");
         Self {
             name: name.to_string(),
             particle,
@@ -165,5 +160,9 @@ mod tests {
             1,
         );
         assert_eq!(probe.particle, 1);
+        // Far away (where squared distances overflow): still the nearest, found by the fuzzer.
+        let far = Point::<2>::new(-1e300, 0.1);
+        let probe = Probe::nearest("p", &far, &points, Quantity::Velocity, 1);
+        assert_eq!(probe.particle, 0);
     }
 }
