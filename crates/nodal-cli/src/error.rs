@@ -84,9 +84,9 @@ const MAX_DIGITS: usize = 17;
 /// Characters of a message line above which its middle is left out.
 const MAX_LINE: usize = 600;
 
-/// `text` with every decimal number of more than [`MAX_DIGITS`] digits (how Rust prints
+/// `text` with every decimal number of more than 17 digits (`MAX_DIGITS`; how Rust prints
 /// `1e300` or `1e-300` in full) in the shortest scientific form that reads back to the same
-/// value (`1e300`), and every line longer than [`MAX_LINE`] characters (a huge value echoed
+/// value (`1e300`), and every line longer than 600 characters (`MAX_LINE`; a huge value echoed
 /// back) cut in the middle, saying how much was left out.
 pub fn readable(text: &str) -> String {
     text.lines()

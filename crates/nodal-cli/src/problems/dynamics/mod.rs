@@ -185,11 +185,11 @@ where
     })
 }
 
-/// `nodal check` of a dynamics case: [`set_up`] (the operators, the conditions, the probes,
+/// `nodal check` of a dynamics case: `set_up` (the operators, the conditions, the probes,
 /// the step count), nothing stepped or written.
 ///
 /// # Errors
-/// Those of [`set_up`].
+/// Those of `set_up`.
 pub fn check<const D: usize>(
     input: &Input<'_, D>,
     dynamics: &DynamicsSettings,
