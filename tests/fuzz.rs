@@ -153,8 +153,6 @@ fn mutated_cases_get_clean_answers() {
         let case = &cases[rng.random_range(0..cases.len())];
         let mut value: toml::Value =
             toml::from_str(&std::fs::read_to_string(case).unwrap()).unwrap();
-        let mut paths = Vec::new();
-        leaves(&value, Vec::new(), &mut paths);
         let mut changes = Vec::new();
         for _ in 0..rng.random_range(1..=3) {
             let mut current = Vec::new();

@@ -81,18 +81,8 @@ fn vtk_files_that_declare_too_much_or_hold_too_little_are_refused() {
         (&big, "declares 1000000000 points, more than --max-nodes"),
         (&short, "its data arrays do not hold what it declares"),
     ] {
-        let set = format!("cloud.file={:?}", file.to_str().unwrap());
-        refused(
-            &[
-                "check",
-                "cases/patch_diffusion_2d.toml",
-                "-q",
-                "--set",
-                "cloud.layout=\"file\"",
-                "--set",
-                &set,
-            ],
-            expected,
-        );
+        let o = common::check_point_file("cases/patch_diffusion_2d.toml", file);
+        assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+        assert!(stderr(&o).contains(expected), "{}", stderr(&o));
     }
 }

@@ -76,16 +76,7 @@ fn a_bad_vtk_point_file_is_explained() {
         "# vtk DataFile Version 2.0\nbad\nASCII\nDATASET POLYDATA\nPOINTS 3 float\n0 0 0 1 0\n",
     )
     .unwrap();
-    let set = format!("cloud.file={:?}", file.to_str().unwrap());
-    let o = nodal(&[
-        "check",
-        "cases/patch_diffusion_2d.toml",
-        "-q",
-        "--set",
-        "cloud.layout=\"file\"",
-        "--set",
-        &set,
-    ]);
+    let o = common::check_point_file("cases/patch_diffusion_2d.toml", &file);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(
         stderr(&o).contains("is not a legacy VTK file nodal can read"),

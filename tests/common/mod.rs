@@ -70,3 +70,10 @@ pub fn run_summary(case: &str, extra: &[&str]) -> serde_json::Value {
     assert!(o.status.success(), "{case}: {}", stderr(&o));
     read_json(&dir.join("summary.json"))
 }
+
+/// `nodal check case -q` with the points of `points` as its cloud (`cloud.layout = "file"`).
+pub fn check_point_file(case: &str, points: &Path) -> Output {
+    let file = format!("cloud.file={:?}", points.to_str().unwrap());
+    let layout = "cloud.layout=\"file\"";
+    nodal(&["check", case, "-q", "--set", layout, "--set", &file])
+}

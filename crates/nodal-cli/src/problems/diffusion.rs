@@ -63,7 +63,7 @@ where
         dirichlet: dirichlet_method(&statics.solver, &d, &samples),
     };
     let Some(solution) = solve(run, &diffusion, &disc, &statics.solver)? else {
-        return Ok(Evaluation::checked(&d));
+        return Ok(Evaluation::checked());
     };
     let mut metrics = discretisation_metrics(cloud, &d);
     solve_metrics(&mut metrics, &solution.report);

@@ -264,7 +264,7 @@ where
         dirichlet,
     };
     let Some(solution) = solve(run, &elasticity, &disc, &statics.solver)? else {
-        return Ok(Evaluation::checked(&d));
+        return Ok(Evaluation::checked());
     };
     let mut metrics = discretisation_metrics(cloud, &d);
     solve_metrics(&mut metrics, &solution.report);

@@ -137,14 +137,14 @@ pub struct Evaluation {
 }
 
 impl Evaluation {
-    /// What `nodal check` keeps of a run whose operators `d` were built and whose problem
-    /// passed its checks: the stages' timings and the pairs, no figure.
-    pub fn checked<const D: usize>(d: &Discretisation<D>) -> Self {
+    /// What `nodal check` keeps of a run whose operators were built and whose problem passed
+    /// its checks: nothing (it reads only that the run got this far).
+    pub fn checked() -> Self {
         Self {
             metrics: Metrics::new(),
             fields: Vec::new(),
-            timings: d.timings.iter().map(|(s, t)| (s.to_string(), *t)).collect(),
-            pairs: d.neighbours.pair_count(),
+            timings: Vec::new(),
+            pairs: 0,
         }
     }
 }
