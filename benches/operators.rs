@@ -115,7 +115,7 @@ where
             group.bench_with_input(
                 BenchmarkId::new("exact_correction", &label),
                 &ops,
-                |b, o| b.iter(|| correct_exact(&o.input()).unwrap()),
+                |b, o| b.iter(|| correct_exact(&o.input(), None).unwrap()),
             );
         }
         group.bench_with_input(
@@ -182,7 +182,7 @@ where
         let label = format!("{n:.0e}");
         if n <= exact_up_to {
             group.bench_function(BenchmarkId::new("exact_correction", &label), |b| {
-                b.iter(|| correct_exact(&input).unwrap())
+                b.iter(|| correct_exact(&input, None).unwrap())
             });
         }
         group.bench_function(BenchmarkId::new("approximate_correction_1", &label), |b| {

@@ -57,6 +57,56 @@ fn a_case_too_big_is_refused_before_it_allocates() {
 }
 
 #[test]
+fn a_direct_factor_too_big_is_refused_before_it_is_allocated() {
+    // 3D cube at h = 0.05 (9261 nodes): the pairs need 47 MB, the exact correction's factor of
+    // S 197 MB (its symbolic analysis says so before the numeric factorisation).
+    refused(
+        &[
+            "check",
+            "cases/operators_box_3d.toml",
+            "-q",
+            "--set",
+            "cloud.spacing=0.05",
+            "--max-memory",
+            "100M",
+        ],
+        "operators.correction: the exact correction's Cholesky factor needs 187.9 MiB, more \
+         than the 100.0 MiB allowed",
+    );
+    // 3D patch at h = 0.1 (1331 nodes): the correction's factor takes 9 MB, the Cholesky factor
+    // of K 144 MB; the conjugate gradient needs no factor and runs within the same limit.
+    let out = tempfile::tempdir().unwrap();
+    let at = |method: &str| {
+        nodal(&[
+            "run",
+            "cases/patch_elasticity_3d.toml",
+            "-q",
+            "--set",
+            "cloud.spacing=0.1",
+            "--set",
+            &format!("solver.method=\"{method}\""),
+            "--max-memory",
+            "64M",
+            "--out",
+            out.path().to_str().unwrap(),
+        ])
+    };
+    for (method, expected) in [
+        ("auto", "Cholesky factor of K needs 137.1 MiB"),
+        ("cholesky", "Cholesky factor of K needs 137.1 MiB"),
+        ("lu", "LU factor of K needs 274.1 MiB"),
+    ] {
+        let o = at(method);
+        assert_eq!(o.status.code(), Some(2), "{method}: {}", stderr(&o));
+        let message = format!("solver.method: the sparse {expected}, more than the 64.0 MiB");
+        assert!(stderr(&o).contains(&message), "{method}: {}", stderr(&o));
+    }
+    assert!(!out.path().join("summary.json").exists());
+    let o = at("cg");
+    assert!(o.status.success(), "{}", stderr(&o));
+}
+
+#[test]
 fn vtk_files_that_declare_too_much_or_hold_too_little_are_refused() {
     let out = tempfile::tempdir().unwrap();
     let big = out.path().join("big.vtk");

@@ -93,7 +93,8 @@ pub struct CaseArgs {
     #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_NODES)]
     pub max_nodes: usize,
     /// Refuse a case that needs more memory than SIZE (8G, 512M; bounded from below by its
-    /// neighbour pairs before anything is allocated) [default: the memory available].
+    /// neighbour pairs before anything is allocated, and a direct factor by its symbolic
+    /// analysis before it is) [default: the memory available].
     #[arg(long, value_name = "SIZE", value_parser = crate::run::memory::parse_size)]
     pub max_memory: Option<u64>,
     /// Refuse a dynamics run that needs more than N steps (counted from its time step before

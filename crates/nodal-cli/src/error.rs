@@ -137,6 +137,18 @@ fn shorten_line(line: &str) -> String {
     )
 }
 
+/// `b` bytes in the unit that suits them (powers of 1024).
+pub fn bytes(b: f64) -> String {
+    let units = ["B", "KiB", "MiB", "GiB", "TiB", "PiB"];
+    let mut value = b;
+    let mut unit = 0;
+    while value >= 1024.0 && unit + 1 < units.len() {
+        value /= 1024.0;
+        unit += 1;
+    }
+    format!("{value:.1} {}", units[unit])
+}
+
 #[cfg(test)]
 mod message_tests {
     use super::{message, readable};

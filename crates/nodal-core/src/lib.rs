@@ -9,11 +9,14 @@
 //! [`adapt`] moves the nodes of a cloud by the uniform-pressure flow until its operators are
 //! nearly compatible. Every item is generic over the dimension `D` (2 or 3). Alongside,
 //! [`expression`] parses user expressions `f(x, y, z, t)` (sources, boundary data, exact
-//! solutions) and evaluates them with exact gradients and Hessians.
+//! solutions) and evaluates them with exact gradients and Hessians, and [`cholesky`] factors the
+//! sparse systems of the exact correction and of the static solvers, sizing each factor before
+//! it is allocated.
 
 #![warn(missing_docs)]
 
 pub mod adapt;
+pub mod cholesky;
 pub mod cloud;
 pub mod correction;
 pub mod discretise;

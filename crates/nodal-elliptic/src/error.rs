@@ -92,6 +92,15 @@ pub enum EllipticError {
         /// faer's error and a hint.
         message: String,
     },
+    /// A direct solver's factor would take more memory than allowed (found by the symbolic
+    /// analysis, before the factor is allocated).
+    #[error("the sparse {method} factor of K is too large: {source}")]
+    FactorTooLarge {
+        /// `"Cholesky"` or `"LU"`.
+        method: &'static str,
+        /// Both figures.
+        source: nodal_core::cholesky::FactorTooLarge,
+    },
     /// The conjugate gradient stopped without reaching its tolerance, or met an indefinite matrix.
     #[error("conjugate gradient failed: {0}")]
     ConjugateGradient(String),

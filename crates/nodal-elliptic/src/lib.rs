@@ -46,4 +46,4 @@ pub use material::{largest_principal_stress, voigt_pairs, Elasticity, Material};
 pub use matrix::SymmetricMatrix;
 pub use pattern::Pattern;
 pub use problem::{solve, StaticProblem};
-pub use solve::{solve_system, LinearSolver, LinearSystem, SolveReport, SolverUsed};
+pub use solve::{solve_system, LinearSolver, LinearSystem, SolveReport, SolverOptions, SolverUsed};

@@ -5,7 +5,7 @@ use std::time::Instant;
 
 use crate::{
     solve_system, Diffusion, DiffusionSolution, Discretisation, ElasticitySolution, EllipticError,
-    LinearElasticity, LinearSolver, LinearSystem, Pattern, SolveReport,
+    LinearElasticity, LinearSystem, Pattern, SolveReport, SolverOptions,
 };
 
 /// A static weak form on a [`Discretisation`] in `R^D`: [`Diffusion`] (one dof per node) and
@@ -54,7 +54,7 @@ pub trait StaticProblem<const D: usize> {
 pub fn solve<const D: usize, P: StaticProblem<D> + ?Sized>(
     problem: &P,
     disc: &Discretisation<'_, D>,
-    solver: LinearSolver,
+    solver: impl Into<SolverOptions>,
 ) -> Result<P::Solution, EllipticError> {
     let start = Instant::now();
     let pattern = Pattern::two_ring(disc.neighbours);

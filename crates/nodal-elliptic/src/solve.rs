@@ -8,7 +8,8 @@ use faer::linalg::solvers::Solve;
 use faer::matrix_free::conjugate_gradient::{
     conjugate_gradient, conjugate_gradient_scratch, CgError, CgParams,
 };
-use faer::{Col, Mat, Par, Side};
+use faer::{Col, Mat, Par};
+use nodal_core::cholesky::{FactorTooLarge, SymbolicCholesky};
 use rayon::prelude::*;
 
 use crate::{EllipticError, SymmetricMatrix};
@@ -61,6 +62,28 @@ pub enum LinearSolver {
     },
 }
 
+/// A solver and the memory its factor may take.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct SolverOptions {
+    /// The method.
+    pub method: LinearSolver,
+    /// The most memory, in bytes, a direct solver's factor may take: the Cholesky factor is
+    /// analysed before it is computed ([`SymbolicCholesky::factor_bytes`]) and refused beyond
+    /// it; an LU factor is estimated as twice the Cholesky factor of the same pattern (`L` and
+    /// `U` without pivoting fill). `None`: no limit.
+    pub factor_memory: Option<u64>,
+}
+
+impl From<LinearSolver> for SolverOptions {
+    /// `method` with no memory limit.
+    fn from(method: LinearSolver) -> Self {
+        Self {
+            method,
+            factor_memory: None,
+        }
+    }
+}
+
 /// The method that produced a solution.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum SolverUsed {
@@ -100,24 +123,37 @@ pub struct SolveReport {
 /// `f'_f = f_f − K_fc u_c`, `f'_c = K_cc u_c`.
 ///
 /// # Errors
-/// [`EllipticError::Factorisation`] (Cholesky or LU), [`EllipticError::ConjugateGradient`],
-/// [`EllipticError::InvalidParameter`] for a CG tolerance that is not positive.
+/// [`EllipticError::FactorTooLarge`] before any factorisation, [`EllipticError::Factorisation`]
+/// (Cholesky or LU), [`EllipticError::ConjugateGradient`], [`EllipticError::InvalidParameter`]
+/// for a CG tolerance that is not positive.
 pub fn solve_system(
     system: &LinearSystem,
-    solver: LinearSolver,
+    solver: impl Into<SolverOptions>,
 ) -> Result<(Vec<f64>, SolveReport), EllipticError> {
     let start = Instant::now();
+    let SolverOptions {
+        method: solver,
+        factor_memory,
+    } = solver.into();
     let (reduced, rhs) = eliminate(system);
+    let direct = || Direct::analyse(&reduced, factor_memory);
     let (u, method, iterations, note) = match solver {
-        LinearSolver::Cholesky => (cholesky(&reduced, &rhs)?, SolverUsed::Cholesky, None, None),
-        LinearSolver::Lu => (lu(&reduced, &rhs)?, SolverUsed::Lu, None, None),
-        LinearSolver::Auto => match cholesky(&reduced, &rhs) {
-            Ok(u) => (u, SolverUsed::Cholesky, None, None),
-            Err(e) => {
-                let note = format!("{e}; solved by LU instead");
-                (lu(&reduced, &rhs)?, SolverUsed::Lu, None, Some(note))
+        LinearSolver::Cholesky => {
+            let u = direct()?.cholesky(&reduced, &rhs)?;
+            (u, SolverUsed::Cholesky, None, None)
+        }
+        LinearSolver::Lu => (direct()?.lu(&reduced, &rhs)?, SolverUsed::Lu, None, None),
+        LinearSolver::Auto => {
+            let direct = direct()?;
+            match direct.cholesky(&reduced, &rhs) {
+                Ok(u) => (u, SolverUsed::Cholesky, None, None),
+                Err(e @ EllipticError::FactorTooLarge { .. }) => return Err(e),
+                Err(e) => {
+                    let note = format!("{e}; solved by LU instead");
+                    (direct.lu(&reduced, &rhs)?, SolverUsed::Lu, None, Some(note))
+                }
             }
-        },
+        }
         LinearSolver::ConjugateGradient {
             tolerance,
             max_iterations,
@@ -200,30 +236,71 @@ fn column(rhs: &[f64]) -> Mat<f64> {
     Mat::from_fn(rhs.len(), 1, |i, _| rhs[i])
 }
 
-fn cholesky(matrix: &SymmetricMatrix, rhs: &[f64]) -> Result<Vec<f64>, EllipticError> {
-    let llt = matrix
-        .as_faer()
-        .sp_cholesky(Side::Lower)
-        .map_err(|e| EllipticError::Factorisation {
-            method: "Cholesky",
-            message: format!(
-                "{e:?} (K is not positive definite: a Nitsche penalty β that is too small, or constraints that leave K singular)"
-            ),
-        })?;
-    let x = llt.solve(column(rhs));
-    Ok((0..rhs.len()).map(|i| x[(i, 0)]).collect())
+/// The symbolic Cholesky analysis of `K'` and the memory limit: what the direct solvers check
+/// before they allocate a factor.
+struct Direct {
+    symbolic: SymbolicCholesky,
+    factor_memory: Option<u64>,
 }
 
-fn lu(matrix: &SymmetricMatrix, rhs: &[f64]) -> Result<Vec<f64>, EllipticError> {
-    let lu = matrix
-        .as_faer()
-        .sp_lu()
-        .map_err(|e| EllipticError::Factorisation {
-            method: "LU",
-            message: format!("{e:?} (K is singular)"),
+impl Direct {
+    fn analyse(
+        matrix: &SymmetricMatrix,
+        factor_memory: Option<u64>,
+    ) -> Result<Self, EllipticError> {
+        let symbolic = SymbolicCholesky::analyse(matrix.as_faer()).map_err(|message| {
+            EllipticError::Factorisation {
+                method: "Cholesky",
+                message,
+            }
         })?;
-    let x = lu.solve(column(rhs));
-    Ok((0..rhs.len()).map(|i| x[(i, 0)]).collect())
+        Ok(Self {
+            symbolic,
+            factor_memory,
+        })
+    }
+
+    /// `Ok` when `copies` factors of the analysed size fit in the limit.
+    fn fits(&self, method: &'static str, copies: u64) -> Result<(), EllipticError> {
+        let needed = copies * self.symbolic.factor_bytes();
+        match self.factor_memory {
+            Some(limit) if needed > limit => Err(EllipticError::FactorTooLarge {
+                method,
+                source: FactorTooLarge { needed, limit },
+            }),
+            _ => Ok(()),
+        }
+    }
+
+    fn cholesky(&self, matrix: &SymmetricMatrix, rhs: &[f64]) -> Result<Vec<f64>, EllipticError> {
+        self.fits("Cholesky", 1)?;
+        let llt = self.symbolic.factorise(matrix.as_faer()).map_err(|e| {
+            EllipticError::Factorisation {
+                method: "Cholesky",
+                message: format!(
+                    "{e} (K is not positive definite: a Nitsche penalty β that is too small, or constraints that leave K singular)"
+                ),
+            }
+        })?;
+        Ok(entries(&llt.solve(column(rhs))))
+    }
+
+    /// LU, refused when twice the Cholesky factor exceeds the limit.
+    fn lu(&self, matrix: &SymmetricMatrix, rhs: &[f64]) -> Result<Vec<f64>, EllipticError> {
+        self.fits("LU", 2)?;
+        let lu = matrix
+            .as_faer()
+            .sp_lu()
+            .map_err(|e| EllipticError::Factorisation {
+                method: "LU",
+                message: format!("{e:?} (K is singular)"),
+            })?;
+        Ok(entries(&lu.solve(column(rhs))))
+    }
+}
+
+fn entries(x: &Mat<f64>) -> Vec<f64> {
+    (0..x.nrows()).map(|i| x[(i, 0)]).collect()
 }
 
 /// Jacobi-preconditioned CG from `x = 0` (passed as `MaybeNonZero`: faer 0.24's

@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use nodal_core::cloud::{BoundaryMode, CloudError, CloudSpec, Layout};
-use nodal_core::discretise::SpecConflict;
+use nodal_core::discretise::{DiscretisationSpec, SpecConflict};
 use nodal_core::expression::Expression;
 use nodal_core::geometry::Crack;
 use nodal_core::kernel::KernelKind;
@@ -164,6 +164,9 @@ pub struct Settings {
     pub output: PathBuf,
     /// Warnings about keys that have no effect.
     pub warnings: Vec<String>,
+    /// The most memory a direct factor (the exact correction's, a static solver's) may take: not
+    /// a case key but set by the run ([`crate::run::memory::factor_limit`]); `None`: no limit.
+    pub factor_memory: Option<u64>,
 }
 
 impl Settings {
@@ -217,7 +220,16 @@ impl Settings {
             adapt,
             output,
             warnings,
+            factor_memory: None,
         })
+    }
+
+    /// The discretisation of the case's operators, with its search and factor limit.
+    pub fn discretisation_spec(&self) -> DiscretisationSpec {
+        DiscretisationSpec {
+            factor_memory: self.factor_memory,
+            ..self.operators.spec(self.search)
+        }
     }
 
     /// The cloud spec of run `spacing`, for generated clouds.

@@ -113,7 +113,7 @@ where
 {
     let parameters = settings.adapt.as_ref().expect("checked by the caller");
     let start = Instant::now();
-    let spec = settings.operators.spec(settings.search);
+    let spec = settings.discretisation_spec();
     let a = adapt(cloud, lattice, kernel, domain, &spec, parameters, |r| {
         if r.iteration % REPORT_EVERY == 0 {
             progress.stage(&format!(

@@ -10,6 +10,7 @@ pub mod operators;
 pub mod statics;
 
 use nodal_core::cloud::{CloudSpec, NodeKind, PointCloud};
+use nodal_core::correction::CorrectionError;
 use nodal_core::discretise::{discretise, Discretisation, DiscretisationSpec, DiscretiseError};
 use nodal_core::geometry::Sdf;
 use nodal_core::kernel::Kernel;
@@ -65,7 +66,8 @@ pub fn discretise_error<const D: usize>(
 /// The input key behind a discretisation failure, if the case caused it: Voronoi cells that no
 /// stencil certifies (a cloud too coarse for its domain or very irregular: `cloud.spacing` for
 /// a generated cloud, `cloud.file` for one read from a file), and a signed distance that jumps
-/// (a shape whose coordinates lose precision: `domain`).
+/// (a shape whose coordinates lose precision: `domain`), and an exact correction whose factor
+/// would not fit in memory (`operators.correction`).
 pub fn input_fault<const D: usize>(
     e: &DiscretiseError,
     cloud: &PointCloud<D>,
@@ -95,6 +97,14 @@ pub fn input_fault<const D: usize>(
         DiscretiseError::Volumes(v @ VolumeError::DistanceJump { .. }) => {
             Some(InputError::key("domain", v))
         }
+        DiscretiseError::Correction(CorrectionError::FactorTooLarge(f)) => Some(InputError::key(
+            "operators.correction",
+            format!(
+                "the exact correction's Cholesky factor needs {}, more than the {} allowed                  (--max-memory, or the memory available when the run started): use                  correction = \"approximate\" (no factor), a larger spacing, or raise --max-memory",
+                crate::error::bytes(f.needed as f64),
+                crate::error::bytes(f.limit as f64)
+            ),
+        )),
         _ => None,
     }
 }

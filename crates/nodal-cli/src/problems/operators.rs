@@ -42,6 +42,7 @@ impl OperatorSettings {
             voronoi_samples: self.voronoi_samples,
             search,
             cracks: self.cracks.clone(),
+            factor_memory: None,
         }
     }
 }
@@ -186,13 +187,12 @@ pub fn evaluate<const D: usize>(
     spec: Option<&CloudSpec>,
     kernel: &Kernel<D>,
     domain: &dyn Sdf<D>,
-    settings: &OperatorSettings,
-    search: SearchMethod,
+    operators: &DiscretisationSpec,
 ) -> anyhow::Result<Evaluation>
 where
     Dim<D>: VoronoiCellsIn<D>,
 {
-    let d = discretise(cloud, spec, kernel, domain, &settings.spec(search))
+    let d = discretise(cloud, spec, kernel, domain, operators)
         .map_err(|e| super::discretise_error(e, cloud, spec.is_some()))?;
     let mut metrics = discretisation_metrics(cloud, &d);
     interior_metrics(&mut metrics, cloud, &d, domain, kernel.support());

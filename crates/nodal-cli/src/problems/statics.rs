@@ -7,7 +7,9 @@ use nodal_core::expression::Expression;
 use nodal_core::geometry::Shape;
 use nodal_core::volume::{Dim, VoronoiCellsIn};
 use nodal_core::Point;
-use nodal_elliptic::{BoundarySamples, DirichletMethod, LinearSolver, StaticProblem};
+use nodal_elliptic::{
+    BoundarySamples, DirichletMethod, LinearSolver, SolverOptions, StaticProblem,
+};
 
 use super::RunCloud;
 use crate::case::schema::{DirichletName, SolverName};
@@ -136,6 +138,17 @@ pub fn solve_error(e: nodal_elliptic::EllipticError) -> anyhow::Error {
             format!("{e}; use \"nitsche\" on clouds without boundary nodes"),
         )
         .into(),
+        E::FactorTooLarge { method, source } => InputError::key(
+            "solver.method",
+            format!(
+                "the sparse {method} factor of K needs {}, more than the {} allowed \
+                 (--max-memory, or the memory available when the run started): use \
+                 method = \"cg\" (no factor), a larger spacing, or raise --max-memory",
+                crate::error::bytes(source.needed as f64),
+                crate::error::bytes(source.limit as f64)
+            ),
+        )
+        .into(),
         other => anyhow::Error::new(other).context("solve"),
     }
 }
@@ -152,7 +165,11 @@ pub fn solve<const D: usize, P: StaticProblem<D>>(
     if run.check_only {
         return problem.check(disc).map(|()| None).map_err(solve_error);
     }
-    nodal_elliptic::solve(problem, disc, linear_solver(settings))
+    let solver = SolverOptions {
+        method: linear_solver(settings),
+        factor_memory: run.operators.factor_memory,
+    };
+    nodal_elliptic::solve(problem, disc, solver)
         .map(Some)
         .map_err(solve_error)
 }

@@ -3,12 +3,12 @@
 //! is refused with a message (exit 2) instead of being killed by the allocator mid-run.
 //!
 //! The bound counts the neighbour pairs, `N (ω_D (H/h)^D − 1)` per run (`ω_D` the volume of the
-//! unit ball), at a measured number of bytes per pair; the factors of the direct solvers and of
-//! the exact correction come on top of it (they often dominate in 3D), so a case that passes can
-//! still need several times more.
+//! unit ball), at a measured number of bytes per pair. The factors of the direct solvers and of
+//! the exact correction, which often dominate in 3D, are checked later against
+//! [`factor_limit`], by their symbolic analysis before they are allocated.
 
 use crate::case::{ProblemSettings, Settings};
-use crate::error::InputError;
+use crate::error::{bytes, InputError};
 
 /// Bytes per neighbour pair of the neighbour lists alone (problem `"cloud"`): measured 14.5 on
 /// `cloud_box_3d` at `h = 0.02` (57 131 nodes, 3.57e6 pairs, 52 MB peak).
@@ -59,6 +59,12 @@ pub fn check(needed: f64, max_memory: Option<u64>, key: &str) -> Result<(), Inpu
     ))
 }
 
+/// The most memory a direct factor may take: `--max-memory`, else the machine's available
+/// memory when the run starts; `None` when neither is known.
+pub fn factor_limit(max_memory: Option<u64>) -> Option<u64> {
+    max_memory.or_else(available)
+}
+
 /// `MemAvailable` of `/proc/meminfo`, in bytes (Linux; `None` elsewhere).
 fn available() -> Option<u64> {
     let text = std::fs::read_to_string("/proc/meminfo").ok()?;
@@ -96,18 +102,6 @@ pub fn parse_size(text: &str) -> Result<u64, String> {
             "{text:?} is not a size such as 8G, 512M or 1000000"
         )),
     }
-}
-
-/// `b` bytes in the unit that suits them.
-fn bytes(b: f64) -> String {
-    let units = ["B", "KiB", "MiB", "GiB", "TiB", "PiB"];
-    let mut value = b;
-    let mut unit = 0;
-    while value >= 1024.0 && unit + 1 < units.len() {
-        value /= 1024.0;
-        unit += 1;
-    }
-    format!("{value:.1} {}", units[unit])
 }
 
 #[cfg(test)]

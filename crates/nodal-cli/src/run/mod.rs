@@ -72,6 +72,7 @@ pub fn execute(options: &RunOptions) -> anyhow::Result<Outcome> {
         return outcome;
     }
     let mut settings = Settings::from_case(&case, &options.case)?;
+    settings.factor_memory = memory::factor_limit(options.max_memory);
     if let Some(out) = &options.out {
         settings.output = out.clone();
     }

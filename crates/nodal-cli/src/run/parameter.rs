@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
-use super::{execute_case, Outcome, RunOptions};
+use super::{execute_case, memory, Outcome, RunOptions};
 use crate::case::schema::StudySection;
 use crate::case::{load_study_run, CaseFile, Override, ProblemSettings, Settings};
 use crate::error::{exit_status, InputError};
@@ -142,12 +142,13 @@ fn run_study(
                 value: value.clone(),
             };
             let run_case = load_study_run(&options.case, &options.overrides, &set)?;
-            let settings = Settings::from_case(&run_case, &options.case).map_err(|e| {
+            let mut settings = Settings::from_case(&run_case, &options.case).map_err(|e| {
                 InputError::key(
                     &format!("study.values[{k}]"),
                     format!("{key} = {value}: {}", e.message),
                 )
             })?;
+            settings.factor_memory = memory::factor_limit(options.max_memory);
             Ok((run_case, settings))
         })
         .collect::<Result<Vec<_>, InputError>>()?;

@@ -232,7 +232,7 @@ where
             region_nodes: regions,
         },
         regions: &geometry.regions,
-        operators: settings.operators.spec(settings.search),
+        operators: settings.discretisation_spec(),
         check_only,
     };
     Ok(match &settings.problem {
@@ -242,8 +242,7 @@ where
             spec.as_ref(),
             kernel,
             domain(),
-            &settings.operators,
-            settings.search,
+            &settings.discretisation_spec(),
         )?,
         ProblemSettings::Diffusion(problem, statics) => {
             diffusion::evaluate(&run(), problem, statics)?

@@ -27,6 +27,10 @@ pub enum CorrectionError {
     /// The sparse Cholesky factorisation of the reduced `S` failed.
     #[error("the sparse Cholesky factorisation of S failed: {0}")]
     Factorisation(String),
+    /// The Cholesky factor of `S` would take more memory than allowed (found by the symbolic
+    /// analysis, before the numeric factorisation allocates it).
+    #[error("the exact correction's Cholesky factor of S is too large: {0}")]
+    FactorTooLarge(#[from] crate::cholesky::FactorTooLarge),
     /// Two inputs that must describe the same nodes (or pairs) differ in length.
     #[error("{what} has {len} entries, expected {expected}")]
     LengthMismatch {

@@ -40,14 +40,14 @@
 //!
 //! [`Bodies`]: crate::neighbours::Bodies
 
-use faer::linalg::solvers::Solve;
 use faer::sparse::{SparseColMat, Triplet};
-use faer::{Mat, Side};
+use faer::Mat;
 use nalgebra::{DMatrix, SMatrix};
 use rayon::prelude::*;
 
 use super::metric::{MatrixVolumeProducts, NodeMetric, SquaredVolumes};
 use super::{Correction, CorrectionError, CorrectionInput};
+use crate::cholesky::SymbolicCholesky;
 use crate::neighbours::Neighbours;
 use crate::operator::Gradient;
 use crate::Point;
@@ -218,19 +218,25 @@ fn local_triplets<const D: usize, P: NodeMetric<D>>(
 /// result to be compatible (otherwise the residual `C̃` is what remains orthogonal to the
 /// pinning; for boundary points see
 /// [`BoundaryPoints::fixed`](crate::embedded::BoundaryPoints::fixed)).
+/// The Cholesky factor of `S` is analysed first and refused if it needs more than
+/// `factor_memory` bytes (`None`: no limit).
 ///
 /// # Errors
-/// As [`CompatibilityMatrix::assemble`], and [`CorrectionError::Factorisation`].
+/// As [`CompatibilityMatrix::assemble`], [`CorrectionError::FactorTooLarge`] and
+/// [`CorrectionError::Factorisation`].
 pub fn correct_exact<const D: usize>(
     input: &CorrectionInput<'_, D>,
+    factor_memory: Option<u64>,
 ) -> Result<Correction<D>, CorrectionError> {
     let s = CompatibilityMatrix::assemble(input)?;
     let matrix_nonzeros = s.lower.compute_nnz();
-    let llt = s
-        .lower
-        .sp_cholesky(Side::Lower)
-        .map_err(|e| CorrectionError::Factorisation(format!("{e:?}")))?;
-    let solution = llt.solve(&s.right_hand_sides(input.c));
+    let symbolic =
+        SymbolicCholesky::analyse(s.lower.as_ref()).map_err(CorrectionError::Factorisation)?;
+    symbolic.check_memory(factor_memory)?;
+    let llt = symbolic
+        .factorise(s.lower.as_ref())
+        .map_err(CorrectionError::Factorisation)?;
+    let solution = llt.solve(s.right_hand_sides(input.c));
     let multipliers = s.expand::<D>(&solution);
     let gradient = corrected_coefficients(input, &multipliers);
     Ok(Correction::exact(gradient, multipliers, matrix_nonzeros))

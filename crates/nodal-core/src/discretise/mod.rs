@@ -82,6 +82,9 @@ pub struct DiscretisationSpec {
     pub search: SearchMethod,
     /// Cracks (2D only): slits that no stencil reaches across and whose faces are boundary.
     pub cracks: Vec<Crack>,
+    /// The most memory, in bytes, the exact correction's Cholesky factor may take (checked by
+    /// its symbolic analysis, before the factor is allocated); `None`: no limit.
+    pub factor_memory: Option<u64>,
 }
 
 impl Default for DiscretisationSpec {
@@ -97,6 +100,7 @@ impl Default for DiscretisationSpec {
             voronoi_samples: 4,
             search: SearchMethod::CellList,
             cracks: Vec::new(),
+            factor_memory: None,
         }
     }
 }
@@ -398,12 +402,13 @@ where
 /// `input.gradient` corrected as `choice` asks (`None`: no correction), and what it cost.
 fn correct<const D: usize>(
     choice: CorrectionChoice,
+    factor_memory: Option<u64>,
     input: &CorrectionInput<'_, D>,
 ) -> Result<Option<(Gradient<D>, CorrectionReport)>, CorrectionError> {
     let start = Instant::now();
     let r = match choice {
         CorrectionChoice::None => return Ok(None),
-        CorrectionChoice::Exact => correct_exact(input)?,
+        CorrectionChoice::Exact => correct_exact(input, factor_memory)?,
         CorrectionChoice::Approximate { tolerance } => correct_approximate(
             input,
             tolerance,
@@ -524,13 +529,14 @@ where
         matrix_volumes: boundary.matrix_volumes(),
         ..CorrectionInput::new(points, &neighbours, &kernels.value, &volumes, &gradient, &c)
     };
-    let (gradient, compatibility_vectors, correction) = match correct(spec.correction, &input)? {
-        None => (gradient, c, None),
-        Some((corrected, report)) => {
-            let c = boundary.compatibility_vectors(&corrected, &neighbours, &reverse, &volumes);
-            (corrected, c, Some(report))
-        }
-    };
+    let (gradient, compatibility_vectors, correction) =
+        match correct(spec.correction, spec.factor_memory, &input)? {
+            None => (gradient, c, None),
+            Some((corrected, report)) => {
+                let c = boundary.compatibility_vectors(&corrected, &neighbours, &reverse, &volumes);
+                (corrected, c, Some(report))
+            }
+        };
     let measure = compatibility(&compatibility_vectors, &volumes);
     lap(&mut timings, "correction");
     Ok(Discretisation {

@@ -152,7 +152,7 @@ fn set_up<const D: usize>(
 where
     Dim<D>: VoronoiCellsIn<D>,
 {
-    let mut operators = settings.operators.spec(settings.search);
+    let mut operators = settings.discretisation_spec();
     operators.boundary = BoundaryChoice::Nodes;
     let disc = input.on.discretise(&operators)?;
     let (cloud, kernel) = (input.on.cloud, input.on.kernel);

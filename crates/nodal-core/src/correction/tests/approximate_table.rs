@@ -21,7 +21,7 @@ fn rows<const D: usize>(h: f64, kind: GradientKind, deep: bool) {
     let s = &case.setup;
     let before = compatibility(&case.c, &s.volumes).l2;
     let start = Instant::now();
-    let exact = correct_exact(&case.input()).unwrap();
+    let exact = correct_exact(&case.input(), None).unwrap();
     let exact_seconds = start.elapsed().as_secs_f64();
     drop(exact);
     for solver in solvers() {

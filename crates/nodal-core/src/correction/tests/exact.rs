@@ -27,7 +27,7 @@ fn correct_on<const D: usize>(
     let base = setup.gradient(kind);
     let reverse = reverse_pairs(&setup.neighbours);
     let c = compatibility_vectors(&base, &setup.neighbours, &reverse, &setup.volumes, gamma);
-    let corrected = correct_exact(&fitted(setup, &base, &c)).unwrap();
+    let corrected = correct_exact(&fitted(setup, &base, &c), None).unwrap();
     assert_eq!(
         corrected.gradient.coefficients.len(),
         base.coefficients.len(),
@@ -89,7 +89,7 @@ fn correction_rejects_a_gradient_that_is_not_linearly_consistent() {
     let setup = Setup::<2>::unit_box(0.1, jittered(1), BoundaryMode::Fitted, Volumes::Lattice);
     let base = setup.gradient(GradientKind::Sph);
     let c = vec![Point::<2>::zeros(); setup.cloud.len()];
-    let e = correct_exact(&fitted(&setup, &base, &c));
+    let e = correct_exact(&fitted(&setup, &base, &c), None);
     assert!(
         matches!(e, Err(CorrectionError::NotLinearlyConsistent { .. })),
         "{e:?}"

@@ -38,7 +38,7 @@ fn check<const D: usize>(label: &str, s: &Setup<D>, kind: GradientKind) {
     let scale = max_norm(&c) * (n as f64).sqrt();
     assert!((direct - from_c).norm() <= 1e-12 * scale, "{label} {kind}");
 
-    let corrected = correct_exact(&embedded(s, &base, &c)).unwrap();
+    let corrected = correct_exact(&embedded(s, &base, &c), None).unwrap();
     let g = &corrected.gradient;
     let c_after = embedded_compatibility_vectors(g, nb, &reverse, &s.matrix_volumes, &g_nodes);
     let after = compatibility(&c_after, &s.cells.volumes);
@@ -148,8 +148,8 @@ fn fitted_limit_matches_the_decoupled_correction() {
         ..embedded(&s, &base, &c)
     };
     let coupled_input = fitted_input.with_matrix_volumes(&m);
-    let coupled = correct_exact(&coupled_input).unwrap();
-    let fitted = correct_exact(&fitted_input).unwrap();
+    let coupled = correct_exact(&coupled_input, None).unwrap();
+    let fitted = correct_exact(&fitted_input, None).unwrap();
     let scale = max_norm(&fitted.gradient.coefficients);
     let diff = coupled
         .gradient
@@ -179,7 +179,7 @@ fn embedded_timings() {
         embedded_compatibility_vectors(&base, &s.neighbours, &reverse, &s.matrix_volumes, &g_nodes);
     let defect = t.elapsed();
     let t = Instant::now();
-    let corrected = correct_exact(&embedded(&s, &base, &c)).unwrap();
+    let corrected = correct_exact(&embedded(&s, &base, &c), None).unwrap();
     let correction = t.elapsed();
     let c_after = embedded_compatibility_vectors(
         &corrected.gradient,
