@@ -273,6 +273,21 @@ fn an_interrupted_updated_lagrangian_run_restarts_bit_for_bit() {
     restarts_bit_for_bit(UPDATED_LAGRANGIAN);
 }
 
+/// The same in the updated-reference formulation with a low update strain (0.01: the first
+/// updates come a third of the way to the cut at the first frame), so that the reference moves
+/// before and after the interruption: its checkpoint carries the
+/// last reference positions and `F^r`, from which the stencils are rebuilt as at the update.
+#[cfg(unix)]
+#[test]
+fn an_interrupted_updated_reference_run_restarts_bit_for_bit() {
+    restarts_bit_for_bit(&[
+        "--set",
+        "dynamics.formulation=\"updated_reference\"",
+        "--set",
+        "dynamics.update_strain=0.01",
+    ]);
+}
+
 /// The same with the artificial viscosity, whose forces (computed with half-step velocities)
 /// the checkpoint carries.
 #[cfg(unix)]

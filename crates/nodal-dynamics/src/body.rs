@@ -150,6 +150,17 @@ impl<const D: usize> Body<D> {
             .map(|p| p.offset.norm())
             .fold(f64::INFINITY, f64::min)
     }
+
+    /// The smallest distance between the particles of a pair at positions `x`.
+    pub fn min_pair_distance_at(&self, x: &[Point<D>]) -> f64 {
+        (0..self.len())
+            .flat_map(|i| {
+                self.row(i)
+                    .iter()
+                    .map(move |p| (x[p.j as usize] - x[i]).norm())
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
 }
 
 /// The row that holds pair `k` (offsets are sorted).

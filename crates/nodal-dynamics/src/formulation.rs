@@ -139,13 +139,6 @@ impl<const D: usize> Formulation<D> for TotalLagrangian<D> {
     }
 
     fn min_pair_distance(&self, x: &[Point<D>]) -> f64 {
-        (0..self.body.len())
-            .flat_map(|i| {
-                self.body
-                    .row(i)
-                    .iter()
-                    .map(move |p| (x[p.j as usize] - x[i]).norm())
-            })
-            .fold(f64::INFINITY, f64::min)
+        self.body.min_pair_distance_at(x)
     }
 }

@@ -18,6 +18,7 @@ pub mod formulation;
 pub mod material;
 pub mod tensor;
 pub mod updated;
+pub mod updated_reference;
 
 pub use body::{Body, Pair};
 pub use contact::Contact;
@@ -50,4 +51,5 @@ pub use run::{
 };
 pub use simulation::{Energies, Saved, Settings, Simulation, State};
 pub use updated::{UpdatedLagrangian, UpdatedOptions};
+pub use updated_reference::{UpdatedReference, UpdatedReferenceOptions};
 pub use viscosity::{ArtificialViscosity, ViscosityCoefficients};

@@ -41,6 +41,9 @@ pub struct DynamicsSection {
     /// Neighbour-list skin over the support (updated Lagrangian).
     #[serde(default = "default_skin")]
     pub skin: f64,
+    /// Green strain of the stencils beyond which the reference moves (updated reference).
+    #[serde(default = "default_update_strain")]
+    pub update_strain: f64,
     /// Hourglass coefficient `c_hg` (modulus `c_hg μ`).
     #[serde(default = "default_hourglass")]
     pub hourglass: f64,
@@ -131,6 +134,10 @@ fn default_skin() -> f64 {
     0.2
 }
 
+fn default_update_strain() -> f64 {
+    0.4
+}
+
 fn default_hourglass() -> f64 {
     0.05
 }
@@ -152,6 +159,8 @@ pub enum FormulationName {
     TotalLagrangian,
     /// Operators of the current configuration.
     UpdatedLagrangian,
+    /// Operators of a reference configuration moved to the current one when stretched.
+    UpdatedReference,
 }
 
 /// `dynamics.material`.

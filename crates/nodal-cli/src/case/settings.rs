@@ -455,6 +455,16 @@ fn operator_settings(case: &CaseFile) -> Result<OperatorSettings, InputError> {
             ));
         }
     }
+    let updated_reference = case
+        .dynamics
+        .as_ref()
+        .is_some_and(|d| d.formulation == super::schema::FormulationName::UpdatedReference);
+    if updated_reference && correction == CorrectionName::None {
+        return Err(InputError::key(
+            "operators.correction",
+            "\"none\": the updated-reference formulation corrects the operators of every new reference to compatibility with the boundary vectors of the first one, which must be compatible; remove the key or set \"exact\"",
+        ));
+    }
     let gradient = match o.gradient {
         GradientName::Sph => GradientKind::Sph,
         GradientName::Rsph0 => GradientKind::Rsph0,

@@ -278,6 +278,10 @@ fn formulation(
     }
     let formulation = match s.formulation {
         FormulationName::TotalLagrangian => FormulationChoice::TotalLagrangian,
+        FormulationName::UpdatedReference => FormulationChoice::UpdatedReference {
+            update_strain: positive("dynamics.update_strain", s.update_strain)?,
+            uniform_pressure: non_negative("dynamics.uniform_pressure", s.uniform_pressure)?,
+        },
         FormulationName::UpdatedLagrangian => FormulationChoice::UpdatedLagrangian {
             gradient,
             uniform_pressure: non_negative("dynamics.uniform_pressure", s.uniform_pressure)?,

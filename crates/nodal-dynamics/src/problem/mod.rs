@@ -28,6 +28,7 @@ use crate::probe::{Probe, Quantity};
 use crate::run::{History, Run, Schedule};
 use crate::simulation::{Saved, Settings, Simulation};
 use crate::updated::{UpdatedLagrangian, UpdatedOptions};
+use crate::updated_reference::{UpdatedReference, UpdatedReferenceOptions};
 use crate::viscosity::{ArtificialViscosity, ViscosityCoefficients};
 
 /// How the motion makes internal forces.
@@ -48,6 +49,14 @@ pub enum FormulationChoice {
         uniform_pressure: f64,
         /// Monaghan–Gray artificial stress `(ε, n)`.
         artificial_stress: Option<(f64, f64)>,
+    },
+    /// The reference configuration's operators, rebuilt on the current positions when their
+    /// stencils have stretched by `update_strain` ([`UpdatedReference`]).
+    UpdatedReference {
+        /// The Green strain of the stencils that moves the reference.
+        update_strain: f64,
+        /// The uniform pressure `P_u` (pressure units; 0 turns it off).
+        uniform_pressure: f64,
     },
 }
 
@@ -335,6 +344,19 @@ impl<const D: usize> Problem<D> {
             FormulationChoice::TotalLagrangian => {
                 Box::new(TotalLagrangian::new(body, self.material, self.hourglass))
             }
+            FormulationChoice::UpdatedReference {
+                update_strain,
+                uniform_pressure,
+            } => Box::new(UpdatedReference::new(
+                body,
+                self.material,
+                *kernel,
+                UpdatedReferenceOptions {
+                    update_strain,
+                    uniform_pressure,
+                    hourglass: self.hourglass,
+                },
+            )),
             FormulationChoice::UpdatedLagrangian {
                 gradient,
                 skin,

@@ -59,7 +59,9 @@ impl StretchedBar {
         let operators = DiscretisationSpec {
             gradient: GradientKind::Rsph1,
             correction: match formulation {
-                FormulationChoice::TotalLagrangian => CorrectionChoice::Exact,
+                FormulationChoice::TotalLagrangian | FormulationChoice::UpdatedReference { .. } => {
+                    CorrectionChoice::Exact
+                }
                 FormulationChoice::UpdatedLagrangian { .. } => CorrectionChoice::None,
             },
             boundary: BoundaryChoice::Nodes,

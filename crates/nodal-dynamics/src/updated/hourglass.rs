@@ -18,7 +18,7 @@ use crate::Tensor;
 
 /// The hourglass control of an updated-Lagrangian body.
 #[derive(Clone, Debug)]
-pub(super) struct HourglassControl {
+pub(crate) struct HourglassControl {
     /// `w_ij` on the reference pairs, and `w_ji` at the same place.
     weights: Vec<(f64, f64)>,
     /// `G = c_hg μ` (0: no control).

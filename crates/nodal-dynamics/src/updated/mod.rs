@@ -14,7 +14,7 @@
 
 mod artificial_stress;
 mod geometry;
-mod hourglass;
+pub(crate) mod hourglass;
 mod uniform_pressure;
 
 pub use artificial_stress::tensile_part;
@@ -99,7 +99,7 @@ pub struct UpdatedLagrangian<const D: usize> {
 
 /// The gradient rows `a_ij` at positions `x` on `neighbours` with `kernels` and `volumes`, into
 /// `a`: RSPH1 when asked and regular, SPH otherwise.
-fn gradient_rows<const D: usize>(
+pub(crate) fn gradient_rows<const D: usize>(
     kind: GradientKind,
     x: &[Point<D>],
     neighbours: &Neighbours,

@@ -1,0 +1,148 @@
+//! The updated-reference formulation through the binary (issue 14): a free body at rest and in
+//! rigid translation stays unstrained, in rigid rotation keeps its shape; results do not depend
+//! on the thread count. (Its restart bit for bit is in `tests/dynamics.rs`; the stretched-bar family in
+//! `crates/nodal-dynamics/tests/updated_reference.rs`.)
+
+mod common;
+
+use common::{nodal, run_summary, stderr};
+
+const UPDATED_REFERENCE: &str = "dynamics.formulation=\"updated_reference\"";
+
+/// The free disk of `cases/free_body_rest.toml` in the updated-reference formulation, with
+/// `extra` overrides: its metrics.
+fn free_disk(extra: &[&str]) -> serde_json::Value {
+    let mut args = vec![
+        "--set",
+        UPDATED_REFERENCE,
+        "--set",
+        "dynamics.uniform_pressure=0.0",
+        "--set",
+        "operators.correction=\"exact\"",
+    ];
+    args.extend(extra);
+    run_summary("cases/free_body_rest.toml", &args)
+}
+
+#[test]
+#[ignore = "validation: 10 s in release"]
+fn a_free_body_keeps_its_shape_at_rest_and_in_rigid_motion() {
+    let s = free_disk(&[]);
+    let m = &s["metrics"];
+    let h = s["spacing"].as_f64().unwrap();
+    let moved =
+        m["probe_edge_max"].as_f64().unwrap().abs() + m["probe_edge_min"].as_f64().unwrap().abs();
+    assert!(moved < 1e-9 * h, "the edge moved by {moved}");
+    assert!(m["energy_kinetic"].as_f64().unwrap() < 1e-20);
+    // Rigid translation: no strain at all.
+    let s = free_disk(&[
+        "--set",
+        r#"dynamics.initial_velocity={value=["1.0", "0.5"]}"#,
+    ]);
+    let m = &s["metrics"];
+    let (stored, kinetic) = (
+        m["energy_stored"].as_f64().unwrap(),
+        m["energy_kinetic"].as_f64().unwrap(),
+    );
+    assert!(
+        stored < 1e-9 * kinetic,
+        "stored {stored}, kinetic {kinetic}"
+    );
+    // Rigid rotation at 10 rad/s (0.5 rad over the run): the explicit steps stretch the disk a
+    // little and its elasticity answers with the centripetal force, so some energy is stored,
+    // 2e-4 of the kinetic energy in the total Lagrangian. The Green strain ignores the
+    // rotation, so with the default update strain the reference never moves and the run is the
+    // total Lagrangian's but for the hourglass weights, which are the updated Lagrangian's
+    // (measured: stored energy 5e-4 apart); with an update strain of 5e-4 it moves several
+    // times and the disk must still keep its shape (measured: stored 5.2e-4 of the kinetic
+    // energy, spacing 0.99987, drift 2.9e-4).
+    let rotation = r#"dynamics.initial_velocity={value=["-10.0*y", "10.0*x"]}"#;
+    let total = run_summary(
+        "cases/free_body_rest.toml",
+        &[
+            "--set",
+            "dynamics.formulation=\"total_lagrangian\"",
+            "--set",
+            "dynamics.uniform_pressure=0.0",
+            "--set",
+            rotation,
+        ],
+    );
+    let updated = free_disk(&["--set", rotation]);
+    for (key, tolerance) in [
+        ("energy_stored", 1e-2),
+        ("energy_kinetic", 1e-6),
+        ("min_spacing_ratio", 1e-5),
+    ] {
+        let (a, b) = (
+            total["metrics"][key].as_f64().unwrap(),
+            updated["metrics"][key].as_f64().unwrap(),
+        );
+        assert!((a / b - 1.0).abs() < tolerance, "{key}: {a} against {b}");
+    }
+    let moved = free_disk(&["--set", rotation, "--set", "dynamics.update_strain=5e-4"]);
+    let m = &moved["metrics"];
+    let (stored, kinetic) = (
+        m["energy_stored"].as_f64().unwrap(),
+        m["energy_kinetic"].as_f64().unwrap(),
+    );
+    assert!(
+        stored < 1e-3 * kinetic,
+        "stored {stored}, kinetic {kinetic}"
+    );
+    let spacing = m["min_spacing_ratio"].as_f64().unwrap();
+    assert!((spacing - 1.0).abs() < 1e-3, "{spacing}");
+    assert!(m["energy_drift_rel"].as_f64().unwrap() < 1e-3);
+}
+
+#[test]
+fn the_updated_reference_does_not_depend_on_the_thread_count() {
+    let out = tempfile::tempdir().unwrap();
+    let mut outputs = Vec::new();
+    for threads in ["1", "2"] {
+        let dir = out.path().join(threads);
+        let o = nodal(&[
+            "run",
+            "cases/tension_bar_stabilised.toml",
+            "--out",
+            dir.to_str().unwrap(),
+            "--threads",
+            threads,
+            "-q",
+            "--set",
+            UPDATED_REFERENCE,
+            "--set",
+            "dynamics.uniform_pressure=0.0",
+            "--set",
+            "dynamics.update_strain=0.01",
+            "--set",
+            "dynamics.end_time=0.02",
+            "--set",
+            "dynamics.frames=2",
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        outputs.push((
+            std::fs::read(dir.join("tension_bar_stabilised_0002.vtp")).unwrap(),
+            std::fs::read(dir.join("energy.csv")).unwrap(),
+            std::fs::read(dir.join("reactions.csv")).unwrap(),
+        ));
+    }
+    assert!(
+        outputs[0] == outputs[1],
+        "outputs differ between 1 and 2 threads"
+    );
+}
+
+#[test]
+#[ignore = "validation: 3 s in release"]
+fn a_plate_with_a_hole_stretched_to_half_again_its_length_holds() {
+    // Measured: to the end in one piece, min_spacing_ratio 0.60, drift 3.1e-4. With an update
+    // strain of 0.1 it breaks above the hole at 0.44 s (docs/validation.md).
+    let s = run_summary("cases/plate_hole_stretched.toml", &[]);
+    let m = &s["metrics"];
+    assert!(m["end_time"].as_f64().unwrap() >= 0.6 - 1e-9);
+    let spacing = m["min_spacing_ratio"].as_f64().unwrap();
+    assert!(spacing >= 0.5, "{spacing}");
+    let drift = m["energy_drift_rel"].as_f64().unwrap();
+    assert!(drift <= 0.01, "{drift}");
+}
