@@ -54,8 +54,8 @@ fn a_free_body_keeps_its_shape_at_rest_and_in_rigid_motion() {
     // rotation, so with the default update strain the reference never moves and the run is the
     // total Lagrangian's but for the hourglass weights, which are the updated Lagrangian's
     // (measured: stored energy 5e-4 apart); with an update strain of 5e-4 it moves several
-    // times and the disk must still keep its shape (measured: stored 5.2e-4 of the kinetic
-    // energy, spacing 0.99987, drift 2.9e-4).
+    // times, and the disk must answer as without the moves (measured: stored energy 2e-5 from
+    // the run without moves, drift 6.9e-8).
     let rotation = r#"dynamics.initial_velocity={value=["-10.0*y", "10.0*x"]}"#;
     let total = run_summary(
         "cases/free_body_rest.toml",
@@ -82,17 +82,17 @@ fn a_free_body_keeps_its_shape_at_rest_and_in_rigid_motion() {
     }
     let moved = free_disk(&["--set", rotation, "--set", "dynamics.update_strain=5e-4"]);
     let m = &moved["metrics"];
-    let (stored, kinetic) = (
-        m["energy_stored"].as_f64().unwrap(),
-        m["energy_kinetic"].as_f64().unwrap(),
-    );
-    assert!(
-        stored < 1e-3 * kinetic,
-        "stored {stored}, kinetic {kinetic}"
-    );
-    let spacing = m["min_spacing_ratio"].as_f64().unwrap();
-    assert!((spacing - 1.0).abs() < 1e-3, "{spacing}");
-    assert!(m["energy_drift_rel"].as_f64().unwrap() < 1e-3);
+    for key in ["energy_stored", "min_spacing_ratio"] {
+        let (a, b) = (
+            updated["metrics"][key].as_f64().unwrap(),
+            m[key].as_f64().unwrap(),
+        );
+        assert!(
+            (a / b - 1.0).abs() < 1e-3,
+            "{key}: {a} without moves, {b} with"
+        );
+    }
+    assert!(m["energy_drift_rel"].as_f64().unwrap() < 1e-6);
 }
 
 #[test]
@@ -136,13 +136,13 @@ fn the_updated_reference_does_not_depend_on_the_thread_count() {
 #[test]
 #[ignore = "validation: 3 s in release"]
 fn a_plate_with_a_hole_stretched_to_half_again_its_length_holds() {
-    // Measured: to the end in one piece, min_spacing_ratio 0.60, drift 3.1e-4. With an update
-    // strain of 0.1 it breaks above the hole at 0.44 s (docs/validation.md).
+    // Measured: to the end in one piece, min_spacing_ratio 0.60, drift 6.7e-6. With an update
+    // strain of 0.1 it breaks above the hole at 0.45 s (docs/validation.md).
     let s = run_summary("cases/plate_hole_stretched.toml", &[]);
     let m = &s["metrics"];
     assert!(m["end_time"].as_f64().unwrap() >= 0.6 - 1e-9);
     let spacing = m["min_spacing_ratio"].as_f64().unwrap();
     assert!(spacing >= 0.5, "{spacing}");
     let drift = m["energy_drift_rel"].as_f64().unwrap();
-    assert!(drift <= 0.01, "{drift}");
+    assert!(drift <= 1e-4, "{drift}");
 }

@@ -275,7 +275,13 @@ impl<const D: usize> Formulation<D> for UpdatedReference<D> {
     fn evaluate(&mut self, x: &[Point<D>], _v: &[Point<D>], dt: f64) {
         if dt > 0.0 && self.update_due {
             self.updates += 1;
-            self.update_reference(x, self.deformation.clone());
+            // F at the positions of the update, on the stencils it leaves: the F of the last
+            // evaluation lags one step behind them.
+            let deformation = (0..x.len())
+                .into_par_iter()
+                .map(|i| self.relative_deformation(i, x) * self.prestretch[i])
+                .collect();
+            self.update_reference(x, deformation);
         }
         let (material, hourglass, first) = (&self.material, &self.hourglass, &self.first_pairs);
         let (original, volumes, prestretch) = (&self.original, &self.volumes, &self.prestretch);

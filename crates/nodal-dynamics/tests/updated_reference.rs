@@ -75,12 +75,12 @@ where
 fn the_bar_family_holds_with_nothing_chosen_per_case() {
     use MaterialModel::{NeoHookean, SaintVenantKirchhoff};
     // Measured (end held/pulled, mean over the second half held/pulled, spacing, drift):
-    // shipped                 −0.1/+3.8 %, +1.3/+1.1 %, 0.810, 1.4e-4
-    // E × 10                  +1.2/+0.5 %, +1.2/+1.2 %, 0.818, 4.4e-5
-    // ν = 0.45                −0.3/+4.5 %, +2.0/+2.1 %, 0.684, 7.7e-5
-    // Saint Venant–Kirchhoff  +0.6/−1.2 %, +1.1/+1.2 %, 0.658, 1.3e-4
-    // speed × 2               +1.5/+4.7 %, +1.2/+1.0 %, 0.802, 2.5e-4
-    // width × 2               +0.5/+3.8 %, +1.4/+1.2 %, 0.815, 1.3e-4
+    // shipped                 −0.2/+3.7 %, +1.3/+1.1 %, 0.815, 1.5e-6
+    // E × 10                  +1.8/+0.3 %, +1.2/+1.2 %, 0.816, 1.9e-6
+    // ν = 0.45                −0.5/+4.7 %, +2.0/+2.1 %, 0.683, 1.4e-6
+    // Saint Venant–Kirchhoff  +0.7/−1.0 %, +1.2/+1.3 %, 0.665, 3.3e-6
+    // speed × 2               +1.3/+4.5 %, +1.2/+1.0 %, 0.800, 1.0e-6
+    // width × 2               +0.8/+3.6 %, +1.4/+1.2 %, 0.813, 1.8e-6
     // The end value of the pulled reaction carries the ringing of the sudden start (the
     // total-Lagrangian bar rings as much), the means do not.
     let family = [
@@ -108,14 +108,14 @@ fn holds(name: &str, o: &Outcome) {
     assert!(o.mean.iter().all(|e| e.abs() <= 0.05), "{figures}");
     assert!(o.end.iter().all(|e| e.abs() <= 0.05), "{figures}");
     assert!(o.min_spacing_ratio >= 0.5, "{figures}");
-    assert!(o.drift <= 0.01, "{figures}");
+    assert!(o.drift <= 1e-5, "{figures}");
 }
 
 #[test]
 #[ignore = "validation: 15 s in release"]
 fn the_bar_holds_in_3d() {
-    // 1 × 0.1 × 0.1 at h = 0.02 (5 particles across, 1300 in all). Measured +1.4/+1.9 % at the
-    // end, +1.9/+2.1 % as means, spacing 0.873, drift 2.9e-4.
+    // 1 × 0.1 × 0.1 at h = 0.02 (5 particles across, 1300 in all). Measured +1.4/+1.7 % at the
+    // end, +1.9/+2.2 % as means, spacing 0.869, drift 5.7e-7.
     let bar = StretchedBar {
         spacing: 0.02,
         ..bar(MaterialModel::NeoHookean, 1e6, 0.3, 0.5, 0.1)
@@ -126,7 +126,7 @@ fn the_bar_holds_in_3d() {
 #[test]
 #[ignore = "validation: 25 s in release"]
 fn the_bar_holds_on_a_finer_cloud() {
-    // Measured −1.7/+2.5 % at the end, +0.8/+0.7 % as means, spacing 0.814, drift 6.6e-5.
+    // Measured −1.6/+2.4 % at the end, +0.8/+0.7 % as means, spacing 0.814, drift 8.7e-7.
     let bar = StretchedBar {
         spacing: 0.005,
         ..bar(MaterialModel::NeoHookean, 1e6, 0.3, 0.5, 0.1)
