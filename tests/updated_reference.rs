@@ -95,6 +95,8 @@ fn a_free_body_keeps_its_shape_at_rest_and_in_rigid_motion() {
     assert!(m["energy_drift_rel"].as_f64().unwrap() < 1e-6);
 }
 
+/// With an update strain of 0.01 the reference moves from the first steps (measured: the energy
+/// table departs from a run without moves at its ninth row), so the moves are covered too.
 #[test]
 fn the_updated_reference_does_not_depend_on_the_thread_count() {
     let out = tempfile::tempdir().unwrap();

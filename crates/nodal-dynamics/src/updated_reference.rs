@@ -77,7 +77,8 @@ pub struct UpdatedReference<const D: usize> {
     hourglass: HourglassControl,
     /// `g⁰_k = V⁰_k Σ_j a⁰_kj − Σ_j V⁰_j a⁰_jk` of the first reference operators.
     boundary_drive: Vec<Point<D>>,
-    /// Per particle, of the last evaluation: `F_i`, `S_i` and the stored energy.
+    /// Per particle, of the last evaluation: `F^rel_i`, and `F_i`, `S_i` and the stored energy.
+    relative: Vec<Tensor<D>>,
     updated: Vec<(Tensor<D>, Tensor<D>, f64)>,
     deformation: Vec<Tensor<D>>,
     energy: Vec<f64>,
@@ -141,6 +142,7 @@ impl<const D: usize> UpdatedReference<D> {
             hourglass,
             body,
             boundary_drive,
+            relative: vec![Tensor::<D>::identity(); n],
             updated: vec![(Tensor::<D>::identity(), Tensor::<D>::zeros(), 0.0); n],
             deformation: vec![Tensor::<D>::identity(); n],
             energy: vec![0.0; n],
@@ -202,25 +204,20 @@ impl<const D: usize> UpdatedReference<D> {
     }
 
     /// `max_i ‖½ (F^relᵀ F^rel − I)‖_F` of the last evaluation.
-    fn stencil_strain(&self, x: &[Point<D>]) -> f64 {
-        (0..x.len())
-            .into_par_iter()
-            .map(|i| {
-                let relative = self.relative_deformation(i, x);
-                ((relative.transpose() * relative - Tensor::<D>::identity()) * 0.5).norm()
-            })
+    fn stencil_strain(&self) -> f64 {
+        self.relative
+            .par_iter()
+            .map(|f| ((f.transpose() * f - Tensor::<D>::identity()) * 0.5).norm())
             .reduce(|| 0.0, f64::max)
     }
+}
 
-    /// `F^rel_i = Σ_j (x_j − x_i) ⊗ a^r_ij` (difference form: `Σ_j a^r_ij ⊗ ΔX^r_ij = I`).
-    fn relative_deformation(&self, i: usize, x: &[Point<D>]) -> Tensor<D> {
-        self.body
-            .row(i)
-            .iter()
-            .fold(Tensor::<D>::zeros(), |f, pair| {
-                f + (x[pair.j as usize] - x[i]) * pair.a.transpose()
-            })
-    }
+/// `F^rel_i = Σ_j (x_j − x_i) ⊗ a^r_ij` on the stencils of `body` (difference form:
+/// `Σ_j a^r_ij ⊗ ΔX^r_ij = I`).
+fn relative_deformation<const D: usize>(body: &Body<D>, i: usize, x: &[Point<D>]) -> Tensor<D> {
+    body.row(i).iter().fold(Tensor::<D>::zeros(), |f, pair| {
+        f + (x[pair.j as usize] - x[i]) * pair.a.transpose()
+    })
 }
 
 /// The pairs of `neighbours` whose two particles belong to the same body.
@@ -279,33 +276,36 @@ impl<const D: usize> Formulation<D> for UpdatedReference<D> {
             // evaluation lags one step behind them.
             let deformation = (0..x.len())
                 .into_par_iter()
-                .map(|i| self.relative_deformation(i, x) * self.prestretch[i])
+                .map(|i| relative_deformation(&self.body, i, x) * self.prestretch[i])
                 .collect();
             self.update_reference(x, deformation);
         }
-        let (material, hourglass, first) = (&self.material, &self.hourglass, &self.first_pairs);
+        let (body, material, hourglass, first) = (
+            &self.body,
+            &self.material,
+            &self.hourglass,
+            &self.first_pairs,
+        );
         let (original, volumes, prestretch) = (&self.original, &self.volumes, &self.prestretch);
-        let this = &*self;
-        let updated: Vec<(Tensor<D>, Tensor<D>, f64)> = (0..x.len())
-            .into_par_iter()
-            .map(|i| {
-                let f = this.relative_deformation(i, x) * prestretch[i];
+        self.relative
+            .par_iter_mut()
+            .zip(self.updated.par_iter_mut())
+            .enumerate()
+            .for_each(|(i, (relative, updated))| {
+                *relative = relative_deformation(body, i, x);
+                let f = *relative * prestretch[i];
                 let (density, stress) = material.energy_and_stress(&f);
                 let (hourglass_conjugate, hourglass_energy) =
                     hourglass.stress_term(first, i, x, original, &f);
                 let conjugate =
                     (stress * volumes[i] - hourglass_conjugate) * prestretch[i].transpose();
-                (f, conjugate, volumes[i] * density + 0.5 * hourglass_energy)
-            })
-            .collect();
-        self.updated = updated;
+                *updated = (f, conjugate, volumes[i] * density + 0.5 * hourglass_energy);
+            });
         let pressure = self.options.uniform_pressure;
         if pressure != 0.0 {
-            let (this, updated) = (&*self, &self.updated);
+            let (relative, updated) = (&self.relative, &self.updated);
             // S_i = V^r_i cof(F^rel_i) = ∂V_tot/∂F^rel_i: g_k = −∂V_tot/∂x_k.
-            let g = unit_pressure_forces(&this.body, |i| {
-                cofactor(&this.relative_deformation(i, x)) * this.body.volumes[i]
-            });
+            let g = unit_pressure_forces(body, |i| cofactor(&relative[i]) * body.volumes[i]);
             let drive = &self.boundary_drive;
             self.stabilisation_force
                 .par_iter_mut()
@@ -338,7 +338,7 @@ impl<const D: usize> Formulation<D> for UpdatedReference<D> {
             *f = u.0;
             *e = u.2;
         }
-        self.update_due = self.stencil_strain(x) > self.options.update_strain;
+        self.update_due = self.stencil_strain() > self.options.update_strain;
     }
 
     fn forces(&self) -> &[Point<D>] {
