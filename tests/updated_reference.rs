@@ -138,7 +138,7 @@ fn the_updated_reference_does_not_depend_on_the_thread_count() {
 #[test]
 #[ignore = "validation: 3 s in release"]
 fn a_plate_with_a_hole_stretched_to_half_again_its_length_holds() {
-    // Measured: to the end in one piece, min_spacing_ratio 0.60, drift 6.7e-6. With an update
+    // Measured: to the end in one piece, min_spacing_ratio 0.59, drift 9e-6. With an update
     // strain of 0.1 it breaks above the hole at 0.45 s (docs/validation.md).
     let s = run_summary("cases/plate_hole_stretched.toml", &[]);
     let m = &s["metrics"];
@@ -147,4 +147,25 @@ fn a_plate_with_a_hole_stretched_to_half_again_its_length_holds() {
     assert!(spacing >= 0.5, "{spacing}");
     let drift = m["energy_drift_rel"].as_f64().unwrap();
     assert!(drift <= 1e-4, "{drift}");
+}
+
+#[test]
+#[ignore = "validation: 30 s in release"]
+fn the_twisting_column_holds_with_its_references_moving() {
+    // Measured: 6 updates, to 0.5 s, drift 3.0e-5, min_spacing_ratio 0.84 (the total
+    // Lagrangian: 2.6e-5, 0.85). Without the fix of the carried boundary vectors to the
+    // geometric precondition it inverted a particle at 0.246 s (docs/validation.md).
+    let s = run_summary(
+        "cases/twisting_column_3d.toml",
+        &["--set", UPDATED_REFERENCE],
+    );
+    let m = &s["metrics"];
+    assert!(m["end_time"].as_f64().unwrap() >= 0.5);
+    let drift = m["energy_drift_rel"].as_f64().unwrap();
+    assert!(drift <= 1e-3, "energy drift {drift}");
+    let spacing = m["min_spacing_ratio"].as_f64().unwrap();
+    assert!(spacing >= 0.5, "smallest neighbour distance {spacing} h");
+    assert!(m["probe_top_min"].as_f64().unwrap() < -0.5);
+    let updates = m["reference_updates"].as_f64().unwrap();
+    assert!(updates >= 3.0, "the references moved {updates} times");
 }

@@ -52,6 +52,11 @@ pub trait Formulation<const D: usize>: Send + Sync + std::fmt::Debug {
     fn hourglass_frequency(&self) -> f64 {
         0.0
     }
+    /// How many times the reference configuration has moved to the current one (`None` when
+    /// the formulation has no such updates).
+    fn reference_updates(&self) -> Option<usize> {
+        None
+    }
     /// History variables to save in a checkpoint (none by default).
     fn state_variables(&self) -> Vec<f64> {
         Vec::new()

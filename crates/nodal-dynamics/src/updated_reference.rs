@@ -16,7 +16,10 @@
 //! exceeds [`UpdatedReferenceOptions::update_strain`]: the stencils, the RSPH1 gradient and
 //! the hourglass weights are rebuilt on the current positions, with volumes `J_i V⁰_i`, and
 //! `F^r ← F`, the gradient corrected exactly to compatibility with the boundary vectors of the
-//! first configuration carried by Nanson's formula. `F` is continuous across an update (RSPH1
+//! first configuration carried by Nanson's formula, `cof(F_j) Γ⁰_j`, after their smallest
+//! relative change that meets the geometric precondition
+//! ([`fix_boundary_vectors`]: the nodal `F_j` carry them exactly only
+//! under an affine deformation). `F` is continuous across an update (RSPH1
 //! reproduces linear fields, so `F^rel` restarts at `I`), and so is the energy.
 //!
 //! The uniform pressure `P_u` acts on the volume the cloud measures,
@@ -31,6 +34,7 @@ use nodal_core::correction::{correct_exact, CorrectionInput};
 use nodal_core::kernel::{Kernel, PairKernels};
 use nodal_core::neighbours::{find_neighbours, SearchMethod};
 use nodal_core::operator::{compatibility_vectors, reverse_pairs, Gradient, GradientKind};
+use nodal_core::volume::fix_boundary_vectors;
 use nodal_core::Point;
 
 use nodal_core::neighbours::{Bodies, Neighbours};
@@ -74,6 +78,7 @@ pub struct UpdatedReference<const D: usize> {
     /// The body of every particle (the connected components of the first stencils): a new
     /// reference joins no two bodies, whatever their distance.
     body_of: Vec<u32>,
+    body_count: usize,
     hourglass: HourglassControl,
     /// `g⁰_k = V⁰_k Σ_j a⁰_kj − Σ_j V⁰_j a⁰_jk` of the first reference operators.
     boundary_drive: Vec<Point<D>>,
@@ -129,6 +134,7 @@ impl<const D: usize> UpdatedReference<D> {
             &a,
             options.hourglass * material.mu,
         );
+        let bodies = Bodies::new(&first_pairs);
         Self {
             original: body.reference.clone(),
             masses: body.masses.clone(),
@@ -137,7 +143,8 @@ impl<const D: usize> UpdatedReference<D> {
             kernel,
             options,
             prestretch: vec![Tensor::<D>::identity(); n],
-            body_of: Bodies::new(&first_pairs).of,
+            body_of: bodies.of,
+            body_count: bodies.count,
             first_pairs,
             hourglass,
             body,
@@ -185,6 +192,12 @@ impl<const D: usize> UpdatedReference<D> {
             .zip(&self.boundary_drive)
             .map(|(f, g)| -(cofactor(f) * g))
             .collect();
+        let mut body_volumes = vec![0.0; self.body_count];
+        for (v, &k) in volumes.iter().zip(&self.body_of) {
+            body_volumes[k as usize] += v;
+        }
+        let boundary =
+            fix_boundary_vectors(x, &boundary, &self.body_of, &body_volumes).unwrap_or(boundary);
         let c = compatibility_vectors(&gradient, &neighbours, &reverse, &volumes, &boundary);
         let input = CorrectionInput::new(x, &neighbours, &kernels.value, &volumes, &gradient, &c);
         if let Ok(corrected) = correct_exact(&input, None) {
@@ -359,6 +372,10 @@ impl<const D: usize> Formulation<D> for UpdatedReference<D> {
 
     fn hourglass_frequency(&self) -> f64 {
         self.hourglass.frequency
+    }
+
+    fn reference_updates(&self) -> Option<usize> {
+        Some(self.updates)
     }
 
     fn nonconservative_forces(&self) -> Option<&[Point<D>]> {

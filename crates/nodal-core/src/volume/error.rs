@@ -86,6 +86,13 @@ pub enum VolumeError {
         /// Numerical rank of the constraint matrix.
         rank: usize,
     },
+    /// The nodes carrying boundary vectors of body `body` lie in one hyperplane, so no change of
+    /// the vectors in proportion to their size can meet the geometric precondition.
+    #[error("the boundary vectors of body {body} lie in one hyperplane: the body has no volume")]
+    FlatBoundary {
+        /// The body.
+        body: usize,
+    },
     /// A node lies on a crack line within the crack: it has no side.
     #[error("node {node} lies on crack {crack}: move the cloud or the crack off each other")]
     NodeOnCrack {

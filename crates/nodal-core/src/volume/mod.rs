@@ -28,6 +28,7 @@ mod derivatives;
 mod dimension;
 mod error;
 mod fix;
+mod fix_vectors;
 mod node_boundary;
 mod partition;
 mod shepard;
@@ -45,6 +46,8 @@ mod tests_crack;
 mod tests_derivatives;
 #[cfg(test)]
 mod tests_fix;
+#[cfg(test)]
+mod tests_fix_vectors;
 
 pub use derivatives::{shepard_derivatives, VolumeDerivatives};
 pub use dimension::{Dim, VoronoiCellsIn};
@@ -53,6 +56,7 @@ pub use fix::{
     body_precondition_gap, fix_body_boundary_weights, fix_boundary_weights, precondition_gap,
     PreconditionGap,
 };
+pub use fix_vectors::fix_boundary_vectors;
 pub use node_boundary::{node_boundary_terms, NodeBoundary};
 pub use partition::{partition_volumes, shape_functions, IntegrationGrid, PartitionVolumes};
 pub use shepard::shepard_volumes;

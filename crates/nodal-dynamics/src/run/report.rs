@@ -59,6 +59,8 @@ pub struct Report<const D: usize> {
     /// ([`Formulation::geometry_mismatch`](crate::Formulation::geometry_mismatch)); `None` in
     /// the total-Lagrangian formulation.
     pub geometry_mismatch_max: Option<f64>,
+    /// [`Formulation::reference_updates`](crate::Formulation::reference_updates).
+    pub reference_updates: Option<usize>,
     /// The probes.
     pub probes: Vec<ProbeFigures>,
     /// The total reaction of each reaction set, by name.
@@ -94,6 +96,7 @@ impl<const D: usize> Run<D> {
             wave_speed: simulation.wave_speed(),
             min_spacing_ratio: simulation.min_pair_distance() / self.spacing,
             geometry_mismatch_max: self.history.geometry_mismatch,
+            reference_updates: simulation.formulation.reference_updates(),
             probes: self
                 .probes
                 .iter()

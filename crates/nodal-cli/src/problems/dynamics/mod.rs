@@ -311,6 +311,9 @@ fn metrics<const D: usize>(report: &Report<D>) -> Metrics {
         }
         None => {}
     }
+    if let Some(updates) = report.reference_updates {
+        metrics.insert("reference_updates".into(), updates as f64);
+    }
     for (name, total) in &report.reactions {
         for (axis, r) in axes.iter().zip(total.iter()) {
             metrics.insert(format!("reaction_{name}_{axis}"), *r);
