@@ -52,8 +52,10 @@ fn a_free_body_keeps_its_shape_at_rest_and_in_rigid_motion() {
     // little and its elasticity answers with the centripetal force, so some energy is stored,
     // 2e-4 of the kinetic energy in the total Lagrangian. The Green strain ignores the
     // rotation, so with the default update strain the reference never moves and the run is the
-    // total Lagrangian's but for the hourglass weights, which are the updated Lagrangian's
-    // (measured: stored energy 5e-4 apart); with an update strain of 5e-4 it moves several
+    // total Lagrangian's (with the same c_hg, 0.5, the updated reference's default) but for
+    // the hourglass weights, which are the updated Lagrangian's (measured at c_hg = 0.5: stored
+    // energy 5.0e-3 apart, kinetic 1.05e-6, smallest spacing 3.9e-6; at 0.05 the stored
+    // energies were 5e-4 apart); with an update strain of 5e-4 it moves several
     // times, and the disk must answer as without the moves (measured: stored energy 2e-5 from
     // the run without moves, drift 6.9e-8).
     let rotation = r#"dynamics.initial_velocity={value=["-10.0*y", "10.0*x"]}"#;
@@ -65,13 +67,15 @@ fn a_free_body_keeps_its_shape_at_rest_and_in_rigid_motion() {
             "--set",
             "dynamics.uniform_pressure=0.0",
             "--set",
+            "dynamics.hourglass=0.5",
+            "--set",
             rotation,
         ],
     );
     let updated = free_disk(&["--set", rotation]);
     for (key, tolerance) in [
         ("energy_stored", 1e-2),
-        ("energy_kinetic", 1e-6),
+        ("energy_kinetic", 1e-5),
         ("min_spacing_ratio", 1e-5),
     ] {
         let (a, b) = (
@@ -138,8 +142,10 @@ fn the_updated_reference_does_not_depend_on_the_thread_count() {
 #[test]
 #[ignore = "validation: 3 s in release"]
 fn a_plate_with_a_hole_stretched_to_half_again_its_length_holds() {
-    // Measured: to the end in one piece, min_spacing_ratio 0.59, drift 9e-6. With an update
-    // strain of 0.1 it breaks above the hole at 0.45 s (docs/validation.md).
+    // Measured: to the end in one piece, min_spacing_ratio 0.66, drift 3e-6 (its pair stretch
+    // against finite elements is checked by .ci/run with tests/vtk/pair_stretch.py --fe). Before the
+    // fix of the carried boundary vectors an update strain of 0.1 broke it above the hole at
+    // 0.45 s (docs/validation.md).
     let s = run_summary("cases/plate_hole_stretched.toml", &[]);
     let m = &s["metrics"];
     assert!(m["end_time"].as_f64().unwrap() >= 0.6 - 1e-9);
@@ -152,7 +158,7 @@ fn a_plate_with_a_hole_stretched_to_half_again_its_length_holds() {
 #[test]
 #[ignore = "validation: 30 s in release"]
 fn the_twisting_column_holds_with_its_references_moving() {
-    // Measured: 6 updates, to 0.5 s, drift 3.0e-5, min_spacing_ratio 0.84 (the total
+    // Measured: 5 updates, to 0.5 s, drift 4.3e-5, min_spacing_ratio 0.88 (the total
     // Lagrangian: 2.6e-5, 0.85). Without the fix of the carried boundary vectors to the
     // geometric precondition it inverted a particle at 0.246 s (docs/validation.md).
     let s = run_summary(

@@ -1,6 +1,6 @@
 //! The updated-reference formulation on the stretched-bar family of issue 14, against the
-//! analytic plane-strain bar, with nothing chosen per case: `c_hg = 0.05` (the total
-//! Lagrangian's), no uniform pressure, the reference moved at a stencil strain of 0.4 (the default). Ignored
+//! analytic plane-strain bar, with nothing chosen per case: the formulation's default
+//! `c_hg = 0.5`, no uniform pressure, the reference moved at a stencil strain of 0.4 (the default). Ignored
 //! by default (release, 30 s):
 //! `cargo test --release -p nodal-dynamics --test updated_reference -- --ignored`.
 
@@ -41,7 +41,12 @@ where
     let end_time = 0.475 / bar.pull_speed;
     let (cloud, disc, kernel) = bar.discretise::<D>(&formulation).unwrap();
     let mut run = bar
-        .problem(&cloud, formulation, 0.05, end_time)
+        .problem(
+            &cloud,
+            formulation,
+            formulation.default_hourglass(),
+            end_time,
+        )
         .start(&cloud, &disc, &kernel)
         .unwrap();
     assert_eq!(
@@ -75,14 +80,15 @@ where
 fn the_bar_family_holds_with_nothing_chosen_per_case() {
     use MaterialModel::{NeoHookean, SaintVenantKirchhoff};
     // Measured (end held/pulled, mean over the second half held/pulled, spacing, drift):
-    // shipped                 −0.2/+3.7 %, +1.3/+1.1 %, 0.815, 1.5e-6
-    // E × 10                  +1.8/+0.3 %, +1.2/+1.2 %, 0.816, 1.9e-6
-    // ν = 0.45                −0.5/+4.7 %, +2.0/+2.1 %, 0.683, 1.4e-6
-    // Saint Venant–Kirchhoff  +0.7/−1.0 %, +1.2/+1.3 %, 0.665, 3.3e-6
-    // speed × 2               +1.3/+4.5 %, +1.2/+1.0 %, 0.800, 1.0e-6
-    // width × 2               +0.8/+3.6 %, +1.4/+1.2 %, 0.813, 1.8e-6
+    // shipped                 +1.2/+4.4 %, +1.3/+1.2 %, 0.817, 1.3e-6
+    // E × 10                  +1.7/+1.2 %, +1.2/+1.2 %, 0.817, 1.2e-6
+    // ν = 0.45                +0.7/+3.8 %, +2.0/+2.1 %, 0.690, 5.0e-7
+    // Saint Venant–Kirchhoff  +2.4/−1.2 %, +1.2/+1.3 %, 0.665, 2.9e-6
+    // speed × 2               −0.1/+4.998 %, +1.2/+1.0 %, 0.811, 1.8e-6
+    // width × 2               +0.2/+3.3 %, +1.4/+1.3 %, 0.813, 1.5e-6
     // The end value of the pulled reaction carries the ringing of the sudden start (the
-    // total-Lagrangian bar rings as much), the means do not.
+    // total-Lagrangian bar rings as much: speed × 2 ends at +3.6 % with c_hg = 0.05, +4.5 %
+    // with 0.5), the means do not; speed × 2 sits at the edge of the 5 %.
     let family = [
         ("shipped", bar(NeoHookean, 1e6, 0.3, 0.5, 0.1)),
         ("E × 10", bar(NeoHookean, 1e7, 0.3, 0.5, 0.1)),
@@ -101,7 +107,7 @@ fn the_bar_family_holds_with_nothing_chosen_per_case() {
 
 fn holds(name: &str, o: &Outcome) {
     let figures = format!(
-        "{name}: end {:+.4}/{:+.4}, mean {:+.4}/{:+.4}, spacing {:.3}, drift {:.2e}",
+        "{name}: end {:+.5}/{:+.5}, mean {:+.5}/{:+.5}, spacing {:.3}, drift {:.2e}",
         o.end[0], o.end[1], o.mean[0], o.mean[1], o.min_spacing_ratio, o.drift
     );
     println!("{figures}");
@@ -114,8 +120,8 @@ fn holds(name: &str, o: &Outcome) {
 #[test]
 #[ignore = "validation: 15 s in release"]
 fn the_bar_holds_in_3d() {
-    // 1 × 0.1 × 0.1 at h = 0.02 (5 particles across, 1300 in all). Measured +1.4/+1.7 % at the
-    // end, +1.9/+2.2 % as means, spacing 0.869, drift 5.7e-7.
+    // 1 × 0.1 × 0.1 at h = 0.02 (5 particles across, 1300 in all). Measured +1.3/+2.5 % at the
+    // end, +1.9/+2.2 % as means, spacing 0.877, drift 5.0e-7.
     let bar = StretchedBar {
         spacing: 0.02,
         ..bar(MaterialModel::NeoHookean, 1e6, 0.3, 0.5, 0.1)
@@ -126,7 +132,7 @@ fn the_bar_holds_in_3d() {
 #[test]
 #[ignore = "validation: 25 s in release"]
 fn the_bar_holds_on_a_finer_cloud() {
-    // Measured −1.6/+2.4 % at the end, +0.8/+0.7 % as means, spacing 0.814, drift 8.7e-7.
+    // Measured −1.4/+3.1 % at the end, +0.8/+0.7 % as means, spacing 0.816, drift 7.6e-7.
     let bar = StretchedBar {
         spacing: 0.005,
         ..bar(MaterialModel::NeoHookean, 1e6, 0.3, 0.5, 0.1)

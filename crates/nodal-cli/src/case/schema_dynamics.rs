@@ -44,9 +44,9 @@ pub struct DynamicsSection {
     /// Green strain of the stencils beyond which the reference moves (updated reference).
     #[serde(default = "default_update_strain")]
     pub update_strain: f64,
-    /// Hourglass coefficient `c_hg` (modulus `c_hg μ`).
-    #[serde(default = "default_hourglass")]
-    pub hourglass: f64,
+    /// Hourglass coefficient `c_hg` (modulus `c_hg μ`); the formulation's default when absent.
+    #[serde(default)]
+    pub hourglass: Option<f64>,
     /// Mass-proportional damping `ζ` (1/time).
     #[serde(default)]
     pub damping: f64,
@@ -136,10 +136,6 @@ fn default_skin() -> f64 {
 
 fn default_update_strain() -> f64 {
     0.4
-}
-
-fn default_hourglass() -> f64 {
-    0.05
 }
 
 fn default_energy_limit() -> f64 {

@@ -180,6 +180,7 @@ impl DynamicsSettings {
                 ))
             }
         };
+        let formulation = formulation(s, gradient)?;
         Ok(Self {
             material,
             end_time: positive("dynamics.end_time", s.end_time)?,
@@ -188,7 +189,7 @@ impl DynamicsSettings {
                 .time_step
                 .map(|dt| positive("dynamics.time_step", dt))
                 .transpose()?,
-            formulation: formulation(s, gradient)?,
+            formulation,
             artificial_viscosity: s
                 .artificial_viscosity
                 .as_ref()
@@ -199,7 +200,10 @@ impl DynamicsSettings {
                     })
                 })
                 .transpose()?,
-            hourglass: non_negative("dynamics.hourglass", s.hourglass)?,
+            hourglass: match s.hourglass {
+                Some(c) => non_negative("dynamics.hourglass", c)?,
+                None => formulation.default_hourglass(),
+            },
             damping: non_negative("dynamics.damping", s.damping)?,
             energy_limit: energy_limit(s.energy_limit)?,
             gravity: match &s.gravity {

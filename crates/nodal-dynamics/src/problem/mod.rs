@@ -76,6 +76,20 @@ impl FormulationChoice {
             _ => Ok(()),
         }
     }
+
+    /// The default hourglass coefficient `c_hg` of the formulation: 0.05, and 0.5 for the
+    /// updated reference. Each update takes the positions it finds, particle-scale modes
+    /// included, as the next reference, so the modes that the control lets through are frozen
+    /// into the stencils and pile up from one update to the next: at 0.05 a plate with a hole on
+    /// a cloud of h = 0.005 lets horizontal neighbours at the hole close to 0.34 h where a
+    /// finite-element solution stretches them by 1.53 (`docs/validation.md`, "The updated
+    /// reference"); from 0.5 its pair stretches agree with the finite elements to 1 %.
+    pub fn default_hourglass(&self) -> f64 {
+        match self {
+            Self::UpdatedReference { .. } => 0.5,
+            Self::TotalLagrangian | Self::UpdatedLagrangian { .. } => 0.05,
+        }
+    }
 }
 
 /// The contact penalty between bodies, relative to the cloud: distance `d = d_r h`, stiffness
