@@ -197,6 +197,11 @@ fn bad_dynamics_input_is_named() {
             "dynamics.artificial_viscosity.alpha",
         ),
         ("study.spacings=[0.004, 0.002]", "study"),
+        // A probe far outside the plate would follow its nearest particle silently.
+        (
+            "probes=[{name=\"far\", position=[5.0, 5.0], component=\"y\"}]",
+            "probes[0].position",
+        ),
     ] {
         let (o, _out, dir) = run_case(
             "cases/oscillating_plate.toml",

@@ -71,7 +71,8 @@ fn a_direct_factor_too_big_is_refused_before_it_is_allocated() {
             "100M",
         ],
         "operators.correction: the exact correction's Cholesky factor needs 187.9 MiB, more \
-         than the 100.0 MiB allowed",
+         than the 100.0 MiB allowed (--max-memory, or the memory available when the run \
+         started): use correction = \"approximate\"",
     );
     // 3D patch at h = 0.1 (1331 nodes): the correction's factor takes 9 MB, the Cholesky factor
     // of K 144 MB; the conjugate gradient needs no factor and runs within the same limit.

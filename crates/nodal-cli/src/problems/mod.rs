@@ -100,7 +100,9 @@ pub fn input_fault<const D: usize>(
         DiscretiseError::Correction(CorrectionError::FactorTooLarge(f)) => Some(InputError::key(
             "operators.correction",
             format!(
-                "the exact correction's Cholesky factor needs {}, more than the {} allowed                  (--max-memory, or the memory available when the run started): use                  correction = \"approximate\" (no factor), a larger spacing, or raise --max-memory",
+                "the exact correction's Cholesky factor needs {}, more than the {} allowed \
+                 (--max-memory, or the memory available when the run started): use \
+                 correction = \"approximate\" (no factor), a larger spacing, or raise --max-memory",
                 crate::error::bytes(f.needed as f64),
                 crate::error::bytes(f.limit as f64)
             ),

@@ -221,7 +221,7 @@ impl<const D: usize> Problem<D> {
             kernel,
             parts.spacing,
         );
-        let probes = self.place_probes(&reference)?;
+        let probes = self.place_probes(&reference, parts.spacing)?;
         Ok(Run::new(
             simulation,
             probes,
@@ -255,7 +255,7 @@ impl<const D: usize> Problem<D> {
                 saved.state.state.positions.len()
             )));
         }
-        let placed = self.place_probes(&parts.body.reference)?;
+        let placed = self.place_probes(&parts.body.reference, parts.spacing)?;
         let same = |a: &Probe, b: &Probe| {
             (a.particle, a.quantity, a.component, &a.name)
                 == (b.particle, b.quantity, b.component, &b.name)
@@ -414,15 +414,29 @@ impl<const D: usize> Problem<D> {
         }
     }
 
-    fn place_probes(&self, reference: &[Point<D>]) -> Result<Vec<Probe>, SetupError> {
+    /// The probes on their nearest particles; a probe farther than `spacing` from every
+    /// particle is refused ([`SetupError::ProbeOutside`]): it would follow a particle it is not on.
+    fn place_probes(&self, reference: &[Point<D>], spacing: f64) -> Result<Vec<Probe>, SetupError> {
         if !self.probes.is_empty() && reference.is_empty() {
             return Err(SetupError::Mismatch("probes need particles".into()));
         }
-        Ok(self
-            .probes
+        self.probes
             .iter()
-            .map(|p| Probe::nearest(&p.name, &p.position, reference, p.quantity, p.component))
-            .collect())
+            .enumerate()
+            .map(|(index, p)| {
+                let probe =
+                    Probe::nearest(&p.name, &p.position, reference, p.quantity, p.component);
+                let distance = (reference[probe.particle] - p.position).norm();
+                if distance > spacing {
+                    return Err(SetupError::ProbeOutside {
+                        index,
+                        distance,
+                        spacing,
+                    });
+                }
+                Ok(probe)
+            })
+            .collect()
     }
 }
 
@@ -480,4 +494,16 @@ pub enum SetupError {
     /// A saved run does not fit the problem.
     #[error("the saved run does not fit: {0}")]
     Mismatch(String),
+    /// A probe lies farther than the spacing from every particle.
+    #[error(
+        "probe {index} is {distance} from the nearest particle, more than the spacing {spacing}"
+    )]
+    ProbeOutside {
+        /// The probe's index.
+        index: usize,
+        /// Its distance to the nearest particle.
+        distance: f64,
+        /// The finest spacing `h`.
+        spacing: f64,
+    },
 }

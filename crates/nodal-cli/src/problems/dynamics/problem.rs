@@ -140,6 +140,18 @@ pub fn setup_error(e: SetupError, spacing: f64, directory: &Path) -> InputError 
                 directory.join(CHECKPOINT).display()
             ),
         ),
+        SetupError::ProbeOutside {
+            index,
+            distance,
+            spacing,
+        } => InputError::key(
+            &format!("probes[{index}].position"),
+            format!(
+                "is {distance:.3e} from the nearest particle, more than the spacing {spacing}: a \
+                 probe reads the particle nearest to it, so it must lie on the body (within one \
+                 spacing of a particle)"
+            ),
+        ),
         other => InputError::new(other),
     }
 }
