@@ -495,3 +495,23 @@ fn a_new_run_removes_the_earlier_outputs_and_nothing_else() {
         "the earlier study's run_2 stayed"
     );
 }
+
+/// The tables are written as the run goes, not only at its end: a run killed (SIGKILL) after its
+/// second frame has left `energy.csv` and `probes.csv` with their rows so far.
+#[cfg(unix)]
+#[test]
+fn the_tables_grow_with_the_run() {
+    let out = tempfile::tempdir().unwrap();
+    let dir = out.path().join("killed");
+    let mut child = spawn_plate(&dir, &["--set", "dynamics.frames=200"]);
+    while !dir.join("oscillating_plate_0001.vtp").exists() {
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!(!dir.join("summary.json").exists(), "the run ended first");
+    for table in ["energy.csv", "probes.csv"] {
+        let text = std::fs::read_to_string(dir.join(table)).unwrap();
+        assert!(text.lines().count() >= 2, "{table}: {text}");
+    }
+}

@@ -76,6 +76,7 @@ where
         progress,
         ticks: 0,
         cadence: Cadence::new(dynamics.checkpoint_every),
+        tables_written: None,
     };
     match saved_series {
         Some(series) => files.resume_series(series)?,

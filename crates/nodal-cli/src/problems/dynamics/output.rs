@@ -63,6 +63,8 @@ pub struct Files<'a, const D: usize> {
     pub ticks: u64,
     /// The checkpoints between frames and the wall-time estimate.
     pub cadence: Cadence,
+    /// When the tables were last written at a frame (`None` before the first frame).
+    pub tables_written: Option<Instant>,
 }
 
 impl<const D: usize> Files<'_, D> {
@@ -153,14 +155,27 @@ impl<const D: usize> Files<'_, D> {
     }
 }
 
+/// The shortest wall time, in seconds, between two writes of the tables at frames.
+const TABLE_INTERVAL: f64 = 1.0;
+
 impl<const D: usize> Observer<D> for Files<'_, D> {
     type Error = anyhow::Error;
 
+    /// Writes the frame and a checkpoint, and the tables as they have grown: at the first
+    /// frame, then at a frame at most once per [`TABLE_INTERVAL`] of wall time (a table is
+    /// rewritten whole, so many frames close together would rewrite it many times).
     fn frame(&mut self, run: &Run<D>, _frame: usize) -> anyhow::Result<()> {
         let file = self.next_frame_file();
         self.write_frame(run, &file)?;
         self.write_checkpoint(run, self.series.frames())?;
         self.cadence.checkpoint_written(run.simulation.state.step);
+        if self
+            .tables_written
+            .is_none_or(|t| t.elapsed().as_secs_f64() >= TABLE_INTERVAL)
+        {
+            self.write_tables(run)?;
+            self.tables_written = Some(Instant::now());
+        }
         Ok(())
     }
 
