@@ -515,3 +515,54 @@ fn the_tables_grow_with_the_run() {
         assert!(text.lines().count() >= 2, "{table}: {text}");
     }
 }
+
+/// A case whose `cloud.file` is relative to the case file restarts from its output folder:
+/// `case.resolved.toml` names the point file by its absolute path.
+#[test]
+fn a_restart_finds_a_point_file_relative_to_the_case() {
+    let out = tempfile::tempdir().unwrap();
+    let cases = out.path().join("cases");
+    std::fs::create_dir(&cases).unwrap();
+    let mut points = String::from("x,y\n");
+    for i in -20..=20 {
+        for j in -20..=20 {
+            let (x, y) = (0.005 * f64::from(i), 0.005 * f64::from(j));
+            if x * x + y * y < 0.1 * 0.1 {
+                points.push_str(&format!("{x},{y}\n"));
+            }
+        }
+    }
+    std::fs::write(cases.join("disk.csv"), points).unwrap();
+    let mut case: toml::Table =
+        toml::from_str(&std::fs::read_to_string("cases/free_body_rest.toml").unwrap()).unwrap();
+    let cloud = case["cloud"].as_table_mut().unwrap();
+    cloud.insert("layout".into(), "file".into());
+    cloud.insert("file".into(), "disk.csv".into());
+    let path = cases.join("disk.toml");
+    std::fs::write(&path, toml::to_string(&case).unwrap()).unwrap();
+    let dir = out.path().join("run");
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "run",
+            path.to_str().unwrap(),
+            "-q",
+            "--out",
+            dir.to_str().unwrap(),
+        ];
+        args.extend(extra);
+        nodal(&args)
+    };
+    let o = run(&["--set", "dynamics.end_time=0.002"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = nodal(&[
+        "run",
+        "--restart",
+        dir.to_str().unwrap(),
+        "-q",
+        "--set",
+        "dynamics.end_time=0.004",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = read_json(&dir.join("summary.json"));
+    assert!(s["metrics"]["end_time"].as_f64().unwrap() >= 0.004 - 1e-12);
+}

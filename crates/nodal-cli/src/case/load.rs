@@ -77,7 +77,19 @@ pub fn apply_override(table: &mut toml::Table, o: &Override) -> Result<(), Input
 pub fn load_case(path: &Path, overrides: &[Override]) -> Result<CaseFile, InputError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| InputError::file(path, format!("cannot read the case file: {e}")))?;
-    parse_case(&text, overrides).map_err(|message| InputError::file(path, message))
+    let case = parse_case(&text, overrides).map_err(|message| InputError::file(path, message))?;
+    Ok(anchored(case, path))
+}
+
+/// `case` with its `cloud.file`, relative to the case file at `path`, made absolute: the case
+/// then names the same file wherever it is written (`case.resolved.toml` in the output folder,
+/// which a restart reads).
+fn anchored(mut case: CaseFile, path: &Path) -> CaseFile {
+    if let Some(file) = &case.cloud.file {
+        let joined = path.parent().unwrap_or(Path::new(".")).join(file);
+        case.cloud.file = Some(std::path::absolute(&joined).unwrap_or(joined));
+    }
+    case
 }
 
 /// One run of a parameter study: `path` with `overrides`, without its `[study]`, and with
@@ -95,7 +107,8 @@ pub fn load_study_run(
     }
     table.remove("study");
     apply_override(&mut table, set)?;
-    from_table(table).map_err(|message| InputError::file(path, message))
+    let case = from_table(table).map_err(|message| InputError::file(path, message))?;
+    Ok(anchored(case, path))
 }
 
 /// The case of an override-edited `table`; the error names the key path.

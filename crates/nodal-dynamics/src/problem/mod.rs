@@ -427,7 +427,9 @@ impl<const D: usize> Problem<D> {
                 let probe =
                     Probe::nearest(&p.name, &p.position, reference, p.quantity, p.component);
                 let distance = (reference[probe.particle] - p.position).norm();
-                if distance > spacing {
+                // One spacing exactly (a probe on the lattice line past the last particle)
+                // passes whatever the rounding.
+                if distance > spacing * (1.0 + 1e-9) {
                     return Err(SetupError::ProbeOutside {
                         index,
                         distance,
