@@ -566,3 +566,28 @@ fn a_restart_finds_a_point_file_relative_to_the_case() {
     let s = read_json(&dir.join("summary.json"));
     assert!(s["metrics"]["end_time"].as_f64().unwrap() >= 0.004 - 1e-12);
 }
+
+/// `nodal check` says how long a dynamics run will take before it is started: the step count,
+/// the wall time from a few steps timed, and a warning when that is more than an hour (the
+/// plate in steel: about 2.7e7 steps).
+#[test]
+fn check_says_how_long_a_dynamics_run_will_take() {
+    let o = nodal(&["check", "cases/oscillating_plate.toml"]);
+    let said = stderr(&o);
+    assert!(o.status.success(), "{said}");
+    assert!(
+        said.contains("steps of") && said.contains("of wall time"),
+        "{said}"
+    );
+    assert!(!said.contains("warning: this run will take"), "{said}");
+    let o = nodal(&[
+        "check",
+        "cases/oscillating_plate.toml",
+        "--set",
+        "dynamics.young=2e11",
+    ]);
+    let said = stderr(&o);
+    assert!(o.status.success(), "{said}");
+    assert!(said.contains("about 26942729 steps of"), "{said}");
+    assert!(said.contains("warning: this run will take"), "{said}");
+}

@@ -4,6 +4,8 @@
 
 use std::time::{Duration, Instant};
 
+use nodal_dynamics::Run;
+
 use crate::case::settings_dynamics::CheckpointEvery;
 
 /// Wall time over which the first steps are timed for the estimate.
@@ -73,6 +75,30 @@ impl Cadence {
         ))
     }
 }
+
+/// The wall time of a run before its start, for `nodal check`: up to [`TIMED_STEPS`] steps of
+/// `run` are taken (for at most [`TIMED_WALL`]), and their mean wall time times `steps` is the
+/// estimate. Returns the steps timed and the estimate in seconds; `None` if no step was taken
+/// (a step failed, or none is left).
+pub fn wall_estimate<const D: usize>(run: &mut Run<D>, steps: f64) -> Option<(u32, f64)> {
+    let clock = Instant::now();
+    let mut timed = 0;
+    while timed < TIMED_STEPS && f64::from(timed) < steps && clock.elapsed() < TIMED_WALL {
+        run.simulation.step().ok()?;
+        timed += 1;
+    }
+    (timed > 0).then(|| {
+        (
+            timed,
+            clock.elapsed().as_secs_f64() / f64::from(timed) * steps,
+        )
+    })
+}
+
+/// The most steps [`wall_estimate`] takes.
+const TIMED_STEPS: u32 = 50;
+/// The longest [`wall_estimate`] steps for.
+const TIMED_WALL: Duration = Duration::from_secs(1);
 
 /// `seconds` as `"42 s"`, `"7.5 min"`, `"3.2 h"` or `"4.1 days"`.
 pub fn duration(seconds: f64) -> String {

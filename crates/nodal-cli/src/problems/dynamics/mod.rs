@@ -187,7 +187,8 @@ where
 }
 
 /// `nodal check` of a dynamics case: `set_up` (the operators, the conditions, the probes,
-/// the step count), nothing stepped or written.
+/// the step count), then the wall time the run will take from a few steps timed
+/// ([`cadence::wall_estimate`]), with a warning beyond [`LONG_RUN`] seconds; nothing written.
 ///
 /// # Errors
 /// Those of `set_up`.
@@ -201,8 +202,29 @@ pub fn check<const D: usize>(
 where
     Dim<D>: VoronoiCellsIn<D>,
 {
-    set_up(input, dynamics, settings, directory, progress).map(|_| ())
+    let mut run = set_up(input, dynamics, settings, directory, progress)?.run;
+    let steps = ((dynamics.end_time - run.simulation.state.time) / run.simulation.time_step())
+        .ceil()
+        .max(0.0);
+    if let Some((timed, wall)) = cadence::wall_estimate(&mut run, steps) {
+        progress.info(&format!(
+            "about {} of wall time at the rate of {timed} steps timed",
+            cadence::duration(wall)
+        ));
+        if wall > LONG_RUN {
+            progress.warn(&format!(
+                "this run will take about {} ({steps:.3e} steps): the time step is set by the \
+                 spacing and the wave speed (dynamics.cfl); a coarser cloud, a softer material or \
+                 a shorter dynamics.end_time shortens it",
+                cadence::duration(wall)
+            ));
+        }
+    }
+    Ok(())
 }
+
+/// The wall time, in seconds, beyond which `nodal check` warns that a run is long.
+const LONG_RUN: f64 = 3600.0;
 
 /// After Ctrl-C or SIGTERM: a frame of the step reached, the checkpoint and the tables, and the error
 /// that says how to continue (or why saving failed).
