@@ -188,7 +188,7 @@ where
 
 /// `nodal check` of a dynamics case: `set_up` (the operators, the conditions, the probes,
 /// the step count), then the wall time the run will take from a few steps timed
-/// ([`cadence::wall_estimate`]), with a warning beyond [`LONG_RUN`] seconds; nothing written.
+/// (`cadence::wall_estimate`), with a warning beyond `LONG_RUN` seconds; nothing written.
 ///
 /// # Errors
 /// Those of `set_up`.
