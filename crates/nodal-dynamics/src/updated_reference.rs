@@ -77,8 +77,7 @@ pub struct UpdatedReference<const D: usize> {
     first_pairs: Neighbours,
     /// The body of every particle (the connected components of the first stencils): a new
     /// reference joins no two bodies, whatever their distance.
-    body_of: Vec<u32>,
-    body_count: usize,
+    bodies: Bodies,
     hourglass: HourglassControl,
     /// `g⁰_k = V⁰_k Σ_j a⁰_kj − Σ_j V⁰_j a⁰_jk` of the first reference operators.
     boundary_drive: Vec<Point<D>>,
@@ -143,8 +142,7 @@ impl<const D: usize> UpdatedReference<D> {
             kernel,
             options,
             prestretch: vec![Tensor::<D>::identity(); n],
-            body_of: bodies.of,
-            body_count: bodies.count,
+            bodies,
             first_pairs,
             hourglass,
             body,
@@ -169,7 +167,7 @@ impl<const D: usize> UpdatedReference<D> {
         let Ok(neighbours) = find_neighbours(x, radius, SearchMethod::CellList, true) else {
             return;
         };
-        let neighbours = within_bodies(&neighbours, &self.body_of);
+        let neighbours = within_bodies(&neighbours, &self.bodies.of);
         let volumes: Vec<f64> = deformation
             .iter()
             .zip(&self.volumes)
@@ -192,12 +190,9 @@ impl<const D: usize> UpdatedReference<D> {
             .zip(&self.boundary_drive)
             .map(|(f, g)| -(cofactor(f) * g))
             .collect();
-        let mut body_volumes = vec![0.0; self.body_count];
-        for (v, &k) in volumes.iter().zip(&self.body_of) {
-            body_volumes[k as usize] += v;
-        }
         let boundary =
-            fix_boundary_vectors(x, &boundary, &self.body_of, &body_volumes).unwrap_or(boundary);
+            fix_boundary_vectors(x, &boundary, &self.bodies.of, &self.bodies.sums(&volumes))
+                .unwrap_or(boundary);
         let c = compatibility_vectors(&gradient, &neighbours, &reverse, &volumes, &boundary);
         let input = CorrectionInput::new(x, &neighbours, &kernels.value, &volumes, &gradient, &c);
         if let Ok(corrected) = correct_exact(&input, None) {
