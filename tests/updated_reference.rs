@@ -75,7 +75,7 @@ fn a_free_body_keeps_its_shape_at_rest_and_in_rigid_motion() {
     let updated = free_disk(&["--set", rotation]);
     for (key, tolerance) in [
         ("energy_stored", 1e-2),
-        ("energy_kinetic", 1e-5),
+        ("energy_kinetic", 2e-6),
         ("min_spacing_ratio", 1e-5),
     ] {
         let (a, b) = (
@@ -168,7 +168,7 @@ fn the_twisting_column_holds_with_its_references_moving() {
     let m = &s["metrics"];
     assert!(m["end_time"].as_f64().unwrap() >= 0.5);
     let drift = m["energy_drift_rel"].as_f64().unwrap();
-    assert!(drift <= 1e-3, "energy drift {drift}");
+    assert!(drift <= 1e-4, "energy drift {drift}");
     let spacing = m["min_spacing_ratio"].as_f64().unwrap();
     assert!(spacing >= 0.5, "smallest neighbour distance {spacing} h");
     assert!(m["probe_top_min"].as_f64().unwrap() < -0.5);

@@ -59,6 +59,7 @@ where
         disc,
         mut run,
         saved_series,
+        ..
     } = set_up(input, dynamics, settings, directory, progress)?;
     let mut timings: Vec<(String, f64)> = disc
         .timings
@@ -138,6 +139,8 @@ struct SetUp<const D: usize> {
     run: Run<D>,
     /// With `--restart`, the frames the checkpoint lists.
     saved_series: Option<Vec<(f64, String)>>,
+    /// The steps left to the end time.
+    steps: f64,
 }
 
 /// Builds the operators and starts the run of `input` (or resumes it from the checkpoint in
@@ -178,11 +181,12 @@ where
         let run = problem.start(cloud, &disc, kernel).map_err(setup_error)?;
         (run, None)
     };
-    announce_steps(&run, dynamics.end_time, input.max_steps, progress)?;
+    let steps = announce_steps(&run, dynamics.end_time, input.max_steps, progress)?;
     Ok(SetUp {
         disc,
         run,
         saved_series,
+        steps,
     })
 }
 
@@ -202,10 +206,7 @@ pub fn check<const D: usize>(
 where
     Dim<D>: VoronoiCellsIn<D>,
 {
-    let mut run = set_up(input, dynamics, settings, directory, progress)?.run;
-    let steps = ((dynamics.end_time - run.simulation.state.time) / run.simulation.time_step())
-        .ceil()
-        .max(0.0);
+    let SetUp { mut run, steps, .. } = set_up(input, dynamics, settings, directory, progress)?;
     if let Some((timed, wall)) = cadence::wall_estimate(&mut run, steps) {
         progress.info(&format!(
             "about {} of wall time at the rate of {timed} steps timed",
@@ -267,14 +268,14 @@ fn read_checkpoint<const D: usize>(directory: &Path, nodes: usize) -> anyhow::Re
     Ok(saved)
 }
 
-/// Says how many steps of which time step `run` needs to reach `end_time`, or refuses it (exit
-/// 2, before anything is written) when that is more than `max_steps`.
+/// Says how many steps of which time step `run` needs to reach `end_time` and returns that
+/// count, or refuses it (exit 2, before anything is written) when that is more than `max_steps`.
 fn announce_steps<const D: usize>(
     run: &Run<D>,
     end_time: f64,
     max_steps: u64,
     progress: &Progress,
-) -> Result<(), InputError> {
+) -> Result<f64, InputError> {
     let dt = run.simulation.time_step();
     let steps = ((end_time - run.simulation.state.time) / dt)
         .ceil()
@@ -292,7 +293,7 @@ fn announce_steps<const D: usize>(
     progress.info(&format!(
         "about {steps:.0} steps of {dt:.3e} s to t = {end_time}"
     ));
-    Ok(())
+    Ok(steps)
 }
 
 /// The metrics of a run's [`Report`].
