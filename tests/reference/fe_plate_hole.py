@@ -169,15 +169,12 @@ def main():
         return
     reference, summary = nodal_reference_positions(Path(args[0]))
     h = summary["spacing"]
-    edge = np.flatnonzero(np.abs(np.linalg.norm(reference - CENTRE, axis=1) - RADIUS) < 2.0 * h)
-    moved = reference[edge] + interpolate(x, tri, u, reference[edge])
-    stretches = []
-    for a in range(len(edge)):
-        for b in range(a + 1, len(edge)):
-            rest = np.linalg.norm(reference[edge[b]] - reference[edge[a]])
-            if rest < 1.5 * h:
-                stretches.append(np.linalg.norm(moved[b] - moved[a]) / rest)
-    stretches = np.array(stretches)
+    sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "vtk"))
+    from pair_stretch import edge_stretches
+
+    stretches = edge_stretches(
+        reference, None, CENTRE, RADIUS, h, moved=lambda p: p + interpolate(x, tri, u, p)
+    )
     median, largest = np.median(stretches), stretches.max()
     print(f"FE on the run's pairs: pairs {len(stretches)} median {median:.4f} largest {largest:.4f} ratio {largest / median:.4f}")
     print(f"nodal pulled reaction: {summary['metrics'].get('reaction_pulled_x', float('nan')):.6e} N/m")

@@ -33,6 +33,22 @@ def read(path):
     return x, x - u
 
 
+def edge_stretches(reference, x, centre, radius, h, moved=None):
+    """The stretches |x_j - x_i| / |X_j - X_i| of the reference pairs closer than 1.5 h whose two
+    particles lie within 2 h of the circle (centre, radius). `x` gives the current position of
+    every particle; or, with `moved`, a callable mapping the edge particles' reference positions
+    to current ones."""
+    index = np.flatnonzero(np.abs(np.linalg.norm(reference - centre, axis=1) - radius) < 2.0 * h)
+    current = moved(reference[index]) if moved is not None else x[index]
+    stretches = []
+    for a in range(len(index)):
+        for b in range(a + 1, len(index)):
+            rest = np.linalg.norm(reference[index[b]] - reference[index[a]])
+            if rest < 1.5 * h:
+                stretches.append(np.linalg.norm(current[b] - current[a]) / rest)
+    return np.array(stretches)
+
+
 def main():
     args = sys.argv[1:]
     expected = None
@@ -53,16 +69,7 @@ def main():
     h = summary["spacing"]
     files = [e.get("file") for e in ET.parse(directory / f"{summary['case']}.pvd").iter("DataSet")]
     x, reference = read(directory / files[-1])
-    edge = np.abs(np.linalg.norm(reference - centre, axis=1) - radius) < 2.0 * h
-    index = np.flatnonzero(edge)
-    stretches = []
-    for a in range(len(index)):
-        for b in range(a + 1, len(index)):
-            i, j = index[a], index[b]
-            rest = np.linalg.norm(reference[j] - reference[i])
-            if rest < 1.5 * h:
-                stretches.append(np.linalg.norm(x[j] - x[i]) / rest)
-    stretches = np.array(stretches)
+    stretches = edge_stretches(reference, x, centre, radius, h)
     median, largest = np.median(stretches), stretches.max()
     print(f"pairs {len(stretches)} median {median:.4f} largest {largest:.4f} ratio {largest / median:.4f}")
     if expected is not None:
