@@ -84,4 +84,64 @@ pub enum GeometryError {
         /// `φ` at the end point (should be `≥ 0`).
         phi_b: f64,
     },
+    /// A surface mesh with no triangle.
+    #[error("the surface mesh has no triangle")]
+    EmptyMesh,
+    /// A triangle naming a vertex that does not exist.
+    #[error("triangle {triangle} names vertex {index}, which does not exist")]
+    MeshIndex {
+        /// Index of the triangle.
+        triangle: usize,
+        /// The vertex index out of range.
+        index: usize,
+    },
+    /// A triangle of zero area (two vertices equal, or all three on a line).
+    #[error("triangle {triangle} has zero area")]
+    DegenerateTriangle {
+        /// Index of the triangle.
+        triangle: usize,
+    },
+    /// An edge on one triangle only: the surface has a hole, so it bounds no solid.
+    #[error("the surface is not closed: edge ({}, {}) of triangle {triangle}, from the vertex at {point:?}, borders no other triangle", edge[0], edge[1])]
+    OpenEdge {
+        /// The vertex indices of the edge, in the triangle's order.
+        edge: [usize; 2],
+        /// The coordinates of the edge's first vertex.
+        point: [f64; 3],
+        /// Index of the triangle.
+        triangle: usize,
+    },
+    /// An edge shared by more than two triangles.
+    #[error("the surface is not manifold: edge ({}, {}) of triangle {triangle}, from the vertex at {point:?}, borders more than two triangles", edge[0], edge[1])]
+    NonManifoldEdge {
+        /// The vertex indices of the edge.
+        edge: [usize; 2],
+        /// The coordinates of the edge's first vertex.
+        point: [f64; 3],
+        /// Index of the first triangle holding it.
+        triangle: usize,
+    },
+    /// Two triangles that run along their shared edge in the same direction: they disagree on
+    /// which side is outside.
+    #[error("the surface is not consistently oriented: triangles {} and {} both run along edge ({}, {}) from the vertex at {point:?} in the same direction", triangles[0], triangles[1], edge[0], edge[1])]
+    MisorientedEdge {
+        /// The vertex indices of the edge.
+        edge: [usize; 2],
+        /// The coordinates of the edge's first vertex.
+        point: [f64; 3],
+        /// The two triangles.
+        triangles: [usize; 2],
+    },
+    /// A closed surface whose triangles all face inward.
+    #[error("the surface faces inward: its enclosed volume is {volume} (the triangles must turn counter-clockwise seen from outside)")]
+    InwardMesh {
+        /// The signed enclosed volume.
+        volume: f64,
+    },
+    /// More vertices or triangles than 32-bit indices hold.
+    #[error("the surface mesh is too large: {0} vertices or triangles (at most 2^32)")]
+    MeshTooLarge(usize),
+    /// A surface file that cannot be read.
+    #[error("cannot read the surface mesh: {0}")]
+    UnreadableMesh(String),
 }

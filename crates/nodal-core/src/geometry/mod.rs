@@ -2,7 +2,8 @@
 //!
 //! A domain `Ω ⊂ R^D` is described by `φ : R^D → R` with `Ω = {φ < 0}`, `∂Ω = {φ = 0}` and the
 //! outward unit normal `n = ∇φ / |∇φ|` on `∂Ω`. Primitives ([`Cuboid`], [`Ball`], [`HalfSpace`],
-//! [`Cylinder`], [`Polygon`]) give the exact signed distance; CSG combinations ([`Union`],
+//! [`Cylinder`], [`Polygon`], and in 3D [`SurfaceMesh`], a solid bounded by a closed triangle surface
+//! read for example by [`read_stl`]) give the exact signed distance; CSG combinations ([`Union`],
 //! [`Intersection`], [`Difference`]) use `min`/`max`, which keeps the exact sign and gives a lower
 //! bound on the distance. Queries: [`inside`], [`normal`], [`crossing`] (where a segment leaves
 //! `Ω`) and [`estimate_measure`] (`|Ω|` by grid sampling).
@@ -13,9 +14,14 @@ mod crack;
 mod csg;
 mod cylinder;
 mod error;
+mod mesh_topology;
 mod polygon;
 mod primitives;
 mod query;
+mod stl;
+mod surface_mesh;
+#[cfg(test)]
+mod tests_surface_mesh;
 
 pub use aabb::Aabb;
 pub use boundary_quadrature::BoundaryQuadraturePoint;
@@ -26,6 +32,8 @@ pub use error::GeometryError;
 pub use polygon::Polygon;
 pub use primitives::{Ball, Cuboid, HalfSpace};
 pub use query::{crossing, estimate_measure};
+pub use stl::{read_stl, TriangleSurface};
+pub use surface_mesh::SurfaceMesh;
 
 use crate::Point;
 
