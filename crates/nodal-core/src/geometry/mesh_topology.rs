@@ -24,7 +24,7 @@ pub(super) fn check_closed_and_oriented(
         let scale = (0..3)
             .map(|k| (b[k] - a[k]).abs() + (c[k] - a[k]).abs())
             .sum::<f64>();
-        if !(twice_area(a, b, c) > 1e-14 * scale * scale) {
+        if twice_area(a, b, c) <= 1e-14 * scale * scale {
             return Err(GeometryError::DegenerateTriangle { triangle: t });
         }
     }

@@ -49,7 +49,7 @@ impl SurfaceMesh {
         }
         check_closed_and_oriented(&vertices, &triangles)?;
         let volume = enclosed_volume(&vertices, &triangles);
-        if !(volume > 0.0) {
+        if volume <= 0.0 {
             return Err(GeometryError::InwardMesh { volume });
         }
         let too_many = || GeometryError::MeshTooLarge(triangles.len().max(vertices.len()));
