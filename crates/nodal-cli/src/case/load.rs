@@ -1,8 +1,8 @@
 //! Reading a case file and applying `--set` overrides.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
-use super::schema::CaseFile;
+use super::schema::{CaseFile, ShapeSpec};
 use crate::error::InputError;
 
 /// A `--set key=value` override: `key` is a dotted path, `value` is parsed as TOML, and taken as
@@ -81,15 +81,46 @@ pub fn load_case(path: &Path, overrides: &[Override]) -> Result<CaseFile, InputE
     Ok(anchored(case, path))
 }
 
-/// `case` with its `cloud.file`, relative to the case file at `path`, made absolute: the case
-/// then names the same file wherever it is written (`case.resolved.toml` in the output folder,
-/// which a restart reads).
+/// `case` with its files (`cloud.file`, the `file` of mesh and polygon shapes), relative to the
+/// case file at `path`, made absolute: the case then names the same files wherever it is
+/// written (`case.resolved.toml` in the output folder, which a restart reads).
 fn anchored(mut case: CaseFile, path: &Path) -> CaseFile {
-    if let Some(file) = &case.cloud.file {
-        let joined = path.parent().unwrap_or(Path::new(".")).join(file);
-        case.cloud.file = Some(std::path::absolute(&joined).unwrap_or(joined));
+    let dir = path.parent().unwrap_or(Path::new("."));
+    if let Some(file) = &mut case.cloud.file {
+        anchor(file, dir);
+    }
+    for shape in case.domain.iter_mut().chain(case.regions.values_mut()) {
+        anchor_shape(shape, dir);
     }
     case
+}
+
+/// `file` joined to `dir` (when relative) and made absolute.
+fn anchor(file: &mut PathBuf, dir: &Path) {
+    let joined = dir.join(&*file);
+    *file = std::path::absolute(&joined).unwrap_or(joined);
+}
+
+/// Every `file` of the shape tree `shape` anchored at `dir`.
+fn anchor_shape(shape: &mut ShapeSpec, dir: &Path) {
+    match shape {
+        ShapeSpec::Mesh { file, .. }
+        | ShapeSpec::Polygon {
+            file: Some(file), ..
+        } => anchor(file, dir),
+        ShapeSpec::Union { parts } | ShapeSpec::Intersection { parts } => {
+            parts.iter_mut().for_each(|p| anchor_shape(p, dir))
+        }
+        ShapeSpec::Difference { base, minus } => {
+            anchor_shape(base, dir);
+            minus.iter_mut().for_each(|p| anchor_shape(p, dir));
+        }
+        ShapeSpec::Box { .. }
+        | ShapeSpec::Ball { .. }
+        | ShapeSpec::HalfSpace { .. }
+        | ShapeSpec::Cylinder { .. }
+        | ShapeSpec::Polygon { file: None, .. } => {}
+    }
 }
 
 /// One run of a parameter study: `path` with `overrides`, without its `[study]`, and with

@@ -10,6 +10,7 @@ pub mod settings_adapt;
 pub mod settings_crack;
 pub mod settings_dynamics;
 pub mod settings_solve;
+mod shape_files;
 pub mod shapes;
 
 pub use load::{load_case, load_study_run, parse_case, Override};

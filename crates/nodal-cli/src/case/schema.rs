@@ -164,10 +164,34 @@ pub enum ShapeSpec {
         /// Radius (half-width in 2D).
         radius: f64,
     },
-    /// Simple polygon in the (x, y) plane (an infinite prism along z in 3D).
+    /// Simple polygon in the (x, y) plane (an infinite prism along z in 3D), given by its
+    /// vertices or by a file of them.
     Polygon {
         /// Vertices `[[x, y], …]`, either orientation.
-        vertices: Vec<[f64; 2]>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        vertices: Option<Vec<[f64; 2]>>,
+        /// A CSV file of the vertices, one `x, y` per line (a header line is allowed),
+        /// relative to the case file.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        file: Option<PathBuf>,
+    },
+    /// The solid bounded by a closed triangle surface read from an STL file (3D), placed by
+    /// `x ↦ R(axis, degrees) (units · scale · x) + translation`.
+    Mesh {
+        /// The STL file (binary or ASCII), relative to the case file.
+        file: PathBuf,
+        /// The length unit of the file's coordinates.
+        #[serde(default)]
+        units: LengthUnit,
+        /// A factor applied after the units.
+        #[serde(default = "unit_scale")]
+        scale: f64,
+        /// A rotation about an axis through the origin, applied after scaling.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        rotation: Option<RotationSpec>,
+        /// A translation, applied last.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        translation: Option<Vec<f64>>,
     },
     /// Union of parts.
     Union {
@@ -186,6 +210,54 @@ pub enum ShapeSpec {
         /// The shapes removed.
         minus: Vec<ShapeSpec>,
     },
+}
+
+fn unit_scale() -> f64 {
+    1.0
+}
+
+/// `units` of a surface file: the length its coordinates are counted in.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum LengthUnit {
+    /// Metres.
+    #[default]
+    M,
+    /// Centimetres.
+    Cm,
+    /// Millimetres (the usual unit of CAD exports).
+    Mm,
+    /// Micrometres.
+    Um,
+    /// Inches.
+    In,
+}
+
+impl LengthUnit {
+    /// The length of one unit in the case's length unit (metres).
+    pub fn metres(self) -> f64 {
+        match self {
+            LengthUnit::M => 1.0,
+            LengthUnit::Cm => 1e-2,
+            LengthUnit::Mm => 1e-3,
+            LengthUnit::Um => 1e-6,
+            LengthUnit::In => 0.0254,
+        }
+    }
+}
+
+/// `rotation = { axis = [ax, ay, az], degrees = θ }`: the right-handed rotation by `θ` about
+/// the axis through the origin.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a table { axis = [x, y, z], degrees = angle }"
+)]
+pub struct RotationSpec {
+    /// The axis direction (any length but zero).
+    pub axis: Vec<f64>,
+    /// The angle in degrees.
+    pub degrees: f64,
 }
 
 /// `[cloud]`.

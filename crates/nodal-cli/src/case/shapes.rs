@@ -6,6 +6,7 @@ use nodal_core::geometry::{
 use nodal_core::Point;
 
 use super::schema::ShapeSpec;
+use super::shape_files::{mesh_shape, polygon_from_file, Placement};
 use crate::error::InputError;
 
 /// Builds the shape `spec` found at the case key `key`; errors name the key path, e.g.
@@ -38,8 +39,30 @@ pub fn build_shape<const D: usize>(spec: &ShapeSpec, key: &str) -> Result<Shape<
             )
             .map_err(invalid)?,
         ),
-        ShapeSpec::Polygon { vertices } => {
-            Box::new(Polygon::new(vertices.clone()).map_err(invalid)?)
+        ShapeSpec::Polygon { vertices, file } => match (vertices, file) {
+            (Some(v), None) => Box::new(Polygon::new(v.clone()).map_err(invalid)?),
+            (None, Some(f)) => Box::new(polygon_from_file(f, key)?),
+            _ => {
+                return Err(InputError::key(
+                    key,
+                    "a polygon needs exactly one of `vertices` and `file`",
+                ))
+            }
+        },
+        ShapeSpec::Mesh {
+            file,
+            units,
+            scale,
+            rotation,
+            translation,
+        } => {
+            let placement = Placement {
+                units: *units,
+                scale: *scale,
+                rotation: rotation.as_ref(),
+                translation: translation.as_deref(),
+            };
+            mesh_shape(file, &placement, key)?
         }
         ShapeSpec::Union { parts } => {
             Box::new(Union::new(build_list(parts, &format!("{key}.parts"))?).map_err(invalid)?)

@@ -1,0 +1,129 @@
+//! Shapes read from files: a triangle surface (STL) in 3D, a polygon outline (CSV) in 2D.
+
+use std::any::Any;
+use std::path::Path;
+
+use nalgebra::{Rotation3, Unit, Vector3};
+use nodal_core::geometry::{read_stl, Polygon, Shape, SurfaceMesh};
+
+use super::schema::{LengthUnit, RotationSpec};
+use super::shapes::point;
+use crate::error::InputError;
+
+/// How a surface file is placed: `x ↦ R (units · scale · x) + translation`.
+pub struct Placement<'a> {
+    /// The length unit of the file.
+    pub units: LengthUnit,
+    /// The factor after the units.
+    pub scale: f64,
+    /// `R`, if any.
+    pub rotation: Option<&'a RotationSpec>,
+    /// The translation, if any.
+    pub translation: Option<&'a [f64]>,
+}
+
+/// The solid bounded by the STL surface `file`, placed by `placement`, for the case key `key`.
+/// Only in 3D; a file that cannot be read or bounds no solid is refused naming the key and file.
+pub fn mesh_shape<const D: usize>(
+    file: &Path,
+    placement: &Placement,
+    key: &str,
+) -> Result<Shape<D>, InputError> {
+    if D != 3 {
+        return Err(InputError::key(
+            key,
+            format!(
+                "shape = \"mesh\" is a 3D solid, but the case has dimension = {D}: in 2D use \
+                 shape = \"polygon\" with file = \"outline.csv\""
+            ),
+        ));
+    }
+    let map = similarity(placement, key)?;
+    let file_key = format!("{key}.file");
+    let bad = |e: nodal_core::geometry::GeometryError| {
+        InputError::key(&file_key, format!("{}: {e}", file.display()))
+    };
+    let surface = read_stl(file).map_err(bad)?.mapped(|v| {
+        let x = map(Vector3::from(v));
+        [x[0], x[1], x[2]]
+    });
+    let mesh: Shape<3> =
+        Box::new(SurfaceMesh::new(surface.vertices, surface.triangles).map_err(bad)?);
+    // `D` is 3 here; the cast through `Any` only tells the compiler so.
+    let mesh: Box<dyn Any> = Box::new(mesh);
+    Ok(*mesh.downcast::<Shape<D>>().expect("D = 3"))
+}
+
+/// `x ↦ R (units · scale · x) + t`, after checking the placement's keys.
+fn similarity(
+    placement: &Placement,
+    key: &str,
+) -> Result<impl Fn(Vector3<f64>) -> Vector3<f64>, InputError> {
+    let s = placement.units.metres() * placement.scale;
+    if !(placement.scale > 0.0 && s.is_finite()) {
+        return Err(InputError::key(
+            &format!("{key}.scale"),
+            format!(
+                "{} is not a positive finite number (a mirror image would turn the surface inside out)",
+                placement.scale
+            ),
+        ));
+    }
+    let rotation = match placement.rotation {
+        None => Rotation3::identity(),
+        Some(r) => {
+            let axis = point::<3>(&r.axis, &format!("{key}.rotation.axis"))?;
+            if axis.norm() == 0.0 || !r.degrees.is_finite() {
+                return Err(InputError::key(
+                    &format!("{key}.rotation"),
+                    format!(
+                        "needs a non-zero axis and a finite angle, got axis {:?}, degrees {}",
+                        r.axis, r.degrees
+                    ),
+                ));
+            }
+            Rotation3::from_axis_angle(&Unit::new_normalize(axis), r.degrees.to_radians())
+        }
+    };
+    let t = match placement.translation {
+        None => Vector3::zeros(),
+        Some(t) => point::<3>(t, &format!("{key}.translation"))?,
+    };
+    Ok(move |x: Vector3<f64>| rotation * (x * s) + t)
+}
+
+/// The polygon whose vertices the CSV file `file` lists, one `x, y` per line (commas or blanks
+/// between the numbers; a first line that is not numbers is a header; `#` starts a comment).
+pub fn polygon_from_file(file: &Path, key: &str) -> Result<Polygon, InputError> {
+    let file_key = format!("{key}.file");
+    let text = std::fs::read_to_string(file)
+        .map_err(|e| InputError::key(&file_key, format!("cannot read {}: {e}", file.display())))?;
+    let mut vertices = Vec::new();
+    for (n, line) in text.lines().enumerate() {
+        let line = line.split('#').next().unwrap_or("").trim();
+        if line.is_empty() {
+            continue;
+        }
+        let numbers: Result<Vec<f64>, _> = line
+            .split(|c: char| c == ',' || c.is_whitespace())
+            .filter(|w| !w.is_empty())
+            .map(str::parse::<f64>)
+            .collect();
+        match numbers {
+            Ok(v) if v.len() == 2 => vertices.push([v[0], v[1]]),
+            Err(_) if vertices.is_empty() && n == 0 => {}
+            _ => {
+                return Err(InputError::key(
+                    &file_key,
+                    format!(
+                        "{} line {}: expected two numbers `x, y`, got {line:?}",
+                        file.display(),
+                        n + 1
+                    ),
+                ))
+            }
+        }
+    }
+    Polygon::new(vertices)
+        .map_err(|e| InputError::key(&file_key, format!("{}: {e}", file.display())))
+}
