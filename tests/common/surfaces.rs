@@ -28,6 +28,14 @@ impl Surface {
             / 6.0
     }
 
+    /// The surface scaled by `factor`.
+    pub fn mapped(mut self, factor: f64) -> Self {
+        self.vertices
+            .iter_mut()
+            .for_each(|v| *v = v.map(|x| x * factor));
+        self
+    }
+
     /// Writes the surface as an ASCII STL file.
     pub fn write_stl(&self, path: &Path) {
         let mut text = String::from("solid test\n");

@@ -3,23 +3,19 @@
 use std::any::Any;
 use std::path::Path;
 
-use nalgebra::{Rotation3, Unit, Vector3};
+use nalgebra::{Rotation3, Vector3};
 use nodal_core::geometry::{read_stl, Polygon, Shape, SurfaceMesh};
 
-use super::schema::{LengthUnit, RotationSpec};
-use super::shapes::point;
 use crate::error::InputError;
 
-/// How a surface file is placed: `x ↦ R (units · scale · x) + translation`.
-pub struct Placement<'a> {
-    /// The length unit of the file.
-    pub units: LengthUnit,
-    /// The factor after the units.
+/// How a surface file is placed: `x ↦ R (s x) + t`.
+pub struct Placement {
+    /// `s`, the units times the scale: positive and finite.
     pub scale: f64,
-    /// `R`, if any.
-    pub rotation: Option<&'a RotationSpec>,
-    /// The translation, if any.
-    pub translation: Option<&'a [f64]>,
+    /// `R`.
+    pub rotation: Rotation3<f64>,
+    /// `t`.
+    pub translation: Vector3<f64>,
 }
 
 /// The solid bounded by the STL surface `file`, placed by `placement`, for the case key `key`.
@@ -38,13 +34,12 @@ pub fn mesh_shape<const D: usize>(
             ),
         ));
     }
-    let map = similarity(placement, key)?;
     let file_key = format!("{key}.file");
     let bad = |e: nodal_core::geometry::GeometryError| {
         InputError::key(&file_key, format!("{}: {e}", file.display()))
     };
     let surface = read_stl(file).map_err(bad)?.mapped(|v| {
-        let x = map(Vector3::from(v));
+        let x = placement.rotation * (Vector3::from(v) * placement.scale) + placement.translation;
         [x[0], x[1], x[2]]
     });
     let mesh: Shape<3> =
@@ -52,44 +47,6 @@ pub fn mesh_shape<const D: usize>(
     // `D` is 3 here; the cast through `Any` only tells the compiler so.
     let mesh: Box<dyn Any> = Box::new(mesh);
     Ok(*mesh.downcast::<Shape<D>>().expect("D = 3"))
-}
-
-/// `x ↦ R (units · scale · x) + t`, after checking the placement's keys.
-fn similarity(
-    placement: &Placement,
-    key: &str,
-) -> Result<impl Fn(Vector3<f64>) -> Vector3<f64>, InputError> {
-    let s = placement.units.metres() * placement.scale;
-    if !(placement.scale > 0.0 && s.is_finite()) {
-        return Err(InputError::key(
-            &format!("{key}.scale"),
-            format!(
-                "{} is not a positive finite number (a mirror image would turn the surface inside out)",
-                placement.scale
-            ),
-        ));
-    }
-    let rotation = match placement.rotation {
-        None => Rotation3::identity(),
-        Some(r) => {
-            let axis = point::<3>(&r.axis, &format!("{key}.rotation.axis"))?;
-            if axis.norm() == 0.0 || !r.degrees.is_finite() {
-                return Err(InputError::key(
-                    &format!("{key}.rotation"),
-                    format!(
-                        "needs a non-zero axis and a finite angle, got axis {:?}, degrees {}",
-                        r.axis, r.degrees
-                    ),
-                ));
-            }
-            Rotation3::from_axis_angle(&Unit::new_normalize(axis), r.degrees.to_radians())
-        }
-    };
-    let t = match placement.translation {
-        None => Vector3::zeros(),
-        Some(t) => point::<3>(t, &format!("{key}.translation"))?,
-    };
-    Ok(move |x: Vector3<f64>| rotation * (x * s) + t)
 }
 
 /// The polygon whose vertices the CSV file `file` lists, one `x, y` per line (commas or blanks

@@ -1,11 +1,12 @@
 //! Shape specifications of the case file → signed-distance shapes of `nodal-core`.
 
+use nalgebra::{Rotation3, Unit, Vector3};
 use nodal_core::geometry::{
     Ball, Cuboid, Cylinder, Difference, HalfSpace, Intersection, Polygon, Shape, Union,
 };
 use nodal_core::Point;
 
-use super::schema::ShapeSpec;
+use super::schema::{RotationSpec, ShapeSpec};
 use super::shape_files::{mesh_shape, polygon_from_file, Placement};
 use crate::error::InputError;
 
@@ -56,12 +57,7 @@ pub fn build_shape<const D: usize>(spec: &ShapeSpec, key: &str) -> Result<Shape<
             rotation,
             translation,
         } => {
-            let placement = Placement {
-                units: *units,
-                scale: *scale,
-                rotation: rotation.as_ref(),
-                translation: translation.as_deref(),
-            };
+            let placement = placement(units.metres() * scale, rotation, translation, key)?;
             mesh_shape(file, &placement, key)?
         }
         ShapeSpec::Union { parts } => {
@@ -110,4 +106,48 @@ pub fn point<const D: usize>(values: &[f64], key: &str) -> Result<Point<D>, Inpu
         return Err(InputError::key(key, format!("{v} is not a finite number")));
     }
     Ok(Point::<D>::from_column_slice(values))
+}
+
+/// The placement `x ↦ R (s x) + t` of a surface file, from its keys: `s` (the units times
+/// `scale`) positive and finite, `rotation` about a non-zero axis by a finite angle.
+fn placement(
+    s: f64,
+    rotation: &Option<RotationSpec>,
+    translation: &Option<Vec<f64>>,
+    key: &str,
+) -> Result<Placement, InputError> {
+    if !(s > 0.0 && s.is_finite()) {
+        return Err(InputError::key(
+            &format!("{key}.scale"),
+            format!(
+                "gives the factor {s}, not a positive finite number (a mirror image would turn \
+                 the surface inside out)"
+            ),
+        ));
+    }
+    let rotation = match rotation {
+        None => Rotation3::identity(),
+        Some(r) => {
+            let axis = point::<3>(&r.axis, &format!("{key}.rotation.axis"))?;
+            if axis.norm() == 0.0 || !r.degrees.is_finite() {
+                return Err(InputError::key(
+                    &format!("{key}.rotation"),
+                    format!(
+                        "needs a non-zero axis and a finite angle, got axis {:?}, degrees {}",
+                        r.axis, r.degrees
+                    ),
+                ));
+            }
+            Rotation3::from_axis_angle(&Unit::new_normalize(axis), r.degrees.to_radians())
+        }
+    };
+    let translation = match translation {
+        None => Vector3::zeros(),
+        Some(t) => point::<3>(t, &format!("{key}.translation"))?,
+    };
+    Ok(Placement {
+        scale: s,
+        rotation,
+        translation,
+    })
 }

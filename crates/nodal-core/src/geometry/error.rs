@@ -138,6 +138,9 @@ pub enum GeometryError {
         /// The signed enclosed volume.
         volume: f64,
     },
+    /// A surface whose enclosed volume overflows.
+    #[error("the surface's enclosed volume {0} is not finite (coordinates too large)")]
+    NonFiniteVolume(f64),
     /// More vertices or triangles than 32-bit indices hold.
     #[error("the surface mesh is too large: {0} vertices or triangles (at most 2^32)")]
     MeshTooLarge(usize),

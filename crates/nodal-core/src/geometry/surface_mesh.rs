@@ -40,7 +40,8 @@ impl SurfaceMesh {
     /// - an edge on one triangle only (`OpenEdge`: the surface has a hole), on more than two
     ///   (`NonManifoldEdge`), or twice in the same direction (`MisorientedEdge`: neighbouring
     ///   triangles disagree on the outside);
-    /// - a negative enclosed volume (`InwardMesh`: every triangle faces inward).
+    /// - a negative enclosed volume (`InwardMesh`: every triangle faces inward), or one that
+    ///   overflows (`NonFiniteVolume`).
     ///
     /// Vertices must be shared by index (an STL reader welds equal coordinates).
     pub fn new(vertices: Vec<[f64; 3]>, triangles: Vec<[usize; 3]>) -> Result<Self, GeometryError> {
@@ -51,6 +52,9 @@ impl SurfaceMesh {
         let volume = enclosed_volume(&vertices, &triangles);
         if volume <= 0.0 {
             return Err(GeometryError::InwardMesh { volume });
+        }
+        if !volume.is_finite() {
+            return Err(GeometryError::NonFiniteVolume(volume));
         }
         let too_many = || GeometryError::MeshTooLarge(triangles.len().max(vertices.len()));
         let indices = triangles
