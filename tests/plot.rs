@@ -146,3 +146,43 @@ fn plot_without_a_series_exits_2_naming_the_directory() {
     }
     assert!(stderr(&nodal(&["plot", out.path().to_str().unwrap()])).contains(".pvd"));
 }
+
+/// RGB pixels of a PNG file: (width, height, pixels).
+fn decode(path: &Path) -> (u32, u32, Vec<[u8; 3]>) {
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    assert_eq!(info.color_type, png::ColorType::Rgb, "{path:?}");
+    buf.truncate(info.buffer_size());
+    let pixels = buf.chunks_exact(3).map(|p| [p[0], p[1], p[2]]).collect();
+    (info.width, info.height, pixels)
+}
+
+/// A dynamics run leaves `energy.png` (one panel) and `probes.png` (a displacement and a
+/// velocity panel): the size of their panels, and drawn, not blank — the curves' colours are
+/// there (kinetic energy blue, the total black, the first probe column blue).
+#[test]
+fn a_dynamics_run_leaves_pictures_of_its_energies_and_probes() {
+    let dir = plate_run();
+    let blue = [0, 114, 178];
+    for (file, panels) in [("energy.png", 1), ("probes.png", 2)] {
+        let (w, h, pixels) = decode(&dir.join(file));
+        assert_eq!((w, h), (1000, 44 + 300 * panels), "{file}");
+        let drawn = pixels.iter().filter(|p| **p != [255, 255, 255]).count();
+        assert!(
+            drawn > pixels.len() / 50,
+            "{file}: {drawn} of {} pixels drawn",
+            pixels.len()
+        );
+        let curve = pixels.iter().filter(|p| **p == blue).count();
+        assert!(curve > 500, "{file}: {curve} blue pixels");
+    }
+    let (_, _, energy) = decode(&dir.join("energy.png"));
+    assert!(energy.iter().filter(|p| **p == [0, 0, 0]).count() > 500);
+    let manifest = std::fs::read_to_string(dir.join(".nodal.manifest")).unwrap();
+    assert!(
+        manifest.contains("energy.png") && manifest.contains("probes.png"),
+        "{manifest}"
+    );
+}

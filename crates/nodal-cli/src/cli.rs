@@ -19,7 +19,7 @@ Examples:
   nodal plot out/oscillating_plate --frame peak --out plate.png
 
 Results go to output.directory (default out/<case.name>): <name>.pvd (open it in ParaView),
-one .vtp frame per run (dynamics: per output time, with energy.csv, probes.csv and
+one .vtp frame per run (dynamics: per output time, with energy.csv, probes.csv, their pictures energy.png and probes.png, and
 checkpoint.json), summary.json and case.resolved.toml. Exit status: 0 success,
 2 bad input (the message names the key or file), 130 interrupted by Ctrl-C or SIGTERM (a
 dynamics run saves a frame and a checkpoint first), 1 any other failure.

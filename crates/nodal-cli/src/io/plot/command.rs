@@ -11,9 +11,10 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::colour::{finite_range, ColourScale};
-use super::energy::{draw_energy, PANEL_HEIGHT};
+use super::energy::draw_energy;
 use super::frame::{draw_frame, panel_height, FramePicture};
-use super::read::{find_series, read_energy, read_frame, run_info, FrameData, PointField};
+use super::history::PANEL_HEIGHT;
+use super::read::{find_series, read_frame, read_history, run_info, FrameData, PointField};
 use super::{encode_png, ensure_font, FONT};
 use crate::error::InputError;
 use crate::io::atomic::write_atomic;
@@ -177,7 +178,7 @@ pub fn plot(options: &PlotOptions) -> anyhow::Result<PlotReport> {
     let picture = picture(&frame, dimension, field.clone(), values);
     let energy_file = directory.join("energy.csv");
     let history = if options.energy && energy_file.is_file() {
-        Some(read_energy(&energy_file)?).filter(|h| h.time.len() >= 2)
+        Some(read_history(&energy_file)?).filter(|h| h.time.len() >= 2)
     } else {
         None
     };
@@ -376,7 +377,7 @@ fn spacing(frame: &FrameData, dimension: usize, points: &[[f64; 2]]) -> f64 {
 fn render(
     title: &str,
     picture: &FramePicture,
-    energy: Option<(&super::read::EnergyHistory, Option<f64>)>,
+    energy: Option<(&super::read::History, Option<f64>)>,
 ) -> anyhow::Result<Vec<u8>> {
     ensure_font()?;
     let frame_height = panel_height(picture, PLOT_WIDTH);

@@ -12,7 +12,9 @@ pub mod command;
 pub mod convergence;
 pub mod energy;
 pub mod frame;
+pub mod history;
 pub mod read;
+pub mod run_pictures;
 pub mod ticks;
 
 use std::sync::OnceLock;

@@ -58,16 +58,16 @@ impl FrameData {
     }
 }
 
-/// The energy history of `energy.csv`: times and the named columns.
+/// A history table (`energy.csv`, `probes.csv`): times and the named columns.
 #[derive(Clone, Debug, Default, PartialEq)]
-pub struct EnergyHistory {
+pub struct History {
     /// Column `time`.
     pub time: Vec<f64>,
     /// The other columns except `step`, `(name, values)`.
     pub columns: Vec<(String, Vec<f64>)>,
 }
 
-impl EnergyHistory {
+impl History {
     /// The column called `name`.
     pub fn column(&self, name: &str) -> Option<&[f64]> {
         self.columns
@@ -243,8 +243,8 @@ pub fn read_frame(path: &Path) -> anyhow::Result<FrameData> {
     Ok(FrameData { points, fields })
 }
 
-/// Reads `energy.csv`: a header row (with `time`), then rows of numbers.
-pub fn read_energy(path: &Path) -> anyhow::Result<EnergyHistory> {
+/// Reads a history table (`energy.csv`, `probes.csv`): a header row (with `time`), then rows of numbers.
+pub fn read_history(path: &Path) -> anyhow::Result<History> {
     let bad = |m: String| anyhow!(InputError::file(path, m));
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
@@ -267,7 +267,7 @@ pub fn read_energy(path: &Path) -> anyhow::Result<EnergyHistory> {
         rows.push(row.map_err(|_| bad(format!("row {}: not a row of numbers", k + 2)))?);
     }
     let column = |c: usize| rows.iter().map(|r| r[c]).collect::<Vec<f64>>();
-    Ok(EnergyHistory {
+    Ok(History {
         time: column(time_column),
         columns: header
             .iter()
@@ -362,12 +362,12 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("energy.csv");
         std::fs::write(&path, "step,time,kinetic,total\n0,0,1,1\n5,0.1,0.5,1\n").unwrap();
-        let e = read_energy(&path).unwrap();
+        let e = read_history(&path).unwrap();
         assert_eq!(e.time, vec![0.0, 0.1]);
         assert_eq!(e.column("kinetic"), Some(&[1.0, 0.5][..]));
         assert_eq!(e.column("step"), None);
         std::fs::write(&path, "step,time\n0,zero\n").unwrap();
-        let err = read_energy(&path).unwrap_err();
+        let err = read_history(&path).unwrap_err();
         assert_eq!(crate::error::exit_status(&err), 2);
         assert!(err.to_string().contains("row 2"), "{err}");
     }

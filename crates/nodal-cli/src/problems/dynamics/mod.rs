@@ -22,6 +22,7 @@ use super::{Evaluation, RunCloud};
 use crate::case::settings_dynamics::DynamicsSettings;
 use crate::case::{CaseFile, Settings};
 use crate::error::{InputError, Interrupted};
+use crate::io::plot::run_pictures::write_run_pictures;
 use crate::io::resolved::write_resolved_case;
 use crate::io::series::Series;
 use crate::io::summary::Metrics;
@@ -91,7 +92,16 @@ where
     let ending = run.run_until(dynamics.end_time, &mut files);
     let stepping_seconds = stepping.elapsed().as_secs_f64() - files.seconds;
     match ending {
-        Ok(Ending::Reached) => files.write_tables(&run)?,
+        Ok(Ending::Reached) => {
+            files.write_tables(&run)?;
+            let pictures = Instant::now();
+            if let Err(e) = write_run_pictures(directory, &settings.name) {
+                progress.warn(&format!(
+                    "the run finished, but its pictures were not drawn: {e:#}"
+                ));
+            }
+            files.seconds += pictures.elapsed().as_secs_f64();
+        }
         Ok(Ending::Stopped) => return Err(interrupted(&mut files, &run)),
         Err(RunError::Observer(e)) => return Err(e),
         Err(RunError::Dynamics(e)) => {

@@ -1,0 +1,113 @@
+//! The pictures a dynamics run leaves in its folder: `energy.png` (the energy accounts against
+//! time) and `probes.png` (each probe's displacement and velocity against time), drawn from
+//! `energy.csv` and `probes.csv` as written.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::Context;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use super::energy::draw_energy;
+use super::history::{draw_history, Curve, PANEL_HEIGHT};
+use super::read::{read_history, History};
+use super::{encode_png, ensure_font, FONT, PALETTE};
+use crate::io::atomic::write_atomic;
+
+/// Width of the pictures in pixels, that of `nodal plot`.
+const WIDTH: u32 = super::command::PLOT_WIDTH;
+/// Height of the title line.
+const TITLE: u32 = 44;
+
+/// Draws `energy.png` and, with a `probes.csv`, `probes.png` in `directory` from its tables
+/// (those of fewer than two rows are skipped); the files written.
+pub fn write_run_pictures(directory: &Path, case: &str) -> anyhow::Result<Vec<PathBuf>> {
+    let mut written = Vec::new();
+    let energy_file = directory.join("energy.csv");
+    if let Some(history) = usable(&energy_file)? {
+        let out = directory.join("energy.png");
+        let bytes = picture(&format!("{case} — energies"), 1, |area, _| {
+            draw_energy(area, &history, None)
+        })
+        .with_context(|| format!("{}: cannot draw", out.display()))?;
+        write_atomic(&out, &bytes).with_context(|| format!("{}: cannot write", out.display()))?;
+        written.push(out);
+    }
+    let probes_file = directory.join("probes.csv");
+    if let Some(history) = usable(&probes_file)? {
+        let out = directory.join("probes.png");
+        let panels = probe_panels(&history);
+        let bytes = picture(&format!("{case} — probes"), panels.len(), |area, k| {
+            let (quantity, columns) = &panels[k];
+            let curves: Vec<Curve> = columns
+                .iter()
+                .enumerate()
+                .map(|(c, (label, values))| Curve {
+                    label: label.clone(),
+                    colour: PALETTE[c % PALETTE.len()],
+                    width: 2,
+                    values,
+                })
+                .collect();
+            draw_history(area, &history.time, &curves, quantity, None)
+        })
+        .with_context(|| format!("{}: cannot draw", out.display()))?;
+        write_atomic(&out, &bytes).with_context(|| format!("{}: cannot write", out.display()))?;
+        written.push(out);
+    }
+    Ok(written)
+}
+
+/// The table at `path` when it exists and has at least two rows.
+fn usable(path: &Path) -> anyhow::Result<Option<History>> {
+    if !path.is_file() {
+        return Ok(None);
+    }
+    Ok(Some(read_history(path)?).filter(|h| h.time.len() >= 2))
+}
+
+/// The probe columns `<probe>_<q><axis>` grouped by quantity `q` (`u` displacement,
+/// `v` velocity), in the order they first appear: `(quantity, [(column, values)])`.
+fn probe_panels(history: &History) -> Vec<(String, Vec<(String, &[f64])>)> {
+    let mut panels: Vec<(String, Vec<(String, &[f64])>)> = Vec::new();
+    for (name, values) in &history.columns {
+        let suffix = name.rsplit('_').next().unwrap_or(name);
+        let quantity = match suffix.chars().next() {
+            Some('u') if suffix.len() == 2 => "displacement",
+            Some('v') if suffix.len() == 2 => "velocity",
+            _ => suffix,
+        };
+        match panels.iter_mut().find(|(q, _)| q == quantity) {
+            Some((_, columns)) => columns.push((name.clone(), values)),
+            None => panels.push((quantity.to_string(), vec![(name.clone(), values)])),
+        }
+    }
+    panels
+}
+
+/// A PNG of `WIDTH` pixels: a title line over `panels` history panels, the `k`-th drawn by
+/// `draw(area, k)`.
+fn picture(
+    title: &str,
+    panels: usize,
+    draw: impl Fn(&DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>, usize) -> anyhow::Result<()>,
+) -> anyhow::Result<Vec<u8>> {
+    ensure_font()?;
+    let height = TITLE + PANEL_HEIGHT * panels.max(1) as u32;
+    let mut pixels = vec![255u8; (WIDTH * height * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut pixels, (WIDTH, height)).into_drawing_area();
+        root.fill(&WHITE)?;
+        let (head, body) = root.split_vertically(TITLE);
+        let style = TextStyle::from((FONT, 22).into_font())
+            .color(&BLACK)
+            .pos(Pos::new(HPos::Center, VPos::Center));
+        head.draw_text(title, &style, ((WIDTH / 2) as i32, (TITLE / 2) as i32 + 2))?;
+        let areas = body.split_evenly((panels.max(1), 1));
+        for (k, area) in areas.iter().enumerate().take(panels) {
+            draw(area, k)?;
+        }
+        root.present()?;
+    }
+    encode_png(&pixels, WIDTH, height)
+}
