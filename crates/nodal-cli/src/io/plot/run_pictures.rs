@@ -66,10 +66,13 @@ fn usable(path: &Path) -> anyhow::Result<Option<History>> {
     Ok(Some(read_history(path)?).filter(|h| h.time.len() >= 2))
 }
 
+/// One panel of `probes.png`: the quantity on its y axis and its columns `(name, values)`.
+type Panel<'a> = (String, Vec<(String, &'a [f64])>);
+
 /// The probe columns `<probe>_<q><axis>` grouped by quantity `q` (`u` displacement,
-/// `v` velocity), in the order they first appear: `(quantity, [(column, values)])`.
-fn probe_panels(history: &History) -> Vec<(String, Vec<(String, &[f64])>)> {
-    let mut panels: Vec<(String, Vec<(String, &[f64])>)> = Vec::new();
+/// `v` velocity), in the order they first appear.
+fn probe_panels(history: &History) -> Vec<Panel<'_>> {
+    let mut panels: Vec<Panel<'_>> = Vec::new();
     for (name, values) in &history.columns {
         let suffix = name.rsplit('_').next().unwrap_or(name);
         let quantity = match suffix.chars().next() {
