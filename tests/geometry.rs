@@ -1,11 +1,12 @@
-//! Geometry from files (issue 16): solids bounded by STL surfaces and polygon outlines.
+//! Geometry from files (issue 16): solids bounded by STL surfaces and polygon outlines; the
+//! resolution check of the thinnest section.
 
 mod common;
 
 use std::path::Path;
 
 use common::surfaces::{sphere, torus, Surface};
-use common::{read_json, run_summary, run_text, stderr};
+use common::{nodal, read_json, run_summary, run_text, stderr};
 
 /// An operators case on the embedded lattice filling the solid of `stl` at spacing `h`.
 fn fill_case(stl: &Path, h: f64, extra: &str) -> String {
@@ -286,4 +287,52 @@ fn the_stl_bracket_runs_explicit_dynamics_end_to_end() {
         "sag {sag}, beam {overshoot}"
     );
     assert!(get("reaction_bolts_z") > 0.0);
+}
+
+/// A cantilever with few particles through its thickness warns before the run, saying how
+/// many and the error measured on the clamped plate; ten across only says the count. In 3D
+/// too: the oscillating plate's cross-section extruded 0.02 deep, 5 across.
+#[test]
+fn a_thin_section_warns_before_the_run() {
+    for (spacing, warns, across) in [
+        ("0.004", true, "5.0 particles across"),
+        ("0.002", false, "10.0 particles across"),
+    ] {
+        let o = nodal(&[
+            "check",
+            "cases/oscillating_plate.toml",
+            "--set",
+            &format!("cloud.spacing={spacing}"),
+        ]);
+        let said = stderr(&o);
+        assert!(o.status.success(), "{said}");
+        assert!(said.contains(across), "{spacing}: {said}");
+        assert_eq!(
+            said.contains("warning: the thinnest free section"),
+            warns,
+            "{said}"
+        );
+        if warns {
+            assert!(said.contains("+15 % at 5 across"), "{said}");
+        }
+    }
+    let text = std::fs::read_to_string("cases/oscillating_plate.toml")
+        .unwrap()
+        .replace("dimension = 2", "dimension = 3")
+        .replace("min = [-0.06, -0.01]", "min = [-0.06, -0.01, -0.01]")
+        .replace("max = [0.2, 0.01]", "max = [0.2, 0.01, 0.01]")
+        .replace("min = [-1.0, -1.0]", "min = [-1.0, -1.0, -1.0]")
+        .replace("max = [0.0, 1.0]", "max = [0.0, 1.0, 1.0]")
+        .replace("position = [0.2, 0.0]", "position = [0.2, 0.0, 0.0]")
+        .replace("spacing = 0.002", "spacing = 0.004");
+    let dir = tempfile::tempdir().unwrap();
+    let case = dir.path().join("cantilever_3d.toml");
+    std::fs::write(&case, text).unwrap();
+    let o = nodal(&["check", case.to_str().unwrap()]);
+    let said = stderr(&o);
+    assert!(o.status.success(), "{said}");
+    assert!(
+        said.contains("warning: the thinnest free section is 2.000e-2 thick, 5.0 particles across"),
+        "{said}"
+    );
 }

@@ -18,6 +18,7 @@ mod mesh_topology;
 mod polygon;
 mod primitives;
 mod query;
+mod section;
 mod stl;
 mod surface_mesh;
 #[cfg(test)]
@@ -32,6 +33,7 @@ pub use error::GeometryError;
 pub use polygon::Polygon;
 pub use primitives::{Ball, Cuboid, HalfSpace};
 pub use query::{crossing, estimate_measure};
+pub use section::{thinnest_section, Section};
 pub use stl::{read_stl, TriangleSurface};
 pub use surface_mesh::SurfaceMesh;
 

@@ -7,6 +7,7 @@ mod cadence;
 mod checkpoint;
 mod output;
 mod problem;
+mod resolution;
 
 pub use checkpoint::{Checkpoint, CHECKPOINT};
 pub use output::PROGRESS_TICKS;
@@ -60,6 +61,7 @@ where
         disc,
         mut run,
         saved_series,
+        section,
         ..
     } = set_up(input, dynamics, settings, directory, progress)?;
     let mut timings: Vec<(String, f64)> = disc
@@ -124,6 +126,9 @@ where
         run.simulation.len() as f64 * (steps - first_step) as f64 / stepping_seconds,
     );
     metrics.insert("compat_error_l2".into(), disc.compatibility.l2);
+    if let Some(across) = section {
+        metrics.insert("thinnest_section_particles".into(), across);
+    }
     body_metrics(&mut metrics, &run, &disc.bodies.of, disc.bodies.count);
     metrics.insert("nodes".into(), input.on.cloud.len() as f64);
     metrics.insert(
@@ -151,6 +156,8 @@ struct SetUp<const D: usize> {
     saved_series: Option<Vec<(f64, String)>>,
     /// The steps left to the end time.
     steps: f64,
+    /// Particles across the thinnest free section.
+    section: Option<f64>,
 }
 
 /// Builds the operators and starts the run of `input` (or resumes it from the checkpoint in
@@ -192,11 +199,13 @@ where
         (run, None)
     };
     let steps = announce_steps(&run, dynamics.end_time, input.max_steps, progress)?;
+    let section = resolution::thinnest_free_section(&input.on, dynamics, progress);
     Ok(SetUp {
         disc,
         run,
         saved_series,
         steps,
+        section,
     })
 }
 
