@@ -212,3 +212,38 @@ fn the_adapt_square_case_lowers_the_defect_tenfold() {
     assert!(initial >= 10.0 * adapted, "{initial} → {adapted}");
     assert_inside_the_unit_square(&dir.join("adapted_cloud.csv"), 0.01, 0.25);
 }
+
+/// `[adapt]` before a dynamics run: the oscillating plate with uncorrected SPH starts from the
+/// adapted cloud, whose reference operators have a smaller `‖∇*1‖_L2` than the lattice's
+/// (measured 3.67 → 1.83 after 30 iterations); `compat_error_l2_initial` is the lattice's
+/// figure, the one the same run without `[adapt]` reports, and the run keeps its energy.
+#[test]
+fn adaptation_before_dynamics_lowers_the_defect_of_uncorrected_sph() {
+    let out = tempfile::tempdir().unwrap();
+    let sph = [
+        "--set",
+        "operators.gradient=sph",
+        "--set",
+        "operators.correction=none",
+        "--set",
+        "dynamics.end_time=0.01",
+        "--set",
+        "dynamics.frames=1",
+    ];
+    let plain = run(
+        "cases/oscillating_plate.toml",
+        &out.path().join("plain"),
+        &sph,
+    );
+    let mut adapted_args = sph.to_vec();
+    adapted_args.extend(["--set", "adapt.iterations=30"]);
+    let dir = out.path().join("adapted");
+    let adapted = run("cases/oscillating_plate.toml", &dir, &adapted_args);
+    let lattice = metric(&plain, "compat_error_l2");
+    assert_eq!(metric(&adapted, "compat_error_l2_initial"), lattice);
+    let after = metric(&adapted, "compat_error_l2");
+    assert!(after < 0.6 * lattice, "{lattice} → {after}");
+    assert_eq!(after, metric(&adapted, "adapt_compat_error_l2"));
+    assert!(metric(&adapted, "energy_drift_rel") < 1e-4);
+    assert!(dir.join("adapt.csv").is_file() && dir.join("adapted_cloud.csv").is_file());
+}

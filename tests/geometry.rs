@@ -313,7 +313,7 @@ fn a_thin_section_warns_before_the_run() {
             "{said}"
         );
         if warns {
-            assert!(said.contains("+15 % at 5 across"), "{said}");
+            assert!(said.contains("+16.3 % at 5 across"), "{said}");
         }
     }
     let text = std::fs::read_to_string("cases/oscillating_plate.toml")

@@ -10,17 +10,17 @@ use crate::error::InputError;
 ///
 /// # Errors
 /// A key out of range (named `adapt.<key>`), `[adapt]` in a problem that builds no operators
-/// (`"cloud"`, `"dynamics"`), or with `cloud.grading` (the adapted cloud is written without its
+/// (`"cloud"`), or with `cloud.grading` (the adapted cloud is written without its
 /// local spacings, so it could not be read back as the same cloud).
 pub fn adapt_settings(case: &CaseFile) -> Result<Option<AdaptSpec>, InputError> {
     let Some(section) = &case.adapt else {
         return Ok(None);
     };
-    if matches!(case.case.problem, Problem::Cloud | Problem::Dynamics) {
+    if matches!(case.case.problem, Problem::Cloud) {
         return Err(InputError::key(
             "adapt",
             format!(
-                "is available for the problems \"operators\", \"diffusion\" and \"elasticity\", not {:?}",
+                "is available for the problems \"operators\", \"diffusion\", \"elasticity\" and \"dynamics\", not {:?}",
                 case.case.problem.name()
             ),
         ));

@@ -6,13 +6,12 @@
 use std::path::Path;
 use std::time::Instant;
 
-use nodal_core::adapt::{adapt, AdaptError, AdaptRecord, StopReason};
-use nodal_core::cloud::{CloudSpec, NodeKind, PointCloud};
-use nodal_core::geometry::Sdf;
-use nodal_core::kernel::Kernel;
+use nodal_core::adapt::{adapt, AdaptError, AdaptRecord, AdaptSpec, StopReason};
+use nodal_core::cloud::{NodeKind, PointCloud};
+use nodal_core::discretise::DiscretisationSpec;
 use nodal_core::volume::{Dim, VoronoiCellsIn};
 
-use crate::case::Settings;
+use super::RunCloud;
 use crate::io::summary::Metrics;
 use crate::io::table::write_table;
 use crate::progress::Progress;
@@ -97,31 +96,37 @@ impl<const D: usize> AdaptedCloud<D> {
     }
 }
 
-/// Runs the flow of `parameters` on `cloud` with the operators of the case (`lattice`,
-/// `kernel`, `domain` as for the problem), reporting progress every few iterations.
+/// Runs the flow of `parameters` on the cloud of `on` with the operators `spec` of the problem
+/// (its lattice, kernel and domain as for the problem; its regions are not used), reporting
+/// progress every few iterations.
 pub fn adapt_cloud<const D: usize>(
-    cloud: &PointCloud<D>,
-    lattice: Option<&CloudSpec>,
-    kernel: &Kernel<D>,
-    domain: &dyn Sdf<D>,
-    settings: &Settings,
+    on: &RunCloud<'_, D>,
+    spec: &DiscretisationSpec,
+    parameters: &AdaptSpec,
     progress: &Progress,
     label: &str,
 ) -> anyhow::Result<AdaptedCloud<D>>
 where
     Dim<D>: VoronoiCellsIn<D>,
 {
-    let parameters = settings.adapt.as_ref().expect("checked by the caller");
     let start = Instant::now();
-    let spec = settings.discretisation_spec();
-    let a = adapt(cloud, lattice, kernel, domain, &spec, parameters, |r| {
-        if r.iteration % REPORT_EVERY == 0 {
-            progress.stage(&format!(
-                "{label}: adapt, iteration {}: ‖∇*1‖_L2 = {:.4}",
-                r.iteration, r.compatibility.l2
-            ));
-        }
-    })
+    let (cloud, lattice) = (on.cloud, on.spec);
+    let a = adapt(
+        cloud,
+        lattice,
+        on.kernel,
+        on.domain,
+        spec,
+        parameters,
+        |r| {
+            if r.iteration % REPORT_EVERY == 0 {
+                progress.stage(&format!(
+                    "{label}: adapt, iteration {}: ‖∇*1‖_L2 = {:.4}",
+                    r.iteration, r.compatibility.l2
+                ));
+            }
+        },
+    )
     .map_err(|e| match &e {
         // The case's own cloud, before any move: its faults are the case's.
         AdaptError::Discretise {

@@ -5,11 +5,14 @@ use nodal_core::volume::{Dim, VoronoiCellsIn};
 
 use nodal_core::cloud::CloudSpec;
 
-use super::prepare::Prepared;
+use nodal_core::cloud::PointCloud;
+
+use super::prepare::{select_regions, Prepared};
 use super::{Job, Outcome};
 use crate::case::settings_dynamics::DynamicsSettings;
 use crate::io::resolved::write_resolved_case;
 use crate::problems;
+use crate::problems::adaptation;
 use crate::progress::Progress;
 
 /// `nodal check` of the dynamics case of `job`: what the run checks before its first step
@@ -24,19 +27,28 @@ where
 {
     let settings = job.settings;
     let spec = settings.cloud_spec(prepared.clouds[0].spacing);
-    let input = input(job, prepared, spec.as_ref());
+    let input = input(
+        job,
+        prepared,
+        &prepared.clouds[0],
+        &prepared.regions[0],
+        spec.as_ref(),
+    );
     problems::dynamics::check(&input, dynamics, settings, &settings.output, &job.progress)
 }
 
-/// The run's input: the one cloud of `prepared`, its lattice `spec`, and the options of `job`.
+/// The run's input: `cloud` (that of `prepared`, or it adapted) with its region flags
+/// `regions`, its lattice `spec`, and the options of `job`.
 fn input<'a, const D: usize>(
     job: &'a Job<'_>,
     prepared: &'a Prepared<D>,
+    cloud: &'a PointCloud<D>,
+    regions: &'a [(String, Vec<u8>)],
     spec: Option<&'a CloudSpec>,
 ) -> problems::dynamics::Input<'a, D> {
     problems::dynamics::Input {
         on: problems::RunCloud {
-            cloud: &prepared.clouds[0],
+            cloud,
             spec,
             kernel: &prepared.kernels[0],
             domain: prepared
@@ -44,7 +56,7 @@ fn input<'a, const D: usize>(
                 .domain
                 .as_deref()
                 .expect("checked by Settings"),
-            region_nodes: &prepared.regions[0],
+            region_nodes: regions,
         },
         case: job.case,
         restart: job.options.restart.is_some(),
@@ -67,14 +79,34 @@ where
     job.progress.finish();
     let progress = Progress::new(problems::dynamics::PROGRESS_TICKS, options.verbosity);
     let spec = settings.cloud_spec(cloud.spacing);
-    let input = input(job, prepared, spec.as_ref());
     let mut timings = prepared.timings.clone();
+    // With `[adapt]`, the run starts from the adapted cloud, its regions selected anew (a
+    // restart adapts again: the flow is deterministic, so it finds the same cloud).
+    let adapted = match &settings.adapt {
+        Some(parameters) => {
+            let on = input(job, prepared, cloud, &prepared.regions[0], spec.as_ref()).on;
+            let operators = problems::dynamics::operators(settings);
+            let a = adaptation::adapt_cloud(&on, &operators, parameters, &progress, "dynamics")?;
+            timings.insert("adapt".into(), a.seconds);
+            let regions = select_regions(&prepared.geometry, &a.cloud, case)?;
+            Some((a, regions))
+        }
+        None => None,
+    };
+    let (cloud, regions) = adapted
+        .as_ref()
+        .map_or((cloud, &prepared.regions[0]), |(a, r)| (&a.cloud, r));
+    let input = input(job, prepared, cloud, regions, spec.as_ref());
     let evaluation = problems::dynamics::run(&input, dynamics, settings, &directory, &progress)?;
     progress.finish();
     for (stage, seconds) in &evaluation.timings {
         *timings.entry(stage.clone()).or_insert(0.0) += seconds;
     }
     let mut metrics = evaluation.metrics;
+    if let Some((a, _)) = &adapted {
+        a.report_into(&mut metrics);
+        a.write(&directory)?;
+    }
     metrics.insert("spacing".into(), cloud.spacing);
     write_resolved_case(case, &directory)?;
     timings.insert("total".into(), job.start.elapsed().as_secs_f64());

@@ -155,18 +155,17 @@ where
     let run_start = Instant::now();
     let label = format!("run {}/{}", k + 1, settings.spacings.len());
     let adapted = match &settings.adapt {
-        Some(_) => {
-            let domain = geometry.domain.as_deref().expect("checked by Settings");
-            let spec = settings.cloud_spec(cloud.spacing);
-            let a = adaptation::adapt_cloud(
+        Some(parameters) => {
+            let lattice = settings.cloud_spec(cloud.spacing);
+            let on = RunCloud {
                 cloud,
-                spec.as_ref(),
+                spec: lattice.as_ref(),
                 kernel,
-                domain,
-                settings,
-                progress,
-                &label,
-            )?;
+                domain: geometry.domain.as_deref().expect("checked by Settings"),
+                region_nodes: regions,
+            };
+            let operators = settings.discretisation_spec();
+            let a = adaptation::adapt_cloud(&on, &operators, parameters, progress, &label)?;
             *timings.entry("adapt".into()).or_insert(0.0) += a.seconds;
             Some(a)
         }

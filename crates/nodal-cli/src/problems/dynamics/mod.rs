@@ -15,7 +15,7 @@ pub use output::PROGRESS_TICKS;
 use std::path::Path;
 use std::time::Instant;
 
-use nodal_core::discretise::{BoundaryChoice, Discretisation};
+use nodal_core::discretise::{BoundaryChoice, Discretisation, DiscretisationSpec};
 use nodal_core::volume::{Dim, VoronoiCellsIn};
 use nodal_dynamics::{Ending, Report, Run, RunError};
 
@@ -146,6 +146,15 @@ where
     })
 }
 
+/// The reference operators of a dynamics run: those of `[operators]` with
+/// [`BoundaryChoice::Nodes`], the boundary vectors carried by the particles themselves (the
+/// forces act on particles, not on boundary points).
+pub fn operators(settings: &Settings) -> DiscretisationSpec {
+    let mut operators = settings.discretisation_spec();
+    operators.boundary = BoundaryChoice::Nodes;
+    operators
+}
+
 /// A dynamics run set up, before its first step and before anything is written.
 struct SetUp<const D: usize> {
     /// The reference operators.
@@ -173,9 +182,7 @@ fn set_up<const D: usize>(
 where
     Dim<D>: VoronoiCellsIn<D>,
 {
-    let mut operators = settings.discretisation_spec();
-    operators.boundary = BoundaryChoice::Nodes;
-    let disc = input.on.discretise(&operators)?;
+    let disc = input.on.discretise(&operators(settings))?;
     let (cloud, kernel) = (input.on.cloud, input.on.kernel);
     let problem = problem::problem::<D>(dynamics, input.on.region_nodes, cloud.len());
     let setup_error = |e| problem::setup_error(e, cloud.spacing, directory);

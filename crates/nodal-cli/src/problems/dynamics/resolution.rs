@@ -11,9 +11,10 @@ use crate::progress::Progress;
 /// Below this many particles across a section, a run warns.
 pub const FEW_ACROSS: f64 = 8.0;
 
-/// The first bending period of the clamped plate against beam theory, by particles across its
-/// thickness (corrected RSPH1, total Lagrangian; docs/validation.md): `(across, error %)`.
-const PLATE_PERIOD_ERROR: [(f64, f64); 4] = [(5.0, 15.0), (10.0, 3.6), (15.0, 2.2), (30.0, 0.8)];
+/// The first bending period of the clamped plate (`cases/oscillating_plate_linear.toml`)
+/// against thin-plate theory, by particles across its thickness (corrected RSPH1, total
+/// Lagrangian; docs/validation.md): `(across, error %)`.
+const PLATE_PERIOD_ERROR: [(f64, f64); 4] = [(5.0, 16.3), (10.0, 4.3), (15.0, 2.1), (30.0, 0.2)];
 
 /// The particles across the thinnest section of the body that no velocity condition holds
 /// (`T / h`, from the chords of the domain's signed distance through the particles next to its
