@@ -197,6 +197,18 @@ fn bad_dynamics_input_is_named() {
             "dynamics.artificial_viscosity.alpha",
         ),
         ("study.spacings=[0.004, 0.002]", "study"),
+        (
+            "probes=[{name=\"s\", position=[0.0, 0.0], quantity=\"stress\", component=\"x\"}]",
+            "probes[0].component",
+        ),
+        (
+            "probes=[{name=\"s\", position=[0.0, 0.0], quantity=\"stress\"}]",
+            "probes[0].component",
+        ),
+        (
+            "probes=[{name=\"j\", position=[0.0, 0.0], quantity=\"jacobian\", component=\"x\"}]",
+            "probes[0].component",
+        ),
         // A probe far outside the plate would follow its nearest particle silently.
         (
             "probes=[{name=\"far\", position=[5.0, 5.0], component=\"y\"}]",
@@ -227,7 +239,10 @@ fn the_summary_of_a_dynamics_run_is_complete() {
     assert_eq!(s["problem"].as_str(), Some("dynamics"));
     let header = std::fs::read_to_string(dir.join("probes.csv")).unwrap();
     assert!(
-        header.starts_with("time,tip_ux,tip_uy,tip_vx,tip_vy\n"),
+        header.starts_with(
+            "time,tip_ux,tip_uy,tip_vx,tip_vy,tip_stress_xx,tip_stress_yy,tip_stress_zz,\
+             tip_stress_xy,tip_von_mises,tip_jacobian\n"
+        ),
         "{header}"
     );
     let energy = std::fs::read_to_string(dir.join("energy.csv")).unwrap();

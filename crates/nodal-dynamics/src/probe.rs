@@ -4,17 +4,93 @@
 use nodal_core::Point;
 
 use crate::simulation::Simulation;
+use crate::stress::{cauchy_stresses, von_mises};
+use crate::tensor::determinant;
 
 /// What a probe's scalar signal reads.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum Quantity {
-    /// `u = x − X`.
+    /// `u = x − X`, a component by axis.
     #[default]
     Displacement,
-    /// `v`.
+    /// `v`, a component by axis.
     Velocity,
+    /// The Cauchy stress `σ`, a component in the order of [`stress_components`].
+    Stress,
+    /// The von Mises stress `√(3/2 s:s)` (one component).
+    VonMises,
+    /// `J = det F` (one component).
+    Jacobian,
+}
+
+impl Quantity {
+    /// How many components the quantity has in `D` dimensions.
+    pub fn components(self, dimension: usize) -> usize {
+        match self {
+            Quantity::Displacement | Quantity::Velocity => dimension,
+            Quantity::Stress => stress_components(dimension).len(),
+            Quantity::VonMises | Quantity::Jacobian => 1,
+        }
+    }
+}
+
+/// The stress components a probe records: 2D (plane strain) `xx, yy, zz, xy`; 3D
+/// `xx, yy, zz, yz, xz, xy` (Voigt order), as index pairs of `σ`.
+pub fn stress_components(dimension: usize) -> &'static [(usize, usize, &'static str)] {
+    const TWO: [(usize, usize, &str); 4] = [(0, 0, "xx"), (1, 1, "yy"), (2, 2, "zz"), (0, 1, "xy")];
+    const THREE: [(usize, usize, &str); 6] = [
+        (0, 0, "xx"),
+        (1, 1, "yy"),
+        (2, 2, "zz"),
+        (1, 2, "yz"),
+        (0, 2, "xz"),
+        (0, 1, "xy"),
+    ];
+    if dimension == 2 {
+        &TWO
+    } else {
+        &THREE
+    }
+}
+
+/// What a probe reads of its particle at one time.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Reading<const D: usize> {
+    /// `u = x − X`.
+    pub displacement: Point<D>,
+    /// `v`.
+    pub velocity: Point<D>,
+    /// `σ` in the order of [`stress_components`].
+    pub stress: Vec<f64>,
+    /// The von Mises stress.
+    pub von_mises: f64,
+    /// `J = det F`.
+    pub jacobian: f64,
+}
+
+impl<const D: usize> Reading<D> {
+    /// Every value in the order of the probe table's columns: `u`, `v`, `σ`, von Mises, `J`.
+    pub fn values(&self) -> impl Iterator<Item = f64> + '_ {
+        self.displacement
+            .iter()
+            .chain(self.velocity.iter())
+            .chain(self.stress.iter())
+            .copied()
+            .chain([self.von_mises, self.jacobian])
+    }
+
+    /// Component `k` of `quantity`.
+    pub fn signal(&self, quantity: Quantity, k: usize) -> f64 {
+        match quantity {
+            Quantity::Displacement => self.displacement[k],
+            Quantity::Velocity => self.velocity[k],
+            Quantity::Stress => self.stress[k],
+            Quantity::VonMises => self.von_mises,
+            Quantity::Jacobian => self.jacobian,
+        }
+    }
 }
 
 /// Zero crossings of a sampled signal, linearly interpolated, kept as they come.
@@ -82,7 +158,8 @@ impl Probe {
     /// The probe on the reference particle nearest to `position`.
     ///
     /// # Panics
-    /// If `reference` is empty or `component ≥ D`.
+    /// If `reference` is empty or `component` is not one of `quantity`'s
+    /// ([`Quantity::components`]).
     pub fn nearest<const D: usize>(
         name: &str,
         position: &Point<D>,
@@ -90,7 +167,10 @@ impl Probe {
         quantity: Quantity,
         component: usize,
     ) -> Self {
-        assert!(component < D, "component {component} in {D}D");
+        assert!(
+            component < quantity.components(D),
+            "component {component} of {quantity:?} in {D}D"
+        );
         // `|x − p|`, not its square, which overflows for a probe far away (all would tie at ∞).
         let particle = reference
             .iter()
@@ -110,24 +190,32 @@ impl Probe {
         }
     }
 
-    /// The displacement and velocity of the particle now.
-    pub fn read<const D: usize>(&self, simulation: &Simulation<D>) -> (Point<D>, Point<D>) {
+    /// What the particle reads now: its displacement, velocity, and the Cauchy stress, von
+    /// Mises stress and Jacobian of its `F` (as the frames show them, [`crate::stress`]).
+    pub fn read<const D: usize>(&self, simulation: &Simulation<D>) -> Reading<D> {
         let i = self.particle;
-        let u = simulation.state.positions[i] - simulation.formulation.reference()[i];
-        (u, simulation.state.velocities[i])
+        let f = &simulation.deformation()[i];
+        let sigma = cauchy_stresses(&simulation.material, std::slice::from_ref(f))[0];
+        Reading {
+            displacement: simulation.state.positions[i] - simulation.formulation.reference()[i],
+            velocity: simulation.state.velocities[i],
+            stress: stress_components(D)
+                .iter()
+                .map(|&(a, b, _)| sigma[(a, b)])
+                .collect(),
+            von_mises: von_mises(&sigma),
+            jacobian: determinant(f),
+        }
     }
 
-    /// Records the current state; returns the displacement and velocity read.
-    pub fn record<const D: usize>(&mut self, simulation: &Simulation<D>) -> (Point<D>, Point<D>) {
-        let (u, v) = self.read(simulation);
-        let s = match self.quantity {
-            Quantity::Displacement => u[self.component],
-            Quantity::Velocity => v[self.component],
-        };
+    /// Records the current state; returns what was read.
+    pub fn record<const D: usize>(&mut self, simulation: &Simulation<D>) -> Reading<D> {
+        let reading = self.read(simulation);
+        let s = reading.signal(self.quantity, self.component);
         self.max = self.max.max(s);
         self.min = self.min.min(s);
         self.crossings.push(simulation.state.time, s);
-        (u, v)
+        reading
     }
 }
 

@@ -224,11 +224,14 @@ pub struct ProbeSpec {
     pub name: String,
     /// Reference position; the nearest particle is followed.
     pub position: Vec<f64>,
-    /// `"displacement"` (default) or `"velocity"`.
+    /// What the metrics read (default `"displacement"`).
     #[serde(default)]
     pub quantity: ProbeQuantity,
-    /// `"x"`, `"y"` or `"z"`: the component of the metrics.
-    pub component: String,
+    /// The component of the metrics: `"x"`, `"y"`, `"z"` (displacement, velocity), `"xx"`,
+    /// `"yy"`, `"zz"`, `"xy"` (and in 3D `"yz"`, `"xz"`) for the stress; none for the von Mises
+    /// stress and the Jacobian.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub component: Option<String>,
 }
 
 /// What a probe's metrics read.
@@ -240,4 +243,10 @@ pub enum ProbeQuantity {
     Displacement,
     /// `v`.
     Velocity,
+    /// The Cauchy stress.
+    Stress,
+    /// The von Mises stress.
+    VonMises,
+    /// `J = det F`.
+    Jacobian,
 }

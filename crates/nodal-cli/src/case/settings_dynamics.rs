@@ -3,6 +3,7 @@
 
 use nodal_core::expression::Expression;
 use nodal_core::operator::GradientKind;
+use nodal_dynamics::probe::stress_components;
 use nodal_dynamics::{
     FormulationChoice, InitialVelocity, Material, MaterialModel, TimeFunction,
     ViscosityCoefficients,
@@ -10,7 +11,7 @@ use nodal_dynamics::{
 
 use super::schema::{
     CaseFile, ConditionKind, DynamicsSection, FormulationName, MaterialName, ModeName,
-    ProbeQuantity, ValueSpec,
+    ProbeQuantity, ProbeSpec, ValueSpec,
 };
 use super::settings_solve::{condition_region, per_component, positive};
 use crate::error::InputError;
@@ -479,16 +480,7 @@ fn probes(case: &CaseFile, dimension: usize) -> Result<Vec<ProbeSettings>, Input
                 format!("{name:?} is used by another probe"),
             ));
         }
-        let axes = &["x", "y", "z"][..dimension];
-        let component = axes
-            .iter()
-            .position(|a| *a == p.component.trim())
-            .ok_or_else(|| {
-                InputError::key(
-                    &format!("{key}.component"),
-                    format!("{:?} is not one of {axes:?}", p.component),
-                )
-            })?;
+        let component = probe_component(p, dimension, &format!("{key}.component"))?;
         out.push(ProbeSettings {
             name: name.to_string(),
             position: vector(&format!("{key}.position"), &p.position, dimension)?,
@@ -497,4 +489,38 @@ fn probes(case: &CaseFile, dimension: usize) -> Result<Vec<ProbeSettings>, Input
         });
     }
     Ok(out)
+}
+
+/// The index of `probe.component` among the components of its quantity: an axis of the
+/// displacement or velocity, a stress component in the order of the probe table
+/// ([`stress_components`]); none (0) for the scalars.
+fn probe_component(probe: &ProbeSpec, dimension: usize, key: &str) -> Result<usize, InputError> {
+    let names: Vec<&str> = match probe.quantity {
+        ProbeQuantity::Displacement | ProbeQuantity::Velocity => {
+            ["x", "y", "z"][..dimension].to_vec()
+        }
+        ProbeQuantity::Stress => stress_components(dimension).iter().map(|c| c.2).collect(),
+        ProbeQuantity::VonMises | ProbeQuantity::Jacobian => {
+            return match &probe.component {
+                None => Ok(0),
+                Some(c) => Err(InputError::key(
+                    key,
+                    format!(
+                        "{c:?} given, but {:?} has one component: leave it out",
+                        probe.quantity
+                    ),
+                )),
+            }
+        }
+    };
+    let given = probe.component.as_deref().ok_or_else(|| {
+        InputError::key(
+            key,
+            format!("is required for {:?}: one of {names:?}", probe.quantity),
+        )
+    })?;
+    names
+        .iter()
+        .position(|n| *n == given.trim())
+        .ok_or_else(|| InputError::key(key, format!("{given:?} is not one of {names:?}")))
 }

@@ -1,7 +1,7 @@
 //! [`History`]: the energy monitor and the tables of a run — the largest drift of the energy
 //! balance, and rows of energies, probe readings and reactions every `stride` steps.
 
-use crate::probe::Probe;
+use crate::probe::{stress_components, Probe};
 use crate::simulation::Simulation;
 
 /// Rows of the tables, at most (the balances use every step).
@@ -71,14 +71,15 @@ impl History {
             .scale
             .max(simulation.initial_energy.abs())
             .max(e.kinetic + e.stored + e.dissipated);
-        let mut probe_row = row.then(|| Vec::with_capacity(1 + 2 * D * probes.len()));
+        let width = 1 + probe_columns(D) * probes.len();
+        let mut probe_row = row.then(|| Vec::with_capacity(width));
         if let Some(r) = &mut probe_row {
             r.push(t);
         }
         for probe in probes.iter_mut() {
-            let (u, v) = probe.record(simulation);
+            let reading = probe.record(simulation);
             if let Some(r) = &mut probe_row {
-                r.extend(u.iter().chain(v.iter()));
+                r.extend(reading.values());
             }
         }
         if let Some(probe_row) = probe_row {
@@ -124,8 +125,9 @@ pub fn energy_header() -> Vec<String> {
     .to_vec()
 }
 
-/// The columns of [`History::probe_rows`]: `time`, then `<name>_u<axis>…`, `<name>_v<axis>…` per
-/// probe.
+/// The columns of [`History::probe_rows`]: `time`, then per probe `<name>_u<axis>…`,
+/// `<name>_v<axis>…`, `<name>_stress_<xx…>` ([`stress_components`]), `<name>_von_mises` and
+/// `<name>_jacobian`.
 pub fn probe_header(probes: &[Probe], dimension: usize) -> Vec<String> {
     let mut header = vec!["time".to_string()];
     for p in probes {
@@ -134,8 +136,18 @@ pub fn probe_header(probes: &[Probe], dimension: usize) -> Vec<String> {
                 header.push(format!("{}_{q}{axis}", p.name));
             }
         }
+        for (_, _, c) in stress_components(dimension) {
+            header.push(format!("{}_stress_{c}", p.name));
+        }
+        header.push(format!("{}_von_mises", p.name));
+        header.push(format!("{}_jacobian", p.name));
     }
     header
+}
+
+/// Columns per probe: `u` and `v` (`D` each), the stress components, von Mises and `J`.
+fn probe_columns(dimension: usize) -> usize {
+    2 * dimension + stress_components(dimension).len() + 2
 }
 
 /// The columns of [`History::reaction_rows`]: `time`, then `reaction_<set>_<axis>…`.

@@ -1,6 +1,6 @@
 //! The pictures a dynamics run leaves in its folder: `energy.png` (the energy accounts against
-//! time) and `probes.png` (each probe's displacement and velocity against time), drawn from
-//! `energy.csv` and `probes.csv` as written.
+//! time) and `probes.png` (the probes' displacements, velocities, stresses and Jacobians
+//! against time, a panel each), drawn from `energy.csv` and `probes.csv` as written.
 
 use std::path::{Path, PathBuf};
 
@@ -69,17 +69,30 @@ fn usable(path: &Path) -> anyhow::Result<Option<History>> {
 /// One panel of `probes.png`: the quantity on its y axis and its columns `(name, values)`.
 type Panel<'a> = (String, Vec<(String, &'a [f64])>);
 
-/// The probe columns `<probe>_<q><axis>` grouped by quantity `q` (`u` displacement,
-/// `v` velocity), in the order they first appear.
+/// The panel of a probe column: `<probe>_u<axis>` displacement, `<probe>_v<axis>` velocity,
+/// `<probe>_stress_<ij>` and `<probe>_von_mises` stress, `<probe>_jacobian` the Jacobian.
+fn panel_of(column: &str) -> &str {
+    let suffix = column.rsplit('_').next().unwrap_or(column);
+    let axis =
+        |q: char| suffix.len() == 2 && suffix.starts_with(q) && suffix.ends_with(['x', 'y', 'z']);
+    if column.ends_with("_von_mises") || column.rsplit('_').nth(1) == Some("stress") {
+        "stress"
+    } else if column.ends_with("_jacobian") {
+        "jacobian"
+    } else if axis('u') {
+        "displacement"
+    } else if axis('v') {
+        "velocity"
+    } else {
+        suffix
+    }
+}
+
+/// The probe columns grouped by panel ([`panel_of`]), in the order they first appear.
 fn probe_panels(history: &History) -> Vec<Panel<'_>> {
     let mut panels: Vec<Panel<'_>> = Vec::new();
     for (name, values) in &history.columns {
-        let suffix = name.rsplit('_').next().unwrap_or(name);
-        let quantity = match suffix.chars().next() {
-            Some('u') if suffix.len() == 2 => "displacement",
-            Some('v') if suffix.len() == 2 => "velocity",
-            _ => suffix,
-        };
+        let quantity = panel_of(name);
         match panels.iter_mut().find(|(q, _)| q == quantity) {
             Some((_, columns)) => columns.push((name.clone(), values)),
             None => panels.push((quantity.to_string(), vec![(name.clone(), values)])),
@@ -113,4 +126,23 @@ fn picture(
         root.present()?;
     }
     encode_png(&pixels, WIDTH, height)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::panel_of;
+
+    #[test]
+    fn probe_columns_go_to_their_panels() {
+        for (column, panel) in [
+            ("tip_ux", "displacement"),
+            ("my_probe_vz", "velocity"),
+            ("tip_stress_xy", "stress"),
+            ("tip_von_mises", "stress"),
+            ("tip_jacobian", "jacobian"),
+            ("tip_other", "other"),
+        ] {
+            assert_eq!(panel_of(column), panel, "{column}");
+        }
+    }
 }

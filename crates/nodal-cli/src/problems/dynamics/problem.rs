@@ -86,6 +86,9 @@ pub fn problem<const D: usize>(
             quantity: match p.quantity {
                 ProbeQuantity::Displacement => Quantity::Displacement,
                 ProbeQuantity::Velocity => Quantity::Velocity,
+                ProbeQuantity::Stress => Quantity::Stress,
+                ProbeQuantity::VonMises => Quantity::VonMises,
+                ProbeQuantity::Jacobian => Quantity::Jacobian,
             },
             component: p.component,
         })
