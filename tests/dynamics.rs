@@ -197,18 +197,6 @@ fn bad_dynamics_input_is_named() {
             "dynamics.artificial_viscosity.alpha",
         ),
         ("study.spacings=[0.004, 0.002]", "study"),
-        (
-            "probes=[{name=\"s\", position=[0.0, 0.0], quantity=\"stress\", component=\"x\"}]",
-            "probes[0].component",
-        ),
-        (
-            "probes=[{name=\"s\", position=[0.0, 0.0], quantity=\"stress\"}]",
-            "probes[0].component",
-        ),
-        (
-            "probes=[{name=\"j\", position=[0.0, 0.0], quantity=\"jacobian\", component=\"x\"}]",
-            "probes[0].component",
-        ),
         // A probe far outside the plate would follow its nearest particle silently.
         (
             "probes=[{name=\"far\", position=[5.0, 5.0], component=\"y\"}]",

@@ -76,3 +76,33 @@ fn probes_read_the_stress_the_von_mises_stress_and_the_jacobian() {
     let (j_lo, j_hi) = bounds(column("tip_jacobian"), "tip");
     assert!(j_lo > 0.99 && j_hi < 1.01, "[{j_lo}, {j_hi}]");
 }
+
+/// A stress probe needs a stress component, a scalar probe takes none: exit 2 naming
+/// `probes[k].component`, nothing written.
+#[test]
+fn a_probe_component_that_does_not_fit_its_quantity_is_named() {
+    for (set, said) in [
+        (
+            "{name=\"s\", position=[0.0, 0.0], quantity=\"stress\", component=\"x\"}",
+            "\"x\" is not one of",
+        ),
+        (
+            "{name=\"s\", position=[0.0, 0.0], quantity=\"stress\"}",
+            "is required",
+        ),
+        (
+            "{name=\"j\", position=[0.0, 0.0], quantity=\"jacobian\", component=\"x\"}",
+            "leave it out",
+        ),
+    ] {
+        let set = format!("probes=[{set}]");
+        let (o, _out, dir) = run_case("cases/oscillating_plate.toml", &["--set", &set]);
+        let message = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{set}: {message}");
+        assert!(
+            message.contains("probes[0].component") && message.contains(said),
+            "{message}"
+        );
+        assert!(!dir.exists());
+    }
+}
