@@ -159,14 +159,14 @@ fn decode(path: &Path) -> (u32, u32, Vec<[u8; 3]>) {
     (info.width, info.height, pixels)
 }
 
-/// A dynamics run leaves `energy.png` (one panel) and `probes.png` (a displacement and a
-/// velocity panel): the size of their panels, and drawn, not blank — the curves' colours are
+/// A dynamics run leaves `energy.png` (one panel) and `probes.png` (a displacement, a
+/// velocity, a stress and a Jacobian panel): the size of their panels, and drawn, not blank — the curves' colours are
 /// there (kinetic energy blue, the total black, the first probe column blue).
 #[test]
 fn a_dynamics_run_leaves_pictures_of_its_energies_and_probes() {
     let dir = plate_run();
     let blue = [0, 114, 178];
-    for (file, panels) in [("energy.png", 1), ("probes.png", 2)] {
+    for (file, panels) in [("energy.png", 1), ("probes.png", 4)] {
         let (w, h, pixels) = decode(&dir.join(file));
         assert_eq!((w, h), (1000, 44 + 300 * panels), "{file}");
         let drawn = pixels.iter().filter(|p| **p != [255, 255, 255]).count();
