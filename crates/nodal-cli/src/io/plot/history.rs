@@ -30,6 +30,25 @@ pub struct Curve<'a> {
     pub values: &'a [f64],
 }
 
+/// The y range of values spanning `[lo, hi]`: reaching to 0 when 0 is nearer to them than
+/// their own spread (energies from rest; a Jacobian near 1 keeps its scale), a margin above,
+/// and one unit about a constant.
+fn y_range((lo, hi): (f64, f64)) -> (f64, f64) {
+    let spread = hi - lo;
+    let (lo, hi) = if lo > 0.0 && lo <= spread {
+        (0.0, hi)
+    } else if hi < 0.0 && -hi <= spread {
+        (lo, 0.0)
+    } else {
+        (lo, hi)
+    };
+    if hi > lo {
+        (lo, hi + 0.06 * (hi - lo))
+    } else {
+        (lo - 0.5, hi + 0.5)
+    }
+}
+
 /// Draws `curves` against `time` on `area`, the y axis called `quantity`, with a grey vertical
 /// line at `marker` (the time of a frame shown with it) and the legend in the right column.
 pub fn draw_history(
@@ -49,13 +68,7 @@ pub fn draw_history(
         .iter()
         .flat_map(|c| c.values.iter().copied())
         .collect();
-    let (lo, hi) = finite_range(&all).unwrap_or((0.0, 1.0));
-    let (lo, hi) = (lo.min(0.0), hi.max(0.0));
-    let hi = if hi > lo {
-        hi + 0.06 * (hi - lo)
-    } else {
-        lo + 1.0
-    };
+    let (lo, hi) = y_range(finite_range(&all).unwrap_or((0.0, 1.0)));
     let (x_axis, x_step) = LinearAxis::new(t0, t1, 8);
     let (y_axis, y_step) = LinearAxis::new(lo, hi, 5);
     let x_exp = axis_exponent(t0.abs().max(t1.abs()));
@@ -122,4 +135,18 @@ pub fn draw_history(
         right.draw_text("frame shown", &style, (48, y))?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::y_range;
+
+    #[test]
+    fn the_y_range_reaches_zero_only_when_it_is_near() {
+        assert_eq!(y_range((0.0, 1.0)), (0.0, 1.06));
+        assert_eq!(y_range((0.5, 1.5)).0, 0.0);
+        assert_eq!(y_range((0.9, 1.1)).0, 0.9);
+        assert_eq!(y_range((-2.0, -1.5)).1, -1.5 + 0.06 * 0.5);
+        assert_eq!(y_range((1.0, 1.0)), (0.5, 1.5));
+    }
 }
