@@ -66,6 +66,33 @@ fn an_stl_solid_is_filled_to_its_enclosed_volume() {
     }
 }
 
+/// A fitted cloud works on an STL solid too: the jittered lattice of the sphere with nodes
+/// projected onto its triangles (measured: 1 322 of 4 915 on the surface), Voronoi volumes
+/// summing to the enclosed volume (+2.1e-4), and the exact correction making RSPH1 compatible
+/// to round-off (4.4e-13).
+#[test]
+fn a_fitted_cloud_fills_an_stl_solid() {
+    let dir = tempfile::tempdir().unwrap();
+    let surface = sphere([0.1, -0.2, 0.3], 0.5, 4);
+    let path = dir.path().join("sphere.stl");
+    surface.write_stl(&path);
+    let case = fill_case(&path, 0.05, "")
+        .replace(
+            "layout = \"lattice\"",
+            "layout = \"jittered\"\njitter = 0.2",
+        )
+        .replace("boundary = \"embedded\"", "boundary = \"fitted\"")
+        .replace("correction = \"none\"", "correction = \"exact\"");
+    let (o, _out, run) = run_text(&case, &[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let m = &read_json(&run.join("summary.json"))["metrics"];
+    let get = |k: &str| m[k].as_f64().unwrap_or_else(|| panic!("no {k}"));
+    assert!(get("boundary_nodes") > 0.2 * get("nodes"), "{m}");
+    let gap = get("volume_sum") / surface.volume() - 1.0;
+    assert!(gap.abs() < 0.01, "gap {gap}");
+    assert!(get("compat_error_l2") < 1e-10, "{}", get("compat_error_l2"));
+}
+
 /// The shipped bracket (`cases/geometry/bracket.stl`, millimetres): its embedded cloud at
 /// 1.5 mm sums to the volume its triangles enclose.
 #[test]
