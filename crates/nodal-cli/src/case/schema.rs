@@ -175,10 +175,10 @@ pub enum ShapeSpec {
         #[serde(default, skip_serializing_if = "Option::is_none")]
         file: Option<PathBuf>,
     },
-    /// The solid bounded by a closed triangle surface read from an STL file (3D), placed by
+    /// The solid bounded by a closed triangle surface read from an STL or OBJ file (3D), placed by
     /// `x ↦ R(axis, degrees) (units · scale · x) + translation`.
     Mesh {
-        /// The STL file (binary or ASCII), relative to the case file.
+        /// The STL (binary or ASCII) or OBJ file, relative to the case file.
         file: PathBuf,
         /// The length unit of the file's coordinates.
         #[serde(default)]

@@ -1,10 +1,10 @@
-//! Shapes read from files: a triangle surface (STL) in 3D, a polygon outline (CSV) in 2D.
+//! Shapes read from files: a triangle surface (STL, OBJ) in 3D, a polygon outline (CSV) in 2D.
 
 use std::any::Any;
 use std::path::Path;
 
 use nalgebra::{Rotation3, Vector3};
-use nodal_core::geometry::{read_stl, Polygon, Shape, SurfaceMesh};
+use nodal_core::geometry::{read_surface, Polygon, Shape, SurfaceMesh};
 
 use crate::error::InputError;
 
@@ -18,7 +18,7 @@ pub struct Placement {
     pub translation: Vector3<f64>,
 }
 
-/// The solid bounded by the STL surface `file`, placed by `placement`, for the case key `key`.
+/// The solid bounded by the STL or OBJ surface `file`, placed by `placement`, for the case key `key`.
 /// Only in 3D; a file that cannot be read or bounds no solid is refused naming the key and file.
 pub fn mesh_shape<const D: usize>(
     file: &Path,
@@ -38,7 +38,7 @@ pub fn mesh_shape<const D: usize>(
     let bad = |e: nodal_core::geometry::GeometryError| {
         InputError::key(&file_key, format!("{}: {e}", file.display()))
     };
-    let surface = read_stl(file).map_err(bad)?.mapped(|v| {
+    let surface = read_surface(file).map_err(bad)?.mapped(|v| {
         let x = placement.rotation * (Vector3::from(v) * placement.scale) + placement.translation;
         [x[0], x[1], x[2]]
     });

@@ -34,7 +34,7 @@ pub use polygon::Polygon;
 pub use primitives::{Ball, Cuboid, HalfSpace};
 pub use query::{crossing, estimate_measure};
 pub use section::{thinnest_section, Section};
-pub use stl::{read_stl, TriangleSurface};
+pub use stl::{read_obj, read_stl, read_surface, TriangleSurface};
 pub use surface_mesh::SurfaceMesh;
 
 use crate::Point;

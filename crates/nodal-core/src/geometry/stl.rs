@@ -1,4 +1,4 @@
-//! Triangle surfaces read from STL files (binary or ASCII).
+//! Triangle surfaces read from files: STL (binary or ASCII) and Wavefront OBJ.
 
 use std::path::Path;
 
@@ -35,4 +35,50 @@ pub fn read_stl(path: &Path) -> Result<TriangleSurface, GeometryError> {
         vertices: mesh.vertices.iter().map(|v| v.0.map(f64::from)).collect(),
         triangles: mesh.faces.iter().map(|f| f.vertices).collect(),
     })
+}
+
+/// Reads a Wavefront OBJ file: its vertices (`v`) and faces (`f`, polygons split into
+/// triangles by fans), every object of the file in one surface; the vertices of a face are in
+/// its order, so the orientation is the file's.
+pub fn read_obj(path: &Path) -> Result<TriangleSurface, GeometryError> {
+    let options = tobj::LoadOptions {
+        triangulate: true,
+        ..tobj::LoadOptions::default()
+    };
+    let (models, _) =
+        tobj::load_obj(path, &options).map_err(|e| GeometryError::UnreadableMesh(e.to_string()))?;
+    let mut surface = TriangleSurface {
+        vertices: Vec::new(),
+        triangles: Vec::new(),
+    };
+    for model in &models {
+        let offset = surface.vertices.len();
+        let mesh = &model.mesh;
+        surface
+            .vertices
+            .extend(mesh.positions.chunks_exact(3).map(|p| [p[0], p[1], p[2]]));
+        surface.triangles.extend(
+            mesh.indices
+                .chunks_exact(3)
+                .map(|t| [0, 1, 2].map(|k| offset + t[k] as usize)),
+        );
+    }
+    Ok(surface)
+}
+
+/// Reads a surface file by its extension: `.stl` ([`read_stl`]) or `.obj` ([`read_obj`]),
+/// in any case of letters.
+pub fn read_surface(path: &Path) -> Result<TriangleSurface, GeometryError> {
+    let extension = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    match extension.as_deref() {
+        Some("stl") => read_stl(path),
+        Some("obj") => read_obj(path),
+        _ => Err(GeometryError::UnreadableMesh(format!(
+            "{} is neither .stl nor .obj",
+            path.display()
+        ))),
+    }
 }

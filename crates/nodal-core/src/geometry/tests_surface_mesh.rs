@@ -170,3 +170,41 @@ fn stl_files_binary_and_ascii_read_into_the_same_solid() {
     let missing = read_stl(&dir.path().join("none.stl")).unwrap_err();
     assert!(matches!(missing, GeometryError::UnreadableMesh(_)));
 }
+
+#[test]
+fn an_obj_file_of_quads_reads_into_the_same_solid() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("cube.OBJ");
+    let mut text = String::from("# the unit cube, quads counter-clockwise seen from outside\n");
+    for v in cube().vertices {
+        text += &format!("v {} {} {}\n", v[0], v[1], v[2]);
+    }
+    for q in [
+        [0, 2, 3, 1],
+        [4, 5, 7, 6],
+        [0, 1, 5, 4],
+        [2, 6, 7, 3],
+        [0, 4, 6, 2],
+        [1, 3, 7, 5],
+    ] {
+        text += &format!("f {} {} {} {}\n", q[0] + 1, q[1] + 1, q[2] + 1, q[3] + 1);
+    }
+    std::fs::write(&path, text).unwrap();
+    let surface = super::read_surface(&path).unwrap();
+    assert_eq!((surface.vertices.len(), surface.triangles.len()), (8, 12));
+    let mesh = solid(surface).unwrap();
+    assert!((mesh.volume() - 1.0).abs() < 1e-15);
+    let exact = Cuboid::new(Point::<3>::zeros(), Point::<3>::from_element(1.0)).unwrap();
+    for x in [
+        Point::<3>::new(0.2, 0.5, 0.7),
+        Point::<3>::new(1.5, -0.3, 0.4),
+    ] {
+        assert!((mesh.distance(&x) - exact.distance(&x)).abs() < 1e-12);
+    }
+    let other = dir.path().join("cube.ply");
+    std::fs::write(&other, "ply").unwrap();
+    assert!(matches!(
+        super::read_surface(&other).unwrap_err(),
+        GeometryError::UnreadableMesh(m) if m.contains("neither .stl nor .obj")
+    ));
+}
