@@ -56,9 +56,11 @@ pub fn thinnest_section<const D: usize>(
 }
 
 /// The distance from `x` along the unit direction `d` to where the ray leaves `Ω`, by sphere
-/// tracing to `|φ| < tol` (at most 256 steps; the distance reached then, a lower bound).
+/// tracing to `|φ| < tol` (at most 256 steps; the distance reached then, a lower bound). The
+/// march starts `2 tol` along the ray, so that a point closer than `tol` to the wall it moves
+/// away from is not taken to have left already.
 fn exit_distance<const D: usize>(domain: &dyn Sdf<D>, x: &Point<D>, d: &Point<D>, tol: f64) -> f64 {
-    let mut s = 0.0;
+    let mut s = 2.0 * tol;
     for _ in 0..256 {
         let phi = domain.distance(&(x + d * s));
         if phi >= -tol || !phi.is_finite() {
@@ -102,5 +104,13 @@ mod tests {
         let s = thinnest_section(&ring, &points, h, 1e-3 * h).unwrap();
         assert!((s.thickness - 0.2).abs() < 0.5 * h, "{s:?}");
         assert!(thinnest_section(&ring, &points[..0], h, 1e-3 * h).is_none());
+        // A point a hair's breadth inside a wall (an embedded lattice has them) sees the whole
+        // chord, not a zero one.
+        let near_wall = [
+            Point::<2>::new(0.5, 1e-9),
+            Point::<2>::new(0.5, 0.05 - 1e-9),
+        ];
+        let s = thinnest_section(&plate, &near_wall, h, 1e-3 * h).unwrap();
+        assert!((s.thickness - 0.05).abs() < 1e-3 * h, "{s:?}");
     }
 }
