@@ -239,7 +239,7 @@ fn expect_refusal(case: &str, words: &[&str]) {
     assert!(!run.exists(), "wrote {}", run.display());
 }
 
-/// A 2D outline from a CSV file (a comment, a header) is the polygon it lists;
+/// A 2D outline from a CSV file (a header, commas or blanks, comments) is the polygon it lists;
 /// a line that is not two numbers is refused naming the file and the line.
 #[test]
 fn a_polygon_outline_is_read_from_a_file() {
@@ -247,7 +247,7 @@ fn a_polygon_outline_is_read_from_a_file() {
     let outline = dir.path().join("outline.csv");
     std::fs::write(
         &outline,
-        "# the outline\nx, y\n0, 0\n2.0, 0.0\n2, 1\n1, 1.5\n0, 1\n",
+        "x, y\n0, 0\n2.0, 0.0  # corner\n2 1\n\n1, 1.5\n0, 1\n",
     )
     .unwrap();
     let case = |file: &Path| {
@@ -281,7 +281,7 @@ correction = "none"
     // 2 × 1 rectangle and a triangle of base 2, height 0.5.
     assert!((sum / 2.5 - 1.0).abs() < 0.01, "Σ V_i = {sum}");
     let bad = dir.path().join("bad.csv");
-    std::fs::write(&bad, "0, 0\n1, 0\n1, one\n").unwrap();
+    std::fs::write(&bad, "0, 0\n1, 0\n1, 1, 3\n").unwrap();
     expect_refusal(&case(&bad), &["domain.file", "bad.csv", "line 3"]);
 }
 

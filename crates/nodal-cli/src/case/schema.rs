@@ -170,8 +170,8 @@ pub enum ShapeSpec {
         /// Vertices `[[x, y], …]`, either orientation.
         #[serde(default, skip_serializing_if = "Option::is_none")]
         vertices: Option<Vec<[f64; 2]>>,
-        /// A CSV file of the vertices, as a 2D `cloud.file` (one `x, y` per line), relative
-        /// to the case file.
+        /// A CSV file of the vertices, one `x, y` per line (a header line is allowed),
+        /// relative to the case file.
         #[serde(default, skip_serializing_if = "Option::is_none")]
         file: Option<PathBuf>,
     },

@@ -7,7 +7,6 @@ use nalgebra::{Rotation3, Vector3};
 use nodal_core::geometry::{read_surface, Polygon, Shape, SurfaceMesh};
 
 use crate::error::InputError;
-use crate::io::import::read_points;
 
 /// How a surface file is placed: `x ↦ R (s x) + t`.
 pub struct Placement {
@@ -50,14 +49,38 @@ pub fn mesh_shape<const D: usize>(
     Ok(*mesh.downcast::<Shape<D>>().expect("D = 3"))
 }
 
-/// The polygon whose vertices the CSV file `file` lists, read as a 2D point file of
-/// `cloud.file` is ([`read_points`]: `x, y` per line, an optional header naming `x` and `y`,
-/// `#` comments), its errors named under `key.file`.
+/// The polygon whose vertices the CSV file `file` lists, one `x, y` per line (commas or blanks
+/// between the numbers; a first line that is not numbers is a header; `#` starts a comment).
 pub fn polygon_from_file(file: &Path, key: &str) -> Result<Polygon, InputError> {
     let file_key = format!("{key}.file");
-    let (points, _) =
-        read_points::<2>(file, usize::MAX).map_err(|e| InputError::key(&file_key, e.message))?;
-    let vertices = points.iter().map(|p| [p[0], p[1]]).collect();
+    let text = std::fs::read_to_string(file)
+        .map_err(|e| InputError::key(&file_key, format!("cannot read {}: {e}", file.display())))?;
+    let mut vertices = Vec::new();
+    for (n, line) in text.lines().enumerate() {
+        let line = line.split('#').next().unwrap_or("").trim();
+        if line.is_empty() {
+            continue;
+        }
+        let numbers: Result<Vec<f64>, _> = line
+            .split(|c: char| c == ',' || c.is_whitespace())
+            .filter(|w| !w.is_empty())
+            .map(str::parse::<f64>)
+            .collect();
+        match numbers {
+            Ok(v) if v.len() == 2 => vertices.push([v[0], v[1]]),
+            Err(_) if vertices.is_empty() && n == 0 => {}
+            _ => {
+                return Err(InputError::key(
+                    &file_key,
+                    format!(
+                        "{} line {}: expected two numbers `x, y`, got {line:?}",
+                        file.display(),
+                        n + 1
+                    ),
+                ))
+            }
+        }
+    }
     Polygon::new(vertices)
         .map_err(|e| InputError::key(&file_key, format!("{}: {e}", file.display())))
 }
