@@ -6,6 +6,8 @@ use nodal_core::neighbours::Neighbours;
 use nodal_core::operator::Gradient;
 use nodal_core::Point;
 
+use crate::materials::Materials;
+
 /// What the force loop reads for the directed pair `(i, j)`, `j ∈ N(i)`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Pair<const D: usize> {
@@ -23,7 +25,7 @@ pub struct Pair<const D: usize> {
     pub weight_reverse: f64,
 }
 
-/// The reference configuration: positions `X_i`, volumes `V_i`, masses `m_i = ρ₀ V_i`, and the
+/// The reference configuration: positions `X_i`, volumes `V_i`, masses `m_i = ρ₀_i V_i`, and the
 /// gradient `∇_i u = Σ_j a_ij (u_j − u_i)` as [`Pair`] records in CSR order.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Body<const D: usize> {
@@ -44,7 +46,7 @@ pub struct Body<const D: usize> {
 impl<const D: usize> Body<D> {
     /// Builds the body from a cloud's operators in the reference configuration: `neighbours`
     /// (symmetric), `reverse` (index of `(j, i)` for each pair `(i, j)`), `gradient`, pair kernel
-    /// values `W_ij` (CSR order), volumes and density.
+    /// values `W_ij` (CSR order), volumes `V_i` and masses `m_i`.
     ///
     /// # Panics
     /// If the lengths disagree.
@@ -55,12 +57,13 @@ impl<const D: usize> Body<D> {
         gradient: &Gradient<D>,
         kernel_values: &[f64],
         volumes: Vec<f64>,
-        density: f64,
+        masses: Vec<f64>,
     ) -> Self {
         let n = neighbours.node_count();
         let p = neighbours.pair_count();
         assert_eq!(reference.len(), n, "positions");
         assert_eq!(volumes.len(), n, "volumes");
+        assert_eq!(masses.len(), n, "masses");
         assert_eq!(reverse.len(), p, "reverse pairs");
         assert_eq!(gradient.coefficients.len(), p, "gradient coefficients");
         assert_eq!(kernel_values.len(), p, "kernel values");
@@ -100,7 +103,6 @@ impl<const D: usize> Body<D> {
                     .sum()
             })
             .collect();
-        let masses = volumes.iter().map(|v| density * v).collect();
         Self {
             reference,
             volumes,
@@ -111,11 +113,12 @@ impl<const D: usize> Body<D> {
         }
     }
 
-    /// The body of a cloud's operators in the reference configuration `points`.
+    /// The body of a cloud's operators in the reference configuration `points`, its particles
+    /// of `materials` (masses `m_i = ρ₀_i V_i`).
     pub fn from_discretisation(
         points: Vec<Point<D>>,
         discretisation: &Discretisation<D>,
-        density: f64,
+        materials: &Materials,
     ) -> Self {
         Self::new(
             points,
@@ -124,7 +127,7 @@ impl<const D: usize> Body<D> {
             &discretisation.gradient,
             &discretisation.kernels.value,
             discretisation.volumes.clone(),
-            density,
+            materials.masses(&discretisation.volumes),
         )
     }
 

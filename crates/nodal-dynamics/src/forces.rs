@@ -3,12 +3,13 @@
 //!
 //! With `u = x − X`, the deformation gradient of node `i` is
 //! `F_i = I + Σ_j (u_j − u_i) ⊗ a_ij`, and the energy is
-//! `E = Σ_i V_i ψ(F_i) + ½ G Σ_i Σ_j w_ij |r_ij|²`, `r_ij = (x_j − x_i) − F_i ΔX_ij`.
-//! The second term is the hourglass control: `r_ij` is what the affine map `F_i` misses of the
-//! pair (zero for every affine motion, rigid rotations included), `G = c_hg μ` its modulus.
-//! Writing `S_i = V_i P_i − G Σ_j w_ij r_ij ⊗ ΔX_ij` (`∂E/∂F_i`), the force on node `k` is
+//! `E = Σ_i V_i ψ_i(F_i) + ½ Σ_i G_i Σ_j w_ij |r_ij|²`, `r_ij = (x_j − x_i) − F_i ΔX_ij`, with
+//! `ψ_i` the law of the material of node `i` ([`Materials`]). The second term is the hourglass
+//! control: `r_ij` is what the affine map `F_i` misses of the pair (zero for every affine
+//! motion, rigid rotations included), `G_i = c_hg μ_i` its modulus on row `i`.
+//! Writing `S_i = V_i P_i − G_i Σ_j w_ij r_ij ⊗ ΔX_ij` (`∂E/∂F_i`), the force on node `k` is
 //!
-//! `f_k = S_k Σ_j a_kj − Σ_j S_j a_jk + G Σ_j [w_kj (Δx − F_k ΔX) + w_jk (Δx − F_j ΔX)]`,
+//! `f_k = S_k Σ_j a_kj − Σ_j S_j a_jk + Σ_j [G_k w_kj (Δx − F_k ΔX) + G_j w_jk (Δx − F_j ΔX)]`,
 //! `Δx = x_j − x_k`, `ΔX = X_j − X_k`,
 //!
 //! the stress part being the negative adjoint of the gradient. Both passes are gathers (each
@@ -19,7 +20,8 @@ use rayon::prelude::*;
 use nodal_core::Point;
 
 use crate::body::Body;
-use crate::material::{Material, Tensor};
+use crate::material::Tensor;
+use crate::materials::Materials;
 
 /// Per-node results of a force evaluation, reused from step to step (no allocation per step).
 #[derive(Clone, Debug, Default)]
@@ -30,7 +32,7 @@ pub struct Forces<const D: usize> {
     pub stress: Vec<Tensor<D>>,
     /// `S_i = ∂E/∂F_i`.
     work_conjugate: Vec<Tensor<D>>,
-    /// `V_i ψ(F_i) + ½ G Σ_j w_ij |r_ij|²`.
+    /// `V_i ψ_i(F_i) + ½ G_i Σ_j w_ij |r_ij|²`.
     pub energy: Vec<f64>,
     /// `f_i = −∂E/∂x_i`.
     pub force: Vec<Point<D>>,
@@ -49,12 +51,13 @@ impl<const D: usize> Forces<D> {
         }
     }
 
-    /// Evaluates everything at positions `x` with hourglass modulus `G`.
+    /// Evaluates everything at positions `x`, node `i` of material `materials.at(i)` with
+    /// hourglass modulus `G_i = hourglass[i]`.
     pub fn evaluate(
         &mut self,
         body: &Body<D>,
-        material: &Material,
-        hourglass: f64,
+        materials: &Materials,
+        hourglass: &[f64],
         x: &[Point<D>],
     ) {
         let reference = &body.reference;
@@ -72,12 +75,12 @@ impl<const D: usize> Forces<D> {
                     let j = pair.j as usize;
                     gradient += (x[j] - reference[j] - ui) * pair.a.transpose();
                 }
-                let (density, stress) = material.energy_and_stress(&gradient);
+                let (density, stress) = materials.at(i).energy_and_stress(&gradient);
                 let mut conjugate = stress * body.volumes[i];
                 let mut hourglass_energy = 0.0;
                 for pair in row {
                     let r = x[pair.j as usize] - x[i] - gradient * pair.offset;
-                    let gw = hourglass * pair.weight;
+                    let gw = hourglass[i] * pair.weight;
                     conjugate -= (r * gw) * pair.offset.transpose();
                     hourglass_energy += gw * r.norm_squared();
                 }
@@ -97,9 +100,9 @@ impl<const D: usize> Forces<D> {
                     let j = pair.j as usize;
                     let dx = x[j] - x[k];
                     total -= conjugate[j] * pair.a_reverse;
-                    total += ((dx - fk * pair.offset) * pair.weight
-                        + (dx - deformation[j] * pair.offset) * pair.weight_reverse)
-                        * hourglass;
+                    total += (dx - fk * pair.offset) * (hourglass[k] * pair.weight)
+                        + (dx - deformation[j] * pair.offset)
+                            * (hourglass[j] * pair.weight_reverse);
                 }
                 *force = total;
             });

@@ -5,7 +5,8 @@ use nodal_core::Point;
 
 use crate::body::Body;
 use crate::forces::Forces;
-use crate::material::{Material, Tensor};
+use crate::material::Tensor;
+use crate::materials::Materials;
 use crate::stability::hourglass_frequency;
 
 /// The internal forces of a body as a function of its motion; [`Simulation`](crate::Simulation)
@@ -17,6 +18,8 @@ pub trait Formulation<const D: usize>: Send + Sync + std::fmt::Debug {
     fn masses(&self) -> &[f64];
     /// Reference volumes `V⁰_i`.
     fn reference_volumes(&self) -> &[f64];
+    /// The material of every particle.
+    fn materials(&self) -> &Materials;
     /// Evaluates the forces at positions `x`, reached by a drift of `dt` with velocities `v`
     /// (history variables such as an integrated `F` advance with them; `dt = 0` evaluates the
     /// current state without advancing anything).
@@ -66,26 +69,31 @@ pub trait Formulation<const D: usize>: Send + Sync + std::fmt::Debug {
 }
 
 /// Operators of the reference configuration, built once: `F_i = I + Σ_j (u_j − u_i) ⊗ a_ij` and
-/// the forces of [`Forces`], with the hourglass modulus `G = c_hg μ`.
+/// the forces of [`Forces`], with the hourglass moduli `G_i = c_hg μ_i`.
 #[derive(Clone, Debug)]
 pub struct TotalLagrangian<const D: usize> {
     /// The reference configuration.
     pub body: Body<D>,
-    /// The material.
-    pub material: Material,
-    /// `G`.
-    pub hourglass_modulus: f64,
+    /// The material of every particle.
+    pub materials: Materials,
+    /// `G_i`.
+    pub hourglass_moduli: Vec<f64>,
     /// `ω_hg` of [`Formulation::hourglass_frequency`].
     hourglass_frequency: f64,
     forces: Forces<D>,
 }
 
 impl<const D: usize> TotalLagrangian<D> {
-    /// The formulation of `body` with hourglass coefficient `c_hg` (`G = c_hg μ`).
-    pub fn new(body: Body<D>, material: Material, hourglass: f64) -> Self {
+    /// The formulation of `body`, its particles of `materials`, with hourglass coefficient
+    /// `c_hg` (`G_i = c_hg μ_i`).
+    ///
+    /// # Panics
+    /// If `materials` does not have one entry per particle.
+    pub fn new(body: Body<D>, materials: Materials, hourglass: f64) -> Self {
+        assert_eq!(materials.len(), body.len(), "one material per particle");
         let forces = Forces::new(&body);
-        let hourglass_modulus = hourglass * material.mu;
-        let hourglass_frequency = if hourglass_modulus == 0.0 {
+        let hourglass_moduli = materials.hourglass_moduli(hourglass);
+        let hourglass_frequency = if hourglass == 0.0 {
             0.0
         } else {
             let pairs = &body.pairs;
@@ -96,13 +104,13 @@ impl<const D: usize> TotalLagrangian<D> {
                 &pairs.iter().map(|p| p.j).collect::<Vec<_>>(),
                 &pairs.iter().map(|p| p.a).collect::<Vec<_>>(),
                 &pairs.iter().map(|p| p.weight).collect::<Vec<_>>(),
-                hourglass_modulus,
+                &hourglass_moduli,
             )
         };
         Self {
             body,
-            material,
-            hourglass_modulus,
+            materials,
+            hourglass_moduli,
             hourglass_frequency,
             forces,
         }
@@ -122,9 +130,13 @@ impl<const D: usize> Formulation<D> for TotalLagrangian<D> {
         &self.body.volumes
     }
 
+    fn materials(&self) -> &Materials {
+        &self.materials
+    }
+
     fn evaluate(&mut self, x: &[Point<D>], _v: &[Point<D>], _dt: f64) {
         self.forces
-            .evaluate(&self.body, &self.material, self.hourglass_modulus, x);
+            .evaluate(&self.body, &self.materials, &self.hourglass_moduli, x);
     }
 
     fn forces(&self) -> &[Point<D>] {

@@ -16,6 +16,7 @@ pub mod contact;
 pub mod forces;
 pub mod formulation;
 pub mod material;
+pub mod materials;
 pub mod tensor;
 pub mod updated;
 pub mod updated_reference;
@@ -25,6 +26,7 @@ pub use contact::Contact;
 pub use forces::Forces;
 pub use formulation::{Formulation, TotalLagrangian};
 pub use material::{cauchy_stress, Material, MaterialModel, Tensor};
+pub use materials::Materials;
 pub mod error;
 pub mod loads;
 pub mod modes;
@@ -42,7 +44,7 @@ pub use loads::{Loads, PrescribedVelocity, TimeFunction};
 pub use modes::cantilever_bending;
 pub use probe::{Probe, Quantity, ZeroCrossings};
 pub use problem::{
-    Action, Condition, ContactScale, FormulationChoice, InitialVelocity, NodeSet, Numerics,
+    Action, Condition, ContactScale, FormulationChoice, InitialVelocity, NodeSet, Numerics, Part,
     ProbeSpec, Problem, Resumed, SetupError,
 };
 pub use run::{

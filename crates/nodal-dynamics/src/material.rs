@@ -72,6 +72,11 @@ impl Material {
         }
     }
 
+    /// Young's modulus `E = μ (3λ + 2μ)/(λ + μ)`.
+    pub fn young(&self) -> f64 {
+        self.mu * (3.0 * self.lambda + 2.0 * self.mu) / (self.lambda + self.mu)
+    }
+
     /// The bulk modulus `K = λ + 2μ/3`.
     pub fn bulk_modulus(&self) -> f64 {
         self.lambda + 2.0 * self.mu / 3.0

@@ -4,7 +4,7 @@
 use nodal_core::Point;
 
 use crate::simulation::Simulation;
-use crate::stress::{cauchy_stresses, von_mises};
+use crate::stress::{embedded_cauchy_stress, von_mises};
 use crate::tensor::determinant;
 
 /// What a probe's scalar signal reads.
@@ -195,7 +195,7 @@ impl Probe {
     pub fn read<const D: usize>(&self, simulation: &Simulation<D>) -> Reading<D> {
         let i = self.particle;
         let f = &simulation.deformation()[i];
-        let sigma = cauchy_stresses(&simulation.material, std::slice::from_ref(f))[0];
+        let sigma = embedded_cauchy_stress(simulation.formulation.materials().at(i), f);
         Reading {
             displacement: simulation.state.positions[i] - simulation.formulation.reference()[i],
             velocity: simulation.state.velocities[i],

@@ -9,7 +9,6 @@ use crate::contact::Contact;
 use crate::error::{coordinates, DynamicsError};
 use crate::formulation::Formulation;
 use crate::loads::{external_forces, Loads, Prescribed};
-use crate::material::Material;
 use crate::tensor::determinant;
 use crate::viscosity::ArtificialViscosity;
 
@@ -86,8 +85,6 @@ pub struct Saved<const D: usize> {
 pub struct Simulation<const D: usize> {
     /// How the motion makes internal forces.
     pub formulation: Box<dyn Formulation<D>>,
-    /// The material (wave speed, energy scale, output stresses).
-    pub material: Material,
     /// Contact between bodies, if any.
     pub contact: Option<Contact<D>>,
     /// Artificial viscosity, if any (set by [`with_viscosity`](Self::with_viscosity)).
@@ -117,7 +114,6 @@ impl<const D: usize> Simulation<D> {
     /// If `velocities` does not have one entry per node.
     pub fn new(
         formulation: Box<dyn Formulation<D>>,
-        material: Material,
         contact: Option<Contact<D>>,
         loads: &Loads<D>,
         settings: Settings<D>,
@@ -139,7 +135,6 @@ impl<const D: usize> Simulation<D> {
         };
         let mut simulation = Self {
             formulation,
-            material,
             contact,
             viscosity: None,
             settings,
@@ -169,7 +164,6 @@ impl<const D: usize> Simulation<D> {
     /// If the saved state does not have one position and one velocity per node.
     pub fn resume(
         formulation: Box<dyn Formulation<D>>,
-        material: Material,
         contact: Option<Contact<D>>,
         loads: &Loads<D>,
         settings: Settings<D>,
@@ -178,7 +172,7 @@ impl<const D: usize> Simulation<D> {
         let n = formulation.reference().len();
         assert_eq!(saved.state.positions.len(), n, "positions");
         let velocities = saved.state.velocities.clone();
-        let mut simulation = Self::new(formulation, material, contact, loads, settings, velocities);
+        let mut simulation = Self::new(formulation, contact, loads, settings, velocities);
         simulation.state = saved.state;
         simulation.formulation.set_state_variables(&saved.variables);
         simulation.evaluate(0.0);
@@ -226,13 +220,14 @@ impl<const D: usize> Simulation<D> {
         }
     }
 
-    /// The wave speed of the CFL condition, `c = √(c_d² + c_hg²)`: the dilatational one
-    /// `c_d = √((λ + 2μ)/ρ₀)` and the one of the hourglass control `c_hg = h ω_hg / 2`, from the
+    /// The wave speed of the CFL condition, `c = √(c_d² + c_hg²)`: the fastest dilatational one
+    /// of the materials, `c_d = max_m √((λ_m + 2μ_m)/ρ₀_m)`, and the one of the hourglass control `c_hg = h ω_hg / 2`, from the
     /// bound `ω_hg` of [`Formulation::hourglass_frequency`] ([`crate::stability`]); `c = c_d`
     /// exactly without the control.
     pub fn wave_speed(&self) -> f64 {
         let hourglass = 0.5 * self.settings.spacing * self.formulation.hourglass_frequency();
-        self.material.wave_speed().hypot(hourglass)
+        let materials = self.formulation.materials();
+        materials.wave_speed().hypot(hourglass)
     }
 
     /// The next time step: fixed, or `cfl · h / (c + max_i |v_i|)` with `c` the
@@ -500,7 +495,7 @@ impl<const D: usize> Simulation<D> {
         }
         let scale = self.initial_energy.abs()
             + self.energies.external_work.abs()
-            + 1e-6 * self.material.mu * self.volume;
+            + 1e-6 * self.formulation.materials().softest_shear() * self.volume;
         let limit = self.settings.energy_limit * scale;
         let energy = self.energies.kinetic + self.energies.stored;
         if energy > limit {

@@ -1,14 +1,14 @@
 //! The stable time step of the hourglass control: a bound on its highest frequency.
 //!
-//! The hourglass energy `E_hg = ½ G Σ_i Σ_j w_ij |r_ij|²`, `r_ij = (x_j − x_i) − F_i ΔX_ij`,
+//! The hourglass energy `E_hg = ½ Σ_i G_i Σ_j w_ij |r_ij|²`, `r_ij = (x_j − x_i) − F_i ΔX_ij`,
 //! `F_i = I + Σ_l (x_l − x_i) ⊗ a_il` (linearised, as in the total-Lagrangian formulation), is
 //! quadratic in the positions and acts on each component alike:
 //! `r_ij = Σ_k β_ij,k x_k` with the scalar coefficients
 //! `β_ij = (e_j − e_i) − Σ_l c_ijl (e_l − e_i)`, `c_ijl = a_il · ΔX_ij`,
-//! so its stiffness is `K = G Σ_i Σ_j w_ij β_ij β_ijᵀ` (times the identity of `ℝᴰ`). Its
+//! so its stiffness is `K = Σ_i G_i Σ_j w_ij β_ij β_ijᵀ` (times the identity of `ℝᴰ`). Its
 //! frequencies `ω²`, the eigenvalues of `M⁻¹ K`, are bounded by Gershgorin's theorem:
 //!
-//! `ω_hg² ≤ max_k (G/m_k) Σ_i Σ_j w_ij |β_ij,k| ‖β_ij‖₁`.
+//! `ω_hg² ≤ max_k (1/m_k) Σ_i G_i Σ_j w_ij |β_ij,k| ‖β_ij‖₁`.
 //!
 //! A chain of springs `k` between masses `m` at spacing `h` has `ω_max = 2√(k/m) = 2c/h`, for
 //! which the bound is exact; the same relation turns the bound into the wave speed
@@ -19,10 +19,11 @@ use rayon::prelude::*;
 
 use nodal_core::Point;
 
-/// `√(max_k (G/m_k) Σ_i Σ_j w_ij |β_ij,k| ‖β_ij‖₁)`, the Gershgorin bound of the highest
+/// `√(max_k (1/m_k) Σ_i G_i Σ_j w_ij |β_ij,k| ‖β_ij‖₁)`, the Gershgorin bound of the highest
 /// hourglass frequency `ω_hg` (module documentation), for the pairs `(i, j)` of row `i` =
 /// `neighbours[offsets[i]..offsets[i + 1]]` with gradient coefficients `a_ij` and hourglass
-/// weights `w_ij` in the same order, reference positions `X_i`, masses `m_i` and modulus `G`.
+/// weights `w_ij` in the same order, reference positions `X_i`, masses `m_i` and the modulus
+/// `G_i` of each row.
 /// Rows are bounded in parallel and scattered in order: the same bits for every thread count.
 ///
 /// # Panics
@@ -34,10 +35,11 @@ pub fn hourglass_frequency<const D: usize>(
     neighbours: &[u32],
     gradient: &[Point<D>],
     weights: &[f64],
-    modulus: f64,
+    moduli: &[f64],
 ) -> f64 {
     let n = reference.len();
     assert_eq!(masses.len(), n, "masses");
+    assert_eq!(moduli.len(), n, "hourglass moduli");
     assert_eq!(offsets.len(), n + 1, "offsets");
     assert_eq!(gradient.len(), neighbours.len(), "gradient coefficients");
     assert_eq!(weights.len(), neighbours.len(), "hourglass weights");
@@ -68,18 +70,18 @@ pub fn hourglass_frequency<const D: usize>(
         .collect();
     let mut totals = vec![0.0; n];
     for (i, sums) in rows.iter().enumerate() {
-        totals[i] += sums[0];
+        totals[i] += moduli[i] * sums[0];
         for (&k, s) in neighbours[offsets[i]..offsets[i + 1]]
             .iter()
             .zip(&sums[1..])
         {
-            totals[k as usize] += s;
+            totals[k as usize] += moduli[i] * s;
         }
     }
     let bound = totals
         .iter()
         .zip(masses)
-        .map(|(s, m)| modulus * s / m)
+        .map(|(s, m)| s / m)
         .fold(0.0, f64::max);
     bound.sqrt()
 }
@@ -109,7 +111,7 @@ mod tests {
             &neighbours,
             &gradient,
             &vec![w; 2 * n],
-            modulus,
+            &vec![modulus; n],
         );
         assert!((omega * omega - 8.0 * w * modulus).abs() < 1e-12);
     }

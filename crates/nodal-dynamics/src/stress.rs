@@ -2,6 +2,7 @@
 //! von Mises equivalent and the Jacobian, as a run's frames show them.
 
 use crate::material::{cauchy_stress, Material};
+use crate::materials::Materials;
 use crate::tensor::determinant;
 use crate::Tensor;
 
@@ -16,19 +17,27 @@ pub fn embed<const D: usize>(f: &Tensor<D>) -> Tensor<3> {
     g
 }
 
-/// The Cauchy stress `σ = P(F) Fᵀ / J` of `material` at every `F_i`, with `F` embedded in 3D
+/// The Cauchy stress `σ = P(F) Fᵀ / J` of `material` at `F`, with `F` embedded in 3D
 /// ([`embed`]), so a 2D run gives its plane-strain `σ_zz`.
+pub fn embedded_cauchy_stress<const D: usize>(material: &Material, f: &Tensor<D>) -> Tensor<3> {
+    let f3 = embed(f);
+    let p = material.energy_and_stress(&f3).1;
+    cauchy_stress(&p, &f3)
+}
+
+/// [`embedded_cauchy_stress`] of every particle `i`, of material `materials.at(i)`, at `F_i`.
+///
+/// # Panics
+/// If `materials` and `deformation` differ in length.
 pub fn cauchy_stresses<const D: usize>(
-    material: &Material,
+    materials: &Materials,
     deformation: &[Tensor<D>],
 ) -> Vec<Tensor<3>> {
+    assert_eq!(materials.len(), deformation.len(), "one F per particle");
     deformation
         .iter()
-        .map(|f| {
-            let f3 = embed(f);
-            let p = material.energy_and_stress(&f3).1;
-            cauchy_stress(&p, &f3)
-        })
+        .enumerate()
+        .map(|(i, f)| embedded_cauchy_stress(materials.at(i), f))
         .collect()
 }
 
@@ -53,7 +62,7 @@ mod tests {
         let material = Material::from_young_poisson(MaterialModel::LinearElastic, 200.0, 0.25, 1.0);
         let mut f = Tensor::<2>::identity();
         f[(0, 0)] += 1e-3;
-        let sigma = cauchy_stresses(&material, &[f])[0];
+        let sigma = embedded_cauchy_stress(&material, &f);
         let (lambda, mu) = (material.lambda, material.mu);
         // Plane strain: σ_xx = (λ + 2μ) ε, σ_yy = σ_zz = λ ε (to first order in ε).
         assert!((sigma[(0, 0)] - (lambda + 2.0 * mu) * 1e-3).abs() < 1e-3 * sigma[(0, 0)]);

@@ -4,10 +4,11 @@
 //! Between two updates the body is total Lagrangian on the stencils of the last reference
 //! positions `x^r`: `F_i = F^rel_i F^r_i`, `F^rel_i = Σ_j (x_j − x_i) ⊗ a^r_ij`, with `F^r_i` the
 //! deformation reached at the update. The energy is
-//! `E = Σ_i V⁰_i ψ(F_i) + ½ G Σ_i Σ_j w⁰_ij |x_j − x_i − F_i ΔX⁰_ij|²`, the hourglass control on
-//! the pairs of the first configuration as in the updated Lagrangian, and the forces are its
-//! exact negative gradient: with `S_i = (V⁰_i P_i − G Σ_j w⁰_ij r_ij ⊗ ΔX⁰_ij) F^rᵀ_i`
-//! (`∂E/∂F^rel_i`), `f_k = S_k Σ_j a^r_kj − Σ_j S_j a^r_jk + G Σ_j [w⁰_kj r_kj − w⁰_jk r_jk]`.
+//! `E = Σ_i V⁰_i ψ_i(F_i) + ½ Σ_i G_i Σ_j w⁰_ij |x_j − x_i − F_i ΔX⁰_ij|²` (`ψ_i` and
+//! `G_i = c_hg μ_i` of the material of particle `i`), the hourglass control on the pairs of the
+//! first configuration as in the updated Lagrangian, and the forces are its exact negative
+//! gradient: with `S_i = (V⁰_i P_i − G_i Σ_j w⁰_ij r_ij ⊗ ΔX⁰_ij) F^rᵀ_i` (`∂E/∂F^rel_i`),
+//! `f_k = S_k Σ_j a^r_kj − Σ_j S_j a^r_jk + Σ_j [G_k w⁰_kj r_kj − G_j w⁰_jk r_jk]`.
 //! `F` is therefore the deformation of the cloud itself: it cannot drift from the geometry, and
 //! the tension instability of operators rebuilt at every step (the particles clumping where
 //! `σ W'' > 0`) has no stencil to act on between updates.
@@ -41,7 +42,8 @@ use nodal_core::neighbours::{Bodies, Neighbours};
 
 use crate::body::Body;
 use crate::formulation::Formulation;
-use crate::material::{Material, Tensor};
+use crate::material::Tensor;
+use crate::materials::Materials;
 use crate::tensor::{cofactor, determinant};
 use crate::updated::gradient_rows;
 use crate::updated::hourglass::HourglassControl;
@@ -54,7 +56,7 @@ pub struct UpdatedReferenceOptions {
     pub update_strain: f64,
     /// The uniform pressure `P_u` (pressure units; 0 turns it off).
     pub uniform_pressure: f64,
-    /// The hourglass coefficient `c_hg` (`G = c_hg μ`, 0 turns the control off).
+    /// The hourglass coefficient `c_hg` (`G_i = c_hg μ_i`, 0 turns the control off).
     pub hourglass: f64,
 }
 
@@ -66,7 +68,7 @@ pub struct UpdatedReference<const D: usize> {
     masses: Vec<f64>,
     /// `V⁰`.
     volumes: Vec<f64>,
-    material: Material,
+    materials: Materials,
     kernel: Kernel<D>,
     options: UpdatedReferenceOptions,
     /// The stencils of the last reference configuration `x^r`, volumes `J^r_i V⁰_i`.
@@ -96,17 +98,20 @@ pub struct UpdatedReference<const D: usize> {
 
 impl<const D: usize> UpdatedReference<D> {
     /// The formulation of `body` (its operators in the first configuration, exactly corrected
-    /// as for the total Lagrangian) with `kernel` for the stencils of later references.
+    /// as for the total Lagrangian), its particles of `materials`, with `kernel` for the
+    /// stencils of later references.
     ///
     /// # Panics
-    /// If the neighbour search fails (non-finite positions).
+    /// If the neighbour search fails (non-finite positions), or `materials` does not have one
+    /// entry per particle.
     pub fn new(
         body: Body<D>,
-        material: Material,
+        materials: Materials,
         kernel: Kernel<D>,
         options: UpdatedReferenceOptions,
     ) -> Self {
         let n = body.len();
+        assert_eq!(materials.len(), n, "one material per particle");
         let reference = &body.reference;
         let boundary_drive =
             unit_pressure_forces(&body, |i| Tensor::<D>::identity() * body.volumes[i]);
@@ -131,14 +136,14 @@ impl<const D: usize> UpdatedReference<D> {
             &body.masses,
             &kernels,
             &a,
-            options.hourglass * material.mu,
+            materials.hourglass_moduli(options.hourglass),
         );
         let bodies = Bodies::new(&first_pairs);
         Self {
             original: body.reference.clone(),
             masses: body.masses.clone(),
             volumes: body.volumes.clone(),
-            material,
+            materials,
             kernel,
             options,
             prestretch: vec![Tensor::<D>::identity(); n],
@@ -205,9 +210,8 @@ impl<const D: usize> UpdatedReference<D> {
             &gradient,
             &kernels.value,
             volumes,
-            self.material.density,
+            self.masses.clone(),
         );
-        self.body.masses.clone_from(&self.masses);
         self.prestretch = deformation;
     }
 
@@ -277,6 +281,10 @@ impl<const D: usize> Formulation<D> for UpdatedReference<D> {
         &self.volumes
     }
 
+    fn materials(&self) -> &Materials {
+        &self.materials
+    }
+
     fn evaluate(&mut self, x: &[Point<D>], _v: &[Point<D>], dt: f64) {
         if dt > 0.0 && self.update_due {
             self.updates += 1;
@@ -288,9 +296,9 @@ impl<const D: usize> Formulation<D> for UpdatedReference<D> {
                 .collect();
             self.update_reference(x, deformation);
         }
-        let (body, material, hourglass, first) = (
+        let (body, materials, hourglass, first) = (
             &self.body,
-            &self.material,
+            &self.materials,
             &self.hourglass,
             &self.first_pairs,
         );
@@ -302,7 +310,7 @@ impl<const D: usize> Formulation<D> for UpdatedReference<D> {
             .for_each(|(i, (relative, updated))| {
                 *relative = relative_deformation(body, i, x);
                 let f = *relative * prestretch[i];
-                let (density, stress) = material.energy_and_stress(&f);
+                let (density, stress) = materials.at(i).energy_and_stress(&f);
                 let (hourglass_conjugate, hourglass_energy) =
                     hourglass.stress_term(first, i, x, original, &f);
                 let conjugate =

@@ -8,8 +8,8 @@
 //! `Π_ij = (−α c̄ μ_ij + β μ_ij²) / ρ̄_ij` when `v_ij·x_ij < 0` (approaching), 0 otherwise,
 //! `f_i = −Σ_j m_i m_j Π_ij ∇_i W(x_ij)`,
 //!
-//! with `c̄` the dilatational wave speed of the material, `ρ̄_ij = (ρ_i + ρ_j)/2`,
-//! `ρ_i = ρ₀ / det F_i` the current densities. The pairs are the stencils of the reference
+//! with `c̄_ij = (c_i + c_j)/2` the mean dilatational wave speed of the particles' materials,
+//! `ρ̄_ij = (ρ_i + ρ_j)/2`, `ρ_i = ρ₀_i / det F_i` the current densities. The pairs are the stencils of the reference
 //! configuration (fixed, as those of the hourglass control) and `∇W` is evaluated at the
 //! current positions: pairs that separate beyond the support stop interacting, particles that
 //! come close without being reference neighbours do not (contact handles those).
@@ -27,6 +27,8 @@ use rayon::prelude::*;
 use nodal_core::kernel::Kernel;
 use nodal_core::neighbours::Neighbours;
 use nodal_core::Point;
+
+use crate::materials::Materials;
 
 use crate::material::Tensor;
 use crate::tensor::determinant;
@@ -64,39 +66,42 @@ pub struct ArtificialViscosity<const D: usize> {
     kernel: Kernel<D>,
     /// `h` of `μ_ij`.
     spacing: f64,
-    /// `c̄`.
-    wave_speed: f64,
-    /// `ρ₀`.
-    density: f64,
+    /// `c_i`, the dilatational wave speed of each particle's material.
+    wave_speeds: Vec<f64>,
+    /// `ρ₀_i`.
+    densities: Vec<f64>,
     /// `f_i` of the last evaluation.
     pub force: Vec<Point<D>>,
 }
 
 impl<const D: usize> ArtificialViscosity<D> {
-    /// The viscosity on the symmetric `pairs`, with kernel `W`, spacing `h`, wave speed `c̄`
-    /// and reference density `ρ₀`.
+    /// The viscosity on the symmetric `pairs`, with kernel `W` and spacing `h`, on particles of
+    /// `materials` (wave speeds `c_i`, reference densities `ρ₀_i`).
+    ///
+    /// # Panics
+    /// If `materials` does not have one entry per node of `pairs`.
     pub fn new(
         coefficients: ViscosityCoefficients,
         pairs: Neighbours,
         kernel: Kernel<D>,
         spacing: f64,
-        wave_speed: f64,
-        density: f64,
+        materials: &Materials,
     ) -> Self {
         let n = pairs.node_count();
+        assert_eq!(materials.len(), n, "one material per particle");
         Self {
             coefficients,
             pairs,
             kernel,
             spacing,
-            wave_speed,
-            density,
+            wave_speeds: (0..n).map(|i| materials.at(i).wave_speed()).collect(),
+            densities: (0..n).map(|i| materials.at(i).density).collect(),
             force: vec![Point::<D>::zeros(); n],
         }
     }
 
     /// `f_i = −Σ_j m_i m_j Π_ij ∇_i W(x_ij)` at positions `x`, velocities `v`, masses `m_i` and
-    /// deformation gradients `F_i` (densities `ρ₀ / det F_i`).
+    /// deformation gradients `F_i` (densities `ρ₀_i / det F_i`).
     pub fn evaluate(
         &mut self,
         x: &[Point<D>],
@@ -109,11 +114,11 @@ impl<const D: usize> ArtificialViscosity<D> {
             pairs,
             kernel,
             spacing,
-            wave_speed,
-            density,
+            wave_speeds,
+            densities,
             force,
         } = self;
-        let rho = |i: usize| *density / determinant(&deformation[i]);
+        let rho = |i: usize| densities[i] / determinant(&deformation[i]);
         force.par_iter_mut().enumerate().for_each(|(i, f)| {
             let rho_i = rho(i);
             *f = Point::<D>::zeros();
@@ -121,9 +126,9 @@ impl<const D: usize> ArtificialViscosity<D> {
                 let j = j as usize;
                 let (xij, vij) = (x[i] - x[j], v[i] - v[j]);
                 let mean = 0.5 * (rho_i + rho(j));
-                let pi =
-                    coefficients.pair(vij.dot(&xij), xij.norm_squared(), *spacing, *wave_speed)
-                        / mean;
+                let wave_speed = 0.5 * (wave_speeds[i] + wave_speeds[j]);
+                let pi = coefficients.pair(vij.dot(&xij), xij.norm_squared(), *spacing, wave_speed)
+                    / mean;
                 if pi != 0.0 {
                     *f -= kernel.gradient(&xij) * (masses[i] * masses[j] * pi);
                 }
@@ -135,6 +140,7 @@ impl<const D: usize> ArtificialViscosity<D> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::material::{Material, MaterialModel};
     use nodal_core::kernel::KernelKind;
     use nodal_core::neighbours::{find_neighbours, SearchMethod};
 
@@ -158,7 +164,15 @@ mod tests {
             alpha: 1.0,
             beta: 2.0,
         };
-        let viscosity = ArtificialViscosity::new(coefficients, pairs, kernel, H, 50.0, 1000.0);
+        // c = √((λ + 2μ)/ρ₀) = 50 exactly, ρ₀ = 1000.
+        let material = Material {
+            model: MaterialModel::LinearElastic,
+            lambda: 0.0,
+            mu: 1.25e6,
+            density: 1000.0,
+        };
+        let materials = Materials::uniform(material, points.len());
+        let viscosity = ArtificialViscosity::new(coefficients, pairs, kernel, H, &materials);
         (points, viscosity)
     }
 

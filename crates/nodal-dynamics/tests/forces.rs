@@ -6,7 +6,7 @@ mod common;
 
 use common::box_body;
 use nodal_core::Point;
-use nodal_dynamics::{Forces, Material, MaterialModel};
+use nodal_dynamics::{Forces, Material, MaterialModel, Materials};
 
 fn material(model: MaterialModel) -> Material {
     Material::from_young_poisson(model, 2.0e6, 0.3975, 1000.0)
@@ -30,11 +30,37 @@ fn deform<const D: usize>(reference: &[Point<D>]) -> Vec<Point<D>> {
 fn energy<const D: usize>(
     forces: &mut Forces<D>,
     body: &nodal_dynamics::Body<D>,
-    m: &Material,
+    m: &Materials,
     x: &[Point<D>],
 ) -> f64 {
-    forces.evaluate(body, m, 0.1 * m.mu, x);
+    forces.evaluate(body, m, &m.hourglass_moduli(0.1), x);
     forces.total_energy()
+}
+
+/// The body of each law alone, and a bimaterial: a soft neo-Hookean left half bonded to a
+/// Saint Venant–Kirchhoff right half 50 times stiffer and 8 times denser.
+fn material_sets<const D: usize>(body: &nodal_dynamics::Body<D>) -> Vec<(String, Materials)> {
+    let n = body.len();
+    let mut sets: Vec<(String, Materials)> = [
+        MaterialModel::LinearElastic,
+        MaterialModel::SaintVenantKirchhoff,
+        MaterialModel::NeoHookean,
+    ]
+    .into_iter()
+    .map(|model| (format!("{model:?}"), Materials::uniform(material(model), n)))
+    .collect();
+    let stiff =
+        Material::from_young_poisson(MaterialModel::SaintVenantKirchhoff, 1e8, 0.25, 8000.0);
+    let halves = body
+        .reference
+        .iter()
+        .map(|x| u32::from(x[0] > 0.5))
+        .collect();
+    sets.push((
+        "bimaterial".into(),
+        Materials::new(vec![material(MaterialModel::NeoHookean), stiff], halves),
+    ));
+    sets
 }
 
 fn check_gradient<const D: usize>(corrected: bool)
@@ -42,16 +68,17 @@ where
     nodal_core::volume::Dim<D>: nodal_core::volume::VoronoiCellsIn<D>,
 {
     let h = if D == 2 { 0.1 } else { 0.25 };
-    let (body, _) = box_body::<D>(Point::<D>::repeat(1.0), h, 0.25, corrected, 1000.0);
-    for model in [
-        MaterialModel::LinearElastic,
-        MaterialModel::SaintVenantKirchhoff,
-        MaterialModel::NeoHookean,
-    ] {
-        let m = material(model);
+    let (body, _) = box_body::<D>(
+        Point::<D>::repeat(1.0),
+        h,
+        0.25,
+        corrected,
+        &material(MaterialModel::NeoHookean),
+    );
+    for (model, m) in material_sets(&body) {
         let x = deform(&body.reference);
         let mut forces = Forces::new(&body);
-        forces.evaluate(&body, &m, 0.1 * m.mu, &x);
+        forces.evaluate(&body, &m, &m.hourglass_moduli(0.1), &x);
         let analytic = forces.force.clone();
         let scale = analytic.iter().map(|f| f.norm()).fold(0.0, f64::max);
         let step = 1e-6;
@@ -73,7 +100,7 @@ where
         }
         let total: Point<D> = analytic.iter().sum();
         assert!(total.norm() < 1e-10 * scale, "{model:?}: Σ f = {total:?}");
-        if D == 2 && model != MaterialModel::LinearElastic {
+        if D == 2 && model != "LinearElastic" {
             let torque: f64 = x
                 .iter()
                 .zip(&analytic)
@@ -103,15 +130,16 @@ fn forces_are_minus_the_energy_gradient_3d() {
 fn a_uniform_stress_loads_only_the_boundary_when_the_gradient_is_compatible() {
     let stretch = nalgebra::Matrix2::new(1.1, 0.05, 0.0, 0.95);
     for corrected in [true, false] {
-        let (body, disc) = box_body::<2>(Point::<2>::repeat(1.0), 0.05, 0.25, corrected, 1.0);
+        let m = material(MaterialModel::SaintVenantKirchhoff);
+        let (body, disc) = box_body::<2>(Point::<2>::repeat(1.0), 0.05, 0.25, corrected, &m);
         let terms = match &disc.boundary {
             nodal_core::discretise::BoundaryModel::Nodes(b) => b.terms.clone(),
             _ => unreachable!("boundary terms at nodes"),
         };
-        let m = material(MaterialModel::SaintVenantKirchhoff);
         let x: Vec<_> = body.reference.iter().map(|p| stretch * p).collect();
         let mut forces = Forces::new(&body);
-        forces.evaluate(&body, &m, 0.1 * m.mu, &x);
+        let materials = Materials::uniform(m, body.len());
+        forces.evaluate(&body, &materials, &materials.hourglass_moduli(0.1), &x);
         let stress = m.energy_and_stress(&stretch).1;
         let scale = (stress * terms.iter().map(|g| g.norm()).fold(0.0, f64::max)).norm();
         let interior = (0..body.len())

@@ -8,15 +8,16 @@ use common::box_body;
 use nodal_core::expression::Expression;
 use nodal_core::Point;
 use nodal_dynamics::{
-    Formulation, Loads, Material, MaterialModel, PrescribedVelocity, Settings, Simulation,
-    TimeFunction, TotalLagrangian,
+    Formulation, Loads, Material, MaterialModel, Materials, PrescribedVelocity, Settings,
+    Simulation, TimeFunction, TotalLagrangian,
 };
 
 #[test]
 fn a_ramped_pull_ends_where_the_integral_of_the_velocity_says() {
     let (h, length) = (0.05, 1.0);
-    let (body, _) = box_body(Point::<2>::new(length, 0.2), h, 0.0, true, 1000.0);
     let material = Material::from_young_poisson(MaterialModel::NeoHookean, 1.0e6, 0.3, 1000.0);
+    let (body, _) = box_body(Point::<2>::new(length, 0.2), h, 0.0, true, &material);
+    let materials = Materials::uniform(material, body.len());
     let nodes = |keep: &dyn Fn(f64) -> bool| -> Vec<usize> {
         (0..body.len())
             .filter(|&i| keep(body.reference[i][0]))
@@ -48,9 +49,10 @@ fn a_ramped_pull_ends_where_the_integral_of_the_velocity_says() {
         energy_limit: 100.0,
         bounds: None,
     };
-    let formulation: Box<dyn Formulation<2>> = Box::new(TotalLagrangian::new(body, material, 0.05));
+    let formulation: Box<dyn Formulation<2>> =
+        Box::new(TotalLagrangian::new(body, materials, 0.05));
     let velocities = vec![Point::<2>::zeros(); formulation.reference().len()];
-    let mut simulation = Simulation::new(formulation, material, None, &loads, settings, velocities);
+    let mut simulation = Simulation::new(formulation, None, &loads, settings, velocities);
     for _ in 0..steps {
         simulation.step().unwrap();
     }

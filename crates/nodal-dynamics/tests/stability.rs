@@ -7,7 +7,7 @@ mod common;
 use common::box_body;
 use nodal_core::Point;
 use nodal_dynamics::{
-    Formulation, Loads, Material, MaterialModel, Settings, Simulation, TotalLagrangian,
+    Formulation, Loads, Material, MaterialModel, Materials, Settings, Simulation, TotalLagrangian,
 };
 
 const H: f64 = 0.1;
@@ -29,7 +29,8 @@ fn settings(time_step: Option<f64>) -> Settings<2> {
 
 /// A free square plate with hourglass coefficient `c_hg`, started with a rough velocity field.
 fn plate(hourglass: f64, time_step: Option<f64>) -> Simulation<2> {
-    let (body, _) = box_body(Point::<2>::new(1.0, 1.0), H, 0.0, true, 1000.0);
+    let (body, _) = box_body(Point::<2>::new(1.0, 1.0), H, 0.0, true, &material());
+    let materials = Materials::uniform(material(), body.len());
     let velocities = (0..body.len())
         .map(|i| {
             let s = ((i * 7919 % 13) as f64 / 13.0 - 0.5) * 1e-2;
@@ -37,10 +38,9 @@ fn plate(hourglass: f64, time_step: Option<f64>) -> Simulation<2> {
         })
         .collect();
     let formulation: Box<dyn Formulation<2>> =
-        Box::new(TotalLagrangian::new(body, material(), hourglass));
+        Box::new(TotalLagrangian::new(body, materials, hourglass));
     Simulation::new(
         formulation,
-        material(),
         None,
         &Loads::default(),
         settings(time_step),

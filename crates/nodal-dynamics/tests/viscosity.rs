@@ -7,15 +7,16 @@ use common::box_body;
 use nodal_core::kernel::{Kernel, KernelKind};
 use nodal_core::Point;
 use nodal_dynamics::{
-    ArtificialViscosity, Formulation, Loads, Material, MaterialModel, Settings, Simulation,
-    TotalLagrangian, ViscosityCoefficients,
+    ArtificialViscosity, Formulation, Loads, Material, MaterialModel, Materials, Settings,
+    Simulation, TotalLagrangian, ViscosityCoefficients,
 };
 
 /// A free plate started with a rough velocity field, without and with the viscosity.
 fn run(viscosity: bool) -> Simulation<2> {
     let h = 0.1;
-    let (body, disc) = box_body(Point::<2>::new(1.0, 1.0), h, 0.0, true, 1000.0);
     let material = Material::from_young_poisson(MaterialModel::NeoHookean, 2.0e6, 0.3975, 1000.0);
+    let (body, disc) = box_body(Point::<2>::new(1.0, 1.0), h, 0.0, true, &material);
+    let materials = Materials::uniform(material, body.len());
     let velocities = (0..body.len())
         .map(|i| {
             let s = ((i * 7919 % 13) as f64 / 13.0 - 0.5) * 1e-2;
@@ -30,15 +31,10 @@ fn run(viscosity: bool) -> Simulation<2> {
         energy_limit: 100.0,
         bounds: None,
     };
-    let formulation: Box<dyn Formulation<2>> = Box::new(TotalLagrangian::new(body, material, 0.05));
-    let mut simulation = Simulation::new(
-        formulation,
-        material,
-        None,
-        &Loads::default(),
-        settings,
-        velocities,
-    );
+    let formulation: Box<dyn Formulation<2>> =
+        Box::new(TotalLagrangian::new(body, materials.clone(), 0.05));
+    let mut simulation =
+        Simulation::new(formulation, None, &Loads::default(), settings, velocities);
     if viscosity {
         let kernel = Kernel::<2>::new(KernelKind::WendlandC2, 2.6 * h).unwrap();
         let coefficients = ViscosityCoefficients {
@@ -50,8 +46,7 @@ fn run(viscosity: bool) -> Simulation<2> {
             disc.neighbours.clone(),
             kernel,
             h,
-            material.wave_speed(),
-            material.density,
+            &materials,
         ));
     }
     for _ in 0..500 {

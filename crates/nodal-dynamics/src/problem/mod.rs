@@ -1,17 +1,20 @@
-//! [`Problem`]: everything a dynamics run needs besides its discretised cloud — the material,
+//! [`Problem`]: everything a dynamics run needs besides its discretised cloud — the materials,
 //! the formulation and its stabilisation, the conditions on node sets, the initial velocity,
 //! contact, probes and the time-integration numerics — and [`Problem::start`] /
 //! [`Problem::resume`], which make a [`Run`] of a discretisation.
 //!
 //! Every physical scale is decided here, once: the hourglass modulus is `G = c_hg μ` in both
-//! formulations, the contact distance and stiffness are given relative to the finest spacing
-//! `h` and to `E h^{d−2}`, and the CFL length is the finest spacing of the cloud.
+//! formulations (`μ` of each particle's material), the contact distance and stiffness are given
+//! relative to the finest spacing `h` and to `E h^{d−2}` (`E` the softest material's), and the
+//! CFL length is the finest spacing of the cloud.
 
 mod conditions;
 mod initial;
+pub mod parts;
 
 pub use conditions::{loads, reaction_sets, Action, Condition, NodeSet};
 pub use initial::InitialVelocity;
+pub use parts::Part;
 
 use nodal_core::cloud::PointCloud;
 use nodal_core::discretise::Discretisation;
@@ -24,6 +27,7 @@ use crate::body::Body;
 use crate::contact::Contact;
 use crate::formulation::{Formulation, TotalLagrangian};
 use crate::material::Material;
+use crate::materials::Materials;
 use crate::probe::{Probe, Quantity};
 use crate::run::{History, Run, Schedule};
 use crate::simulation::{Saved, Settings, Simulation};
@@ -146,8 +150,11 @@ impl<const D: usize> Default for Numerics<D> {
 /// A dynamics problem on a body: what [`start`](Self::start) turns into a [`Run`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct Problem<const D: usize> {
-    /// The material.
+    /// The material of the particles that no part holds.
     pub material: Material,
+    /// Parts with their own material and initial velocity, in priority order (a particle in
+    /// several takes the first's).
+    pub parts: Vec<Part>,
     /// The formulation.
     pub formulation: FormulationChoice,
     /// The hourglass coefficient `c_hg` (`G = c_hg μ`, both formulations; 0 turns it off).
@@ -156,7 +163,7 @@ pub struct Problem<const D: usize> {
     pub gravity: Point<D>,
     /// Boundary conditions, in priority order.
     pub conditions: Vec<Condition<D>>,
-    /// `v(0)`.
+    /// `v(0)` of the particles whose part gives none.
     pub initial_velocity: InitialVelocity,
     /// Contact between the bodies of the cloud (its connected parts), if any.
     pub contact: Option<ContactScale>,
@@ -176,6 +183,7 @@ impl<const D: usize> Problem<D> {
     pub fn new(material: Material, end_time: f64) -> Self {
         Self {
             material,
+            parts: Vec::new(),
             formulation: FormulationChoice::TotalLagrangian,
             hourglass: 0.05,
             gravity: Point::<D>::zeros(),
@@ -205,13 +213,13 @@ impl<const D: usize> Problem<D> {
         kernel: &Kernel<D>,
     ) -> Result<Run<D>, SetupError> {
         let parts = self.parts(cloud, disc)?;
-        let velocities = self.initial_velocity.at(&parts.body.reference);
+        let velocities =
+            parts::initial_velocities(&self.initial_velocity, &self.parts, &parts.body.reference);
         let reference = parts.body.reference.clone();
-        let formulation = self.formulation(parts.body, kernel, parts.spacing);
+        let formulation = self.formulation(parts.body, parts.materials, kernel, parts.spacing);
         let simulation = self.with_viscosity(
             Simulation::new(
                 formulation,
-                self.material,
                 parts.contact,
                 &parts.loads,
                 parts.settings,
@@ -267,11 +275,10 @@ impl<const D: usize> Problem<D> {
                 "its probes do not match the problem's".into(),
             ));
         }
-        let formulation = self.formulation(parts.body, kernel, parts.spacing);
+        let formulation = self.formulation(parts.body, parts.materials, kernel, parts.spacing);
         let mut simulation = self.with_viscosity(
             Simulation::resume(
                 formulation,
-                self.material,
                 parts.contact,
                 &parts.loads,
                 parts.settings,
@@ -315,7 +322,8 @@ impl<const D: usize> Problem<D> {
         cloud: &PointCloud<D>,
         disc: &Discretisation<D>,
     ) -> Result<Parts<D>, SetupError> {
-        let body = Body::from_discretisation(cloud.points.clone(), disc, self.material.density);
+        let materials = parts::materials(self.material, &self.parts, cloud.len())?;
+        let body = Body::from_discretisation(cloud.points.clone(), disc, &materials);
         let loads = loads(disc, &self.conditions, self.gravity)?;
         // The CFL length is the finest spacing of the cloud (graded clouds have several).
         let spacing = cloud.node_spacing.as_ref().map_or(cloud.spacing, |h| {
@@ -331,16 +339,15 @@ impl<const D: usize> Problem<D> {
             bounds: n.bounds,
         };
         let contact = self.contact.map(|scale| {
-            let m = &self.material;
-            let young = m.mu * (3.0 * m.lambda + 2.0 * m.mu) / (m.lambda + m.mu);
             Contact::new(
                 disc.bodies.of.clone(),
                 scale.distance * spacing,
-                scale.stiffness * young * spacing.powi(D as i32 - 2),
+                scale.stiffness * materials.softest_young() * spacing.powi(D as i32 - 2),
             )
         });
         Ok(Parts {
             body,
+            materials,
             loads,
             settings,
             contact,
@@ -351,19 +358,20 @@ impl<const D: usize> Problem<D> {
     fn formulation(
         &self,
         body: Body<D>,
+        materials: Materials,
         kernel: &Kernel<D>,
         spacing: f64,
     ) -> Box<dyn Formulation<D>> {
         match self.formulation {
             FormulationChoice::TotalLagrangian => {
-                Box::new(TotalLagrangian::new(body, self.material, self.hourglass))
+                Box::new(TotalLagrangian::new(body, materials, self.hourglass))
             }
             FormulationChoice::UpdatedReference {
                 update_strain,
                 uniform_pressure,
             } => Box::new(UpdatedReference::new(
                 body,
-                self.material,
+                materials,
                 *kernel,
                 UpdatedReferenceOptions {
                     update_strain,
@@ -379,7 +387,7 @@ impl<const D: usize> Problem<D> {
             } => Box::new(UpdatedLagrangian::new(
                 body.reference,
                 body.volumes,
-                self.material,
+                materials,
                 *kernel,
                 UpdatedOptions {
                     gradient,
@@ -402,14 +410,16 @@ impl<const D: usize> Problem<D> {
         spacing: f64,
     ) -> Simulation<D> {
         match self.artificial_viscosity {
-            Some(coefficients) => simulation.with_viscosity(ArtificialViscosity::new(
-                coefficients,
-                disc.neighbours.clone(),
-                *kernel,
-                spacing,
-                self.material.wave_speed(),
-                self.material.density,
-            )),
+            Some(coefficients) => {
+                let viscosity = ArtificialViscosity::new(
+                    coefficients,
+                    disc.neighbours.clone(),
+                    *kernel,
+                    spacing,
+                    simulation.formulation.materials(),
+                );
+                simulation.with_viscosity(viscosity)
+            }
             None => simulation,
         }
     }
@@ -457,6 +467,7 @@ pub struct Resumed<const D: usize> {
 
 struct Parts<const D: usize> {
     body: Body<D>,
+    materials: Materials,
     loads: crate::loads::Loads<D>,
     settings: Settings<D>,
     contact: Option<Contact<D>>,
@@ -492,6 +503,16 @@ pub enum SetupError {
         time: f64,
         /// The problem's end time.
         end_time: f64,
+    },
+    /// A part holds a node past the particles of the cloud.
+    #[error("part {index} holds node {node}; the cloud has {particles} particles")]
+    PartNode {
+        /// The part's index.
+        index: usize,
+        /// The node.
+        node: usize,
+        /// The number of particles.
+        particles: usize,
     },
     /// A saved run does not fit the problem.
     #[error("the saved run does not fit: {0}")]

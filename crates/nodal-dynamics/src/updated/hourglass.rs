@@ -1,10 +1,10 @@
 //! Hourglass control, as in the total-Lagrangian formulation and on its fixed pairs (those of
 //! the reference configuration): the stored energy has the extra term
-//! `½ G Σ_i Σ_j w_ij |r_ij|²`, `r_ij = (x_j − x_i) − F_i ΔX_ij` (what the integrated `F_i`
+//! `½ Σ_i G_i Σ_j w_ij |r_ij|²`, `r_ij = (x_j − x_i) − F_i ΔX_ij` (what the integrated `F_i`
 //! misses of the pair; zero for every affine motion), `ΔX_ij = X_j − X_i`,
 //! `w_ij = V⁰_i V⁰_j W(|ΔX_ij|) / (σ⁰_i |ΔX_ij|²)`, `σ⁰_i = Σ_k V⁰_k W(|ΔX_ik|)` (with `k = i`).
-//! Its `F`-derivative adds `−G Σ_j w_ij r_ij ⊗ ΔX_ij Fᵀ_i` to `V_i σ_i` in the forces above,
-//! its position derivative adds `G Σ_j [w_kj r_kj − w_jk r_jk]` to `f_k`, so the power balance
+//! Its `F`-derivative adds `−G_i Σ_j w_ij r_ij ⊗ ΔX_ij Fᵀ_i` to `V_i σ_i` in the forces above,
+//! its position derivative adds `Σ_j [G_k w_kj r_kj − G_j w_jk r_jk]` to `f_k`, so the power balance
 //! still holds exactly. Without it the cloud has zero-energy (pairing) modes in which it
 //! stretches while `F` does not, which the tension instability feeds.
 //!
@@ -21,15 +21,17 @@ use crate::Tensor;
 pub(crate) struct HourglassControl {
     /// `w_ij` on the reference pairs, and `w_ji` at the same place.
     weights: Vec<(f64, f64)>,
-    /// `G = c_hg μ` (0: no control).
-    pub modulus: f64,
+    /// `G_i = c_hg μ_i` of every particle (all 0: no control).
+    pub moduli: Vec<f64>,
+    /// Whether some `G_i` is not 0.
+    active: bool,
     /// `ω_hg` of [`Formulation::hourglass_frequency`](crate::Formulation::hourglass_frequency),
     /// on the reference pairs and gradient (0 without the control).
     pub frequency: f64,
 }
 
 impl HourglassControl {
-    /// The control of modulus `G` on the reference `pairs` (their `reverse` pairs) of particles
+    /// The control of moduli `G_i` on the reference `pairs` (their `reverse` pairs) of particles
     /// at `reference` with volumes `V⁰_i`, masses, the pair kernels and the gradient `a` of the
     /// reference configuration.
     #[allow(clippy::too_many_arguments)]
@@ -41,7 +43,7 @@ impl HourglassControl {
         masses: &[f64],
         kernels: &PairKernels<D>,
         a: &[Point<D>],
-        modulus: f64,
+        moduli: Vec<f64>,
     ) -> Self {
         let n = reference.len();
         let nb = pairs;
@@ -69,7 +71,8 @@ impl HourglassControl {
                     .collect::<Vec<_>>()
             })
             .collect();
-        let frequency = if modulus != 0.0 {
+        let active = moduli.iter().any(|&g| g != 0.0);
+        let frequency = if active {
             hourglass_frequency(
                 reference,
                 masses,
@@ -77,7 +80,7 @@ impl HourglassControl {
                 pairs.indices(),
                 a,
                 &weights,
-                modulus,
+                &moduli,
             )
         } else {
             0.0
@@ -88,12 +91,13 @@ impl HourglassControl {
                 .zip(reverse)
                 .map(|(w, &p)| (*w, weights[p]))
                 .collect(),
-            modulus,
+            moduli,
+            active,
             frequency,
         }
     }
 
-    /// `(−G Σ_j w_ij r_ij ⊗ ΔX_ij, G Σ_j w_ij |r_ij|²)` of particle `i` on the reference `pairs` at positions `x` with
+    /// `(−G_i Σ_j w_ij r_ij ⊗ ΔX_ij, G_i Σ_j w_ij |r_ij|²)` of particle `i` on the reference `pairs` at positions `x` with
     /// `F_i = f`: the term added to `V_i σ_i` (before `Fᵀ_i`) and twice its stored energy.
     pub fn stress_term<const D: usize>(
         &self,
@@ -105,13 +109,13 @@ impl HourglassControl {
     ) -> (Tensor<D>, f64) {
         let mut conjugate = Tensor::<D>::zeros();
         let mut energy = 0.0;
-        if self.modulus != 0.0 {
+        if self.active {
             let range = pairs.offsets()[i]..pairs.offsets()[i + 1];
             for (&j, (w, _)) in pairs.neighbours(i).iter().zip(&self.weights[range]) {
                 let j = j as usize;
                 let offset = reference[j] - reference[i];
                 let r = x[j] - x[i] - f * offset;
-                let gw = self.modulus * w;
+                let gw = self.moduli[i] * w;
                 conjugate += (r * gw) * offset.transpose();
                 energy += gw * r.norm_squared();
             }
@@ -119,7 +123,7 @@ impl HourglassControl {
         (conjugate, energy)
     }
 
-    /// Adds `G Σ_j [w_kj r_kj − w_jk r_jk]` (reference `pairs`) to `total`, the force on particle `k` at positions
+    /// Adds `Σ_j [G_k w_kj r_kj − G_j w_jk r_jk]` (reference `pairs`) to `total`, the force on particle `k` at positions
     /// `x` with the updated `F_j` in `updated`.
     pub fn add_force<const D: usize>(
         &self,
@@ -130,16 +134,15 @@ impl HourglassControl {
         reference: &[Point<D>],
         updated: &[(Tensor<D>, Tensor<D>, f64)],
     ) {
-        if self.modulus == 0.0 {
+        if !self.active {
             return;
         }
         let range = pairs.offsets()[k]..pairs.offsets()[k + 1];
         for (&j, (w, w_reverse)) in pairs.neighbours(k).iter().zip(&self.weights[range]) {
             let j = j as usize;
             let (dx, offset) = (x[j] - x[k], reference[j] - reference[k]);
-            *total += ((dx - updated[k].0 * offset) * *w
-                + (dx - updated[j].0 * offset) * *w_reverse)
-                * self.modulus;
+            *total += (dx - updated[k].0 * offset) * (self.moduli[k] * w)
+                + (dx - updated[j].0 * offset) * (self.moduli[j] * w_reverse);
         }
     }
 }

@@ -27,7 +27,8 @@ use nodal_core::operator::{reverse_pairs, rsph1_row, sph_row, GradientKind, Pair
 use nodal_core::Point;
 
 use crate::formulation::Formulation;
-use crate::material::{Material, Tensor};
+use crate::material::Tensor;
+use crate::materials::Materials;
 use crate::tensor::{cofactor, determinant};
 use artificial_stress::ArtificialStress;
 use geometry::ReferenceStencils;
@@ -50,7 +51,7 @@ pub struct UpdatedOptions {
     /// `R_i = −ε ⟨σ_i⟩₊` the tensile part of the Cauchy stress (its positive principal
     /// components), `h` the spacing.
     pub artificial_stress: Option<(f64, f64)>,
-    /// The hourglass coefficient `c_hg`: the modulus of the control is `G = c_hg μ`, as in
+    /// The hourglass coefficient `c_hg`: the modulus of the control is `G_i = c_hg μ_i`, as in
     /// [`TotalLagrangian`](crate::TotalLagrangian) (0 turns the control off).
     pub hourglass: f64,
     /// The particle spacing `h` (of `W(h)` above).
@@ -63,7 +64,7 @@ pub struct UpdatedLagrangian<const D: usize> {
     reference: Vec<Point<D>>,
     masses: Vec<f64>,
     reference_volumes: Vec<f64>,
-    material: Material,
+    materials: Materials,
     kernel: Kernel<D>,
     options: UpdatedOptions,
     /// `F_i` at the last accepted evaluation.
@@ -126,23 +127,21 @@ fn inverse<const D: usize>(a: &Tensor<D>) -> Tensor<D> {
 }
 
 impl<const D: usize> UpdatedLagrangian<D> {
-    /// The formulation of particles at `reference` with volumes `V⁰_i`, density `ρ₀`, kernel
-    /// (support `H`) and options.
+    /// The formulation of particles at `reference` with volumes `V⁰_i`, of `materials`, with
+    /// kernel (support `H`) and options.
     ///
     /// # Panics
-    /// If the neighbour search fails (non-finite positions).
+    /// If the neighbour search fails (non-finite positions), or `materials` does not have one
+    /// entry per particle.
     pub fn new(
         reference: Vec<Point<D>>,
         reference_volumes: Vec<f64>,
-        material: Material,
+        materials: Materials,
         kernel: Kernel<D>,
         options: UpdatedOptions,
     ) -> Self {
         let n = reference.len();
-        let masses: Vec<f64> = reference_volumes
-            .iter()
-            .map(|v| material.density * v)
-            .collect();
+        let masses = materials.masses(&reference_volumes);
         let radius = kernel.support() * (1.0 + options.skin);
         let neighbours = find_neighbours(&reference, radius, SearchMethod::CellList, true)
             .expect("finite reference positions");
@@ -173,7 +172,7 @@ impl<const D: usize> UpdatedLagrangian<D> {
             &masses,
             &kernels,
             &a,
-            options.hourglass * material.mu,
+            materials.hourglass_moduli(options.hourglass),
         );
         Self {
             searched_at: reference.clone(),
@@ -181,7 +180,7 @@ impl<const D: usize> UpdatedLagrangian<D> {
             reference,
             masses,
             reference_volumes,
-            material,
+            materials,
             kernel,
             options,
             deformation: vec![Tensor::<D>::identity(); n],
@@ -236,6 +235,10 @@ impl<const D: usize> Formulation<D> for UpdatedLagrangian<D> {
         &self.reference_volumes
     }
 
+    fn materials(&self) -> &Materials {
+        &self.materials
+    }
+
     fn evaluate(&mut self, x: &[Point<D>], v: &[Point<D>], dt: f64) {
         self.refresh_neighbours(x);
         if dt > 0.0 {
@@ -259,7 +262,7 @@ impl<const D: usize> Formulation<D> for UpdatedLagrangian<D> {
         let (kernels, volumes, a) = (&self.kernels, &self.volumes, &self.coefficients);
         let nb = &self.neighbours;
         let offsets = nb.offsets();
-        let material = self.material;
+        let materials = &self.materials;
         let (current, reference_volumes) = (&self.deformation, &self.reference_volumes);
         let (hourglass, reference) = (&self.hourglass, &self.reference);
         let pairs = self.reference_stencils.pairs();
@@ -281,8 +284,8 @@ impl<const D: usize> Formulation<D> for UpdatedLagrangian<D> {
                     let identity = Tensor::<D>::identity();
                     f = inverse(&(identity - half)) * (identity + half) * f;
                 }
-                let (density, stress) = material.energy_and_stress(&f);
-                // V_i σ_i = J V⁰ P Fᵀ / J, with the hourglass term −G Σ_j w_ij r_ij ⊗ ΔX_ij Fᵀ.
+                let (density, stress) = materials.at(i).energy_and_stress(&f);
+                // V_i σ_i = J V⁰ P Fᵀ / J, with the hourglass term −G_i Σ_j w_ij r_ij ⊗ ΔX_ij Fᵀ.
                 let (hourglass_conjugate, hourglass_energy) =
                     hourglass.stress_term(pairs, i, x, reference, &f);
                 let conjugate = stress * f.transpose() * reference_volumes[i]

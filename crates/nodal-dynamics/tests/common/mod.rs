@@ -10,16 +10,16 @@ use nodal_core::geometry::Cuboid;
 use nodal_core::kernel::{Kernel, KernelKind};
 use nodal_core::volume::{Dim, VoronoiCellsIn};
 use nodal_core::Point;
-use nodal_dynamics::Body;
+use nodal_dynamics::{Body, Material, Materials};
 
 /// A box `[0, size]` filled at spacing `h` (fitted, jittered ±`jitter`), RSPH1 at `H = 2.6 h`,
-/// Voronoi volumes, boundary terms at nodes, corrected exactly or not.
+/// Voronoi volumes, boundary terms at nodes, corrected exactly or not, of `material`.
 pub fn box_body<const D: usize>(
     size: Point<D>,
     h: f64,
     jitter: f64,
     corrected: bool,
-    density: f64,
+    material: &Material,
 ) -> (Body<D>, Discretisation<D>)
 where
     Dim<D>: VoronoiCellsIn<D>,
@@ -45,7 +45,11 @@ where
     };
     let disc = discretise(&cloud, Some(&spec), &kernel, &domain, &operators).unwrap();
     (
-        Body::from_discretisation(cloud.points, &disc, density),
+        Body::from_discretisation(
+            cloud.points.clone(),
+            &disc,
+            &Materials::uniform(*material, cloud.len()),
+        ),
         disc,
     )
 }

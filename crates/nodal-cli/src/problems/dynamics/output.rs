@@ -213,7 +213,7 @@ fn frame_fields<const D: usize>(
     flags: &[(String, Vec<u8>)],
 ) -> Vec<Field> {
     let simulation = &run.simulation;
-    let stresses = cauchy_stresses(&simulation.material, simulation.deformation());
+    let stresses = cauchy_stresses(simulation.formulation.materials(), simulation.deformation());
     let component = |a: usize, b: usize| stresses.iter().map(|s| s[(a, b)]).collect::<Vec<_>>();
     let mut fields = crate::problems::node_fields(
         cloud,

@@ -95,6 +95,7 @@ pub fn problem<const D: usize>(
         .collect();
     Problem {
         material: dynamics.material,
+        parts: Vec::new(),
         formulation: dynamics.formulation,
         hourglass: dynamics.hourglass,
         gravity: point(&dynamics.gravity),
