@@ -5,8 +5,9 @@ use std::path::{Path, PathBuf};
 use super::schema::{CaseFile, ShapeSpec};
 use crate::error::InputError;
 
-/// A `--set key=value` override: `key` is a dotted path, `value` is parsed as TOML, and taken as
-/// a plain string when it does not parse (so `--set operators.kernel=cubic_spline` needs no inner
+/// A `--set key=value` override: `key` is a dotted path (`name[k]` in it picks entry `k` of an
+/// array of tables, as in `bodies[1].young`), `value` is parsed as TOML, and taken as a plain
+/// string when it does not parse (so `--set operators.kernel=cubic_spline` needs no inner
 /// quotes).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Override {
@@ -49,9 +50,32 @@ pub fn apply_override(table: &mut toml::Table, o: &Override) -> Result<(), Input
     let (last, parents) = parts.split_last().expect("validated non-empty key");
     let mut current = table;
     for (depth, part) in parents.iter().enumerate() {
-        let entry = current
-            .entry(part.to_string())
-            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        let entry = match indexed(part) {
+            // `name[k]`: entry k of an array of tables, such as `bodies[1]`.
+            Some((name, k)) => {
+                let entries = match current.get_mut(name) {
+                    Some(toml::Value::Array(entries)) => entries,
+                    _ => {
+                        return Err(InputError::key(
+                            &o.key,
+                            format!("cannot set it: the case has no [[{name}]] entries"),
+                        ))
+                    }
+                };
+                let count = entries.len();
+                entries.get_mut(k).ok_or_else(|| {
+                    InputError::key(
+                        &o.key,
+                        format!(
+                            "cannot set it: the case has {count} [[{name}]] entries, numbered from 0"
+                        ),
+                    )
+                })?
+            }
+            None => current
+                .entry(part.to_string())
+                .or_insert_with(|| toml::Value::Table(toml::Table::new())),
+        };
         current = match entry {
             toml::Value::Table(t) => t,
             other => {
@@ -68,6 +92,13 @@ pub fn apply_override(table: &mut toml::Table, o: &Override) -> Result<(), Input
     }
     current.insert(last.to_string(), o.value.clone());
     Ok(())
+}
+
+/// `("name", k)` of a key part `name[k]`.
+fn indexed(part: &str) -> Option<(&str, usize)> {
+    let (name, rest) = part.split_once('[')?;
+    let k = rest.strip_suffix(']')?.parse().ok()?;
+    Some((name, k))
 }
 
 /// Reads `path`, applies the overrides in order, and deserialises the result.
@@ -89,7 +120,13 @@ fn anchored(mut case: CaseFile, path: &Path) -> CaseFile {
     if let Some(file) = &mut case.cloud.file {
         anchor(file, dir);
     }
-    for shape in case.domain.iter_mut().chain(case.regions.values_mut()) {
+    let bodies = case.bodies.iter_mut().map(|b| &mut b.shape);
+    for shape in case
+        .domain
+        .iter_mut()
+        .chain(case.regions.values_mut())
+        .chain(bodies)
+    {
         anchor_shape(shape, dir);
     }
     case
@@ -207,6 +244,23 @@ spacing = 0.1
         let case = parse_case(MINIMAL, &o).unwrap();
         assert_eq!(case.cloud.spacing, 0.05);
         assert_eq!(case.study.unwrap().spacings, Some(vec![0.1, 0.05]));
+    }
+
+    #[test]
+    fn an_override_reaches_an_entry_of_an_array_of_tables() {
+        let text = format!(
+            "{MINIMAL}\n[[bodies]]\nname = \"a\"\nshape = {{ shape = \"disk\", centre = [0, 0], radius = 1 }}\n\n[[bodies]]\nname = \"b\"\nshape = {{ shape = \"disk\", centre = [3, 0], radius = 1 }}\n"
+        );
+        let o = ["bodies[1].young=5.0".parse().unwrap()];
+        let case = parse_case(&text, &o).unwrap();
+        assert_eq!(case.bodies[1].young, Some(5.0));
+        assert_eq!(case.bodies[0].young, None);
+        let past = ["bodies[2].young=5.0".parse().unwrap()];
+        let e = parse_case(&text, &past).unwrap_err();
+        assert!(e.contains("has 2 [[bodies]] entries"), "{e}");
+        let none = ["probes[0].name=\"p\"".parse().unwrap()];
+        let e = parse_case(&text, &none).unwrap_err();
+        assert!(e.contains("no [[probes]] entries"), "{e}");
     }
 
     #[test]

@@ -7,6 +7,7 @@ mod schema_dynamics;
 mod schema_solve;
 pub mod settings;
 pub mod settings_adapt;
+pub mod settings_bodies;
 pub mod settings_crack;
 pub mod settings_dynamics;
 pub mod settings_solve;

@@ -10,7 +10,7 @@ use nodal_core::volume::IntegrationGrid;
 use serde::{Deserialize, Serialize};
 
 pub use super::schema_dynamics::{
-    ArtificialStressSpec, BoundsSpec, ContactSpec, DynamicsSection, FormulationName,
+    ArtificialStressSpec, BodySpec, BoundsSpec, ContactSpec, DynamicsSection, FormulationName,
     InitialVelocitySpec, MaterialName, ModeName, ProbeQuantity, ProbeSpec,
 };
 pub use super::schema_solve::{
@@ -38,6 +38,10 @@ pub struct CaseFile {
     /// `[regions.<name>]`: named node sets, each a shape.
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub regions: BTreeMap<String, ShapeSpec>,
+    /// `[[bodies]]`: the bodies of problem `"dynamics"`, each with its shape and material; their
+    /// union is the domain unless `[domain]` is given.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub bodies: Vec<BodySpec>,
     /// `[[cracks]]`: straight slits of a 2D domain.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub cracks: Vec<CrackSpec>,

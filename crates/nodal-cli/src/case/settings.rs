@@ -16,6 +16,7 @@ use super::schema::{
     BoundaryName, CaseFile, CloudSection, CorrectionName, EmbeddedBoundaryName, GradientName,
     KernelName, LayoutName, Problem, SearchName, VolumesName,
 };
+use super::settings_bodies::check_bodies;
 use super::settings_dynamics::DynamicsSettings;
 use super::settings_solve::{
     diffusion_settings, elasticity_settings, DiffusionSettings, ElasticitySettings, StaticSettings,
@@ -87,6 +88,7 @@ impl ProblemSettings {
         gradient: GradientKind,
     ) -> Result<Self, InputError> {
         let problem = case.case.problem;
+        check_bodies(case)?;
         if problem != Problem::Dynamics && !case.probes.is_empty() {
             return Err(InputError::key(
                 "probes",
@@ -306,10 +308,10 @@ fn cloud_source(
             if file.is_some() {
                 warnings.push("cloud.file has no effect unless cloud.layout = \"file\"".into());
             }
-            if case.domain.is_none() {
+            if case.domain.is_none() && case.bodies.is_empty() {
                 return Err(InputError::key(
                     "domain",
-                    "is required to generate a cloud (or set cloud.layout = \"file\")",
+                    "is required to generate a cloud (or set cloud.layout = \"file\", or give [[bodies]])",
                 ));
             }
             CloudSource::Generate {
@@ -329,7 +331,7 @@ fn cloud_source(
                 "\"points\" pairs inside nodes with removed lattice sites, which a Poisson-disk cloud has not; use \"nodes\" or a lattice layout",
             ));
     }
-    if case.case.problem != Problem::Cloud && case.domain.is_none() {
+    if case.case.problem != Problem::Cloud && case.domain.is_none() && case.bodies.is_empty() {
         return Err(InputError::key(
             "domain",
             format!(

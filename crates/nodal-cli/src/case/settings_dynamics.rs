@@ -5,14 +5,14 @@ use nodal_core::expression::Expression;
 use nodal_core::operator::GradientKind;
 use nodal_dynamics::probe::stress_components;
 use nodal_dynamics::{
-    FormulationChoice, InitialVelocity, Material, MaterialModel, TimeFunction,
-    ViscosityCoefficients,
+    FormulationChoice, InitialVelocity, Material, TimeFunction, ViscosityCoefficients,
 };
 
 use super::schema::{
-    CaseFile, ConditionKind, DynamicsSection, FormulationName, MaterialName, ModeName,
+    CaseFile, ConditionKind, DynamicsSection, FormulationName, InitialVelocitySpec, ModeName,
     ProbeQuantity, ProbeSpec, ValueSpec,
 };
+use super::settings_bodies::{self, BodySettings};
 use super::settings_solve::{condition_region, per_component, positive};
 use crate::error::InputError;
 
@@ -93,7 +93,8 @@ pub type Bounds = (Vec<f64>, Vec<f64>);
 /// Validated keys of problem `"dynamics"`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DynamicsSettings {
-    /// The material.
+    /// The material of `[dynamics]` (with `[[bodies]]` that lack none of its keys, the first
+    /// body's).
     pub material: Material,
     /// `dynamics.end_time`.
     pub end_time: f64,
@@ -124,6 +125,8 @@ pub struct DynamicsSettings {
     pub contact: Option<(f64, f64)>,
     /// `[dynamics.initial_velocity]`.
     pub initial_velocity: InitialVelocity,
+    /// `[[bodies]]`.
+    pub bodies: Vec<BodySettings>,
     /// `[[boundary_conditions]]`, in priority order.
     pub conditions: Vec<DynamicCondition>,
     /// `[[probes]]`.
@@ -151,20 +154,7 @@ impl DynamicsSettings {
             .dynamics
             .as_ref()
             .ok_or_else(|| InputError::key("dynamics", "is required by problem \"dynamics\""))?;
-        let young = positive("dynamics.young", s.young)?;
-        if !(s.poisson.is_finite() && s.poisson > -1.0 && s.poisson < 0.5) {
-            return Err(InputError::key(
-                "dynamics.poisson",
-                format!("must be in (-1, 0.5), got {}", s.poisson),
-            ));
-        }
-        let density = positive("dynamics.density", s.density)?;
-        let model = match s.material {
-            MaterialName::LinearElastic => MaterialModel::LinearElastic,
-            MaterialName::SaintVenantKirchhoff => MaterialModel::SaintVenantKirchhoff,
-            MaterialName::NeoHookean => MaterialModel::NeoHookean,
-        };
-        let material = Material::from_young_poisson(model, young, s.poisson, density);
+        let (material, bodies) = settings_bodies::materials(case, s, dimension)?;
         let cfl = positive("dynamics.cfl", s.cfl)?;
         if cfl > 1.0 {
             return Err(InputError::key(
@@ -228,7 +218,11 @@ impl DynamicsSettings {
                     ))
                 })
                 .transpose()?,
-            initial_velocity: initial_velocity(s, &material, dimension)?,
+            initial_velocity: match &s.initial_velocity {
+                Some(v) => initial_velocity(v, "dynamics.initial_velocity", &material, dimension)?,
+                None => InitialVelocity::Rest,
+            },
+            bodies,
             conditions: conditions(case, dimension)?,
             probes: probes(case, dimension)?,
         })
@@ -327,15 +321,14 @@ fn bounds(s: &DynamicsSection, dimension: usize) -> Result<Option<Bounds>, Input
         .transpose()
 }
 
-fn initial_velocity(
-    s: &DynamicsSection,
+/// The initial velocity of the table `v` at `key`, of a body of `material` (the cantilever
+/// mode's `wave_fraction` is relative to its wave speed).
+pub(super) fn initial_velocity(
+    v: &InitialVelocitySpec,
+    key: &str,
     material: &Material,
     dimension: usize,
 ) -> Result<InitialVelocity, InputError> {
-    let Some(v) = &s.initial_velocity else {
-        return Ok(InitialVelocity::Rest);
-    };
-    let key = "dynamics.initial_velocity";
     match (&v.value, v.mode) {
         (Some(_), Some(_)) => Err(InputError::key(
             key,

@@ -4,7 +4,7 @@
 use std::time::Instant;
 
 use nodal_core::cloud::{estimate_node_count, generate, PointCloud};
-use nodal_core::geometry::{estimate_measure, Sdf, Shape};
+use nodal_core::geometry::{estimate_measure, Sdf, Shape, Union};
 use nodal_core::kernel::Kernel;
 use nodal_core::Point;
 
@@ -120,12 +120,27 @@ pub struct Geometry<const D: usize> {
     pub regions: Vec<(String, Shape<D>)>,
 }
 
+/// The domain (`[domain]`, or the union of the `[[bodies]]` shapes) and the regions (those
+/// of `[regions]`, then one per body, of its name).
 fn build_geometry<const D: usize>(case: &CaseFile) -> Result<Geometry<D>, InputError> {
-    let domain = case
-        .domain
-        .as_ref()
-        .map(|d| build_shape::<D>(d, "domain"))
-        .transpose()?;
+    // Built twice, once for the union and once for the regions: a shape is not shared.
+    let body_shapes = || {
+        case.bodies
+            .iter()
+            .enumerate()
+            .map(|(k, b)| build_shape::<D>(&b.shape, &format!("bodies[{k}].shape")))
+            .collect::<Result<Vec<_>, InputError>>()
+    };
+    let domain = match &case.domain {
+        Some(d) => Some(build_shape::<D>(d, "domain")?),
+        None if !case.bodies.is_empty() => {
+            let union = Union::new(body_shapes()?).map_err(|e| InputError::key("bodies", e))?;
+            Some(Box::new(union) as Shape<D>)
+        }
+        None => None,
+    };
+    let names = case.bodies.iter().map(|b| b.name.clone());
+    let bodies: Vec<_> = names.zip(body_shapes()?).collect();
     let regions = case
         .regions
         .iter()
@@ -141,6 +156,7 @@ fn build_geometry<const D: usize>(case: &CaseFile) -> Result<Geometry<D>, InputE
                 build_shape::<D>(spec, &format!("regions.{name}"))?,
             ))
         })
+        .chain(bodies.into_iter().map(Ok))
         .collect::<Result<_, _>>()?;
     Ok(Geometry { domain, regions })
 }
@@ -275,8 +291,57 @@ fn build_clouds<const D: usize>(
 /// Flags of the nodes each region selects (`φ_region(x) ≤ 1e-9 h`); a region that selects no
 /// node is an error, unless it is read on the boundary (by boundary conditions or the stress
 /// concentration): an embedded cloud has no node there, and such regions hold boundary samples
-/// instead, which the problem checks.
+/// instead, which the problem checks. The regions of the bodies are then made disjoint
+/// ([`claim_bodies`]).
 pub fn select_regions<const D: usize>(
+    geometry: &Geometry<D>,
+    cloud: &PointCloud<D>,
+    case: &CaseFile,
+) -> Result<Vec<(String, Vec<u8>)>, InputError> {
+    let mut regions = flag_regions(geometry, cloud, case)?;
+    let first_body = regions.len() - case.bodies.len();
+    claim_bodies(
+        &geometry.regions[first_body..],
+        &mut regions[first_body..],
+        cloud,
+    )?;
+    Ok(regions)
+}
+
+/// Gives each particle that several bodies hold to the first of them: a particle on the face
+/// two bodies share (a fitted cloud puts nodes there) belongs to one. A particle deeper than
+/// `h/2` inside two bodies is refused: the bodies overlap.
+fn claim_bodies<const D: usize>(
+    shapes: &[(String, Shape<D>)],
+    flags: &mut [(String, Vec<u8>)],
+    cloud: &PointCloud<D>,
+) -> Result<(), InputError> {
+    let depth = 0.5 * cloud.spacing;
+    for (i, x) in cloud.points.iter().enumerate() {
+        let holding: Vec<usize> = (0..flags.len()).filter(|&b| flags[b].1[i] != 0).collect();
+        if let [first, others @ ..] = holding.as_slice() {
+            for &b in others {
+                if shapes[*first].1.distance(x) < -depth && shapes[b].1.distance(x) < -depth {
+                    return Err(InputError::key(
+                        &format!("bodies[{b}].shape"),
+                        format!(
+                            "overlaps body {:?} (bodies[{first}]): the particle at {:?} lies \
+                             inside both; bodies must not overlap (bodies that touch are \
+                             bonded, bodies a gap apart meet by dynamics.contact)",
+                            shapes[*first].0,
+                            x.as_slice()
+                        ),
+                    ));
+                }
+                flags[b].1[i] = 0;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The flags of every region, before the bodies are made disjoint.
+fn flag_regions<const D: usize>(
     geometry: &Geometry<D>,
     cloud: &PointCloud<D>,
     case: &CaseFile,

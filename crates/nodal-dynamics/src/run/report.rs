@@ -22,13 +22,20 @@ pub struct ProbeFigures {
     pub position: Vec<f64>,
 }
 
-/// The motion of one body (a connected part of the cloud), mass-weighted.
+/// The motion and energies of one body (a connected part of the cloud, or a part of the
+/// problem), sums over its particles.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BodyMotion<const D: usize> {
-    /// `Σ m_i v_i / Σ m_i`.
+    /// `M = Σ m_i`.
+    pub mass: f64,
+    /// `Σ m_i v_i / M`.
     pub velocity: Point<D>,
-    /// `Σ m_i x_i / Σ m_i`.
+    /// `Σ m_i x_i / M`.
     pub centre: Point<D>,
+    /// `Σ ½ m_i |v_i|²`.
+    pub kinetic: f64,
+    /// `Σ e_i`, the stored energy of its particles (strain and hourglass).
+    pub stored: f64,
 }
 
 /// The largest `|J_i / J^geo_i − 1|` ([`Report::geometry_mismatch_max`]) of a run whose
@@ -117,8 +124,8 @@ impl<const D: usize> Run<D> {
         }
     }
 
-    /// The mass-weighted velocity and centre of each of `count` bodies, `body_of[i]` the body
-    /// of particle `i`.
+    /// The mass, mass-weighted velocity and centre, and the kinetic and stored energies of each
+    /// of `count` bodies, `body_of[i]` the body of particle `i` (summed in particle order).
     ///
     /// # Panics
     /// If `body_of` does not have one entry per particle below `count`.
@@ -129,16 +136,24 @@ impl<const D: usize> Run<D> {
         let mut mass = vec![0.0; count];
         let mut momentum = vec![Point::<D>::zeros(); count];
         let mut moment = vec![Point::<D>::zeros(); count];
+        let mut kinetic = vec![0.0; count];
+        let mut stored = vec![0.0; count];
+        let energies = simulation.formulation.energies();
         for i in 0..simulation.len() {
             let b = body_of[i] as usize;
             mass[b] += masses[i];
             momentum[b] += state.velocities[i] * masses[i];
             moment[b] += state.positions[i] * masses[i];
+            kinetic[b] += 0.5 * masses[i] * state.velocities[i].norm_squared();
+            stored[b] += energies[i];
         }
         (0..count)
             .map(|b| BodyMotion {
+                mass: mass[b],
                 velocity: momentum[b] / mass[b],
                 centre: moment[b] / mass[b],
+                kinetic: kinetic[b],
+                stored: stored[b],
             })
             .collect()
     }

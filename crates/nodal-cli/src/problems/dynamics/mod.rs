@@ -3,6 +3,7 @@
 //! it (frames, checkpoints, tables) and turns its [`Report`] into the metrics of
 //! `summary.json`.
 
+mod bodies;
 mod cadence;
 mod checkpoint;
 mod output;
@@ -28,6 +29,7 @@ use crate::io::resolved::write_resolved_case;
 use crate::io::series::Series;
 use crate::io::summary::Metrics;
 use crate::progress::Progress;
+use bodies::BodyLabels;
 use cadence::Cadence;
 use output::{install_interrupt_handler, Files};
 
@@ -62,6 +64,7 @@ where
         mut run,
         saved_series,
         section,
+        labels,
         ..
     } = set_up(input, dynamics, settings, directory, progress)?;
     let mut timings: Vec<(String, f64)> = disc
@@ -129,7 +132,7 @@ where
     if let Some(across) = section {
         metrics.insert("thinnest_section_particles".into(), across);
     }
-    body_metrics(&mut metrics, &run, &disc.bodies.of, disc.bodies.count);
+    labels.metrics(&mut metrics, &run, &disc.bodies);
     metrics.insert("nodes".into(), input.on.cloud.len() as f64);
     metrics.insert(
         "neighbours_mean".into(),
@@ -167,6 +170,8 @@ struct SetUp<const D: usize> {
     steps: f64,
     /// Particles across the thinnest free section.
     section: Option<f64>,
+    /// The bodies.
+    labels: BodyLabels,
 }
 
 /// Builds the operators and starts the run of `input` (or resumes it from the checkpoint in
@@ -205,6 +210,8 @@ where
         let run = problem.start(cloud, &disc, kernel).map_err(setup_error)?;
         (run, None)
     };
+    let labels = BodyLabels::new(&problem, &disc.bodies);
+    labels.warn_bonded(&disc.bodies, kernel.support(), progress);
     let steps = announce_steps(&run, dynamics.end_time, input.max_steps, progress)?;
     let section = resolution::thinnest_free_section(&input.on, dynamics, progress);
     Ok(SetUp {
@@ -213,6 +220,7 @@ where
         saved_series,
         steps,
         section,
+        labels,
     })
 }
 
@@ -370,26 +378,4 @@ fn metrics<const D: usize>(report: &Report<D>) -> Metrics {
         }
     }
     metrics
-}
-
-/// `bodies`, and with several: per body `body_<k>_velocity_<axis>` and `body_<k>_centre_<axis>`
-/// (mass-weighted), and `body_gap_ratio`, the smallest distance between particles of different
-/// bodies over `h` (capped at 10).
-fn body_metrics<const D: usize>(
-    metrics: &mut Metrics,
-    run: &Run<D>,
-    body_of: &[u32],
-    count: usize,
-) {
-    metrics.insert("bodies".into(), count as f64);
-    if count < 2 {
-        return;
-    }
-    for (b, motion) in run.body_motion(body_of, count).iter().enumerate() {
-        for (c, axis) in ["x", "y", "z"].iter().take(D).enumerate() {
-            metrics.insert(format!("body_{b}_velocity_{axis}"), motion.velocity[c]);
-            metrics.insert(format!("body_{b}_centre_{axis}"), motion.centre[c]);
-        }
-    }
-    metrics.insert("body_gap_ratio".into(), run.body_gap_ratio(body_of, 10.0));
 }

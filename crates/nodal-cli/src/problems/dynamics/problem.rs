@@ -5,8 +5,8 @@ use std::path::Path;
 
 use nodal_core::Point;
 use nodal_dynamics::{
-    Action, Condition, ContactScale, NodeSet, Numerics, ProbeSpec, Problem, Quantity, Schedule,
-    SetupError, Tensor,
+    Action, Condition, ContactScale, NodeSet, Numerics, Part, ProbeSpec, Problem, Quantity,
+    Schedule, SetupError, Tensor,
 };
 use nodal_elliptic::voigt_pairs;
 
@@ -29,7 +29,8 @@ fn voigt_tensor<const D: usize>(v: &[f64]) -> Tensor<D> {
     t
 }
 
-/// The problem of `dynamics` on a cloud of `n` nodes with region `flags`.
+/// The problem of `dynamics` on a cloud of `n` nodes with region `flags` (a body's particles
+/// are the region of its name).
 pub fn problem<const D: usize>(
     dynamics: &DynamicsSettings,
     flags: &[(String, Vec<u8>)],
@@ -93,9 +94,18 @@ pub fn problem<const D: usize>(
             component: p.component,
         })
         .collect();
+    let parts: Vec<Part> = dynamics
+        .bodies
+        .iter()
+        .map(|b| Part {
+            nodes: nodes(&Some(b.name.clone())),
+            material: b.material,
+            initial_velocity: b.initial_velocity.clone(),
+        })
+        .collect();
     Problem {
         material: dynamics.material,
-        parts: Vec::new(),
+        parts,
         formulation: dynamics.formulation,
         hourglass: dynamics.hourglass,
         gravity: point(&dynamics.gravity),

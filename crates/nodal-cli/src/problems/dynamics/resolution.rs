@@ -44,8 +44,8 @@ pub fn thinnest_free_section<const D: usize>(
         .filter(|&i| !held(i))
         .map(|i| on.cloud.points[i])
         .collect();
-    let h = on.cloud.spacing;
-    let section = thinnest_section(on.domain, &free, h, 1e-3 * h)?;
+    let (h, tolerance) = (on.cloud.spacing, 1e-3 * on.cloud.spacing);
+    let section = thinnest_section(on.domain, &free, h, tolerance)?;
     let across = section.thickness / h;
     let at: Vec<String> = section.at.iter().map(|v| format!("{v:.4}")).collect();
     let table: Vec<String> = PLATE_PERIOD_ERROR
@@ -57,7 +57,9 @@ pub fn thinnest_free_section<const D: usize>(
         section.thickness,
         at.join(", ")
     );
-    if across < FEW_ACROSS {
+    // Each end of a chord stops within `tolerance` of the surface: a section is thinner than
+    // FEW_ACROSS only when it is so with both ends moved out by it.
+    if section.thickness + 2.0 * tolerance < FEW_ACROSS * h {
         progress.warn(&format!(
             "{said}: where a section this thin bends, the cloud makes it too soft — the first \
              period of a clamped plate is {} (docs/validation.md); cloud.spacing = {:.3e} puts \

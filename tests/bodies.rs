@@ -1,0 +1,214 @@
+//! Several bodies and materials (`[[bodies]]`): each body's material, mass and initial velocity
+//! reach its particles, bodies a gap apart meet by contact with the momentum and the energy
+//! conserved (`cases/ring_on_block.toml`), bodies that touch are bonded and pass a wave across
+//! their interface as the one-dimensional wave equation says (`cases/bonded_bar.toml`), and
+//! bad bodies are refused naming their key.
+
+mod common;
+
+use common::{nodal, read_json, run_summary, run_text, stderr};
+
+/// Two boxes 10 × 5 mm at h = 1 mm: "left" from x = 0 (E = 1 MPa, ρ = 1000, moving at +1 m/s)
+/// and "right" from x = `right` (E = 8 MPa, ρ = 2000, at rest), to t = `end_time`.
+fn two_boxes(right: &str, end_time: f64) -> String {
+    let end: f64 = right.parse::<f64>().unwrap() + 0.01;
+    format!(
+        r#"
+[case]
+name = "two_boxes"
+problem = "dynamics"
+dimension = 2
+
+[[bodies]]
+name = "left"
+shape = {{ shape = "box", min = [0.0, 0.0], max = [0.01, 0.005] }}
+initial_velocity = {{ value = ["1", "0"] }}
+
+[[bodies]]
+name = "right"
+shape = {{ shape = "box", min = [{right}, 0.0], max = [{end}, 0.005] }}
+young = 8.0e6
+density = 2000.0
+
+[cloud]
+spacing = 0.001
+
+[operators]
+gradient = "rsph1"
+correction = "exact"
+
+[dynamics]
+young = 1.0e6
+poisson = 0.3
+density = 1000.0
+end_time = {end_time}
+frames = 2
+contact = {{ distance = 1.0, stiffness = 1.0 }}
+"#
+    )
+}
+
+#[test]
+fn each_body_has_its_own_material_mass_and_velocity() {
+    let (o, _dir, out) = run_text(&two_boxes("0.014", 1e-5), &[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let m = &read_json(&out.join("summary.json"))["metrics"];
+    let metric = |k: &str| m[k].as_f64().unwrap_or_else(|| panic!("{k} in {m}"));
+    assert_eq!(metric("bodies"), 2.0);
+    // Masses ρ A per unit thickness: 1000 × 5e-5 and 2000 × 5e-5 (the Voronoi volumes of each
+    // box sum to its area).
+    assert!((metric("body_left_mass") - 0.05).abs() < 1e-9, "{m}");
+    assert!((metric("body_right_mass") - 0.1).abs() < 1e-9, "{m}");
+    // Apart, each body keeps its velocity: the left one its own, the right one at rest.
+    assert!((metric("body_left_velocity_x") - 1.0).abs() < 1e-9, "{m}");
+    assert!(metric("body_right_velocity_x").abs() < 1e-9, "{m}");
+    assert!((metric("body_left_kinetic") - 0.025).abs() < 1e-9, "{m}");
+    // The time step is that of the stiffer body: c = √((λ + 2μ)/ρ) of E = 8 MPa, ρ = 2000.
+    let (e, nu, rho): (f64, f64, f64) = (8.0e6, 0.3, 2000.0);
+    let c = (e * (1.0 - nu) / ((1.0 + nu) * (1.0 - 2.0 * nu)) / rho).sqrt();
+    assert!(metric("wave_speed") >= c, "{m}");
+}
+
+#[test]
+fn touching_bodies_are_bonded_and_say_so() {
+    let o = check_text(&two_boxes("0.01", 1e-5));
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("\"left\" and \"right\" are bonded"),
+        "{}",
+        stderr(&o)
+    );
+    let apart = check_text(&two_boxes("0.014", 1e-5));
+    assert!(apart.status.success(), "{}", stderr(&apart));
+    assert!(!stderr(&apart).contains("bonded"), "{}", stderr(&apart));
+}
+
+/// `nodal check` of a case given as text (not quiet: warnings are what some tests read).
+fn check_text(text: &str) -> std::process::Output {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("case.toml");
+    std::fs::write(&path, text).unwrap();
+    nodal(&["check", path.to_str().unwrap()])
+}
+
+#[test]
+fn bad_bodies_are_refused_naming_the_key() {
+    let base = two_boxes("0.014", 1e-5);
+    let refusals: [(String, &[&str]); 7] = [
+        (
+            base.replace("min = [0.014, 0.0]", "min = [0.005, 0.0]"),
+            &["bodies[1].shape", "overlaps body \"left\""],
+        ),
+        (
+            base.replace("problem = \"dynamics\"", "problem = \"operators\""),
+            &["bodies", "problem \"dynamics\" only"],
+        ),
+        (
+            base.replace("young = 1.0e6\n", ""),
+            &["bodies[0].young", "here or in [dynamics]"],
+        ),
+        (
+            base.replace("name = \"right\"", "name = \"left\""),
+            &["bodies[1].name", "names two bodies"],
+        ),
+        (
+            base.replace("name = \"right\"", "name = \"my block\""),
+            &["bodies[1].name", "letters, digits"],
+        ),
+        (
+            format!(
+                "{base}\n[regions.left]\nshape = \"box\"\nmin = [0.0, 0.0]\nmax = [0.001, 0.001]\n"
+            ),
+            &["bodies[0].name", "[regions] name"],
+        ),
+        (
+            format!(
+                "{}\n[domain]\nshape = \"box\"\nmin = [0.0, 0.0]\nmax = [0.03, 0.005]\n",
+                base.replace("young = 1.0e6\n", "")
+                    .replace("name = \"left\"\n", "name = \"left\"\nyoung = 1.0e6\n")
+            ),
+            &["dynamics.young", "outside every body"],
+        ),
+    ];
+    for (text, words) in refusals {
+        let o = check_text(&text);
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{words:?}: {e}");
+        assert!(!e.contains("panicked"), "{e}");
+        for w in words {
+            assert!(e.contains(w), "{w:?} not in: {e}");
+        }
+    }
+}
+
+/// The shipped ring on the block: Σ m v is conserved exactly (only pair forces act), the energy
+/// closes within 1e-3 (acceptance: 1 %), and the ring bounces off the block.
+#[test]
+#[ignore = "release: about 10 s (the ring on the block)"]
+fn a_soft_ring_bounces_off_a_stiff_block() {
+    let s = run_summary("cases/ring_on_block.toml", &[]);
+    let m = &s["metrics"];
+    let metric = |k: &str| m[k].as_f64().unwrap_or_else(|| panic!("{k} in {m}"));
+    assert_eq!(metric("bodies"), 2.0);
+    // Masses ρ A: the ring π(0.04² − 0.024²) × 1100, the block 0.12 × 0.03 × 1200.
+    let ring = std::f64::consts::PI * (0.04f64.powi(2) - 0.024f64.powi(2)) * 1100.0;
+    let (m_ring, m_block) = (metric("body_ring_mass"), metric("body_block_mass"));
+    assert!(
+        (m_ring / ring - 1.0).abs() < 5e-3,
+        "ring mass {m_ring} against {ring}"
+    );
+    assert!((m_block / 4.32 - 1.0).abs() < 1e-9, "block mass {m_block}");
+    let initial = -10.0 * m_ring;
+    let momentum =
+        m_ring * metric("body_ring_velocity_y") + m_block * metric("body_block_velocity_y");
+    assert!(
+        (momentum - initial).abs() < 1e-9 * initial.abs(),
+        "Σ m v_y = {momentum}, started at {initial}"
+    );
+    assert!(metric("energy_drift_rel") < 1e-3, "{m}");
+    // Bounced: the ring moves up relative to the block, and they are apart again.
+    assert!(
+        metric("body_ring_velocity_y") > metric("body_block_velocity_y") + 5.0,
+        "{m}"
+    );
+    assert!(metric("body_gap_ratio") > 1.0, "{m}");
+}
+
+/// The shipped bonded bar, and the same with the materials swapped: the transmitted (and, from
+/// soft to stiff, the reflected) particle velocity against the impedance ratios of the
+/// one-dimensional wave equation, `2Z₁/(Z₁ + Z₂)` and `(Z₁ − Z₂)/(Z₁ + Z₂)` with `Z₂/Z₁ = 2`
+/// and `1/2`. Measured at h = 0.625 mm: −0.3 % and +1.4 %; swapped, 0.0 %.
+#[test]
+#[ignore = "release: about 8 s (two runs of the bonded bar)"]
+fn a_pulse_crosses_a_bonded_interface_as_the_wave_equation_says() {
+    let v0 = 0.01;
+    let soft_to_stiff = run_summary("cases/bonded_bar.toml", &[]);
+    let m = &soft_to_stiff["metrics"];
+    let metric = |m: &serde_json::Value, k: &str| m[k].as_f64().unwrap();
+    let transmitted = metric(m, "probe_transmitted_max") / v0;
+    let reflected = metric(m, "probe_incident_min") / v0;
+    assert!(
+        (transmitted / (2.0 / 3.0) - 1.0).abs() < 0.02,
+        "transmitted {transmitted}"
+    );
+    assert!(
+        (reflected / (-1.0 / 3.0) - 1.0).abs() < 0.03,
+        "reflected {reflected}"
+    );
+    assert!(metric(m, "energy_drift_rel") < 1e-3, "{m}");
+    let swapped = run_summary(
+        "cases/bonded_bar.toml",
+        &[
+            "--set",
+            "dynamics.young=4e6",
+            "--set",
+            "bodies[1].young=1e6",
+        ],
+    );
+    let m = &swapped["metrics"];
+    let transmitted = metric(m, "probe_transmitted_max") / v0;
+    assert!(
+        (transmitted / (4.0 / 3.0) - 1.0).abs() < 0.02,
+        "swapped: transmitted {transmitted}"
+    );
+}
