@@ -10,7 +10,7 @@ use nodal_core::volume::IntegrationGrid;
 use serde::{Deserialize, Serialize};
 
 pub use super::schema_dynamics::{
-    ArtificialStressSpec, BodySpec, BoundsSpec, ContactSpec, DynamicsSection, FormulationName,
+    ArtificialStressSpec, BoundsSpec, ContactSpec, DynamicsSection, FormulationName,
     InitialVelocitySpec, MaterialName, ModeName, ProbeQuantity, ProbeSpec,
 };
 pub use super::schema_solve::{
@@ -545,4 +545,30 @@ pub struct OutputSection {
     /// `output.directory` (default `out/<case.name>`, relative to the working directory).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub directory: Option<PathBuf>,
+}
+
+/// One `[[bodies]]` entry: a body of problem `"dynamics"` with its own shape, material and
+/// initial velocity; the keys it omits are those of `[dynamics]`.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields, expecting = "a table")]
+pub struct BodySpec {
+    /// The body's name (a region of that name selects its particles).
+    pub name: String,
+    /// Its shape.
+    pub shape: ShapeSpec,
+    /// Its constitutive law.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub material: Option<MaterialName>,
+    /// Its Young's modulus `E`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub young: Option<f64>,
+    /// Its Poisson's ratio `ν`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub poisson: Option<f64>,
+    /// Its reference density `ρ₀`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub density: Option<f64>,
+    /// Its initial velocity.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub initial_velocity: Option<InitialVelocitySpec>,
 }

@@ -4,7 +4,6 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::schema::ShapeSpec;
 use super::schema_solve::ValueSpec;
 
 /// `[dynamics]`.
@@ -76,32 +75,6 @@ pub struct DynamicsSection {
     /// Contact between bodies (the connected parts of the reference cloud).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub contact: Option<ContactSpec>,
-}
-
-/// One `[[bodies]]` entry: a body of problem `"dynamics"` with its own shape, material and
-/// initial velocity; the keys it omits are those of `[dynamics]`.
-#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
-#[serde(deny_unknown_fields, expecting = "a table")]
-pub struct BodySpec {
-    /// The body's name (a region of that name selects its particles).
-    pub name: String,
-    /// Its shape.
-    pub shape: ShapeSpec,
-    /// Its constitutive law.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub material: Option<MaterialName>,
-    /// Its Young's modulus `E`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub young: Option<f64>,
-    /// Its Poisson's ratio `ν`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub poisson: Option<f64>,
-    /// Its reference density `ρ₀`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub density: Option<f64>,
-    /// Its initial velocity.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub initial_velocity: Option<InitialVelocitySpec>,
 }
 
 /// `dynamics.artificial_stress`.

@@ -1,11 +1,13 @@
 //! Validated `[[bodies]]`: the bodies of a dynamics case, each with its shape (a region of its
 //! name), material and initial velocity, the keys a body omits falling back to `[dynamics]`'s;
-//! and the material keys that `[dynamics]` and the bodies share.
+//! and the material and initial-velocity keys that `[dynamics]` and the bodies share.
 
+use nodal_core::expression::Expression;
 use nodal_dynamics::{InitialVelocity, Material, MaterialModel};
 
-use super::schema::{BodySpec, CaseFile, DynamicsSection, MaterialName, Problem};
-use super::settings_dynamics::initial_velocity;
+use super::schema::{
+    BodySpec, CaseFile, DynamicsSection, InitialVelocitySpec, MaterialName, ModeName, Problem,
+};
 use super::settings_solve::positive;
 use crate::error::InputError;
 
@@ -183,4 +185,77 @@ pub fn check_bodies(case: &CaseFile) -> Result<(), InputError> {
         }
     }
     Ok(())
+}
+
+/// The initial velocity of the table `v` at `key`, of a body of `material` (the cantilever
+/// mode's `wave_fraction` is relative to its wave speed).
+pub(super) fn initial_velocity(
+    v: &InitialVelocitySpec,
+    key: &str,
+    material: &Material,
+    dimension: usize,
+) -> Result<InitialVelocity, InputError> {
+    match (&v.value, v.mode) {
+        (Some(_), Some(_)) => Err(InputError::key(
+            key,
+            "takes either value (expressions) or mode, not both",
+        )),
+        (None, None) => Err(InputError::key(
+            key,
+            "needs value (one expression of x, y, z per axis) or mode = \"cantilever_bending\"",
+        )),
+        (Some(values), None) => {
+            if values.len() != dimension {
+                return Err(InputError::key(
+                    &format!("{key}.value"),
+                    format!("has {} entries, expected {dimension}", values.len()),
+                ));
+            }
+            let parsed = values
+                .iter()
+                .map(|e| {
+                    let text = e.text();
+                    Expression::parse(&text).map_err(|err| {
+                        InputError::key(&format!("{key}.value"), format!("{text:?}: {err}"))
+                    })
+                })
+                .collect::<Result<_, _>>()?;
+            Ok(InitialVelocity::Field(parsed))
+        }
+        (None, Some(ModeName::CantileverBending)) => {
+            let required = |name: &str, value: Option<f64>| {
+                value.ok_or_else(|| {
+                    InputError::key(
+                        &format!("{key}.{name}"),
+                        "is required by mode = \"cantilever_bending\"",
+                    )
+                })
+            };
+            let root = required("root", v.root)?;
+            if !root.is_finite() {
+                return Err(InputError::key(&format!("{key}.root"), "must be finite"));
+            }
+            let length = positive(&format!("{key}.length"), required("length", v.length)?)?;
+            match (v.tip_velocity, v.wave_fraction) {
+                (Some(tip_velocity), None) if tip_velocity.is_finite() => {
+                    Ok(InitialVelocity::CantileverBending {
+                        root,
+                        length,
+                        tip_velocity,
+                    })
+                }
+                (None, Some(f)) if f.is_finite() => Ok(InitialVelocity::cantilever_wave_fraction(
+                    root, length, f, material,
+                )),
+                (Some(_), Some(_)) => Err(InputError::key(
+                    key,
+                    "takes tip_velocity or wave_fraction, not both",
+                )),
+                _ => Err(InputError::key(
+                    key,
+                    "needs a finite tip_velocity, or wave_fraction (V_f, in units of c₀ = √(K/ρ₀))",
+                )),
+            }
+        }
+    }
 }
