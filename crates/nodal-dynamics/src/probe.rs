@@ -6,6 +6,7 @@ use nodal_core::Point;
 use crate::simulation::Simulation;
 use crate::stress::{embedded_cauchy_stress, von_mises};
 use crate::tensor::determinant;
+use crate::Tensor;
 
 /// What a probe's scalar signal reads.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -62,8 +63,8 @@ pub struct Reading<const D: usize> {
     pub displacement: Point<D>,
     /// `v`.
     pub velocity: Point<D>,
-    /// `σ` in the order of [`stress_components`].
-    pub stress: Vec<f64>,
+    /// The Cauchy stress `σ` (3D; in 2D with the plane-strain `σ_zz`).
+    pub stress: Tensor<3>,
     /// The von Mises stress.
     pub von_mises: f64,
     /// `J = det F`.
@@ -71,13 +72,17 @@ pub struct Reading<const D: usize> {
 }
 
 impl<const D: usize> Reading<D> {
-    /// Every value in the order of the probe table's columns: `u`, `v`, `σ`, von Mises, `J`.
+    /// Every value in the order of the probe table's columns: `u`, `v`, `σ` (in the order of
+    /// [`stress_components`]), von Mises, `J`.
     pub fn values(&self) -> impl Iterator<Item = f64> + '_ {
+        let stress = stress_components(D)
+            .iter()
+            .map(|&(a, b, _)| self.stress[(a, b)]);
         self.displacement
             .iter()
             .chain(self.velocity.iter())
-            .chain(self.stress.iter())
             .copied()
+            .chain(stress)
             .chain([self.von_mises, self.jacobian])
     }
 
@@ -86,7 +91,10 @@ impl<const D: usize> Reading<D> {
         match quantity {
             Quantity::Displacement => self.displacement[k],
             Quantity::Velocity => self.velocity[k],
-            Quantity::Stress => self.stress[k],
+            Quantity::Stress => {
+                let (a, b, _) = stress_components(D)[k];
+                self.stress[(a, b)]
+            }
             Quantity::VonMises => self.von_mises,
             Quantity::Jacobian => self.jacobian,
         }
@@ -199,23 +207,32 @@ impl Probe {
         Reading {
             displacement: simulation.state.positions[i] - simulation.formulation.reference()[i],
             velocity: simulation.state.velocities[i],
-            stress: stress_components(D)
-                .iter()
-                .map(|&(a, b, _)| sigma[(a, b)])
-                .collect(),
+            stress: sigma,
             von_mises: von_mises(&sigma),
             jacobian: determinant(f),
         }
     }
 
-    /// Records the current state; returns what was read.
-    pub fn record<const D: usize>(&mut self, simulation: &Simulation<D>) -> Reading<D> {
-        let reading = self.read(simulation);
-        let s = reading.signal(self.quantity, self.component);
+    /// The probe's signal now, its chosen component of its quantity; the stress is evaluated
+    /// only for the quantities that need it.
+    pub fn signal<const D: usize>(&self, simulation: &Simulation<D>) -> f64 {
+        let (i, k) = (self.particle, self.component);
+        match self.quantity {
+            Quantity::Displacement => {
+                simulation.state.positions[i][k] - simulation.formulation.reference()[i][k]
+            }
+            Quantity::Velocity => simulation.state.velocities[i][k],
+            Quantity::Jacobian => determinant(&simulation.deformation()[i]),
+            Quantity::Stress | Quantity::VonMises => self.read(simulation).signal(self.quantity, k),
+        }
+    }
+
+    /// Records the signal of the current state (extremes, zero crossings).
+    pub fn record<const D: usize>(&mut self, simulation: &Simulation<D>) {
+        let s = self.signal(simulation);
         self.max = self.max.max(s);
         self.min = self.min.min(s);
         self.crossings.push(simulation.state.time, s);
-        reading
     }
 }
 

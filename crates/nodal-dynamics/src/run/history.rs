@@ -77,9 +77,9 @@ impl History {
             r.push(t);
         }
         for probe in probes.iter_mut() {
-            let reading = probe.record(simulation);
+            probe.record(simulation);
             if let Some(r) = &mut probe_row {
-                r.extend(reading.values());
+                r.extend(probe.read(simulation).values());
             }
         }
         if let Some(probe_row) = probe_row {
