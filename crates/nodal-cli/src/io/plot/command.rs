@@ -7,22 +7,18 @@ use std::path::{Path, PathBuf};
 use std::str::FromStr;
 
 use anyhow::Context;
-use plotters::prelude::*;
-use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::colour::{finite_range, ColourScale};
 use super::energy::draw_energy;
 use super::frame::{draw_frame, panel_height, FramePicture};
 use super::history::PANEL_HEIGHT;
 use super::read::{find_series, read_frame, read_history, run_info, FrameData, PointField};
-use super::{encode_png, ensure_font, FONT};
+use super::titled_png;
 use crate::error::InputError;
 use crate::io::atomic::write_atomic;
 
 /// Width of the picture in pixels.
 pub const PLOT_WIDTH: u32 = 1000;
-/// Height of the title strip.
-const TITLE: u32 = 44;
 /// The arrays every frame carries, passed over when a default field is chosen.
 const BOOKKEEPING: [&str; 4] = ["node_id", "volume", "neighbour_count", "boundary"];
 
@@ -379,31 +375,16 @@ fn render(
     picture: &FramePicture,
     energy: Option<(&super::read::History, Option<f64>)>,
 ) -> anyhow::Result<Vec<u8>> {
-    ensure_font()?;
     let frame_height = panel_height(picture, PLOT_WIDTH);
-    let height = TITLE + frame_height + if energy.is_some() { PANEL_HEIGHT } else { 0 };
-    let mut pixels = vec![255u8; (PLOT_WIDTH * height * 3) as usize];
-    {
-        let root =
-            BitMapBackend::with_buffer(&mut pixels, (PLOT_WIDTH, height)).into_drawing_area();
-        root.fill(&WHITE)?;
-        let (head, body) = root.split_vertically(TITLE);
-        let style = TextStyle::from((FONT, 22).into_font())
-            .color(&BLACK)
-            .pos(Pos::new(HPos::Center, VPos::Center));
-        head.draw_text(
-            title,
-            &style,
-            ((PLOT_WIDTH / 2) as i32, (TITLE / 2) as i32 + 2),
-        )?;
+    let energy_height = if energy.is_some() { PANEL_HEIGHT } else { 0 };
+    titled_png(title, PLOT_WIDTH, frame_height + energy_height, |body| {
         let (top, bottom) = body.split_vertically(frame_height);
         draw_frame(&top, picture)?;
         if let Some((history, marker)) = energy {
             draw_energy(&bottom, history, marker)?;
         }
-        root.present()?;
-    }
-    encode_png(&pixels, PLOT_WIDTH, height)
+        Ok(())
+    })
 }
 
 #[cfg(test)]

@@ -20,6 +20,11 @@ pub mod ticks;
 use std::sync::OnceLock;
 
 use anyhow::anyhow;
+use plotters::coord::Shift;
+use plotters::prelude::{
+    BitMapBackend, DrawingArea, IntoDrawingArea, IntoFont, TextStyle, BLACK, WHITE,
+};
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{register_font, FontStyle, RGBColor};
 
 pub use command::{plot, FrameChoice, PlotOptions, PlotReport};
@@ -49,6 +54,37 @@ fn ensure_font() -> anyhow::Result<()> {
     } else {
         Err(anyhow!("the embedded font cannot be read"))
     }
+}
+
+/// Height of the title strip of a picture.
+const TITLE: u32 = 44;
+
+/// The drawing area of a bitmap picture.
+type Area<'a> = DrawingArea<BitMapBackend<'a>, Shift>;
+
+/// A PNG `width` pixels wide: `title` centred in a strip of [`TITLE`] pixels over a white body
+/// `body_height` high, which `draw` fills.
+fn titled_png(
+    title: &str,
+    width: u32,
+    body_height: u32,
+    draw: impl FnOnce(&Area<'_>) -> anyhow::Result<()>,
+) -> anyhow::Result<Vec<u8>> {
+    ensure_font()?;
+    let height = TITLE + body_height;
+    let mut pixels = vec![255u8; (width * height * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut pixels, (width, height)).into_drawing_area();
+        root.fill(&WHITE)?;
+        let (head, body) = root.split_vertically(TITLE);
+        let style = TextStyle::from((FONT, 22).into_font())
+            .color(&BLACK)
+            .pos(Pos::new(HPos::Center, VPos::Center));
+        head.draw_text(title, &style, ((width / 2) as i32, (TITLE / 2) as i32 + 2))?;
+        draw(&body)?;
+        root.present()?;
+    }
+    encode_png(&pixels, width, height)
 }
 
 /// Encodes an RGB buffer of `width`×`height` pixels as PNG.

@@ -6,18 +6,15 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use plotters::prelude::*;
-use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::energy::draw_energy;
 use super::history::{draw_history, Curve, PANEL_HEIGHT};
 use super::read::{read_history, History};
-use super::{encode_png, ensure_font, FONT, PALETTE};
+use super::{titled_png, PALETTE};
 use crate::io::atomic::write_atomic;
 
 /// Width of the pictures in pixels, that of `nodal plot`.
 const WIDTH: u32 = super::command::PLOT_WIDTH;
-/// Height of the title line.
-const TITLE: u32 = 44;
 
 /// Draws `energy.png` and, with a `probes.csv`, `probes.png` in `directory` from its tables
 /// (those of fewer than two rows are skipped); the files written.
@@ -108,24 +105,13 @@ fn picture(
     panels: usize,
     draw: impl Fn(&DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>, usize) -> anyhow::Result<()>,
 ) -> anyhow::Result<Vec<u8>> {
-    ensure_font()?;
-    let height = TITLE + PANEL_HEIGHT * panels.max(1) as u32;
-    let mut pixels = vec![255u8; (WIDTH * height * 3) as usize];
-    {
-        let root = BitMapBackend::with_buffer(&mut pixels, (WIDTH, height)).into_drawing_area();
-        root.fill(&WHITE)?;
-        let (head, body) = root.split_vertically(TITLE);
-        let style = TextStyle::from((FONT, 22).into_font())
-            .color(&BLACK)
-            .pos(Pos::new(HPos::Center, VPos::Center));
-        head.draw_text(title, &style, ((WIDTH / 2) as i32, (TITLE / 2) as i32 + 2))?;
-        let areas = body.split_evenly((panels.max(1), 1));
-        for (k, area) in areas.iter().enumerate().take(panels) {
+    let rows = panels.max(1);
+    titled_png(title, WIDTH, PANEL_HEIGHT * rows as u32, |body| {
+        for (k, area) in body.split_evenly((rows, 1)).iter().enumerate().take(panels) {
             draw(area, k)?;
         }
-        root.present()?;
-    }
-    encode_png(&pixels, WIDTH, height)
+        Ok(())
+    })
 }
 
 #[cfg(test)]
