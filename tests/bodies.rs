@@ -9,7 +9,8 @@ mod common;
 use common::{nodal, read_json, run_summary, run_text, stderr};
 
 /// Two boxes 10 × 5 mm at h = 1 mm: "left" from x = 0 (E = 1 MPa, ρ = 1000, moving at +1 m/s)
-/// and "right" from x = `right` (E = 8 MPa, ρ = 2000, at rest), to t = `end_time`.
+/// and "right" from x = `right` (E = 8 MPa, ρ = 2000, at rest), to t = `end_time`, without
+/// hourglass control. `[dynamics]` gives a third material, E = 50 MPa, that no body uses.
 fn two_boxes(right: &str, end_time: f64) -> String {
     let end: f64 = right.parse::<f64>().unwrap() + 0.01;
     format!(
@@ -22,6 +23,7 @@ dimension = 2
 [[bodies]]
 name = "left"
 shape = {{ shape = "box", min = [0.0, 0.0], max = [0.01, 0.005] }}
+young = 1.0e6
 initial_velocity = {{ value = ["1", "0"] }}
 
 [[bodies]]
@@ -38,9 +40,10 @@ gradient = "rsph1"
 correction = "exact"
 
 [dynamics]
-young = 1.0e6
+young = 5.0e7
 poisson = 0.3
 density = 1000.0
+hourglass = 0.0
 end_time = {end_time}
 frames = 2
 contact = {{ distance = 1.0, stiffness = 1.0 }}
@@ -63,20 +66,33 @@ fn each_body_has_its_own_material_mass_and_velocity() {
     assert!((metric("body_left_velocity_x") - 1.0).abs() < 1e-9, "{m}");
     assert!(metric("body_right_velocity_x").abs() < 1e-9, "{m}");
     assert!((metric("body_left_kinetic") - 0.025).abs() < 1e-9, "{m}");
-    // The time step is that of the stiffer body: c = √((λ + 2μ)/ρ) of E = 8 MPa, ρ = 2000.
+    // The time step is that of the stiffer body, c = √((λ + 2μ)/ρ) of E = 8 MPa, ρ = 2000 (not
+    // that of the unused, stiffer material of [dynamics]; no hourglass term adds to it).
     let (e, nu, rho): (f64, f64, f64) = (8.0e6, 0.3, 2000.0);
     let c = (e * (1.0 - nu) / ((1.0 + nu) * (1.0 - 2.0 * nu)) / rho).sqrt();
-    assert!(metric("wave_speed") >= c, "{m}");
+    assert!((metric("wave_speed") / c - 1.0).abs() < 1e-12, "{m}");
+}
+
+#[test]
+fn a_condition_names_a_body() {
+    let held = format!(
+        "{}\n[[boundary_conditions]]\nregion = \"left\"\ntype = \"velocity\"\nvalue = [0.0, 0.0]\n",
+        two_boxes("0.014", 1e-5)
+    );
+    let (o, _dir, out) = run_text(&held, &[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let m = &read_json(&out.join("summary.json"))["metrics"];
+    assert_eq!(m["body_left_velocity_x"].as_f64(), Some(0.0), "{m}");
 }
 
 #[test]
 fn touching_bodies_are_bonded_and_say_so() {
     let o = check_text(&two_boxes("0.01", 1e-5));
     assert!(o.status.success(), "{}", stderr(&o));
+    let said = stderr(&o);
     assert!(
-        stderr(&o).contains("\"left\" and \"right\" are bonded"),
-        "{}",
-        stderr(&o)
+        said.contains("body \"left\" and body \"right\" are bonded"),
+        "{said}"
     );
     let apart = check_text(&two_boxes("0.014", 1e-5));
     assert!(apart.status.success(), "{}", stderr(&apart));
@@ -94,7 +110,8 @@ fn check_text(text: &str) -> std::process::Output {
 #[test]
 fn bad_bodies_are_refused_naming_the_key() {
     let base = two_boxes("0.014", 1e-5);
-    let refusals: [(String, &[&str]); 7] = [
+    let no_young = base.replace("young = 5.0e7\n", "");
+    let refusals: [(String, &[&str]); 10] = [
         (
             base.replace("min = [0.014, 0.0]", "min = [0.005, 0.0]"),
             &["bodies[1].shape", "overlaps body \"left\""],
@@ -104,8 +121,20 @@ fn bad_bodies_are_refused_naming_the_key() {
             &["bodies", "problem \"dynamics\" only"],
         ),
         (
-            base.replace("young = 1.0e6\n", ""),
+            no_young.replace("young = 1.0e6\n", ""),
             &["bodies[0].young", "here or in [dynamics]"],
+        ),
+        (
+            base.replace("name = \"right\"", "name = \"all\""),
+            &["bodies[1].name", "reserved"],
+        ),
+        (
+            base.replace("max = [0.024, 0.005]", "max = [0.024, 0.0001]"),
+            &["bodies[1].shape", "holds no particle"],
+        ),
+        (
+            format!("{base}\n[dynamics.initial_velocity]\nmode = \"cantilever_bending\"\nroot = 0.0\nlength = 0.01\nwave_fraction = 0.01\n"),
+            &["dynamics.initial_velocity.wave_fraction", "its own initial_velocity"],
         ),
         (
             base.replace("name = \"right\"", "name = \"left\""),
@@ -123,9 +152,7 @@ fn bad_bodies_are_refused_naming_the_key() {
         ),
         (
             format!(
-                "{}\n[domain]\nshape = \"box\"\nmin = [0.0, 0.0]\nmax = [0.03, 0.005]\n",
-                base.replace("young = 1.0e6\n", "")
-                    .replace("name = \"left\"\n", "name = \"left\"\nyoung = 1.0e6\n")
+                "{no_young}\n[domain]\nshape = \"box\"\nmin = [0.0, 0.0]\nmax = [0.03, 0.005]\n"
             ),
             &["dynamics.young", "outside every body"],
         ),
@@ -142,7 +169,7 @@ fn bad_bodies_are_refused_naming_the_key() {
 }
 
 /// The shipped ring on the block: Σ m v is conserved exactly (only pair forces act), the energy
-/// closes within 1e-3 (acceptance: 1 %), and the ring bounces off the block.
+/// closes within 1e-5 (measured 1.1e-6; acceptance: 1 %), and the ring bounces off the block.
 #[test]
 #[ignore = "release: about 10 s (the ring on the block)"]
 fn a_soft_ring_bounces_off_a_stiff_block() {
@@ -154,7 +181,7 @@ fn a_soft_ring_bounces_off_a_stiff_block() {
     let ring = std::f64::consts::PI * (0.04f64.powi(2) - 0.024f64.powi(2)) * 1100.0;
     let (m_ring, m_block) = (metric("body_ring_mass"), metric("body_block_mass"));
     assert!(
-        (m_ring / ring - 1.0).abs() < 5e-3,
+        (m_ring / ring - 1.0).abs() < 1e-5,
         "ring mass {m_ring} against {ring}"
     );
     assert!((m_block / 4.32 - 1.0).abs() < 1e-9, "block mass {m_block}");
@@ -162,10 +189,10 @@ fn a_soft_ring_bounces_off_a_stiff_block() {
     let momentum =
         m_ring * metric("body_ring_velocity_y") + m_block * metric("body_block_velocity_y");
     assert!(
-        (momentum - initial).abs() < 1e-9 * initial.abs(),
+        (momentum - initial).abs() < 1e-12 * initial.abs(),
         "Σ m v_y = {momentum}, started at {initial}"
     );
-    assert!(metric("energy_drift_rel") < 1e-3, "{m}");
+    assert!(metric("energy_drift_rel") < 1e-5, "{m}");
     // Bounced: the ring moves up relative to the block, and they are apart again.
     assert!(
         metric("body_ring_velocity_y") > metric("body_block_velocity_y") + 5.0,

@@ -2,8 +2,10 @@
 //! of passing through or merging.
 //!
 //! Particles `i`, `j` of different bodies closer than the contact distance `d` store the energy
-//! `½ k (d − r_ij)²`, `r_ij = |x_i − x_j|`, and repel with `f_i = k (d − r_ij) (x_i − x_j)/r_ij`
-//! (a conservative force: its energy joins the stored energy of the balance). The pairs are
+//! `½ k_ij (d − r_ij)²`, `r_ij = |x_i − x_j|`, and repel with
+//! `f_i = k_ij (d − r_ij) (x_i − x_j)/r_ij` (a conservative force: its energy joins the stored
+//! energy of the balance). The pair stiffness is the softer particle's, `k_ij = min(k_i, k_j)`:
+//! a penalty of the stiffer body would be stiffer than the soft one and set the time step. The pairs are
 //! found on the current positions at every evaluation with a cell list of radius `d`; each
 //! particle sums its own pairs (a gather: parallel results equal serial ones).
 
@@ -19,8 +21,8 @@ pub struct Contact<const D: usize> {
     pub bodies: Vec<u32>,
     /// Contact distance `d`.
     pub distance: f64,
-    /// Penalty stiffness `k` of a pair (force per length).
-    pub stiffness: f64,
+    /// Penalty stiffness `k_i` of each particle (force per length); a pair takes the smaller.
+    pub stiffness: Vec<f64>,
     /// `f_i` of the last evaluation.
     pub force: Vec<Point<D>>,
     /// Contact energy per particle (half of each pair's) of the last evaluation.
@@ -28,9 +30,14 @@ pub struct Contact<const D: usize> {
 }
 
 impl<const D: usize> Contact<D> {
-    /// A contact between the `bodies` with distance `d` and stiffness `k`.
-    pub fn new(bodies: Vec<u32>, distance: f64, stiffness: f64) -> Self {
+    /// A contact between the `bodies` with distance `d` and the stiffness `k_i` of each
+    /// particle.
+    ///
+    /// # Panics
+    /// If `stiffness` does not have one entry per particle.
+    pub fn new(bodies: Vec<u32>, distance: f64, stiffness: Vec<f64>) -> Self {
         let n = bodies.len();
+        assert_eq!(stiffness.len(), n, "one stiffness per particle");
         Self {
             bodies,
             distance,
@@ -43,7 +50,7 @@ impl<const D: usize> Contact<D> {
     /// Evaluates the penalty at positions `x` (non-finite positions are skipped; the caller's
     /// checks report them).
     pub fn evaluate(&mut self, x: &[Point<D>]) {
-        let (d, k) = (self.distance, self.stiffness);
+        let (d, k) = (self.distance, &self.stiffness);
         let bodies = &self.bodies;
         let Ok(list) = CellList::new(x, d) else {
             self.force.iter_mut().for_each(|f| *f = Point::<D>::zeros());
@@ -63,7 +70,7 @@ impl<const D: usize> Contact<D> {
                         let offset = x[i] - x[j];
                         let r = offset.norm();
                         if r > 0.0 {
-                            let overlap = d - r;
+                            let (overlap, k) = (d - r, k[i].min(k[j]));
                             force += offset * (k * overlap / r);
                             energy += 0.25 * k * overlap * overlap;
                         }
@@ -91,7 +98,7 @@ mod tests {
         let nb = nodal_core::neighbours::brute_force(&x, 0.12);
         let b = Bodies::new(&nb).of;
         assert_eq!(b, vec![0, 0, 1, 1]);
-        let mut contact = Contact::new(b, 0.2, 10.0);
+        let mut contact = Contact::new(b, 0.2, vec![10.0, 30.0, 10.0, 10.0]);
         contact.evaluate(&x);
         // Only the pair (1, 2), 0.15 apart, is in contact: overlap 0.05.
         assert!((contact.force[1][0] + 0.5).abs() < 1e-12);
@@ -103,7 +110,7 @@ mod tests {
         let step = 1e-7;
         let mut moved = x.clone();
         moved[1][0] += step;
-        let mut other = Contact::new(contact.bodies.clone(), 0.2, 10.0);
+        let mut other = Contact::new(contact.bodies.clone(), 0.2, contact.stiffness.clone());
         other.evaluate(&moved);
         let derivative = (other.energy.iter().sum::<f64>() - energy) / step;
         assert!((derivative + contact.force[1][0]).abs() < 1e-5);

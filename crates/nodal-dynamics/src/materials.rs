@@ -8,7 +8,7 @@
 
 use crate::material::Material;
 
-/// The distinct materials of a run and the entry of each particle.
+/// The materials a run's particles use and the entry of each particle.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Materials {
     table: Vec<Material>,
@@ -24,7 +24,8 @@ impl Materials {
         }
     }
 
-    /// Particle `i` of `table[of[i]]`.
+    /// Particle `i` of `table[of[i]]`. The entries no particle uses are dropped (so they set
+    /// neither the time step nor the contact's scale).
     ///
     /// # Panics
     /// If `table` is empty or an entry of `of` is not below its length.
@@ -34,7 +35,23 @@ impl Materials {
             of.iter().all(|&m| (m as usize) < table.len()),
             "material indices within the table"
         );
-        Self { table, of }
+        let mut used = vec![false; table.len()];
+        for &m in &of {
+            used[m as usize] = true;
+        }
+        if of.is_empty() {
+            used[0] = true;
+        }
+        let mut renumbered = vec![0u32; table.len()];
+        let mut kept = Vec::new();
+        for (m, material) in table.into_iter().enumerate() {
+            if used[m] {
+                renumbered[m] = kept.len() as u32;
+                kept.push(material);
+            }
+        }
+        let of = of.into_iter().map(|m| renumbered[m as usize]).collect();
+        Self { table: kept, of }
     }
 
     /// The material of particle `i`.
@@ -42,12 +59,8 @@ impl Materials {
         &self.table[self.of[i] as usize]
     }
 
-    /// The distinct materials.
-    pub fn table(&self) -> &[Material] {
-        &self.table
-    }
-
-    /// The entry in [`table`](Self::table) of every particle.
+    /// The entry of every particle in the table of the materials in use (in the order of the
+    /// table given to [`new`](Self::new)).
     pub fn indices(&self) -> &[u32] {
         &self.of
     }
@@ -80,7 +93,7 @@ impl Materials {
         (0..self.len()).map(|i| hourglass * self.at(i).mu).collect()
     }
 
-    /// The fastest dilatational wave speed of the table, `max_m √((λ_m + 2μ_m)/ρ₀_m)`, which
+    /// The fastest dilatational wave speed of the materials in use, `max_m √((λ_m + 2μ_m)/ρ₀_m)`, which
     /// bounds the time step.
     pub fn wave_speed(&self) -> f64 {
         self.table
@@ -89,17 +102,7 @@ impl Materials {
             .fold(0.0, f64::max)
     }
 
-    /// The smallest Young's modulus of the table, `min_m μ_m (3λ_m + 2μ_m)/(λ_m + μ_m)`: the
-    /// contact penalty's scale, that of the softer body (a penalty of the stiffer one would
-    /// be stiffer than the soft body and set the time step).
-    pub fn softest_young(&self) -> f64 {
-        self.table
-            .iter()
-            .map(Material::young)
-            .fold(f64::INFINITY, f64::min)
-    }
-
-    /// The smallest shear modulus of the table (the energy floor's scale).
+    /// The smallest shear modulus of the materials in use (the energy floor's scale).
     pub fn softest_shear(&self) -> f64 {
         self.table
             .iter()
@@ -124,7 +127,13 @@ mod tests {
             vec![2200.0, 7800.0, 3900.0]
         );
         assert_eq!(materials.wave_speed(), steel.wave_speed());
-        assert!((materials.softest_young() - 1e6).abs() < 1e-6);
+        assert!((materials.softest_shear() - rubber.mu).abs() < 1e-6);
+        // A material no particle uses is dropped: it sets neither the step nor the contact.
+        let unused = Material::from_young_poisson(MaterialModel::NeoHookean, 1e3, 0.3, 1.0);
+        let with_unused = Materials::new(vec![unused, rubber, steel], vec![1, 2, 2]);
+        assert_eq!(with_unused.indices(), &[0, 1, 1]);
+        assert_eq!(with_unused.at(0), &rubber);
+        assert!((with_unused.softest_shear() - rubber.mu).abs() < 1e-6);
         let moduli = materials.hourglass_moduli(0.1);
         assert_eq!(
             moduli,

@@ -38,7 +38,7 @@ fn energy<const D: usize>(
 }
 
 /// The body of each law alone, and a bimaterial: a soft neo-Hookean left half bonded to a
-/// Saint Venant–Kirchhoff right half 50 times stiffer and 8 times denser.
+/// Saint Venant–Kirchhoff right half 50 times stiffer.
 fn material_sets<const D: usize>(body: &nodal_dynamics::Body<D>) -> Vec<(String, Materials)> {
     let n = body.len();
     let mut sets: Vec<(String, Materials)> = [

@@ -168,6 +168,12 @@ pub fn check_bodies(case: &CaseFile) -> Result<(), InputError> {
     for (k, body) in case.bodies.iter().enumerate() {
         let key = format!("bodies[{k}].name");
         let name = &body.name;
+        if ["all", "other"].contains(&name.as_str()) {
+            return Err(InputError::key(
+                &key,
+                format!("is {name:?}, a reserved name (\"all\" selects every particle in conditions, \"other\" names the particles of no body in the metrics)"),
+            ));
+        }
         if name.is_empty() || !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
             return Err(InputError::key(
                 &key,

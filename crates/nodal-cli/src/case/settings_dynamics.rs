@@ -92,8 +92,8 @@ pub type Bounds = (Vec<f64>, Vec<f64>);
 /// Validated keys of problem `"dynamics"`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DynamicsSettings {
-    /// The material of `[dynamics]` (with `[[bodies]]` that lack none of its keys, the first
-    /// body's).
+    /// The material of `[dynamics]` (the first body's when `[dynamics]` lacks one of its keys
+    /// and the bodies make the domain).
     pub material: Material,
     /// `dynamics.end_time`.
     pub end_time: f64,
@@ -218,7 +218,20 @@ impl DynamicsSettings {
                 })
                 .transpose()?,
             initial_velocity: match &s.initial_velocity {
-                Some(v) => initial_velocity(v, "dynamics.initial_velocity", &material, dimension)?,
+                Some(v) => {
+                    let key = "dynamics.initial_velocity";
+                    if v.wave_fraction.is_some()
+                        && bodies.iter().any(|b| b.initial_velocity.is_none())
+                    {
+                        return Err(InputError::key(
+                            &format!("{key}.wave_fraction"),
+                            "is relative to one material's wave speed, which bodies of several \
+                             materials do not share: give each body its own initial_velocity \
+                             (or a tip_velocity here)",
+                        ));
+                    }
+                    initial_velocity(v, key, &material, dimension)?
+                }
                 None => InitialVelocity::Rest,
             },
             bodies,

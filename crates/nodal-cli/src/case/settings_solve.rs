@@ -129,7 +129,8 @@ pub(crate) fn per_component(
     }
 }
 
-/// The region of condition `key`: `None` for `"all"`, else a name of `[regions]`.
+/// The region of condition `key`: `None` for `"all"`, else a name of `[regions]` or of a body
+/// (`[[bodies]]`).
 pub(crate) fn condition_region(
     case: &CaseFile,
     key: &str,
@@ -137,9 +138,17 @@ pub(crate) fn condition_region(
 ) -> Result<Option<String>, InputError> {
     match name {
         "all" => Ok(None),
-        name if case.regions.contains_key(name) => Ok(Some(name.to_string())),
+        name if case.regions.contains_key(name) || case.bodies.iter().any(|b| b.name == name) => {
+            Ok(Some(name.to_string()))
+        }
         name => {
-            let known: Vec<&str> = case.regions.keys().map(String::as_str).collect();
+            let bodies = case.bodies.iter().map(|b| b.name.as_str());
+            let known: Vec<&str> = case
+                .regions
+                .keys()
+                .map(String::as_str)
+                .chain(bodies)
+                .collect();
             Err(InputError::key(
                 &format!("{key}.region"),
                 format!("{name:?} is not a region; use \"all\" or one of {known:?}"),

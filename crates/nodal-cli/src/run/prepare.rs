@@ -222,7 +222,7 @@ fn build_clouds<const D: usize>(
                     return Err(InputError::file(
                         path,
                         format!(
-                            "point {i} at {:?} lies outside [domain]",
+                            "point {i} at {:?} lies outside the domain",
                             points[i].as_slice()
                         ),
                     ));
@@ -310,7 +310,7 @@ pub fn select_regions<const D: usize>(
 
 /// Gives each particle that several bodies hold to the first of them: a particle on the face
 /// two bodies share (a fitted cloud puts nodes there) belongs to one. A particle deeper than
-/// `h/2` inside two bodies is refused: the bodies overlap.
+/// `h/2` inside two bodies is refused: the bodies overlap; so is a body left with no particle.
 fn claim_bodies<const D: usize>(
     shapes: &[(String, Shape<D>)],
     flags: &mut [(String, Vec<u8>)],
@@ -337,20 +337,33 @@ fn claim_bodies<const D: usize>(
             }
         }
     }
+    if let Some(b) = flags.iter().position(|(_, f)| f.iter().all(|&f| f == 0)) {
+        return Err(InputError::key(
+            &format!("bodies[{b}].shape"),
+            format!(
+                "holds no particle at spacing {} (a body thinner than the spacing, or covered by \
+                 the bodies listed before it)",
+                cloud.spacing
+            ),
+        ));
+    }
     Ok(())
 }
 
-/// The flags of every region, before the bodies are made disjoint.
+/// The flags of every region, before the bodies are made disjoint (an empty body is refused
+/// after that, by [`claim_bodies`]).
 fn flag_regions<const D: usize>(
     geometry: &Geometry<D>,
     cloud: &PointCloud<D>,
     case: &CaseFile,
 ) -> Result<Vec<(String, Vec<u8>)>, InputError> {
     let tolerance = 1e-9 * cloud.spacing;
+    let named_regions = geometry.regions.len() - case.bodies.len();
     geometry
         .regions
         .iter()
-        .map(|(name, shape)| {
+        .enumerate()
+        .map(|(k, (name, shape))| {
             let flags: Vec<u8> = cloud
                 .points
                 .iter()
@@ -362,7 +375,7 @@ fn flag_regions<const D: usize>(
                     .as_ref()
                     .and_then(|e| e.concentration_region.as_ref())
                     == Some(name);
-            if !on_boundary && flags.iter().all(|f| *f == 0) {
+            if k < named_regions && !on_boundary && flags.iter().all(|f| *f == 0) {
                 return Err(InputError::key(
                     &format!("regions.{name}"),
                     format!("selects no node (spacing {})", cloud.spacing),

@@ -3,10 +3,10 @@
 //! contact, probes and the time-integration numerics — and [`Problem::start`] /
 //! [`Problem::resume`], which make a [`Run`] of a discretisation.
 //!
-//! Every physical scale is decided here, once: the hourglass modulus is `G = c_hg μ` in both
-//! formulations (`μ` of each particle's material), the contact distance and stiffness are given
-//! relative to the finest spacing `h` and to `E h^{d−2}` (`E` the softest material's), and the
-//! CFL length is the finest spacing of the cloud.
+//! Every physical scale is decided here, once: the hourglass modulus is `G_i = c_hg μ_i` in every
+//! formulation (`μ` of each particle's material), the contact distance and stiffness are given
+//! relative to the finest spacing `h` and to `E h^{d−2}` (`E` of each particle's material, a
+//! pair taking the softer), and the CFL length is the finest spacing of the cloud.
 
 mod conditions;
 mod initial;
@@ -97,7 +97,8 @@ impl FormulationChoice {
 }
 
 /// The contact penalty between bodies, relative to the cloud: distance `d = d_r h`, stiffness
-/// `k = k_r E h^{d−2}` (`h` the finest spacing, `E` Young's modulus).
+/// `k_i = k_r E_i h^{d−2}` of each particle (`h` the finest spacing, `E_i` Young's modulus of
+/// its material; a pair takes the smaller).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ContactScale {
     /// `d_r`.
@@ -157,7 +158,8 @@ pub struct Problem<const D: usize> {
     pub parts: Vec<Part>,
     /// The formulation.
     pub formulation: FormulationChoice,
-    /// The hourglass coefficient `c_hg` (`G = c_hg μ`, both formulations; 0 turns it off).
+    /// The hourglass coefficient `c_hg` (`G_i = c_hg μ_i` of each particle's material, every
+    /// formulation; 0 turns it off).
     pub hourglass: f64,
     /// Body acceleration `g`.
     pub gravity: Point<D>,
@@ -339,11 +341,10 @@ impl<const D: usize> Problem<D> {
             bounds: n.bounds,
         };
         let contact = self.contact.map(|scale| {
-            Contact::new(
-                disc.bodies.of.clone(),
-                scale.distance * spacing,
-                scale.stiffness * materials.softest_young() * spacing.powi(D as i32 - 2),
-            )
+            let stiffness = (0..materials.len())
+                .map(|i| scale.stiffness * materials.at(i).young() * spacing.powi(D as i32 - 2))
+                .collect();
+            Contact::new(disc.bodies.of.clone(), scale.distance * spacing, stiffness)
         });
         Ok(Parts {
             body,

@@ -97,8 +97,9 @@ impl HourglassControl {
         }
     }
 
-    /// `(−G_i Σ_j w_ij r_ij ⊗ ΔX_ij, G_i Σ_j w_ij |r_ij|²)` of particle `i` on the reference `pairs` at positions `x` with
-    /// `F_i = f`: the term added to `V_i σ_i` (before `Fᵀ_i`) and twice its stored energy.
+    /// `(G_i Σ_j w_ij r_ij ⊗ ΔX_ij, G_i Σ_j w_ij |r_ij|²)` of particle `i` on the reference
+    /// `pairs` at positions `x` with `F_i = f`: the term subtracted from `V_i σ_i` (before
+    /// `Fᵀ_i`) and twice its stored energy.
     pub fn stress_term<const D: usize>(
         &self,
         pairs: &Neighbours,

@@ -2,7 +2,7 @@
 //! parts of the cloud by index —, their metrics, and the warning that two named bodies are
 //! bonded.
 
-use nodal_core::neighbours::Bodies;
+use nodal_core::neighbours::{Bodies, Neighbours};
 use nodal_dynamics::problem::parts;
 use nodal_dynamics::{Problem, Run};
 
@@ -15,6 +15,8 @@ pub struct BodyLabels {
     pub of: Vec<u32>,
     /// The name of body `b` (its index when the case names none).
     pub names: Vec<String>,
+    /// The names the case gave (`[[bodies]]`; empty without).
+    named: Vec<String>,
 }
 
 impl BodyLabels {
@@ -25,41 +27,53 @@ impl BodyLabels {
             return Self {
                 of: components.of.clone(),
                 names: (0..components.count).map(|b| b.to_string()).collect(),
+                named: Vec::new(),
             };
         }
         let of = parts::labels(&problem.parts, components.of.len());
-        let mut names: Vec<String> = problem
+        let named: Vec<String> = problem
             .parts
             .iter()
             .map(|p| p.nodes.name.clone().unwrap_or_default())
             .collect();
+        let mut names = named.clone();
         if of.iter().any(|&b| b as usize == names.len()) {
             names.push("other".into());
         }
-        Self { of, names }
+        Self { of, names, named }
     }
 
-    /// Warns for every two named bodies in one connected part of the cloud: their particles
-    /// are within the kernel support `support` of each other, so the operators join them into
-    /// one piece of two materials (bonded, no contact between them).
-    pub fn warn_bonded(&self, components: &Bodies, support: f64, progress: &Progress) {
-        let mut first_of_component: Vec<Option<u32>> = vec![None; components.count];
+    /// Warns once for every two named bodies that a stencil of `neighbours` joins: their
+    /// particles are within the kernel support `support` of each other, so the operators make
+    /// them one piece of two materials (bonded, no contact between them).
+    pub fn warn_bonded(&self, neighbours: &Neighbours, support: f64, progress: &Progress) {
+        if self.named.is_empty() {
+            return;
+        }
         let mut reported = Vec::new();
-        for (&c, &b) in components.of.iter().zip(&self.of) {
-            match first_of_component[c as usize] {
-                None => first_of_component[c as usize] = Some(b),
-                Some(a) if a != b && !reported.contains(&(a, b)) => {
+        for (i, &a) in self.of.iter().enumerate() {
+            for &j in neighbours.neighbours(i) {
+                let b = self.of[j as usize];
+                if a < b && !reported.contains(&(a, b)) {
                     reported.push((a, b));
                     progress.warn(&format!(
-                        "bodies {:?} and {:?} are bonded: their particles are closer than the \
-                         kernel support {support:.3e}, so they move as one piece of two \
-                         materials; leave a gap wider than the support between them for them to \
-                         meet by dynamics.contact instead",
-                        self.names[a as usize], self.names[b as usize]
+                        "{} and {} are bonded: their particles are closer than the kernel \
+                         support {support:.3e}, so they move as one piece of two materials; \
+                         leave a gap wider than the support between them for them to meet by \
+                         dynamics.contact instead",
+                        self.describe(a),
+                        self.describe(b)
                     ));
                 }
-                Some(_) => {}
             }
+        }
+    }
+
+    /// `body "ring"`, or for the particles of no body, what they are.
+    fn describe(&self, b: u32) -> String {
+        match self.named.get(b as usize) {
+            Some(name) => format!("body {name:?}"),
+            None => "the particles of no body".into(),
         }
     }
 

@@ -211,7 +211,7 @@ where
         (run, None)
     };
     let labels = BodyLabels::new(&problem, &disc.bodies);
-    labels.warn_bonded(&disc.bodies, kernel.support(), progress);
+    labels.warn_bonded(&disc.neighbours, kernel.support(), progress);
     let steps = announce_steps(&run, dynamics.end_time, input.max_steps, progress)?;
     let section = resolution::thinnest_free_section(&input.on, dynamics, progress);
     Ok(SetUp {
