@@ -239,3 +239,56 @@ fn a_pulse_crosses_a_bonded_interface_as_the_wave_equation_says() {
         "swapped: transmitted {transmitted}"
     );
 }
+
+/// The shipped bar on the wall: the 1D impact solution says it leaves the wall at its impact
+/// speed with its energy; measured −1.1 % (the rest of the energy is vibration, the energy
+/// balance closes to 1e-4), the wall never crossed (the deepest overlap 0.0125 h).
+#[test]
+#[ignore = "release: about 4 s (the bar on the wall)"]
+fn an_elastic_bar_bounces_off_a_rigid_wall_at_its_impact_speed() {
+    let s = run_summary("cases/bar_on_wall.toml", &[]);
+    let m = &s["metrics"];
+    let metric = |k: &str| m[k].as_f64().unwrap_or_else(|| panic!("{k} in {m}"));
+    let rebound = metric("body_0_velocity_x");
+    assert!(
+        (rebound - 1.0).abs() < 0.02,
+        "rebound {rebound} m/s against 1"
+    );
+    let kept = (metric("energy_kinetic") + metric("energy_stored")) / metric("energy_initial");
+    assert!(kept > 0.99, "kept {kept} of the energy");
+    assert!(metric("energy_drift_rel") < 1e-3, "{m}");
+    assert!(metric("wall_penetration_max") < 0.1, "{m}");
+    // Off the wall at the end: it exerts no force.
+    assert_eq!(metric("wall_0_force_x"), 0.0, "{m}");
+}
+
+#[test]
+fn bad_walls_are_refused_naming_the_key() {
+    let base = two_boxes("0.014", 1e-5);
+    let wall = |point: &str, normal: &str| {
+        format!("{base}\n[[walls]]\npoint = {point}\nnormal = {normal}\n")
+    };
+    let refusals: [(String, &[&str]); 3] = [
+        (
+            wall("[0.0, 0.0]", "[0.0, 0.0]"),
+            &["walls[0].normal", "is zero"],
+        ),
+        (
+            wall("[0.0, 0.0, 0.0]", "[1.0, 0.0]"),
+            &["walls[0].point", "2 finite numbers"],
+        ),
+        (
+            wall("[0.0, 0.0]", "[1.0, 0.0]")
+                .replace("problem = \"dynamics\"", "problem = \"operators\""),
+            &["walls", "only problem \"dynamics\""],
+        ),
+    ];
+    for (text, words) in refusals {
+        let o = check_text(&text);
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{words:?}: {e}");
+        for w in words {
+            assert!(e.contains(w), "{w:?} not in: {e}");
+        }
+    }
+}

@@ -1,18 +1,21 @@
 //! [`Contact`]: a penalty between particles of different bodies, so that bodies bounce instead
-//! of passing through or merging.
+//! of passing through or merging, and between the particles and rigid [`Wall`]s.
 //!
 //! Particles `i`, `j` of different bodies closer than the contact distance `d` store the energy
 //! `½ k_ij (d − r_ij)²`, `r_ij = |x_i − x_j|`, and repel with
 //! `f_i = k_ij (d − r_ij) (x_i − x_j)/r_ij` (a conservative force: its energy joins the stored
 //! energy of the balance). The pair stiffness is the softer particle's, `k_ij = min(k_i, k_j)`:
 //! a penalty of the stiffer body would be stiffer than the soft one and set the time step. The pairs are
-//! found on the current positions at every evaluation with a cell list of radius `d`; each
-//! particle sums its own pairs (a gather: parallel results equal serial ones).
+//! found on the current positions at every evaluation with a cell list of radius `d`. A wall
+//! pushes a particle closer than `d/2` to it ([`walls`](crate::walls)). Each particle sums its
+//! own pairs and walls (a gather: parallel results equal serial ones).
 
 use rayon::prelude::*;
 
 use nodal_core::neighbours::CellList;
 use nodal_core::Point;
+
+use crate::walls::{penalty, Wall};
 
 /// The contact penalty between bodies.
 #[derive(Clone, Debug)]
@@ -23,10 +26,17 @@ pub struct Contact<const D: usize> {
     pub distance: f64,
     /// Penalty stiffness `k_i` of each particle (force per length); a pair takes the smaller.
     pub stiffness: Vec<f64>,
+    /// Whether particles of different bodies repel (else only the walls act).
+    pub between_bodies: bool,
+    /// The rigid walls.
+    pub walls: Vec<Wall<D>>,
     /// `f_i` of the last evaluation.
     pub force: Vec<Point<D>>,
-    /// Contact energy per particle (half of each pair's) of the last evaluation.
+    /// Contact energy per particle (half of each pair's, all of each wall's) of the last
+    /// evaluation.
     pub energy: Vec<f64>,
+    /// The largest overlap of each particle with a wall of the last evaluation (0 off walls).
+    pub wall_overlap: Vec<f64>,
 }
 
 impl<const D: usize> Contact<D> {
@@ -42,28 +52,70 @@ impl<const D: usize> Contact<D> {
             bodies,
             distance,
             stiffness,
+            between_bodies: true,
+            walls: Vec::new(),
             force: vec![Point::<D>::zeros(); n],
             energy: vec![0.0; n],
+            wall_overlap: vec![0.0; n],
         }
+    }
+
+    /// The same contact with the rigid `walls` too.
+    pub fn with_walls(mut self, walls: Vec<Wall<D>>) -> Self {
+        self.walls = walls;
+        self
+    }
+
+    /// The same contact with the walls only, the bodies not repelling each other.
+    pub fn walls_only(mut self) -> Self {
+        self.between_bodies = false;
+        self
+    }
+
+    /// The force each wall exerts on the particles at positions `x`, summed in particle order.
+    pub fn wall_forces(&self, x: &[Point<D>]) -> Vec<Point<D>> {
+        let d = 0.5 * self.distance;
+        self.walls
+            .iter()
+            .map(|wall| {
+                x.iter()
+                    .zip(&self.stiffness)
+                    .filter_map(|(xi, &k)| penalty(wall, xi, k, d).map(|(_, f, _)| f))
+                    .sum()
+            })
+            .collect()
     }
 
     /// Evaluates the penalty at positions `x` (non-finite positions are skipped; the caller's
     /// checks report them).
     pub fn evaluate(&mut self, x: &[Point<D>]) {
         let (d, k) = (self.distance, &self.stiffness);
-        let bodies = &self.bodies;
-        let Ok(list) = CellList::new(x, d) else {
-            self.force.iter_mut().for_each(|f| *f = Point::<D>::zeros());
-            self.energy.iter_mut().for_each(|e| *e = 0.0);
-            return;
+        let (bodies, walls) = (&self.bodies, &self.walls);
+        let list = if self.between_bodies {
+            CellList::new(x, d).ok()
+        } else {
+            None
         };
         self.force
             .par_iter_mut()
             .zip(self.energy.par_iter_mut())
+            .zip(self.wall_overlap.par_iter_mut())
             .enumerate()
-            .for_each(|(i, (f, e))| {
+            .for_each(|(i, ((f, e), o))| {
                 let mut force = Point::<D>::zeros();
                 let mut energy = 0.0;
+                *o = 0.0;
+                for wall in walls {
+                    if let Some((overlap, push, stored)) = penalty(wall, &x[i], k[i], 0.5 * d) {
+                        force += push;
+                        energy += stored;
+                        *o = o.max(overlap);
+                    }
+                }
+                let Some(list) = &list else {
+                    (*f, *e) = (force, energy);
+                    return;
+                };
                 list.for_each_within(&x[i], |j| {
                     let j = j as usize;
                     if bodies[j] != bodies[i] {

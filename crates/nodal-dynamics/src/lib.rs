@@ -38,6 +38,7 @@ pub mod simulation;
 pub mod stability;
 pub mod stress;
 pub mod viscosity;
+pub mod walls;
 
 pub use error::DynamicsError;
 pub use loads::{Loads, PrescribedVelocity, TimeFunction};
@@ -55,3 +56,4 @@ pub use simulation::{Energies, Saved, Settings, Simulation, State};
 pub use updated::{UpdatedLagrangian, UpdatedOptions};
 pub use updated_reference::{UpdatedReference, UpdatedReferenceOptions};
 pub use viscosity::{ArtificialViscosity, ViscosityCoefficients};
+pub use walls::Wall;

@@ -339,6 +339,12 @@ impl<const D: usize> Simulation<D> {
         self.formulation.deformation()
     }
 
+    /// The largest overlap of a particle with a wall now (its centre closer to the wall than
+    /// the contact distance by this much; 0 without walls).
+    pub fn wall_overlap(&self) -> f64 {
+        self.sums.wall_overlap
+    }
+
     /// The smallest distance between two interacting particles now.
     pub fn min_pair_distance(&self) -> f64 {
         self.formulation.min_pair_distance(&self.state.positions)
@@ -417,6 +423,7 @@ impl<const D: usize> Simulation<D> {
                 sums.stored += energies[i];
                 if let Some(contact) = contact {
                     sums.stored += contact.energy[i];
+                    sums.wall_overlap = sums.wall_overlap.max(contact.wall_overlap[i]);
                 }
                 sums.power += (self.external[i] + self.reaction(i)).dot(v);
                 if let Some(f) = nonconservative {
@@ -531,6 +538,8 @@ struct NodeSums {
     power: f64,
     /// `max_i |v_i|` (squared until the final combination).
     speed: f64,
+    /// The largest overlap of a particle with a wall.
+    wall_overlap: f64,
     bad_position: Option<usize>,
     bad_energy: Option<usize>,
     bad_velocity: Option<usize>,
@@ -546,6 +555,7 @@ impl NodeSums {
             stored: self.stored + later.stored,
             power: self.power + later.power,
             speed: self.speed.max(later.speed),
+            wall_overlap: self.wall_overlap.max(later.wall_overlap),
             bad_position: self.bad_position.or(later.bad_position),
             bad_energy: self.bad_energy.or(later.bad_energy),
             bad_velocity: self.bad_velocity.or(later.bad_velocity),

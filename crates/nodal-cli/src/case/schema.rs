@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 
 pub use super::schema_dynamics::{
     ArtificialStressSpec, BoundsSpec, ContactSpec, DynamicsSection, FormulationName,
-    InitialVelocitySpec, MaterialName, ModeName, ProbeQuantity, ProbeSpec,
+    InitialVelocitySpec, MaterialName, ModeName, ProbeQuantity, ProbeSpec, WallSpec,
 };
 pub use super::schema_solve::{
     ConditionKind, ConditionSpec, DiffusionSection, DirichletName, ElasticityModel,
@@ -60,6 +60,9 @@ pub struct CaseFile {
     /// `[dynamics]` (problem `"dynamics"`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub dynamics: Option<DynamicsSection>,
+    /// `[[walls]]` (problem `"dynamics"`): rigid planes.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub walls: Vec<WallSpec>,
     /// `[[probes]]` (problem `"dynamics"`).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub probes: Vec<ProbeSpec>,

@@ -77,6 +77,16 @@ pub struct DynamicsSection {
     pub contact: Option<ContactSpec>,
 }
 
+/// One `[[walls]]` entry: a rigid, frictionless plane of problem `"dynamics"`.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields, expecting = "a table")]
+pub struct WallSpec {
+    /// A point of the plane.
+    pub point: Vec<f64>,
+    /// Its normal, toward the particles.
+    pub normal: Vec<f64>,
+}
+
 /// `dynamics.artificial_stress`.
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields, expecting = "a table")]

@@ -88,6 +88,12 @@ impl ProblemSettings {
         gradient: GradientKind,
     ) -> Result<Self, InputError> {
         let problem = case.case.problem;
+        if problem != Problem::Dynamics && !case.walls.is_empty() {
+            return Err(InputError::key(
+                "walls",
+                "only problem \"dynamics\" has walls",
+            ));
+        }
         check_bodies(case)?;
         if problem != Problem::Dynamics && !case.probes.is_empty() {
             return Err(InputError::key(

@@ -89,6 +89,9 @@ impl CheckpointEvery {
 /// `dynamics.bounds`: the least and the largest coordinate on every axis.
 pub type Bounds = (Vec<f64>, Vec<f64>);
 
+/// A wall: a point of the plane and its unit normal.
+pub type Plane = (Vec<f64>, Vec<f64>);
+
 /// Validated keys of problem `"dynamics"`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DynamicsSettings {
@@ -126,6 +129,8 @@ pub struct DynamicsSettings {
     pub initial_velocity: InitialVelocity,
     /// `[[bodies]]`.
     pub bodies: Vec<BodySettings>,
+    /// `[[walls]]`.
+    pub walls: Vec<Plane>,
     /// `[[boundary_conditions]]`, in priority order.
     pub conditions: Vec<DynamicCondition>,
     /// `[[probes]]`.
@@ -235,6 +240,7 @@ impl DynamicsSettings {
                 None => InitialVelocity::Rest,
             },
             bodies,
+            walls: walls(case, dimension)?,
             conditions: conditions(case, dimension)?,
             probes: probes(case, dimension)?,
         })
@@ -331,6 +337,24 @@ fn bounds(s: &DynamicsSection, dimension: usize) -> Result<Option<Bounds>, Input
             Ok((min, max))
         })
         .transpose()
+}
+
+/// `[[walls]]`: a point and a non-zero normal of `dimension` finite numbers each.
+fn walls(case: &CaseFile, dimension: usize) -> Result<Vec<Plane>, InputError> {
+    case.walls
+        .iter()
+        .enumerate()
+        .map(|(k, w)| {
+            let point = vector(&format!("walls[{k}].point"), &w.point, dimension)?;
+            let key = format!("walls[{k}].normal");
+            let normal = vector(&key, &w.normal, dimension)?;
+            let length = normal.iter().map(|c| c * c).sum::<f64>().sqrt();
+            if length == 0.0 {
+                return Err(InputError::key(&key, "is zero: a wall needs a direction"));
+            }
+            Ok((point, normal.iter().map(|c| c / length).collect()))
+        })
+        .collect()
 }
 
 fn conditions(case: &CaseFile, dimension: usize) -> Result<Vec<DynamicCondition>, InputError> {

@@ -34,6 +34,7 @@ use crate::simulation::{Saved, Settings, Simulation};
 use crate::updated::{UpdatedLagrangian, UpdatedOptions};
 use crate::updated_reference::{UpdatedReference, UpdatedReferenceOptions};
 use crate::viscosity::{ArtificialViscosity, ViscosityCoefficients};
+use crate::walls::Wall;
 
 /// How the motion makes internal forces.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -107,6 +108,15 @@ pub struct ContactScale {
     pub stiffness: f64,
 }
 
+impl ContactScale {
+    /// `d_r = 1`, `k_r = 1`: the scale of the walls of a problem without contact between
+    /// bodies.
+    pub const DEFAULT: Self = Self {
+        distance: 1.0,
+        stiffness: 1.0,
+    };
+}
+
 /// A probe to place: the particle nearest `position` in the reference configuration.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ProbeSpec<const D: usize> {
@@ -169,6 +179,8 @@ pub struct Problem<const D: usize> {
     pub initial_velocity: InitialVelocity,
     /// Contact between the bodies of the cloud (its connected parts), if any.
     pub contact: Option<ContactScale>,
+    /// Rigid walls (with the penalty of `contact`, or its default scale without it).
+    pub walls: Vec<Wall<D>>,
     /// Monaghan–Gingold artificial viscosity `(α, β)`, if any.
     pub artificial_viscosity: Option<ViscosityCoefficients>,
     /// Probes.
@@ -192,6 +204,7 @@ impl<const D: usize> Problem<D> {
             conditions: Vec::new(),
             initial_velocity: InitialVelocity::Rest,
             contact: None,
+            walls: Vec::new(),
             artificial_viscosity: None,
             probes: Vec::new(),
             numerics: Numerics::default(),
@@ -340,11 +353,19 @@ impl<const D: usize> Problem<D> {
             energy_limit: n.energy_limit,
             bounds: n.bounds,
         };
-        let contact = self.contact.map(|scale| {
+        let with_walls = !self.walls.is_empty();
+        let contact = (self.contact.is_some() || with_walls).then(|| {
+            let scale = self.contact.unwrap_or(ContactScale::DEFAULT);
             let stiffness = (0..materials.len())
                 .map(|i| scale.stiffness * materials.at(i).young() * spacing.powi(D as i32 - 2))
                 .collect();
-            Contact::new(disc.bodies.of.clone(), scale.distance * spacing, stiffness)
+            let contact = Contact::new(disc.bodies.of.clone(), scale.distance * spacing, stiffness)
+                .with_walls(self.walls.clone());
+            if self.contact.is_some() {
+                contact
+            } else {
+                contact.walls_only()
+            }
         });
         Ok(Parts {
             body,

@@ -28,6 +28,9 @@ pub struct History {
     /// at the table rows so far (`None` for a formulation whose `F` is measured on the cloud).
     #[cfg_attr(feature = "serde", serde(default))]
     pub geometry_mismatch: Option<f64>,
+    /// The largest overlap of a particle with a wall over every step so far.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub wall_overlap: f64,
 }
 
 impl History {
@@ -71,6 +74,7 @@ impl History {
             .scale
             .max(simulation.initial_energy.abs())
             .max(e.kinetic + e.stored + e.dissipated);
+        self.wall_overlap = self.wall_overlap.max(simulation.wall_overlap());
         let width = 1 + probe_columns(D) * probes.len();
         let mut probe_row = row.then(|| Vec::with_capacity(width));
         if let Some(r) = &mut probe_row {

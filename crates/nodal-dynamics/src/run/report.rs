@@ -72,6 +72,11 @@ pub struct Report<const D: usize> {
     pub probes: Vec<ProbeFigures>,
     /// The total reaction of each reaction set, by name.
     pub reactions: Vec<(String, Point<D>)>,
+    /// The force of each wall on the particles now (empty without walls).
+    pub wall_forces: Vec<Point<D>>,
+    /// The largest overlap of a particle with a wall over the run, over `h`: how far a body's
+    /// surface (half a contact distance outside its particles) went past a wall.
+    pub wall_penetration_max: f64,
 }
 
 impl<const D: usize> Report<D> {
@@ -103,6 +108,11 @@ impl<const D: usize> Run<D> {
             wave_speed: simulation.wave_speed(),
             min_spacing_ratio: simulation.min_pair_distance() / self.spacing,
             geometry_mismatch_max: self.history.geometry_mismatch,
+            wall_forces: simulation
+                .contact
+                .as_ref()
+                .map_or_else(Vec::new, |c| c.wall_forces(&simulation.state.positions)),
+            wall_penetration_max: self.history.wall_overlap / self.spacing,
             reference_updates: simulation.formulation.reference_updates(),
             probes: self
                 .probes

@@ -77,19 +77,20 @@ impl BodyLabels {
         }
     }
 
-    /// `bodies`, and with several: per body `body_<name>_mass`, `_velocity_<axis>`,
-    /// `_centre_<axis>` (mass-weighted), `_kinetic` and `_stored`; and `body_gap_ratio`, the
-    /// smallest distance between particles of different connected parts over `h` (capped at
-    /// 10).
+    /// `bodies`, and with several or with `walls`: per body `body_<name>_mass`,
+    /// `_velocity_<axis>`, `_centre_<axis>` (mass-weighted), `_kinetic` and `_stored`; and
+    /// `body_gap_ratio`, the smallest distance between particles of different connected parts
+    /// over `h` (capped at 10).
     pub fn metrics<const D: usize>(
         &self,
         metrics: &mut Metrics,
         run: &Run<D>,
         components: &Bodies,
+        walls: bool,
     ) {
         let count = self.names.len();
         metrics.insert("bodies".into(), count as f64);
-        if count < 2 {
+        if count < 2 && !walls {
             return;
         }
         for (name, motion) in self.names.iter().zip(run.body_motion(&self.of, count)) {

@@ -132,7 +132,7 @@ where
     if let Some(across) = section {
         metrics.insert("thinnest_section_particles".into(), across);
     }
-    labels.metrics(&mut metrics, &run, &disc.bodies);
+    labels.metrics(&mut metrics, &run, &disc.bodies, !dynamics.walls.is_empty());
     metrics.insert("nodes".into(), input.on.cloud.len() as f64);
     metrics.insert(
         "neighbours_mean".into(),
@@ -371,6 +371,14 @@ fn metrics<const D: usize>(report: &Report<D>) -> Metrics {
     }
     if let Some(updates) = report.reference_updates {
         metrics.insert("reference_updates".into(), updates as f64);
+    }
+    for (k, force) in report.wall_forces.iter().enumerate() {
+        for (axis, f) in axes.iter().zip(force.iter()) {
+            metrics.insert(format!("wall_{k}_force_{axis}"), *f);
+        }
+    }
+    if !report.wall_forces.is_empty() {
+        metrics.insert("wall_penetration_max".into(), report.wall_penetration_max);
     }
     for (name, total) in &report.reactions {
         for (axis, r) in axes.iter().zip(total.iter()) {

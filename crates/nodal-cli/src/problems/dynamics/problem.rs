@@ -6,7 +6,7 @@ use std::path::Path;
 use nodal_core::Point;
 use nodal_dynamics::{
     Action, Condition, ContactScale, NodeSet, Numerics, Part, ProbeSpec, Problem, Quantity,
-    Schedule, SetupError, Tensor,
+    Schedule, SetupError, Tensor, Wall,
 };
 use nodal_elliptic::voigt_pairs;
 
@@ -115,6 +115,11 @@ pub fn problem<const D: usize>(
             distance,
             stiffness,
         }),
+        walls: dynamics
+            .walls
+            .iter()
+            .map(|(p, n)| Wall::new(point(p), point(n)))
+            .collect(),
         artificial_viscosity: dynamics.artificial_viscosity,
         probes,
         numerics: Numerics {
