@@ -158,13 +158,18 @@ fn bad_bodies_are_refused_naming_the_key() {
         ),
     ];
     for (text, words) in refusals {
-        let o = check_text(&text);
-        let e = stderr(&o);
-        assert_eq!(o.status.code(), Some(2), "{words:?}: {e}");
-        assert!(!e.contains("panicked"), "{e}");
-        for w in words {
-            assert!(e.contains(w), "{w:?} not in: {e}");
-        }
+        assert_refused(&text, words);
+    }
+}
+
+/// `nodal check` of `text` exits with status 2, without a panic, saying every one of `words`.
+fn assert_refused(text: &str, words: &[&str]) {
+    let o = check_text(text);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{words:?}: {e}");
+    assert!(!e.contains("panicked"), "{e}");
+    for w in words {
+        assert!(e.contains(w), "{w:?} not in: {e}");
     }
 }
 
@@ -204,7 +209,8 @@ fn a_soft_ring_bounces_off_a_stiff_block() {
 /// The shipped bonded bar, and the same with the materials swapped: the transmitted (and, from
 /// soft to stiff, the reflected) particle velocity against the impedance ratios of the
 /// one-dimensional wave equation, `2Z₁/(Z₁ + Z₂)` and `(Z₁ − Z₂)/(Z₁ + Z₂)` with `Z₂/Z₁ = 2`
-/// and `1/2`. Measured at h = 0.625 mm: −0.3 % and +1.4 %; swapped, 0.0 %.
+/// and `1/2`, to 1 % (transmitted) and 2 % (reflected). Measured at h = 0.625 mm: −0.3 % and
+/// +1.4 %; swapped, 0.0 %.
 #[test]
 #[ignore = "release: about 8 s (two runs of the bonded bar)"]
 fn a_pulse_crosses_a_bonded_interface_as_the_wave_equation_says() {
@@ -215,11 +221,11 @@ fn a_pulse_crosses_a_bonded_interface_as_the_wave_equation_says() {
     let transmitted = metric(m, "probe_transmitted_max") / v0;
     let reflected = metric(m, "probe_incident_min") / v0;
     assert!(
-        (transmitted / (2.0 / 3.0) - 1.0).abs() < 0.02,
+        (transmitted / (2.0 / 3.0) - 1.0).abs() < 0.01,
         "transmitted {transmitted}"
     );
     assert!(
-        (reflected / (-1.0 / 3.0) - 1.0).abs() < 0.03,
+        (reflected / (-1.0 / 3.0) - 1.0).abs() < 0.02,
         "reflected {reflected}"
     );
     assert!(metric(m, "energy_drift_rel") < 1e-3, "{m}");
@@ -235,7 +241,7 @@ fn a_pulse_crosses_a_bonded_interface_as_the_wave_equation_says() {
     let m = &swapped["metrics"];
     let transmitted = metric(m, "probe_transmitted_max") / v0;
     assert!(
-        (transmitted / (4.0 / 3.0) - 1.0).abs() < 0.02,
+        (transmitted / (4.0 / 3.0) - 1.0).abs() < 0.01,
         "swapped: transmitted {transmitted}"
     );
 }
@@ -254,8 +260,8 @@ fn an_elastic_bar_bounces_off_a_rigid_wall_at_its_impact_speed() {
         (rebound - 1.0).abs() < 0.02,
         "rebound {rebound} m/s against 1"
     );
-    let kept = (metric("energy_kinetic") + metric("energy_stored")) / metric("energy_initial");
-    assert!(kept > 0.99, "kept {kept} of the energy");
+    // The energy it keeps (kinetic and stored, against the initial): the balance to 1e-3 says
+    // more than the 99 % asked.
     assert!(metric("energy_drift_rel") < 1e-3, "{m}");
     assert!(metric("wall_penetration_max") < 0.1, "{m}");
     // Off the wall at the end: it exerts no force.
@@ -284,11 +290,6 @@ fn bad_walls_are_refused_naming_the_key() {
         ),
     ];
     for (text, words) in refusals {
-        let o = check_text(&text);
-        let e = stderr(&o);
-        assert_eq!(o.status.code(), Some(2), "{words:?}: {e}");
-        for w in words {
-            assert!(e.contains(w), "{w:?} not in: {e}");
-        }
+        assert_refused(&text, words);
     }
 }

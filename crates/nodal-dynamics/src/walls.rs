@@ -8,34 +8,32 @@
 //! `k_i δ_iw n_w`. The force derives from that energy, which joins the stored energy of the
 //! balance (a fixed wall does no work).
 
+use nodal_core::geometry::{GeometryError, HalfSpace, Sdf};
 use nodal_core::Point;
 
-/// A rigid plane through `point` with the unit `normal` toward the particles' side.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// A rigid plane: the solid half-space `{(x − p)·n < 0}` behind it, `n` toward the particles.
+#[derive(Clone, Debug, PartialEq)]
 pub struct Wall<const D: usize> {
-    /// A point of the plane, `p`.
-    pub point: Point<D>,
-    /// The unit normal `n`, toward the particles.
-    pub normal: Point<D>,
+    solid: HalfSpace<D>,
 }
 
 impl<const D: usize> Wall<D> {
-    /// The plane through `point` with normal along `normal` (normalised).
+    /// The plane through `point` with normal along `normal`, toward the particles.
     ///
-    /// # Panics
-    /// If `normal` is zero or not finite.
-    pub fn new(point: Point<D>, normal: Point<D>) -> Self {
-        let length = normal.norm();
-        assert!(length > 0.0 && length.is_finite(), "a non-zero normal");
-        Self {
-            point,
-            normal: normal / length,
-        }
+    /// # Errors
+    /// Those of [`HalfSpace::new`]: a non-finite point, a zero or non-finite normal.
+    pub fn new(point: Point<D>, normal: Point<D>) -> Result<Self, GeometryError> {
+        HalfSpace::new(point, normal).map(|solid| Self { solid })
     }
 
-    /// `(x − p)·n`, the signed distance of `x` from the plane.
+    /// The unit normal `n`, toward the particles.
+    pub fn normal(&self) -> Point<D> {
+        self.solid.normal()
+    }
+
+    /// `(x − p)·n`, the signed distance of `x` from the plane (positive on the particles' side).
     pub fn distance(&self, x: &Point<D>) -> f64 {
-        (x - self.point).dot(&self.normal)
+        self.solid.distance(x)
     }
 }
 
@@ -51,7 +49,7 @@ pub fn penalty<const D: usize>(
     (overlap > 0.0).then(|| {
         (
             overlap,
-            wall.normal * (k * overlap),
+            wall.normal() * (k * overlap),
             0.5 * k * overlap * overlap,
         )
     })
@@ -63,7 +61,7 @@ mod tests {
 
     #[test]
     fn a_particle_past_the_contact_distance_is_pushed_back_by_minus_the_energy_gradient() {
-        let floor = Wall::new(Point::<2>::new(0.0, 0.0), Point::<2>::new(0.0, 2.0));
+        let floor = Wall::new(Point::<2>::new(0.0, 0.0), Point::<2>::new(0.0, 2.0)).unwrap();
         let x = Point::<2>::new(0.3, 0.04);
         // Overlap 0.01 within the distance 0.05; none farther.
         let (overlap, force, energy) = penalty(&floor, &x, 100.0, 0.05).unwrap();

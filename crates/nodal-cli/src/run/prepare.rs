@@ -1,6 +1,7 @@
 //! The first stage of every run: the geometry, the clouds of every run (node counts checked
 //! before allocating), the regions' nodes and the kernels.
 
+use std::sync::Arc;
 use std::time::Instant;
 
 use nodal_core::cloud::{estimate_node_count, generate, PointCloud};
@@ -123,24 +124,30 @@ pub struct Geometry<const D: usize> {
 /// The domain (`[domain]`, or the union of the `[[bodies]]` shapes) and the regions (those
 /// of `[regions]`, then one per body, of its name).
 fn build_geometry<const D: usize>(case: &CaseFile) -> Result<Geometry<D>, InputError> {
-    // Built twice, once for the union and once for the regions: a shape is not shared.
-    let body_shapes = || {
-        case.bodies
-            .iter()
-            .enumerate()
-            .map(|(k, b)| build_shape::<D>(&b.shape, &format!("bodies[{k}].shape")))
-            .collect::<Result<Vec<_>, InputError>>()
-    };
+    // Each body's shape, built once, is both its region and a part of the union.
+    let body_shapes = case
+        .bodies
+        .iter()
+        .enumerate()
+        .map(|(k, b)| {
+            Ok(Arc::from(build_shape::<D>(
+                &b.shape,
+                &format!("bodies[{k}].shape"),
+            )?))
+        })
+        .collect::<Result<Vec<Arc<dyn Sdf<D>>>, InputError>>()?;
+    let shared = |shape: &Arc<dyn Sdf<D>>| Box::new(Arc::clone(shape)) as Shape<D>;
     let domain = match &case.domain {
         Some(d) => Some(build_shape::<D>(d, "domain")?),
-        None if !case.bodies.is_empty() => {
-            let union = Union::new(body_shapes()?).map_err(|e| InputError::key("bodies", e))?;
+        None if !body_shapes.is_empty() => {
+            let parts = body_shapes.iter().map(shared).collect();
+            let union = Union::new(parts).map_err(|e| InputError::key("bodies", e))?;
             Some(Box::new(union) as Shape<D>)
         }
         None => None,
     };
     let names = case.bodies.iter().map(|b| b.name.clone());
-    let bodies: Vec<_> = names.zip(body_shapes()?).collect();
+    let bodies: Vec<_> = names.zip(body_shapes.iter().map(shared)).collect();
     let regions = case
         .regions
         .iter()
@@ -318,17 +325,19 @@ fn claim_bodies<const D: usize>(
 ) -> Result<(), InputError> {
     let depth = 0.5 * cloud.spacing;
     for (i, x) in cloud.points.iter().enumerate() {
-        let holding: Vec<usize> = (0..flags.len()).filter(|&b| flags[b].1[i] != 0).collect();
-        if let [first, others @ ..] = holding.as_slice() {
-            for &b in others {
-                if shapes[*first].1.distance(x) < -depth && shapes[b].1.distance(x) < -depth {
+        let Some(first) = (0..flags.len()).find(|&b| flags[b].1[i] != 0) else {
+            continue;
+        };
+        for b in first + 1..flags.len() {
+            if flags[b].1[i] != 0 {
+                if shapes[first].1.distance(x) < -depth && shapes[b].1.distance(x) < -depth {
                     return Err(InputError::key(
                         &format!("bodies[{b}].shape"),
                         format!(
                             "overlaps body {:?} (bodies[{first}]): the particle at {:?} lies \
                              inside both; bodies must not overlap (bodies that touch are \
                              bonded, bodies a gap apart meet by dynamics.contact)",
-                            shapes[*first].0,
+                            shapes[first].0,
                             x.as_slice()
                         ),
                     ));

@@ -77,6 +77,34 @@ pub trait Sdf<const D: usize>: Send + Sync + std::fmt::Debug {
 /// A boxed shape, what CSG nodes hold.
 pub type Shape<const D: usize> = Box<dyn Sdf<D>>;
 
+/// A shared shape is the shape it shares: one shape (a surface mesh and its tree, say) can
+/// stand in several places, such as a CSG union and a region, built once.
+impl<const D: usize, T: Sdf<D> + ?Sized> Sdf<D> for std::sync::Arc<T> {
+    fn distance(&self, x: &Point<D>) -> f64 {
+        (**self).distance(x)
+    }
+
+    fn gradient(&self, x: &Point<D>) -> Point<D> {
+        (**self).gradient(x)
+    }
+
+    fn bounding_box(&self) -> Aabb<D> {
+        (**self).bounding_box()
+    }
+
+    fn feature_points(&self) -> Vec<Point<D>> {
+        (**self).feature_points()
+    }
+
+    fn boundary_quadrature(
+        &self,
+        length: f64,
+        order: usize,
+    ) -> Option<Vec<BoundaryQuadraturePoint<D>>> {
+        (**self).boundary_quadrature(length, order)
+    }
+}
+
 /// x is inside Ω iff φ(x) < 0.
 pub fn inside<const D: usize>(sdf: &dyn Sdf<D>, x: &Point<D>) -> bool {
     sdf.distance(x) < 0.0

@@ -15,8 +15,8 @@ pub struct BodyLabels {
     pub of: Vec<u32>,
     /// The name of body `b` (its index when the case names none).
     pub names: Vec<String>,
-    /// The names the case gave (`[[bodies]]`; empty without).
-    named: Vec<String>,
+    /// How many of `names` the case gave (`[[bodies]]`; 0 without).
+    named: usize,
 }
 
 impl BodyLabels {
@@ -27,17 +27,17 @@ impl BodyLabels {
             return Self {
                 of: components.of.clone(),
                 names: (0..components.count).map(|b| b.to_string()).collect(),
-                named: Vec::new(),
+                named: 0,
             };
         }
         let of = parts::labels(&problem.parts, components.of.len());
-        let named: Vec<String> = problem
+        let mut names: Vec<String> = problem
             .parts
             .iter()
             .map(|p| p.nodes.name.clone().unwrap_or_default())
             .collect();
-        let mut names = named.clone();
-        if of.iter().any(|&b| b as usize == names.len()) {
+        let named = names.len();
+        if of.iter().any(|&b| b as usize == named) {
             names.push("other".into());
         }
         Self { of, names, named }
@@ -47,7 +47,7 @@ impl BodyLabels {
     /// particles are within the kernel support `support` of each other, so the operators make
     /// them one piece of two materials (bonded, no contact between them).
     pub fn warn_bonded(&self, neighbours: &Neighbours, support: f64, progress: &Progress) {
-        if self.named.is_empty() {
+        if self.named == 0 {
             return;
         }
         let mut reported = Vec::new();
@@ -71,9 +71,10 @@ impl BodyLabels {
 
     /// `body "ring"`, or for the particles of no body, what they are.
     fn describe(&self, b: u32) -> String {
-        match self.named.get(b as usize) {
-            Some(name) => format!("body {name:?}"),
-            None => "the particles of no body".into(),
+        if (b as usize) < self.named {
+            format!("body {:?}", self.names[b as usize])
+        } else {
+            "the particles of no body".into()
         }
     }
 

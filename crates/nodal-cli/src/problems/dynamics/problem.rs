@@ -118,7 +118,7 @@ pub fn problem<const D: usize>(
         walls: dynamics
             .walls
             .iter()
-            .map(|(p, n)| Wall::new(point(p), point(n)))
+            .map(|(p, n)| Wall::new(point(p), point(n)).expect("checked by the settings"))
             .collect(),
         artificial_viscosity: dynamics.artificial_viscosity,
         probes,
