@@ -17,6 +17,7 @@ pub mod forces;
 pub mod formulation;
 pub mod material;
 pub mod materials;
+pub mod plasticity;
 pub mod tensor;
 pub mod updated;
 pub mod updated_reference;
