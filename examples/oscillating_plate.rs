@@ -27,8 +27,11 @@ impl Observer<2> for Frames {
 
     fn frame(&mut self, run: &Run<2>, frame: usize) -> std::io::Result<()> {
         let simulation = &run.simulation;
-        let stresses =
-            cauchy_stresses(simulation.formulation.materials(), simulation.deformation());
+        let stresses = cauchy_stresses(
+            simulation.formulation.materials(),
+            simulation.deformation(),
+            simulation.plastic_states(),
+        );
         let file = format!("plate_{frame:04}.vtp");
         write_frame(
             &self.directory.join(&file),

@@ -234,7 +234,8 @@ fn the_summary_of_a_dynamics_run_is_complete() {
         "{header}"
     );
     let energy = std::fs::read_to_string(dir.join("energy.csv")).unwrap();
-    assert!(energy.starts_with("step,time,kinetic,stored,external_work,dissipated,total\n"));
+    assert!(energy
+        .starts_with("step,time,kinetic,stored,external_work,dissipated,plastic_work,total\n"));
 }
 
 #[test]
@@ -305,6 +306,23 @@ fn an_interrupted_run_with_artificial_viscosity_restarts_bit_for_bit() {
         "--set",
         "dynamics.artificial_viscosity={ alpha = 1.0, beta = 2.0 }",
     ]);
+}
+
+/// The same with J2 plasticity (a yield stress the plate passes before the cut), in the total
+/// and the updated Lagrangian: the checkpoint carries each particle's committed plastic state.
+#[cfg(unix)]
+#[test]
+fn an_interrupted_plastic_run_restarts_bit_for_bit() {
+    let plastic = [
+        "--set",
+        "dynamics.material=\"hencky\"",
+        "--set",
+        "dynamics.plasticity={ yield_stress = 1.0e4, hardening_modulus = 1.0e5 }",
+    ];
+    restarts_bit_for_bit(&plastic);
+    let mut updated = plastic.to_vec();
+    updated.extend(UPDATED_LAGRANGIAN);
+    restarts_bit_for_bit(&updated);
 }
 
 /// The same with a velocity that ramps up in time, prescribed on the clamp.

@@ -22,6 +22,7 @@ use nodal_core::Point;
 use crate::body::Body;
 use crate::material::Tensor;
 use crate::materials::Materials;
+use crate::plastic_history::{for_each_particle, respond, PlasticHistory, PlasticSlot};
 
 /// Per-node results of a force evaluation, reused from step to step (no allocation per step).
 #[derive(Clone, Debug, Default)]
@@ -52,22 +53,21 @@ impl<const D: usize> Forces<D> {
     }
 
     /// Evaluates everything at positions `x`, node `i` of material `materials.at(i)` with
-    /// hourglass modulus `G_i = hourglass[i]`.
+    /// hourglass modulus `G_i = hourglass[i]`; a plastic body returns each node from its
+    /// committed state into its current one ([`PlasticHistory`]).
     pub fn evaluate(
         &mut self,
         body: &Body<D>,
         materials: &Materials,
         hourglass: &[f64],
+        plastic: Option<&mut PlasticHistory>,
         x: &[Point<D>],
     ) {
         let reference = &body.reference;
-        self.deformation
-            .par_iter_mut()
-            .zip(&mut self.stress)
-            .zip(&mut self.work_conjugate)
-            .zip(&mut self.energy)
-            .enumerate()
-            .for_each(|(i, (((f, p), s), e))| {
+        let node =
+            |i: usize,
+             (((f, p), s), e): (((&mut Tensor<D>, &mut Tensor<D>), &mut Tensor<D>), &mut f64),
+             slot: PlasticSlot<'_>| {
                 let row = body.row(i);
                 let ui = x[i] - reference[i];
                 let mut gradient = Tensor::<D>::identity();
@@ -75,7 +75,7 @@ impl<const D: usize> Forces<D> {
                     let j = pair.j as usize;
                     gradient += (x[j] - reference[j] - ui) * pair.a.transpose();
                 }
-                let (density, stress) = materials.at(i).energy_and_stress(&gradient);
+                let (density, stress) = respond(materials.at(i), &gradient, slot);
                 let mut conjugate = stress * body.volumes[i];
                 let mut hourglass_energy = 0.0;
                 for pair in row {
@@ -88,7 +88,14 @@ impl<const D: usize> Forces<D> {
                 *p = stress;
                 *s = conjugate;
                 *e = body.volumes[i] * density + 0.5 * hourglass_energy;
-            });
+            };
+        let outputs = self
+            .deformation
+            .par_iter_mut()
+            .zip(&mut self.stress)
+            .zip(&mut self.work_conjugate)
+            .zip(&mut self.energy);
+        for_each_particle(plastic, outputs, node);
         let (deformation, conjugate) = (&self.deformation, &self.work_conjugate);
         self.force
             .par_iter_mut()

@@ -7,6 +7,8 @@ use crate::body::Body;
 use crate::forces::Forces;
 use crate::material::Tensor;
 use crate::materials::Materials;
+use crate::plastic_history::PlasticHistory;
+use crate::plasticity::PlasticState;
 use crate::stability::hourglass_frequency;
 
 /// The internal forces of a body as a function of its motion; [`Simulation`](crate::Simulation)
@@ -55,6 +57,11 @@ pub trait Formulation<const D: usize>: Send + Sync + std::fmt::Debug {
     fn hourglass_frequency(&self) -> f64 {
         0.0
     }
+    /// The plastic state of every particle at the positions of the last evaluation (`None` for
+    /// an elastic body).
+    fn plastic_states(&self) -> Option<&[PlasticState]> {
+        None
+    }
     /// How many times the reference configuration has moved to the current one (`None` when
     /// the formulation has no such updates).
     fn reference_updates(&self) -> Option<usize> {
@@ -69,7 +76,8 @@ pub trait Formulation<const D: usize>: Send + Sync + std::fmt::Debug {
 }
 
 /// Operators of the reference configuration, built once: `F_i = I + Σ_j (u_j − u_i) ⊗ a_ij` and
-/// the forces of [`Forces`], with the hourglass moduli `G_i = c_hg μ_i`.
+/// the forces of [`Forces`], with the hourglass moduli `G_i = c_hg μ_i`, and the plastic state of
+/// a plastic body.
 #[derive(Clone, Debug)]
 pub struct TotalLagrangian<const D: usize> {
     /// The reference configuration.
@@ -81,6 +89,7 @@ pub struct TotalLagrangian<const D: usize> {
     /// `ω_hg` of [`Formulation::hourglass_frequency`].
     hourglass_frequency: f64,
     forces: Forces<D>,
+    plastic: Option<PlasticHistory>,
 }
 
 impl<const D: usize> TotalLagrangian<D> {
@@ -109,10 +118,11 @@ impl<const D: usize> TotalLagrangian<D> {
         };
         Self {
             body,
-            materials,
             hourglass_moduli,
             hourglass_frequency,
             forces,
+            plastic: PlasticHistory::new(&materials),
+            materials,
         }
     }
 }
@@ -134,9 +144,19 @@ impl<const D: usize> Formulation<D> for TotalLagrangian<D> {
         &self.materials
     }
 
-    fn evaluate(&mut self, x: &[Point<D>], _v: &[Point<D>], _dt: f64) {
-        self.forces
-            .evaluate(&self.body, &self.materials, &self.hourglass_moduli, x);
+    fn evaluate(&mut self, x: &[Point<D>], _v: &[Point<D>], dt: f64) {
+        if dt > 0.0 {
+            if let Some(plastic) = &mut self.plastic {
+                plastic.commit();
+            }
+        }
+        self.forces.evaluate(
+            &self.body,
+            &self.materials,
+            &self.hourglass_moduli,
+            self.plastic.as_mut(),
+            x,
+        );
     }
 
     fn forces(&self) -> &[Point<D>] {
@@ -157,5 +177,22 @@ impl<const D: usize> Formulation<D> for TotalLagrangian<D> {
 
     fn min_pair_distance(&self, x: &[Point<D>]) -> f64 {
         self.body.min_pair_distance_at(x)
+    }
+
+    fn plastic_states(&self) -> Option<&[PlasticState]> {
+        self.plastic.as_ref().map(PlasticHistory::current)
+    }
+
+    /// The committed plastic states ([`PlasticHistory::values`]); nothing for an elastic body.
+    fn state_variables(&self) -> Vec<f64> {
+        self.plastic
+            .as_ref()
+            .map_or_else(Vec::new, PlasticHistory::values)
+    }
+
+    fn set_state_variables(&mut self, values: &[f64]) {
+        if let Some(plastic) = &mut self.plastic {
+            plastic.set_values(values);
+        }
     }
 }

@@ -1,7 +1,8 @@
 //! Hyperelastic materials: a stored energy `ψ(F)` per unit reference volume and its first
 //! Piola–Kirchhoff stress `P = ∂ψ/∂F`, in 2D (plane strain) and 3D.
 
-use crate::tensor::{cofactor, determinant};
+use crate::plasticity::{return_map, PlasticState, J2};
+use crate::tensor::{cofactor, determinant, embed, restrict};
 
 // Defined in `tensor` (the materials use it, not the reverse); kept at `material::Tensor` too.
 pub use crate::tensor::Tensor;
@@ -18,6 +19,11 @@ pub enum MaterialModel {
     /// Compressible neo-Hookean, `ψ = μ/2 (tr FᵀF − D) − μ ln J + λ/2 (ln J)²`,
     /// `P = μ (F − F⁻ᵀ) + λ ln J F⁻ᵀ`, `J = det F`.
     NeoHookean,
+    /// Hencky, on the logarithmic strain of `b = F Fᵀ = Σ λ_A² n_A ⊗ n_A`: `ε_A = ln λ_A`,
+    /// `θ = ln J`, `e_A = ε_A − θ/3`, `ψ = K θ²/2 + μ |e|²`, Kirchhoff stress
+    /// `τ = Σ_A (K θ + 2μ e_A) n_A ⊗ n_A`, `P = τ F⁻ᵀ`. The elastic law of J2 plasticity
+    /// ([`crate::plasticity`]), where `b` is the elastic `bᵉ`.
+    Hencky,
 }
 
 impl MaterialModel {
@@ -27,6 +33,7 @@ impl MaterialModel {
             Self::LinearElastic => "linear_elastic",
             Self::SaintVenantKirchhoff => "saint_venant_kirchhoff",
             Self::NeoHookean => "neo_hookean",
+            Self::Hencky => "hencky",
         }
     }
 
@@ -36,14 +43,16 @@ impl MaterialModel {
             Self::LinearElastic,
             Self::SaintVenantKirchhoff,
             Self::NeoHookean,
+            Self::Hencky,
         ]
         .into_iter()
         .find(|m| m.name() == name)
     }
 }
 
-/// An elastic material: model, Lamé constants and reference density. In 2D the kinematics are
-/// plane strain (the out-of-plane stretch is 1), so `λ` and `μ` keep their 3D values.
+/// A material: model, Lamé constants, reference density and, for an elastoplastic one, its
+/// yield law. In 2D the kinematics are plane strain (the out-of-plane stretch is 1), so `λ` and
+/// `μ` keep their 3D values.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Material {
     /// The constitutive law.
@@ -54,6 +63,8 @@ pub struct Material {
     pub mu: f64,
     /// Reference density `ρ₀` (mass per reference volume).
     pub density: f64,
+    /// Von Mises yield with hardening, on the [`MaterialModel::Hencky`] law (`None`: elastic).
+    pub plasticity: Option<J2>,
 }
 
 impl Material {
@@ -69,6 +80,17 @@ impl Material {
             lambda: young * poisson / ((1.0 + poisson) * (1.0 - 2.0 * poisson)),
             mu: young / (2.0 * (1.0 + poisson)),
             density,
+            plasticity: None,
+        }
+    }
+
+    /// The same elastic constants and density with J2 plasticity: the model becomes
+    /// [`MaterialModel::Hencky`], the elastic law of the return map.
+    pub fn with_plasticity(self, law: J2) -> Self {
+        Self {
+            model: MaterialModel::Hencky,
+            plasticity: Some(law),
+            ..self
         }
     }
 
@@ -87,7 +109,35 @@ impl Material {
         ((self.lambda + 2.0 * self.mu) / self.density).sqrt()
     }
 
-    /// `ψ(F)` and `P(F)`; `ψ = +∞` and `P = NaN` for the neo-Hookean law when `det F ≤ 0`.
+    /// `ψ`, `P` and the plastic state after the step that reaches `F` from the state
+    /// `committed`: the return map ([`crate::plasticity::return_map`], in 3D, `F` embedded in
+    /// plane strain) for a plastic material, [`energy_and_stress`](Self::energy_and_stress) and
+    /// the unchanged state otherwise.
+    pub fn respond<const D: usize>(
+        &self,
+        f: &Tensor<D>,
+        committed: &PlasticState,
+    ) -> (f64, Tensor<D>, PlasticState) {
+        match &self.plasticity {
+            Some(law) => hencky(self, f, committed, Some(law)),
+            None => {
+                let (energy, stress) = self.energy_and_stress(f);
+                (energy, stress, *committed)
+            }
+        }
+    }
+
+    /// `P` of the elastic law at `F` in the plastic state `state`, without a return (the stress
+    /// that a state reached by [`respond`](Self::respond) carries).
+    pub fn elastic_stress<const D: usize>(&self, f: &Tensor<D>, state: &PlasticState) -> Tensor<D> {
+        match self.plasticity {
+            Some(_) => hencky(self, f, state, None).1,
+            None => self.energy_and_stress(f).1,
+        }
+    }
+
+    /// `ψ(F)` and `P(F)` of the elastic law (from the virgin state for a plastic material);
+    /// `ψ = +∞` and `P = NaN` for the neo-Hookean and Hencky laws when `det F ≤ 0`.
     pub fn energy_and_stress<const D: usize>(&self, f: &Tensor<D>) -> (f64, Tensor<D>) {
         let identity = Tensor::<D>::identity();
         let (lambda, mu) = (self.lambda, self.mu);
@@ -117,7 +167,31 @@ impl Material {
                 let stress = (f - inverse_transpose) * mu + inverse_transpose * (lambda * log_j);
                 (energy, stress)
             }
+            MaterialModel::Hencky => {
+                let (energy, stress, _) = hencky(self, f, &PlasticState::default(), None);
+                (energy, stress)
+            }
         }
+    }
+}
+
+/// The Hencky response of `material` to `F` from the plastic state `committed`, returned to
+/// the yield surface of `law` if there is one: `ψ`, `P = τ F⁻ᵀ` (computed in 3D, `F` embedded in
+/// plane strain) and the new state; `ψ = +∞`, `P = NaN` when `det F ≤ 0`.
+fn hencky<const D: usize>(
+    material: &Material,
+    f: &Tensor<D>,
+    committed: &PlasticState,
+    law: Option<&J2>,
+) -> (f64, Tensor<D>, PlasticState) {
+    let f3 = embed(f);
+    match return_map(material.bulk_modulus(), material.mu, law, &f3, committed) {
+        Some(r) => (r.energy, restrict(&r.first_piola), r.state),
+        None => (
+            f64::INFINITY,
+            Tensor::<D>::from_element(f64::NAN),
+            *committed,
+        ),
     }
 }
 
@@ -131,11 +205,12 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
 
-    fn materials() -> [Material; 3] {
+    fn materials() -> [Material; 4] {
         [
             MaterialModel::LinearElastic,
             MaterialModel::SaintVenantKirchhoff,
             MaterialModel::NeoHookean,
+            MaterialModel::Hencky,
         ]
         .map(|m| Material::from_young_poisson(m, 2.0e6, 0.3975, 1000.0))
     }
@@ -202,11 +277,13 @@ mod tests {
     }
 
     #[test]
-    fn neo_hookean_refuses_inverted_elements() {
+    fn neo_hookean_and_hencky_refuse_inverted_elements() {
         let inverted = Tensor::<2>::new(-1.0, 0.0, 0.0, 1.0);
-        let (energy, stress) = materials()[2].energy_and_stress(&inverted);
-        assert_eq!(energy, f64::INFINITY);
-        assert!(stress[(0, 0)].is_nan());
+        for m in &materials()[2..] {
+            let (energy, stress) = m.energy_and_stress(&inverted);
+            assert_eq!(energy, f64::INFINITY);
+            assert!(stress[(0, 0)].is_nan());
+        }
     }
 
     #[test]

@@ -11,9 +11,15 @@
 //! `2μ |e^tr| − 2μ Δγ − √(2/3) σ_y(ε̄ᵖ + √(2/3) Δγ) = 0` for `Δγ`, scales `e` by
 //! `1 − Δγ/|e^tr|`, adds `√(2/3) Δγ` to `ε̄ᵖ`, and gives back `Cᵖ⁻¹ = F⁻¹ bᵉ F⁻ᵀ`. The return
 //! keeps `θ`, so `det Fᵖ = 1` (plastic flow preserves volume), and it is a closest-point
-//! projection in the logarithmic strain, so it is exact for proportional paths. The plastic work
-//! of the return, `ψ^tr − ψ = Δγ (|s^tr| + |s|)/2` with `|s| = 2μ|e|`, leaves the stored energy
-//! for the energy balance.
+//! projection in the logarithmic strain, so it is exact for proportional paths.
+//!
+//! The plastic work per unit reference volume is what the stress power put in beyond the
+//! elastic energy, by the trapezoidal rule over each step that yields:
+//! `Δw_p = ½ (P_n + P_{n+1}) : (F_{n+1} − F_n) − (ψ_{n+1} − ψ_n)`. That is the work the
+//! explicit integrator's forces actually do (they are linear in `P`), so the energy balance
+//! `K + U + W_p − W` closes to the integrator's accuracy however large the step's strain
+//! increment; the return's own dissipation `ψ^tr − ψ_{n+1}` would exceed it by
+//! `½ ΔF : (Cᵉ − Cᵉᵖ) : ΔF` per step.
 
 use nalgebra::{SymmetricEigen, Vector3};
 
@@ -123,8 +129,14 @@ pub struct PlasticState {
     pub inverse_plastic_metric: Tensor<3>,
     /// The equivalent plastic strain `ε̄ᵖ`.
     pub plastic_strain: f64,
-    /// The plastic work per unit reference volume, `w_p = Σ (ψ^tr − ψ)` over the returns.
+    /// The plastic work per unit reference volume `w_p`, summed over the steps that yield.
     pub plastic_work: f64,
+    /// `F` of the evaluation that made this state (in 3D).
+    pub deformation: Tensor<3>,
+    /// `P`, the first Piola–Kirchhoff stress of that evaluation.
+    pub stress: Tensor<3>,
+    /// `ψ` of that evaluation.
+    pub energy: f64,
 }
 
 impl Default for PlasticState {
@@ -134,6 +146,9 @@ impl Default for PlasticState {
             inverse_plastic_metric: Tensor::<3>::identity(),
             plastic_strain: 0.0,
             plastic_work: 0.0,
+            deformation: Tensor::<3>::identity(),
+            stress: Tensor::<3>::zeros(),
+            energy: 0.0,
         }
     }
 }
@@ -143,13 +158,14 @@ const SYMMETRIC: [(usize, usize); 6] = [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), 
 
 impl PlasticState {
     /// The number of values [`push_values`](Self::push_values) writes.
-    pub const VALUES: usize = 8;
+    pub const VALUES: usize = 27;
 
     /// Appends the state as [`VALUES`](Self::VALUES) numbers (for checkpoints).
     pub fn push_values(&self, values: &mut Vec<f64>) {
         values.extend(SYMMETRIC.iter().map(|&ab| self.inverse_plastic_metric[ab]));
-        values.push(self.plastic_strain);
-        values.push(self.plastic_work);
+        values.extend([self.plastic_strain, self.plastic_work, self.energy]);
+        values.extend(self.deformation.iter());
+        values.extend(self.stress.iter());
     }
 
     /// The state of [`push_values`](Self::push_values).
@@ -167,6 +183,9 @@ impl PlasticState {
             inverse_plastic_metric: metric,
             plastic_strain: values[6],
             plastic_work: values[7],
+            energy: values[8],
+            deformation: Tensor::<3>::from_column_slice(&values[9..18]),
+            stress: Tensor::<3>::from_column_slice(&values[18..27]),
         }
     }
 }
@@ -178,6 +197,8 @@ pub struct Response {
     pub energy: f64,
     /// The Kirchhoff stress `τ = J σ`.
     pub kirchhoff: Tensor<3>,
+    /// The first Piola–Kirchhoff stress `P = τ F⁻ᵀ`.
+    pub first_piola: Tensor<3>,
     /// The state after the return.
     pub state: PlasticState,
 }
@@ -195,6 +216,7 @@ pub fn return_map(
     if determinant(f) <= 0.0 {
         return None;
     }
+    let inverse = f.try_inverse()?;
     let trial = f * committed.inverse_plastic_metric * f.transpose();
     let eigen = SymmetricEigen::new(trial);
     if eigen.eigenvalues.iter().any(|&l| l <= 0.0) {
@@ -208,7 +230,6 @@ pub fn return_map(
     let gamma = yield_law.map_or(0.0, |law| {
         law.multiplier(trial_norm, shear, committed.plastic_strain)
     });
-    let trial_energy = 0.5 * bulk * volumetric * volumetric + shear * deviator.norm_squared();
     if gamma > 0.0 {
         deviator *= 1.0 - 2.0 * shear * gamma / trial_norm;
         state.plastic_strain += ROOT_TWO_THIRDS * gamma;
@@ -217,17 +238,22 @@ pub fn return_map(
     let vectors = &eigen.eigenvectors;
     let principal = deviator.map(|e| bulk * volumetric + 2.0 * shear * e);
     let kirchhoff = vectors * Tensor::<3>::from_diagonal(&principal) * vectors.transpose();
+    let first_piola = kirchhoff * inverse.transpose();
     if gamma > 0.0 {
         let stretch = (deviator.add_scalar(volumetric / 3.0) * 2.0).map(f64::exp);
         let elastic = vectors * Tensor::<3>::from_diagonal(&stretch) * vectors.transpose();
-        let inverse = f.try_inverse()?;
         let metric = inverse * elastic * inverse.transpose();
         state.inverse_plastic_metric = (metric + metric.transpose()) * 0.5;
-        state.plastic_work += trial_energy - energy;
+        let power = (committed.stress + first_piola).dot(&(f - committed.deformation));
+        state.plastic_work += 0.5 * power - (energy - committed.energy);
     }
+    state.deformation = *f;
+    state.stress = first_piola;
+    state.energy = energy;
     Some(Response {
         energy,
         kirchhoff,
+        first_piola,
         state,
     })
 }
@@ -291,6 +317,36 @@ mod tests {
             );
         }
         assert!(yield_function(&LAW, &r).abs() < 1e-9 * tau);
+    }
+
+    #[test]
+    fn the_plastic_work_of_a_uniaxial_path_is_the_area_under_the_flow_stress() {
+        // In uniaxial stress, w_p = ∫ σ_y dε̄ᵖ = σ_y0 ε̄ᵖ + H (ε̄ᵖ)²/2 (Kirchhoff stress, log
+        // strain, per unit reference volume). 400 steps to an axial log strain of 0.2.
+        let (bulk, shear) = moduli();
+        let modulus = 100e6;
+        let mut state = PlasticState::default();
+        for step in 1..=400 {
+            let axial = 0.2 * step as f64 / 400.0;
+            let plastic = ((YOUNG * axial - LAW.yield_stress) / (YOUNG + modulus)).max(0.0);
+            let tau = (LAW.yield_stress + modulus * plastic).min(YOUNG * axial);
+            let lateral = -POISSON * tau / YOUNG - 0.5 * plastic;
+            let f = Tensor::<3>::from_diagonal(&Vector3::new(
+                axial.exp(),
+                lateral.exp(),
+                lateral.exp(),
+            ));
+            state = return_map(bulk, shear, Some(&LAW), &f, &state)
+                .unwrap()
+                .state;
+        }
+        let e = state.plastic_strain;
+        let expected = LAW.yield_stress * e + 0.5 * 100e6 * e * e;
+        assert!(
+            (state.plastic_work - expected).abs() < 1e-3 * expected,
+            "{} against {expected}",
+            state.plastic_work
+        );
     }
 
     #[test]
@@ -377,7 +433,9 @@ mod tests {
         let f = rotation(0.4, [1.0, 0.0, 1.0]) * f;
         let state = PlasticState::default();
         let r = return_map(bulk, shear, Some(&LAW), &f, &state).unwrap();
-        assert_eq!(r.state, state);
+        assert_eq!(r.state.inverse_plastic_metric, state.inverse_plastic_metric);
+        assert_eq!(r.state.plastic_strain, 0.0);
+        assert_eq!(r.state.plastic_work, 0.0);
         // P = τ F⁻ᵀ is ∂ψ/∂F: central differences.
         let p = r.kirchhoff * f.try_inverse().unwrap().transpose();
         let step = 1e-7;

@@ -203,7 +203,8 @@ impl Probe {
     pub fn read<const D: usize>(&self, simulation: &Simulation<D>) -> Reading<D> {
         let i = self.particle;
         let f = &simulation.deformation()[i];
-        let sigma = embedded_cauchy_stress(simulation.formulation.materials().at(i), f);
+        let state = simulation.plastic_states().map(|s| &s[i]);
+        let sigma = embedded_cauchy_stress(simulation.formulation.materials().at(i), f, state);
         Reading {
             displacement: simulation.state.positions[i] - simulation.formulation.reference()[i],
             velocity: simulation.state.velocities[i],

@@ -45,7 +45,7 @@ pub struct State<const D: usize> {
     pub step: u64,
 }
 
-/// The energy balance `E = K + U + D − W = E(0)` (conserved up to the integration error).
+/// The energy balance `E = K + U + D + W_p − W = E(0)` (conserved up to the integration error).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Energies {
     /// Kinetic energy `K = ½ Σ m_i |v_i|²`.
@@ -58,12 +58,15 @@ pub struct Energies {
     pub external_work: f64,
     /// Energy `D` taken by the damping.
     pub dissipated: f64,
+    /// The plastic work `W_p = Σ_i V⁰_i w_p,i` ([`crate::plasticity`]): the energy plastic
+    /// flow took out of the stored one (dissipated as heat, or locked in the hardening).
+    pub plastic_work: f64,
 }
 
 impl Energies {
-    /// `K + U + D − W`.
+    /// `K + U + D + W_p − W`.
     pub fn total(&self) -> f64 {
-        self.kinetic + self.stored + self.dissipated - self.external_work
+        self.kinetic + self.stored + self.dissipated + self.plastic_work - self.external_work
     }
 }
 
@@ -153,6 +156,7 @@ impl<const D: usize> Simulation<D> {
         simulation.sums = simulation.node_sums();
         simulation.energies.kinetic = simulation.sums.kinetic;
         simulation.energies.stored = simulation.sums.stored;
+        simulation.energies.plastic_work = simulation.sums.plastic_work;
         simulation.initial_energy = simulation.energies.total();
         simulation
     }
@@ -180,6 +184,7 @@ impl<const D: usize> Simulation<D> {
         simulation.energies = Energies {
             kinetic: simulation.sums.kinetic,
             stored: simulation.sums.stored,
+            plastic_work: simulation.sums.plastic_work,
             ..saved.energies
         };
         simulation.initial_energy = saved.initial_energy;
@@ -284,6 +289,7 @@ impl<const D: usize> Simulation<D> {
         self.energies.dissipated += dt * damping * (kinetic_before + self.sums.kinetic);
         self.energies.kinetic = self.sums.kinetic;
         self.energies.stored = self.sums.stored;
+        self.energies.plastic_work = self.sums.plastic_work;
         self.check()
     }
 
@@ -337,6 +343,11 @@ impl<const D: usize> Simulation<D> {
     /// `F_i` of the current state.
     pub fn deformation(&self) -> &[crate::material::Tensor<D>] {
         self.formulation.deformation()
+    }
+
+    /// The plastic state of every particle now (`None` for an elastic body).
+    pub fn plastic_states(&self) -> Option<&[crate::plasticity::PlasticState]> {
+        self.formulation.plastic_states()
     }
 
     /// The largest overlap of a particle with a wall now (its centre closer to the wall than
@@ -407,6 +418,8 @@ impl<const D: usize> Simulation<D> {
         let bounds = self.settings.bounds.as_ref();
         let (masses, energies) = (self.formulation.masses(), self.formulation.energies());
         let nonconservative = self.formulation.nonconservative_forces();
+        let plastic = self.formulation.plastic_states();
+        let volumes = self.formulation.reference_volumes();
         let viscosity = self.viscosity.as_ref();
         let contact = self.contact.as_ref();
         let chunk = |range: std::ops::Range<usize>| {
@@ -421,6 +434,9 @@ impl<const D: usize> Simulation<D> {
                     }
                 }
                 sums.stored += energies[i];
+                if let Some(plastic) = plastic {
+                    sums.plastic_work += volumes[i] * plastic[i].plastic_work;
+                }
                 if let Some(contact) = contact {
                     sums.stored += contact.energy[i];
                     sums.wall_overlap = sums.wall_overlap.max(contact.wall_overlap[i]);
@@ -535,6 +551,8 @@ struct NodeSums {
     /// `½ Σ m_i v_ic²` over the prescribed components.
     prescribed_kinetic: f64,
     stored: f64,
+    /// `W_p = Σ_i V⁰_i w_p,i`.
+    plastic_work: f64,
     power: f64,
     /// `max_i |v_i|` (squared until the final combination).
     speed: f64,
@@ -553,6 +571,7 @@ impl NodeSums {
             kinetic: self.kinetic + later.kinetic,
             prescribed_kinetic: self.prescribed_kinetic + later.prescribed_kinetic,
             stored: self.stored + later.stored,
+            plastic_work: self.plastic_work + later.plastic_work,
             power: self.power + later.power,
             speed: self.speed.max(later.speed),
             wall_overlap: self.wall_overlap.max(later.wall_overlap),

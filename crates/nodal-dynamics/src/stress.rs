@@ -3,41 +3,47 @@
 
 use crate::material::{cauchy_stress, Material};
 use crate::materials::Materials;
+use crate::plasticity::PlasticState;
 use crate::tensor::determinant;
 use crate::Tensor;
 
-/// `F` embedded in 3D (plane strain: `F_zz = 1`).
-pub fn embed<const D: usize>(f: &Tensor<D>) -> Tensor<3> {
-    let mut g = Tensor::<3>::identity();
-    for a in 0..D {
-        for b in 0..D {
-            g[(a, b)] = f[(a, b)];
-        }
-    }
-    g
-}
+pub use crate::tensor::embed;
 
-/// The Cauchy stress `σ = P(F) Fᵀ / J` of `material` at `F`, with `F` embedded in 3D
-/// ([`embed`]), so a 2D run gives its plane-strain `σ_zz`.
-pub fn embedded_cauchy_stress<const D: usize>(material: &Material, f: &Tensor<D>) -> Tensor<3> {
+/// The Cauchy stress `σ = P(F) Fᵀ / J` of `material` at `F` in the plastic state `state` (the
+/// virgin one for `None`), with `F` embedded in 3D ([`embed`]), so a 2D run gives its
+/// plane-strain `σ_zz`.
+pub fn embedded_cauchy_stress<const D: usize>(
+    material: &Material,
+    f: &Tensor<D>,
+    state: Option<&PlasticState>,
+) -> Tensor<3> {
     let f3 = embed(f);
-    let p = material.energy_and_stress(&f3).1;
+    let p = material.elastic_stress(&f3, state.unwrap_or(&PlasticState::default()));
     cauchy_stress(&p, &f3)
 }
 
-/// [`embedded_cauchy_stress`] of every particle `i`, of material `materials.at(i)`, at `F_i`.
+/// [`embedded_cauchy_stress`] of every particle `i`, of material `materials.at(i)`, at `F_i`, in
+/// its plastic state `plastic[i]` (if the body is plastic).
 ///
 /// # Panics
-/// If `materials` and `deformation` differ in length.
+/// If `materials`, `deformation` and `plastic` differ in length.
 pub fn cauchy_stresses<const D: usize>(
     materials: &Materials,
     deformation: &[Tensor<D>],
+    plastic: Option<&[PlasticState]>,
 ) -> Vec<Tensor<3>> {
     assert_eq!(materials.len(), deformation.len(), "one F per particle");
+    if let Some(states) = plastic {
+        assert_eq!(
+            states.len(),
+            deformation.len(),
+            "one plastic state per particle"
+        );
+    }
     deformation
         .iter()
         .enumerate()
-        .map(|(i, f)| embedded_cauchy_stress(materials.at(i), f))
+        .map(|(i, f)| embedded_cauchy_stress(materials.at(i), f, plastic.map(|s| &s[i])))
         .collect()
 }
 
@@ -62,7 +68,7 @@ mod tests {
         let material = Material::from_young_poisson(MaterialModel::LinearElastic, 200.0, 0.25, 1.0);
         let mut f = Tensor::<2>::identity();
         f[(0, 0)] += 1e-3;
-        let sigma = embedded_cauchy_stress(&material, &f);
+        let sigma = embedded_cauchy_stress(&material, &f, None);
         let (lambda, mu) = (material.lambda, material.mu);
         // Plane strain: σ_xx = (λ + 2μ) ε, σ_yy = σ_zz = λ ε (to first order in ε).
         assert!((sigma[(0, 0)] - (lambda + 2.0 * mu) * 1e-3).abs() < 1e-3 * sigma[(0, 0)]);

@@ -37,6 +37,18 @@ pub fn cofactor<const D: usize>(a: &Tensor<D>) -> Tensor<D> {
     c
 }
 
+/// `A` embedded in 3D, the out-of-plane entry 1 in 2D (plane strain: `F_zz = 1`).
+pub fn embed<const D: usize>(a: &Tensor<D>) -> Tensor<3> {
+    let mut g = Tensor::<3>::identity();
+    g.view_mut((0, 0), (D, D)).copy_from(a);
+    g
+}
+
+/// The leading `D × D` block of `A` (the in-plane part in 2D).
+pub fn restrict<const D: usize>(a: &Tensor<3>) -> Tensor<D> {
+    a.fixed_view::<D, D>(0, 0).into_owned()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -44,6 +44,8 @@ use crate::body::Body;
 use crate::formulation::Formulation;
 use crate::material::Tensor;
 use crate::materials::Materials;
+use crate::plastic_history::{for_each_particle, respond, PlasticHistory};
+use crate::plasticity::PlasticState;
 use crate::tensor::{cofactor, determinant};
 use crate::updated::gradient_rows;
 use crate::updated::hourglass::HourglassControl;
@@ -69,6 +71,8 @@ pub struct UpdatedReference<const D: usize> {
     /// `V⁰`.
     volumes: Vec<f64>,
     materials: Materials,
+    /// The plastic states of a plastic body.
+    plastic: Option<PlasticHistory>,
     kernel: Kernel<D>,
     options: UpdatedReferenceOptions,
     /// The stencils of the last reference configuration `x^r`, volumes `J^r_i V⁰_i`.
@@ -143,6 +147,7 @@ impl<const D: usize> UpdatedReference<D> {
             original: body.reference.clone(),
             masses: body.masses.clone(),
             volumes: body.volumes.clone(),
+            plastic: PlasticHistory::new(&materials),
             materials,
             kernel,
             options,
@@ -286,6 +291,11 @@ impl<const D: usize> Formulation<D> for UpdatedReference<D> {
     }
 
     fn evaluate(&mut self, x: &[Point<D>], _v: &[Point<D>], dt: f64) {
+        if dt > 0.0 {
+            if let Some(plastic) = &mut self.plastic {
+                plastic.commit();
+            }
+        }
         if dt > 0.0 && self.update_due {
             self.updates += 1;
             // F at the positions of the update, on the stencils it leaves: the F of the last
@@ -303,20 +313,24 @@ impl<const D: usize> Formulation<D> for UpdatedReference<D> {
             &self.first_pairs,
         );
         let (original, volumes, prestretch) = (&self.original, &self.volumes, &self.prestretch);
-        self.relative
+        let outputs = self
+            .relative
             .par_iter_mut()
-            .zip(self.updated.par_iter_mut())
-            .enumerate()
-            .for_each(|(i, (relative, updated))| {
+            .zip(self.updated.par_iter_mut());
+        for_each_particle(
+            self.plastic.as_mut(),
+            outputs,
+            |i, (relative, updated), slot| {
                 *relative = relative_deformation(body, i, x);
                 let f = *relative * prestretch[i];
-                let (density, stress) = materials.at(i).energy_and_stress(&f);
+                let (density, stress) = respond(materials.at(i), &f, slot);
                 let (hourglass_conjugate, hourglass_energy) =
                     hourglass.stress_term(first, i, x, original, &f);
                 let conjugate =
                     (stress * volumes[i] - hourglass_conjugate) * prestretch[i].transpose();
                 *updated = (f, conjugate, volumes[i] * density + 0.5 * hourglass_energy);
-            });
+            },
+        );
         let pressure = self.options.uniform_pressure;
         if pressure != 0.0 {
             let (relative, updated) = (&self.relative, &self.updated);
@@ -385,17 +399,29 @@ impl<const D: usize> Formulation<D> for UpdatedReference<D> {
         (self.options.uniform_pressure != 0.0).then_some(self.stabilisation_force.as_slice())
     }
 
+    fn plastic_states(&self) -> Option<&[PlasticState]> {
+        self.plastic.as_ref().map(PlasticHistory::current)
+    }
+
     /// The updates so far, whether an update is due, then `x^r` and `F^r` (the reference's
-    /// stencils are rebuilt from them on restore, as at the update).
+    /// stencils are rebuilt from them on restore, as at the update), then the committed plastic
+    /// states of a plastic body.
     fn state_variables(&self) -> Vec<f64> {
         let mut values = vec![self.updates as f64, f64::from(u8::from(self.update_due))];
         values.extend(self.body.reference.iter().flat_map(|x| x.iter().copied()));
         values.extend(self.prestretch.iter().flat_map(|f| f.iter().copied()));
+        if let Some(plastic) = &self.plastic {
+            values.extend(plastic.values());
+        }
         values
     }
 
     /// Restores [`state_variables`](Formulation::state_variables).
     fn set_state_variables(&mut self, values: &[f64]) {
+        let (values, plastic) = PlasticHistory::split_values(self.plastic.as_ref(), values);
+        if let Some(history) = &mut self.plastic {
+            history.set_values(plastic);
+        }
         let n = self.original.len();
         if values.len() != 2 + n * (D + D * D) {
             return;

@@ -170,6 +170,7 @@ mod tests {
             lambda: 0.0,
             mu: 1.25e6,
             density: 1000.0,
+            plasticity: None,
         };
         let materials = Materials::uniform(material, points.len());
         let viscosity = ArtificialViscosity::new(coefficients, pairs, kernel, H, &materials);

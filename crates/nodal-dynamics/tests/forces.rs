@@ -33,7 +33,7 @@ fn energy<const D: usize>(
     m: &Materials,
     x: &[Point<D>],
 ) -> f64 {
-    forces.evaluate(body, m, &m.hourglass_moduli(0.1), x);
+    forces.evaluate(body, m, &m.hourglass_moduli(0.1), None, x);
     forces.total_energy()
 }
 
@@ -78,7 +78,7 @@ where
     for (model, m) in material_sets(&body) {
         let x = deform(&body.reference);
         let mut forces = Forces::new(&body);
-        forces.evaluate(&body, &m, &m.hourglass_moduli(0.1), &x);
+        forces.evaluate(&body, &m, &m.hourglass_moduli(0.1), None, &x);
         let analytic = forces.force.clone();
         let scale = analytic.iter().map(|f| f.norm()).fold(0.0, f64::max);
         let step = 1e-6;
@@ -139,7 +139,13 @@ fn a_uniform_stress_loads_only_the_boundary_when_the_gradient_is_compatible() {
         let x: Vec<_> = body.reference.iter().map(|p| stretch * p).collect();
         let mut forces = Forces::new(&body);
         let materials = Materials::uniform(m, body.len());
-        forces.evaluate(&body, &materials, &materials.hourglass_moduli(0.1), &x);
+        forces.evaluate(
+            &body,
+            &materials,
+            &materials.hourglass_moduli(0.1),
+            None,
+            &x,
+        );
         let stress = m.energy_and_stress(&stretch).1;
         let scale = (stress * terms.iter().map(|g| g.norm()).fold(0.0, f64::max)).norm();
         let interior = (0..body.len())

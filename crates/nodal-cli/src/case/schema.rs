@@ -11,7 +11,8 @@ use serde::{Deserialize, Serialize};
 
 pub use super::schema_dynamics::{
     ArtificialStressSpec, BoundsSpec, ContactSpec, DynamicsSection, FormulationName,
-    InitialVelocitySpec, MaterialName, ModeName, ProbeQuantity, ProbeSpec, WallSpec,
+    InitialVelocitySpec, MaterialName, ModeName, PlasticitySpec, ProbeQuantity, ProbeSpec,
+    WallSpec,
 };
 pub use super::schema_solve::{
     ConditionKind, ConditionSpec, DiffusionSection, DirichletName, ElasticityModel,
@@ -571,6 +572,9 @@ pub struct BodySpec {
     /// Its reference density `ρ₀`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub density: Option<f64>,
+    /// Its J2 plasticity (with `material = "hencky"`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub plasticity: Option<PlasticitySpec>,
     /// Its initial velocity.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub initial_velocity: Option<InitialVelocitySpec>,

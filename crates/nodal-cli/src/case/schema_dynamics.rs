@@ -25,6 +25,9 @@ pub struct DynamicsSection {
     /// Reference density `ρ₀` (as `young`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub density: Option<f64>,
+    /// J2 plasticity (with `material = "hencky"`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub plasticity: Option<PlasticitySpec>,
     /// Simulated time.
     pub end_time: f64,
     /// CFL number of `Δt = cfl · h / (c + max |v|)`.
@@ -183,6 +186,26 @@ pub enum MaterialName {
     /// Compressible neo-Hookean.
     #[default]
     NeoHookean,
+    /// Hencky (logarithmic strain), the elastic law of `plasticity`.
+    Hencky,
+}
+
+/// `dynamics.plasticity` (or a body's): von Mises yield with isotropic hardening,
+/// `σ_y = σ_y0 + H ε̄ᵖ (+ (σ_∞ − σ_y0)(1 − e^{−δ ε̄ᵖ}))`.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields, expecting = "a table")]
+pub struct PlasticitySpec {
+    /// `σ_y0 > 0`.
+    pub yield_stress: f64,
+    /// `H ≥ 0` (default 0, perfect plasticity).
+    #[serde(default)]
+    pub hardening_modulus: f64,
+    /// `σ_∞ ≥ σ_y0` of the saturation term (with `saturation_exponent`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub saturation_stress: Option<f64>,
+    /// `δ > 0` of the saturation term (with `saturation_stress`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub saturation_exponent: Option<f64>,
 }
 
 /// `dynamics.bounds`.

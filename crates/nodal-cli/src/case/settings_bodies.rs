@@ -3,10 +3,11 @@
 //! and the material and initial-velocity keys that `[dynamics]` and the bodies share.
 
 use nodal_core::expression::Expression;
-use nodal_dynamics::{InitialVelocity, Material, MaterialModel};
+use nodal_dynamics::{Hardening, InitialVelocity, Material, MaterialModel, J2};
 
 use super::schema::{
-    BodySpec, CaseFile, DynamicsSection, InitialVelocitySpec, MaterialName, ModeName, Problem,
+    BodySpec, CaseFile, DynamicsSection, InitialVelocitySpec, MaterialName, ModeName,
+    PlasticitySpec, Problem,
 };
 use super::settings_solve::positive;
 use crate::error::InputError;
@@ -22,7 +23,8 @@ pub struct BodySettings {
     pub initial_velocity: Option<InitialVelocity>,
 }
 
-/// The material keys of a table: `material`, `young`, `poisson`, `density`, under `prefix`.
+/// The material keys of a table: `material`, `young`, `poisson`, `density`, `plasticity`,
+/// under `prefix`.
 struct MaterialKeys<'a> {
     prefix: &'a str,
     /// What a missing key's error adds.
@@ -31,10 +33,11 @@ struct MaterialKeys<'a> {
     young: Option<f64>,
     poisson: Option<f64>,
     density: Option<f64>,
+    plasticity: Option<&'a PlasticitySpec>,
 }
 
 impl<'a> MaterialKeys<'a> {
-    fn of_dynamics(s: &DynamicsSection, case: &CaseFile) -> Self {
+    fn of_dynamics(s: &'a DynamicsSection, case: &CaseFile) -> Self {
         Self {
             prefix: "dynamics",
             hint: match (case.bodies.is_empty(), case.domain.is_some()) {
@@ -49,10 +52,11 @@ impl<'a> MaterialKeys<'a> {
             young: s.young,
             poisson: s.poisson,
             density: s.density,
+            plasticity: s.plasticity.as_ref(),
         }
     }
 
-    fn of_body(body: &BodySpec, prefix: &'a str) -> Self {
+    fn of_body(body: &'a BodySpec, prefix: &'a str) -> Self {
         Self {
             prefix,
             hint: "is required: give it here or in [dynamics]",
@@ -60,6 +64,7 @@ impl<'a> MaterialKeys<'a> {
             young: body.young,
             poisson: body.poisson,
             density: body.density,
+            plasticity: body.plasticity.as_ref(),
         }
     }
 
@@ -95,9 +100,70 @@ impl<'a> MaterialKeys<'a> {
             MaterialName::LinearElastic => MaterialModel::LinearElastic,
             MaterialName::SaintVenantKirchhoff => MaterialModel::SaintVenantKirchhoff,
             MaterialName::NeoHookean => MaterialModel::NeoHookean,
+            MaterialName::Hencky => MaterialModel::Hencky,
         };
-        Ok(Material::from_young_poisson(model, young, poisson, density))
+        let material = Material::from_young_poisson(model, young, poisson, density);
+        // A table that names its own law does not take the plasticity of `[dynamics]`.
+        let plasticity = match (self.plasticity, self.model, fallback) {
+            (Some(own), _, _) => Some((self.prefix, own)),
+            (None, None, Some(f)) => f.plasticity.map(|p| (f.prefix, p)),
+            _ => None,
+        };
+        let Some((prefix, spec)) = plasticity else {
+            return Ok(material);
+        };
+        let key = format!("{prefix}.plasticity");
+        if model != MaterialModel::Hencky {
+            return Err(InputError::key(
+                &key,
+                format!(
+                    "needs material = \"hencky\" (J2 plasticity returns on the logarithmic \
+                     elastic strain), not {:?}",
+                    model.name()
+                ),
+            ));
+        }
+        Ok(material.with_plasticity(yield_law(spec, &key)?))
     }
+}
+
+/// The yield law of a `plasticity` table at `key`.
+fn yield_law(spec: &PlasticitySpec, key: &str) -> Result<J2, InputError> {
+    let yield_stress = positive(&format!("{key}.yield_stress"), spec.yield_stress)?;
+    let modulus = spec.hardening_modulus;
+    if !(modulus.is_finite() && modulus >= 0.0) {
+        return Err(InputError::key(
+            &format!("{key}.hardening_modulus"),
+            format!("must be finite and at least 0, got {modulus}"),
+        ));
+    }
+    let hardening = match (spec.saturation_stress, spec.saturation_exponent) {
+        (None, None) => Hardening::Linear { modulus },
+        (Some(saturation), Some(exponent)) => {
+            if !(saturation.is_finite() && saturation >= yield_stress) {
+                return Err(InputError::key(
+                    &format!("{key}.saturation_stress"),
+                    format!("must be at least yield_stress = {yield_stress}, got {saturation}"),
+                ));
+            }
+            let exponent = positive(&format!("{key}.saturation_exponent"), exponent)?;
+            Hardening::Saturation {
+                modulus,
+                saturation,
+                exponent,
+            }
+        }
+        (Some(_), None) | (None, Some(_)) => {
+            return Err(InputError::key(
+                key,
+                "needs both saturation_stress and saturation_exponent, or neither",
+            ))
+        }
+    };
+    Ok(J2 {
+        yield_stress,
+        hardening,
+    })
 }
 
 /// The material of `[dynamics]`, and the validated `[[bodies]]` of `case`. Without bodies, or

@@ -73,7 +73,7 @@ impl History {
         self.scale = self
             .scale
             .max(simulation.initial_energy.abs())
-            .max(e.kinetic + e.stored + e.dissipated);
+            .max(e.kinetic + e.stored + e.dissipated + e.plastic_work);
         self.wall_overlap = self.wall_overlap.max(simulation.wall_overlap());
         let width = 1 + probe_columns(D) * probes.len();
         let mut probe_row = row.then(|| Vec::with_capacity(width));
@@ -100,6 +100,7 @@ impl History {
                 e.stored,
                 e.external_work,
                 e.dissipated,
+                e.plastic_work,
                 e.total(),
             ]);
             self.probe_rows.push(probe_row);
@@ -123,6 +124,7 @@ pub fn energy_header() -> Vec<String> {
         "stored",
         "external_work",
         "dissipated",
+        "plastic_work",
         "total",
     ]
     .map(String::from)

@@ -77,6 +77,9 @@ pub struct Report<const D: usize> {
     /// The largest overlap of a particle with a wall over the run, over `h`: how far a body's
     /// surface (half a contact distance outside its particles) went past a wall.
     pub wall_penetration_max: f64,
+    /// `max_i ε̄ᵖ_i` now, which is the largest over the run (`ε̄ᵖ` never decreases); `None`
+    /// for an elastic body.
+    pub plastic_strain_max: Option<f64>,
 }
 
 impl<const D: usize> Report<D> {
@@ -113,6 +116,9 @@ impl<const D: usize> Run<D> {
                 .as_ref()
                 .map_or_else(Vec::new, |c| c.wall_forces(&simulation.state.positions)),
             wall_penetration_max: self.history.wall_overlap / self.spacing,
+            plastic_strain_max: simulation
+                .plastic_states()
+                .map(|states| states.iter().map(|s| s.plastic_strain).fold(0.0, f64::max)),
             reference_updates: simulation.formulation.reference_updates(),
             probes: self
                 .probes

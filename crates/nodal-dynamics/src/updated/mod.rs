@@ -29,6 +29,8 @@ use nodal_core::Point;
 use crate::formulation::Formulation;
 use crate::material::Tensor;
 use crate::materials::Materials;
+use crate::plastic_history::{for_each_particle, respond, PlasticHistory};
+use crate::plasticity::PlasticState;
 use crate::tensor::{cofactor, determinant};
 use artificial_stress::ArtificialStress;
 use geometry::ReferenceStencils;
@@ -65,6 +67,8 @@ pub struct UpdatedLagrangian<const D: usize> {
     masses: Vec<f64>,
     reference_volumes: Vec<f64>,
     materials: Materials,
+    /// The plastic states of a plastic body.
+    plastic: Option<PlasticHistory>,
     kernel: Kernel<D>,
     options: UpdatedOptions,
     /// `F_i` at the last accepted evaluation.
@@ -180,6 +184,7 @@ impl<const D: usize> UpdatedLagrangian<D> {
             reference,
             masses,
             reference_volumes,
+            plastic: PlasticHistory::new(&materials),
             materials,
             kernel,
             options,
@@ -243,6 +248,9 @@ impl<const D: usize> Formulation<D> for UpdatedLagrangian<D> {
         self.refresh_neighbours(x);
         if dt > 0.0 {
             self.previous_deformation.copy_from_slice(&self.deformation);
+            if let Some(plastic) = &mut self.plastic {
+                plastic.commit();
+            }
         }
         self.kernels.update(x, &self.neighbours, &self.kernel);
         self.volumes.resize(x.len(), 0.0);
@@ -266,36 +274,34 @@ impl<const D: usize> Formulation<D> for UpdatedLagrangian<D> {
         let (current, reference_volumes) = (&self.deformation, &self.reference_volumes);
         let (hourglass, reference) = (&self.hourglass, &self.reference);
         let pairs = self.reference_stencils.pairs();
-        self.updated
-            .par_iter_mut()
-            .enumerate()
-            .for_each(|(i, updated)| {
-                // F_i of the last evaluation (the one before it when `dt > 0`, copied above).
-                let mut f = current[i];
-                if dt > 0.0 {
-                    let l = nb
-                        .neighbours(i)
-                        .iter()
-                        .zip(&a[offsets[i]..])
-                        .fold(Tensor::<D>::zeros(), |l, (&j, aij)| {
-                            l + (v[j as usize] - v[i]) * aij.transpose()
-                        });
-                    let half = l * (0.5 * dt);
-                    let identity = Tensor::<D>::identity();
-                    f = inverse(&(identity - half)) * (identity + half) * f;
-                }
-                let (density, stress) = materials.at(i).energy_and_stress(&f);
-                // V_i σ_i = J V⁰ P Fᵀ / J, with the hourglass term −G_i Σ_j w_ij r_ij ⊗ ΔX_ij Fᵀ.
-                let (hourglass_conjugate, hourglass_energy) =
-                    hourglass.stress_term(pairs, i, x, reference, &f);
-                let conjugate = stress * f.transpose() * reference_volumes[i]
-                    - hourglass_conjugate * f.transpose();
-                *updated = (
-                    f,
-                    conjugate,
-                    reference_volumes[i] * density + 0.5 * hourglass_energy,
-                );
-            });
+        let outputs = self.updated.par_iter_mut();
+        for_each_particle(self.plastic.as_mut(), outputs, |i, updated, slot| {
+            // F_i of the last evaluation (the one before it when `dt > 0`, copied above).
+            let mut f = current[i];
+            if dt > 0.0 {
+                let l = nb
+                    .neighbours(i)
+                    .iter()
+                    .zip(&a[offsets[i]..])
+                    .fold(Tensor::<D>::zeros(), |l, (&j, aij)| {
+                        l + (v[j as usize] - v[i]) * aij.transpose()
+                    });
+                let half = l * (0.5 * dt);
+                let identity = Tensor::<D>::identity();
+                f = inverse(&(identity - half)) * (identity + half) * f;
+            }
+            let (density, stress) = respond(materials.at(i), &f, slot);
+            // V_i σ_i = J V⁰ P Fᵀ / J, with the hourglass term −G_i Σ_j w_ij r_ij ⊗ ΔX_ij Fᵀ.
+            let (hourglass_conjugate, hourglass_energy) =
+                hourglass.stress_term(pairs, i, x, reference, &f);
+            let conjugate =
+                stress * f.transpose() * reference_volumes[i] - hourglass_conjugate * f.transpose();
+            *updated = (
+                f,
+                conjugate,
+                reference_volumes[i] * density + 0.5 * hourglass_energy,
+            );
+        });
         let updated = &self.updated;
         pressure_vectors(nb, &self.reverse, a, volumes, &mut self.unit_pressure_force);
         let reverse = &self.reverse;
@@ -402,18 +408,32 @@ impl<const D: usize> Formulation<D> for UpdatedLagrangian<D> {
         )
     }
 
-    /// `F_i`, then the `F_i` before them (whose `J_i` gave the volumes of the last gradient).
+    fn plastic_states(&self) -> Option<&[PlasticState]> {
+        self.plastic.as_ref().map(PlasticHistory::current)
+    }
+
+    /// `F_i`, then the `F_i` before them (whose `J_i` gave the volumes of the last gradient),
+    /// then the committed plastic states of a plastic body.
     fn state_variables(&self) -> Vec<f64> {
-        self.deformation
+        let mut values: Vec<f64> = self
+            .deformation
             .iter()
             .chain(&self.previous_deformation)
             .flat_map(|f| f.iter().copied())
-            .collect()
+            .collect();
+        if let Some(plastic) = &self.plastic {
+            values.extend(plastic.values());
+        }
+        values
     }
 
     /// Restores [`state_variables`](Formulation::state_variables); with `F_i` only (`D² N`
     /// values), the previous ones are taken equal to them.
     fn set_state_variables(&mut self, values: &[f64]) {
+        let (values, plastic) = PlasticHistory::split_values(self.plastic.as_ref(), values);
+        if let Some(history) = &mut self.plastic {
+            history.set_values(plastic);
+        }
         let mut chunks = values.chunks_exact(D * D);
         for f in self
             .deformation

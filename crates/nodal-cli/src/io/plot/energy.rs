@@ -1,5 +1,6 @@
 //! The energy panel of `nodal plot` for a dynamics run: kinetic, stored, external work (and
-//! dissipated, when there is any) and their total against time, from `energy.csv`.
+//! dissipated and plastic work, when there is any) and their total against time, from
+//! `energy.csv`.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -9,24 +10,26 @@ use super::read::History;
 use super::PALETTE;
 
 /// The curves drawn, `(column, legend label, colour, line width)`, in legend order.
-const CURVES: [(&str, &str, RGBColor, u32); 5] = [
+const CURVES: [(&str, &str, RGBColor, u32); 6] = [
     ("kinetic", "kinetic", PALETTE[0], 2),
     ("stored", "stored", PALETTE[1], 2),
     ("external_work", "external work", PALETTE[2], 2),
     ("dissipated", "dissipated", PALETTE[3], 2),
+    ("plastic_work", "plastic work", PALETTE[4], 2),
     ("total", "total", PALETTE[6], 3),
 ];
 
 /// The curves of `history` that are drawn: every column of [`CURVES`] it has, but
-/// `dissipated` only when it is not zero throughout (a zero external work is kept: it says
-/// that nothing works on the body).
+/// `dissipated` and `plastic_work` only when they are not zero throughout (a zero external
+/// work is kept: it says that nothing works on the body).
 fn drawn(history: &History) -> Vec<(&'static str, RGBColor, u32, &[f64])> {
     CURVES
         .iter()
         .filter_map(|&(column, label, colour, width)| {
             let values = history.column(column)?;
             let silent = values.iter().all(|&v| v == 0.0);
-            (column != "dissipated" || !silent).then_some((label, colour, width, values))
+            (!["dissipated", "plastic_work"].contains(&column) || !silent)
+                .then_some((label, colour, width, values))
         })
         .collect()
 }

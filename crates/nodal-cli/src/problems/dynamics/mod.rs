@@ -339,6 +339,10 @@ fn metrics<const D: usize>(report: &Report<D>) -> Metrics {
     metrics.insert("energy_stored".into(), e.stored);
     metrics.insert("external_work".into(), e.external_work);
     metrics.insert("energy_dissipated".into(), e.dissipated);
+    if let Some(strain) = report.plastic_strain_max {
+        metrics.insert("energy_plastic_work".into(), e.plastic_work);
+        metrics.insert("plastic_strain_max".into(), strain);
+    }
     metrics.insert("energy_drift_rel".into(), report.drift_relative);
     let axes = ["x", "y", "z"];
     for probe in &report.probes {

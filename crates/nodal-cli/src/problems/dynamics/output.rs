@@ -213,7 +213,11 @@ fn frame_fields<const D: usize>(
     flags: &[(String, Vec<u8>)],
 ) -> Vec<Field> {
     let simulation = &run.simulation;
-    let stresses = cauchy_stresses(simulation.formulation.materials(), simulation.deformation());
+    let stresses = cauchy_stresses(
+        simulation.formulation.materials(),
+        simulation.deformation(),
+        simulation.plastic_states(),
+    );
     let component = |a: usize, b: usize| stresses.iter().map(|s| s[(a, b)]).collect::<Vec<_>>();
     let mut fields = crate::problems::node_fields(
         cloud,
@@ -233,6 +237,10 @@ fn frame_fields<const D: usize>(
     ]);
     if let Some(current) = simulation.formulation.current_dual_one() {
         fields.push(Field::vector("dual_one_current", &current));
+    }
+    if let Some(states) = simulation.plastic_states() {
+        let strain = states.iter().map(|s| s.plastic_strain).collect();
+        fields.push(Field::scalar("plastic_strain", strain));
     }
     if D == 3 {
         fields.push(Field::scalar("stress_yz", component(1, 2)));
