@@ -6,6 +6,8 @@
 
 mod common;
 
+#[cfg(unix)]
+use common::restart::{restarts_bit_for_bit, UPDATED_LAGRANGIAN};
 use common::{nodal, read_json, run_case, run_summary, stderr};
 
 /// The plate's validations (thin-plate period, SPHinXsys) run through the library, on
@@ -263,17 +265,6 @@ fn an_interrupted_run_restarts_bit_for_bit() {
     restarts_bit_for_bit(&[]);
 }
 
-/// The overrides that run a total-Lagrangian case in the updated-Lagrangian formulation: no
-/// reference correction (which it refuses) and the hourglass control it needs.
-const UPDATED_LAGRANGIAN: &[&str] = &[
-    "--set",
-    "dynamics.formulation=\"updated_lagrangian\"",
-    "--set",
-    "operators.correction=\"none\"",
-    "--set",
-    "dynamics.hourglass=1.0",
-];
-
 /// The same in the updated-Lagrangian formulation, whose checkpoint carries `F_i` and the
 /// `F_i` of the step before (the volumes of the last gradient), with its hourglass control.
 #[cfg(unix)]
@@ -308,23 +299,6 @@ fn an_interrupted_run_with_artificial_viscosity_restarts_bit_for_bit() {
     ]);
 }
 
-/// The same with J2 plasticity (a yield stress the plate passes before the cut), in the total
-/// and the updated Lagrangian: the checkpoint carries each particle's committed plastic state.
-#[cfg(unix)]
-#[test]
-fn an_interrupted_plastic_run_restarts_bit_for_bit() {
-    let plastic = [
-        "--set",
-        "dynamics.material=\"hencky\"",
-        "--set",
-        "dynamics.plasticity={ yield_stress = 1.0e4, hardening_modulus = 1.0e5 }",
-    ];
-    restarts_bit_for_bit(&plastic);
-    let mut updated = plastic.to_vec();
-    updated.extend(UPDATED_LAGRANGIAN);
-    restarts_bit_for_bit(&updated);
-}
-
 /// The same with a velocity that ramps up in time, prescribed on the clamp.
 #[cfg(unix)]
 #[test]
@@ -333,93 +307,6 @@ fn an_interrupted_run_with_a_ramped_velocity_restarts_bit_for_bit() {
         "--set",
         r#"boundary_conditions=[{region="clamp", type="velocity", value=["0.5*min(t/0.02, 1)", 0.0]}]"#,
     ]);
-}
-
-#[cfg(unix)]
-fn restarts_bit_for_bit(extra: &[&str]) {
-    let mut sets = vec![
-        "--set",
-        "dynamics.end_time=0.05",
-        "--set",
-        "dynamics.frames=5",
-    ];
-    sets.extend(extra);
-    let out = tempfile::tempdir().unwrap();
-    let whole = out.path().join("whole");
-    let cut = out.path().join("cut");
-    let mut args = vec![
-        "run",
-        "cases/oscillating_plate.toml",
-        "--out",
-        whole.to_str().unwrap(),
-        "-q",
-    ];
-    args.extend(&sets);
-    let o = nodal(&args);
-    assert!(o.status.success(), "{}", stderr(&o));
-
-    let child = std::process::Command::new(env!("CARGO_BIN_EXE_nodal"))
-        .args([
-            "run",
-            "cases/oscillating_plate.toml",
-            "--out",
-            cut.to_str().unwrap(),
-            "-q",
-        ])
-        .args(&sets)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    let first_frame = cut.join("oscillating_plate_0001.vtp");
-    while !first_frame.exists() {
-        std::thread::sleep(std::time::Duration::from_millis(5));
-    }
-    let status = std::process::Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(status.success());
-    let o = child.wait_with_output().unwrap();
-    assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
-    assert!(stderr(&o).contains("--restart"), "{}", stderr(&o));
-    assert!(!cut.join("summary.json").exists());
-    assert!(cut.join("checkpoint.json").exists());
-
-    let o = nodal(&["run", "--restart", cut.to_str().unwrap(), "-q"]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let interruption_frames = std::fs::read_dir(&cut)
-        .unwrap()
-        .filter(|e| {
-            let name = e.as_ref().unwrap().file_name();
-            name.to_string_lossy().contains("_step")
-        })
-        .count();
-    assert_eq!(interruption_frames, 0, "the interruption's frame stayed");
-    for file in [
-        "oscillating_plate.pvd",
-        "oscillating_plate_0005.vtp",
-        "energy.csv",
-        "probes.csv",
-        "reactions.csv",
-    ] {
-        let a = std::fs::read(whole.join(file)).unwrap();
-        let b = std::fs::read(cut.join(file)).unwrap();
-        assert!(a == b, "{file} differs after the restart");
-    }
-    let (a, b) = (
-        read_json(&whole.join("summary.json")),
-        read_json(&cut.join("summary.json")),
-    );
-    for key in [
-        "steps",
-        "end_time",
-        "energy_drift_rel",
-        "probe_tip_max",
-        "min_spacing_ratio",
-    ] {
-        assert_eq!(a["metrics"][key], b["metrics"][key], "metrics.{key}");
-    }
 }
 
 /// A checkpoint without the viscous forces (an older nodal's, or a run that had no viscosity)

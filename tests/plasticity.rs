@@ -1,10 +1,12 @@
 //! J2 plasticity through the binary: the energy balance of a plate that yields, closed by the
 //! plastic work; the frames and metrics that report it; thread-count determinism; and the
-//! plasticity keys refused. The return map's own tests are in
-//! `crates/nodal-dynamics/src/plasticity.rs`; restarts in `tests/dynamics.rs`.
+//! plasticity keys refused; restarts bit for bit. The return map's own tests are in
+//! `crates/nodal-dynamics/src/plasticity.rs`.
 
 mod common;
 
+#[cfg(unix)]
+use common::restart::{restarts_bit_for_bit, UPDATED_LAGRANGIAN};
 use common::{nodal, read_json, run_case, stderr};
 
 /// The oscillating plate (E = 2 MPa) with a yield stress of 10 kPa and H = 100 kPa: most of
@@ -130,4 +132,21 @@ fn bad_plasticity_keys_are_refused_by_name() {
         sets.push(&set);
         refused(&sets, key, what);
     }
+}
+
+/// A run with J2 plasticity interrupted and restarted ends as the whole run, (a yield stress the plate passes before the cut), in the total
+/// and the updated Lagrangian: the checkpoint carries each particle's committed plastic state.
+#[cfg(unix)]
+#[test]
+fn an_interrupted_plastic_run_restarts_bit_for_bit() {
+    let plastic = [
+        "--set",
+        "dynamics.material=\"hencky\"",
+        "--set",
+        "dynamics.plasticity={ yield_stress = 1.0e4, hardening_modulus = 1.0e5 }",
+    ];
+    restarts_bit_for_bit(&plastic);
+    let mut updated = plastic.to_vec();
+    updated.extend(UPDATED_LAGRANGIAN);
+    restarts_bit_for_bit(&updated);
 }

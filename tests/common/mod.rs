@@ -2,6 +2,8 @@
 
 #![allow(dead_code)]
 
+#[cfg(unix)]
+pub mod restart;
 pub mod surfaces;
 
 use std::path::{Path, PathBuf};
