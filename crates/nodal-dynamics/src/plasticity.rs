@@ -1,6 +1,6 @@
 //! J2 plasticity at finite strain: the multiplicative split `F = Fᵉ Fᵖ`, a Hencky elastic law
 //! on the logarithmic elastic strain, von Mises yield with isotropic hardening and the radial
-//! return of Simo (1992) (`docs/theory.md` §6.6).
+//! return of Simo (1992) (`docs/theory.md` §6, "J2 plasticity at finite strain").
 //!
 //! The plastic state of a particle is `Cᵖ⁻¹ = (Fᵖᵀ Fᵖ)⁻¹` and the equivalent plastic strain
 //! `ε̄ᵖ`. Given `F`, the elastic left Cauchy–Green tensor of the trial state is
