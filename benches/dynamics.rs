@@ -6,7 +6,10 @@
 //! case (10× PySPH 1.0b2, 1.8e5 on this machine), and 2 threads ≥ 1.8× one thread at 1e5.
 //! The same plate in the updated-Lagrangian formulation (group `dynamics_step_updated`: RSPH1
 //! rebuilt on the current positions every step, hourglass control `c_hg = 1`, the uniform
-//! pressure's vectors) measures what the current-configuration operators cost.
+//! pressure's vectors) measures what the current-configuration operators cost. Group
+//! `dynamics_step_plastic`: the total-Lagrangian plate of J2 plasticity on the Hencky law with a
+//! yield stress of 100 Pa, so that every particle returns at every step (the return map's
+//! eigen-decomposition and logarithms, its worst case), against `dynamics_step`.
 //! Run with `cargo bench --bench dynamics`.
 
 use std::time::Duration;
@@ -14,18 +17,33 @@ use std::time::Duration;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use nodal::core::operator::GradientKind;
 use nodal::dynamics::reference::OscillatingPlate;
-use nodal::dynamics::{FormulationChoice, Simulation};
+use nodal::dynamics::{FormulationChoice, Hardening, Simulation, J2};
+
+/// What a group measures.
+#[derive(Clone, Copy, PartialEq)]
+enum Variant {
+    Total,
+    Updated,
+    Plastic,
+}
 
 /// The oscillating plate at spacing `h`, released with `V_f = 0.05`, after 50 steps, in the
-/// total-Lagrangian formulation or (`updated`) the updated-Lagrangian one with `c_hg = 1`.
-fn plate(h: f64, updated: bool) -> Simulation<2> {
+/// total-Lagrangian formulation, the updated-Lagrangian one with `c_hg = 1`, or the total one
+/// with a plastic material that yields everywhere.
+fn plate(h: f64, variant: Variant) -> Simulation<2> {
     let plate = OscillatingPlate {
         spacing: h,
         ..OscillatingPlate::default()
     };
     let (cloud, disc, kernel) = plate.discretise().unwrap();
     let mut problem = plate.problem(&cloud, 1.0);
-    if updated {
+    if variant == Variant::Plastic {
+        problem.material = plate.material().with_plasticity(J2 {
+            yield_stress: 100.0,
+            hardening: Hardening::Linear { modulus: 1e5 },
+        });
+    }
+    if variant == Variant::Updated {
         problem.formulation = FormulationChoice::UpdatedLagrangian {
             gradient: GradientKind::Rsph1,
             skin: 0.2,
@@ -43,19 +61,23 @@ fn plate(h: f64, updated: bool) -> Simulation<2> {
 }
 
 fn bench_step(c: &mut Criterion) {
-    for (name, updated) in [("dynamics_step", false), ("dynamics_step_updated", true)] {
-        bench_formulation(c, name, updated);
+    for (name, variant) in [
+        ("dynamics_step", Variant::Total),
+        ("dynamics_step_updated", Variant::Updated),
+        ("dynamics_step_plastic", Variant::Plastic),
+    ] {
+        bench_formulation(c, name, variant);
     }
 }
 
-fn bench_formulation(c: &mut Criterion, name: &str, updated: bool) {
+fn bench_formulation(c: &mut Criterion, name: &str, variant: Variant) {
     let mut group = c.benchmark_group(name);
     group
         .sample_size(20)
         .warm_up_time(Duration::from_secs(2))
         .measurement_time(Duration::from_secs(8));
     for h in [0.002, 0.0002] {
-        let mut simulation = plate(h, updated);
+        let mut simulation = plate(h, variant);
         let n = simulation.len();
         group.throughput(Throughput::Elements(n as u64));
         for threads in [1, 2] {
