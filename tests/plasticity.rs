@@ -1,6 +1,7 @@
 //! J2 plasticity through the binary: the energy balance of a plate that yields, closed by the
 //! plastic work; the frames and metrics that report it; thread-count determinism; and the
-//! plasticity keys refused; restarts bit for bit. The return map's own tests are in
+//! plasticity keys refused; restarts bit for bit (the balance and the restarts in release:
+//! `cargo test --release --test plasticity -- --ignored`). The return map's own tests are in
 //! `crates/nodal-dynamics/src/plasticity.rs`.
 
 mod common;
@@ -19,6 +20,7 @@ const PLASTIC: &[&str] = &[
 ];
 
 #[test]
+#[ignore = "release: cargo test --release --test plasticity -- --ignored"]
 fn a_yielding_plate_closes_its_energy_balance_with_the_plastic_work() {
     let mut extra = PLASTIC.to_vec();
     extra.extend([
@@ -138,6 +140,7 @@ fn bad_plasticity_keys_are_refused_by_name() {
 /// and the updated Lagrangian: the checkpoint carries each particle's committed plastic state.
 #[cfg(unix)]
 #[test]
+#[ignore = "release: cargo test --release --test plasticity -- --ignored"]
 fn an_interrupted_plastic_run_restarts_bit_for_bit() {
     let plastic = [
         "--set",
