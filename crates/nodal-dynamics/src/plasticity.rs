@@ -218,11 +218,11 @@ pub fn return_map(
     }
     let inverse = f.try_inverse()?;
     let trial = f * committed.inverse_plastic_metric * f.transpose();
-    let eigen = SymmetricEigen::new(trial);
-    if eigen.eigenvalues.iter().any(|&l| l <= 0.0) {
+    let (eigenvalues, vectors) = principal(&trial);
+    if eigenvalues.iter().any(|&l| l <= 0.0) {
         return None;
     }
-    let strain: Vector3<f64> = eigen.eigenvalues.map(|l| 0.5 * l.ln());
+    let strain: Vector3<f64> = eigenvalues.map(|l| 0.5 * l.ln());
     let volumetric = strain.sum();
     let mut deviator = strain.add_scalar(-volumetric / 3.0);
     let trial_norm = 2.0 * shear * deviator.norm();
@@ -235,7 +235,6 @@ pub fn return_map(
         state.plastic_strain += ROOT_TWO_THIRDS * gamma;
     }
     let energy = 0.5 * bulk * volumetric * volumetric + shear * deviator.norm_squared();
-    let vectors = &eigen.eigenvectors;
     let principal = deviator.map(|e| bulk * volumetric + 2.0 * shear * e);
     let kirchhoff = vectors * Tensor::<3>::from_diagonal(&principal) * vectors.transpose();
     let first_piola = kirchhoff * inverse.transpose();
@@ -256,6 +255,26 @@ pub fn return_map(
         first_piola,
         state,
     })
+}
+
+/// The eigenvalues and eigenvectors (columns) of the symmetric `b`: in closed form when `b` is
+/// block diagonal with the `z` axis apart (plane strain: `F` in the plane, so `bᵉ` too), else
+/// by nalgebra's symmetric eigen-decomposition.
+fn principal(b: &Tensor<3>) -> (Vector3<f64>, Tensor<3>) {
+    if b[(0, 2)] != 0.0 || b[(1, 2)] != 0.0 || b[(2, 0)] != 0.0 || b[(2, 1)] != 0.0 {
+        let eigen = SymmetricEigen::new(*b);
+        return (eigen.eigenvalues, eigen.eigenvectors);
+    }
+    let (a, c, d) = (b[(0, 0)], 0.5 * (b[(0, 1)] + b[(1, 0)]), b[(1, 1)]);
+    let mean = 0.5 * (a + d);
+    let radius = (0.5 * (a - d)).hypot(c);
+    let angle = 0.5 * c.atan2(0.5 * (a - d));
+    let (sin, cos) = angle.sin_cos();
+    let vectors = Tensor::<3>::new(cos, -sin, 0.0, sin, cos, 0.0, 0.0, 0.0, 1.0);
+    (
+        Vector3::new(mean + radius, mean - radius, b[(2, 2)]),
+        vectors,
+    )
 }
 
 #[cfg(test)]
@@ -450,6 +469,44 @@ mod tests {
                 assert!((derivative - p[(a, b)]).abs() < 1e-6 * p.norm(), "{a}{b}");
             }
         }
+    }
+
+    #[test]
+    fn the_plane_strain_decomposition_agrees_with_the_general_one() {
+        let (bulk, shear) = moduli();
+        let mut state = PlasticState::default();
+        for step in 1..=20 {
+            let s = step as f64 / 20.0;
+            let f = Tensor::<3>::new(
+                1.0 + 0.2 * s,
+                0.5 * s,
+                0.0,
+                -0.1 * s,
+                1.0 - 0.15 * s,
+                0.0,
+                0.0,
+                0.0,
+                1.0,
+            );
+            let fast = return_map(bulk, shear, Some(&LAW), &f, &state).unwrap();
+            let trial = f * state.inverse_plastic_metric * f.transpose();
+            let (values, vectors) = principal(&trial);
+            let rebuilt = vectors * Tensor::<3>::from_diagonal(&values) * vectors.transpose();
+            assert!(
+                (rebuilt - trial).norm() < 1e-14 * trial.norm(),
+                "step {step}"
+            );
+            let eigen = SymmetricEigen::new(trial);
+            let mut sorted = eigen.eigenvalues.as_slice().to_vec();
+            let mut ours = values.as_slice().to_vec();
+            sorted.sort_by(f64::total_cmp);
+            ours.sort_by(f64::total_cmp);
+            for (x, y) in sorted.iter().zip(&ours) {
+                assert!((x - y).abs() < 1e-14 * x.abs());
+            }
+            state = fast.state;
+        }
+        assert!(state.plastic_strain > 0.1);
     }
 
     #[test]
