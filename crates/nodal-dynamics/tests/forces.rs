@@ -45,6 +45,7 @@ fn material_sets<const D: usize>(body: &nodal_dynamics::Body<D>) -> Vec<(String,
         MaterialModel::LinearElastic,
         MaterialModel::SaintVenantKirchhoff,
         MaterialModel::NeoHookean,
+        MaterialModel::Hencky,
     ]
     .into_iter()
     .map(|model| (format!("{model:?}"), Materials::uniform(material(model), n)))
