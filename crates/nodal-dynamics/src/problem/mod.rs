@@ -291,6 +291,18 @@ impl<const D: usize> Problem<D> {
             ));
         }
         let formulation = self.formulation(parts.body, parts.materials, kernel, parts.spacing);
+        // A plastic body needs the plastic states of every particle; a saved run with more
+        // history than the formulation keeps was another formulation's or material's.
+        let (expected, found) = (
+            formulation.state_variables().len(),
+            saved.state.variables.len(),
+        );
+        if found != expected && (formulation.plastic_states().is_some() || found > expected) {
+            return Err(SetupError::Mismatch(format!(
+                "holds {found} history values where this problem's formulation and materials \
+                 keep {expected} (was the formulation, the material or its plasticity changed?)"
+            )));
+        }
         let mut simulation = self.with_viscosity(
             Simulation::resume(
                 formulation,
