@@ -34,17 +34,17 @@ fn a_yielding_plate_closes_its_energy_balance_with_the_plastic_work() {
     let m = &read_json(&dir.join("summary.json"))["metrics"];
     let value = |key: &str| m[key].as_f64().unwrap_or_else(|| panic!("{key}"));
     let (initial, plastic) = (value("energy_initial"), value("energy_plastic_work"));
-    // Measured: 2.6e-6 over 0.5 s, with 94 % of the energy turned into plastic work.
+    // Measured at 0.1 s: drift 2.6e-6, 2.22 J of 4.06 J in plastic work, ε̄ᵖ up to 0.26.
     assert!(
         value("energy_drift_rel") < 1e-5,
         "{}",
         value("energy_drift_rel")
     );
     assert!(
-        plastic > 0.2 * initial,
+        plastic > 0.5 * initial,
         "plastic work {plastic} of {initial}"
     );
-    assert!(value("plastic_strain_max") > 0.01);
+    assert!(value("plastic_strain_max") > 0.2);
     let energy = std::fs::read_to_string(dir.join("energy.csv")).unwrap();
     assert!(energy
         .starts_with("step,time,kinetic,stored,external_work,dissipated,plastic_work,total\n"));
@@ -74,6 +74,11 @@ fn plasticity_does_not_depend_on_the_thread_count() {
         args.extend(PLASTIC);
         let o = nodal(&args);
         assert!(o.status.success(), "{}", stderr(&o));
+        // Measured: ε̄ᵖ up to 0.059 by 0.02 s, so the returns are exercised.
+        let strain = read_json(&dir.join("summary.json"))["metrics"]["plastic_strain_max"]
+            .as_f64()
+            .unwrap();
+        assert!(strain > 0.05, "{strain}");
         outputs.push((
             std::fs::read(dir.join("oscillating_plate_0002.vtp")).unwrap(),
             std::fs::read(dir.join("energy.csv")).unwrap(),
