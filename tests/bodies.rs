@@ -268,16 +268,102 @@ fn an_elastic_bar_bounces_off_a_rigid_wall_at_its_impact_speed() {
     assert_eq!(metric("wall_0_force_x"), 0.0, "{m}");
 }
 
+/// The block on the rough floor: Coulomb's law for a rigid block says it stops after
+/// `v₀²/(2 μ_f g)` = 101.94 mm, its kinetic energy all taken by friction (`μ_f m g d`).
+/// Measured: 101.97 mm (+0.03 %), 98.3 % of the energy in friction (the rest is the vibration the
+/// viscosity damps), the balance to 3.5e-5.
+#[test]
+#[ignore = "release: about 10 s (the block on the rough floor)"]
+fn a_block_on_a_rough_floor_slides_as_far_as_coulomb_says() {
+    let s = run_summary("cases/block_on_rough_floor.toml", &[]);
+    let m = &s["metrics"];
+    let metric = |k: &str| m[k].as_f64().unwrap_or_else(|| panic!("{k} in {m}"));
+    let (v0, mu, g) = (1.0, 0.5, 9.81);
+    let coulomb = v0 * v0 / (2.0 * mu * g);
+    // The block's centre starts at x = 20 mm.
+    let travel = metric("body_0_centre_x") - 0.02;
+    assert!(
+        (travel / coulomb - 1.0).abs() < 0.01,
+        "slid {travel} m against {coulomb}"
+    );
+    assert!(metric("body_0_velocity_x").abs() < 1e-3, "{m}");
+    let kinetic = 0.5 * metric("body_0_mass") * v0 * v0;
+    let friction = metric("energy_dissipated");
+    assert!(
+        (friction / kinetic - 1.0).abs() < 0.03,
+        "friction took {friction} J of {kinetic}"
+    );
+    assert!(metric("energy_drift_rel") < 1e-3, "{m}");
+    assert!(metric("wall_penetration_max") < 0.1, "{m}");
+    // At rest on the floor: the wall carries the weight, and no friction is left.
+    let weight = metric("body_0_mass") * g;
+    assert!(
+        (metric("wall_0_force_y") / weight - 1.0).abs() < 0.05,
+        "{m}"
+    );
+    assert!(metric("wall_0_force_x").abs() < 0.01 * weight, "{m}");
+}
+
+/// The same block at rest on slopes, as gravity tilted by `θ`: Coulomb's law holds it when
+/// `tan θ < μ_f` and lets it slide at `a = g (sin θ − μ_f cos θ)` when `tan θ > μ_f`. Measured
+/// over 0.2 s: at `tan θ = 0.3` it moves 1.9 µm (without the other forces in the cap it crept
+/// 63 µm); at `tan θ = 0.7` it reaches 0.3250 m/s against 0.3215 (+1.1 %).
+#[test]
+#[ignore = "release: about 8 s (the block on two slopes)"]
+fn a_block_on_a_slope_sticks_or_slides_as_coulomb_says() {
+    let (mu, g, time) = (0.5_f64, 9.81_f64, 0.2);
+    for slope in [0.3_f64, 0.7] {
+        let theta = slope.atan();
+        let gravity = format!(
+            "dynamics.gravity=[{}, {}]",
+            g * theta.sin(),
+            -g * theta.cos()
+        );
+        let s = run_summary(
+            "cases/block_on_rough_floor.toml",
+            &[
+                "--set",
+                &gravity,
+                "--set",
+                "dynamics.initial_velocity={ value = [\"0\", \"0\"] }",
+                "--set",
+                "dynamics.end_time=0.2",
+                "--set",
+                "dynamics.frames=2",
+            ],
+        );
+        let m = &s["metrics"];
+        let metric = |k: &str| m[k].as_f64().unwrap_or_else(|| panic!("{k} in {m}"));
+        let speed = metric("body_0_velocity_x");
+        if slope < mu {
+            let moved = metric("body_0_centre_x") - 0.02;
+            assert!(moved.abs() < 1e-5, "tan θ = {slope}: moved {moved} m");
+            assert!(speed.abs() < 1e-5, "tan θ = {slope}: {speed} m/s");
+        } else {
+            let coulomb = g * (theta.sin() - mu * theta.cos()) * time;
+            assert!(
+                (speed / coulomb - 1.0).abs() < 0.02,
+                "tan θ = {slope}: {speed} m/s against {coulomb}"
+            );
+        }
+        assert!(metric("wall_penetration_max") < 0.1, "{m}");
+    }
+}
+
 #[test]
 fn bad_walls_are_refused_naming_the_key() {
     let base = two_boxes("0.014", 1e-5);
     let wall = |point: &str, normal: &str| {
         format!("{base}\n[[walls]]\npoint = {point}\nnormal = {normal}\n")
     };
-    let refusals: [(String, &[&str]); 3] = [
+    let refusals: [(String, &[&str]); 4] = [
         (
             wall("[0.0, 0.0]", "[0.0, 0.0]"),
             &["walls[0].normal", "is zero"],
+        ),
+        (
+            wall("[0.0, 0.0]", "[1.0, 0.0]\nfriction = -0.1"),
+            &["walls[0].friction", "is -0.1", "≥ 0"],
         ),
         (
             wall("[0.0, 0.0, 0.0]", "[1.0, 0.0]"),

@@ -7,7 +7,7 @@
 mod common;
 
 #[cfg(unix)]
-use common::restart::{restarts_bit_for_bit, UPDATED_LAGRANGIAN};
+use common::restart::{case_restarts_bit_for_bit, restarts_bit_for_bit, UPDATED_LAGRANGIAN};
 use common::{nodal, read_json, run_case, run_summary, stderr};
 
 /// The plate's validations (thin-plate period, SPHinXsys) run through the library, on
@@ -297,6 +297,23 @@ fn an_interrupted_run_with_artificial_viscosity_restarts_bit_for_bit() {
         "--set",
         "dynamics.artificial_viscosity={ alpha = 1.0, beta = 2.0 }",
     ]);
+}
+
+/// The same for a block held by friction on a slope (`tan θ = 0.3 < μ_f = 0.5`): the friction
+/// forces, computed with the half-step velocities and capped by the step, are what holds it, and
+/// the checkpoint carries them.
+#[cfg(unix)]
+#[test]
+fn an_interrupted_run_held_by_friction_restarts_bit_for_bit() {
+    case_restarts_bit_for_bit(
+        "cases/block_on_rough_floor.toml",
+        &[
+            "--set",
+            "dynamics.gravity=[2.818882757405849, -9.396275858019496]",
+            "--set",
+            "dynamics.initial_velocity={ value = [\"0\", \"0\"] }",
+        ],
+    );
 }
 
 /// The same with a velocity that ramps up in time, prescribed on the clamp.

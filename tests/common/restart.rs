@@ -17,6 +17,18 @@ pub const UPDATED_LAGRANGIAN: &[&str] = &[
 /// Runs the oscillating plate (to 0.05 s, 5 frames, with `extra` options) whole, and cut by
 /// SIGINT after its first frame then restarted; asserts that both end with the same bits.
 pub fn restarts_bit_for_bit(extra: &[&str]) {
+    case_restarts_bit_for_bit("cases/oscillating_plate.toml", extra);
+}
+
+/// Runs `case` (to 0.05 s, 5 frames, with `extra` options) whole, and cut by SIGINT after its
+/// first frame then restarted; asserts that both end with the same bits: the series, the last
+/// frame and every table the whole run wrote.
+pub fn case_restarts_bit_for_bit(case: &str, extra: &[&str]) {
+    let stem = std::path::Path::new(case)
+        .file_stem()
+        .unwrap()
+        .to_string_lossy()
+        .into_owned();
     let mut sets = vec![
         "--set",
         "dynamics.end_time=0.05",
@@ -27,31 +39,19 @@ pub fn restarts_bit_for_bit(extra: &[&str]) {
     let out = tempfile::tempdir().unwrap();
     let whole = out.path().join("whole");
     let cut = out.path().join("cut");
-    let mut args = vec![
-        "run",
-        "cases/oscillating_plate.toml",
-        "--out",
-        whole.to_str().unwrap(),
-        "-q",
-    ];
+    let mut args = vec!["run", case, "--out", whole.to_str().unwrap(), "-q"];
     args.extend(&sets);
     let o = nodal(&args);
     assert!(o.status.success(), "{}", stderr(&o));
 
     let child = std::process::Command::new(env!("CARGO_BIN_EXE_nodal"))
-        .args([
-            "run",
-            "cases/oscillating_plate.toml",
-            "--out",
-            cut.to_str().unwrap(),
-            "-q",
-        ])
+        .args(["run", case, "--out", cut.to_str().unwrap(), "-q"])
         .args(&sets)
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
-    let first_frame = cut.join("oscillating_plate_0001.vtp");
+    let first_frame = cut.join(format!("{stem}_0001.vtp"));
     while !first_frame.exists() {
         std::thread::sleep(std::time::Duration::from_millis(5));
     }
@@ -76,14 +76,15 @@ pub fn restarts_bit_for_bit(extra: &[&str]) {
         })
         .count();
     assert_eq!(interruption_frames, 0, "the interruption's frame stayed");
-    for file in [
-        "oscillating_plate.pvd",
-        "oscillating_plate_0005.vtp",
-        "energy.csv",
-        "probes.csv",
-        "reactions.csv",
-    ] {
-        let a = std::fs::read(whole.join(file)).unwrap();
+    let (series, last) = (format!("{stem}.pvd"), format!("{stem}_0005.vtp"));
+    for file in [&series, &last, "energy.csv", "probes.csv", "reactions.csv"] {
+        let Ok(a) = std::fs::read(whole.join(file)) else {
+            assert!(
+                !cut.join(file).exists(),
+                "{file}: only the restarted run wrote it"
+            );
+            continue;
+        };
         let b = std::fs::read(cut.join(file)).unwrap();
         assert!(a == b, "{file} differs after the restart");
     }
@@ -95,6 +96,7 @@ pub fn restarts_bit_for_bit(extra: &[&str]) {
         "steps",
         "end_time",
         "energy_drift_rel",
+        "energy_dissipated",
         "probe_tip_max",
         "min_spacing_ratio",
     ] {

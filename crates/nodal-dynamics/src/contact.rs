@@ -7,15 +7,16 @@
 //! energy of the balance). The pair stiffness is the softer particle's, `k_ij = min(k_i, k_j)`:
 //! a penalty of the stiffer body would be stiffer than the soft one and set the time step. The pairs are
 //! found on the current positions at every evaluation with a cell list of radius `d`. A wall
-//! pushes a particle closer than `d/2` to it ([`walls`](crate::walls)). Each particle sums its
-//! own pairs and walls (a gather: parallel results equal serial ones).
+//! pushes a particle closer than `d/2` to it ([`walls`](crate::walls)), and a wall with friction
+//! opposes its sliding ([`evaluate_friction`](Contact::evaluate_friction)). Each particle sums
+//! its own pairs and walls (a gather: parallel results equal serial ones).
 
 use rayon::prelude::*;
 
 use nodal_core::neighbours::CellList;
 use nodal_core::Point;
 
-use crate::walls::{penalty, Wall};
+use crate::walls::{coulomb, penalty, Wall};
 
 /// The contact penalty between bodies.
 #[derive(Clone, Debug)]
@@ -37,6 +38,9 @@ pub struct Contact<const D: usize> {
     pub energy: Vec<f64>,
     /// The largest overlap of each particle with a wall of the last evaluation (0 off walls).
     pub wall_overlap: Vec<f64>,
+    /// The Coulomb friction of wall `w` on particle `i` at `friction[i · walls + w]`, of the
+    /// last [`evaluate_friction`](Self::evaluate_friction); empty when no wall has friction.
+    pub friction: Vec<Point<D>>,
 }
 
 impl<const D: usize> Contact<D> {
@@ -57,13 +61,57 @@ impl<const D: usize> Contact<D> {
             force: vec![Point::<D>::zeros(); n],
             energy: vec![0.0; n],
             wall_overlap: vec![0.0; n],
+            friction: Vec::new(),
         }
     }
 
     /// The same contact with the rigid `walls` too.
     pub fn with_walls(mut self, walls: Vec<Wall<D>>) -> Self {
+        let rough = walls.iter().any(|w| w.friction() > 0.0);
+        self.friction = if rough {
+            vec![Point::<D>::zeros(); self.bodies.len() * walls.len()]
+        } else {
+            Vec::new()
+        };
         self.walls = walls;
         self
+    }
+
+    /// Whether some wall has friction.
+    pub fn has_friction(&self) -> bool {
+        !self.friction.is_empty()
+    }
+
+    /// The friction of the walls on particle `i`, `Σ_w f_t,iw`.
+    pub fn friction_on(&self, i: usize) -> Point<D> {
+        let w = self.walls.len();
+        self.friction[i * w..(i + 1) * w].iter().sum()
+    }
+
+    /// Evaluates the walls' Coulomb friction ([`coulomb`]) on particles at positions `x` of
+    /// masses `m_i` over a step `Δt`, opposing the velocity `trial(i)` each would have at the end
+    /// of the step without friction; nothing when no wall has friction.
+    pub fn evaluate_friction(
+        &mut self,
+        x: &[Point<D>],
+        trial: impl Fn(usize) -> Point<D> + Sync,
+        masses: &[f64],
+        dt: f64,
+    ) {
+        if self.friction.is_empty() {
+            return;
+        }
+        let (walls, k, d) = (&self.walls, &self.stiffness, 0.5 * self.distance);
+        self.friction
+            .par_chunks_mut(walls.len())
+            .enumerate()
+            .for_each(|(i, forces)| {
+                for (wall, f) in walls.iter().zip(forces) {
+                    *f = penalty(wall, &x[i], k[i], d).map_or(Point::<D>::zeros(), |push| {
+                        coulomb(wall, k[i] * push.0, &trial(i), masses[i], dt)
+                    });
+                }
+            });
     }
 
     /// The same contact with the walls only, the bodies not repelling each other.
@@ -72,23 +120,32 @@ impl<const D: usize> Contact<D> {
         self
     }
 
-    /// The force each wall exerts on the particles at positions `x`, summed in particle order.
+    /// The force each wall exerts on the particles at positions `x` (its penalty, and its
+    /// friction of the last [`evaluate_friction`](Self::evaluate_friction)), summed in particle
+    /// order.
     pub fn wall_forces(&self, x: &[Point<D>]) -> Vec<Point<D>> {
         let d = 0.5 * self.distance;
+        let count = self.walls.len();
         self.walls
             .iter()
-            .map(|wall| {
-                x.iter()
+            .enumerate()
+            .map(|(w, wall)| {
+                let push: Point<D> = x
+                    .iter()
                     .zip(&self.stiffness)
                     .filter_map(|(xi, &k)| penalty(wall, xi, k, d).map(|(_, f, _)| f))
-                    .sum()
+                    .sum();
+                let friction: Point<D> = self.friction.iter().skip(w).step_by(count).sum();
+                push + friction
             })
             .collect()
     }
 
     /// Evaluates the penalty at positions `x` (non-finite positions are skipped; the caller's
-    /// checks report them).
+    /// checks report them). Its friction is set to zero until the next
+    /// [`evaluate_friction`](Self::evaluate_friction), which needs the other forces first.
     pub fn evaluate(&mut self, x: &[Point<D>]) {
+        self.friction.fill(Point::<D>::zeros());
         let (d, k) = (self.distance, &self.stiffness);
         let (bodies, walls) = (&self.bodies, &self.walls);
         let list = if self.between_bodies {

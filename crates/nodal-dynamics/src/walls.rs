@@ -1,5 +1,5 @@
-//! [`Wall`]: a rigid, fixed, frictionless plane that the particles may not cross, and its
-//! penalty ([`penalty`]), which [`Contact`](crate::Contact) applies.
+//! [`Wall`]: a rigid, fixed plane that the particles may not cross, its penalty ([`penalty`])
+//! and its Coulomb friction ([`coulomb`]), which [`Contact`](crate::Contact) applies.
 //!
 //! Wall `w` is the plane `(x − p_w)·n_w = 0`, `n_w` the unit normal toward the particles. A
 //! particle `i` whose centre is closer to it than `d` (half the contact distance between
@@ -7,6 +7,14 @@
 //! `δ_iw = d − (x_i − p_w)·n_w`, stores the energy `½ k_i δ_iw²` and is pushed by
 //! `k_i δ_iw n_w`. The force derives from that energy, which joins the stored energy of the
 //! balance (a fixed wall does no work).
+//!
+//! A wall with a friction coefficient `μ_f` also opposes the sliding of the particles it pushes:
+//! with `v*_i` the velocity particle `i` would have at the end of the step `Δt` without friction
+//! and `v*_t = v*_i − (v*_i·n_w) n_w` its tangential part, the Coulomb force is
+//! `f_t = −min(μ_f k_i δ_iw, m_i |v*_t| / Δt) v*_t / |v*_t|`: at most `μ_f` times the normal
+//! force, and no more than stops the sliding within the step, so a step cannot reverse it and
+//! a particle that friction can hold stays put. It only dissipates (`f_t·v*_t ≤ 0`); the balance
+//! counts its work as dissipated energy.
 
 use nodal_core::geometry::{GeometryError, HalfSpace, Sdf};
 use nodal_core::Point;
@@ -15,6 +23,7 @@ use nodal_core::Point;
 #[derive(Clone, Debug, PartialEq)]
 pub struct Wall<const D: usize> {
     solid: HalfSpace<D>,
+    friction: f64,
 }
 
 impl<const D: usize> Wall<D> {
@@ -23,7 +32,28 @@ impl<const D: usize> Wall<D> {
     /// # Errors
     /// Those of [`HalfSpace::new`]: a non-finite point, a zero or non-finite normal.
     pub fn new(point: Point<D>, normal: Point<D>) -> Result<Self, GeometryError> {
-        HalfSpace::new(point, normal).map(|solid| Self { solid })
+        HalfSpace::new(point, normal).map(|solid| Self {
+            solid,
+            friction: 0.0,
+        })
+    }
+
+    /// The same wall with the Coulomb friction coefficient `μ_f` (0: frictionless).
+    ///
+    /// # Panics
+    /// If `coefficient` is negative or not finite.
+    pub fn with_friction(mut self, coefficient: f64) -> Self {
+        assert!(
+            coefficient.is_finite() && coefficient >= 0.0,
+            "a friction coefficient is a finite number ≥ 0, not {coefficient}"
+        );
+        self.friction = coefficient;
+        self
+    }
+
+    /// `μ_f`.
+    pub fn friction(&self) -> f64 {
+        self.friction
     }
 
     /// The unit normal `n`, toward the particles.
@@ -55,6 +85,30 @@ pub fn penalty<const D: usize>(
     })
 }
 
+/// The Coulomb friction `−min(μ_f f_n, m |v_t| / Δt) v_t / |v_t|` of `wall` on a particle of
+/// mass `m` that it pushes with the normal force `f_n ≥ 0`, `v` the velocity the particle would
+/// have at the end of the step `Δt` without friction (`Δt = 0`: no cap); zero when it does not
+/// slide.
+pub fn coulomb<const D: usize>(
+    wall: &Wall<D>,
+    normal_force: f64,
+    v: &Point<D>,
+    mass: f64,
+    dt: f64,
+) -> Point<D> {
+    let n = wall.normal();
+    let tangential = v - n * v.dot(&n);
+    let speed = tangential.norm();
+    if speed == 0.0 || wall.friction == 0.0 {
+        return Point::<D>::zeros();
+    }
+    let mut magnitude = wall.friction * normal_force;
+    if dt > 0.0 {
+        magnitude = magnitude.min(mass * speed / dt);
+    }
+    tangential * (-magnitude / speed)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -75,5 +129,30 @@ mod tests {
         let step = 1e-7;
         let moved = penalty(&floor, &Point::<2>::new(0.3, 0.04 + step), 100.0, 0.05).unwrap();
         assert!(((moved.2 - energy) / step + force[1]).abs() < 1e-5);
+    }
+
+    #[test]
+    fn friction_opposes_sliding_up_to_mu_times_the_normal_force_and_never_reverses_it() {
+        let floor = Wall::new(Point::<2>::new(0.0, 0.0), Point::<2>::new(0.0, 1.0))
+            .unwrap()
+            .with_friction(0.5);
+        // Sliding at 2 m/s along x (and approaching at 1 m/s): μ f_n = 5 N against x.
+        let v = Point::<2>::new(2.0, -1.0);
+        let f = coulomb(&floor, 10.0, &v, 1.0, 1e-3);
+        assert_eq!(f, Point::<2>::new(-5.0, 0.0));
+        // A slow particle is only stopped: m |v_t| / Δt = 1e-3 · 1 / 1e-3 = 1 N.
+        let slow = coulomb(&floor, 10.0, &Point::<2>::new(1e-3, 0.0), 1.0, 1e-3);
+        assert!((slow[0] + 1.0).abs() < 1e-15 && slow[1] == 0.0);
+        // Without a step there is no cap; a frictionless wall and a particle at rest: none.
+        assert_eq!(
+            coulomb(&floor, 10.0, &Point::<2>::new(1e-3, 0.0), 1.0, 0.0)[0],
+            -5.0
+        );
+        assert_eq!(
+            coulomb(&floor, 10.0, &Point::<2>::new(0.0, -1.0), 1.0, 1e-3),
+            Point::<2>::zeros()
+        );
+        let smooth = Wall::new(Point::<2>::new(0.0, 0.0), Point::<2>::new(0.0, 1.0)).unwrap();
+        assert_eq!(coulomb(&smooth, 10.0, &v, 1.0, 1e-3), Point::<2>::zeros());
     }
 }

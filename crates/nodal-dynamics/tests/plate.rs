@@ -99,6 +99,7 @@ fn saved(run: &Run<2>) -> Resumed<2> {
         history: run.history.clone(),
         probes: run.probes.clone(),
         viscous_forces: None,
+        friction_forces: None,
     }
 }
 

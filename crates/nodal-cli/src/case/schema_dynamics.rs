@@ -80,7 +80,7 @@ pub struct DynamicsSection {
     pub contact: Option<ContactSpec>,
 }
 
-/// One `[[walls]]` entry: a rigid, frictionless plane of problem `"dynamics"`.
+/// One `[[walls]]` entry: a rigid plane of problem `"dynamics"`.
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields, expecting = "a table")]
 pub struct WallSpec {
@@ -88,6 +88,9 @@ pub struct WallSpec {
     pub point: Vec<f64>,
     /// Its normal, toward the particles.
     pub normal: Vec<f64>,
+    /// The Coulomb friction coefficient `μ_f` (0, the default: frictionless).
+    #[serde(default)]
+    pub friction: f64,
 }
 
 /// `dynamics.artificial_stress`.

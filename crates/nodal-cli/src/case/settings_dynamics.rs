@@ -89,8 +89,8 @@ impl CheckpointEvery {
 /// `dynamics.bounds`: the least and the largest coordinate on every axis.
 pub type Bounds = (Vec<f64>, Vec<f64>);
 
-/// A wall: a point of the plane and its unit normal.
-pub type Plane = (Vec<f64>, Vec<f64>);
+/// A wall: a point of the plane, its unit normal and its Coulomb friction coefficient.
+pub type Plane = (Vec<f64>, Vec<f64>, f64);
 
 /// Validated keys of problem `"dynamics"`.
 #[derive(Clone, Debug, PartialEq)]
@@ -339,7 +339,8 @@ fn bounds(s: &DynamicsSection, dimension: usize) -> Result<Option<Bounds>, Input
         .transpose()
 }
 
-/// `[[walls]]`: a point and a non-zero normal of `dimension` finite numbers each.
+/// `[[walls]]`: a point and a non-zero normal of `dimension` finite numbers each, and a finite
+/// friction coefficient `≥ 0`.
 fn walls(case: &CaseFile, dimension: usize) -> Result<Vec<Plane>, InputError> {
     case.walls
         .iter()
@@ -352,7 +353,17 @@ fn walls(case: &CaseFile, dimension: usize) -> Result<Vec<Plane>, InputError> {
             if length == 0.0 {
                 return Err(InputError::key(&key, "is zero: a wall needs a direction"));
             }
-            Ok((point, normal.iter().map(|c| c / length).collect()))
+            if !(w.friction.is_finite() && w.friction >= 0.0) {
+                return Err(InputError::key(
+                    &format!("walls[{k}].friction"),
+                    format!(
+                        "is {}: a Coulomb friction coefficient is a finite number ≥ 0 (0: frictionless)",
+                        w.friction
+                    ),
+                ));
+            }
+            let normal = normal.iter().map(|c| c / length).collect();
+            Ok((point, normal, w.friction))
         })
         .collect()
 }

@@ -333,6 +333,17 @@ impl<const D: usize> Problem<D> {
             }
             simulation.restore_viscous_forces(forces);
         }
+        if let Some(forces) = saved.friction_forces {
+            let expected = n * self.walls.len();
+            if forces.len() != expected {
+                return Err(SetupError::Mismatch(format!(
+                    "holds {} wall friction forces where {n} particles on {} walls need {expected}",
+                    forces.len(),
+                    self.walls.len()
+                )));
+            }
+            simulation.restore_friction_forces(forces);
+        }
         Ok(Run::resumed(
             simulation,
             saved.probes,
@@ -497,6 +508,8 @@ pub struct Resumed<const D: usize> {
     pub probes: Vec<Probe>,
     /// The artificial viscosity's forces at the saved step, if saved.
     pub viscous_forces: Option<Vec<Point<D>>>,
+    /// The walls' friction forces at the saved step (one per particle and wall), if saved.
+    pub friction_forces: Option<Vec<Point<D>>>,
 }
 
 struct Parts<const D: usize> {

@@ -51,6 +51,10 @@ pub struct Checkpoint {
     /// keep, so a restart takes them from here.
     #[serde(default)]
     pub viscous_forces: Vec<f64>,
+    /// The walls' friction forces at this step, `D` numbers per particle and wall (empty
+    /// without friction), kept for the same reason.
+    #[serde(default)]
+    pub friction_forces: Vec<f64>,
 }
 
 fn flatten<const D: usize>(points: &[Point<D>]) -> Vec<f64> {
@@ -82,6 +86,10 @@ impl Checkpoint {
             history: run.history.clone(),
             probes: run.probes.clone(),
             viscous_forces: simulation.viscous_forces().map(flatten).unwrap_or_default(),
+            friction_forces: simulation
+                .friction_forces()
+                .map(flatten)
+                .unwrap_or_default(),
         }
     }
 
@@ -114,6 +122,8 @@ impl Checkpoint {
             viscous_forces: self
                 .has_viscous_forces()
                 .then(|| points(&self.viscous_forces)),
+            friction_forces: (!self.friction_forces.is_empty())
+                .then(|| points(&self.friction_forces)),
         }
     }
 

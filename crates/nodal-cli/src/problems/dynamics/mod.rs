@@ -202,6 +202,15 @@ where
                 directory.join(CHECKPOINT).display()
             ));
         }
+        let rough = problem.walls.iter().any(|w| w.friction() > 0.0);
+        if rough && saved.friction_forces.is_empty() {
+            progress.warn(&format!(
+                "{} holds no wall friction forces (its run had no friction, or an older nodal \
+                 wrote it): they are recomputed, so the run will not equal an uninterrupted one \
+                 bit for bit",
+                directory.join(CHECKPOINT).display()
+            ));
+        }
         let run = problem
             .resume(cloud, &disc, kernel, saved.resumed())
             .map_err(setup_error)?;

@@ -118,7 +118,11 @@ pub fn problem<const D: usize>(
         walls: dynamics
             .walls
             .iter()
-            .map(|(p, n)| Wall::new(point(p), point(n)).expect("checked by the settings"))
+            .map(|(p, n, friction)| {
+                Wall::new(point(p), point(n))
+                    .expect("checked by the settings")
+                    .with_friction(*friction)
+            })
             .collect(),
         artificial_viscosity: dynamics.artificial_viscosity,
         probes,

@@ -6,11 +6,14 @@ use rayon::prelude::*;
 use nodal_core::Point;
 
 use crate::contact::Contact;
-use crate::error::{coordinates, DynamicsError};
+use crate::error::DynamicsError;
 use crate::formulation::Formulation;
 use crate::loads::{external_forces, Loads, Prescribed};
-use crate::tensor::determinant;
 use crate::viscosity::ArtificialViscosity;
+
+mod sums;
+
+use sums::NodeSums;
 
 /// Numerical settings of a run.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -56,7 +59,7 @@ pub struct Energies {
     /// kinetic energy they give the prescribed components when they change with time) and of
     /// the forces that do not derive from `U` (a stabilisation).
     pub external_work: f64,
-    /// Energy `D` taken by the damping.
+    /// Energy `D` taken by the damping and by the walls' friction.
     pub dissipated: f64,
     /// The plastic work `W_p = Σ_i V⁰_i w_p,i` ([`crate::plasticity`]): the energy plastic
     /// flow took out of the stored one (dissipated as heat, or locked in the hardening).
@@ -225,6 +228,34 @@ impl<const D: usize> Simulation<D> {
         }
     }
 
+    /// The walls' friction forces of the last evaluation (what a checkpoint keeps: one per
+    /// particle and wall, [`Contact::friction`]), if a wall has friction.
+    pub fn friction_forces(&self) -> Option<&[Point<D>]> {
+        self.contact
+            .as_ref()
+            .filter(|c| c.has_friction())
+            .map(|c| c.friction.as_slice())
+    }
+
+    /// Puts back the friction forces of the step a checkpoint was written at (computed with the
+    /// half-step velocities, as the viscous ones), and the accelerations and sums that depend on
+    /// them; nothing without friction.
+    ///
+    /// # Panics
+    /// If `forces` does not hold one force per particle and wall.
+    pub fn restore_friction_forces(&mut self, forces: Vec<Point<D>>) {
+        if let Some(contact) = self.contact.as_mut().filter(|c| c.has_friction()) {
+            assert_eq!(
+                forces.len(),
+                contact.friction.len(),
+                "one force per particle and wall"
+            );
+            contact.friction = forces;
+            self.accelerations();
+            self.sums = self.node_sums();
+        }
+    }
+
     /// The wave speed of the CFL condition, `c = √(c_d² + c_hg²)`: the fastest dilatational one
     /// of the materials, `c_d = max_m √((λ_m + 2μ_m)/ρ₀_m)`, and the one of the hourglass control `c_hg = h ω_hg / 2`, from the
     /// bound `ω_hg` of [`Formulation::hourglass_frequency`] ([`crate::stability`]); `c = c_d`
@@ -286,7 +317,8 @@ impl<const D: usize> Simulation<D> {
         // components gain when their velocity changes with time.
         self.energies.external_work += 0.5 * dt * (before.power + self.sums.power)
             + (self.sums.prescribed_kinetic - before.prescribed_kinetic);
-        self.energies.dissipated += dt * damping * (kinetic_before + self.sums.kinetic);
+        self.energies.dissipated += dt * damping * (kinetic_before + self.sums.kinetic)
+            - 0.5 * dt * (before.friction_power + self.sums.friction_power);
         self.energies.kinetic = self.sums.kinetic;
         self.energies.stored = self.sums.stored;
         self.energies.plastic_work = self.sums.plastic_work;
@@ -380,6 +412,24 @@ impl<const D: usize> Simulation<D> {
             );
         }
         self.accelerations();
+        self.friction(if dt > 0.0 { dt } else { self.time_step() });
+    }
+
+    /// The walls' friction ([`Contact::evaluate_friction`]) over a step `Δt`, on the velocities
+    /// `v_i + Δt a_i` the particles would reach without it (the accelerations of the other forces),
+    /// so that it stops a sliding particle within the step and holds a particle that sticks;
+    /// then the accelerations with it. Nothing when no wall has friction.
+    fn friction(&mut self, dt: f64) {
+        let Some(contact) = self.contact.as_mut().filter(|c| c.has_friction()) else {
+            return;
+        };
+        let (x, v, a) = (
+            &self.state.positions,
+            &self.state.velocities,
+            &self.acceleration,
+        );
+        contact.evaluate_friction(x, |i| v[i] + a[i] * dt, self.formulation.masses(), dt);
+        self.accelerations();
     }
 
     /// `a_i = (f_i + f_i^contact + f_i^visc + f_i^ext)/m_i` from the forces of the last
@@ -388,7 +438,7 @@ impl<const D: usize> Simulation<D> {
         let formulation = &self.formulation;
         let (forces, external, masses) =
             (formulation.forces(), &self.external, formulation.masses());
-        let contact = self.contact.as_ref().map(|c| c.force.as_slice());
+        let contact = self.contact.as_ref();
         let viscous = self.viscosity.as_ref().map(|v| v.force.as_slice());
         let prescribed = &self.prescribed;
         self.acceleration
@@ -397,7 +447,10 @@ impl<const D: usize> Simulation<D> {
             .for_each(|(i, a)| {
                 let mut total = forces[i] + external[i];
                 if let Some(contact) = contact {
-                    total += contact[i];
+                    total += contact.force[i];
+                    if contact.has_friction() {
+                        total += contact.friction_on(i);
+                    }
                 }
                 if let Some(viscous) = viscous {
                     total += viscous[i];
@@ -410,179 +463,4 @@ impl<const D: usize> Simulation<D> {
                 }
             });
     }
-
-    /// The sums and checks of the current state, over fixed chunks of nodes in parallel and
-    /// then over the chunks in order: the same bits for every thread count.
-    fn node_sums(&self) -> NodeSums {
-        let state = &self.state;
-        let bounds = self.settings.bounds.as_ref();
-        let (masses, energies) = (self.formulation.masses(), self.formulation.energies());
-        let nonconservative = self.formulation.nonconservative_forces();
-        let plastic = self.formulation.plastic_states();
-        let volumes = self.formulation.reference_volumes();
-        let viscosity = self.viscosity.as_ref();
-        let contact = self.contact.as_ref();
-        let chunk = |range: std::ops::Range<usize>| {
-            let mut sums = NodeSums::default();
-            for i in range {
-                let (x, v) = (&state.positions[i], &state.velocities[i]);
-                let speed_squared = v.norm_squared();
-                sums.kinetic += 0.5 * masses[i] * speed_squared;
-                for c in 0..D {
-                    if self.prescribed.is_prescribed(i, c) {
-                        sums.prescribed_kinetic += 0.5 * masses[i] * v[c] * v[c];
-                    }
-                }
-                sums.stored += energies[i];
-                if let Some(plastic) = plastic {
-                    sums.plastic_work += volumes[i] * plastic[i].plastic_work;
-                }
-                if let Some(contact) = contact {
-                    sums.stored += contact.energy[i];
-                    sums.wall_overlap = sums.wall_overlap.max(contact.wall_overlap[i]);
-                }
-                sums.power += (self.external[i] + self.reaction(i)).dot(v);
-                if let Some(f) = nonconservative {
-                    sums.power += f[i].dot(v);
-                }
-                if let Some(viscosity) = viscosity {
-                    sums.power += viscosity.force[i].dot(v);
-                }
-                sums.speed = sums.speed.max(speed_squared);
-                let first = |slot: &mut Option<usize>, bad: bool| {
-                    if bad && slot.is_none() {
-                        *slot = Some(i);
-                    }
-                };
-                first(&mut sums.bad_position, !is_finite(x));
-                first(&mut sums.bad_energy, !energies[i].is_finite());
-                first(&mut sums.bad_velocity, !is_finite(v));
-                if let Some((low, high)) = bounds {
-                    first(
-                        &mut sums.outside,
-                        (0..D).any(|c| x[c] < low[c] || x[c] > high[c]),
-                    );
-                }
-            }
-            sums
-        };
-        let n = self.len();
-        let chunks: Vec<NodeSums> = (0..n.div_ceil(CHUNK))
-            .into_par_iter()
-            .map(|k| chunk(k * CHUNK..((k + 1) * CHUNK).min(n)))
-            .collect();
-        let mut total = chunks
-            .into_iter()
-            .fold(NodeSums::default(), NodeSums::combine);
-        total.speed = total.speed.sqrt();
-        total
-    }
-
-    fn check(&self) -> Result<(), DynamicsError> {
-        let (state, previous, sums) = (&self.state, &self.previous, &self.sums);
-        let (step, time) = (state.step, state.time);
-        if let Some(i) = sums.bad_position {
-            return Err(DynamicsError::NonFinite {
-                particle: i,
-                what: "position",
-                position: coordinates(&previous[i]),
-                step,
-                time,
-            });
-        }
-        if let Some(i) = sums.bad_energy {
-            return Err(DynamicsError::Inverted {
-                particle: i,
-                determinant: determinant(&self.deformation()[i]),
-                position: coordinates(&state.positions[i]),
-                step,
-                time,
-            });
-        }
-        if let Some(i) = sums.bad_velocity {
-            return Err(DynamicsError::NonFinite {
-                particle: i,
-                what: "velocity",
-                position: coordinates(&previous[i]),
-                step,
-                time,
-            });
-        }
-        if let Some(i) = sums.outside {
-            return Err(DynamicsError::Escaped {
-                particle: i,
-                position: coordinates(&state.positions[i]),
-                step,
-                time,
-            });
-        }
-        let scale = self.initial_energy.abs()
-            + self.energies.external_work.abs()
-            + 1e-6 * self.formulation.materials().softest_shear() * self.volume;
-        let limit = self.settings.energy_limit * scale;
-        let energy = self.energies.kinetic + self.energies.stored;
-        if energy > limit {
-            let (particle, _) = state
-                .velocities
-                .iter()
-                .enumerate()
-                .map(|(i, v)| (i, v.norm()))
-                .fold((0, -1.0), |best, c| if c.1 > best.1 { c } else { best });
-            return Err(DynamicsError::EnergyBlowUp {
-                energy,
-                limit,
-                particle,
-                position: coordinates(&state.positions[particle]),
-                step,
-                time,
-            });
-        }
-        Ok(())
-    }
-}
-
-/// Nodes per chunk of the parallel sums (fixed, so that sums do not depend on the thread count).
-const CHUNK: usize = 4096;
-
-/// Sums over the nodes, and the first node failing each check.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-struct NodeSums {
-    kinetic: f64,
-    /// `½ Σ m_i v_ic²` over the prescribed components.
-    prescribed_kinetic: f64,
-    stored: f64,
-    /// `W_p = Σ_i V⁰_i w_p,i`.
-    plastic_work: f64,
-    power: f64,
-    /// `max_i |v_i|` (squared until the final combination).
-    speed: f64,
-    /// The largest overlap of a particle with a wall.
-    wall_overlap: f64,
-    bad_position: Option<usize>,
-    bad_energy: Option<usize>,
-    bad_velocity: Option<usize>,
-    outside: Option<usize>,
-}
-
-impl NodeSums {
-    /// `self` then `later` (a chunk of higher indices).
-    fn combine(self, later: Self) -> Self {
-        Self {
-            kinetic: self.kinetic + later.kinetic,
-            prescribed_kinetic: self.prescribed_kinetic + later.prescribed_kinetic,
-            stored: self.stored + later.stored,
-            plastic_work: self.plastic_work + later.plastic_work,
-            power: self.power + later.power,
-            speed: self.speed.max(later.speed),
-            wall_overlap: self.wall_overlap.max(later.wall_overlap),
-            bad_position: self.bad_position.or(later.bad_position),
-            bad_energy: self.bad_energy.or(later.bad_energy),
-            bad_velocity: self.bad_velocity.or(later.bad_velocity),
-            outside: self.outside.or(later.outside),
-        }
-    }
-}
-
-fn is_finite<const D: usize>(p: &Point<D>) -> bool {
-    p.iter().all(|c| c.is_finite())
 }
