@@ -66,11 +66,14 @@ fn each_body_has_its_own_material_mass_and_velocity() {
     assert!((metric("body_left_velocity_x") - 1.0).abs() < 1e-9, "{m}");
     assert!(metric("body_right_velocity_x").abs() < 1e-9, "{m}");
     assert!((metric("body_left_kinetic") - 0.025).abs() < 1e-9, "{m}");
-    // The time step is that of the stiffer body, c = √((λ + 2μ)/ρ) of E = 8 MPa, ρ = 2000 (not
-    // that of the unused, stiffer material of [dynamics]; no hourglass term adds to it).
+    // The time step is that of the stiffer body, c_d = √((λ + 2μ)/ρ) of E = 8 MPa, ρ = 2000 (not
+    // that of the unused, stiffer material of [dynamics]; no hourglass term adds to it), with
+    // the contact springs' c_c = h ω_c / 2, ω_c = √2 √(k/m) = √2 √(E/ρ) / h (k = E, m = ρ h²):
+    // c = √(c_d² + E/(2ρ)).
     let (e, nu, rho): (f64, f64, f64) = (8.0e6, 0.3, 2000.0);
-    let c = (e * (1.0 - nu) / ((1.0 + nu) * (1.0 - 2.0 * nu)) / rho).sqrt();
-    assert!((metric("wave_speed") / c - 1.0).abs() < 1e-12, "{m}");
+    let c_d2 = e * (1.0 - nu) / ((1.0 + nu) * (1.0 - 2.0 * nu)) / rho;
+    let c = (c_d2 + e / (2.0 * rho)).sqrt();
+    assert!((metric("wave_speed") / c - 1.0).abs() < 1e-9, "{m}");
 }
 
 #[test]

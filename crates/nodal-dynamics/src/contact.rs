@@ -27,7 +27,8 @@ pub struct Contact<const D: usize> {
     pub distance: f64,
     /// Penalty stiffness `k_i` of each particle (force per length); a pair takes the smaller.
     pub stiffness: Vec<f64>,
-    /// Whether particles of different bodies repel (else only the walls act).
+    /// Whether particles of different bodies repel (else only the walls act): not for a
+    /// single body.
     pub between_bodies: bool,
     /// The rigid walls.
     pub walls: Vec<Wall<D>>,
@@ -52,11 +53,12 @@ impl<const D: usize> Contact<D> {
     pub fn new(bodies: Vec<u32>, distance: f64, stiffness: Vec<f64>) -> Self {
         let n = bodies.len();
         assert_eq!(stiffness.len(), n, "one stiffness per particle");
+        let several = bodies.iter().any(|&b| b != bodies[0]);
         Self {
             bodies,
             distance,
             stiffness,
-            between_bodies: true,
+            between_bodies: several,
             walls: Vec::new(),
             force: vec![Point::<D>::zeros(); n],
             energy: vec![0.0; n],
@@ -75,6 +77,23 @@ impl<const D: usize> Contact<D> {
         };
         self.walls = walls;
         self
+    }
+
+    /// `ω_c`, a bound on the frequency of the penalty springs on particles of masses `m_i`:
+    /// `max_i √(k_i/m_i)` for a wall (walls at an angle act along different normals), and
+    /// `√2` times it between bodies (a pair spring between two particles, `k (1/m_i + 1/m_j)`).
+    pub fn frequency(&self, masses: &[f64]) -> f64 {
+        let wall = self
+            .stiffness
+            .iter()
+            .zip(masses)
+            .map(|(k, m)| (k / m).sqrt())
+            .fold(0.0, f64::max);
+        if self.between_bodies {
+            wall * std::f64::consts::SQRT_2
+        } else {
+            wall
+        }
     }
 
     /// Whether some wall has friction.
@@ -223,5 +242,19 @@ mod tests {
         other.evaluate(&moved);
         let derivative = (other.energy.iter().sum::<f64>() - energy) / step;
         assert!((derivative + contact.force[1][0]).abs() < 1e-5);
+    }
+
+    #[test]
+    fn the_penalty_frequency_is_that_of_the_stiffest_spring_per_mass() {
+        let masses = [1.0, 4.0, 1.0];
+        // k/m = 9, 4, 16 on particles of one body: the walls' bound is √16.
+        let one = Contact::<2>::new(vec![0, 0, 0], 0.1, vec![9.0, 16.0, 16.0]);
+        assert!(!one.between_bodies, "a single body has no pair to repel");
+        assert_eq!(one.frequency(&masses), 4.0);
+        // Two bodies: a pair spring between two particles, √2 times it.
+        let two = Contact::<2>::new(vec![0, 0, 1], 0.1, vec![9.0, 16.0, 16.0]);
+        assert!(two.between_bodies);
+        assert_eq!(two.frequency(&masses), 4.0 * std::f64::consts::SQRT_2);
+        assert_eq!(two.walls_only().frequency(&masses), 4.0);
     }
 }

@@ -110,6 +110,8 @@ pub struct Simulation<const D: usize> {
     sums: NodeSums,
     /// `V_tot = Σ V⁰_i`, the volume of the energy floor.
     volume: f64,
+    /// `ω_c` of [`Contact::frequency`] (0 without contact).
+    contact_frequency: f64,
 }
 
 impl<const D: usize> Simulation<D> {
@@ -139,6 +141,9 @@ impl<const D: usize> Simulation<D> {
             time: 0.0,
             step: 0,
         };
+        let contact_frequency = contact
+            .as_ref()
+            .map_or(0.0, |c| c.frequency(formulation.masses()));
         let mut simulation = Self {
             formulation,
             contact,
@@ -153,6 +158,7 @@ impl<const D: usize> Simulation<D> {
             previous: vec![Point::<D>::zeros(); n],
             sums: NodeSums::default(),
             volume: 0.0,
+            contact_frequency,
         };
         simulation.volume = simulation.formulation.reference_volumes().iter().sum();
         simulation.evaluate(0.0);
@@ -256,14 +262,19 @@ impl<const D: usize> Simulation<D> {
         }
     }
 
-    /// The wave speed of the CFL condition, `c = √(c_d² + c_hg²)`: the fastest dilatational one
-    /// of the materials, `c_d = max_m √((λ_m + 2μ_m)/ρ₀_m)`, and the one of the hourglass control `c_hg = h ω_hg / 2`, from the
-    /// bound `ω_hg` of [`Formulation::hourglass_frequency`] ([`crate::stability`]); `c = c_d`
-    /// exactly without the control.
+    /// The wave speed of the CFL condition, `c = √(c_d² + c_hg² + c_c²)`: the fastest
+    /// dilatational one of the materials, `c_d = max_m √((λ_m + 2μ_m)/ρ₀_m)`; the one of the
+    /// hourglass control `c_hg = h ω_hg / 2`, from the bound `ω_hg` of
+    /// [`Formulation::hourglass_frequency`] ([`crate::stability`]); and the one of the contact
+    /// and wall penalty springs, `c_c = h ω_c / 2` with `ω_c` of [`Contact::frequency`]. The
+    /// leapfrog is stable for `Δt < 2/ω`, and `c = h ω / 2` turns that into a CFL condition.
+    /// `c = c_d` exactly without the control and without contact.
     pub fn wave_speed(&self) -> f64 {
-        let hourglass = 0.5 * self.settings.spacing * self.formulation.hourglass_frequency();
+        let h = self.settings.spacing;
+        let hourglass = 0.5 * h * self.formulation.hourglass_frequency();
+        let contact = 0.5 * h * self.contact_frequency;
         let materials = self.formulation.materials();
-        materials.wave_speed().hypot(hourglass)
+        materials.wave_speed().hypot(hourglass).hypot(contact)
     }
 
     /// The next time step: fixed, or `cfl · h / (c + max_i |v_i|)` with `c` the
