@@ -158,3 +158,81 @@ fn an_interrupted_plastic_run_restarts_bit_for_bit() {
     updated.extend(UPDATED_LAGRANGIAN);
     restarts_bit_for_bit(&updated);
 }
+
+/// The width of the necking strip at each probe of the shipped case, `2 (x_ref + u_x) + h`
+/// (the strip is symmetric about x = 0; `h` adds the half spacing outside each edge
+/// particle), from the probe's reference position and its most negative `u_x`.
+fn probe_width(m: &serde_json::Value, probe: &str, h: f64) -> f64 {
+    let metric = |k: String| m[&k].as_f64().unwrap_or_else(|| panic!("{k} in {m}"));
+    2.0 * (metric(format!("probe_{probe}_position_x")) + metric(format!("probe_{probe}_min"))) + h
+}
+
+/// The plane-strain necking bar: the neck forms at the middle, where the imperfection is, and
+/// the force passes a limit load. Reference: Considère's condition for a uniform strip in plane
+/// strain with the case's saturation law, `(4/3) σ_y'(ε̄) = σ_y(ε̄)`, gives 9.29 MN/m at
+/// ε̄ = 0.142 (the imperfect middle section, 0.982 W, would carry 9.12). Measured: the width
+/// falls monotonically toward the middle, to 0.763 W at the middle (symmetric about it to 0.1 %);
+/// the force peaks at 9.416 MN/m (+1.4 %; at h = 0.65 mm 9.417) and falls to 9.16 by the end.
+#[test]
+#[ignore = "release: about 40 s (the necking bar)"]
+fn the_necking_bar_necks_at_the_middle_past_consideres_limit_load() {
+    let (_guard, dir) = common::run_shipped("cases/necking_bar_2d.toml");
+    let s = read_json(&dir.join("summary.json"));
+    let m = &s["metrics"];
+    let h = m["spacing"].as_f64().unwrap();
+    let width = |probe: &str| probe_width(m, probe, h);
+    let (w0, middle) = (12.826e-3, width("middle"));
+    for (near, far) in [("20", "8"), ("8", "4")] {
+        for side in ["above", "below"] {
+            let (a, b) = (
+                width(&format!("{side}_{near}")),
+                width(&format!("{side}_{far}")),
+            );
+            assert!(middle < a && a < b, "{side}: {middle} < {a} < {b} fails");
+        }
+        let (a, b) = (
+            width(&format!("above_{near}")),
+            width(&format!("below_{near}")),
+        );
+        assert!(
+            (a / b - 1.0).abs() < 0.01,
+            "not symmetric about the middle: {a}, {b}"
+        );
+    }
+    assert!(
+        middle / w0 < 0.85,
+        "no neck: the middle is {} W",
+        middle / w0
+    );
+
+    // The pulled end's force, as a moving mean over 1 % of the records (the elastic waves
+    // ring about the quasi-static curve).
+    let table = std::fs::read_to_string(dir.join("reactions.csv")).unwrap();
+    let mut lines = table.lines();
+    let column = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .position(|c| c == "reaction_pulled_y")
+        .expect("reaction_pulled_y in reactions.csv");
+    let force: Vec<f64> = lines
+        .map(|l| l.split(',').nth(column).unwrap().parse().unwrap())
+        .collect();
+    let window = (force.len() / 100).max(1);
+    let mean: Vec<f64> = force
+        .windows(window)
+        .map(|w| w.iter().sum::<f64>() / window as f64)
+        .collect();
+    let peak = mean.iter().copied().fold(f64::MIN, f64::max);
+    let last = *mean.last().unwrap();
+    let considere = 9.290e6;
+    assert!(
+        (peak / considere - 1.0).abs() < 0.02,
+        "limit load {peak} N/m against Considère's {considere}"
+    );
+    assert!(
+        last < 0.99 * peak,
+        "no limit load: {last} after the peak {peak}"
+    );
+    assert!(m["energy_drift_rel"].as_f64().unwrap() < 1e-6, "{m}");
+}

@@ -63,16 +63,29 @@ pub fn run_text(case_text: &str, extra: &[&str]) -> (Output, TempDir, PathBuf) {
 /// when that variable is set, and stays there: `.ci/run` reads those frames with VTK and does
 /// not run the case a second time.
 pub fn run_summary(case: &str, extra: &[&str]) -> serde_json::Value {
-    if let (Some(keep), true) = (std::env::var_os("NODAL_CASE_OUTPUTS"), extra.is_empty()) {
-        let stem = Path::new(case).file_stem().unwrap();
-        let dir = Path::new(&keep).join(stem);
-        let o = nodal(&["run", case, "--out", dir.to_str().unwrap(), "-q"]);
-        assert!(o.status.success(), "{case}: {}", stderr(&o));
+    if extra.is_empty() {
+        let (_guard, dir) = run_shipped(case);
         return read_json(&dir.join("summary.json"));
     }
     let (o, _out, dir) = run_case(case, extra);
     assert!(o.status.success(), "{case}: {}", stderr(&o));
     read_json(&dir.join("summary.json"))
+}
+
+/// Runs the shipped `case` as it is, quietly; the folder of its outputs, with the temporary
+/// folder that holds it (dropped with it), or `$NODAL_CASE_OUTPUTS/<case stem>` (kept) when
+/// that variable is set.
+pub fn run_shipped(case: &str) -> (Option<TempDir>, PathBuf) {
+    if let Some(keep) = std::env::var_os("NODAL_CASE_OUTPUTS") {
+        let stem = Path::new(case).file_stem().unwrap();
+        let dir = Path::new(&keep).join(stem);
+        let o = nodal(&["run", case, "--out", dir.to_str().unwrap(), "-q"]);
+        assert!(o.status.success(), "{case}: {}", stderr(&o));
+        return (None, dir);
+    }
+    let (o, out, dir) = run_case(case, &[]);
+    assert!(o.status.success(), "{case}: {}", stderr(&o));
+    (Some(out), dir)
 }
 
 /// `nodal check case -q` with the points of `points` as its cloud (`cloud.layout = "file"`).
