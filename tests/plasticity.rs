@@ -270,11 +270,11 @@ fn taylor_checks(dir: &std::path::Path) -> (f64, f64, f64) {
 }
 
 /// The shipped Taylor bar (quarter model, h = 0.5 mm, 2943 particles). DYNA3D: 21.66 mm,
-/// 7.02 mm, ε̄ᵖ 3.24. Measured: L = 20.7 mm (−4.5 %), R = 5.56 mm (−21 %), ε̄ᵖ 1.79, the wall
-/// overlap 0.083 h, the balance to 7.5e-5. The bounds below hold that state, which misses the
+/// 7.02 mm, ε̄ᵖ 3.24. Measured: L = 20.68 mm (−4.5 %), R = 5.52 mm (−21 %), ε̄ᵖ 1.87, the wall
+/// overlap 0.040 h, the balance to 1.2e-4. The bounds below hold that state, which misses the
 /// issue's 2 % and 4 % (docs/validation.md has the spacing study); they are not the reference's.
 #[test]
-#[ignore = "release: about 15 s (the Taylor bar, quarter model)"]
+#[ignore = "release: about 25 s (the Taylor bar, quarter model)"]
 fn the_taylor_bar_flattens_on_its_quarter_model() {
     let (_guard, dir) = common::run_shipped("cases/taylor_bar_3d.toml");
     let (length, radius, strain) = taylor_checks(&dir);
@@ -286,7 +286,7 @@ fn the_taylor_bar_flattens_on_its_quarter_model() {
 /// The Taylor bar at h = 0.5, 0.35 and 0.25 mm (2943, 7726 and 19 128 particles in the quarter
 /// model): the length and the face radius move toward DYNA3D's at every refinement.
 #[test]
-#[ignore = "release: about 6 min (docs/development.md's full command; not in CI)"]
+#[ignore = "release: about 8 min (docs/development.md's full command; not in CI)"]
 fn the_taylor_bar_refinement_moves_toward_the_reference() {
     let mut last: Option<(f64, f64)> = None;
     for h in [0.0005_f64, 0.00035, 0.00025] {
