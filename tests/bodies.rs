@@ -273,7 +273,7 @@ fn an_elastic_bar_bounces_off_a_rigid_wall_at_its_impact_speed() {
 
 /// The block on the rough floor: Coulomb's law for a rigid block says it stops after
 /// `v₀²/(2 μ_f g)` = 101.94 mm, its kinetic energy all taken by friction (`μ_f m g d`).
-/// Measured: 101.97 mm (+0.03 %), 98.3 % of the energy in friction (the rest is the vibration the
+/// Measured: 101.96 mm (+0.02 %), 98.4 % of the energy in friction (the rest is the vibration the
 /// viscosity damps), the balance to 3.5e-5.
 #[test]
 #[ignore = "release: about 10 s (the block on the rough floor)"]
@@ -286,7 +286,7 @@ fn a_block_on_a_rough_floor_slides_as_far_as_coulomb_says() {
     // The block's centre starts at x = 20 mm.
     let travel = metric("body_0_centre_x") - 0.02;
     assert!(
-        (travel / coulomb - 1.0).abs() < 0.01,
+        (travel / coulomb - 1.0).abs() < 0.002,
         "slid {travel} m against {coulomb}"
     );
     assert!(metric("body_0_velocity_x").abs() < 1e-3, "{m}");
@@ -296,7 +296,7 @@ fn a_block_on_a_rough_floor_slides_as_far_as_coulomb_says() {
         (friction / kinetic - 1.0).abs() < 0.03,
         "friction took {friction} J of {kinetic}"
     );
-    assert!(metric("energy_drift_rel") < 1e-3, "{m}");
+    assert!(metric("energy_drift_rel") < 1e-4, "{m}");
     assert!(metric("wall_penetration_max") < 0.1, "{m}");
     // At rest on the floor: the wall carries the weight, and no friction is left.
     let weight = metric("body_0_mass") * g;

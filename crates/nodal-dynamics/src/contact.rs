@@ -79,10 +79,15 @@ impl<const D: usize> Contact<D> {
         self
     }
 
-    /// `ω_c`, a bound on the frequency of the penalty springs on particles of masses `m_i`:
-    /// `max_i √(k_i/m_i)` for a wall (walls at an angle act along different normals), and
-    /// `√2` times it between bodies (a pair spring between two particles, `k (1/m_i + 1/m_j)`).
+    /// `ω_c`, the frequency of one penalty spring on particles of masses `m_i`:
+    /// `max_i √(k_i/m_i)` for a wall, and `√2` times it between bodies (a spring between two
+    /// particles, `k (1/m_i + 1/m_j)`); 0 when nothing can touch (a single body and no wall).
+    /// An estimate, not a bound: a particle pressed by several partners at once, or into two
+    /// walls at an angle, has stiffer modes, which the CFL number's margin covers.
     pub fn frequency(&self, masses: &[f64]) -> f64 {
+        if !self.between_bodies && self.walls.is_empty() {
+            return 0.0;
+        }
         let wall = self
             .stiffness
             .iter()
@@ -108,8 +113,10 @@ impl<const D: usize> Contact<D> {
     }
 
     /// Evaluates the walls' Coulomb friction ([`coulomb`]) on particles at positions `x` of
-    /// masses `m_i` over a step `Δt`, opposing the velocity `trial(i)` each would have at the end
-    /// of the step without friction; nothing when no wall has friction.
+    /// masses `m_i` over a step `Δt`, opposing the velocity `trial(i)` each would carry into the
+    /// next drift without friction; nothing when no wall has friction. A particle's walls act
+    /// in turn, each on the trial velocity the walls before it left (`v* + Δt f_t / m`), so
+    /// that two rough walls sharing a sliding direction cannot together reverse it.
     pub fn evaluate_friction(
         &mut self,
         x: &[Point<D>],
@@ -125,10 +132,12 @@ impl<const D: usize> Contact<D> {
             .par_chunks_mut(walls.len())
             .enumerate()
             .for_each(|(i, forces)| {
+                let mut v = trial(i);
                 for (wall, f) in walls.iter().zip(forces) {
                     *f = penalty(wall, &x[i], k[i], d).map_or(Point::<D>::zeros(), |push| {
-                        coulomb(wall, k[i] * push.0, &trial(i), masses[i], dt)
+                        coulomb(wall, k[i] * push.0, &v, masses[i], dt)
                     });
+                    v += *f * (dt / masses[i]);
                 }
             });
     }
@@ -247,14 +256,42 @@ mod tests {
     #[test]
     fn the_penalty_frequency_is_that_of_the_stiffest_spring_per_mass() {
         let masses = [1.0, 4.0, 1.0];
-        // k/m = 9, 4, 16 on particles of one body: the walls' bound is √16.
+        // k/m = 9, 4, 16 on particles of one body: nothing to touch without a wall, √16 with one.
         let one = Contact::<2>::new(vec![0, 0, 0], 0.1, vec![9.0, 16.0, 16.0]);
         assert!(!one.between_bodies, "a single body has no pair to repel");
-        assert_eq!(one.frequency(&masses), 4.0);
+        assert_eq!(one.frequency(&masses), 0.0);
+        let floor = Wall::new(Point::<2>::zeros(), Point::<2>::new(0.0, 1.0)).unwrap();
+        assert_eq!(one.with_walls(vec![floor]).frequency(&masses), 4.0);
         // Two bodies: a pair spring between two particles, √2 times it.
         let two = Contact::<2>::new(vec![0, 0, 1], 0.1, vec![9.0, 16.0, 16.0]);
         assert!(two.between_bodies);
         assert_eq!(two.frequency(&masses), 4.0 * std::f64::consts::SQRT_2);
-        assert_eq!(two.walls_only().frequency(&masses), 4.0);
+        let floor = Wall::new(Point::<2>::zeros(), Point::<2>::new(0.0, 1.0)).unwrap();
+        assert_eq!(
+            two.walls_only().with_walls(vec![floor]).frequency(&masses),
+            4.0
+        );
+    }
+
+    #[test]
+    fn two_rough_walls_along_one_edge_stop_a_particle_without_reversing_it() {
+        // A particle in the corner of a floor and a wall of a 3D box, sliding along their edge.
+        let rough = |normal: Point<3>| {
+            Wall::new(Point::<3>::zeros(), normal)
+                .unwrap()
+                .with_friction(1.0)
+        };
+        let walls = vec![
+            rough(Point::<3>::new(0.0, 0.0, 1.0)),
+            rough(Point::<3>::new(0.0, 1.0, 0.0)),
+        ];
+        let mut contact = Contact::<3>::new(vec![0], 0.2, vec![1e6]).with_walls(walls);
+        let x = vec![Point::<3>::new(0.0, 0.05, 0.05)];
+        let (v, m, dt) = (Point::<3>::new(1e-3, 0.0, 0.0), 1.0, 1e-3);
+        contact.evaluate(&x);
+        contact.evaluate_friction(&x, |_| v, &[m], dt);
+        // Each wall alone could stop it (μ k δ = 5e4 N ≫ m |v| / Δt = 1 N): together they stop it.
+        let after = v + contact.friction_on(0) * (dt / m);
+        assert!(after.norm() < 1e-15, "{after}");
     }
 }

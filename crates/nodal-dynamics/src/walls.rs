@@ -9,11 +9,13 @@
 //! balance (a fixed wall does no work).
 //!
 //! A wall with a friction coefficient `μ_f` also opposes the sliding of the particles it pushes:
-//! with `v*_i` the velocity particle `i` would have at the end of the step `Δt` without friction
-//! and `v*_t = v*_i − (v*_i·n_w) n_w` its tangential part, the Coulomb force is
+//! with `v*_i` the velocity particle `i` would carry into the next drift without friction (its
+//! half-step velocity plus `Δt` times the acceleration of the other forces) and
+//! `v*_t = v*_i − (v*_i·n_w) n_w` its tangential part, the Coulomb force is
 //! `f_t = −min(μ_f k_i δ_iw, m_i |v*_t| / Δt) v*_t / |v*_t|`: at most `μ_f` times the normal
 //! force, and no more than stops the sliding within the step, so a step cannot reverse it and
-//! a particle that friction can hold stays put. It only dissipates (`f_t·v*_t ≤ 0`); the balance
+//! a particle that friction can hold stays put (exactly without damping and at a constant step;
+//! a changing CFL step or damping leaves a relative error of the order of their change). It only dissipates (`f_t·v*_t ≤ 0`); the balance
 //! counts its work as dissipated energy.
 
 use nodal_core::geometry::{GeometryError, HalfSpace, Sdf};
@@ -87,8 +89,8 @@ pub fn penalty<const D: usize>(
 
 /// The Coulomb friction `−min(μ_f f_n, m |v_t| / Δt) v_t / |v_t|` of `wall` on a particle of
 /// mass `m` that it pushes with the normal force `f_n ≥ 0`, `v` the velocity the particle would
-/// have at the end of the step `Δt` without friction (`Δt = 0`: no cap); zero when it does not
-/// slide.
+/// carry into the next drift without friction, over a step `Δt` (`Δt = 0`: no cap); zero when
+/// it does not slide.
 pub fn coulomb<const D: usize>(
     wall: &Wall<D>,
     normal_force: f64,

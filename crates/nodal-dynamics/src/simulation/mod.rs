@@ -20,9 +20,9 @@ use sums::NodeSums;
 pub struct Settings<const D: usize> {
     /// Nominal particle spacing `h` (length), the length of the CFL condition.
     pub spacing: f64,
-    /// CFL number: `Δt = cfl · h / (c + max_i |v_i|)`, `c = √(c_d² + c_hg²)`, the
-    /// dilatational wave speed `c_d = √((λ + 2μ)/ρ₀)` and the one of the hourglass control
-    /// `c_hg = h ω_hg / 2` ([`crate::stability`]).
+    /// CFL number: `Δt = cfl · h / (c + max_i |v_i|)`, with `c` of
+    /// [`Simulation::wave_speed`]: the dilatational wave speed, the hourglass control's and the
+    /// penalty springs'.
     pub cfl: f64,
     /// A fixed time step instead of the CFL condition.
     pub time_step: Option<f64>,

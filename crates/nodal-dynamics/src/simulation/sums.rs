@@ -41,7 +41,13 @@ impl<const D: usize> Simulation<D> {
                     sums.stored += contact.energy[i];
                     sums.wall_overlap = sums.wall_overlap.max(contact.wall_overlap[i]);
                     if contact.has_friction() {
-                        sums.friction_power += contact.friction_on(i).dot(v);
+                        // On prescribed components the constraint takes the friction.
+                        let f = contact.friction_on(i);
+                        for c in 0..D {
+                            if !self.prescribed.is_prescribed(i, c) {
+                                sums.friction_power += f[c] * v[c];
+                            }
+                        }
                     }
                 }
                 sums.power += (self.external[i] + self.reaction(i)).dot(v);
@@ -157,7 +163,7 @@ pub(super) struct NodeSums {
     /// `W_p = Σ_i V⁰_i w_p,i`.
     pub(super) plastic_work: f64,
     pub(super) power: f64,
-    /// `Σ_i f_t,i·v_i` of the walls' friction (`≤ 0`).
+    /// `Σ_i f_t,i·v_i` of the walls' friction, over the components that are not prescribed.
     pub(super) friction_power: f64,
     /// `max_i |v_i|` (squared until the final combination).
     pub(super) speed: f64,

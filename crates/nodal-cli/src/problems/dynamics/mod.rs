@@ -308,6 +308,16 @@ fn read_checkpoint<const D: usize>(directory: &Path, nodes: usize) -> anyhow::Re
         )
         .into());
     }
+    if saved.friction_forces.len() % D != 0 {
+        return Err(InputError::file(
+            &directory.join(CHECKPOINT),
+            format!(
+                "holds {} wall friction numbers, not {D} per force",
+                saved.friction_forces.len()
+            ),
+        )
+        .into());
+    }
     Ok(saved)
 }
 
