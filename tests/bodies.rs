@@ -301,7 +301,7 @@ fn a_block_on_a_rough_floor_slides_as_far_as_coulomb_says() {
     // At rest on the floor: the wall carries the weight, and no friction is left.
     let weight = metric("body_0_mass") * g;
     assert!(
-        (metric("wall_0_force_y") / weight - 1.0).abs() < 0.05,
+        (metric("wall_0_force_y") / weight - 1.0).abs() < 0.01,
         "{m}"
     );
     assert!(metric("wall_0_force_x").abs() < 0.01 * weight, "{m}");

@@ -171,7 +171,7 @@ fn probe_width(m: &serde_json::Value, probe: &str, h: f64) -> f64 {
 /// the force passes a limit load. Reference: Considère's condition for a uniform strip in plane
 /// strain with the case's saturation law, `(2/√3) σ_y'(ε̄) = σ_y(ε̄)`, gives 9.296 MN/m at
 /// ε̄ = 0.132 (the imperfect middle section, 0.982 W, would carry 9.13). Measured: the width
-/// falls monotonically toward the middle, to 0.763 W at the middle (symmetric about it to 0.1 %);
+/// falls monotonically toward the middle, to 0.763 W at the middle (symmetric about it to 0.12 %);
 /// the force peaks at 9.416 MN/m (+1.3 %; at h = 0.65 mm 9.417) and falls to 9.16 by the end.
 #[test]
 #[ignore = "release: about 40 s (the necking bar)"]
@@ -195,7 +195,7 @@ fn the_necking_bar_necks_at_the_middle_past_consideres_limit_load() {
             width(&format!("below_{near}")),
         );
         assert!(
-            (a / b - 1.0).abs() < 0.01,
+            (a / b - 1.0).abs() < 0.005,
             "not symmetric about the middle: {a}, {b}"
         );
     }
@@ -207,17 +207,7 @@ fn the_necking_bar_necks_at_the_middle_past_consideres_limit_load() {
 
     // The pulled end's force, as a moving mean over 1 % of the records (the elastic waves
     // ring about the quasi-static curve).
-    let table = std::fs::read_to_string(dir.join("reactions.csv")).unwrap();
-    let mut lines = table.lines();
-    let column = lines
-        .next()
-        .unwrap()
-        .split(',')
-        .position(|c| c == "reaction_pulled_y")
-        .expect("reaction_pulled_y in reactions.csv");
-    let force: Vec<f64> = lines
-        .map(|l| l.split(',').nth(column).unwrap().parse().unwrap())
-        .collect();
+    let force = csv_column(&dir.join("reactions.csv"), "reaction_pulled_y");
     let window = (force.len() / 100).max(1);
     let mean: Vec<f64> = force
         .windows(window)
@@ -234,28 +224,34 @@ fn the_necking_bar_necks_at_the_middle_past_consideres_limit_load() {
         last < 0.99 * peak,
         "no limit load: {last} after the peak {peak}"
     );
-    assert!(m["energy_drift_rel"].as_f64().unwrap() < 1e-6, "{m}");
+    assert!(m["energy_drift_rel"].as_f64().unwrap() < 1e-8, "{m}");
+}
+
+/// The column `name` of the table at `path` (a header line, then comma-separated numbers).
+fn csv_column(path: &std::path::Path, name: &str) -> Vec<f64> {
+    let table = std::fs::read_to_string(path).unwrap();
+    let mut lines = table.lines();
+    let column = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .position(|c| c == name)
+        .unwrap_or_else(|| panic!("{name} in {}", path.display()));
+    lines
+        .map(|l| l.split(',').nth(column).unwrap().parse().unwrap())
+        .collect()
 }
 
 /// The Taylor bar's final length `L₀ + u_z` of the top of the axis and face radius
 /// `R₀ + u_x` of the face's edge (the last row of `probes.csv`), in metres.
 fn taylor_length_and_radius(dir: &std::path::Path) -> (f64, f64) {
-    let table = std::fs::read_to_string(dir.join("probes.csv")).unwrap();
-    let mut lines = table.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let last: Vec<f64> = lines
-        .last()
-        .unwrap()
-        .split(',')
-        .map(|v| v.parse().unwrap())
-        .collect();
-    let value = |name: &str| last[header.iter().position(|c| *c == name).unwrap()];
-    (0.0324 + value("top_uz"), 0.0032 + value("face_edge_ux"))
+    let last = |name: &str| *csv_column(&dir.join("probes.csv"), name).last().unwrap();
+    (0.0324 + last("top_uz"), 0.0032 + last("face_edge_ux"))
 }
 
 /// Asserts what the Taylor bar must do whatever the spacing: the wall never crossed by 0.1 h,
-/// the balance closed to 1 % with the plastic work and the wall counted, every particle on its
-/// side of the symmetry planes; returns `(L, R, ε̄ᵖ max)` of the run in `dir`.
+/// the balance closed to 1 % with the plastic work and the wall counted, the impact energy
+/// turned into plastic work; returns `(L, R, ε̄ᵖ max)` of the run in `dir`.
 fn taylor_checks(dir: &std::path::Path) -> (f64, f64, f64) {
     let s = read_json(&dir.join("summary.json"));
     let m = &s["metrics"];
