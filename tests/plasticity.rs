@@ -242,11 +242,14 @@ fn csv_column(path: &std::path::Path, name: &str) -> Vec<f64> {
         .collect()
 }
 
-/// The Taylor bar's final length `L₀ + u_z` of the top of the axis and face radius
-/// `R₀ + u_x` of the face's edge (the last row of `probes.csv`), in metres.
-fn taylor_length_and_radius(dir: &std::path::Path) -> (f64, f64) {
-    let last = |name: &str| *csv_column(&dir.join("probes.csv"), name).last().unwrap();
-    (0.0324 + last("top_uz"), 0.0032 + last("face_edge_ux"))
+/// The Taylor bar's final length (the top of the axis, the face nodes staying at z = 0) and
+/// face radius (the edge of the face on the plane y = 0), in metres, from the final
+/// coordinates of their probes in `summary.json`.
+fn taylor_length_and_radius(metric: impl Fn(&str) -> f64) -> (f64, f64) {
+    (
+        metric("probe_top_final_coordinate"),
+        metric("probe_face_edge_final_coordinate"),
+    )
 }
 
 /// Asserts what the Taylor bar must do whatever the spacing: the wall never crossed by 0.1 h,
@@ -261,26 +264,31 @@ fn taylor_checks(dir: &std::path::Path) -> (f64, f64, f64) {
     // Nearly all the impact energy ends as plastic work (a quarter of ½ m v²).
     let work = metric("energy_plastic_work") / metric("energy_initial");
     assert!(work > 0.95, "plastic work {work} of the impact energy");
-    let (length, radius) = taylor_length_and_radius(dir);
-    (length, radius, metric("plastic_strain_max"))
+    // A zero-energy mode at the face runs ε̄ᵖ away (to 45 with too weak a control): not a
+    // comparison with DYNA3D's 3.24, a check that the mode stays bounded.
+    let strain = metric("plastic_strain_max");
+    assert!(strain < 6.0, "ε̄ᵖ max {strain}");
+    let (length, radius) = taylor_length_and_radius(metric);
+    (length, radius, strain)
 }
 
-/// The shipped Taylor bar (quarter model, h = 0.5 mm, 2943 particles). DYNA3D: 21.66 mm,
-/// 7.02 mm, ε̄ᵖ 3.24. Measured: L = 20.68 mm (−4.5 %), R = 5.52 mm (−21 %), ε̄ᵖ 1.87, the wall
-/// overlap 0.040 h, the balance to 1.2e-4. The bounds below hold that state, which misses the
-/// issue's 2 % and 4 % (docs/validation.md has the spacing study); they are not the reference's.
+/// The shipped Taylor bar (quarter model, h = 0.5 mm, 2943 particles, c_hg = 4). DYNA3D:
+/// 21.66 mm, 7.02 mm, ε̄ᵖ 3.24. Measured: L = 21.03 mm (−2.9 %), R = 6.38 mm (−9.1 %), ε̄ᵖ 2.45,
+/// the wall overlap 0.042 h, the balance to 1.5e-4. The bounds below hold that coarsest state;
+/// the 2 % and 4 % are asserted at 0.25 mm by the refinement study below.
 #[test]
 #[ignore = "release: about 25 s (the Taylor bar, quarter model)"]
 fn the_taylor_bar_flattens_on_its_quarter_model() {
     let (_guard, dir) = common::run_shipped("cases/taylor_bar_3d.toml");
     let (length, radius, strain) = taylor_checks(&dir);
-    assert!((length / 21.66e-3 - 1.0).abs() < 0.06, "L = {length}");
-    assert!((radius / 7.02e-3 - 1.0).abs() < 0.25, "R = {radius}");
-    assert!(strain > 1.5, "ε̄ᵖ max {strain}");
+    assert!((length / 21.66e-3 - 1.0).abs() < 0.035, "L = {length}");
+    assert!((radius / 7.02e-3 - 1.0).abs() < 0.10, "R = {radius}");
+    assert!(strain > 2.0, "ε̄ᵖ max {strain}");
 }
 
 /// The Taylor bar at h = 0.5, 0.35 and 0.25 mm (2943, 7726 and 19 128 particles in the quarter
-/// model): the length and the face radius move toward DYNA3D's at every refinement.
+/// model): the length and the face radius move toward DYNA3D's at every refinement, and at
+/// 0.25 mm are within 2 % and 4 % of it (measured: 21.53 mm, −0.6 %; 7.02 mm, 0.0 %).
 #[test]
 #[ignore = "release: about 8 min (docs/development.md's full command; not in CI)"]
 fn the_taylor_bar_refinement_moves_toward_the_reference() {
@@ -295,6 +303,17 @@ fn the_taylor_bar_refinement_moves_toward_the_reference() {
         assert!(o.status.success(), "h = {h}: {}", stderr(&o));
         let (length, radius, _) = taylor_checks(&dir);
         let (dl, dr) = ((length - 21.66e-3).abs(), (radius - 7.02e-3).abs());
+        if h == 0.00025 {
+            // The acceptance: 2 % and 4 % of DYNA3D at no more than 20 000 particles.
+            let nodes = read_json(&dir.join("summary.json"))["nodes"]
+                .as_f64()
+                .unwrap();
+            assert!(nodes <= 20_000.0, "{nodes} particles");
+            assert!(
+                dl < 0.02 * 21.66e-3 && dr < 0.04 * 7.02e-3,
+                "L {length}, R {radius}"
+            );
+        }
         if let Some((before_l, before_r)) = last {
             assert!(
                 dl < before_l && dr < before_r,

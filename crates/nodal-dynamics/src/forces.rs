@@ -3,26 +3,41 @@
 //!
 //! With `u = x − X`, the deformation gradient of node `i` is
 //! `F_i = I + Σ_j (u_j − u_i) ⊗ a_ij`, and the energy is
-//! `E = Σ_i V_i ψ_i(F_i) + ½ Σ_i G_i Σ_j w_ij |r_ij|²`, `r_ij = (x_j − x_i) − F_i ΔX_ij`, with
-//! `ψ_i` the law of the material of node `i` ([`Materials`]). The second term is the hourglass
-//! control: `r_ij` is what the affine map `F_i` misses of the pair (zero for every affine
-//! motion, rigid rotations included), `G_i = c_hg μ_i` its modulus on row `i`.
-//! Writing `S_i = V_i P_i − G_i Σ_j w_ij r_ij ⊗ ΔX_ij` (`∂E/∂F_i`), the force on node `k` is
+//! `E = Σ_i V_i ψ_i(F_i) + ½ Σ_i G_i Σ_j w_ij |r_ij|²`, `r_ij = (x_j − x_i) − ½ (F_i + F_j) ΔX_ij`,
+//! with `ψ_i` the law of the material of node `i` ([`Materials`]). The second term is the
+//! hourglass control: `r_ij` is what the trapezoidal rule on the two ends' `F` misses of the pair,
+//! zero for every motion whose `F` is affine where the gradient is exact on it (quadratic
+//! motions, on symmetric stencils), so it resists the zero-energy modes, which `F` does not see,
+//! and not the curvature of a smooth flow (Ganzenmüller 2015 uses the same pair misfit);
+//! `G_i = c_hg μ_i` its modulus on row `i`. As `r_ji = −r_ij`, each pair carries
+//! `c_ij = G_i w_ij + G_j w_ji` once. Writing `S_i = V_i P_i − ½ Σ_j c_ij r_ij ⊗ ΔX_ij`
+//! (`∂E/∂F_i`), the force on node `k` is
 //!
-//! `f_k = S_k Σ_j a_kj − Σ_j S_j a_jk + Σ_j [G_k w_kj (Δx − F_k ΔX) + G_j w_jk (Δx − F_j ΔX)]`,
-//! `Δx = x_j − x_k`, `ΔX = X_j − X_k`,
+//! `f_k = S_k Σ_j a_kj − Σ_j S_j a_jk + Σ_j c_kj r_kj`,
 //!
-//! the stress part being the negative adjoint of the gradient. Both passes are gathers (each
-//! node writes only its own entries), so parallel results equal serial ones bit for bit.
+//! the stress part being the negative adjoint of the gradient. The three passes (`F`, then `S`,
+//! then `f`) are gathers (each node writes only its own entries), so parallel results equal
+//! serial ones bit for bit.
 
 use rayon::prelude::*;
 
 use nodal_core::Point;
 
-use crate::body::Body;
+use crate::body::{Body, Pair};
 use crate::material::Tensor;
 use crate::materials::Materials;
 use crate::plastic_history::{for_each_particle, respond, PlasticHistory, PlasticSlot};
+
+/// `r_ij = Δx − ½ (F_i + F_j) ΔX`, the hourglass misfit of a pair with `Δx = x_j − x_i` and
+/// `ΔX = X_j − X_i` (module documentation).
+pub(crate) fn pair_misfit<const D: usize>(
+    dx: Point<D>,
+    fi: &Tensor<D>,
+    fj: &Tensor<D>,
+    offset: &Point<D>,
+) -> Point<D> {
+    dx - (fi + fj) * (0.5 * offset)
+}
 
 /// Per-node results of a force evaluation, reused from step to step (no allocation per step).
 #[derive(Clone, Debug, Default)]
@@ -64,52 +79,56 @@ impl<const D: usize> Forces<D> {
         x: &[Point<D>],
     ) {
         let reference = &body.reference;
-        let node =
-            |i: usize,
-             (((f, p), s), e): (((&mut Tensor<D>, &mut Tensor<D>), &mut Tensor<D>), &mut f64),
-             slot: PlasticSlot<'_>| {
-                let row = body.row(i);
-                let ui = x[i] - reference[i];
-                let mut gradient = Tensor::<D>::identity();
-                for pair in row {
-                    let j = pair.j as usize;
-                    gradient += (x[j] - reference[j] - ui) * pair.a.transpose();
-                }
-                let (density, stress) = respond(materials.at(i), &gradient, slot);
-                let mut conjugate = stress * body.volumes[i];
-                let mut hourglass_energy = 0.0;
-                for pair in row {
-                    let r = x[pair.j as usize] - x[i] - gradient * pair.offset;
-                    let gw = hourglass[i] * pair.weight;
-                    conjugate -= (r * gw) * pair.offset.transpose();
-                    hourglass_energy += gw * r.norm_squared();
-                }
-                *f = gradient;
-                *p = stress;
-                *s = conjugate;
-                *e = body.volumes[i] * density + 0.5 * hourglass_energy;
-            };
-        let outputs = self
-            .deformation
+        self.deformation
             .par_iter_mut()
-            .zip(&mut self.stress)
+            .enumerate()
+            .for_each(|(i, f)| {
+                let ui = x[i] - reference[i];
+                *f = Tensor::<D>::identity();
+                for pair in body.row(i) {
+                    let j = pair.j as usize;
+                    *f += (x[j] - reference[j] - ui) * pair.a.transpose();
+                }
+            });
+        let deformation = &self.deformation;
+        let misfit = |i: usize, pair: &Pair<D>| {
+            let j = pair.j as usize;
+            pair_misfit(x[j] - x[i], &deformation[i], &deformation[j], &pair.offset)
+        };
+        let node = |i: usize,
+                    ((p, s), e): ((&mut Tensor<D>, &mut Tensor<D>), &mut f64),
+                    slot: PlasticSlot<'_>| {
+            let (density, stress) = respond(materials.at(i), &deformation[i], slot);
+            let mut conjugate = stress * body.volumes[i];
+            let mut hourglass_energy = 0.0;
+            for pair in body.row(i) {
+                let r = misfit(i, pair);
+                let half_c = 0.5
+                    * (hourglass[i] * pair.weight
+                        + hourglass[pair.j as usize] * pair.weight_reverse);
+                conjugate -= (r * half_c) * pair.offset.transpose();
+                hourglass_energy += hourglass[i] * pair.weight * r.norm_squared();
+            }
+            *p = stress;
+            *s = conjugate;
+            *e = body.volumes[i] * density + 0.5 * hourglass_energy;
+        };
+        let outputs = self
+            .stress
+            .par_iter_mut()
             .zip(&mut self.work_conjugate)
             .zip(&mut self.energy);
         for_each_particle(plastic, outputs, node);
-        let (deformation, conjugate) = (&self.deformation, &self.work_conjugate);
+        let conjugate = &self.work_conjugate;
         self.force
             .par_iter_mut()
             .enumerate()
             .for_each(|(k, force)| {
-                let fk = &deformation[k];
                 let mut total = conjugate[k] * body.gradient_sums[k];
                 for pair in body.row(k) {
                     let j = pair.j as usize;
-                    let dx = x[j] - x[k];
-                    total -= conjugate[j] * pair.a_reverse;
-                    total += (dx - fk * pair.offset) * (hourglass[k] * pair.weight)
-                        + (dx - deformation[j] * pair.offset)
-                            * (hourglass[j] * pair.weight_reverse);
+                    let c = hourglass[k] * pair.weight + hourglass[j] * pair.weight_reverse;
+                    total += misfit(k, pair) * c - conjugate[j] * pair.a_reverse;
                 }
                 *force = total;
             });

@@ -9,7 +9,7 @@ use crate::material::Tensor;
 use crate::materials::Materials;
 use crate::plastic_history::PlasticHistory;
 use crate::plasticity::PlasticState;
-use crate::stability::hourglass_frequency;
+use crate::stability::{half_pair_weights, hourglass_frequency};
 
 /// The internal forces of a body as a function of its motion; [`Simulation`](crate::Simulation)
 /// integrates in time whatever formulation it is given.
@@ -106,14 +106,17 @@ impl<const D: usize> TotalLagrangian<D> {
             0.0
         } else {
             let pairs = &body.pairs;
+            let neighbours: Vec<u32> = pairs.iter().map(|p| p.j).collect();
+            let weights: Vec<(f64, f64)> =
+                pairs.iter().map(|p| (p.weight, p.weight_reverse)).collect();
             hourglass_frequency(
                 &body.reference,
                 &body.masses,
                 &body.offsets,
-                &pairs.iter().map(|p| p.j).collect::<Vec<_>>(),
+                &neighbours,
                 &pairs.iter().map(|p| p.a).collect::<Vec<_>>(),
-                &pairs.iter().map(|p| p.weight).collect::<Vec<_>>(),
-                &hourglass_moduli,
+                &half_pair_weights(&body.offsets, &neighbours, &weights, &hourglass_moduli),
+                &vec![1.0; body.len()],
             )
         };
         Self {

@@ -1,6 +1,6 @@
 //! The stable time step of the hourglass control: a bound on its highest frequency.
 //!
-//! The hourglass energy `E_hg = ½ Σ_i G_i Σ_j w_ij |r_ij|²`, `r_ij = (x_j − x_i) − F_i ΔX_ij`,
+//! The one-sided hourglass energy `E_hg = ½ Σ_i G_i Σ_j w_ij |r_ij|²`, `r_ij = (x_j − x_i) − F_i ΔX_ij`,
 //! `F_i = I + Σ_l (x_l − x_i) ⊗ a_il` (linearised, as in the total-Lagrangian formulation), is
 //! quadratic in the positions and acts on each component alike:
 //! `r_ij = Σ_k β_ij,k x_k` with the scalar coefficients
@@ -14,6 +14,10 @@
 //! which the bound is exact; the same relation turns the bound into the wave speed
 //! `c_hg = h ω_hg / 2` of the CFL condition, and since the frequencies of a sum of stiffnesses
 //! are bounded by the sum of their squares, the step uses `√(c² + c_hg²)`.
+//!
+//! The forces use the pair misfit `½ (r_ij^(i) + r_ij^(j))` of both ends' `F`; by convexity its
+//! energy is at most that of the one-sided misfits with the weights `(G_i w_ij + G_j w_ji)/2`
+//! ([`half_pair_weights`]), so the same bound holds with those weights and unit moduli.
 
 use rayon::prelude::*;
 
@@ -84,6 +88,28 @@ pub fn hourglass_frequency<const D: usize>(
         .map(|(s, m)| s / m)
         .fold(0.0, f64::max);
     bound.sqrt()
+}
+
+/// `c_ij / 2 = (G_i w_ij + G_j w_ji) / 2` on every pair of row `i` =
+/// `neighbours[offsets[i]..offsets[i + 1]]`, given `(w_ij, w_ji)` in the same order: with unit
+/// moduli, the weights under which [`hourglass_frequency`] bounds the control on the pair misfit
+/// `r_ij = ½ (r_ij^(i) + r_ij^(j))` of the forces' energy, whose stiffness is at most, by
+/// convexity of `|·|²`, that of the one-sided misfits `r_ij^(i) = Δx − F_i ΔX_ij` with these
+/// weights.
+pub fn half_pair_weights(
+    offsets: &[usize],
+    neighbours: &[u32],
+    weights: &[(f64, f64)],
+    moduli: &[f64],
+) -> Vec<f64> {
+    (0..offsets.len() - 1)
+        .flat_map(|i| {
+            let range = offsets[i]..offsets[i + 1];
+            neighbours[range.clone()].iter().zip(&weights[range]).map(
+                move |(&j, &(w, w_reverse))| 0.5 * (moduli[i] * w + moduli[j as usize] * w_reverse),
+            )
+        })
+        .collect()
 }
 
 #[cfg(test)]

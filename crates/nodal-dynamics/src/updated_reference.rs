@@ -4,11 +4,12 @@
 //! Between two updates the body is total Lagrangian on the stencils of the last reference
 //! positions `x^r`: `F_i = F^rel_i F^r_i`, `F^rel_i = Σ_j (x_j − x_i) ⊗ a^r_ij`, with `F^r_i` the
 //! deformation reached at the update. The energy is
-//! `E = Σ_i V⁰_i ψ_i(F_i) + ½ Σ_i G_i Σ_j w⁰_ij |x_j − x_i − F_i ΔX⁰_ij|²` (`ψ_i` and
-//! `G_i = c_hg μ_i` of the material of particle `i`), the hourglass control on the pairs of the
-//! first configuration as in the updated Lagrangian, and the forces are its exact negative
-//! gradient: with `S_i = (V⁰_i P_i − G_i Σ_j w⁰_ij r_ij ⊗ ΔX⁰_ij) F^rᵀ_i` (`∂E/∂F^rel_i`),
-//! `f_k = S_k Σ_j a^r_kj − Σ_j S_j a^r_jk + Σ_j [G_k w⁰_kj r_kj − G_j w⁰_jk r_jk]`.
+//! `E = Σ_i V⁰_i ψ_i(F_i) + ½ Σ_i G_i Σ_j w⁰_ij |r_ij|²`, `r_ij = x_j − x_i − ½ (F_i + F_j) ΔX⁰_ij`
+//! (`ψ_i` and `G_i = c_hg μ_i` of the material of particle `i`), the hourglass control on the
+//! pairs of the first configuration as in the updated Lagrangian, and the forces are its exact
+//! negative gradient: with `c_ij = G_i w⁰_ij + G_j w⁰_ji` and
+//! `S_i = (V⁰_i P_i − ½ Σ_j c_ij r_ij ⊗ ΔX⁰_ij) F^rᵀ_i` (`∂E/∂F^rel_i`),
+//! `f_k = S_k Σ_j a^r_kj − Σ_j S_j a^r_jk + Σ_j c_kj r_kj`.
 //! `F` is therefore the deformation of the cloud itself: it cannot drift from the geometry, and
 //! the tension instability of operators rebuilt at every step (the particles clumping where
 //! `σ W'' > 0`) has no stencil to act on between updates.
@@ -313,19 +314,23 @@ impl<const D: usize> Formulation<D> for UpdatedReference<D> {
             &self.first_pairs,
         );
         let (original, volumes, prestretch) = (&self.original, &self.volumes, &self.prestretch);
-        let outputs = self
-            .relative
+        self.relative
             .par_iter_mut()
-            .zip(self.updated.par_iter_mut());
+            .zip(self.deformation.par_iter_mut())
+            .enumerate()
+            .for_each(|(i, (relative, f))| {
+                *relative = relative_deformation(body, i, x);
+                *f = *relative * prestretch[i];
+            });
+        let deformation = &self.deformation;
         for_each_particle(
             self.plastic.as_mut(),
-            outputs,
-            |i, (relative, updated), slot| {
-                *relative = relative_deformation(body, i, x);
-                let f = *relative * prestretch[i];
+            self.updated.par_iter_mut(),
+            |i, updated, slot| {
+                let f = deformation[i];
                 let (density, stress) = respond(materials.at(i), &f, slot);
                 let (hourglass_conjugate, hourglass_energy) =
-                    hourglass.stress_term(first, i, x, original, &f);
+                    hourglass.stress_term(first, i, x, original, deformation);
                 let conjugate =
                     (stress * volumes[i] - hourglass_conjugate) * prestretch[i].transpose();
                 *updated = (f, conjugate, volumes[i] * density + 0.5 * hourglass_energy);
@@ -353,19 +358,13 @@ impl<const D: usize> Formulation<D> for UpdatedReference<D> {
                 for pair in body.row(k) {
                     total -= updated[pair.j as usize].1 * pair.a_reverse;
                 }
-                hourglass.add_force(first, k, &mut total, x, original, updated);
+                hourglass.add_force(first, k, &mut total, x, original, deformation);
                 if pressure != 0.0 {
                     total += stabilisation[k];
                 }
                 *force = total;
             });
-        for ((f, e), u) in self
-            .deformation
-            .iter_mut()
-            .zip(&mut self.energy)
-            .zip(&self.updated)
-        {
-            *f = u.0;
+        for (e, u) in self.energy.iter_mut().zip(&self.updated) {
             *e = u.2;
         }
         self.update_due = self.stencil_strain() > self.options.update_strain;

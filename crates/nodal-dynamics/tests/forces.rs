@@ -168,3 +168,76 @@ fn a_uniform_stress_loads_only_the_boundary_when_the_gradient_is_compatible() {
         }
     }
 }
+
+/// The hourglass energy `½ G_i Σ_j w_ij |r_ij|²` of each particle at positions `x` (the stored
+/// energy with the control less that without it).
+fn hourglass_energies(body: &nodal_dynamics::Body<2>, x: &[Point<2>]) -> Vec<f64> {
+    let m = Materials::uniform(material(MaterialModel::NeoHookean), body.len());
+    let mut forces = Forces::new(body);
+    forces.evaluate(body, &m, &m.hourglass_moduli(0.0), None, x);
+    let elastic = forces.energy.clone();
+    forces.evaluate(body, &m, &m.hourglass_moduli(1.0), None, x);
+    forces
+        .energy
+        .iter()
+        .zip(&elastic)
+        .map(|(e, e0)| e - e0)
+        .collect()
+}
+
+/// The pair misfit `r_ij = Δx − ½ (F_i + F_j) ΔX` is exact on quadratic motions wherever the
+/// gradient is (symmetric stencils, two supports from the boundary of a lattice), so the control
+/// leaves the curvature of a smooth flow alone there, while an alternating pattern, which no `F_i`
+/// sees, is charged. (The one-sided `Δx − F_i ΔX` would charge the curvature `½ ΔX·∇F·ΔX`.)
+#[test]
+fn the_hourglass_control_charges_the_modes_and_not_the_curvature_of_a_smooth_motion() {
+    let h = 0.1;
+    let (body, _) = box_body::<2>(
+        Point::<2>::new(2.0, 2.0),
+        h,
+        0.0,
+        false,
+        &material(MaterialModel::NeoHookean),
+    );
+    let reach = 2.0 * 2.6 * h + 1e-9;
+    let interior: Vec<usize> = (0..body.len())
+        .filter(|&i| {
+            body.reference[i]
+                .iter()
+                .all(|&c| c > reach && c < 2.0 - reach)
+        })
+        .collect();
+    assert!(
+        interior.len() >= 16,
+        "{} interior particles",
+        interior.len()
+    );
+    let quadratic: Vec<Point<2>> = body
+        .reference
+        .iter()
+        .map(|p| p + Point::<2>::new(0.1 * p[0] * p[0] + 0.05 * p[0] * p[1], -0.08 * p[1] * p[1]))
+        .collect();
+    let smooth = hourglass_energies(&body, &quadratic);
+    let mode: Vec<Point<2>> = body
+        .reference
+        .iter()
+        .map(|p| {
+            let parity = ((p[0] / h).round() as i64 + (p[1] / h).round() as i64) % 2;
+            p + Point::<2>::new(0.0, if parity == 0 { 1e-3 } else { -1e-3 })
+        })
+        .collect();
+    let charged = hourglass_energies(&body, &mode);
+    let largest = |e: &[f64]| interior.iter().map(|&i| e[i].abs()).fold(0.0, f64::max);
+    let smallest = interior
+        .iter()
+        .map(|&i| charged[i])
+        .fold(f64::INFINITY, f64::min);
+    // The quadratic motion moves the particles by about 0.1 h and the mode by 0.01 h, yet its
+    // hourglass energy is round-off beside the mode's.
+    assert!(smallest > 0.0, "the mode is not charged");
+    assert!(
+        largest(&smooth) < 1e-9 * smallest,
+        "{} against {smallest}",
+        largest(&smooth)
+    );
+}

@@ -5,6 +5,7 @@ use nodal_core::neighbours::CellList;
 use nodal_core::Point;
 
 use super::Run;
+use crate::probe::Quantity;
 use crate::simulation::Energies;
 
 /// The figures of one probe.
@@ -18,6 +19,11 @@ pub struct ProbeFigures {
     pub max: f64,
     /// The smallest value.
     pub min: f64,
+    /// Its last value (`None` before the first record).
+    pub last: Option<f64>,
+    /// For a displacement probe, the last coordinate of its particle along the component,
+    /// `X_c + u_c` (say the final length of a bar from a probe at its end).
+    pub last_coordinate: Option<f64>,
     /// The reference position of its particle.
     pub position: Vec<f64>,
 }
@@ -123,12 +129,20 @@ impl<const D: usize> Run<D> {
             probes: self
                 .probes
                 .iter()
-                .map(|p| ProbeFigures {
-                    name: p.name.clone(),
-                    period: p.crossings.period(),
-                    max: p.max,
-                    min: p.min,
-                    position: reference[p.particle].iter().copied().collect(),
+                .map(|p| {
+                    let last = p.crossings.last.map(|(_, s)| s);
+                    let origin = reference[p.particle][p.component.min(D - 1)];
+                    ProbeFigures {
+                        name: p.name.clone(),
+                        period: p.crossings.period(),
+                        max: p.max,
+                        min: p.min,
+                        last,
+                        last_coordinate: last
+                            .filter(|_| p.quantity == Quantity::Displacement)
+                            .map(|u| origin + u),
+                        position: reference[p.particle].iter().copied().collect(),
+                    }
                 })
                 .collect(),
             reactions: self

@@ -1,11 +1,12 @@
 //! Hourglass control, as in the total-Lagrangian formulation and on its fixed pairs (those of
 //! the reference configuration): the stored energy has the extra term
-//! `½ Σ_i G_i Σ_j w_ij |r_ij|²`, `r_ij = (x_j − x_i) − F_i ΔX_ij` (what the integrated `F_i`
-//! misses of the pair; zero for every affine motion), `ΔX_ij = X_j − X_i`,
+//! `½ Σ_i G_i Σ_j w_ij |r_ij|²`, `r_ij = (x_j − x_i) − ½ (F_i + F_j) ΔX_ij` (what the trapezoidal
+//! rule on the two ends' integrated `F` misses of the pair; zero for every affine motion, and for
+//! the curvature of a smooth flow where `F` is exact on it), `ΔX_ij = X_j − X_i`,
 //! `w_ij = V⁰_i V⁰_j W(|ΔX_ij|) / (σ⁰_i |ΔX_ij|²)`, `σ⁰_i = Σ_k V⁰_k W(|ΔX_ik|)` (with `k = i`).
-//! Its `F`-derivative adds `−G_i Σ_j w_ij r_ij ⊗ ΔX_ij Fᵀ_i` to `V_i σ_i` in the forces above,
-//! its position derivative adds `Σ_j [G_k w_kj r_kj − G_j w_jk r_jk]` to `f_k`, so the power balance
-//! still holds exactly. Without it the cloud has zero-energy (pairing) modes in which it
+//! As `r_ji = −r_ij`, a pair carries `c_ij = G_i w_ij + G_j w_ji`. The energy's `F`-derivative
+//! adds `−½ Σ_j c_ij r_ij ⊗ ΔX_ij Fᵀ_i` to `V_i σ_i` in the forces above, its position
+//! derivative adds `Σ_j c_kj r_kj` to `f_k`, so the power balance still holds exactly. Without it the cloud has zero-energy (pairing) modes in which it
 //! stretches while `F` does not, which the tension instability feeds.
 //!
 
@@ -13,7 +14,8 @@ use nodal_core::kernel::PairKernels;
 use nodal_core::neighbours::Neighbours;
 use nodal_core::Point;
 
-use crate::stability::hourglass_frequency;
+use crate::forces::pair_misfit;
+use crate::stability::{half_pair_weights, hourglass_frequency};
 use crate::Tensor;
 
 /// The hourglass control of an updated-Lagrangian body.
@@ -71,61 +73,63 @@ impl HourglassControl {
                     .collect::<Vec<_>>()
             })
             .collect();
+        let weights: Vec<(f64, f64)> = weights
+            .iter()
+            .zip(reverse)
+            .map(|(w, &p)| (*w, weights[p]))
+            .collect();
         let active = moduli.iter().any(|&g| g != 0.0);
         let frequency = if active {
+            let (offsets, neighbours) = (pairs.offsets(), pairs.indices());
             hourglass_frequency(
                 reference,
                 masses,
-                pairs.offsets(),
-                pairs.indices(),
+                offsets,
+                neighbours,
                 a,
-                &weights,
-                &moduli,
+                &half_pair_weights(offsets, neighbours, &weights, &moduli),
+                &vec![1.0; n],
             )
         } else {
             0.0
         };
         Self {
-            weights: weights
-                .iter()
-                .zip(reverse)
-                .map(|(w, &p)| (*w, weights[p]))
-                .collect(),
+            weights,
             moduli,
             active,
             frequency,
         }
     }
 
-    /// `(G_i Σ_j w_ij r_ij ⊗ ΔX_ij, G_i Σ_j w_ij |r_ij|²)` of particle `i` on the reference
-    /// `pairs` at positions `x` with `F_i = f`: the term subtracted from `V_i σ_i` (before
-    /// `Fᵀ_i`) and twice its stored energy.
+    /// `(½ Σ_j c_ij r_ij ⊗ ΔX_ij, G_i Σ_j w_ij |r_ij|²)` of particle `i` on the reference
+    /// `pairs` at positions `x` with the integrated `F` of every particle in `deformation`: the
+    /// term subtracted from `V_i σ_i` (before `Fᵀ_i`) and twice its stored energy.
     pub fn stress_term<const D: usize>(
         &self,
         pairs: &Neighbours,
         i: usize,
         x: &[Point<D>],
         reference: &[Point<D>],
-        f: &Tensor<D>,
+        deformation: &[Tensor<D>],
     ) -> (Tensor<D>, f64) {
         let mut conjugate = Tensor::<D>::zeros();
         let mut energy = 0.0;
         if self.active {
             let range = pairs.offsets()[i]..pairs.offsets()[i + 1];
-            for (&j, (w, _)) in pairs.neighbours(i).iter().zip(&self.weights[range]) {
+            for (&j, (w, w_reverse)) in pairs.neighbours(i).iter().zip(&self.weights[range]) {
                 let j = j as usize;
                 let offset = reference[j] - reference[i];
-                let r = x[j] - x[i] - f * offset;
-                let gw = self.moduli[i] * w;
-                conjugate += (r * gw) * offset.transpose();
-                energy += gw * r.norm_squared();
+                let r = pair_misfit(x[j] - x[i], &deformation[i], &deformation[j], &offset);
+                let half_c = 0.5 * (self.moduli[i] * w + self.moduli[j] * w_reverse);
+                conjugate += (r * half_c) * offset.transpose();
+                energy += self.moduli[i] * w * r.norm_squared();
             }
         }
         (conjugate, energy)
     }
 
-    /// Adds `Σ_j [G_k w_kj r_kj − G_j w_jk r_jk]` (reference `pairs`) to `total`, the force on particle `k` at positions
-    /// `x` with the updated `F_j` in `updated`.
+    /// Adds `Σ_j c_kj r_kj` (reference `pairs`) to `total`, the force on particle `k` at
+    /// positions `x` with the integrated `F` of every particle in `deformation`.
     pub fn add_force<const D: usize>(
         &self,
         pairs: &Neighbours,
@@ -133,7 +137,7 @@ impl HourglassControl {
         total: &mut Point<D>,
         x: &[Point<D>],
         reference: &[Point<D>],
-        updated: &[(Tensor<D>, Tensor<D>, f64)],
+        deformation: &[Tensor<D>],
     ) {
         if !self.active {
             return;
@@ -141,9 +145,9 @@ impl HourglassControl {
         let range = pairs.offsets()[k]..pairs.offsets()[k + 1];
         for (&j, (w, w_reverse)) in pairs.neighbours(k).iter().zip(&self.weights[range]) {
             let j = j as usize;
-            let (dx, offset) = (x[j] - x[k], reference[j] - reference[k]);
-            *total += (dx - updated[k].0 * offset) * (self.moduli[k] * w)
-                + (dx - updated[j].0 * offset) * (self.moduli[j] * w_reverse);
+            let offset = reference[j] - reference[k];
+            let r = pair_misfit(x[j] - x[k], &deformation[k], &deformation[j], &offset);
+            *total += r * (self.moduli[k] * w + self.moduli[j] * w_reverse);
         }
     }
 }

@@ -271,29 +271,36 @@ impl<const D: usize> Formulation<D> for UpdatedLagrangian<D> {
         let nb = &self.neighbours;
         let offsets = nb.offsets();
         let materials = &self.materials;
-        let (current, reference_volumes) = (&self.deformation, &self.reference_volumes);
+        let reference_volumes = &self.reference_volumes;
         let (hourglass, reference) = (&self.hourglass, &self.reference);
         let pairs = self.reference_stencils.pairs();
+        if dt > 0.0 {
+            // F_i of the last evaluation, advanced over the step by the midpoint rule on
+            // `L_i = Σ_j (v_j − v_i) ⊗ a_ij`.
+            self.deformation
+                .par_iter_mut()
+                .enumerate()
+                .for_each(|(i, f)| {
+                    let l = nb
+                        .neighbours(i)
+                        .iter()
+                        .zip(&a[offsets[i]..])
+                        .fold(Tensor::<D>::zeros(), |l, (&j, aij)| {
+                            l + (v[j as usize] - v[i]) * aij.transpose()
+                        });
+                    let half = l * (0.5 * dt);
+                    let identity = Tensor::<D>::identity();
+                    *f = inverse(&(identity - half)) * (identity + half) * *f;
+                });
+        }
+        let deformation = &self.deformation;
         let outputs = self.updated.par_iter_mut();
         for_each_particle(self.plastic.as_mut(), outputs, |i, updated, slot| {
-            // F_i of the last evaluation (the one before it when `dt > 0`, copied above).
-            let mut f = current[i];
-            if dt > 0.0 {
-                let l = nb
-                    .neighbours(i)
-                    .iter()
-                    .zip(&a[offsets[i]..])
-                    .fold(Tensor::<D>::zeros(), |l, (&j, aij)| {
-                        l + (v[j as usize] - v[i]) * aij.transpose()
-                    });
-                let half = l * (0.5 * dt);
-                let identity = Tensor::<D>::identity();
-                f = inverse(&(identity - half)) * (identity + half) * f;
-            }
+            let f = deformation[i];
             let (density, stress) = respond(materials.at(i), &f, slot);
-            // V_i σ_i = J V⁰ P Fᵀ / J, with the hourglass term −G_i Σ_j w_ij r_ij ⊗ ΔX_ij Fᵀ.
+            // V_i σ_i = J V⁰ P Fᵀ / J, with the hourglass term −½ Σ_j c_ij r_ij ⊗ ΔX_ij Fᵀ.
             let (hourglass_conjugate, hourglass_energy) =
-                hourglass.stress_term(pairs, i, x, reference, &f);
+                hourglass.stress_term(pairs, i, x, reference, deformation);
             let conjugate =
                 stress * f.transpose() * reference_volumes[i] - hourglass_conjugate * f.transpose();
             *updated = (
@@ -336,20 +343,16 @@ impl<const D: usize> Formulation<D> for UpdatedLagrangian<D> {
                 for (&j, &p) in nb.neighbours(k).iter().zip(&reverse[range]) {
                     total -= updated[j as usize].1 * a[p];
                 }
-                hourglass.add_force(pairs, k, &mut total, x, reference, updated);
+                hourglass.add_force(pairs, k, &mut total, x, reference, deformation);
                 if stabilised {
                     total += stabilisation_force[k];
                 }
                 *force = total;
             });
-        self.deformation
+        self.energy
             .par_iter_mut()
-            .zip(self.energy.par_iter_mut())
             .zip(&self.updated)
-            .for_each(|((f, e), (updated_f, _, energy))| {
-                *f = *updated_f;
-                *e = *energy;
-            });
+            .for_each(|(e, (_, _, energy))| *e = *energy);
     }
 
     fn forces(&self) -> &[Point<D>] {

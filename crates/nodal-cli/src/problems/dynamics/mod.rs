@@ -371,6 +371,12 @@ fn metrics<const D: usize>(report: &Report<D>) -> Metrics {
         }
         metrics.insert(format!("probe_{name}_max"), probe.max);
         metrics.insert(format!("probe_{name}_min"), probe.min);
+        if let Some(last) = probe.last {
+            metrics.insert(format!("probe_{name}_final"), last);
+        }
+        if let Some(x) = probe.last_coordinate {
+            metrics.insert(format!("probe_{name}_final_coordinate"), x);
+        }
         for (axis, x) in axes.iter().zip(&probe.position) {
             metrics.insert(format!("probe_{name}_position_{axis}"), *x);
         }
