@@ -52,13 +52,15 @@ fn a_free_body_keeps_its_shape_at_rest_and_in_rigid_motion() {
     // little and its elasticity answers with the centripetal force, so some energy is stored,
     // 2e-4 of the kinetic energy in the total Lagrangian. The Green strain ignores the
     // rotation, so with the default update strain the reference never moves and the run is the
-    // total Lagrangian's (with the same c_hg, 0.5, the updated reference's default) but for
-    // the hourglass weights, which are the updated Lagrangian's (measured at c_hg = 0.5: stored
-    // energy 5.0e-3 apart, kinetic 1.05e-6, smallest spacing 3.9e-6; at 0.05 the stored
-    // energies were 5e-4 apart); with an update strain of 5e-4 it moves several
-    // times, and the disk must answer as without the moves (measured: stored energy 2e-5 from
-    // the run without moves, drift 6.9e-8).
+    // total Lagrangian's but for the hourglass weights, which are the updated Lagrangian's.
+    // Without the control the two are the same computation (measured: stored energies 2e-11
+    // apart). With it (c_hg = 0.5) they differ by the weights only, and the end snapshot of the
+    // disk's breathing, whose phase the weights shift, by 3.8 % in stored energy (0.5 % with the
+    // one-sided misfit of earlier versions), which says nothing about either. With an update
+    // strain of 5e-4 it moves several times, and the disk must answer as without the moves
+    // (measured: stored energy 2e-5 from the run without moves, drift 6.9e-8).
     let rotation = r#"dynamics.initial_velocity={value=["-10.0*y", "10.0*x"]}"#;
+    let without_control = ["--set", "dynamics.hourglass=0.0"];
     let total = run_summary(
         "cases/free_body_rest.toml",
         &[
@@ -67,23 +69,24 @@ fn a_free_body_keeps_its_shape_at_rest_and_in_rigid_motion() {
             "--set",
             "dynamics.uniform_pressure=0.0",
             "--set",
-            "dynamics.hourglass=0.5",
-            "--set",
             rotation,
+            without_control[0],
+            without_control[1],
         ],
     );
-    let updated = free_disk(&["--set", rotation]);
+    let same = free_disk(&["--set", rotation, without_control[0], without_control[1]]);
     for (key, tolerance) in [
-        ("energy_stored", 1e-2),
-        ("energy_kinetic", 2e-6),
-        ("min_spacing_ratio", 1e-5),
+        ("energy_stored", 1e-8),
+        ("energy_kinetic", 1e-8),
+        ("min_spacing_ratio", 1e-8),
     ] {
         let (a, b) = (
             total["metrics"][key].as_f64().unwrap(),
-            updated["metrics"][key].as_f64().unwrap(),
+            same["metrics"][key].as_f64().unwrap(),
         );
         assert!((a / b - 1.0).abs() < tolerance, "{key}: {a} against {b}");
     }
+    let updated = free_disk(&["--set", rotation]);
     let moved = free_disk(&["--set", rotation, "--set", "dynamics.update_strain=5e-4"]);
     let m = &moved["metrics"];
     for key in ["energy_stored", "min_spacing_ratio"] {
