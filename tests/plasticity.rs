@@ -171,8 +171,9 @@ fn probe_width(m: &serde_json::Value, probe: &str, h: f64) -> f64 {
 /// the force passes a limit load. Reference: Considère's condition for a uniform strip in plane
 /// strain with the case's saturation law, `(2/√3) σ_y'(ε̄) = σ_y(ε̄)`, gives 9.296 MN/m at
 /// ε̄ = 0.132 (the imperfect middle section, 0.982 W, would carry 9.13). Measured: the width
-/// falls monotonically toward the middle, to 0.763 W at the middle (symmetric about it to 0.12 %);
-/// the force peaks at 9.416 MN/m (+1.3 %; at h = 0.65 mm 9.417) and falls to 9.16 by the end.
+/// falls monotonically toward the middle, to 0.711 W at the middle (symmetric about it to
+/// 0.05 %); the force peaks at 9.345 MN/m (+0.5 %) and falls to 8.76 by the end (with the
+/// one-sided hourglass misfit of earlier versions: 0.763 W, 9.416 MN/m, 9.16).
 #[test]
 #[ignore = "release: about 40 s (the necking bar)"]
 fn the_necking_bar_necks_at_the_middle_past_consideres_limit_load() {

@@ -588,6 +588,22 @@ fn check_says_how_long_a_dynamics_run_will_take() {
     ]);
     let said = stderr(&o);
     assert!(o.status.success(), "{said}");
-    assert!(said.contains("about 26942729 steps of"), "{said}");
+    // Δt = cfl h / √(c_d² + c_hg²): at least the dilatational step's count, t c_d / (cfl h)
+    // (2.563e7 with c_d = √((λ + 2μ)/ρ₀) = 20 509 m/s), and the hourglass term adds a few per
+    // cent (measured: 26 950 808 steps, +5.1 %).
+    let steps: f64 = said
+        .split("about ")
+        .nth(1)
+        .and_then(|rest| rest.split(" steps of").next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("no step count in {said}"));
+    let (young, poisson, density) = (2e11_f64, 0.3975_f64, 1000.0_f64);
+    let lambda = young * poisson / ((1.0 + poisson) * (1.0 - 2.0 * poisson));
+    let mu = young / (2.0 * (1.0 + poisson));
+    let dilatational = ((lambda + 2.0 * mu) / density).sqrt() / (0.4 * 0.002);
+    assert!(
+        steps >= dilatational && steps < 1.1 * dilatational,
+        "{steps} steps against {dilatational}"
+    );
     assert!(said.contains("warning: this run will take"), "{said}");
 }
