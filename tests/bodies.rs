@@ -298,9 +298,9 @@ fn a_block_on_a_rough_floor_slides_as_far_as_coulomb_says() {
     );
     assert!(metric("energy_drift_rel") < 1e-4, "{m}");
     assert!(metric("wall_penetration_max") < 0.1, "{m}");
-    // At rest on the floor: the wall carries the weight, and what friction is left is the
-    // stopped block's ringing on its held bottom row (an end snapshot: 1.2 % of the weight
-    // measured; 0.3 % with the one-sided hourglass misfit of earlier versions).
+    // At rest on the floor: the wall carries the weight, and little friction is left (an end
+    // snapshot of a block not quite still, v_x = −1.9e-5 m/s: 1.2 % of the weight measured;
+    // 0.3 % with the one-sided hourglass misfit of earlier versions).
     let weight = metric("body_0_mass") * g;
     assert!(
         (metric("wall_0_force_y") / weight - 1.0).abs() < 0.01,

@@ -15,7 +15,8 @@ fn probes_read_the_stress_the_von_mises_stress_and_the_jacobian() {
     let probes = "probes=[\
         {name=\"root\", position=[0.0, -0.009], quantity=\"von_mises\"}, \
         {name=\"shear\", position=[0.0, 0.0], quantity=\"stress\", component=\"xy\"}, \
-        {name=\"tip\", position=[0.2, 0.0], quantity=\"jacobian\"}]";
+        {name=\"tip\", position=[0.2, 0.0], quantity=\"jacobian\"}, \
+        {name=\"deflection\", position=[0.2, 0.0], component=\"y\"}]";
     let (o, _out, dir) = run_case(
         "cases/oscillating_plate.toml",
         &[
@@ -75,6 +76,21 @@ fn probes_read_the_stress_the_von_mises_stress_and_the_jacobian() {
     bounds(column("shear_stress_xy"), "shear");
     let (j_lo, j_hi) = bounds(column("tip_jacobian"), "tip");
     assert!(j_lo > 0.99 && j_hi < 1.01, "[{j_lo}, {j_hi}]");
+    // The last value of a probe (of the last step, which need not be a table row), and for a
+    // displacement probe the particle's coordinate along its component at the end, `X_c + u_c`.
+    let tip = get("probe_tip_final");
+    assert!((j_lo..=j_hi).contains(&tip), "{tip}");
+    assert!(m.get("probe_tip_final_coordinate").is_none(), "{m}");
+    let (lo, hi) = bounds(column("deflection_uy"), "deflection");
+    let deflection = get("probe_deflection_final");
+    assert!(
+        (lo..=hi).contains(&deflection) && hi - lo > 1e-4,
+        "{deflection} in [{lo}, {hi}]"
+    );
+    assert_eq!(
+        get("probe_deflection_final_coordinate"),
+        get("probe_deflection_position_y") + deflection
+    );
 }
 
 /// A stress probe needs a stress component, a scalar probe takes none: exit 2 naming

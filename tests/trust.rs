@@ -568,8 +568,7 @@ fn a_restart_finds_a_point_file_relative_to_the_case() {
 }
 
 /// `nodal check` says how long a dynamics run will take before it is started: the step count,
-/// the wall time from a few steps timed, and a warning when that is more than an hour (the
-/// plate in steel: about 2.7e7 steps).
+/// the wall time from a few steps timed, and a warning past an hour (the plate in steel).
 #[test]
 fn check_says_how_long_a_dynamics_run_will_take() {
     let o = nodal(&["check", "cases/oscillating_plate.toml"]);
@@ -588,22 +587,14 @@ fn check_says_how_long_a_dynamics_run_will_take() {
     ]);
     let said = stderr(&o);
     assert!(o.status.success(), "{said}");
-    // Δt = cfl h / √(c_d² + c_hg²): at least the dilatational step's count, t c_d / (cfl h)
-    // (2.563e7 with c_d = √((λ + 2μ)/ρ₀) = 20 509 m/s), and the hourglass term adds a few per
-    // cent (measured: 26 950 808 steps, +5.1 %).
-    let steps: f64 = said
-        .split("about ")
-        .nth(1)
-        .and_then(|rest| rest.split(" steps of").next())
-        .and_then(|n| n.parse().ok())
-        .unwrap_or_else(|| panic!("no step count in {said}"));
-    let (young, poisson, density) = (2e11_f64, 0.3975_f64, 1000.0_f64);
-    let lambda = young * poisson / ((1.0 + poisson) * (1.0 - 2.0 * poisson));
-    let mu = young / (2.0 * (1.0 + poisson));
-    let dilatational = ((lambda + 2.0 * mu) / density).sqrt() / (0.4 * 0.002);
+    // Δt = cfl h / √(c_d² + c_hg²), c_d² = E (1 − ν) / ((1 + ν)(1 − 2ν) ρ₀): at least t c_d /
+    // (cfl h) = 2.563e7 steps, a few per cent more with the hourglass (26 950 808 measured).
+    let rest = &said[said.find("about ").unwrap() + 6..];
+    let steps: f64 = rest[..rest.find(' ').unwrap()].parse().unwrap();
+    let least = (2e11 * 0.6025 / (1.3975 * 0.205 * 1000.0_f64)).sqrt() / (0.4 * 0.002);
     assert!(
-        steps >= dilatational && steps < 1.1 * dilatational,
-        "{steps} steps against {dilatational}"
+        steps >= least && steps < 1.1 * least,
+        "{steps} against {least}"
     );
     assert!(said.contains("warning: this run will take"), "{said}");
 }

@@ -8,7 +8,7 @@
 //! hourglass control: `r_ij` is what the trapezoidal rule on the two ends' `F` misses of the pair,
 //! zero for every motion whose `F` is affine where the gradient is exact on it (quadratic
 //! motions, on symmetric stencils), so it resists the zero-energy modes, which `F` does not see,
-//! and not the curvature of a smooth flow (Ganzenmüller 2015 uses the same pair misfit);
+//! and not the curvature of a smooth flow (Ganzenmüller 2015 also averages both ends' `F`);
 //! `G_i = c_hg μ_i` its modulus on row `i`. As `r_ji = −r_ij`, each pair carries
 //! `c_ij = G_i w_ij + G_j w_ji` once. Writing `S_i = V_i P_i − ½ Σ_j c_ij r_ij ⊗ ΔX_ij`
 //! (`∂E/∂F_i`), the force on node `k` is

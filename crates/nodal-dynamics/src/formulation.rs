@@ -116,7 +116,6 @@ impl<const D: usize> TotalLagrangian<D> {
                 &neighbours,
                 &pairs.iter().map(|p| p.a).collect::<Vec<_>>(),
                 &half_pair_weights(&body.offsets, &neighbours, &weights, &hourglass_moduli),
-                &vec![1.0; body.len()],
             )
         };
         Self {

@@ -17,17 +17,17 @@
 //!
 //! The forces use the pair misfit `½ (r_ij^(i) + r_ij^(j))` of both ends' `F`; by convexity its
 //! energy is at most that of the one-sided misfits with the weights `(G_i w_ij + G_j w_ji)/2`
-//! ([`half_pair_weights`]), so the same bound holds with those weights and unit moduli.
+//! ([`half_pair_weights`]), so the same bound holds with those weights in place of `G_i w_ij`.
 
 use rayon::prelude::*;
 
 use nodal_core::Point;
 
-/// `√(max_k (1/m_k) Σ_i G_i Σ_j w_ij |β_ij,k| ‖β_ij‖₁)`, the Gershgorin bound of the highest
+/// `√(max_k (1/m_k) Σ_i Σ_j g_ij |β_ij,k| ‖β_ij‖₁)`, the Gershgorin bound of the highest
 /// hourglass frequency `ω_hg` (module documentation), for the pairs `(i, j)` of row `i` =
 /// `neighbours[offsets[i]..offsets[i + 1]]` with gradient coefficients `a_ij` and hourglass
-/// weights `w_ij` in the same order, reference positions `X_i`, masses `m_i` and the modulus
-/// `G_i` of each row.
+/// stiffnesses `g_ij` in the same order (`G_i w_ij` for the one-sided misfit, the
+/// [`half_pair_weights`] for the pair misfit), reference positions `X_i` and masses `m_i`.
 /// Rows are bounded in parallel and scattered in order: the same bits for every thread count.
 ///
 /// # Panics
@@ -39,11 +39,9 @@ pub fn hourglass_frequency<const D: usize>(
     neighbours: &[u32],
     gradient: &[Point<D>],
     weights: &[f64],
-    moduli: &[f64],
 ) -> f64 {
     let n = reference.len();
     assert_eq!(masses.len(), n, "masses");
-    assert_eq!(moduli.len(), n, "hourglass moduli");
     assert_eq!(offsets.len(), n + 1, "offsets");
     assert_eq!(gradient.len(), neighbours.len(), "gradient coefficients");
     assert_eq!(weights.len(), neighbours.len(), "hourglass weights");
@@ -74,12 +72,12 @@ pub fn hourglass_frequency<const D: usize>(
         .collect();
     let mut totals = vec![0.0; n];
     for (i, sums) in rows.iter().enumerate() {
-        totals[i] += moduli[i] * sums[0];
+        totals[i] += sums[0];
         for (&k, s) in neighbours[offsets[i]..offsets[i + 1]]
             .iter()
             .zip(&sums[1..])
         {
-            totals[k as usize] += moduli[i] * s;
+            totals[k as usize] += s;
         }
     }
     let bound = totals
@@ -91,11 +89,11 @@ pub fn hourglass_frequency<const D: usize>(
 }
 
 /// `c_ij / 2 = (G_i w_ij + G_j w_ji) / 2` on every pair of row `i` =
-/// `neighbours[offsets[i]..offsets[i + 1]]`, given `(w_ij, w_ji)` in the same order: with unit
-/// moduli, the weights under which [`hourglass_frequency`] bounds the control on the pair misfit
-/// `r_ij = ½ (r_ij^(i) + r_ij^(j))` of the forces' energy, whose stiffness is at most, by
-/// convexity of `|·|²`, that of the one-sided misfits `r_ij^(i) = Δx − F_i ΔX_ij` with these
-/// weights.
+/// `neighbours[offsets[i]..offsets[i + 1]]`, given `(w_ij, w_ji)` in the same order and the
+/// moduli `G_i`: the stiffnesses under which [`hourglass_frequency`] bounds the control on the
+/// pair misfit `r_ij = ½ (r_ij^(i) + r_ij^(j))` of the forces' energy, whose stiffness is at
+/// most, by convexity of `|·|²`, that of the one-sided misfits `r_ij^(i) = Δx − F_i ΔX_ij`
+/// with these stiffnesses.
 pub fn half_pair_weights(
     offsets: &[usize],
     neighbours: &[u32],
@@ -136,8 +134,7 @@ mod tests {
             &offsets,
             &neighbours,
             &gradient,
-            &vec![w; 2 * n],
-            &vec![modulus; n],
+            &vec![w * modulus; 2 * n],
         );
         assert!((omega * omega - 8.0 * w * modulus).abs() < 1e-12);
     }

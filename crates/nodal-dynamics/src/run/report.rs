@@ -131,7 +131,6 @@ impl<const D: usize> Run<D> {
                 .iter()
                 .map(|p| {
                     let last = p.crossings.last.map(|(_, s)| s);
-                    let origin = reference[p.particle][p.component.min(D - 1)];
                     ProbeFigures {
                         name: p.name.clone(),
                         period: p.crossings.period(),
@@ -140,7 +139,7 @@ impl<const D: usize> Run<D> {
                         last,
                         last_coordinate: last
                             .filter(|_| p.quantity == Quantity::Displacement)
-                            .map(|u| origin + u),
+                            .map(|u| reference[p.particle][p.component] + u),
                         position: reference[p.particle].iter().copied().collect(),
                     }
                 })

@@ -88,7 +88,6 @@ impl HourglassControl {
                 neighbours,
                 a,
                 &half_pair_weights(offsets, neighbours, &weights, &moduli),
-                &vec![1.0; n],
             )
         } else {
             0.0
