@@ -291,7 +291,7 @@ fn the_taylor_bar_flattens_on_its_quarter_model() {
 /// model): the length and the face radius move toward DYNA3D's at every refinement, and at
 /// 0.25 mm are within 2 % and 4 % of it (measured: 21.53 mm, −0.6 %; 7.02 mm, 0.0 %).
 #[test]
-#[ignore = "release: about 8 min (docs/development.md's full command; not in CI)"]
+#[ignore = "release: about 9 min (docs/development.md's full command; not in CI)"]
 fn the_taylor_bar_refinement_moves_toward_the_reference() {
     let mut last: Option<(f64, f64)> = None;
     for h in [0.0005_f64, 0.00035, 0.00025] {
