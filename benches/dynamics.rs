@@ -10,13 +10,20 @@
 //! `dynamics_step_plastic`: the total-Lagrangian plate of J2 plasticity on the Hencky law with a
 //! yield stress of 100 Pa, so that every particle returns at every step (the return map's
 //! eigen-decomposition and logarithms, its worst case), against `dynamics_step`.
+//! Group `dynamics_step_3d`: the twisting column (`cases/twisting_column_3d.toml`, total
+//! Lagrangian, neo-Hookean, RSPH1 with the approximate correction to `‖∇̃*1‖_L2 ≤ 1`, about 72
+//! neighbours per particle) at h = 0.1 (6 300 particles) and 0.05 (50 400).
 //! Run with `cargo bench --bench dynamics`.
 
 use std::time::Duration;
 
-use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use criterion::measurement::WallTime;
+use criterion::{
+    criterion_group, criterion_main, BenchmarkGroup, BenchmarkId, Criterion, Throughput,
+};
+use nodal::core::discretise::CorrectionChoice;
 use nodal::core::operator::GradientKind;
-use nodal::dynamics::reference::OscillatingPlate;
+use nodal::dynamics::reference::{OscillatingPlate, TwistingColumn};
 use nodal::dynamics::{FormulationChoice, Hardening, Simulation, J2};
 
 /// What a group measures.
@@ -53,8 +60,24 @@ fn plate(h: f64, variant: Variant) -> Simulation<2> {
         problem.hourglass = 1.0;
     }
     problem.probes.clear();
-    let mut run = problem.start(&cloud, &disc, &kernel).unwrap();
+    let mut run = problem.start(&cloud, disc, &kernel).unwrap();
     for _ in 0..50 {
+        run.simulation.step().unwrap();
+    }
+    run.simulation
+}
+
+/// The twisting column at spacing `h` after 20 steps.
+fn column(h: f64) -> Simulation<3> {
+    let column = TwistingColumn {
+        spacing: h,
+        correction: CorrectionChoice::Approximate { tolerance: 1.0 },
+        ..TwistingColumn::default()
+    };
+    let (cloud, disc, kernel) = column.discretise().unwrap();
+    let problem = column.problem(&cloud, 1.0);
+    let mut run = problem.start(&cloud, disc, &kernel).unwrap();
+    for _ in 0..20 {
         run.simulation.step().unwrap();
     }
     run.simulation
@@ -68,29 +91,47 @@ fn bench_step(c: &mut Criterion) {
     ] {
         bench_formulation(c, name, variant);
     }
+    let mut group = c.benchmark_group("dynamics_step_3d");
+    configure(&mut group);
+    for h in [0.1, 0.05] {
+        let simulation = column(h);
+        measure(&mut group, simulation);
+    }
+    group.finish();
 }
 
-fn bench_formulation(c: &mut Criterion, name: &str, variant: Variant) {
-    let mut group = c.benchmark_group(name);
+fn configure(group: &mut BenchmarkGroup<'_, WallTime>) {
     group
         .sample_size(20)
         .warm_up_time(Duration::from_secs(2))
         .measurement_time(Duration::from_secs(8));
+}
+
+/// One step of `simulation` on 1 and 2 threads, in particle-steps per second.
+fn measure<const D: usize>(
+    group: &mut BenchmarkGroup<'_, WallTime>,
+    mut simulation: Simulation<D>,
+) {
+    let n = simulation.len();
+    group.throughput(Throughput::Elements(n as u64));
+    for threads in [1, 2] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        group.bench_with_input(
+            BenchmarkId::new(format!("{n}_particles"), format!("{threads}_threads")),
+            &threads,
+            |b, _| b.iter(|| pool.install(|| simulation.step().unwrap())),
+        );
+    }
+}
+
+fn bench_formulation(c: &mut Criterion, name: &str, variant: Variant) {
+    let mut group = c.benchmark_group(name);
+    configure(&mut group);
     for h in [0.002, 0.0002] {
-        let mut simulation = plate(h, variant);
-        let n = simulation.len();
-        group.throughput(Throughput::Elements(n as u64));
-        for threads in [1, 2] {
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()
-                .unwrap();
-            group.bench_with_input(
-                BenchmarkId::new(format!("{n}_particles"), format!("{threads}_threads")),
-                &threads,
-                |b, _| b.iter(|| pool.install(|| simulation.step().unwrap())),
-            );
-        }
+        measure(&mut group, plate(h, variant));
     }
     group.finish();
 }

@@ -61,7 +61,7 @@ fn main() -> ExitCode {
     let end_time = 1.0;
     let mut problem = plate.problem(&cloud, end_time);
     problem.schedule.frames = 50;
-    let mut run = problem.start(&cloud, &disc, &kernel).expect("a run");
+    let mut run = problem.start(&cloud, disc, &kernel).expect("a run");
     if let Err(e) = std::fs::create_dir_all(&directory) {
         eprintln!("cannot create {}: {e}", directory.display());
         return ExitCode::FAILURE;

@@ -31,7 +31,7 @@ fn the_plate_cases_are_the_library_reference_plate() {
         let (cloud, disc, kernel) = plate.discretise().unwrap();
         let mut run = plate
             .problem(&cloud, end_time)
-            .start(&cloud, &disc, &kernel)
+            .start(&cloud, disc.clone(), &kernel)
             .unwrap();
         run.run_until(end_time, &mut Quiet).unwrap();
         let report = run.report();

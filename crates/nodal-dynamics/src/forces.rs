@@ -3,27 +3,29 @@
 //!
 //! With `u = x − X`, the deformation gradient of node `i` is
 //! `F_i = I + Σ_j (u_j − u_i) ⊗ a_ij`, and the energy is
-//! `E = Σ_i V_i ψ_i(F_i) + ½ Σ_i G_i Σ_j w_ij |r_ij|²`, `r_ij = (x_j − x_i) − ½ (F_i + F_j) ΔX_ij`,
+//! `E = Σ_i V_i ψ_i(F_i) + ¼ Σ_i Σ_j c_ij |r_ij|²`, `r_ij = (x_j − x_i) − ½ (F_i + F_j) ΔX_ij`,
 //! with `ψ_i` the law of the material of node `i` ([`Materials`]). The second term is the
 //! hourglass control: `r_ij` is what the trapezoidal rule on the two ends' `F` misses of the pair,
 //! zero for every motion whose `F` is affine where the gradient is exact on it (quadratic
 //! motions, on symmetric stencils), so it resists the zero-energy modes, which `F` does not see,
-//! and not the curvature of a smooth flow (Ganzenmüller 2015 also averages both ends' `F`);
-//! `G_i = c_hg μ_i` its modulus on row `i`. As `r_ji = −r_ij`, each pair carries
-//! `c_ij = G_i w_ij + G_j w_ji` once. Writing `S_i = V_i P_i − ½ Σ_j c_ij r_ij ⊗ ΔX_ij`
-//! (`∂E/∂F_i`), the force on node `k` is
+//! and not the curvature of a smooth flow (Ganzenmüller 2015 also averages both ends' `F`).
+//! Each pair carries the stiffness `c_ij = G_i w_ij + G_j w_ji = c_ji` ([`Body::hourglass_stiffness`],
+//! `G_i = c_hg μ_i` the modulus of row `i`), counted once per direction with half its energy;
+//! as `r_ji = −r_ij` this is `½ Σ_i G_i Σ_j w_ij |r_ij|²`. Writing
+//! `S_i = V_i P_i − ½ Σ_j c_ij r_ij ⊗ ΔX_ij` (`∂E/∂F_i`), the force on node `k` is
 //!
 //! `f_k = S_k Σ_j a_kj − Σ_j S_j a_jk + Σ_j c_kj r_kj`,
 //!
 //! the stress part being the negative adjoint of the gradient. The three passes (`F`, then `S`,
 //! then `f`) are gathers (each node writes only its own entries), so parallel results equal
-//! serial ones bit for bit.
+//! serial ones bit for bit. Each pass streams only the pair arrays it reads: `j, a_ij` for `F`,
+//! `j, c_ij` for `S`, `j, c_ij, a_ji` for `f` (`ΔX_ij` is recomputed from the positions).
 
 use rayon::prelude::*;
 
 use nodal_core::Point;
 
-use crate::body::{Body, Pair};
+use crate::body::Body;
 use crate::material::Tensor;
 use crate::materials::Materials;
 use crate::plastic_history::{for_each_particle, respond, PlasticHistory, PlasticSlot};
@@ -48,7 +50,7 @@ pub struct Forces<const D: usize> {
     pub stress: Vec<Tensor<D>>,
     /// `S_i = ∂E/∂F_i`.
     work_conjugate: Vec<Tensor<D>>,
-    /// `V_i ψ_i(F_i) + ½ G_i Σ_j w_ij |r_ij|²`.
+    /// `e_i = V_i ψ_i(F_i) + ¼ Σ_j c_ij |r_ij|²` (half of each pair's control energy at each end).
     pub energy: Vec<f64>,
     /// `f_i = −∂E/∂x_i`.
     pub force: Vec<Point<D>>,
@@ -67,33 +69,40 @@ impl<const D: usize> Forces<D> {
         }
     }
 
-    /// Evaluates everything at positions `x`, node `i` of material `materials.at(i)` with
-    /// hourglass modulus `G_i = hourglass[i]`; a plastic body returns each node from its
-    /// committed state into its current one ([`PlasticHistory`]).
+    /// Evaluates everything at positions `x`, node `i` of material `materials.at(i)`, pair `k`
+    /// of hourglass stiffness `c_ij = stiffness[k]` ([`Body::hourglass_stiffness`]); a plastic
+    /// body returns each node from its committed state into its current one ([`PlasticHistory`]).
     pub fn evaluate(
         &mut self,
         body: &Body<D>,
         materials: &Materials,
-        hourglass: &[f64],
+        stiffness: &[f64],
         plastic: Option<&mut PlasticHistory>,
         x: &[Point<D>],
     ) {
+        assert_eq!(
+            stiffness.len(),
+            body.gradient.len(),
+            "one stiffness per pair"
+        );
         let reference = &body.reference;
+        let (neighbours, gradient) = (body.neighbours.indices(), &body.gradient);
         self.deformation
             .par_iter_mut()
             .enumerate()
             .for_each(|(i, f)| {
                 let ui = x[i] - reference[i];
                 *f = Tensor::<D>::identity();
-                for pair in body.row(i) {
-                    let j = pair.j as usize;
-                    *f += (x[j] - reference[j] - ui) * pair.a.transpose();
+                for k in body.row(i) {
+                    let j = neighbours[k] as usize;
+                    *f += (x[j] - reference[j] - ui) * gradient[k].transpose();
                 }
             });
         let deformation = &self.deformation;
-        let misfit = |i: usize, pair: &Pair<D>| {
-            let j = pair.j as usize;
-            pair_misfit(x[j] - x[i], &deformation[i], &deformation[j], &pair.offset)
+        let misfit = |i: usize, j: usize| {
+            let offset = reference[j] - reference[i];
+            let r = pair_misfit(x[j] - x[i], &deformation[i], &deformation[j], &offset);
+            (r, offset)
         };
         let node = |i: usize,
                     ((p, s), e): ((&mut Tensor<D>, &mut Tensor<D>), &mut f64),
@@ -101,17 +110,14 @@ impl<const D: usize> Forces<D> {
             let (density, stress) = respond(materials.at(i), &deformation[i], slot);
             let mut conjugate = stress * body.volumes[i];
             let mut hourglass_energy = 0.0;
-            for pair in body.row(i) {
-                let r = misfit(i, pair);
-                let half_c = 0.5
-                    * (hourglass[i] * pair.weight
-                        + hourglass[pair.j as usize] * pair.weight_reverse);
-                conjugate -= (r * half_c) * pair.offset.transpose();
-                hourglass_energy += hourglass[i] * pair.weight * r.norm_squared();
+            for k in body.row(i) {
+                let (r, offset) = misfit(i, neighbours[k] as usize);
+                conjugate -= (r * (0.5 * stiffness[k])) * offset.transpose();
+                hourglass_energy += stiffness[k] * r.norm_squared();
             }
             *p = stress;
             *s = conjugate;
-            *e = body.volumes[i] * density + 0.5 * hourglass_energy;
+            *e = body.volumes[i] * density + 0.25 * hourglass_energy;
         };
         let outputs = self
             .stress
@@ -120,15 +126,15 @@ impl<const D: usize> Forces<D> {
             .zip(&mut self.energy);
         for_each_particle(plastic, outputs, node);
         let conjugate = &self.work_conjugate;
+        let gradient_reverse = &body.gradient_reverse;
         self.force
             .par_iter_mut()
             .enumerate()
-            .for_each(|(k, force)| {
-                let mut total = conjugate[k] * body.gradient_sums[k];
-                for pair in body.row(k) {
-                    let j = pair.j as usize;
-                    let c = hourglass[k] * pair.weight + hourglass[j] * pair.weight_reverse;
-                    total += misfit(k, pair) * c - conjugate[j] * pair.a_reverse;
+            .for_each(|(i, force)| {
+                let mut total = conjugate[i] * body.gradient_sums[i];
+                for k in body.row(i) {
+                    let j = neighbours[k] as usize;
+                    total += misfit(i, j).0 * stiffness[k] - conjugate[j] * gradient_reverse[k];
                 }
                 *force = total;
             });

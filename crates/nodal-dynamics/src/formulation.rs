@@ -9,7 +9,7 @@ use crate::material::Tensor;
 use crate::materials::Materials;
 use crate::plastic_history::PlasticHistory;
 use crate::plasticity::PlasticState;
-use crate::stability::{half_pair_weights, hourglass_frequency};
+use crate::stability::hourglass_frequency;
 
 /// The internal forces of a body as a function of its motion; [`Simulation`](crate::Simulation)
 /// integrates in time whatever formulation it is given.
@@ -84,8 +84,8 @@ pub struct TotalLagrangian<const D: usize> {
     pub body: Body<D>,
     /// The material of every particle.
     pub materials: Materials,
-    /// `G_i`.
-    pub hourglass_moduli: Vec<f64>,
+    /// `c_ij = G_i w_ij + G_j w_ji` per pair ([`Body::hourglass_stiffness`]), `G_i = c_hg μ_i`.
+    hourglass_stiffness: Vec<f64>,
     /// `ω_hg` of [`Formulation::hourglass_frequency`].
     hourglass_frequency: f64,
     forces: Forces<D>,
@@ -101,26 +101,24 @@ impl<const D: usize> TotalLagrangian<D> {
     pub fn new(body: Body<D>, materials: Materials, hourglass: f64) -> Self {
         assert_eq!(materials.len(), body.len(), "one material per particle");
         let forces = Forces::new(&body);
-        let hourglass_moduli = materials.hourglass_moduli(hourglass);
+        let hourglass_stiffness = body.hourglass_stiffness(&materials.hourglass_moduli(hourglass));
         let hourglass_frequency = if hourglass == 0.0 {
             0.0
         } else {
-            let pairs = &body.pairs;
-            let neighbours: Vec<u32> = pairs.iter().map(|p| p.j).collect();
-            let weights: Vec<(f64, f64)> =
-                pairs.iter().map(|p| (p.weight, p.weight_reverse)).collect();
+            // The pair misfit's stiffness is at most the one-sided one with the weights c_ij / 2.
+            let half: Vec<f64> = hourglass_stiffness.iter().map(|c| 0.5 * c).collect();
             hourglass_frequency(
                 &body.reference,
                 &body.masses,
-                &body.offsets,
-                &neighbours,
-                &pairs.iter().map(|p| p.a).collect::<Vec<_>>(),
-                &half_pair_weights(&body.offsets, &neighbours, &weights, &hourglass_moduli),
+                body.neighbours.offsets(),
+                body.neighbours.indices(),
+                &body.gradient,
+                &half,
             )
         };
         Self {
             body,
-            hourglass_moduli,
+            hourglass_stiffness,
             hourglass_frequency,
             forces,
             plastic: PlasticHistory::new(&materials),
@@ -155,7 +153,7 @@ impl<const D: usize> Formulation<D> for TotalLagrangian<D> {
         self.forces.evaluate(
             &self.body,
             &self.materials,
-            &self.hourglass_moduli,
+            &self.hourglass_stiffness,
             self.plastic.as_mut(),
             x,
         );

@@ -23,7 +23,7 @@ pub mod tensor;
 pub mod updated;
 pub mod updated_reference;
 
-pub use body::{Body, Pair};
+pub use body::Body;
 pub use contact::Contact;
 pub use forces::Forces;
 pub use formulation::{Formulation, TotalLagrangian};

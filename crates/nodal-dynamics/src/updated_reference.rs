@@ -211,9 +211,9 @@ impl<const D: usize> UpdatedReference<D> {
         }
         self.body = Body::new(
             x.to_vec(),
-            &neighbours,
+            neighbours,
             &reverse,
-            &gradient,
+            gradient,
             &kernels.value,
             volumes,
             self.masses.clone(),
@@ -233,8 +233,8 @@ impl<const D: usize> UpdatedReference<D> {
 /// `F^rel_i = Σ_j (x_j − x_i) ⊗ a^r_ij` on the stencils of `body` (difference form:
 /// `Σ_j a^r_ij ⊗ ΔX^r_ij = I`).
 fn relative_deformation<const D: usize>(body: &Body<D>, i: usize, x: &[Point<D>]) -> Tensor<D> {
-    body.row(i).iter().fold(Tensor::<D>::zeros(), |f, pair| {
-        f + (x[pair.j as usize] - x[i]) * pair.a.transpose()
+    body.pairs(i).fold(Tensor::<D>::zeros(), |f, (k, j)| {
+        f + (x[j] - x[i]) * body.gradient[k].transpose()
     })
 }
 
@@ -265,10 +265,9 @@ fn unit_pressure_forces<const D: usize>(
     (0..body.len())
         .into_par_iter()
         .map(|k| {
-            body.row(k)
-                .iter()
-                .fold(conjugate[k] * body.gradient_sums[k], |g, pair| {
-                    g - conjugate[pair.j as usize] * pair.a_reverse
+            body.pairs(k)
+                .fold(conjugate[k] * body.gradient_sums[k], |g, (p, j)| {
+                    g - conjugate[j] * body.gradient_reverse[p]
                 })
         })
         .collect()
@@ -355,8 +354,8 @@ impl<const D: usize> Formulation<D> for UpdatedReference<D> {
             .enumerate()
             .for_each(|(k, force)| {
                 let mut total = updated[k].1 * body.gradient_sums[k];
-                for pair in body.row(k) {
-                    total -= updated[pair.j as usize].1 * pair.a_reverse;
+                for (p, j) in body.pairs(k) {
+                    total -= updated[j].1 * body.gradient_reverse[p];
                 }
                 hourglass.add_force(first, k, &mut total, x, original, deformation);
                 if pressure != 0.0 {

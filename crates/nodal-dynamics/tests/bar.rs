@@ -90,7 +90,7 @@ fn stretch(
     let (cloud, disc, kernel) = bar.discretise::<2>(&formulation).unwrap();
     let mut run = bar
         .problem(&cloud, formulation, hourglass, end)
-        .start(&cloud, &disc, &kernel)
+        .start(&cloud, disc.clone(), &kernel)
         .unwrap();
     assert_eq!(run.run_until(end, &mut Quiet).unwrap(), Ending::Reached);
     let report = run.report();

@@ -33,7 +33,13 @@ fn energy<const D: usize>(
     m: &Materials,
     x: &[Point<D>],
 ) -> f64 {
-    forces.evaluate(body, m, &m.hourglass_moduli(0.1), None, x);
+    forces.evaluate(
+        body,
+        m,
+        &body.hourglass_stiffness(&m.hourglass_moduli(0.1)),
+        None,
+        x,
+    );
     forces.total_energy()
 }
 
@@ -79,7 +85,13 @@ where
     for (model, m) in material_sets(&body) {
         let x = deform(&body.reference);
         let mut forces = Forces::new(&body);
-        forces.evaluate(&body, &m, &m.hourglass_moduli(0.1), None, &x);
+        forces.evaluate(
+            &body,
+            &m,
+            &body.hourglass_stiffness(&m.hourglass_moduli(0.1)),
+            None,
+            &x,
+        );
         let analytic = forces.force.clone();
         let scale = analytic.iter().map(|f| f.norm()).fold(0.0, f64::max);
         let step = 1e-6;
@@ -143,7 +155,7 @@ fn a_uniform_stress_loads_only_the_boundary_when_the_gradient_is_compatible() {
         forces.evaluate(
             &body,
             &materials,
-            &materials.hourglass_moduli(0.1),
+            &body.hourglass_stiffness(&materials.hourglass_moduli(0.1)),
             None,
             &x,
         );
@@ -174,9 +186,21 @@ fn a_uniform_stress_loads_only_the_boundary_when_the_gradient_is_compatible() {
 fn hourglass_energies(body: &nodal_dynamics::Body<2>, x: &[Point<2>]) -> Vec<f64> {
     let m = Materials::uniform(material(MaterialModel::NeoHookean), body.len());
     let mut forces = Forces::new(body);
-    forces.evaluate(body, &m, &m.hourglass_moduli(0.0), None, x);
+    forces.evaluate(
+        body,
+        &m,
+        &body.hourglass_stiffness(&m.hourglass_moduli(0.0)),
+        None,
+        x,
+    );
     let elastic = forces.energy.clone();
-    forces.evaluate(body, &m, &m.hourglass_moduli(1.0), None, x);
+    forces.evaluate(
+        body,
+        &m,
+        &body.hourglass_stiffness(&m.hourglass_moduli(1.0)),
+        None,
+        x,
+    );
     forces
         .energy
         .iter()

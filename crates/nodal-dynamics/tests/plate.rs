@@ -12,7 +12,7 @@ fn run_plate(plate: &OscillatingPlate, end_time: f64) -> Report<2> {
     let (cloud, disc, kernel) = plate.discretise().unwrap();
     let mut run = plate
         .problem(&cloud, end_time)
-        .start(&cloud, &disc, &kernel)
+        .start(&cloud, disc.clone(), &kernel)
         .unwrap();
     assert_eq!(
         run.run_until(end_time, &mut Quiet).unwrap(),
@@ -113,7 +113,7 @@ fn a_run_stopped_and_resumed_equals_the_whole_run() {
     let end_time = 0.004;
     let mut problem = plate.problem(&cloud, end_time);
     problem.schedule.frames = 4;
-    let mut whole = problem.start(&cloud, &disc, &kernel).unwrap();
+    let mut whole = problem.start(&cloud, disc.clone(), &kernel).unwrap();
     let mut all = Recorder::until(u64::MAX);
     assert_eq!(
         whole.run_until(end_time, &mut all).unwrap(),
@@ -124,14 +124,14 @@ fn a_run_stopped_and_resumed_equals_the_whole_run() {
     assert_eq!(told, [0, 1, 2, 3, 4]);
     assert!(all.steps > 20, "{}", all.steps);
 
-    let mut first = problem.start(&cloud, &disc, &kernel).unwrap();
+    let mut first = problem.start(&cloud, disc.clone(), &kernel).unwrap();
     let mut half = Recorder::until(all.steps / 2);
     assert_eq!(
         first.run_until(end_time, &mut half).unwrap(),
         Ending::Stopped
     );
     let mut second = problem
-        .resume(&cloud, &disc, &kernel, saved(&first))
+        .resume(&cloud, disc.clone(), &kernel, saved(&first))
         .unwrap();
     let mut rest = Recorder::until(u64::MAX);
     assert_eq!(
@@ -161,17 +161,19 @@ fn a_finished_run_resumed_with_a_later_end_goes_on_to_it() {
     let end_time = 0.002;
     let mut short = plate.problem(&cloud, end_time);
     short.schedule.frames = 4;
-    let mut first = short.start(&cloud, &disc, &kernel).unwrap();
+    let mut first = short.start(&cloud, disc.clone(), &kernel).unwrap();
     assert_eq!(
         first.run_until(end_time, &mut Quiet).unwrap(),
         Ending::Reached
     );
     let mut long = plate.problem(&cloud, 2.0 * end_time);
     long.schedule.frames = 4;
-    let mut whole = long.start(&cloud, &disc, &kernel).unwrap();
+    let mut whole = long.start(&cloud, disc.clone(), &kernel).unwrap();
     let mut all = Recorder::until(u64::MAX);
     whole.run_until(2.0 * end_time, &mut all).unwrap();
-    let mut extended = long.resume(&cloud, &disc, &kernel, saved(&first)).unwrap();
+    let mut extended = long
+        .resume(&cloud, disc.clone(), &kernel, saved(&first))
+        .unwrap();
     let mut rest = Recorder::until(u64::MAX);
     assert_eq!(
         extended.run_until(2.0 * end_time, &mut rest).unwrap(),
@@ -184,7 +186,7 @@ fn a_finished_run_resumed_with_a_later_end_goes_on_to_it() {
 
     let mut shorter = plate.problem(&cloud, 0.5 * end_time);
     shorter.schedule.frames = 4;
-    let refused = shorter.resume(&cloud, &disc, &kernel, saved(&first));
+    let refused = shorter.resume(&cloud, disc.clone(), &kernel, saved(&first));
     assert!(
         matches!(refused, Err(nodal_dynamics::SetupError::PastTheEnd { .. })),
         "{refused:?}"

@@ -47,7 +47,7 @@ where
             formulation.default_hourglass(),
             end_time,
         )
-        .start(&cloud, &disc, &kernel)
+        .start(&cloud, disc.clone(), &kernel)
         .unwrap();
     assert_eq!(
         run.run_until(end_time, &mut Quiet).unwrap(),

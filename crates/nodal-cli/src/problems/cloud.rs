@@ -7,7 +7,7 @@ use nodal_core::cloud::PointCloud;
 use nodal_core::kernel::{lattice_shepard_sums, Kernel};
 use nodal_core::neighbours::{cloud_stencils, min_spacing_ratio, Neighbours, SearchMethod};
 
-use super::{node_fields, Evaluation};
+use super::{neighbour_counts, node_fields, Evaluation};
 use crate::io::summary::Metrics;
 use crate::io::vtk::Field;
 
@@ -86,7 +86,7 @@ pub fn fields<const D: usize>(
     let volumes = (0..cloud.len())
         .map(|i| cloud.spacing_of(i).powi(D as i32))
         .collect();
-    let mut fields = node_fields(cloud, neighbours, volumes);
+    let mut fields = node_fields(cloud, neighbour_counts(neighbours), volumes);
     fields.push(Field::scalar("shepard_sum", shepard));
     fields
 }

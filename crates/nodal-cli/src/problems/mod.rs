@@ -114,16 +114,13 @@ pub fn input_fault<const D: usize>(
 /// The arrays every frame carries: `node_id`, `volume`, `neighbour_count`, `boundary` (0/1).
 pub fn node_fields<const D: usize>(
     cloud: &PointCloud<D>,
-    neighbours: &Neighbours,
+    neighbour_counts: Vec<u32>,
     volumes: Vec<f64>,
 ) -> Vec<Field> {
     vec![
         Field::count("node_id", (0..cloud.len() as u32).collect()),
         Field::scalar("volume", volumes),
-        Field::count(
-            "neighbour_count",
-            neighbours.counts().into_iter().map(|c| c as u32).collect(),
-        ),
+        Field::count("neighbour_count", neighbour_counts),
         Field::flag(
             "boundary",
             cloud
@@ -133,6 +130,11 @@ pub fn node_fields<const D: usize>(
                 .collect(),
         ),
     ]
+}
+
+/// `|N(i)|` per node, as the frames store it.
+pub fn neighbour_counts(neighbours: &Neighbours) -> Vec<u32> {
+    neighbours.counts().into_iter().map(|c| c as u32).collect()
 }
 
 /// What a problem computed on one run.

@@ -12,7 +12,7 @@ use nodal_core::operator::{compatibility_over, Gradient};
 use nodal_core::volume::{Dim, VoronoiCellsIn};
 use nodal_core::Point;
 
-use super::{node_fields, Evaluation};
+use super::{neighbour_counts, node_fields, Evaluation};
 use crate::case::schema::{CorrectionName, EmbeddedBoundaryName, VolumesName};
 use crate::case::settings::OperatorSettings;
 use crate::io::summary::Metrics;
@@ -172,7 +172,7 @@ pub fn discretisation_fields<const D: usize>(
     discretisation: &Discretisation<D>,
 ) -> Vec<Field> {
     let d = discretisation;
-    let mut fields = node_fields(cloud, &d.neighbours, d.volumes.clone());
+    let mut fields = node_fields(cloud, neighbour_counts(&d.neighbours), d.volumes.clone());
     fields.push(Field::vector("dual_one", &d.dual_one()));
     fields.push(Field::scalar(
         "consistency_error",

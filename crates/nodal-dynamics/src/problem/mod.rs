@@ -19,6 +19,7 @@ pub use parts::Part;
 use nodal_core::cloud::PointCloud;
 use nodal_core::discretise::Discretisation;
 use nodal_core::kernel::Kernel;
+use nodal_core::neighbours::Neighbours;
 use nodal_core::operator::GradientKind;
 use nodal_core::Point;
 use thiserror::Error;
@@ -216,7 +217,9 @@ impl<const D: usize> Problem<D> {
     }
 
     /// The run of this problem on `cloud` discretised as `disc` with `kernel`, at `t = 0`,
-    /// its history holding the first row.
+    /// its history holding the first row. The run takes the operators over (its body holds the
+    /// stencils and the gradient, the rest is dropped once its pairs are built), so the set-up
+    /// never holds two copies of the pairs; clone `disc` first to keep it.
     ///
     /// # Errors
     /// [`SetupError`] when the formulation is not usable ([`FormulationChoice::check`]), a
@@ -224,7 +227,7 @@ impl<const D: usize> Problem<D> {
     pub fn start(
         &self,
         cloud: &PointCloud<D>,
-        disc: &Discretisation<D>,
+        disc: Discretisation<D>,
         kernel: &Kernel<D>,
     ) -> Result<Run<D>, SetupError> {
         let parts = self.parts(cloud, disc)?;
@@ -240,7 +243,7 @@ impl<const D: usize> Problem<D> {
                 parts.settings,
                 velocities,
             ),
-            disc,
+            parts.viscosity_stencils,
             kernel,
             parts.spacing,
         );
@@ -266,7 +269,7 @@ impl<const D: usize> Problem<D> {
     pub fn resume(
         &self,
         cloud: &PointCloud<D>,
-        disc: &Discretisation<D>,
+        disc: Discretisation<D>,
         kernel: &Kernel<D>,
         saved: Resumed<D>,
     ) -> Result<Run<D>, SetupError> {
@@ -311,7 +314,7 @@ impl<const D: usize> Problem<D> {
                 parts.settings,
                 saved.state,
             ),
-            disc,
+            parts.viscosity_stencils,
             kernel,
             parts.spacing,
         );
@@ -358,11 +361,10 @@ impl<const D: usize> Problem<D> {
     fn parts(
         &self,
         cloud: &PointCloud<D>,
-        disc: &Discretisation<D>,
+        disc: Discretisation<D>,
     ) -> Result<Parts<D>, SetupError> {
         let materials = parts::materials(self.material, &self.parts, cloud.len())?;
-        let body = Body::from_discretisation(cloud.points.clone(), disc, &materials);
-        let loads = loads(disc, &self.conditions, self.gravity)?;
+        let loads = loads(&disc, &self.conditions, self.gravity)?;
         // The CFL length is the finest spacing of the cloud (graded clouds have several).
         let spacing = cloud.node_spacing.as_ref().map_or(cloud.spacing, |h| {
             h.iter().copied().fold(f64::INFINITY, f64::min)
@@ -390,8 +392,14 @@ impl<const D: usize> Problem<D> {
                 contact.walls_only()
             }
         });
+        let viscosity_stencils = self
+            .artificial_viscosity
+            .is_some()
+            .then(|| disc.neighbours.clone());
+        let body = Body::from_discretisation(cloud.points.clone(), disc, &materials);
         Ok(Parts {
             body,
+            viscosity_stencils,
             materials,
             loads,
             settings,
@@ -450,22 +458,22 @@ impl<const D: usize> Problem<D> {
     fn with_viscosity(
         &self,
         simulation: Simulation<D>,
-        disc: &Discretisation<D>,
+        stencils: Option<Neighbours>,
         kernel: &Kernel<D>,
         spacing: f64,
     ) -> Simulation<D> {
-        match self.artificial_viscosity {
-            Some(coefficients) => {
+        match (self.artificial_viscosity, stencils) {
+            (Some(coefficients), Some(stencils)) => {
                 let viscosity = ArtificialViscosity::new(
                     coefficients,
-                    disc.neighbours.clone(),
+                    stencils,
                     *kernel,
                     spacing,
                     simulation.formulation.materials(),
                 );
                 simulation.with_viscosity(viscosity)
             }
-            None => simulation,
+            _ => simulation,
         }
     }
 
@@ -514,6 +522,8 @@ pub struct Resumed<const D: usize> {
 
 struct Parts<const D: usize> {
     body: Body<D>,
+    /// The reference stencils of the artificial viscosity, when the problem has one.
+    viscosity_stencils: Option<Neighbours>,
     materials: Materials,
     loads: crate::loads::Loads<D>,
     settings: Settings<D>,

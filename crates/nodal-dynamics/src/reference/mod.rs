@@ -2,6 +2,7 @@
 //! what the examples, the benches and the validation tests of this crate run.
 
 mod bar;
+mod column;
 mod plate;
 
 use nodal_core::cloud::CloudError;
@@ -11,6 +12,7 @@ use nodal_core::kernel::KernelError;
 use thiserror::Error;
 
 pub use bar::{uniaxial_stress_state, StretchedBar};
+pub use column::TwistingColumn;
 pub use plate::OscillatingPlate;
 
 /// Why a reference problem could not be set up.

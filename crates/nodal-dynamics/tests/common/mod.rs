@@ -44,12 +44,7 @@ where
         ..DiscretisationSpec::default()
     };
     let disc = discretise(&cloud, Some(&spec), &kernel, &domain, &operators).unwrap();
-    (
-        Body::from_discretisation(
-            cloud.points.clone(),
-            &disc,
-            &Materials::uniform(*material, cloud.len()),
-        ),
-        disc,
-    )
+    let materials = Materials::uniform(*material, cloud.len());
+    let body = Body::from_discretisation(cloud.points.clone(), disc.clone(), &materials);
+    (body, disc)
 }

@@ -8,6 +8,7 @@ mod cadence;
 mod checkpoint;
 mod output;
 mod problem;
+mod reference;
 mod resolution;
 
 pub use checkpoint::{Checkpoint, CHECKPOINT};
@@ -16,7 +17,7 @@ pub use output::PROGRESS_TICKS;
 use std::path::Path;
 use std::time::Instant;
 
-use nodal_core::discretise::{BoundaryChoice, Discretisation, DiscretisationSpec};
+use nodal_core::discretise::{BoundaryChoice, DiscretisationSpec};
 use nodal_core::volume::{Dim, VoronoiCellsIn};
 use nodal_dynamics::{Ending, Report, Run, RunError};
 
@@ -32,6 +33,7 @@ use crate::progress::Progress;
 use bodies::BodyLabels;
 use cadence::Cadence;
 use output::{install_interrupt_handler, Files};
+use reference::ReferenceFacts;
 
 /// What a dynamics run starts from: the reference cloud and how to discretise it.
 pub struct Input<'a, const D: usize> {
@@ -60,14 +62,14 @@ where
 {
     let start = Instant::now();
     let SetUp {
-        disc,
+        reference,
         mut run,
         saved_series,
         section,
         labels,
         ..
     } = set_up(input, dynamics, settings, directory, progress)?;
-    let mut timings: Vec<(String, f64)> = disc
+    let mut timings: Vec<(String, f64)> = reference
         .timings
         .iter()
         .map(|(s, t)| (s.to_string(), *t))
@@ -76,7 +78,7 @@ where
         directory,
         name: &settings.name,
         cloud: input.on.cloud,
-        disc: &disc,
+        reference: &reference,
         flags: input.on.region_nodes,
         series: Series::new(directory, &settings.name),
         seconds: 0.0,
@@ -128,15 +130,20 @@ where
         "particle_steps_per_second".into(),
         run.simulation.len() as f64 * (steps - first_step) as f64 / stepping_seconds,
     );
-    metrics.insert("compat_error_l2".into(), disc.compatibility.l2);
+    metrics.insert("compat_error_l2".into(), reference.compat_error_l2);
     if let Some(across) = section {
         metrics.insert("thinnest_section_particles".into(), across);
     }
-    labels.metrics(&mut metrics, &run, &disc.bodies, !dynamics.walls.is_empty());
+    labels.metrics(
+        &mut metrics,
+        &run,
+        &reference.bodies,
+        !dynamics.walls.is_empty(),
+    );
     metrics.insert("nodes".into(), input.on.cloud.len() as f64);
     metrics.insert(
         "neighbours_mean".into(),
-        disc.neighbours.pair_count() as f64 / input.on.cloud.len() as f64,
+        reference.pair_count as f64 / input.on.cloud.len() as f64,
     );
     metrics.insert("wall_seconds".into(), start.elapsed().as_secs_f64());
     timings.push(("stepping".into(), stepping_seconds));
@@ -145,7 +152,7 @@ where
         metrics,
         fields: Vec::new(),
         timings,
-        pairs: disc.neighbours.pair_count(),
+        pairs: reference.pair_count,
     })
 }
 
@@ -160,8 +167,8 @@ pub fn operators(settings: &Settings) -> DiscretisationSpec {
 
 /// A dynamics run set up, before its first step and before anything is written.
 struct SetUp<const D: usize> {
-    /// The reference operators.
-    disc: Discretisation<D>,
+    /// What is kept of the reference operators, which the run owns.
+    reference: ReferenceFacts<D>,
     /// The run, at its start or at its checkpoint.
     run: Run<D>,
     /// With `--restart`, the frames the checkpoint lists.
@@ -190,6 +197,9 @@ where
     let disc = input.on.discretise(&operators(settings))?;
     let (cloud, kernel) = (input.on.cloud, input.on.kernel);
     let problem = problem::problem::<D>(dynamics, input.on.region_nodes, cloud.len());
+    let reference = ReferenceFacts::of(&disc);
+    let labels = BodyLabels::new(&problem, &disc.bodies);
+    labels.warn_bonded(&disc.neighbours, kernel.support(), progress);
     let setup_error = |e| problem::setup_error(e, cloud.spacing, directory);
     let (run, saved_series) = if input.restart {
         let saved = read_checkpoint::<D>(directory, cloud.len())?;
@@ -212,19 +222,17 @@ where
             ));
         }
         let run = problem
-            .resume(cloud, &disc, kernel, saved.resumed())
+            .resume(cloud, disc, kernel, saved.resumed())
             .map_err(setup_error)?;
         (run, Some(saved.series))
     } else {
-        let run = problem.start(cloud, &disc, kernel).map_err(setup_error)?;
+        let run = problem.start(cloud, disc, kernel).map_err(setup_error)?;
         (run, None)
     };
-    let labels = BodyLabels::new(&problem, &disc.bodies);
-    labels.warn_bonded(&disc.neighbours, kernel.support(), progress);
     let steps = announce_steps(&run, dynamics.end_time, input.max_steps, progress)?;
     let section = resolution::thinnest_free_section(&input.on, dynamics, progress);
     Ok(SetUp {
-        disc,
+        reference,
         run,
         saved_series,
         steps,

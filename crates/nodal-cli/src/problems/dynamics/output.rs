@@ -10,13 +10,13 @@ use std::time::Instant;
 
 use anyhow::Context;
 use nodal_core::cloud::PointCloud;
-use nodal_core::discretise::Discretisation;
 use nodal_dynamics::run::{energy_header, probe_header, reaction_header};
 use nodal_dynamics::stress::{cauchy_stresses, jacobians, von_mises};
 use nodal_dynamics::{Control, Observer, Run};
 
 use super::cadence::Cadence;
 use super::checkpoint::Checkpoint;
+use super::reference::ReferenceFacts;
 use crate::io::series::Series;
 use crate::io::table::write_table;
 use crate::io::vtk::{coordinates, write_frame, Field};
@@ -49,8 +49,8 @@ pub struct Files<'a, const D: usize> {
     pub name: &'a str,
     /// The reference cloud.
     pub cloud: &'a PointCloud<D>,
-    /// Its reference discretisation.
-    pub disc: &'a Discretisation<D>,
+    /// What is kept of its reference operators.
+    pub reference: &'a ReferenceFacts<D>,
     /// Region flags per node.
     pub flags: &'a [(String, Vec<u8>)],
     /// The frames written.
@@ -111,7 +111,7 @@ impl<const D: usize> Files<'_, D> {
             &self.directory.join(file),
             self.name,
             coordinates(&run.simulation.state.positions),
-            frame_fields(run, self.cloud, self.disc, self.flags),
+            frame_fields(run, self.cloud, self.reference, self.flags),
         )?;
         self.series
             .push(run.simulation.state.time, file)
@@ -209,7 +209,7 @@ impl<const D: usize> Observer<D> for Files<'_, D> {
 fn frame_fields<const D: usize>(
     run: &Run<D>,
     cloud: &PointCloud<D>,
-    disc: &Discretisation<D>,
+    reference: &ReferenceFacts<D>,
     flags: &[(String, Vec<u8>)],
 ) -> Vec<Field> {
     let simulation = &run.simulation;
@@ -221,7 +221,7 @@ fn frame_fields<const D: usize>(
     let component = |a: usize, b: usize| stresses.iter().map(|s| s[(a, b)]).collect::<Vec<_>>();
     let mut fields = crate::problems::node_fields(
         cloud,
-        &disc.neighbours,
+        reference.neighbour_counts.clone(),
         simulation.formulation.reference_volumes().to_vec(),
     );
     fields.extend([
@@ -233,7 +233,7 @@ fn frame_fields<const D: usize>(
         Field::scalar("stress_xy", component(0, 1)),
         Field::scalar("von_mises", stresses.iter().map(von_mises).collect()),
         Field::scalar("jacobian", jacobians(simulation.deformation())),
-        Field::vector("dual_one", &disc.dual_one()),
+        Field::vector("dual_one", &reference.dual_one),
     ]);
     if let Some(current) = simulation.formulation.current_dual_one() {
         fields.push(Field::vector("dual_one_current", &current));
