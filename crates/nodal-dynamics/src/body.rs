@@ -103,7 +103,7 @@ impl<const D: usize> Body<D> {
         let masses = materials.masses(&discretisation.volumes);
         let Discretisation {
             neighbours,
-            kernels,
+            kernel_values,
             volumes,
             gradient,
             reverse,
@@ -114,7 +114,7 @@ impl<const D: usize> Body<D> {
             neighbours,
             &reverse,
             gradient,
-            &kernels.value,
+            &kernel_values,
             volumes,
             masses,
         )

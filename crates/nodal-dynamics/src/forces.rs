@@ -14,12 +14,13 @@
 //! as `r_ji = −r_ij` this is `½ Σ_i G_i Σ_j w_ij |r_ij|²`. Writing
 //! `S_i = V_i P_i − ½ Σ_j c_ij r_ij ⊗ ΔX_ij` (`∂E/∂F_i`), the force on node `k` is
 //!
-//! `f_k = S_k Σ_j a_kj − Σ_j S_j a_jk + Σ_j c_kj r_kj`,
+//! `f_k = S_k Σ_j a_kj − Σ_j S_j a_jk + h_k`, `h_k = Σ_j c_kj r_kj`,
 //!
-//! the stress part being the negative adjoint of the gradient. The three passes (`F`, then `S`,
-//! then `f`) are gathers (each node writes only its own entries), so parallel results equal
-//! serial ones bit for bit. Each pass streams only the pair arrays it reads: `j, a_ij` for `F`,
-//! `j, c_ij` for `S`, `j, c_ij, a_ji` for `f` (`ΔX_ij` is recomputed from the positions).
+//! the stress part being the negative adjoint of the gradient. The three passes (`F`; then `S`
+//! and the hourglass force `h`, which read the same misfits; then `f`) are gathers (each node
+//! writes only its own entries), so parallel results equal serial ones bit for bit. Each pass
+//! streams only the pair arrays it reads: `j, a_ij` for `F`, `j, c_ij` for `S` and `h`,
+//! `j, a_ji` for `f` (`ΔX_ij` is recomputed from the positions).
 
 use rayon::prelude::*;
 
@@ -50,6 +51,8 @@ pub struct Forces<const D: usize> {
     pub stress: Vec<Tensor<D>>,
     /// `S_i = ∂E/∂F_i`.
     work_conjugate: Vec<Tensor<D>>,
+    /// `h_i = Σ_j c_ij r_ij`, the hourglass part of `f_i`.
+    hourglass_force: Vec<Point<D>>,
     /// `e_i = V_i ψ_i(F_i) + ¼ Σ_j c_ij |r_ij|²` (half of each pair's control energy at each end).
     pub energy: Vec<f64>,
     /// `f_i = −∂E/∂x_i`.
@@ -64,6 +67,7 @@ impl<const D: usize> Forces<D> {
             deformation: vec![Tensor::<D>::identity(); n],
             stress: vec![Tensor::<D>::zeros(); n],
             work_conjugate: vec![Tensor::<D>::zeros(); n],
+            hourglass_force: vec![Point::<D>::zeros(); n],
             energy: vec![0.0; n],
             force: vec![Point::<D>::zeros(); n],
         }
@@ -99,42 +103,44 @@ impl<const D: usize> Forces<D> {
                 }
             });
         let deformation = &self.deformation;
-        let misfit = |i: usize, j: usize| {
-            let offset = reference[j] - reference[i];
-            let r = pair_misfit(x[j] - x[i], &deformation[i], &deformation[j], &offset);
-            (r, offset)
-        };
-        let node = |i: usize,
-                    ((p, s), e): ((&mut Tensor<D>, &mut Tensor<D>), &mut f64),
-                    slot: PlasticSlot<'_>| {
-            let (density, stress) = respond(materials.at(i), &deformation[i], slot);
-            let mut conjugate = stress * body.volumes[i];
-            let mut hourglass_energy = 0.0;
-            for k in body.row(i) {
-                let (r, offset) = misfit(i, neighbours[k] as usize);
-                conjugate -= (r * (0.5 * stiffness[k])) * offset.transpose();
-                hourglass_energy += stiffness[k] * r.norm_squared();
-            }
-            *p = stress;
-            *s = conjugate;
-            *e = body.volumes[i] * density + 0.25 * hourglass_energy;
-        };
+        let node =
+            |i: usize,
+             (((p, s), h), e): (((&mut Tensor<D>, &mut Tensor<D>), &mut Point<D>), &mut f64),
+             slot: PlasticSlot<'_>| {
+                let (density, stress) = respond(materials.at(i), &deformation[i], slot);
+                let mut conjugate = stress * body.volumes[i];
+                let mut hourglass = Point::<D>::zeros();
+                let mut hourglass_energy = 0.0;
+                for k in body.row(i) {
+                    let j = neighbours[k] as usize;
+                    let offset = reference[j] - reference[i];
+                    let r = pair_misfit(x[j] - x[i], &deformation[i], &deformation[j], &offset);
+                    let cr = r * stiffness[k];
+                    conjugate -= (0.5 * cr) * offset.transpose();
+                    hourglass += cr;
+                    hourglass_energy += cr.dot(&r);
+                }
+                *p = stress;
+                *s = conjugate;
+                *h = hourglass;
+                *e = body.volumes[i] * density + 0.25 * hourglass_energy;
+            };
         let outputs = self
             .stress
             .par_iter_mut()
             .zip(&mut self.work_conjugate)
+            .zip(&mut self.hourglass_force)
             .zip(&mut self.energy);
         for_each_particle(plastic, outputs, node);
-        let conjugate = &self.work_conjugate;
+        let (conjugate, hourglass) = (&self.work_conjugate, &self.hourglass_force);
         let gradient_reverse = &body.gradient_reverse;
         self.force
             .par_iter_mut()
             .enumerate()
             .for_each(|(i, force)| {
-                let mut total = conjugate[i] * body.gradient_sums[i];
+                let mut total = conjugate[i] * body.gradient_sums[i] + hourglass[i];
                 for k in body.row(i) {
-                    let j = neighbours[k] as usize;
-                    total += misfit(i, j).0 * stiffness[k] - conjugate[j] * gradient_reverse[k];
+                    total -= conjugate[neighbours[k] as usize] * gradient_reverse[k];
                 }
                 *force = total;
             });

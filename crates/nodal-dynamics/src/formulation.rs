@@ -106,14 +106,14 @@ impl<const D: usize> TotalLagrangian<D> {
             0.0
         } else {
             // The pair misfit's stiffness is at most the one-sided one with the weights c_ij / 2.
-            let half: Vec<f64> = hourglass_stiffness.iter().map(|c| 0.5 * c).collect();
             hourglass_frequency(
                 &body.reference,
                 &body.masses,
                 body.neighbours.offsets(),
                 body.neighbours.indices(),
                 &body.gradient,
-                &half,
+                &hourglass_stiffness,
+                0.5,
             )
         };
         Self {

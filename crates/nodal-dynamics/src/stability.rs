@@ -26,8 +26,9 @@ use nodal_core::Point;
 /// `√(max_k (1/m_k) Σ_i Σ_j g_ij |β_ij,k| ‖β_ij‖₁)`, the Gershgorin bound of the highest
 /// hourglass frequency `ω_hg` (module documentation), for the pairs `(i, j)` of row `i` =
 /// `neighbours[offsets[i]..offsets[i + 1]]` with gradient coefficients `a_ij` and hourglass
-/// stiffnesses `g_ij` in the same order (`G_i w_ij` for the one-sided misfit, the
-/// [`half_pair_weights`] for the pair misfit), reference positions `X_i` and masses `m_i`.
+/// stiffnesses `g_ij = scale × weights[k]` in the same order (`G_i w_ij` for the one-sided
+/// misfit; for the pair misfit the [`half_pair_weights`], or the pair stiffnesses `c_ij` with
+/// `scale = ½`), reference positions `X_i` and masses `m_i`.
 /// Rows are bounded in parallel and scattered in order: the same bits for every thread count.
 ///
 /// # Panics
@@ -39,6 +40,7 @@ pub fn hourglass_frequency<const D: usize>(
     neighbours: &[u32],
     gradient: &[Point<D>],
     weights: &[f64],
+    scale: f64,
 ) -> f64 {
     let n = reference.len();
     assert_eq!(masses.len(), n, "masses");
@@ -63,6 +65,7 @@ pub fn hourglass_frequency<const D: usize>(
                 }
                 beta[m + 1] += 1.0;
                 let norm: f64 = beta.iter().map(|b| b.abs()).sum();
+                let w = scale * w;
                 for (s, b) in sums.iter_mut().zip(&beta) {
                     *s += w * b.abs() * norm;
                 }
@@ -134,7 +137,8 @@ mod tests {
             &offsets,
             &neighbours,
             &gradient,
-            &vec![w * modulus; 2 * n],
+            &vec![modulus; 2 * n],
+            w,
         );
         assert!((omega * omega - 8.0 * w * modulus).abs() < 1e-12);
     }

@@ -166,8 +166,9 @@ pub struct Discretisation<const D: usize> {
     /// The bodies: connected parts of the stencil graph, each corrected and given the
     /// geometric precondition separately.
     pub bodies: Bodies,
-    /// `W_ij`, `∇W_ij` per pair.
-    pub kernels: PairKernels<D>,
+    /// `W_ij` per pair (CSR order; the kernel gradients `∇W_ij` are dropped once the gradient
+    /// is built).
+    pub kernel_values: Vec<f64>,
     /// The Voronoi cells clipped by Ω (boundary terms and measures come from them).
     pub cells: VoronoiCells<D>,
     /// The chosen `V_i`.
@@ -194,7 +195,7 @@ impl<const D: usize> Discretisation<D> {
     /// The input of a compatibility correction of this discretisation's gradient (its current
     /// defects, its boundary model's metric) on the nodes `points` it was built on.
     pub fn correction_input<'a>(&'a self, points: &'a [Point<D>]) -> CorrectionInput<'a, D> {
-        let (w, c) = (&self.kernels.value, &self.compatibility_vectors);
+        let (w, c) = (&self.kernel_values, &self.compatibility_vectors);
         CorrectionInput {
             matrix_volumes: self.boundary.matrix_volumes(),
             ..CorrectionInput::new(
@@ -285,14 +286,15 @@ where
     Err(DiscretiseError::UncertifiedCells { radius })
 }
 
-/// The stencils without the pairs that a crack separates ([`remove_hidden_pairs`]).
+/// The stencils without the pairs that a crack separates ([`remove_hidden_pairs`]); `None`
+/// without cracks (the stencils are `neighbours` themselves).
 fn visible<const D: usize>(
     points: &[Point<D>],
     neighbours: &Neighbours,
     cracks: &[Crack],
-) -> Result<Neighbours, DiscretiseError> {
+) -> Result<Option<Neighbours>, DiscretiseError> {
     if cracks.is_empty() {
-        return Ok(neighbours.clone());
+        return Ok(None);
     }
     if D != 2 {
         return Err(DiscretiseError::Unsupported(
@@ -300,7 +302,7 @@ fn visible<const D: usize>(
         ));
     }
     let planar: Vec<Point<2>> = points.iter().map(|p| Point::from([p[0], p[1]])).collect();
-    Ok(remove_hidden_pairs(&planar, neighbours, cracks))
+    Ok(Some(remove_hidden_pairs(&planar, neighbours, cracks)))
 }
 
 /// `∂V_i/∂x_j` of Shepard or (2D, uncracked) Voronoi volumes on `neighbours`.
@@ -477,27 +479,28 @@ where
     };
     let (geometric, _) = stencils(points, reach, scales, spec.search)?;
     // Partition-of-unity volumes see cracks through their shape functions, point by point.
-    let neighbours = match integrated {
-        Some(_) => geometric.clone(),
+    let cut = match integrated {
+        Some(_) => None,
         None => visible(points, &geometric, &spec.cracks)?,
     };
-    let kernels = pair_kernels(points, &neighbours, kernel, scales)?;
-    let bodies = Bodies::new(&neighbours);
+    let neighbours = cut.as_ref().unwrap_or(&geometric);
+    let kernels = pair_kernels(points, neighbours, kernel, scales)?;
+    let bodies = Bodies::new(neighbours);
     lap(&mut timings, "neighbours");
     let cells = voronoi_cells(cloud, &geometric, kernel.support(), scales, domain, spec)?;
     let (volumes, integrated_derivatives) = match spec.volumes {
-        VolumeChoice::Shepard => (shepard_volumes(&neighbours, &kernels), None),
+        VolumeChoice::Shepard => (shepard_volumes(neighbours, &kernels), None),
         VolumeChoice::Voronoi => (cells.volumes.clone(), None),
         VolumeChoice::Integrated(grid) => {
             let (h, cracks) = (cloud.spacing, &spec.cracks);
-            let pu = partition_volumes(points, &neighbours, kernel, domain, h, grid, cracks)?;
+            let pu = partition_volumes(points, neighbours, kernel, domain, h, grid, cracks)?;
             (pu.volumes, Some(pu.derivatives))
         }
     };
     let boundary = match &integrated_derivatives {
         Some(derivatives) => {
             let terms: Vec<Point<D>> = (0..points.len())
-                .map(|i| -derivatives.translation_rate(&neighbours, i))
+                .map(|i| -derivatives.translation_rate(neighbours, i))
                 .collect();
             BoundaryModel::Nodes(node_boundary_terms(points, &terms, &bodies, &volumes)?)
         }
@@ -514,35 +517,38 @@ where
     lap(&mut timings, "volumes");
     let gradient = base_gradient(
         cloud,
-        &neighbours,
+        neighbours,
         &kernels,
         &volumes,
         integrated_derivatives,
         domain,
         spec,
     )?;
-    let reverse = reverse_pairs(&neighbours);
-    let c = boundary.compatibility_vectors(&gradient, &neighbours, &reverse, &volumes);
+    let reverse = reverse_pairs(neighbours);
+    let c = boundary.compatibility_vectors(&gradient, neighbours, &reverse, &volumes);
     let initial_compatibility = compatibility(&c, &volumes);
     lap(&mut timings, "gradient");
+    // The kernel gradients have served: only the values enter the correction and the run.
+    let kernel_values = kernels.value;
+    drop(kernels.gradient);
     let input = CorrectionInput {
         matrix_volumes: boundary.matrix_volumes(),
-        ..CorrectionInput::new(points, &neighbours, &kernels.value, &volumes, &gradient, &c)
+        ..CorrectionInput::new(points, neighbours, &kernel_values, &volumes, &gradient, &c)
     };
     let (gradient, compatibility_vectors, correction) =
         match correct(spec.correction, spec.factor_memory, &input)? {
             None => (gradient, c, None),
             Some((corrected, report)) => {
-                let c = boundary.compatibility_vectors(&corrected, &neighbours, &reverse, &volumes);
+                let c = boundary.compatibility_vectors(&corrected, neighbours, &reverse, &volumes);
                 (corrected, c, Some(report))
             }
         };
     let measure = compatibility(&compatibility_vectors, &volumes);
     lap(&mut timings, "correction");
     Ok(Discretisation {
-        neighbours,
+        neighbours: cut.unwrap_or(geometric),
         bodies,
-        kernels,
+        kernel_values,
         cells,
         volumes,
         boundary,

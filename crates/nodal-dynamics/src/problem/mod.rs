@@ -357,6 +357,13 @@ impl<const D: usize> Problem<D> {
         ))
     }
 
+    /// Refuses, before any operator is built, what needs only the cloud to be refused: a probe
+    /// off the body ([`SetupError::ProbeOutside`]). [`start`](Self::start) checks it again.
+    pub fn check(&self, cloud: &PointCloud<D>) -> Result<(), SetupError> {
+        self.place_probes(&cloud.points, finest_spacing(cloud))
+            .map(drop)
+    }
+
     /// What both [`start`](Self::start) and [`resume`](Self::resume) build first.
     fn parts(
         &self,
@@ -365,10 +372,7 @@ impl<const D: usize> Problem<D> {
     ) -> Result<Parts<D>, SetupError> {
         let materials = parts::materials(self.material, &self.parts, cloud.len())?;
         let loads = loads(&disc, &self.conditions, self.gravity)?;
-        // The CFL length is the finest spacing of the cloud (graded clouds have several).
-        let spacing = cloud.node_spacing.as_ref().map_or(cloud.spacing, |h| {
-            h.iter().copied().fold(f64::INFINITY, f64::min)
-        });
+        let spacing = finest_spacing(cloud);
         let n = &self.numerics;
         let settings = Settings {
             spacing,
@@ -503,6 +507,13 @@ impl<const D: usize> Problem<D> {
             })
             .collect()
     }
+}
+
+/// The CFL length: the finest spacing of the cloud (graded clouds have several).
+fn finest_spacing<const D: usize>(cloud: &PointCloud<D>) -> f64 {
+    cloud.node_spacing.as_ref().map_or(cloud.spacing, |h| {
+        h.iter().copied().fold(f64::INFINITY, f64::min)
+    })
 }
 
 /// What [`Problem::resume`] continues from.

@@ -88,6 +88,7 @@ impl HourglassControl {
                 neighbours,
                 a,
                 &half_pair_weights(offsets, neighbours, &weights, &moduli),
+                1.0,
             )
         } else {
             0.0

@@ -131,6 +131,9 @@ where
         run.simulation.len() as f64 * (steps - first_step) as f64 / stepping_seconds,
     );
     metrics.insert("compat_error_l2".into(), reference.compat_error_l2);
+    if let Some(iterations) = reference.correction.as_ref().and_then(|r| r.iterations) {
+        metrics.insert("correction_iterations".into(), iterations as f64);
+    }
     if let Some(across) = section {
         metrics.insert("thinnest_section_particles".into(), across);
     }
@@ -194,13 +197,14 @@ fn set_up<const D: usize>(
 where
     Dim<D>: VoronoiCellsIn<D>,
 {
-    let disc = input.on.discretise(&operators(settings))?;
     let (cloud, kernel) = (input.on.cloud, input.on.kernel);
     let problem = problem::problem::<D>(dynamics, input.on.region_nodes, cloud.len());
+    let setup_error = |e| problem::setup_error(e, cloud.spacing, directory);
+    problem.check(cloud).map_err(setup_error)?;
+    let disc = input.on.discretise(&operators(settings))?;
     let reference = ReferenceFacts::of(&disc);
     let labels = BodyLabels::new(&problem, &disc.bodies);
     labels.warn_bonded(&disc.neighbours, kernel.support(), progress);
-    let setup_error = |e| problem::setup_error(e, cloud.spacing, directory);
     let (run, saved_series) = if input.restart {
         let saved = read_checkpoint::<D>(directory, cloud.len())?;
         if problem.artificial_viscosity.is_some() && !saved.has_viscous_forces() {

@@ -2,7 +2,7 @@
 //! ([`Problem::start`](nodal_dynamics::Problem::start) owns the stencils and the gradient): the
 //! per-node arrays of the frames and the figures of the summary.
 
-use nodal_core::discretise::Discretisation;
+use nodal_core::discretise::{CorrectionReport, Discretisation};
 use nodal_core::neighbours::Bodies;
 use nodal_core::Point;
 
@@ -12,6 +12,8 @@ pub struct ReferenceFacts<const D: usize> {
     pub timings: Vec<(&'static str, f64)>,
     /// `‖∇*1‖_L2` of the reference gradient.
     pub compat_error_l2: f64,
+    /// The cost of its compatibility correction, if one ran.
+    pub correction: Option<CorrectionReport>,
     /// The bodies of the stencil graph.
     pub bodies: Bodies,
     /// `|N(i)|` per node.
@@ -28,6 +30,7 @@ impl<const D: usize> ReferenceFacts<D> {
         Self {
             timings: disc.timings.clone(),
             compat_error_l2: disc.compatibility.l2,
+            correction: disc.correction.clone(),
             bodies: disc.bodies.clone(),
             neighbour_counts: crate::problems::neighbour_counts(&disc.neighbours),
             dual_one: disc.dual_one(),

@@ -11,7 +11,10 @@
 //!
 //! Two gathers over the pairs (`O(|pairs| D²)` per product, against `O(|2-ring| D)` for an
 //! assembled `S`, and no assembly): each node writes only its own output, so the product is
-//! bitwise independent of the thread count.
+//! bitwise independent of the thread count. The second gather reads, for node `j`, the `W_ij`
+//! and `a_ij` of the pairs `(i, j)` that end at `j`; they are copied once into row `j`'s order
+//! (`incoming_weights`, `incoming_gradient`) so that it streams them instead of fetching each
+//! from another row (a cache miss per pair on large clouds).
 
 use nalgebra::SMatrix;
 use rayon::prelude::*;
@@ -31,8 +34,10 @@ pub(crate) struct CompatibilityOperator<'a, const D: usize, P> {
     pub(super) volumes: &'a [f64],
     pub(super) metric: P,
     pub(super) gradient: &'a Gradient<D>,
-    /// For pair `(i, j)`, the index of pair `(j, i)`.
-    pub(super) reverse: Vec<usize>,
+    /// `W_ij` at the slot of pair `(j, i)`: the weights of the pairs ending at `j`, in row `j`.
+    incoming_weights: Vec<f64>,
+    /// `a_ij` at the slot of pair `(j, i)`.
+    incoming_gradient: Vec<Point<D>>,
 }
 
 /// Per-node quantities of one product: `G_i = ∇_i μ`, `σ_i`, `Λ_i`.
@@ -41,6 +46,8 @@ type NodeTerms<const D: usize> = (SMatrix<f64, D, D>, Point<D>, SMatrix<f64, D, 
 impl<'a, const D: usize, P: NodeMetric<D>> CompatibilityOperator<'a, D, P> {
     /// `S` of `input` with the node metric `metric`.
     pub(crate) fn new(input: &CorrectionInput<'a, D>, metric: P) -> Self {
+        let reverse = reverse_pairs(input.neighbours);
+        let coefficients = &input.gradient.coefficients;
         Self {
             points: input.points,
             neighbours: input.neighbours,
@@ -48,7 +55,8 @@ impl<'a, const D: usize, P: NodeMetric<D>> CompatibilityOperator<'a, D, P> {
             volumes: input.volumes,
             metric,
             gradient: input.gradient,
-            reverse: reverse_pairs(input.neighbours),
+            incoming_weights: reverse.par_iter().map(|&k| input.w[k]).collect(),
+            incoming_gradient: reverse.par_iter().map(|&k| coefficients[k]).collect(),
         }
     }
 
@@ -57,15 +65,15 @@ impl<'a, const D: usize, P: NodeMetric<D>> CompatibilityOperator<'a, D, P> {
         self.neighbours.offsets()[i]..self.neighbours.offsets()[i + 1]
     }
 
-    /// The pairs `(i, j)` that end at `j`: each neighbour `i ∈ N(j)` with the index `k` of the
-    /// stored pair `(i, j)`.
-    fn incoming(&self, j: usize) -> impl Iterator<Item = (usize, usize)> + '_ {
+    /// The pairs `(i, j)` that end at `j`: each neighbour `i ∈ N(j)` with `W_ij` and `a_ij`.
+    fn incoming(&self, j: usize) -> impl Iterator<Item = (usize, f64, &Point<D>)> + '_ {
         let range = self.range(j);
         self.neighbours
             .neighbours(j)
             .iter()
-            .zip(&self.reverse[range])
-            .map(|(&i, &k)| (i as usize, k))
+            .zip(&self.incoming_weights[range.clone()])
+            .zip(&self.incoming_gradient[range])
+            .map(|((&i, &w), a)| (i as usize, w, a))
     }
 
     /// `G_i = Σ_k a_ik ⊗ (μ_k − μ_i)` (column `c` is `∇_i μ^c`).
@@ -80,28 +88,28 @@ impl<'a, const D: usize, P: NodeMetric<D>> CompatibilityOperator<'a, D, P> {
             })
     }
 
-    /// `ρ_ij = W_ij P_i (μ_j − μ_i − G_iᵀ d_ij)` for the pair stored at `pair`.
+    /// `ρ_ij = W_ij P_i (μ_j − μ_i − G_iᵀ d_ij)` for the pair `(i, j)` of weight `w_ij`.
     fn rho(
         &self,
         mu: &[Point<D>],
         g_i: &SMatrix<f64, D, D>,
         i: usize,
         j: usize,
-        pair: usize,
+        w_ij: f64,
     ) -> Point<D> {
         let d = self.points[j] - self.points[i];
         self.metric
-            .weighted(i, self.w[pair], mu[j] - mu[i] - g_i.transpose() * d)
+            .weighted(i, w_ij, mu[j] - mu[i] - g_i.transpose() * d)
     }
 
     fn node_terms(&self, mu: &[Point<D>], i: usize) -> NodeTerms<D> {
         let g = self.gradient_at(mu, i);
-        let start = self.neighbours.offsets()[i];
-        let (sigma, lambda) = self.neighbours.neighbours(i).iter().enumerate().fold(
+        let weights = &self.w[self.range(i)];
+        let (sigma, lambda) = self.neighbours.neighbours(i).iter().zip(weights).fold(
             (Point::<D>::zeros(), SMatrix::<f64, D, D>::zeros()),
-            |(s, l), (p, &k)| {
+            |(s, l), (&k, &w)| {
                 let k = k as usize;
-                let rho = self.rho(mu, &g, i, k, start + p);
+                let rho = self.rho(mu, &g, i, k, w);
                 (
                     s + rho,
                     l + (self.points[k] - self.points[i]) * rho.transpose(),
@@ -124,10 +132,9 @@ impl<'a, const D: usize, P: NodeMetric<D>> CompatibilityOperator<'a, D, P> {
                 let (_, sigma_j, lambda_j) = &terms[j];
                 let a_jj = self.gradient.diagonal(self.neighbours, j);
                 let own = -sigma_j - lambda_j.transpose() * a_jj;
-                self.incoming(j).fold(own, |acc, (i, k)| {
+                self.incoming(j).fold(own, |acc, (i, w, a)| {
                     let (g_i, _, lambda_i) = &terms[i];
-                    acc + self.rho(mu, g_i, i, j, k)
-                        - lambda_i.transpose() * self.gradient.coefficients[k]
+                    acc + self.rho(mu, g_i, i, j, w) - lambda_i.transpose() * a
                 })
             })
             .collect()
@@ -163,10 +170,8 @@ impl<'a, const D: usize, P: NodeMetric<D>> CompatibilityOperator<'a, D, P> {
                 let a_jj = self.gradient.diagonal(self.neighbours, j);
                 let own = self.metric.diagonal(j)
                     * (omega + 2.0 * a_jj.dot(m) + (a_jj.transpose() * big * a_jj)[0]);
-                self.incoming(j).fold(own, |acc, (i, k)| {
-                    let a = self.gradient.coefficients[k];
+                self.incoming(j).fold(own, |acc, (i, wk, a)| {
                     let d = self.points[j] - self.points[i];
-                    let wk = self.w[k];
                     let big_i = &moments[i].2;
                     acc + self.metric.diagonal(i)
                         * ((a.transpose() * big_i * a)[0] - 2.0 * wk * a.dot(&d) + wk)
