@@ -5,7 +5,7 @@
 //! `cargo test --release -p nodal-dynamics --test plate -- --ignored`.
 
 use nodal_dynamics::reference::OscillatingPlate;
-use nodal_dynamics::{Control, Ending, Observer, Quiet, Report, Resumed, Run, Saved};
+use nodal_dynamics::{Control, Ending, Observer, Quiet, Report, Resumed, Run, Saved, SetupError};
 
 /// The plate run to `end_time` with its figures.
 fn run_plate(plate: &OscillatingPlate, end_time: f64) -> Report<2> {
@@ -191,4 +191,21 @@ fn a_finished_run_resumed_with_a_later_end_goes_on_to_it() {
         matches!(refused, Err(nodal_dynamics::SetupError::PastTheEnd { .. })),
         "{refused:?}"
     );
+}
+
+/// A probe off the body is refused by `Problem::check`, which needs only the cloud (the CLI
+/// calls it before building the operators), and again by `start`; a probe on the body passes.
+#[test]
+fn a_probe_off_the_body_is_refused_before_the_operators_are_built() {
+    let plate = OscillatingPlate {
+        spacing: 0.004,
+        ..OscillatingPlate::default()
+    };
+    let (cloud, disc, kernel) = plate.discretise().unwrap();
+    let mut problem = plate.problem(&cloud, 0.01);
+    assert!(problem.check(&cloud).is_ok());
+    problem.probes[0].position = nodal_core::Point::<2>::new(0.3, 0.0);
+    let refused = |e: SetupError| matches!(e, SetupError::ProbeOutside { index: 0, .. });
+    assert!(problem.check(&cloud).is_err_and(refused));
+    assert!(problem.start(&cloud, disc, &kernel).is_err_and(refused));
 }
