@@ -58,7 +58,7 @@ where
     let cells = Dim::<D>::voronoi_cells(&cloud.points, &wide, domain, 4, &[], None).unwrap();
     let bodies = Bodies::new(&neighbours);
     let boundary =
-        node_boundary_terms(&cloud.points, &cells.boundary, &bodies, &cells.volumes).unwrap();
+        node_boundary_terms(&cloud.points, &cells.boundary, &[], &bodies, &cells.volumes).unwrap();
     let volumes = cells.volumes;
     let gradient = build_gradient(
         GradientKind::Rsph1,

@@ -4,7 +4,7 @@ use nodal_core::embedded::BoundaryPoints;
 use nodal_core::geometry::{BoundaryQuadraturePoint, Crack};
 use nodal_core::kernel::Kernel;
 use nodal_core::neighbours::{NearestNode, Neighbours};
-use nodal_core::volume::{shape_functions, VolumeError};
+use nodal_core::volume::{shape_functions, CrackFace, NodeBoundary, VolumeError};
 use nodal_core::Point;
 use rayon::prelude::*;
 
@@ -47,6 +47,24 @@ impl<const D: usize> BoundarySamples<D> {
     /// # Panics
     /// If `terms` and `points` differ in length.
     pub fn at_nodes(points: &[Point<D>], terms: &[Point<D>]) -> Self {
+        Self::from_terms(points, terms, &[])
+    }
+
+    /// The samples of terms at nodes `boundary`: per node with `Γ_j ≠ 0` (ascending `j`), its
+    /// outer part `Γ_j − Γᶜ_j` at `x_j` and its crack-face part `Γᶜ_j` at the centre `x̄_j` of
+    /// its faces ([`NodeBoundary::crack_faces`](nodal_core::volume::NodeBoundary)), each with
+    /// `s_b = |part|`, `n_b = part / s_b`; values at `x̄_j` are extrapolated from the node, as
+    /// the matrix volumes of the crack faces assume. Without crack faces this is
+    /// [`at_nodes`](Self::at_nodes).
+    ///
+    /// # Panics
+    /// If `boundary` does not hold one term per point.
+    pub fn from_node_boundary(points: &[Point<D>], boundary: &NodeBoundary<D>) -> Self {
+        Self::from_terms(points, &boundary.terms, &boundary.crack_faces)
+    }
+
+    /// [`from_node_boundary`](Self::from_node_boundary) of `terms` and `faces` (ascending nodes).
+    fn from_terms(points: &[Point<D>], terms: &[Point<D>], faces: &[CrackFace<D>]) -> Self {
         assert_eq!(points.len(), terms.len(), "one boundary term per node");
         let mut samples = Self {
             node: Vec::new(),
@@ -55,13 +73,22 @@ impl<const D: usize> BoundarySamples<D> {
             measure: Vec::new(),
             rows: None,
         };
-        for (j, (x, gamma)) in points.iter().zip(terms).enumerate() {
-            let s = gamma.norm();
+        let mut push = |j: usize, x: Point<D>, part: Point<D>| {
+            let s = part.norm();
             if s > 0.0 {
                 samples.node.push(j as u32);
-                samples.position.push(*x);
-                samples.normal.push(gamma / s);
+                samples.position.push(x);
+                samples.normal.push(part / s);
                 samples.measure.push(s);
+            }
+        };
+        let mut faces = faces.iter().peekable();
+        for (j, (x, gamma)) in points.iter().zip(terms).enumerate() {
+            let face = faces.next_if(|f| f.node == j);
+            let crack = face.map_or(Point::<D>::zeros(), |f| f.term);
+            push(j, *x, gamma - crack);
+            if let Some(f) = face {
+                push(j, f.centre, f.term);
             }
         }
         samples

@@ -42,7 +42,7 @@ impl<const D: usize> BoundarySamples<D> {
                     .map_err(EllipticError::BoundarySamples)
             }
             VolumeChoice::Shepard | VolumeChoice::Voronoi => Ok(match &operators.boundary {
-                BoundaryModel::Nodes(b) => Self::at_nodes(&cloud.points, &b.terms),
+                BoundaryModel::Nodes(b) => Self::from_node_boundary(&cloud.points, b),
                 BoundaryModel::Points { points, .. } => Self::from_points(points),
             }),
         }

@@ -95,8 +95,38 @@ pub fn log_log_slope(x: &[f64], y: &[f64]) -> Option<f64> {
     Some(sxy / sxx)
 }
 
+/// The metrics a study also extrapolates to `h → 0` ([`richardson`]): the stress-intensity
+/// factors, whose error falls like a power of `h` with an order that the crack tip sets.
+const EXTRAPOLATED: [&str; 2] = ["sif", "sif_normalized"];
+
+/// Richardson extrapolation of the last three values `y_1, y_2, y_3` of a study whose spacings
+/// fall by a constant ratio `r = h_1/h_2 = h_2/h_3 > 1`, assuming `y_h = y_0 + c h^p`: the
+/// observed order `p = ln((y_1 − y_2)/(y_2 − y_3)) / ln r` and the limit
+/// `y_0 = y_3 − (y_2 − y_3)/(r^p − 1)`; `(y_0, p)`. `None` with fewer than three runs, unequal
+/// ratios, or differences that change sign or do not shrink (`p ≤ 0`): then the runs are not
+/// in the asymptotic range and no limit is claimed.
+pub fn richardson(spacings: &[f64], values: &[f64]) -> Option<(f64, f64)> {
+    let n = spacings.len();
+    if n < 3 || values.len() != n || values.iter().any(|v| !v.is_finite()) {
+        return None;
+    }
+    let (h, y) = (&spacings[n - 3..], &values[n - 3..]);
+    let r = h[0] / h[1];
+    if !(r > 1.0 && ((h[1] / h[2]) / r - 1.0).abs() < 1e-9) {
+        return None;
+    }
+    let (d1, d2) = (y[0] - y[1], y[1] - y[2]);
+    if d1 * d2 <= 0.0 {
+        return None;
+    }
+    let p = (d1 / d2).ln() / r.ln();
+    (p > 0.0).then(|| (y[2] - d2 / (r.powf(p) - 1.0), p))
+}
+
 impl Study {
-    /// Assembles a study from the spacings and each run's metrics (same keys on every run).
+    /// Assembles a study from the spacings and each run's metrics (same keys on every run), with
+    /// `extrapolated_<metric>` and `order_<metric>` by [`richardson`] for the stress-intensity
+    /// factors when the last three runs allow it.
     pub fn from_runs(spacings: &[f64], runs: &[Metrics]) -> Self {
         let mut columns = BTreeMap::new();
         if let Some(first) = runs.first() {
@@ -107,6 +137,14 @@ impl Study {
                     .collect();
                 if let Some(rate) = log_log_slope(spacings, &values) {
                     columns.insert(format!("rate_{name}"), serde_json::json!(rate));
+                }
+                let limit = EXTRAPOLATED
+                    .contains(&name.as_str())
+                    .then(|| richardson(spacings, &values))
+                    .flatten();
+                if let Some((limit, order)) = limit {
+                    columns.insert(format!("extrapolated_{name}"), serde_json::json!(limit));
+                    columns.insert(format!("order_{name}"), serde_json::json!(order));
                 }
                 columns.insert(name.clone(), serde_json::json!(values));
             }
@@ -170,6 +208,29 @@ impl Study {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn richardson_recovers_the_limit_and_order_of_a_power_law() {
+        let h = [0.04, 0.02, 0.01, 0.005];
+        let y: Vec<f64> = h.iter().map(|h: &f64| 1.0245 + 3.0 * h.powf(1.2)).collect();
+        let (limit, order) = richardson(&h, &y).unwrap();
+        assert!((limit - 1.0245).abs() < 1e-12 && (order - 1.2).abs() < 1e-12);
+        // Not monotone, unequal ratios, too few runs: no limit claimed.
+        assert_eq!(richardson(&h[1..], &[1.1, 1.0, 1.05]), None);
+        assert_eq!(richardson(&[0.04, 0.02, 0.005], &[1.3, 1.1, 1.05]), None);
+        assert_eq!(richardson(&h[2..], &y[2..]), None);
+        let study = Study::from_runs(
+            &h,
+            &y.iter()
+                .map(|&k| Metrics::from([("sif_normalized".to_string(), k)]))
+                .collect::<Vec<_>>(),
+        );
+        let limit = study.columns["extrapolated_sif_normalized"]
+            .as_f64()
+            .unwrap();
+        assert!((limit - 1.0245).abs() < 1e-12);
+        assert!(study.columns.contains_key("order_sif_normalized"));
+    }
 
     #[test]
     fn slope_of_a_power_law_is_its_exponent() {

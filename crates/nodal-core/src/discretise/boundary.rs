@@ -106,16 +106,18 @@ impl<const D: usize> BoundaryModel<D> {
             _ => Ok(Self::Nodes(node_boundary_terms(
                 &cloud.points,
                 &cells.boundary,
+                &cells.crack_faces,
                 bodies,
                 volumes,
             )?)),
         }
     }
 
-    /// The matrix volumes `M_i` of boundary points; `None` for terms at nodes.
+    /// The matrix volumes `M_i` of boundary points, or of terms at nodes with crack faces;
+    /// `None` for terms at nodes without.
     pub fn matrix_volumes(&self) -> Option<&[SMatrix<f64, D, D>]> {
         match self {
-            Self::Nodes(_) => None,
+            Self::Nodes(b) => b.matrix_volumes.as_deref(),
             Self::Points { matrix_volumes, .. } => Some(matrix_volumes),
         }
     }
@@ -129,9 +131,12 @@ impl<const D: usize> BoundaryModel<D> {
         volumes: &[f64],
     ) -> Vec<Point<D>> {
         match self {
-            Self::Nodes(b) => {
-                compatibility_vectors(gradient, neighbours, reverse, volumes, &b.terms)
-            }
+            Self::Nodes(b) => match &b.matrix_volumes {
+                None => compatibility_vectors(gradient, neighbours, reverse, volumes, &b.terms),
+                Some(m) => {
+                    embedded_compatibility_vectors(gradient, neighbours, reverse, m, &b.terms)
+                }
+            },
             Self::Points {
                 matrix_volumes,
                 node_vectors,

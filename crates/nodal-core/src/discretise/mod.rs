@@ -502,7 +502,7 @@ where
             let terms: Vec<Point<D>> = (0..points.len())
                 .map(|i| -derivatives.translation_rate(neighbours, i))
                 .collect();
-            BoundaryModel::Nodes(node_boundary_terms(points, &terms, &bodies, &volumes)?)
+            BoundaryModel::Nodes(node_boundary_terms(points, &terms, &[], &bodies, &volumes)?)
         }
         None => BoundaryModel::new(
             cloud,

@@ -24,6 +24,12 @@ pub(super) struct ClippedCell {
     pub boundary_measure: f64,
     /// `max |v − x_i|` over the vertices of the clipped polygon (arc points included).
     pub reach: f64,
+    /// The crack-face part of `boundary`, `∫ n dS` over the crack faces of the cell.
+    pub face: Point<2>,
+    /// `∫ dS` over the same faces (part of `boundary_measure`).
+    pub face_length: f64,
+    /// `∫ x dS` over the same faces (absolute coordinates).
+    pub face_moment: Point<2>,
 }
 
 /// Clips the convex counter-clockwise polygon `cell` (coordinates relative to `centre = x_i`) by

@@ -16,6 +16,9 @@ pub(super) struct Piece {
     pub face: Point<2>,
     /// `∫ dS` over the same faces.
     pub face_length: f64,
+    /// `∫ (x − x_i) dS` over the same faces, relative to the cell's node (their first moment:
+    /// the length times the position of their midpoint).
+    pub face_moment: Point<2>,
 }
 
 /// The cell of one node after the cuts: the piece on the node's side, and the pieces beyond
@@ -55,6 +58,7 @@ pub(super) fn cut_by_cracks(
         polygon: cell,
         face: Point::zeros(),
         face_length: 0.0,
+        face_moment: Point::zeros(),
     };
     let mut beyond = Vec::new();
     let tol = 1e-12 * kept.polygon.iter().map(|v| v.amax()).fold(0.0, f64::max);
@@ -72,16 +76,18 @@ pub(super) fn cut_by_cracks(
             Meeting::Split(a, b) => (a, b),
             Meeting::Faces(faces) => {
                 for (a, b) in faces {
-                    let length = length_inside(domain, &(centre + a), &(centre + b), node)?;
+                    let (length, middle) = part_inside(domain, centre, &a, &b, node)?;
                     kept.face -= sigma * n * length;
                     kept.face_length += length;
+                    kept.face_moment += middle * length;
                 }
                 continue;
             }
         };
-        let length = length_inside(domain, &(centre + a), &(centre + b), node)?;
+        let (length, middle) = part_inside(domain, centre, &a, &b, node)?;
         kept.face -= sigma * n * length;
         kept.face_length += length;
+        kept.face_moment += middle * length;
         let mut own = Vec::with_capacity(kept.polygon.len() + 1);
         let mut other = Vec::with_capacity(kept.polygon.len() + 1);
         clip_half_plane(&kept.polygon, &(-sigma * n), g0.abs(), &mut own);
@@ -91,6 +97,7 @@ pub(super) fn cut_by_cracks(
             polygon: other,
             face: sigma * n * length,
             face_length: length,
+            face_moment: middle * length,
         };
         beyond.push((k, piece));
     }
@@ -158,20 +165,24 @@ fn meeting(polygon: &[Point<2>], crack: &Crack, centre: &Point<2>, tol: f64) -> 
     (!faces.is_empty()).then_some(Meeting::Faces(faces))
 }
 
-/// Length of `[a, b] ∩ Ω` (absolute coordinates), assuming the segment leaves `Ω` at most once.
-fn length_inside(
+/// The length of `[a, b] ∩ Ω` and the midpoint of that part, for `a`, `b` relative to
+/// `centre` (the midpoint relative to it too), assuming the segment leaves `Ω` at most once.
+fn part_inside(
     domain: &dyn Sdf<2>,
+    centre: &Point<2>,
     a: &Point<2>,
     b: &Point<2>,
     node: usize,
-) -> Result<f64, VolumeError> {
+) -> Result<(f64, Point<2>), VolumeError> {
     let geo = |source| VolumeError::Geometry { node, source };
-    Ok(match (domain.distance(a) < 0.0, domain.distance(b) < 0.0) {
-        (true, true) => (b - a).norm(),
-        (true, false) => (crossing(domain, a, b).map_err(geo)? - a).norm(),
-        (false, true) => (crossing(domain, b, a).map_err(geo)? - b).norm(),
-        (false, false) => 0.0,
-    })
+    let (a, b) = (centre + a, centre + b);
+    let (p, q) = match (domain.distance(&a) < 0.0, domain.distance(&b) < 0.0) {
+        (true, true) => (a, b),
+        (true, false) => (a, crossing(domain, &a, &b).map_err(geo)?),
+        (false, true) => (crossing(domain, &b, &a).map_err(geo)?, b),
+        (false, false) => return Ok((0.0, Point::zeros())),
+    };
+    Ok(((q - p).norm(), (p + q) * 0.5 - centre))
 }
 
 /// Area centroid `(1 / 6A) Σ_k (p_k + p_{k+1}) (p_k × p_{k+1})` of a polygon (its vertex mean if

@@ -84,6 +84,22 @@ pub struct VoronoiCells<const D: usize> {
     pub boundary: Vec<Point<D>>,
     /// `s_i = ∫_{∂Ω ∩ cell_i} dS`, the scalar boundary measure.
     pub boundary_measure: Vec<f64>,
+    /// The parts of the `Γ_i` that lie on crack faces, ascending by node (empty without cracks).
+    pub crack_faces: Vec<CrackFace<D>>,
+}
+
+/// The part `Γᶜ_j = ∫_{faces ∩ cell_j} n dS` of a node's boundary term `Γ_j` that lies on crack
+/// faces, and the centre `x̄_j = ∫ x dS / ∫ dS` of those faces. The faces are at `x̄_j`, not at
+/// the node: a node beside a crack sits about `h/2` off it, and the two faces of a crack, which
+/// coincide, carry `Γᶜ ⊗ x̄` that cancel where `Γᶜ ⊗ x_j` would not (`docs/theory.md` §7).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CrackFace<const D: usize> {
+    /// The node `j`.
+    pub node: usize,
+    /// `Γᶜ_j`.
+    pub term: Point<D>,
+    /// `x̄_j`.
+    pub centre: Point<D>,
 }
 
 impl<const D: usize> VoronoiCells<D> {

@@ -99,11 +99,18 @@ fn jittered_cracked_cells_tile_and_meet_the_precondition_after_the_fix() {
     assert!(faces > 0.1, "{faces}");
     let nb = find_neighbours(&cloud.points, 3.0 * h, SearchMethod::CellList, true).unwrap();
     let bodies = Bodies::new(&nb);
-    let fixed =
-        node_boundary_terms(&cloud.points, &cells.boundary, &bodies, &cells.volumes).unwrap();
+    let fixed = node_boundary_terms(
+        &cloud.points,
+        &cells.boundary,
+        &cells.crack_faces,
+        &bodies,
+        &cells.volumes,
+    )
+    .unwrap();
     assert!(fixed.gap_after.zero_order < 1e-12 && fixed.gap_after.first_order < 1e-12);
     let sum: Point<2> = fixed.terms.iter().sum();
     assert!(sum.norm() < 1e-12);
+    // The precondition of the matrix volumes: Σ_j Γ'_j ⊗ x_j = Σ_j M_j.
     let moment = fixed
         .terms
         .iter()
@@ -111,6 +118,58 @@ fn jittered_cracked_cells_tile_and_meet_the_precondition_after_the_fix() {
         .fold(nalgebra::Matrix2::zeros(), |m, (g, x)| {
             m + g * x.transpose()
         });
-    let identity = nalgebra::Matrix2::identity() * cells.total_volume();
-    assert!((moment - identity).norm() < 1e-12, "{moment}");
+    let matrix_volumes = fixed.matrix_volumes.as_ref().unwrap();
+    let total = matrix_volumes.iter().sum::<nalgebra::Matrix2<f64>>();
+    assert!((moment - total).norm() < 1e-12, "{moment} against {total}");
+}
+
+/// On the lattice with the crack between two rows, the crack faces sit on the crack: the two
+/// faces' first moments cancel, so the crack adds nothing to the precondition gap of the
+/// uncracked plate (whose terms at nodes are `h/2` inside its edges), and the matrix volume of a
+/// face node is `V I − Γᶜ ⊗ (x̄ − x) = h² I − (h²/2) n ⊗ n`.
+#[test]
+fn crack_faces_lie_on_the_crack_and_add_no_precondition_gap() {
+    let h = 0.05;
+    let (cloud, cells) = cracked(h, Layout::Lattice, 0.0);
+    let nb = find_neighbours(&cloud.points, 3.0 * h, SearchMethod::CellList, true).unwrap();
+    let bodies = Bodies::new(&nb);
+    let terms = |c: &VoronoiCells<2>| {
+        node_boundary_terms(
+            &cloud.points,
+            &c.boundary,
+            &c.crack_faces,
+            &bodies,
+            &c.volumes,
+        )
+        .unwrap()
+    };
+    let fixed = terms(&cells);
+    let plain = voronoi_cells_2d(&cloud.points, &nb, &plate()).unwrap();
+    assert!(plain.crack_faces.is_empty());
+    let uncracked = terms(&plain);
+    assert!(uncracked.matrix_volumes.is_none());
+    let (a, b) = (fixed.gap_before, uncracked.gap_before);
+    assert!(b.first_order > 1e-3, "{b:?}");
+    assert!(
+        (a.first_order - b.first_order).abs() < 1e-12 * b.first_order,
+        "{a:?} {b:?}"
+    );
+    assert_eq!(fixed.crack_faces.len(), 8);
+    let above = node_at(&cloud, 0.025, 0.025);
+    let face = fixed.crack_faces.iter().find(|f| f.node == above).unwrap();
+    assert!((face.centre - Point::from([0.025, 0.0])).norm() < 1e-15);
+    let m = fixed.matrix_volumes.as_ref().unwrap()[above];
+    let n = Point::from([0.0, 1.0]);
+    let expected = nalgebra::Matrix2::identity() * h * h - n * n.transpose() * (0.5 * h * h);
+    // The fix rescales the face term slightly (`h/2` offsets of the plate's edges).
+    assert!(
+        (m - expected).norm() < 0.05 * h * h,
+        "{m} against {expected}"
+    );
+    let far = node_at(&cloud, 0.3, 0.5);
+    let v = cells.volumes[far];
+    assert_eq!(
+        fixed.matrix_volumes.as_ref().unwrap()[far],
+        nalgebra::Matrix2::identity() * v
+    );
 }

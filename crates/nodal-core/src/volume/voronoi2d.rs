@@ -5,7 +5,7 @@ use rayon::prelude::*;
 use super::cell2d::{bisector_cell, largest_stencil_radius};
 use super::clip2d::{clip_cell, ClippedCell};
 use super::crack2d::{centroid, cut_by_cracks, owner_of_piece};
-use super::{check_inputs, VolumeError, VoronoiCells};
+use super::{check_inputs, CrackFace, VolumeError, VoronoiCells};
 use crate::geometry::{Crack, Sdf};
 use crate::neighbours::Neighbours;
 use crate::Point;
@@ -117,12 +117,26 @@ pub fn voronoi_cells_2d_reach(
             cells[j].volume += b.cell.volume;
             cells[j].boundary += b.cell.boundary;
             cells[j].boundary_measure += b.cell.boundary_measure;
+            cells[j].face += b.cell.face;
+            cells[j].face_length += b.cell.face_length;
+            cells[j].face_moment += b.cell.face_moment;
         }
     }
+    let crack_faces = cells
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| c.face_length > 0.0)
+        .map(|(node, c)| CrackFace {
+            node,
+            term: c.face,
+            centre: c.face_moment / c.face_length,
+        })
+        .collect();
     Ok(VoronoiCells {
         volumes: cells.iter().map(|c| c.volume).collect(),
         boundary: cells.iter().map(|c| c.boundary).collect(),
         boundary_measure: cells.iter().map(|c| c.boundary_measure).collect(),
+        crack_faces,
     })
 }
 
@@ -157,6 +171,9 @@ fn cell_of(
         clip_cell(domain, features, &points[i], &piece.polygon, rho, i).map(|mut c| {
             c.boundary += piece.face;
             c.boundary_measure += piece.face_length;
+            c.face = piece.face;
+            c.face_length = piece.face_length;
+            c.face_moment = points[i] * piece.face_length + piece.face_moment;
             c
         })
     };

@@ -149,6 +149,7 @@ pub fn voronoi_cells_3d(
         volumes: vec![0.0; points.len()],
         boundary: vec![Point::zeros(); points.len()],
         boundary_measure: vec![0.0; points.len()],
+        crack_faces: Vec::new(),
     };
     for (&f, &o) in fraction.iter().zip(&owner) {
         if f > 0.0 {
