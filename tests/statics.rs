@@ -6,11 +6,12 @@ mod common;
 
 use common::{nodal, run_case, run_summary, stderr};
 
-const PATCH_CASES: [&str; 6] = [
+const PATCH_CASES: [&str; 7] = [
     "cases/patch_diffusion_2d.toml",
     "cases/patch_diffusion_2d_embedded.toml",
     "cases/patch_elasticity_2d.toml",
     "cases/patch_elasticity_2d_embedded.toml",
+    "cases/patch_elasticity_2d_crack.toml",
     "cases/patch_elasticity_3d.toml",
     "cases/patch_elasticity_3d_embedded.toml",
 ];
