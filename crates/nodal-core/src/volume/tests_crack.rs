@@ -161,9 +161,10 @@ fn crack_faces_lie_on_the_crack_and_add_no_precondition_gap() {
     let m = fixed.matrix_volumes.as_ref().unwrap()[above];
     let n = Point::from([0.0, 1.0]);
     let expected = nalgebra::Matrix2::identity() * h * h - n * n.transpose() * (0.5 * h * h);
-    // The fix rescales the face term slightly (`h/2` offsets of the plate's edges).
+    // The fix leaves the face terms as they are (measured 1.8e-15 h² away): their moments
+    // cancel, so the plate's edges take the whole of their own `h/2` gap.
     assert!(
-        (m - expected).norm() < 0.05 * h * h,
+        (m - expected).norm() < 1e-12 * h * h,
         "{m} against {expected}"
     );
     let far = node_at(&cloud, 0.3, 0.5);
