@@ -317,8 +317,9 @@ fn the_stl_bracket_runs_explicit_dynamics_end_to_end() {
 }
 
 /// A cantilever with few particles through its thickness warns before the run, saying how
-/// many and the error measured on the clamped plate; ten across only says the count. In 3D
-/// too: the oscillating plate's cross-section extruded 0.02 deep, 5 across.
+/// many and the error measured on the clamped plate with the case's gradient; ten across only
+/// says the count, and so does five across with MLS2. In 3D too: the oscillating plate's
+/// cross-section extruded 0.02 deep, 5 across.
 #[test]
 fn a_thin_section_warns_before_the_run() {
     for (spacing, warns, across) in [
@@ -341,6 +342,33 @@ fn a_thin_section_warns_before_the_run() {
         );
         if warns {
             assert!(said.contains("+16.3 % at 5 across"), "{said}");
+            assert!(said.contains("operators.gradient = \"mls2\""), "{said}");
+        }
+    }
+    // MLS2 bends within 5 % from 4 across: it warns at 3, with its own measurements.
+    for (spacing, warns) in [("0.004", false), ("0.006666666666666667", true)] {
+        let o = nodal(&[
+            "check",
+            "cases/oscillating_plate.toml",
+            "--set",
+            &format!("cloud.spacing={spacing}"),
+            "--set",
+            "operators.gradient=mls2",
+            "--set",
+            "probes=[]",
+        ]);
+        let said = stderr(&o);
+        assert!(o.status.success(), "{said}");
+        assert_eq!(
+            said.contains("warning: the thinnest free section"),
+            warns,
+            "mls2 at {spacing}: {said}"
+        );
+        if warns {
+            assert!(
+                said.contains("corrected MLS2") && said.contains("+9.9 % at 3 across"),
+                "{said}"
+            );
         }
     }
     let text = std::fs::read_to_string("cases/oscillating_plate.toml")

@@ -1,9 +1,11 @@
 //! The oscillating plate through the library API (no case file): the period of its first
-//! bending mode against linear thin-plate theory at small amplitude and against SPHinXsys at
-//! `V_f = 0.05`, a run split in two that equals the whole run bit for bit, and the observer's
-//! events in order. The validations are ignored by default (release, about 30 s each):
+//! bending mode against linear thin-plate theory at small amplitude, at four and five particles
+//! across with MLS2, and against SPHinXsys at `V_f = 0.05`; a run split in two that equals the
+//! whole run bit for bit, and the observer's events in order. The validations are ignored by
+//! default (release, 15 to 30 s each):
 //! `cargo test --release -p nodal-dynamics --test plate -- --ignored`.
 
+use nodal_core::operator::GradientKind;
 use nodal_dynamics::reference::OscillatingPlate;
 use nodal_dynamics::{Control, Ending, Observer, Quiet, Report, Resumed, Run, Saved, SetupError};
 
@@ -50,6 +52,36 @@ fn large_amplitude_plate_matches_sphinxsys() {
     let peak = report.probes[0].max;
     assert!((peak / 0.113 - 1.0).abs() <= 0.1, "tip peak {peak}");
     assert!(report.drift_relative <= 0.02, "{}", report.drift_relative);
+}
+
+/// Five and four particles through the thickness: the quadratically consistent MLS2 gradient
+/// (with the exact correction) bends within 5 % of thin-plate theory where corrected RSPH1 is
+/// more than 10 % too soft, and its energy balance is as good.
+#[test]
+#[ignore = "validation: 15 s in release"]
+fn a_plate_few_particles_thick_bends_right_with_mls2() {
+    for spacing in [0.004, 0.005] {
+        let plate = |gradient| OscillatingPlate {
+            wave_fraction: 0.001,
+            spacing,
+            gradient,
+            ..OscillatingPlate::default()
+        };
+        let reference = plate(GradientKind::Mls2).thin_plate_period();
+        let quadratic = run_plate(&plate(GradientKind::Mls2), 1.0);
+        let linear = run_plate(&plate(GradientKind::Rsph1), 1.0);
+        let error = |r: &Report<2>| r.probes[0].period.unwrap() / reference - 1.0;
+        let (e2, e1) = (error(&quadratic), error(&linear));
+        eprintln!("h = {spacing}: period error MLS2 {e2:+.4}, RSPH1 {e1:+.4}");
+        assert!(e2.abs() <= 0.05, "h = {spacing}: MLS2 {e2}");
+        assert!(e1 > 0.1, "h = {spacing}: RSPH1 {e1}");
+        assert!(
+            quadratic.drift_relative <= 1.5 * linear.drift_relative,
+            "h = {spacing}: drift {} against {}",
+            quadratic.drift_relative,
+            linear.drift_relative
+        );
+    }
 }
 
 /// Records the frames told and stops after `stop_after` steps.

@@ -387,6 +387,8 @@ pub enum GradientName {
     Rsph1,
     /// Moving least squares, order 1, diffuse derivative.
     Mls,
+    /// Moving least squares, order 2, diffuse derivative.
+    Mls2,
     /// The dual gradient of the nodal volumes, `a_ji = −(∂V_i/∂x_j)/V_j`.
     Volume,
 }

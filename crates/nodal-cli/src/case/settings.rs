@@ -478,6 +478,7 @@ fn operator_settings(case: &CaseFile) -> Result<OperatorSettings, InputError> {
         GradientName::Rsph0 => GradientKind::Rsph0,
         GradientName::Rsph1 => GradientKind::Rsph1,
         GradientName::Mls => GradientKind::Mls,
+        GradientName::Mls2 => GradientKind::Mls2,
         GradientName::Volume => GradientKind::Volume,
     };
     if !(o.correction_tolerance.is_finite() && o.correction_tolerance > 0.0) {

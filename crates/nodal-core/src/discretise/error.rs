@@ -29,8 +29,8 @@ pub enum DiscretiseError {
     /// Boundary points, their weights or matrix volumes.
     #[error("embedded boundary: {0}")]
     Embedded(#[from] EmbeddedError),
-    /// The gradient (a singular moment matrix: a larger support may help).
-    #[error("gradient (a larger support may help): {0}")]
+    /// The gradient (a singular moment matrix or quadratic fit).
+    #[error("gradient: {0}")]
     Gradient(#[from] OperatorError),
     /// The compatibility correction (with terms at nodes or boundary points).
     #[error("correction: {0}")]

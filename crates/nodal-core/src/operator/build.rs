@@ -4,7 +4,8 @@
 use rayon::prelude::*;
 
 use super::{
-    mls_row, rsph0_row, rsph1_row, sph_row, Gradient, GradientKind, OperatorError, Stencil,
+    mls2_row, mls_row, rsph0_row, rsph1_row, sph_row, Gradient, GradientKind, OperatorError,
+    Stencil,
 };
 use crate::kernel::PairKernels;
 use crate::neighbours::Neighbours;
@@ -13,7 +14,7 @@ use crate::Point;
 /// Builds the gradient of `kind` in difference form `∇_i u = Σ_{j∈N(i)} a_ij (u_j − u_i)`,
 /// hence zero-order consistent by construction, from cached pair kernels and nodal volumes.
 ///
-/// The rules (`docs/theory.md` §2) are [`sph_row`], [`rsph0_row`], [`rsph1_row`], [`mls_row`]. Rows
+/// The rules (`docs/theory.md` §2) are [`sph_row`], [`rsph0_row`], [`rsph1_row`], [`mls_row`], [`mls2_row`]. Rows
 /// are filled in parallel, each node writing only its own row: the result equals the serial one
 /// bit for bit.
 ///
@@ -22,7 +23,8 @@ use crate::Point;
 /// pair) do not match `neighbours`; [`OperatorError::InvalidVolume`] for a volume that is not
 /// positive and finite; [`OperatorError::SingularMoment`] (lowest failing node) if a moment
 /// matrix of RSPH1 or MLS is singular or ill-conditioned (see
-/// [`MAX_MOMENT_CONDITION`](crate::kernel::MAX_MOMENT_CONDITION)).
+/// [`MAX_MOMENT_CONDITION`](crate::kernel::MAX_MOMENT_CONDITION)),
+/// [`OperatorError::SingularQuadraticFit`] if the fit of MLS2 is.
 pub fn build_gradient<const D: usize>(
     kind: GradientKind,
     points: &[Point<D>],
@@ -48,6 +50,7 @@ pub(super) fn build<const D: usize>(
         GradientKind::Rsph0 => rsph0_row::<D>,
         GradientKind::Rsph1 => rsph1_row::<D>,
         GradientKind::Mls => mls_row::<D>,
+        GradientKind::Mls2 => mls2_row::<D>,
         GradientKind::Volume => return Err(OperatorError::NeedsVolumeDerivatives),
     };
     let mut coefficients = vec![Point::<D>::zeros(); neighbours.pair_count()];
@@ -72,9 +75,9 @@ pub(super) fn build<const D: usize>(
 
 fn failing_node(e: &OperatorError) -> usize {
     match *e {
-        OperatorError::SingularMoment { node, .. } | OperatorError::InvalidVolume { node, .. } => {
-            node
-        }
+        OperatorError::SingularMoment { node, .. }
+        | OperatorError::SingularQuadraticFit { node, .. }
+        | OperatorError::InvalidVolume { node, .. } => node,
         OperatorError::LengthMismatch { .. } | OperatorError::NeedsVolumeDerivatives => 0,
     }
 }

@@ -26,13 +26,28 @@ pub enum OperatorError {
     /// number exceeds [`MAX_MOMENT_CONDITION`](crate::kernel::MAX_MOMENT_CONDITION): the stencil
     /// has too few weighted neighbours, or they are (nearly) collinear / coplanar.
     #[error(
-        "moment matrix of node {node} is singular or ill-conditioned (condition {condition:e})"
+        "moment matrix of node {node} is singular or ill-conditioned (condition {condition:e}): a larger support may help"
     )]
     SingularMoment {
         /// The node with the lowest index whose moment matrix failed.
         node: usize,
         /// Its Frobenius condition number `‖M‖_F ‖M⁻¹‖_F` (`inf` if not invertible).
         condition: f64,
+    },
+    /// The quadratic fit of [`mls2_row`](super::mls2_row) at a node is singular or its
+    /// condition exceeds [`MAX_MOMENT_CONDITION`](crate::kernel::MAX_MOMENT_CONDITION): a
+    /// quadratic needs three distinct positions along every axis in the stencil, so a section
+    /// two particles thick cannot carry it, whatever the support.
+    #[error(
+        "the quadratic fit (mls2) of node {node} is singular or ill-conditioned (condition {condition:e}): mls2 needs at least three particles across every section and {needed} neighbours in general position"
+    )]
+    SingularQuadraticFit {
+        /// The node with the lowest index whose fit failed.
+        node: usize,
+        /// The Frobenius condition number of its moment matrix (`inf` if not invertible).
+        condition: f64,
+        /// The unknowns of the fit less one: the fewest neighbours it needs.
+        needed: usize,
     },
     /// [`GradientKind::Volume`](super::GradientKind::Volume) is built from the derivatives of
     /// the volumes ([`volume_gradient`](super::volume_gradient)), not from kernels.

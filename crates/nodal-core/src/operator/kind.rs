@@ -14,6 +14,9 @@ pub enum GradientKind {
     /// Order-1 moving least squares, diffuse derivative ([`mls_row`](super::mls_row)). Linearly
     /// consistent.
     Mls,
+    /// Order-2 moving least squares, diffuse derivative ([`mls2_row`](super::mls2_row)).
+    /// Quadratically consistent: exact on quadratic fields, which a bending section carries.
+    Mls2,
     /// The dual gradient of the nodal volumes, `a_ji = −(∂V_i/∂x_j)/V_j`
     /// ([`volume_gradient`](super::volume_gradient), `docs/theory.md` §5): built from volume
     /// derivatives by [`discretise`](crate::discretise::discretise), not by
@@ -25,29 +28,32 @@ pub enum GradientKind {
 impl GradientKind {
     /// The classical kinds, built from kernels and volumes by
     /// [`build_gradient`](super::build_gradient), in declaration order.
-    pub const CLASSICAL: [GradientKind; 4] = [
+    pub const CLASSICAL: [GradientKind; 5] = [
         GradientKind::Sph,
         GradientKind::Rsph0,
         GradientKind::Rsph1,
         GradientKind::Mls,
+        GradientKind::Mls2,
     ];
 
     /// Every kind, in declaration order.
-    pub const ALL: [GradientKind; 5] = [
+    pub const ALL: [GradientKind; 6] = [
         GradientKind::Sph,
         GradientKind::Rsph0,
         GradientKind::Rsph1,
         GradientKind::Mls,
+        GradientKind::Mls2,
         GradientKind::Volume,
     ];
 
-    /// Lower-case name: "sph", "rsph0", "rsph1", "mls", "volume".
+    /// Lower-case name: "sph", "rsph0", "rsph1", "mls", "mls2", "volume".
     pub fn name(self) -> &'static str {
         match self {
             GradientKind::Sph => "sph",
             GradientKind::Rsph0 => "rsph0",
             GradientKind::Rsph1 => "rsph1",
             GradientKind::Mls => "mls",
+            GradientKind::Mls2 => "mls2",
             GradientKind::Volume => "volume",
         }
     }
@@ -57,10 +63,13 @@ impl GradientKind {
         Self::ALL.into_iter().find(|k| k.name() == s)
     }
 
-    /// `true` for the kernel gradients that are exact on linear fields (RSPH1, MLS); the volume
-    /// gradient's consistency depends on the volumes.
+    /// `true` for the kernel gradients that are exact on linear fields (RSPH1, MLS, MLS2); the
+    /// volume gradient's consistency depends on the volumes.
     pub fn is_linearly_consistent(self) -> bool {
-        matches!(self, GradientKind::Rsph1 | GradientKind::Mls)
+        matches!(
+            self,
+            GradientKind::Rsph1 | GradientKind::Mls | GradientKind::Mls2
+        )
     }
 }
 

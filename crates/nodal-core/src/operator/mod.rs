@@ -6,8 +6,8 @@
 //! is zero-order consistent by construction.
 //!
 //! - [`build_gradient`] builds the classical gradients of [`GradientKind`] (SPH, RSPH0, RSPH1,
-//!   MLS) from [`PairKernels`] and nodal volumes; the per-node rules are [`sph_row`],
-//!   [`rsph0_row`], [`rsph1_row`], [`mls_row`], each reading a [`Stencil`].
+//!   MLS, MLS2) from [`PairKernels`] and nodal volumes; the per-node rules are [`sph_row`],
+//!   [`rsph0_row`], [`rsph1_row`], [`mls_row`], [`mls2_row`], each reading a [`Stencil`].
 //! - [`dual_gradient`], [`divergence`], [`compatibility_vectors`] and [`compatibility`] give the
 //!   discrete integration by parts and the compatibility defect `‖∇*1‖` (`docs/theory.md` §1).
 //! - [`volume_gradient`] and [`volume_divergence`] derive the dual gradient and the primal
@@ -22,6 +22,7 @@ mod error;
 mod gradient;
 mod kind;
 mod mls;
+mod mls2;
 mod rsph0;
 mod rsph1;
 mod sph;
@@ -37,6 +38,7 @@ pub use error::OperatorError;
 pub use gradient::Gradient;
 pub use kind::GradientKind;
 pub use mls::mls_row;
+pub use mls2::mls2_row;
 // Defined in `kernel` (below both the operators and the volumes); kept here, where the
 // operators read it, for the other crates that name it so.
 pub use crate::kernel::PairKernels;

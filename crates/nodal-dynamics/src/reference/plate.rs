@@ -4,6 +4,7 @@ use nodal_core::cloud::{generate, BoundaryMode, CloudSpec, Layout, PointCloud};
 use nodal_core::discretise::{discretise, BoundaryChoice, Discretisation, DiscretisationSpec};
 use nodal_core::geometry::Cuboid;
 use nodal_core::kernel::{Kernel, KernelKind};
+use nodal_core::operator::GradientKind;
 use nodal_core::Point;
 
 use super::ReferenceError;
@@ -17,8 +18,9 @@ use crate::problem::{Action, Condition, InitialVelocity, NodeSet, ProbeSpec, Pro
 /// The oscillating plate of Gray, Monaghan & Swift (2001), as SPHinXsys and PySPH run it: a
 /// plate of length `L` and thickness `H` clamped over an insert of length `L_c` (`x < 0`),
 /// neo-Hookean, released in its first bending mode `v_y = V_f c₀ f(x)/f(L)`,
-/// `c₀ = √(K/ρ)`; total Lagrangian on a lattice of spacing `h` restricted to the plate, RSPH1
-/// with the exact compatibility correction, Wendland C2 with `H = 2.6 h`.
+/// `c₀ = √(K/ρ)`; total Lagrangian on a lattice of spacing `h` restricted to the plate, a
+/// linearly consistent gradient (RSPH1 by default) with the exact compatibility correction,
+/// Wendland C2 with `H = 2.6 h`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct OscillatingPlate {
     /// `L`.
@@ -37,11 +39,14 @@ pub struct OscillatingPlate {
     pub wave_fraction: f64,
     /// `h`.
     pub spacing: f64,
+    /// The gradient, corrected to compatibility: [`GradientKind::Rsph1`], or
+    /// [`GradientKind::Mls2`] for bending with few particles across.
+    pub gradient: GradientKind,
 }
 
 impl Default for OscillatingPlate {
     /// `L = 0.2`, `H = 0.02`, `L_c = 0.06`, `E = 2 MPa`, `ν = 0.3975`, `ρ = 1000`,
-    /// `V_f = 0.05`, `h = 0.002` (1300 particles, PySPH's resolution).
+    /// `V_f = 0.05`, `h = 0.002` (1300 particles, PySPH's resolution), RSPH1.
     fn default() -> Self {
         Self {
             length: 0.2,
@@ -52,6 +57,7 @@ impl Default for OscillatingPlate {
             density: 1000.0,
             wave_fraction: 0.05,
             spacing: 0.002,
+            gradient: GradientKind::Rsph1,
         }
     }
 }
@@ -93,6 +99,7 @@ impl OscillatingPlate {
         let kernel = Kernel::<2>::new(KernelKind::WendlandC2, 2.6 * self.spacing)?;
         let operators = DiscretisationSpec {
             boundary: BoundaryChoice::Nodes,
+            gradient: self.gradient,
             ..DiscretisationSpec::default()
         };
         let disc = discretise(&cloud, Some(&spec), &kernel, &domain, &operators)?;

@@ -234,7 +234,9 @@ where
         (run, None)
     };
     let steps = announce_steps(&run, dynamics.end_time, input.max_steps, progress)?;
-    let section = resolution::thinnest_free_section(&input.on, dynamics, progress);
+    let guidance =
+        resolution::bending_guidance(settings.operators.gradient, settings.operators.volumes);
+    let section = resolution::thinnest_free_section(&input.on, dynamics, &guidance, progress);
     Ok(SetUp {
         reference,
         run,

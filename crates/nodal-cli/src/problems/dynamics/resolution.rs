@@ -3,26 +3,83 @@
 
 use nodal_core::geometry::thinnest_section;
 
+use nodal_core::operator::GradientKind;
+
 use super::RunCloud;
-use crate::case::schema::ConditionKind;
+use crate::case::schema::{ConditionKind, VolumesName};
 use crate::case::settings_dynamics::DynamicsSettings;
 use crate::progress::Progress;
 
-/// Below this many particles across a section, a run warns.
-pub const FEW_ACROSS: f64 = 8.0;
+/// What the clamped plate (`cases/oscillating_plate_linear.toml`) measured for one
+/// discretisation: the error of its first bending period against thin-plate theory by
+/// particles across its thickness (total Lagrangian, docs/validation.md), and below how many
+/// across a run warns.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BendingGuidance {
+    /// The discretisation, as the warning names it.
+    pub label: &'static str,
+    /// `(particles across, period error %)`, by increasing particles across.
+    pub period_error: &'static [(f64, f64)],
+    /// Below this many particles across a section, a run warns.
+    pub few_across: f64,
+}
 
-/// The first bending period of the clamped plate (`cases/oscillating_plate_linear.toml`)
-/// against thin-plate theory, by particles across its thickness (corrected RSPH1, total
-/// Lagrangian; docs/validation.md): `(across, error %)`.
-const PLATE_PERIOD_ERROR: [(f64, f64); 4] = [(5.0, 16.3), (10.0, 4.3), (15.0, 2.1), (30.0, 0.2)];
+/// Corrected RSPH1 (and the gradients not measured apart, MLS1 within a point of it at 5
+/// across).
+const LINEAR: BendingGuidance = BendingGuidance {
+    label: "linearly consistent gradients (corrected RSPH1)",
+    period_error: &[
+        (3.0, 50.7),
+        (4.0, 26.3),
+        (5.0, 16.3),
+        (8.0, 6.6),
+        (10.0, 4.3),
+        (15.0, 2.1),
+        (30.0, 0.2),
+    ],
+    few_across: 8.0,
+};
+
+/// Corrected MLS2, quadratically consistent before the correction.
+const QUADRATIC: BendingGuidance = BendingGuidance {
+    label: "corrected MLS2",
+    period_error: &[
+        (3.0, 9.9),
+        (4.0, -1.2),
+        (5.0, 3.6),
+        (6.0, 2.5),
+        (8.0, 1.6),
+        (10.0, 1.1),
+        (15.0, 0.7),
+        (30.0, 0.4),
+    ],
+    few_across: 4.0,
+};
+
+/// Partition-of-unity volumes with their dual gradient.
+const PARTITION_OF_UNITY: BendingGuidance = BendingGuidance {
+    label: "partition-of-unity volumes and their gradient",
+    period_error: &[(4.0, -0.9), (5.0, -1.2), (10.0, 0.1), (15.0, 0.5)],
+    few_across: 4.0,
+};
+
+/// The measured guidance of a case's gradient and volumes.
+pub fn bending_guidance(gradient: GradientKind, volumes: VolumesName) -> BendingGuidance {
+    match (gradient, volumes) {
+        (GradientKind::Mls2, _) => QUADRATIC,
+        (GradientKind::Volume, VolumesName::Integrated) => PARTITION_OF_UNITY,
+        _ => LINEAR,
+    }
+}
 
 /// The particles across the thinnest section of the body that no velocity condition holds
 /// (`T / h`, from the chords of the domain's signed distance through the particles next to its
-/// boundary), said before the run and warned about below [`FEW_ACROSS`]; `None` for a cloud
-/// without a bounded domain or with every particle held.
+/// boundary), said before the run and warned about below the `few_across` of the case's
+/// [`BendingGuidance`]; `None` for a cloud without a bounded domain or with every particle held.
 pub fn thinnest_free_section<const D: usize>(
     on: &RunCloud<'_, D>,
     dynamics: &DynamicsSettings,
+    guidance: &BendingGuidance,
     progress: &Progress,
 ) -> Option<f64> {
     if !on.domain.bounding_box().is_finite() {
@@ -48,24 +105,36 @@ pub fn thinnest_free_section<const D: usize>(
     let section = thinnest_section(on.domain, &free, h, tolerance)?;
     let across = section.thickness / h;
     let at: Vec<String> = section.at.iter().map(|v| format!("{v:.4}")).collect();
-    let table: Vec<String> = PLATE_PERIOD_ERROR
+    let table: Vec<String> = guidance
+        .period_error
         .iter()
-        .map(|(n, e)| format!("+{e} % at {n} across"))
+        .map(|(n, e)| format!("{e:+} % at {n} across"))
         .collect();
     let said = format!(
         "the thinnest free section is {:.3e} thick, {across:.1} particles across, near ({})",
         section.thickness,
         at.join(", ")
     );
+    let few = guidance.few_across;
+    let quadratic = if guidance == &LINEAR {
+        let five = QUADRATIC.period_error.iter().find(|(n, _)| *n == 5.0);
+        format!(
+            "; operators.gradient = \"mls2\" bends right with fewer ({:+} % at 5 across)",
+            five.map_or(f64::NAN, |(_, e)| *e)
+        )
+    } else {
+        String::new()
+    };
     // Each end of a chord stops within `tolerance` of the surface: a section is thinner than
-    // FEW_ACROSS only when it is so with both ends moved out by it.
-    if section.thickness + 2.0 * tolerance < FEW_ACROSS * h {
+    // `few_across` only when it is so with both ends moved out by it.
+    if section.thickness + 2.0 * tolerance < few * h {
         progress.warn(&format!(
-            "{said}: where a section this thin bends, the cloud makes it too soft — the first \
-             period of a clamped plate is {} (docs/validation.md); cloud.spacing = {:.3e} puts \
-             {FEW_ACROSS} across",
+            "{said}: where a section this thin bends, the cloud makes it too soft or too stiff \
+             — with {}, the first period of a clamped plate is {} (docs/validation.md); \
+             cloud.spacing = {:.3e} puts {few} across{quadratic}",
+            guidance.label,
             table.join(", "),
-            section.thickness / FEW_ACROSS
+            section.thickness / few
         ));
     } else {
         progress.info(&said);

@@ -1,4 +1,4 @@
-//! Zero-order and linear consistency of the four gradients; parallel equals serial.
+//! Zero-order and linear consistency of the classical gradients; parallel equals serial.
 
 use super::*;
 
@@ -135,7 +135,7 @@ fn names_round_trip() {
     assert_eq!(GradientKind::from_name("SPH"), None);
     assert_eq!(
         GradientKind::ALL.map(GradientKind::name),
-        ["sph", "rsph0", "rsph1", "mls", "volume"]
+        ["sph", "rsph0", "rsph1", "mls", "mls2", "volume"]
     );
 }
 

@@ -3,7 +3,7 @@
 use super::*;
 
 #[test]
-fn collinear_stencils_are_singular_for_rsph1_and_mls_only() {
+fn collinear_stencils_are_singular_for_the_consistent_gradients_only() {
     // Five nodes on a line in 2D (and one far from them, so that the cloud spans the plane):
     // every moment matrix of the line is rank one.
     let points: Vec<Point<2>> = (0..5)
@@ -16,7 +16,12 @@ fn collinear_stencils_are_singular_for_rsph1_and_mls_only() {
         let result = build_gradient(kind, &s.cloud.points, &s.neighbours, &s.kernels, &s.volumes);
         if kind.is_linearly_consistent() {
             match result {
-                Err(OperatorError::SingularMoment { node, condition }) => {
+                Err(
+                    OperatorError::SingularMoment { node, condition }
+                    | OperatorError::SingularQuadraticFit {
+                        node, condition, ..
+                    },
+                ) => {
                     assert_eq!(node, 0, "{kind}: the lowest failing node is reported");
                     assert!(condition > MAX_MOMENT_CONDITION, "{kind}: {condition}");
                 }
@@ -26,6 +31,25 @@ fn collinear_stencils_are_singular_for_rsph1_and_mls_only() {
             assert!(result.is_ok(), "{kind}");
         }
     }
+}
+
+#[test]
+fn a_strip_two_particles_thick_carries_no_quadratic_fit() {
+    // Two rows: RSPH1 and MLS fit a plane, MLS2 cannot fit the curvature across the strip.
+    let points: Vec<Point<2>> = (0..20)
+        .map(|k| Point::<2>::new(0.1 * (k / 2) as f64, 0.1 * (k % 2) as f64))
+        .collect();
+    let cloud = PointCloud::from_points(points, None, 0.1).unwrap();
+    let s = Setup::from_cloud(cloud, Volumes::Lattice);
+    let build = |kind| build_gradient(kind, &s.cloud.points, &s.neighbours, &s.kernels, &s.volumes);
+    assert!(build(GradientKind::Rsph1).is_ok());
+    assert!(build(GradientKind::Mls).is_ok());
+    let e = build(GradientKind::Mls2).unwrap_err();
+    assert!(
+        matches!(e, OperatorError::SingularQuadraticFit { needed: 5, .. }),
+        "{e:?}"
+    );
+    assert!(e.to_string().contains("three particles across"), "{e}");
 }
 
 #[test]

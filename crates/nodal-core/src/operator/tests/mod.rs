@@ -4,6 +4,7 @@
 mod consistency;
 mod dual;
 mod errors;
+mod quadratic;
 mod scaling;
 mod volume;
 
