@@ -10,6 +10,9 @@
 //! `dynamics_step_plastic`: the total-Lagrangian plate of J2 plasticity on the Hencky law with a
 //! yield stress of 100 Pa, so that every particle returns at every step (the return map's
 //! eigen-decomposition and logarithms, its worst case), against `dynamics_step`.
+//! Group `dynamics_step_mls2`: the total-Lagrangian plate with corrected MLS2 (the thin-body
+//! option, `operators.gradient = "mls2"`), against `dynamics_step`: the same pairs, so the same
+//! step; only the set-up differs.
 //! Group `dynamics_step_3d`: the twisting column (`cases/twisting_column_3d.toml`, total
 //! Lagrangian, neo-Hookean, RSPH1 with the approximate correction to `‖∇̃*1‖_L2 ≤ 1`, about 72
 //! neighbours per particle) at h = 0.1 (6 300 particles) and 0.05 (50 400).
@@ -32,14 +35,20 @@ enum Variant {
     Total,
     Updated,
     Plastic,
+    Quadratic,
 }
 
 /// The oscillating plate at spacing `h`, released with `V_f = 0.05`, after 50 steps, in the
-/// total-Lagrangian formulation, the updated-Lagrangian one with `c_hg = 1`, or the total one
-/// with a plastic material that yields everywhere.
+/// total-Lagrangian formulation, the updated-Lagrangian one with `c_hg = 1`, the total one
+/// with a plastic material that yields everywhere, or the total one with corrected MLS2.
 fn plate(h: f64, variant: Variant) -> Simulation<2> {
     let plate = OscillatingPlate {
         spacing: h,
+        gradient: if variant == Variant::Quadratic {
+            GradientKind::Mls2
+        } else {
+            GradientKind::Rsph1
+        },
         ..OscillatingPlate::default()
     };
     let (cloud, disc, kernel) = plate.discretise().unwrap();
@@ -88,6 +97,7 @@ fn bench_step(c: &mut Criterion) {
         ("dynamics_step", Variant::Total),
         ("dynamics_step_updated", Variant::Updated),
         ("dynamics_step_plastic", Variant::Plastic),
+        ("dynamics_step_mls2", Variant::Quadratic),
     ] {
         bench_formulation(c, name, variant);
     }

@@ -482,6 +482,25 @@ fn the_updated_lagrangian_formulation_takes_sph_or_rsph1() {
     assert!(!dir.exists());
 }
 
+/// The updated reference rebuilds corrected RSPH1 at each update: another gradient would hold
+/// only until the first one, so it is refused (MLS2 for thin bodies, MLS1 alike).
+#[test]
+fn the_updated_reference_takes_rsph1_only() {
+    for gradient in ["mls2", "mls"] {
+        let (o, _out, dir) = run_case(
+            "cases/plate_hole_stretched.toml",
+            &["--set", &format!("operators.gradient={gradient}")],
+        );
+        assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+        let said = stderr(&o);
+        assert!(
+            said.contains("operators.gradient") && said.contains(gradient),
+            "{said}"
+        );
+        assert!(!dir.exists());
+    }
+}
+
 #[test]
 fn the_updated_lagrangian_formulation_refuses_a_reference_correction() {
     // It rebuilds its gradient on the current positions: a correction of the reference one would

@@ -341,7 +341,7 @@ fn a_thin_section_warns_before_the_run() {
             "{said}"
         );
         if warns {
-            assert!(said.contains("+16.3 % at 5 across"), "{said}");
+            assert!(said.contains("+16.5 % at 5 across"), "{said}");
             assert!(said.contains("operators.gradient = \"mls2\""), "{said}");
         }
     }

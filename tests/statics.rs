@@ -44,6 +44,18 @@ fn patch_tests_are_exact_when_corrected_and_wrong_when_not() {
     }
 }
 
+/// MLS2 (exact on quadratics, not compatible before the correction) passes the elasticity patch
+/// tests once corrected, as the linear gradients do: measured 1.7e-14 (2D), 4.3e-14 (3D),
+/// 5.1e-14 (embedded), 2.3e-12 (across a crack).
+#[test]
+fn the_quadratic_gradient_passes_the_patch_tests_when_corrected() {
+    for case in PATCH_CASES.iter().filter(|c| c.contains("elasticity")) {
+        let corrected = run_summary(case, &["--set", "operators.gradient=mls2"]);
+        let error = metric(&corrected, "error_max_rel");
+        assert!(error <= 1e-9, "{case}: corrected max error {error:.3e}");
+    }
+}
+
 /// The embedded patch tests on graded lattices (2D: spacing `h/4` on the line `x = 0.5`, growing
 /// to `h` at `|x − 0.5| = 3/8`; 3D: `h/2` there, growing to `h`): per-node supports `H_i`, pair
 /// supports `(H_i + H_j)/2`, per-node Voronoi reach and pair radii keep the corrected operators

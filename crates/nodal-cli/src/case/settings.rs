@@ -481,6 +481,18 @@ fn operator_settings(case: &CaseFile) -> Result<OperatorSettings, InputError> {
         GradientName::Mls2 => GradientKind::Mls2,
         GradientName::Volume => GradientKind::Volume,
     };
+    if updated_reference
+        && case.case.problem == Problem::Dynamics
+        && gradient != GradientKind::Rsph1
+    {
+        return Err(InputError::key(
+            "operators.gradient",
+            format!(
+                "{:?}: the updated-reference formulation rebuilds corrected RSPH1 at every update; remove the key or set \"rsph1\" (\"mls2\" for thin bodies runs in the total Lagrangian)",
+                gradient.name()
+            ),
+        ));
+    }
     if !(o.correction_tolerance.is_finite() && o.correction_tolerance > 0.0) {
         return Err(InputError::key(
             "operators.correction_tolerance",

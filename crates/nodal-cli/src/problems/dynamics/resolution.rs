@@ -31,10 +31,10 @@ const LINEAR: BendingGuidance = BendingGuidance {
     period_error: &[
         (3.0, 50.7),
         (4.0, 26.3),
-        (5.0, 16.3),
+        (5.0, 16.5),
         (8.0, 6.6),
-        (10.0, 4.3),
-        (15.0, 2.1),
+        (10.0, 4.4),
+        (15.0, 2.2),
         (30.0, 0.2),
     ],
     few_across: 8.0,
@@ -116,7 +116,8 @@ pub fn thinnest_free_section<const D: usize>(
         at.join(", ")
     );
     let few = guidance.few_across;
-    let quadratic = if guidance == &LINEAR {
+    // MLS2 needs three particles across (its fit is singular on two).
+    let quadratic = if guidance == &LINEAR && section.thickness + 2.0 * tolerance >= 3.0 * h {
         let five = QUADRATIC.period_error.iter().find(|(n, _)| *n == 5.0);
         format!(
             "; operators.gradient = \"mls2\" bends right with fewer ({:+} % at 5 across)",
@@ -129,8 +130,8 @@ pub fn thinnest_free_section<const D: usize>(
     // `few_across` only when it is so with both ends moved out by it.
     if section.thickness + 2.0 * tolerance < few * h {
         progress.warn(&format!(
-            "{said}: where a section this thin bends, the cloud makes it too soft or too stiff \
-             — with {}, the first period of a clamped plate is {} (docs/validation.md); \
+            "{said}: where a section this thin bends, the cloud gets its stiffness wrong — with \
+             {}, the first period of a clamped plate is {} (docs/validation.md); \
              cloud.spacing = {:.3e} puts {few} across{quadratic}",
             guidance.label,
             table.join(", "),
