@@ -35,7 +35,7 @@ const LINEAR: BendingGuidance = BendingGuidance {
         (8.0, 6.6),
         (10.0, 4.4),
         (15.0, 2.2),
-        (30.0, 0.2),
+        (30.0, 0.8),
     ],
     few_across: 8.0,
 };
