@@ -383,4 +383,13 @@ fn bad_walls_are_refused_naming_the_key() {
     for (text, words) in refusals {
         assert_refused(&text, words);
     }
+    // A huge or a tiny normal is a direction like any other (squared, it used to overflow or
+    // underflow: a panic or a refusal; found by tests/fuzz.rs).
+    for normal in ["[0.0, 1e200]", "[1e-200, 0.0]"] {
+        let dir = tempfile::tempdir().unwrap();
+        let case = dir.path().join("case.toml");
+        std::fs::write(&case, wall("[0.0, -1.0]", normal)).unwrap();
+        let o = nodal(&["check", case.to_str().unwrap(), "-q"]);
+        assert_eq!(o.status.code(), Some(0), "{normal}: {}", stderr(&o));
+    }
 }

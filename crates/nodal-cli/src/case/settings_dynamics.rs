@@ -349,10 +349,14 @@ fn walls(case: &CaseFile, dimension: usize) -> Result<Vec<Plane>, InputError> {
             let point = vector(&format!("walls[{k}].point"), &w.point, dimension)?;
             let key = format!("walls[{k}].normal");
             let normal = vector(&key, &w.normal, dimension)?;
-            let length = normal.iter().map(|c| c * c).sum::<f64>().sqrt();
-            if length == 0.0 {
+            // Scaled by its largest component first, so that neither a huge nor a tiny normal
+            // over- or underflows when squared.
+            let largest = normal.iter().fold(0.0_f64, |m, c| m.max(c.abs()));
+            if largest == 0.0 {
                 return Err(InputError::key(&key, "is zero: a wall needs a direction"));
             }
+            let normal: Vec<f64> = normal.iter().map(|c| c / largest).collect();
+            let length = normal.iter().map(|c| c * c).sum::<f64>().sqrt();
             if !(w.friction.is_finite() && w.friction >= 0.0) {
                 return Err(InputError::key(
                     &format!("walls[{k}].friction"),
