@@ -2,7 +2,6 @@
 //! across, with a warning where bending there would be measurably wrong.
 
 use nodal_core::geometry::thinnest_section;
-
 use nodal_core::operator::GradientKind;
 
 use super::RunCloud;
@@ -116,8 +115,11 @@ pub fn thinnest_free_section<const D: usize>(
         at.join(", ")
     );
     let few = guidance.few_across;
+    // Each end of a chord stops within `tolerance` of the surface: a section is thinner than
+    // `n` across only when it is so with both ends moved out by it.
+    let padded = section.thickness + 2.0 * tolerance;
     // MLS2 needs three particles across (its fit is singular on two).
-    let quadratic = if guidance == &LINEAR && section.thickness + 2.0 * tolerance >= 3.0 * h {
+    let quadratic = if guidance == &LINEAR && padded >= 3.0 * h {
         let five = QUADRATIC.period_error.iter().find(|(n, _)| *n == 5.0);
         format!(
             "; operators.gradient = \"mls2\" bends right with fewer ({:+} % at 5 across)",
@@ -126,9 +128,7 @@ pub fn thinnest_free_section<const D: usize>(
     } else {
         String::new()
     };
-    // Each end of a chord stops within `tolerance` of the surface: a section is thinner than
-    // `few_across` only when it is so with both ends moved out by it.
-    if section.thickness + 2.0 * tolerance < few * h {
+    if padded < few * h {
         progress.warn(&format!(
             "{said}: where a section this thin bends, the cloud gets its stiffness wrong — with \
              {}, the first period of a clamped plate is {} (docs/validation.md); \
